@@ -1,0 +1,298 @@
+"""The scenario file's schema: pydantic models, validated at the boundary.
+
+Everything a user can get wrong is rejected here with the field's path, so the
+core receives frozen, typed, finite values.  Units: metres, seconds, radians;
+headings counter-clockwise from +x; poses are the rear-axle centre.
+
+This module never touches the file system (see :mod:`hastar_cli.loader`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Union
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+#: A finite float; ints are accepted, strings and booleans are not.
+Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+PosNum = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0)]
+#: Largest number of occupancy cells we agree to allocate (about 20 M cells,
+#: a few hundred MB of working arrays at most).
+MAX_CELLS = 20_000_000
+#: Coordinates beyond this magnitude are refused: even UTM-sized maps (1e7 m)
+#: fit well inside it, and float64 keeps sub-micrometre precision there.
+MAX_COORD = 1e8
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _check_coord(v: float) -> float:
+    if abs(v) > MAX_COORD:
+        raise ValueError(f"coordinate {v:g} is beyond ±{MAX_COORD:g} m")
+    return v
+
+
+Point = Annotated[list[Num], Field(min_length=2, max_length=2)]
+
+
+class Rectangle(_Model):
+    """An oriented rectangle: ``size`` = [length along heading, width]."""
+
+    center: Point
+    size: Annotated[list[PosNum], Field(min_length=2, max_length=2)]
+    heading: Num = 0.0
+
+    @field_validator("center")
+    @classmethod
+    def _center(cls, v: list[float]) -> list[float]:
+        for c in v:
+            _check_coord(c)
+        return v
+
+    def vertices(self) -> np.ndarray:
+        """Corners (4, 2), counter-clockwise."""
+        (cx, cy), (ln, wd) = self.center, self.size
+        c, s = math.cos(self.heading), math.sin(self.heading)
+        local = np.array([[-ln, -wd], [ln, -wd], [ln, wd], [-ln, wd]]) / 2.0
+        rot = np.array([[c, -s], [s, c]])
+        return local @ rot.T + np.array([cx, cy])
+
+
+def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
+    """Drop repeated (consecutive, and closing) vertices; validate the rest."""
+    arr = np.asarray(pts, dtype=float)
+    for c in arr.ravel():
+        _check_coord(float(c))
+    keep = [0]
+    for i in range(1, len(arr)):
+        if not np.array_equal(arr[i], arr[keep[-1]]):
+            keep.append(i)
+    arr = arr[keep]
+    if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
+        arr = arr[:-1]
+    if len(np.unique(arr, axis=0)) < 3:
+        raise ValueError("a polygon needs at least 3 distinct vertices")
+    # Area and simplicity are checked in a local frame so that far-from-origin
+    # coordinates keep their precision.
+    local = arr - arr.min(axis=0)
+    x, y = local[:, 0], local[:, 1]
+    area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+    extent = float(np.max(np.ptp(local, axis=0)))
+    if area <= 1e-12 * max(extent, 1.0) ** 2:
+        raise ValueError("polygon has zero area (all vertices collinear)")
+    from shapely import Polygon as _SPolygon  # local import: shapely is heavy-ish
+
+    poly = _SPolygon(local)
+    if not poly.is_valid:
+        from shapely.validation import explain_validity
+
+        raise ValueError(f"polygon is not simple: {explain_validity(poly)}")
+    return arr
+
+
+Polygon = Annotated[list[Point], Field(min_length=3, max_length=100_000)]
+Obstacle = Union[Polygon, Rectangle]
+
+
+class MapSpec(_Model):
+    """The lot: bounds (outside is occupied), grid resolution, obstacles."""
+
+    bounds: Annotated[list[Num], Field(min_length=4, max_length=4)]
+    resolution: PosNum
+    obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
+
+    @field_validator("bounds")
+    @classmethod
+    def _bounds(cls, v: list[float]) -> list[float]:
+        for c in v:
+            _check_coord(c)
+        if not (v[0] < v[2] and v[1] < v[3]):
+            raise ValueError("bounds must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax")
+        return v
+
+    @field_validator("obstacles")
+    @classmethod
+    def _obstacles(cls, v: list) -> list:
+        for i, ob in enumerate(v):
+            if not isinstance(ob, Rectangle):
+                try:
+                    _clean_polygon(ob)
+                except ValueError as exc:
+                    raise ValueError(f"obstacle {i}: {exc}") from None
+        return v
+
+    @model_validator(mode="after")
+    def _grid_size(self) -> "MapSpec":
+        xmin, ymin, xmax, ymax = self.bounds
+        nx = (xmax - xmin) / self.resolution
+        ny = (ymax - ymin) / self.resolution
+        if nx * ny > MAX_CELLS:
+            raise ValueError(
+                f"grid would need {nx * ny:.3g} cells ({nx:.0f} x {ny:.0f}); the limit is "
+                f"{MAX_CELLS:.0e}: shrink the bounds or coarsen the resolution"
+            )
+        if nx < 2 or ny < 2:
+            raise ValueError("grid must be at least 2 x 2 cells: the resolution is coarser than the bounds")
+        return self
+
+    @property
+    def origin(self) -> tuple[float, float]:
+        """The local frame's origin: the bounds' lower-left corner."""
+        return (self.bounds[0], self.bounds[1])
+
+    def polygons(self) -> list[np.ndarray]:
+        """Every obstacle as an (n, 2) vertex array in scenario coordinates."""
+        return [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob) for ob in self.obstacles]
+
+
+class VehicleSpec(_Model):
+    """Vehicle geometry (Table 3).  ``rear_overhang``: rear axle to rear bumper."""
+
+    wheelbase: PosNum = 2.896
+    length: PosNum = 4.878
+    width: PosNum = 1.935
+    rear_overhang: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] | None = None
+
+    @model_validator(mode="after")
+    def _fits(self) -> "VehicleSpec":
+        if self.length <= self.wheelbase:
+            raise ValueError("length must exceed wheelbase")
+        if self.rear_overhang is not None and self.rear_overhang > self.length - self.wheelbase:
+            raise ValueError("rear_overhang must be at most length - wheelbase")
+        if self.length > 1000 or self.width > 1000:
+            raise ValueError("vehicle dimensions above 1000 m are not plausible")
+        return self
+
+
+class GoalTolerance(_Model):
+    position: PosNum = 0.3
+    heading: PosNum = 0.05
+
+
+def _q_matrix(v: object) -> list[list[float]]:
+    if isinstance(v, list) and len(v) == 3 and all(not isinstance(e, list) for e in v):
+        return [[v[0], 0, 0], [0, v[1], 0], [0, 0, v[2]]]  # a 3-list is the diagonal
+    return v  # type: ignore[return-value]
+
+
+class PlannerSpec(_Model):
+    """Search settings; every default is the paper's (Table 3) or documented in the README."""
+
+    Q: Annotated[list[Annotated[list[Num], Field(min_length=3, max_length=3)]], Field(min_length=3, max_length=3)] = [
+        [1.0, 0.0, 0.0],
+        [0.0, 5.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ]
+    K_A: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] = 0.1
+    speed: Num = -1.0
+    duration: PosNum = 1.0
+    steering_angles: Annotated[list[Num], Field(min_length=1, max_length=64)] = [-0.75, -0.35, 0.0, 0.35, 0.75]
+    time_step: PosNum = 0.1
+    goal_tolerance: GoalTolerance = GoalTolerance()
+    max_expansions: Annotated[int, Field(strict=True, ge=1, le=100_000_000)] = 200_000
+    time_limit: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=86_400.0)] = 30.0
+    #: Revisit pruning: cell size of the (x, y) lattice, metres.
+    xy_cell: PosNum = 0.5
+    #: Revisit pruning: cell size of the heading lattice, radians.
+    heading_cell: PosNum = math.radians(5.0)
+
+    @field_validator("Q", mode="before")
+    @classmethod
+    def _q_diag(cls, v: object) -> object:
+        return _q_matrix(v)
+
+    @field_validator("Q")
+    @classmethod
+    def _q_spd(cls, v: list[list[float]]) -> list[list[float]]:
+        q = np.asarray(v, dtype=float)
+        if not np.allclose(q, q.T, rtol=0, atol=1e-12 * max(1.0, float(np.abs(q).max()))):
+            raise ValueError("Q must be symmetric")
+        if float(np.linalg.eigvalsh(q).min()) <= 0.0:
+            raise ValueError("Q must be positive definite (all eigenvalues > 0)")
+        return v
+
+    @field_validator("speed")
+    @classmethod
+    def _speed(cls, v: float) -> float:
+        if v == 0.0:
+            raise ValueError("speed must be non-zero (negative = reverse)")
+        if abs(v) > 100:
+            raise ValueError("speed above 100 m/s is not a parking speed")
+        return v
+
+    @field_validator("steering_angles")
+    @classmethod
+    def _steer(cls, v: list[float]) -> list[float]:
+        for d in v:
+            if not abs(d) < math.pi / 2:
+                raise ValueError(f"steering angle {d:g} rad is not within (-pi/2, pi/2)")
+        if len(set(v)) != len(v):
+            raise ValueError("steering angles must be distinct")
+        return v
+
+    @model_validator(mode="after")
+    def _steps(self) -> "PlannerSpec":
+        if self.time_step > self.duration:
+            raise ValueError("time_step must not exceed duration")
+        n = self.duration / self.time_step
+        if abs(n - round(n)) > 1e-6:
+            raise ValueError("duration must be a whole number of time_steps")
+        if round(n) > 10_000:
+            raise ValueError("duration / time_step is above 10000 samples per primitive")
+        return self
+
+    @property
+    def samples_per_primitive(self) -> int:
+        return int(round(self.duration / self.time_step))
+
+    @property
+    def max_steer(self) -> float:
+        return max(abs(d) for d in self.steering_angles)
+
+
+class Pose(_Model):
+    """A rear-axle pose: position in metres, heading ``psi`` in radians CCW from +x."""
+
+    x: Num
+    y: Num
+    psi: Num
+
+    @field_validator("x", "y")
+    @classmethod
+    def _coord(cls, v: float) -> float:
+        return _check_coord(v)
+
+    @field_validator("psi")
+    @classmethod
+    def _psi(cls, v: float) -> float:
+        if abs(v) > 1000:
+            raise ValueError("heading magnitude above 1000 rad is not plausible")
+        return v
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.x, self.y, self.psi], dtype=float)
+
+
+class Scenario(_Model):
+    """One parking problem: the lot, the vehicle, the planner settings, start and goal."""
+
+    name: Annotated[str, Field(min_length=1, max_length=200, pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")] | None = None
+    map: MapSpec
+    vehicle: VehicleSpec = VehicleSpec()
+    planner: PlannerSpec = PlannerSpec()
+    start: Pose
+    goal: Pose
+
+    @model_validator(mode="after")
+    def _inside(self) -> "Scenario":
+        xmin, ymin, xmax, ymax = self.map.bounds
+        for label, p in (("start", self.start), ("goal", self.goal)):
+            if not (xmin <= p.x <= xmax and ymin <= p.y <= ymax):
+                raise ValueError(
+                    f"{label} ({p.x:g}, {p.y:g}) is outside the map bounds [{xmin:g}, {ymin:g}, {xmax:g}, {ymax:g}]"
+                )
+        return self

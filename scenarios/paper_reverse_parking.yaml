@@ -1,0 +1,46 @@
+# The paper's situation (Cao et al., Simulation Study): a mostly occupied lot with one free stall.
+# The paper gives no coordinates; this lot is the project's reading of Fig. 8.
+# Bottom row: ten 2.7 m stalls from x = 1.5, stall 4 (centre x = 13.65) empty.
+# Driveway y in [5.5, 12.0]; across it a full row of ten parked cars; a wall at the top.
+# The ground behind the stalls (y < 0) is open: the paper's centerline check needs
+# half a vehicle width of free space behind the rear bumper.
+name: paper_reverse_parking
+map:
+  bounds: [0.0, -3.0, 30.0, 20.0]
+  resolution: 0.05
+  obstacles:
+    - [[0, 19.8], [30, 19.8], [30, 20], [0, 20]]   # wall
+    # bottom row, stall 4 empty
+    - {center: [2.85, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [5.55, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [8.25, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [10.95, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [16.35, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [19.05, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [21.75, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [24.45, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [27.15, 2.75], size: [4.8, 1.9], heading: 1.5708}
+    # across the driveway
+    - {center: [2.85, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [5.55, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [8.25, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [10.95, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [13.65, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [16.35, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [19.05, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [21.75, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [24.45, 14.75], size: [4.8, 1.9], heading: 1.5708}
+    - {center: [27.15, 14.75], size: [4.8, 1.9], heading: 1.5708}
+vehicle:            # Table 3
+  wheelbase: 2.896
+  length: 4.878
+  width: 1.935
+planner:            # Table 3; the rest are the documented defaults
+  Q: [[1, 0, 0], [0, 5, 0], [0, 0, 1]]
+  K_A: 0.1
+  speed: -1.0
+  duration: 1.0
+  steering_angles: [-0.75, -0.35, 0.0, 0.35, 0.75]
+  goal_tolerance: {position: 0.3, heading: 0.05}
+start: {x: 22.0, y: 8.75, psi: 0.0}
+goal:  {x: 13.65, y: 1.35, psi: 1.5708}
