@@ -1,0 +1,68 @@
+"""Regression guard for the speed work: the paper scenario's result must not change.
+
+The golden files in ``tests/golden/`` were written by the planner *before* any
+optimisation (commit "golden files for the paper scenario"): path.csv and
+steering.csv bytes, the search counts, a hash of the whole search tree
+(every collision-free branch), and hashes of the binary maps.  Any speed-up
+that alters a single bit of these fails here.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hastar_cli.loader import load_scenario
+from hastar_cli.planner import build_world, plan
+from hastar_cli.results import plan_files
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN = Path(__file__).resolve().parent / "golden"
+PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
+
+
+@pytest.fixture(scope="module")
+def golden() -> dict:
+    return json.loads((GOLDEN / "paper_counts.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def result():
+    return plan(load_scenario(PAPER))
+
+
+def test_path_and_steering_bytes_unchanged(result):
+    files = plan_files(result)
+    assert result.status == "success"
+    assert files["path.csv"].encode() == (GOLDEN / "paper_path.csv").read_bytes()
+    assert files["steering.csv"].encode() == (GOLDEN / "paper_steering.csv").read_bytes()
+
+
+def test_search_counts_unchanged(result, golden):
+    got = dict(
+        expansions=result.expansions,
+        generated=result.generated,
+        collision_free=result.collision_free,
+        pruned=result.pruned,
+        n_branches=len(result.branches),
+    )
+    assert got == {k: golden[k] for k in got}
+
+
+def test_search_tree_unchanged(result, golden):
+    h = hashlib.sha256()
+    for a in (result.branches, result.branch_parent, result.branch_delta, result.branch_speed, result.path_branches):
+        h.update(np.ascontiguousarray(a).tobytes())
+    assert h.hexdigest() == golden["branches_sha256"]
+
+
+def test_binary_maps_unchanged(golden):
+    occ = build_world(load_scenario(PAPER)).occupancy
+    assert list(occ.inflated.shape) == golden["grid_shape"]
+    assert int(occ.inflated.sum()) == golden["inflated_cells"]
+    assert hashlib.sha256(np.packbits(occ.inflated).tobytes()).hexdigest() == golden["inflated_sha256"]
+    assert hashlib.sha256(np.packbits(occ.original).tobytes()).hexdigest() == golden["original_sha256"]
