@@ -1,0 +1,152 @@
+"""Named scenario variants whose planning results are frozen in ``tests/golden/cases.json``.
+
+The digests were written by the planner *before* any optimisation; the speed
+work must reproduce every one of them bit for bit (see test_golden_cases.py).
+Cases cover success, ``no_path`` by an empty queue and by ``max_expansions``,
+other grid resolutions, steering sets, a forward speed, other time steps,
+pruning cells, a non-convex obstacle, and a map far from the origin (UTM-like
+coordinates).  Every case caps ``max_expansions`` so that ``time_limit`` can
+never decide a result.
+
+Regenerate (only when a result is *meant* to change)::
+
+    PYTHONPATH=. python tests/golden_cases.py --write
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN = Path(__file__).resolve().parent / "golden" / "cases.json"
+PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
+
+
+def _paper() -> dict:
+    return yaml.safe_load(PAPER.read_text())
+
+
+def _with(**changes) -> dict:
+    d = _paper()
+    d["planner"]["max_expansions"] = 1500
+    for key, value in changes.items():
+        section, _, name = key.partition("__")
+        if name:
+            d[section][name] = value
+        else:
+            d[section] = value
+    return d
+
+
+def _shifted(dx: float, dy: float) -> dict:
+    d = _with()
+    m = d["map"]
+    m["bounds"] = [m["bounds"][0] + dx, m["bounds"][1] + dy, m["bounds"][2] + dx, m["bounds"][3] + dy]
+    obs = []
+    for o in m["obstacles"]:
+        if isinstance(o, dict):
+            o = dict(o, center=[o["center"][0] + dx, o["center"][1] + dy])
+        else:
+            o = [[p[0] + dx, p[1] + dy] for p in o]
+        obs.append(o)
+    m["obstacles"] = obs
+    for k in ("start", "goal"):
+        d[k] = dict(d[k], x=d[k]["x"] + dx, y=d[k]["y"] + dy)
+    return d
+
+
+def _nonconvex() -> dict:
+    d = _with(start={"x": 22.0, "y": 8.75, "psi": 0.0})
+    # An L-shaped island in the driveway and a thin slanted post.
+    d["map"]["obstacles"] = list(d["map"]["obstacles"]) + [
+        [[16.0, 9.6], [18.5, 9.6], [18.5, 10.1], [16.6, 10.1], [16.6, 11.2], [16.0, 11.2]],
+        [[8.0, 6.2], [8.3, 6.0], [9.4, 7.4], [9.1, 7.6]],
+    ]
+    return d
+
+
+def cases() -> dict[str, dict]:
+    poses = {
+        "pose_a": (21.71, 9.83, 3.142),
+        "pose_b": (5.19, 8.34, 0.0),
+        "pose_c": (9.16, 8.52, 3.142),
+        "pose_d": (18.89, 7.21, 3.142),
+        "pose_e": (9.97, 10.08, 3.142),
+        "pose_f": (23.14, 7.8, 2.373),
+        "pose_g": (11.15, 9.82, 0.0),
+        "pose_h": (19.37, 8.57, 0.0),
+        "pose_i": (18.1, 7.37, 1.153),
+        "pose_j": (22.65, 8.4, 0.32),
+        "pose_k": (17.48, 10.29, 2.95),
+    }
+    out = {name: _with(start={"x": x, "y": y, "psi": p}) for name, (x, y, p) in poses.items()}
+    out.update(
+        {
+            "res_0.1": _with(map__resolution=0.1),
+            "res_0.04": _with(map__resolution=0.04),
+            "steer_3": _with(planner__steering_angles=[-0.6, 0.0, 0.6]),
+            "steer_7": _with(planner__steering_angles=[-0.7, -0.45, -0.2, 0.0, 0.2, 0.45, 0.7]),
+            "forward": _with(
+                planner__speed=1.0,
+                start={"x": 7.0, "y": 8.75, "psi": 0.0},
+                goal={"x": 13.65, "y": 4.3, "psi": -1.5708},
+            ),
+            "dt_0.2_T2": _with(planner__duration=2.0, planner__time_step=0.2),
+            "dt_0.05": _with(planner__time_step=0.05),
+            "ka0_q": _with(planner__K_A=0.0, planner__Q=[[2, 0, 0], [0, 3, 0], [0, 0, 4]]),
+            "cells_fine": _with(planner__xy_cell=0.25, planner__heading_cell=0.05),
+            "max_exp_50": _with(planner__max_expansions=50),
+            "utm_shift": _shifted(431234.5, 5412345.25),
+            "nonconvex": _nonconvex(),
+            "start_collides": _with(start={"x": 10.95, "y": 5.9, "psi": 1.5708}),
+        }
+    )
+    return out
+
+
+def digest(result) -> dict:
+    """Everything a user could observe of a plan, timings excepted."""
+    from hastar_cli.results import plan_files
+
+    files = plan_files(result)
+    h = hashlib.sha256()
+    for name in ("path.csv", "partial_path.csv", "steering.csv"):
+        if name in files:
+            h.update(name.encode() + b"\0" + files[name].encode() + b"\0")
+    for a in (result.branches, result.branch_parent, result.branch_delta, result.branch_speed, result.path_branches):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return {
+        "status": result.status,
+        "expansions": result.expansions,
+        "generated": result.generated,
+        "collision_free": result.collision_free,
+        "pruned": result.pruned,
+        "sha256": h.hexdigest(),
+    }
+
+
+def run_case(data: dict) -> dict:
+    from hastar_cli.errors import PoseInCollision
+    from hastar_cli.loader import scenario_from_data
+    from hastar_cli.planner import plan
+
+    try:
+        return digest(plan(scenario_from_data(copy.deepcopy(data))))
+    except PoseInCollision as exc:
+        return {"status": "pose_in_collision", "detail": str(exc)}
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] != ["--write"]:
+        sys.exit("usage: PYTHONPATH=. python tests/golden_cases.py --write")
+    table = {name: run_case(data) for name, data in cases().items()}
+    GOLDEN.write_text(json.dumps(table, indent=2) + "\n")
+    for name, d in table.items():
+        print(f"{name:12} {d['status']:18} {d.get('expansions', '')}")
