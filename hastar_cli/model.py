@@ -91,17 +91,17 @@ def arc_poses(pose: np.ndarray, s: np.ndarray, kappa: float) -> np.ndarray:
     motion has s < 0.  Straight line when kappa == 0.
     """
     x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
-    s = np.asarray(s, dtype=float)
+    s = np.asarray(s, dtype=float).reshape(-1)
+    half = 0.5 * kappa * s
+    # chord = s * sin(half) / half, along the mean heading p0 + half: exact for
+    # every kappa and free of the cancellation (sin(p) - sin(p0)) / kappa has
+    # when kappa is tiny.  np.sinc(u / pi) = sin(u) / u.
+    chord = s * np.sinc(half / math.pi)
+    mid = p0 + half
     out = np.empty((s.size, 3))
-    if kappa == 0.0:
-        out[:, 0] = x0 + s * math.cos(p0)
-        out[:, 1] = y0 + s * math.sin(p0)
-        out[:, 2] = p0
-    else:
-        p = p0 + kappa * s
-        out[:, 0] = x0 + (np.sin(p) - math.sin(p0)) / kappa
-        out[:, 1] = y0 - (np.cos(p) - math.cos(p0)) / kappa
-        out[:, 2] = p
+    out[:, 0] = x0 + chord * np.cos(mid)
+    out[:, 1] = y0 + chord * np.sin(mid)
+    out[:, 2] = p0 + kappa * s
     return out
 
 
