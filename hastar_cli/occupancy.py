@@ -117,6 +117,9 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
         d = point_polygon_distance(pts, poly).reshape(gx.shape)
         window = clearance[iy0:iy1, ix0:ix1]
         np.minimum(window, d, out=window)
-    original = clearance <= h
-    inflated = clearance <= inflation_radius + h
+    # The thresholds are widened by a few ulps' worth so that rounding in the
+    # distance computation can never make a touching cell look free.
+    eps = 1e-9
+    original = clearance <= h * (1 + eps) + eps * res
+    inflated = clearance <= (inflation_radius + h) * (1 + eps) + eps * res
     return OccupancyMap(grid, original, inflated, clearance, cap, inflation_radius)

@@ -13,7 +13,7 @@ import math
 from typing import Annotated, Literal, Union
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, field_validator, model_validator
 
 #: A finite float; ints are accepted, strings and booleans are not.
 Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -76,26 +76,31 @@ def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
         arr = arr[:-1]
     if len(np.unique(arr, axis=0)) < 3:
         raise ValueError("a polygon needs at least 3 distinct vertices")
-    # Area and simplicity are checked in a local frame so that far-from-origin
-    # coordinates keep their precision.
+    # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
     local = arr - arr.min(axis=0)
-    x, y = local[:, 0], local[:, 1]
-    area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
     extent = float(np.max(np.ptp(local, axis=0)))
-    if area <= 1e-12 * max(extent, 1.0) ** 2:
+    d = local - local[0]
+    cross = d[:, 0][:, None] * d[:, 1][None, :] - d[:, 1][:, None] * d[:, 0][None, :]
+    if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
         raise ValueError("polygon has zero area (all vertices collinear)")
-    from shapely import Polygon as _SPolygon  # local import: shapely is heavy-ish
+    from shapely import Polygon as _SPolygon  # local import: shapely is only needed here
 
     poly = _SPolygon(local)
     if not poly.is_valid:
         from shapely.validation import explain_validity
 
-        raise ValueError(f"polygon is not simple: {explain_validity(poly)}")
+        raise ValueError(f"polygon is not simple (its edges cross): {explain_validity(poly)}")
     return arr
 
 
+def _check_obstacle(ob):
+    if not isinstance(ob, Rectangle):
+        _clean_polygon(ob)
+    return ob
+
+
 Polygon = Annotated[list[Point], Field(min_length=3, max_length=100_000)]
-Obstacle = Union[Polygon, Rectangle]
+Obstacle = Annotated[Union[Polygon, Rectangle], AfterValidator(_check_obstacle)]
 
 
 class MapSpec(_Model):
@@ -112,17 +117,6 @@ class MapSpec(_Model):
             _check_coord(c)
         if not (v[0] < v[2] and v[1] < v[3]):
             raise ValueError("bounds must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax")
-        return v
-
-    @field_validator("obstacles")
-    @classmethod
-    def _obstacles(cls, v: list) -> list:
-        for i, ob in enumerate(v):
-            if not isinstance(ob, Rectangle):
-                try:
-                    _clean_polygon(ob)
-                except ValueError as exc:
-                    raise ValueError(f"obstacle {i}: {exc}") from None
         return v
 
     @model_validator(mode="after")

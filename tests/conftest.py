@@ -1,0 +1,102 @@
+"""Shared fixtures and an exact, independent path check used by several test files."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import settings
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios"
+PAPER = SCENARIOS / "paper_reverse_parking.yaml"
+
+settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
+settings.load_profile("ci")
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+@pytest.fixture(scope="session")
+def paper_scenario():
+    from hastar_cli import load_scenario
+
+    return load_scenario(PAPER)
+
+
+@pytest.fixture(scope="session")
+def paper_result(paper_scenario):
+    from hastar_cli import plan
+
+    return plan(paper_scenario)
+
+
+def body_polygon(x: float, y: float, psi: float, vehicle) -> shapely.Polygon:
+    """The vehicle rectangle at a rear-axle pose, built here independently of hastar's code."""
+    rear = vehicle.rear_overhang if vehicle.rear_overhang is not None else (vehicle.length - vehicle.wheelbase) / 2
+    front = vehicle.length - rear
+    h = vehicle.width / 2
+    c, s = math.cos(psi), math.sin(psi)
+    pts = [(x + c * a - s * b, y + s * a + c * b) for a, b in ((-rear, -h), (front, -h), (front, h), (-rear, h))]
+    return shapely.Polygon(pts)
+
+
+def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
+    """Independent check: rectangles at every row and ``substeps`` exact-arc steps between rows.
+
+    Returns the minimum clearance to the original polygons and the map bounds;
+    asserts the kinematic rules (curvature within the limit, no sideways
+    motion, direction of travel from the scenario's speed sign).
+    """
+    v = scenario.vehicle
+    L = v.wheelbase
+    kmax = math.tan(max(abs(d) for d in scenario.planner.steering_angles)) / L
+    obstacles = []
+    for ob in scenario.map.obstacles:
+        if isinstance(ob, list):
+            obstacles.append(shapely.Polygon(ob))
+        else:
+            c, s = math.cos(ob.heading), math.sin(ob.heading)
+            ln, wd = ob.size
+            pts = [(ob.center[0] + c * a - s * b, ob.center[1] + s * a + c * b)
+                   for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))]
+            obstacles.append(shapely.Polygon(pts))
+    world = shapely.union_all(obstacles) if obstacles else None
+    xmin, ymin, xmax, ymax = scenario.map.bounds
+    box = shapely.box(xmin, ymin, xmax, ymax)
+    worst = math.inf
+    for i in range(len(path)):
+        t, x, y, psi, speed, delta = path[i]
+        steps = [(x, y, psi)]
+        if i + 1 < len(path):
+            dt = path[i + 1, 0] - t
+            k = math.tan(delta) / L
+            assert abs(k) <= kmax + 1e-9
+            for j in range(1, substeps):
+                s_ = speed * dt * j / substeps
+                if k == 0:
+                    steps.append((x + s_ * math.cos(psi), y + s_ * math.sin(psi), psi))
+                else:
+                    steps.append((x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
+                                  y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_))
+            # The arc from this row must reach the next row (kinematics held, no sideways motion).
+            s_ = speed * dt
+            if k == 0:
+                nxt = (x + s_ * math.cos(psi), y + s_ * math.sin(psi), psi)
+            else:
+                nxt = (x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
+                       y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_)
+            assert math.hypot(nxt[0] - path[i + 1, 1], nxt[1] - path[i + 1, 2]) < 1e-6
+            assert abs(nxt[2] - path[i + 1, 3]) < 1e-6
+            assert np.sign(speed) == np.sign(scenario.planner.speed)
+        for (px, py, pp) in steps:
+            body = body_polygon(px, py, pp, v)
+            assert box.contains(body), f"vehicle leaves the map at row {i}"
+            if world is not None:
+                assert not body.intersects(world), f"vehicle touches an obstacle at row {i}"
+                worst = min(worst, body.distance(world))
+            worst = min(worst, body.exterior.distance(box.exterior))
+    return worst

@@ -1,0 +1,150 @@
+"""`hastar plan` end to end: Typer's runner, a real subprocess, and a table of bad inputs."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from hastar_cli.cli import app
+
+from conftest import PAPER
+
+runner = CliRunner()
+
+
+def paper_data():
+    return yaml.safe_load(PAPER.read_text())
+
+
+def test_plan_via_runner_writes_outputs(tmp_path):
+    out = tmp_path / "run1"
+    res = runner.invoke(app, ["plan", str(PAPER), "--out", str(out), "--no-render"])
+    assert res.exit_code == 0, res.output
+    assert res.output.startswith("success:")
+    for name in ("path.csv", "steering.csv", "summary.json", "branches.npz", "scenario.yaml", "manifest.json"):
+        assert (out / name).is_file()
+    header = (out / "path.csv").read_text().splitlines()[0]
+    assert header == "t,x,y,psi,v,delta"
+    assert (out / "steering.csv").read_text().splitlines()[0] == "index,t_start,t_end,delta,v"
+    s = json.loads((out / "summary.json").read_text())
+    for key in ("status", "planning_time_s", "expansions", "generated", "path_length_m", "actions", "final_pose",
+                "goal_position_error", "goal_heading_error", "verified", "min_clearance_m", "parameters"):
+        assert key in s
+    assert s["status"] == "success" and s["verified"] is True
+    assert s["goal_position_error"] <= 0.3
+    assert s["parameters"]["planner"]["K_A"] == 0.1
+    # The saved scenario re-loads and re-verifies.
+    res2 = runner.invoke(app, ["verify", str(out / "scenario.yaml"), str(out / "path.csv")])
+    assert res2.exit_code == 0 and "verified" in res2.output
+
+
+def test_plan_as_subprocess_default_out_dir(tmp_path):
+    scen = tmp_path / "my_lot.yaml"
+    data = paper_data()
+    del data["name"]
+    scen.write_text(yaml.safe_dump(data))
+    proc = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli", "plan", str(scen), "--no-render", "--quiet"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == ""
+    assert (tmp_path / "outputs" / "my_lot" / "path.csv").is_file()
+
+
+def test_same_input_same_bytes(tmp_path):
+    for run in ("a", "b"):
+        assert runner.invoke(app, ["plan", str(PAPER), "-o", str(tmp_path / run), "--no-render", "-q"]).exit_code == 0
+    for name in ("path.csv", "steering.csv"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+
+
+def test_no_path_exit_1_with_summary(tmp_path):
+    data = paper_data()
+    data["planner"]["max_expansions"] = 2
+    scen = tmp_path / "budget.yaml"
+    scen.write_text(yaml.safe_dump(data))
+    res = runner.invoke(app, ["plan", str(scen), "-o", str(tmp_path / "o"), "--no-render"])
+    assert res.exit_code == 1
+    assert "no_path" in res.output and "max_expansions" in res.output
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["status"] == "no_path" and "max_expansions" in s["reason"] and s["partial"] is True
+    assert (tmp_path / "o" / "partial_path.csv").is_file() and not (tmp_path / "o" / "path.csv").exists()
+
+
+def _set(d, dotted, value):
+    keys = dotted.split(".")
+    for k in keys[:-1]:
+        d = d[int(k)] if isinstance(d, list) else d[k]
+    last = keys[-1]
+    if value is DELETE:
+        del d[last]
+    elif isinstance(d, list):
+        d[int(last)] = value
+    else:
+        d[last] = value
+
+
+DELETE = object()
+
+BAD = [
+    ("vehicle.width", "wide", "vehicle.width: Input should be a valid number"),
+    ("vehicle.wheelbse", 2.9, "vehicle.wheelbse: unknown key"),
+    ("map.bounds", [30, -3, 0, 20], "map.bounds: bounds must be"),
+    ("map.resolution", 0, "map.resolution: Input should be greater than 0"),
+    ("map.resolution", 0.00001, "map: grid would need"),
+    ("map.obstacles.0", [[0, 0], [1, 1]], "map.obstacles[0]"),
+    ("map.obstacles.0", [[0, 0], [1, 1], [2, 2]], "zero area"),
+    ("map.obstacles.0", [[0, 0], [2, 2], [2, 0], [0, 2]], "not simple"),
+    ("planner.Q", [[1, 2, 0], [0, 5, 0], [0, 0, 1]], "planner.Q: Q must be symmetric"),
+    ("planner.Q", [[1, 0, 0], [0, -5, 0], [0, 0, 1]], "positive definite"),
+    ("planner.steering_angles", [0.0, 1.6], "planner.steering_angles: steering angle 1.6"),
+    ("planner.speed", 0, "planner.speed: speed must be non-zero"),
+    ("planner.time_step", -0.1, "planner.time_step: Input should be greater than 0"),
+    ("planner.duration", float("nan"), "planner.duration: Input should be a finite number"),
+    ("start", DELETE, "start: Field required"),
+    ("goal.x", 100.0, "goal (100, 1.35) is outside the map bounds"),
+    ("start.y", 3.0, "start: start pose (22, 3, 0) is in collision"),
+    ("goal.psi", 0.0, "goal: goal pose (13.65, 1.35, 0) is in collision"),
+]
+
+
+@pytest.mark.parametrize("field,value,expected", BAD, ids=[b[0] + ":" + str(i) for i, b in enumerate(BAD)])
+def test_bad_input_exit_2_one_line(tmp_path, field, value, expected):
+    data = paper_data()
+    _set(data, field, value)
+    scen = tmp_path / "my_lot.yaml"
+    scen.write_text(yaml.safe_dump(data))
+    res = runner.invoke(app, ["plan", str(scen), "-o", str(tmp_path / "o"), "--no-render"])
+    assert res.exit_code == 2, res.output
+    lines = [ln for ln in res.output.splitlines() if ln.strip()]
+    assert len(lines) == 1, res.output
+    assert lines[0].startswith(f"{scen}: ")
+    assert expected in lines[0]
+    assert "Traceback" not in res.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_missing_file_and_yaml_error(tmp_path):
+    res = runner.invoke(app, ["plan", str(tmp_path / "nope.yaml")])
+    assert res.exit_code == 2 and "no such file" in res.output
+    bad = tmp_path / "broken.yaml"
+    bad.write_text("map: [1, 2\nstart: {x: 1}\n")
+    res = runner.invoke(app, ["plan", str(bad)])
+    assert res.exit_code == 2 and "YAML syntax error" in res.output and "line" in res.output
+
+
+def test_subprocess_bad_input_has_no_traceback(tmp_path):
+    scen = tmp_path / "lot.yaml"
+    data = paper_data()
+    data["vehicle"]["width"] = "wide"
+    scen.write_text(yaml.safe_dump(data))
+    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "plan", str(scen)], capture_output=True,
+                          text=True, timeout=60, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == f"{scen}: vehicle.width: Input should be a valid number"
+    assert "Traceback" not in proc.stderr
