@@ -51,7 +51,7 @@ def _fmt_loc(loc: tuple) -> str:
             parts.append(f"[{item}]")
         else:
             # pydantic names union branches by type; they only add noise.
-            if item in ("list[list[float]]", "Rectangle") or item.startswith(("list[", "function-")):
+            if item in ("polygon", "rectangle", "list[list[float]]", "Rectangle") or item.startswith(("list[", "function-")):
                 continue
             parts.append(("." if parts else "") + str(item))
     return "".join(parts) or "(top level)"

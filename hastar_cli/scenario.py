@@ -13,7 +13,7 @@ import math
 from typing import Annotated, Literal, Union
 
 import numpy as np
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, Discriminator, Tag, ConfigDict, Field, field_validator, model_validator
 
 #: A finite float; ints are accepted, strings and booleans are not.
 Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -100,7 +100,25 @@ def _check_obstacle(ob):
 
 
 Polygon = Annotated[list[Point], Field(min_length=3, max_length=100_000)]
-Obstacle = Annotated[Union[Polygon, Rectangle], AfterValidator(_check_obstacle)]
+
+
+def _obstacle_kind(v: object) -> str | None:
+    if isinstance(v, (list, tuple)):
+        return "polygon"
+    if isinstance(v, (dict, Rectangle)):
+        return "rectangle"
+    return None
+
+
+Obstacle = Annotated[
+    Union[Annotated[Polygon, Tag("polygon")], Annotated[Rectangle, Tag("rectangle")]],
+    Discriminator(
+        _obstacle_kind,
+        custom_error_type="obstacle_kind",
+        custom_error_message="an obstacle is a polygon (list of [x, y]) or a rectangle {center, size, heading}",
+    ),
+    AfterValidator(_check_obstacle),
+]
 
 
 class MapSpec(_Model):
