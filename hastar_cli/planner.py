@@ -34,7 +34,8 @@ class World:
     occupancy: OccupancyMap
     primitives: PrimitiveSet
     checker: CenterlineChecker
-    build_time_s: float
+    build_time_s: float  # s, everything below (map + primitives + checker)
+    occupancy_time_s: float = 0.0  # s, of which rasterizing and inflating the map
 
     def to_local(self, pose: np.ndarray) -> np.ndarray:
         p = np.array(pose, dtype=float)
@@ -117,10 +118,12 @@ def build_world(scenario: Scenario) -> World:
     res = scenario.map.resolution
     sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
     grid = GridSpec(xmax - xmin, ymax - ymin, res)
+    t_occ = time.perf_counter()
     occ = build_occupancy(grid, polygons, vehicle.half_width + sampling.margin)
+    t_occ = time.perf_counter() - t_occ
     prims = build_primitives(vehicle, spec.steering_angles, [spec.speed], spec.duration, spec.time_step, sampling)
     checker = CenterlineChecker(occ, prims)
-    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0)
+    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0, t_occ)
 
 
 def pose_collides(world: World, local_pose: np.ndarray) -> bool:
