@@ -13,7 +13,7 @@ import math
 from typing import Annotated, Literal, Union
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, WithJsonSchema, field_validator, model_validator
 
 #: A finite float; ints are accepted, strings and booleans are not.
 Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -179,10 +179,24 @@ def _q_matrix(v: object) -> list[list[float]]:
     return v  # type: ignore[return-value]
 
 
+_ROW3 = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
+#: Q's JSON Schema: the validator also accepts a 3-list as the diagonal (:func:`_q_matrix`).
+_Q_SCHEMA = {
+    "anyOf": [
+        {"type": "array", "items": _ROW3, "minItems": 3, "maxItems": 3},
+        {**_ROW3, "description": "the diagonal [q_x, q_y, q_psi]"},
+    ]
+}
+
+
 class PlannerSpec(_Model):
     """Search settings; every default is the paper's (Table 3) or documented in the README."""
 
-    Q: Annotated[list[Annotated[list[Num], Field(min_length=3, max_length=3)]], Field(min_length=3, max_length=3)] = [
+    Q: Annotated[
+        list[Annotated[list[Num], Field(min_length=3, max_length=3)]],
+        Field(min_length=3, max_length=3),
+        WithJsonSchema(_Q_SCHEMA),
+    ] = [
         [1.0, 0.0, 0.0],
         [0.0, 5.0, 0.0],
         [0.0, 0.0, 1.0],
