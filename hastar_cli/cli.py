@@ -16,7 +16,8 @@ from typing import Optional
 
 import typer
 
-from .errors import HastarError
+from . import templates
+from .errors import HastarError, OutputError
 
 EXIT = {"success": 0, "no_path": 1, "verification_failed": 1, "invalid": 2, "interrupted": 130}
 
@@ -115,6 +116,109 @@ def verify(
         )
     typer.echo("verified" if rep.passed else "NOT verified")
     raise typer.Exit(0 if rep.passed else 1)
+
+
+@app.command()
+def validate(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file."),
+) -> None:
+    """Check a scenario as `plan` does before searching, and describe the lot (exit 0 valid, 2 invalid)."""
+    from .loader import load_scenario
+    from .lotinfo import lot_info
+    from .planner import build_world, check_endpoints
+
+    try:
+        sc = load_scenario(scenario)
+        world = build_world(sc)
+        check_endpoints(world, str(scenario))
+    except HastarError as exc:
+        _fail(exc)
+    typer.echo(f"{scenario}: valid")
+    for line in lot_info(world).lines():
+        typer.echo(f"  {line}")
+
+
+@app.command()
+def schema() -> None:
+    """Print the scenario file's JSON Schema (for editors; see README 'Writing scenarios')."""
+    import json
+
+    from .schema import scenario_json_schema
+
+    typer.echo(json.dumps(scenario_json_schema(), indent=2))
+
+
+new_app = typer.Typer(
+    name="new",
+    help="Write a commented scenario template for a common lot to stdout (or -o FILE).",
+    no_args_is_help=True,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+app.add_typer(new_app)
+
+
+def _emit_template(kind: str, out: Optional[Path], options: dict) -> None:
+    """Generate, write (stdout or atomically to ``out``), then warn on stderr if it does not validate."""
+    from .loader import parse_scenario
+    from .output import atomic_write
+    from .planner import build_world, check_endpoints
+
+    try:
+        text = templates.generate(kind, **options)
+        if out is not None:
+            try:
+                atomic_write(out, text)
+            except OSError as exc:
+                raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
+    except HastarError as exc:
+        _fail(exc)
+    if out is None:
+        typer.echo(text, nl=False)
+    label = str(out) if out is not None else f"hastar new {kind}"
+    try:
+        check_endpoints(build_world(parse_scenario(text, label)), label)
+    except HastarError as exc:
+        typer.echo(f"warning: the template does not validate: {exc}", err=True)
+
+
+def _template_command(kind: str):
+    """A `hastar new KIND` command whose options are the fields of the template's options class.
+
+    Defaults, help texts and limits live in :mod:`hastar_cli.templates`; this only
+    turns each field into a Typer option.
+    """
+    import inspect
+    import typing
+
+    hints = typing.get_type_hints(templates.LOTS[kind])
+    params = [
+        inspect.Parameter(
+            "out", inspect.Parameter.KEYWORD_ONLY, annotation=Optional[Path],
+            default=typer.Option(None, "--out", "-o", help="Write to this file (atomically) instead of stdout."),
+        )
+    ]
+    for f in templates.option_fields(kind):
+        meta = f.metadata
+        decl = meta["flag"] or f"--{f.name.replace('_', '-')}"
+        limits = {k: meta[k] for k in ("min", "max") if meta[k] is not None}
+        params.append(inspect.Parameter(
+            f.name, inspect.Parameter.KEYWORD_ONLY, annotation=hints[f.name],
+            default=typer.Option(f.default, decl, help=meta["help"], **limits),
+        ))
+
+    def command(**kwargs) -> None:
+        out = kwargs.pop("out")
+        _emit_template(kind, out, kwargs)
+
+    command.__signature__ = inspect.Signature(params)
+    command.__annotations__ = {p.name: p.annotation for p in params}
+    command.__doc__ = (templates.LOTS[kind].__doc__ or "").strip()
+    command.__name__ = kind
+    return command
+
+
+for _kind in templates.LOTS:
+    new_app.command(_kind)(_template_command(_kind))
 
 
 def main() -> None:
