@@ -366,7 +366,7 @@ def angled(opts: AngledLot | None = None, **kwargs: Any) -> str:
 #: Planner options of hastar's extensions (issue 8) a parallel slot needs, after ``collision``.
 _PARALLEL_PLANNER = [
     ("  directions: both", "forward and reverse primitives (+|speed| and -|speed|)"),
-    ("  heuristic: reeds_shepp", "Eq. 10's quadratic misleads a two-way search in a slot"),
+    ("  heuristic: reeds_shepp", "a path length, not Eq. 10: fits a search with gear changes"),
     ("  analytic_expansion: true", "try a direct Reeds-Shepp curve to the goal"),
 ]
 
@@ -396,22 +396,14 @@ def _parallel_geometry(o: ParallelLot) -> dict:
     return dict(slot=(slot0, slot1), parked=before + after, goal=(gx, gy, 0.0), start=(sx, sy, 0.0), bounds=bounds)
 
 
-def needs_footprint(o: ParallelLot) -> bool:
-    """True when the paper's centerline check cannot hold the car in the slot.
-
-    That check needs more than R (half width + sampling margin) of clearance
-    beyond each bumper and beside the centerline: a curb next to the slot, or a
-    slot shorter than length + 2 R, leaves the goal pose in collision in that mode.
-    """
-    r = o.inflation_radius()
-    return o.curb or o.slot_length - o.length <= 2 * r or o.curb_gap + o.behind <= r
-
-
 def parallel(opts: ParallelLot | None = None, **kwargs: Any) -> str:
     """Commented scenario YAML of a curbside parallel slot (see :class:`ParallelLot`).
 
     Sets ``directions: both`` (a reverse-only search cannot straighten the car
-    in a short slot) and ``collision: footprint`` when :func:`needs_footprint`.
+    in a short slot) and ``collision: footprint``: the paper's centerline check
+    keeps R (half width + sampling margin, about 1.02 m) free beyond both bumpers,
+    which eats the very room a parallel maneuver needs, and a curb 0.25 m from the
+    car's side fails it outright.
     """
     o = opts if opts is not None else ParallelLot(**kwargs)
     g = _parallel_geometry(o)
@@ -433,16 +425,13 @@ def parallel(opts: ParallelLot | None = None, **kwargs: Any) -> str:
     if o.curb:
         curb = [[xmin, ymin], [xmax, ymin], [xmax, 0.0], [xmin, 0.0]]
         doc.add(f"    - [{', '.join(f'[{num(x)}, {num(y)}]' for x, y in curb)}]", "the curb")
-    doc.note("parked cars along the curb; the gap between the two nearest the start is the slot", 4)
+    doc.note(f"parked cars along the curb: {o.cars_before} behind the free slot, {o.cars_after} ahead of it", 4)
     for x, y in g["parked"]:
         doc.add(f"    - {_rect(x, y, o.parked_length, o.parked_width, 0.0)}")
     _vehicle(doc, o)
     doc.add("planner:")
-    if needs_footprint(o):
-        why = "a curb beside the slot" if o.curb else "too little room around the slot"
-        doc.add("  collision: footprint", f"the true rectangle: centerline fails here ({why})")
-    else:
-        doc.add("  collision: centerline", "the paper's check; the slot leaves room for it")
+    r = o.inflation_radius()
+    doc.add("  collision: footprint", f"the true rectangle; centerline keeps {r:.2f} m free beyond the bumpers")
     for text, comment in _PARALLEL_PLANNER:
         doc.add(text, comment)
     _paper_planner(doc)

@@ -23,7 +23,7 @@ from typer.testing import CliRunner
 
 from hastar_cli import templates
 from hastar_cli.cli import app
-from hastar_cli.errors import ScenarioError
+from hastar_cli.errors import PoseInCollision, ScenarioError
 from hastar_cli.loader import load_scenario, parse_scenario, scenario_from_data
 from hastar_cli.model import Vehicle
 from hastar_cli.planner import build_world, check_endpoints, plan
@@ -132,13 +132,22 @@ def test_parallel_geometry_and_planner_options():
     assert clear[1] == pytest.approx(0.25, abs=1e-3)  # the curb (the cars are (6 - 4.878) / 2 = 0.56 m off)
 
 
-def test_parallel_collision_mode_follows_the_room_around_the_slot():
-    """R = 0.9675 + 0.0526 = 1.020 m: the centerline check needs a slot longer than 4.878 + 2 R = 6.92 m."""
+@pytest.mark.parametrize(
+    "options, fails",
+    [({"slot_length": 6.0, "curb": True}, True), ({"slot_length": 6.9}, True), ({"slot_length": 9.0}, False)],
+)
+def test_why_parallel_uses_the_footprint_check(options, fails):
+    """With the paper's centerline check (R = 0.9675 + 0.0526 = 1.020 m beyond both bumpers) the
+    goal needs a slot longer than 4.878 + 2 R = 6.92 m and no curb 0.25 m from the car's side."""
     assert ParallelLot().inflation_radius() == pytest.approx(1.0202, abs=1e-3)
-    assert templates.needs_footprint(ParallelLot(slot_length=6.5))
-    assert not templates.needs_footprint(ParallelLot(slot_length=7.0))
-    assert templates.needs_footprint(ParallelLot(slot_length=9.0, curb=True))
-    assert "collision: centerline" in templates.parallel(slot_length=7.0)
+    assert yaml.safe_load(templates.parallel(**options))["planner"]["collision"] == "footprint"
+    world = build_world(scenario_from_data(_without_extensions(templates.parallel(**options))))
+    if fails:
+        with pytest.raises(PoseInCollision) as info:
+            check_endpoints(world)
+        assert info.value.which == "goal"
+    else:
+        check_endpoints(world)
 
 
 @pytest.mark.parametrize(
