@@ -29,7 +29,7 @@ from hastar_cli.model import Vehicle
 from hastar_cli.planner import build_world, check_endpoints, plan
 from hastar_cli.scenario import PlannerSpec
 from hastar_cli.schema import scenario_json_schema
-from hastar_cli.templates import AngledLot, ParallelLot, PerpendicularLot, TemplateError
+from hastar_cli.templates import AngledLot, ParallelLot, TemplateError
 from hastar_cli.verify import body_clearance, rectangles
 
 ROOT = Path(__file__).resolve().parents[1]
