@@ -27,7 +27,35 @@ def heuristic_cost(pose: np.ndarray, goal: np.ndarray, Q: np.ndarray) -> np.ndar
     e = pose_error(pose, goal)
     if e.ndim == 1:
         return float(e @ Q @ e)
-    return np.einsum("ni,ij,nj->n", e, Q, e)
+    return quadratic_rows(e, Q)
+
+
+def quadratic_rows(e: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """e_n^T Q e_n for every row of ``e`` (n, 3), summed in one fixed order.
+
+    The order is that of ``np.einsum("ni,ij,nj->n", e, Q, e)`` (what this
+    function replaced): start from 0.0 and add (e_i * Q_ij) * e_j for i, then j,
+    ascending.  Fixing it in code lets the search's scalar fast path
+    (:func:`quadratic_terms`) reproduce every J bit for bit.
+    """
+    e = np.asarray(e, dtype=float)
+    Q = np.asarray(Q, dtype=float)
+    acc = np.zeros(e.shape[0])
+    for i in range(Q.shape[0]):
+        for j in range(Q.shape[1]):
+            acc += (e[:, i] * Q[i, j]) * e[:, j]
+    return acc
+
+
+def quadratic_terms(Q: np.ndarray) -> tuple[tuple[int, int, float], ...]:
+    """The nonzero terms (i, j, Q_ij) of :func:`quadratic_rows`, in its order, for scalar evaluation.
+
+    Leaving out a zero term changes nothing: (e_i * 0) * e_j is +-0 for finite
+    e, and adding +-0 to the running sum (which starts at +0.0 and so is never
+    -0.0) returns it unchanged.
+    """
+    Q = np.asarray(Q, dtype=float)
+    return tuple((i, j, float(Q[i, j])) for i in range(Q.shape[0]) for j in range(Q.shape[1]) if Q[i, j] != 0.0)
 
 
 def action_cost(n_actions: int, k_a: float) -> float:

@@ -19,7 +19,8 @@ from .model import Vehicle, wrap_angle
 from .occupancy import GridSpec, OccupancyMap, build_occupancy
 from .primitives import CenterlineChecker, PrimitiveSet, build_primitives, sampling_plan
 from .scenario import Scenario
-from .search import SearchOutcome, SearchSettings, search
+from .search import SearchOutcome, SearchSettings
+from .search_fast import search_fast
 from .verify import VerificationReport, body_clearance, verify_path
 
 
@@ -200,7 +201,7 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     )
     start = world.to_local(scenario.start.as_array())
     goal = world.to_local(scenario.goal.as_array())
-    out = search(start, goal, world.primitives, world.checker, settings)
+    out = search_fast(start, goal, world.primitives, world.checker, settings)  # = search(), faster
     return assemble(world, out, map_time)
 
 

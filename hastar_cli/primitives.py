@@ -105,13 +105,15 @@ def build_primitives(
     return PrimitiveSet(tuple(prims), n_samples, n_sub, len(offsets), all_points, sampling)
 
 
-class CenterlineChecker:
-    """The paper's collision check: centerline samples against the inflated binary map.
+class DenseCenterlineChecker:
+    """The paper's collision check, point by point: the definition the fast checker must match.
 
     :meth:`free_prefix` returns, for every primitive started at ``pose``, how
     many of its checked poses are collision-free before the first collision
-    (``n_fine`` when the whole branch is free).  Points off the grid count as
-    occupied.
+    (``n_fine`` when the whole branch is free).  A checked pose collides when
+    any of its centerline samples lies in an occupied cell of the inflated map
+    (cell = floor of the sample's coordinates / resolution); points off the
+    grid count as occupied.
     """
 
     def __init__(self, occ, prims: PrimitiveSet):
@@ -123,7 +125,7 @@ class CenterlineChecker:
         self._ly = prims.all_points[:, 1].copy()
         self._shape = (len(prims.primitives), prims.n_fine, prims.n_points)
 
-    def free_prefix(self, pose: np.ndarray) -> np.ndarray:
+    def free_prefix(self, pose) -> np.ndarray:
         x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
         c, s = math.cos(p0), math.sin(p0)
         wx = x0 + c * self._lx - s * self._ly
@@ -134,3 +136,166 @@ class CenterlineChecker:
         idx = np.where(off, 0, iy * self._nx + ix)
         hit = (self._flat[idx] | off).reshape(self._shape).any(axis=2)  # (P, K)
         return np.where(hit.any(axis=1), hit.argmax(axis=1), self._shape[1])
+
+    def free_branches(self, pose) -> np.ndarray:
+        """Per primitive: True when the whole branch is free (``free_prefix(pose) == n_fine``)."""
+        return self.free_prefix(pose) >= self._shape[1]
+
+
+def _erode(free: np.ndarray, m: int) -> np.ndarray:
+    """True where every cell within Chebyshev distance ``m`` is True (cells past the array count as False)."""
+    out = free.copy()
+    for axis in (0, 1):
+        n = out.shape[axis]
+        span = 1  # out[i] = all(src[i : i + span]) along ``axis`` (windows running past the end are False)
+        while span < 2 * m + 1:
+            step = min(span, 2 * m + 1 - span)
+            lo = [slice(None)] * 2
+            hi = [slice(None)] * 2
+            lo[axis] = slice(0, n - step)
+            hi[axis] = slice(step, n)
+            out[tuple(lo)] &= out[tuple(hi)]
+            tail = [slice(None)] * 2
+            tail[axis] = slice(n - step, n)
+            out[tuple(tail)] = False
+            span += step
+        # Centre the window: out[i] = all(src[i - m : i + m + 1]).
+        shifted = np.zeros_like(out)
+        dst = [slice(None)] * 2
+        src = [slice(None)] * 2
+        dst[axis] = slice(m, n)
+        src[axis] = slice(0, n - m)
+        shifted[tuple(dst)] = out[tuple(src)]
+        out = shifted
+    return out
+
+
+class CenterlineChecker(DenseCenterlineChecker):
+    """The same check as :class:`DenseCenterlineChecker`, with the same answers, faster.
+
+    Most centerline samples are far from every obstacle; they are proven free
+    in groups instead of one by one.  The samples of each primitive are cut
+    into groups of ``group_poses`` consecutive checked poses x ``group_points``
+    consecutive centerline points, each group covered by a disc (vehicle
+    frame) of centre a and radius r.  A group is *proven free* when every cell
+    within Chebyshev distance M of the cell holding a's transformed position
+    is free (a precomputed erosion of the free cells, :attr:`free_square`),
+    with M the smallest integer above max r / res + 1e-6.  Only the samples of
+    groups not proven free are looked up one by one, with exactly the
+    arithmetic of the dense check.
+
+    Why a proven group cannot hide a collision.  Let u_q be the value the dense
+    check computes for a sample q (world x / res, in floating point) and u_a the
+    anchor's.  The transform is rigid, so the true positions are within r of
+    each other, and the floating-point values are within 1e-6 cell of the true
+    ones (coordinates of a few kilometres carry errors near 1e-12 m), so
+    |u_q - u_a| < r / res + 1e-6 < M in x and in y.  For reals,
+    |u_q - u_a| < M implies |floor(u_q) - floor(u_a)| <= M.  So q's cell is
+    within the (2M+1)-square around a's cell, all of whose cells are free and
+    on the grid: the dense check finds q free, exactly as the group proof says.
+    Samples off the grid stay occupied: the erosion treats cells past the grid
+    as occupied, and the padded lookup table holds them occupied too.
+
+    Poses far outside the grid (farther than the padding) fall back to the
+    dense check.
+    """
+
+    def __init__(self, occ, prims: PrimitiveSet, group_poses: int = 2, group_points: int = 10):
+        super().__init__(occ, prims)
+        P, K, C = self._shape
+        res = occ.grid.resolution
+        inv = self._inv_res
+        pts = prims.all_points.reshape(P, K, C, 2)
+        # Groups: blocks of kb poses x cb points; a short last block repeats its first sample (harmless).
+        kb, cb = max(1, min(group_poses, K)), max(1, min(group_points, C))
+        nk, nc = -(-K // kb), -(-C // cb)
+        kk = np.minimum(np.arange(nk)[:, None] * kb + np.arange(kb)[None, :], K - 1)  # (nk, kb)
+        cc = np.minimum(np.arange(nc)[:, None] * cb + np.arange(cb)[None, :], C - 1)  # (nc, cb)
+        p_idx = np.arange(P)[:, None, None, None, None]
+        k_idx = kk[None, :, None, :, None]
+        c_idx = cc[None, None, :, None, :]
+        flat = ((p_idx * K + k_idx) * C + c_idx).reshape(P * nk * nc, kb * cb)  # sample indices per group
+        g_pts = prims.all_points[flat]  # (G, kb*cb, 2)
+        lo, hi = g_pts.min(axis=1), g_pts.max(axis=1)
+        centre = (lo + hi) / 2.0
+        radius = float(np.sqrt(((g_pts - centre[:, None, :]) ** 2).sum(axis=2)).max())
+        self.group_radius = radius
+        self.proof_cells = M = int(math.floor(radius * inv + 1e-6)) + 1
+        self._g_samples = flat
+        self._g_lx = self._lx[flat]  # (G, kb*cb) sample coordinates per group
+        self._g_ly = self._ly[flat]
+        self._g_prim = np.repeat(np.arange(P), nk * nc)
+        self._s_pose = (np.arange(P * K * C) // C)[flat]  # (G, kb*cb) flat (primitive, pose) index per sample
+        # Padded lookup tables: PAD cells of occupied border, so any sample of a pose within ``_reach`` of the grid
+        # lands inside the arrays.
+        ny, nx = self._ny, self._nx
+        rmax = float(np.hypot(prims.all_points[:, 0], prims.all_points[:, 1]).max())
+        self._reach = 1.0  # m: poses farther than this outside the grid use the dense check
+        pad = int(math.ceil((rmax + self._reach) * inv)) + M + 2
+        self._pad = pad
+        Hp, Wp = ny + 2 * pad, nx + 2 * pad
+        self._wp = Wp
+        occp = np.ones((Hp, Wp), dtype=bool)
+        occp[pad : pad + ny, pad : pad + nx] = occ.inflated
+        self._occp = occp.ravel()
+        # open_square: some cell within Chebyshev distance M is occupied or off the grid (a group anchored
+        # there is not proven free).
+        open_sq = np.ones((Hp, Wp), dtype=bool)
+        core = (slice(pad - M - 1, pad + ny + M + 1), slice(pad - M - 1, pad + nx + M + 1))
+        open_sq[core] = ~_erode(~occp[core], M)
+        self.open_square = open_sq
+        self._open = open_sq.ravel()
+        self._base = float(pad * Wp + pad)
+        # Anchors, pre-scaled to cell units and shifted by the padding so that truncation is a floor (all values
+        # are positive): [u; v] = T @ [x; y; 1].  Truncating u + pad instead of flooring u moves the anchor's cell
+        # only when u is within ~1e-13 of an integer, inside the proof's 1e-6 slack.
+        self._anchors = np.vstack([centre.T * inv, np.ones(len(centre))])  # (3, G)
+        self._width, self._height = nx * res, ny * res
+
+    def _hits(self, pose):
+        """(groups looked up one by one, their samples' hit flags (n, kb*cb)) -- None when all are proven free."""
+        x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
+        c, s = math.cos(p0), math.sin(p0)
+        inv, pad = self._inv_res, self._pad
+        uv = (np.array([[c, -s, x0 * inv + pad], [s, c, y0 * inv + pad]]) @ self._anchors).astype(np.intp)
+        uv[1] *= self._wp
+        open_groups = np.flatnonzero(self._open[uv[0] + uv[1]])
+        if open_groups.size == 0:
+            return None, None
+        lx = self._g_lx[open_groups]
+        ly = self._g_ly[open_groups]
+        # Exactly the dense check's arithmetic for these samples.
+        wx = x0 + c * lx - s * ly
+        wy = y0 + s * lx + c * ly
+        fx = np.floor(wx * inv, out=wx)
+        fy = np.floor(wy * inv, out=wy)
+        fy *= self._wp
+        fy += fx
+        fy += self._base
+        return open_groups, self._occp[fy.astype(np.intp)]
+
+    def _inside(self, pose) -> bool:
+        x, y = float(pose[0]), float(pose[1])
+        r = self._reach
+        return -r <= x <= self._width + r and -r <= y <= self._height + r
+
+    def free_prefix(self, pose) -> np.ndarray:
+        if not self._inside(pose):
+            return super().free_prefix(pose)
+        P, K, _ = self._shape
+        groups, hit = self._hits(pose)
+        if groups is None:
+            return np.full(P, K)
+        hit_pose = np.zeros(P * K, dtype=bool)
+        hit_pose[self._s_pose[groups][hit]] = True
+        hp = hit_pose.reshape(P, K)
+        return np.where(hp.any(axis=1), hp.argmax(axis=1), K)
+
+    def free_branches(self, pose) -> np.ndarray:
+        if not self._inside(pose):
+            return super().free_branches(pose)
+        groups, hit = self._hits(pose)
+        free = np.ones(self._shape[0], dtype=bool)
+        if groups is not None:
+            free[self._g_prim[groups[hit.any(axis=1)]]] = False
+        return free

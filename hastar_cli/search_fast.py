@@ -1,0 +1,213 @@
+"""The paper's search (:func:`hastar_cli.search.search`) with the per-expansion overhead taken out.
+
+Same algorithm, same queue order, same tree, same counts, bit for bit: the
+straightforward :func:`~hastar_cli.search.search` stays the definition (and
+the one extensions hook into); this loop is what :func:`hastar_cli.planner.plan`
+runs for the paper's method, and ``tests/test_search_fast.py`` holds the two
+to identical outcomes on random lots.
+
+Where the time went, and what changed (see the README's "Performance"):
+
+* The goal test built (P, S) arrays at every expansion.  Every path sample of
+  a branch lies within ``reach`` (the longest sample offset of any primitive)
+  of the expanded pose, so when the pose is farther than reach + position
+  tolerance from the goal no sample can pass; the test is skipped.  Near the
+  goal it runs exactly as before.
+* Far from the goal only "is the whole branch free" matters
+  (:meth:`~hastar_cli.primitives.CenterlineChecker.free_branches`).
+* J_H, the revisit cell and the best-partial distance of each child are
+  computed on Python floats with the same IEEE operations, in the same
+  order, as the array code (``cost.quadratic_rows``, ``model.wrap_angle``:
+  Python's float ``%`` and numpy's ``np.mod`` are the same fmod-based
+  definition).
+* The (S+1, 3) branch trajectory of every node is built once at the end, from
+  the parent pose and primitive, with the same array expression; nothing is
+  allocated per child during the search.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+
+import numpy as np
+
+from .cost import quadratic_terms
+from .primitives import PrimitiveSet
+from .search import SearchOutcome, SearchSettings, SearchTree
+
+_TWO_PI = 2.0 * math.pi
+
+
+def _wrap(a: float) -> float:
+    """:func:`hastar_cli.model.wrap_angle` on one float, bit for bit."""
+    w = (a + math.pi) % _TWO_PI - math.pi
+    return math.pi if w == -math.pi else w
+
+
+def search_fast(
+    start: np.ndarray,
+    goal: np.ndarray,
+    prims: PrimitiveSet,
+    checker,
+    settings: SearchSettings,
+    clock=time.perf_counter,
+) -> SearchOutcome:
+    """:func:`hastar_cli.search.search` with the default heuristic (Eq. 10), faster; same outcome."""
+    t0 = clock()
+    P = len(prims.primitives)
+    S = prims.n_samples
+    n_sub = prims.n_sub
+    n_fine = prims.n_fine
+    local = np.stack([p.samples for p in prims.primitives])  # (P, S+1, 3)
+    sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
+    ex_, ey_, ep_ = sx[:, -1].tolist(), sy[:, -1].tolist(), spsi[:, -1].tolist()
+    sample_fine = np.arange(1, S + 1) * n_sub
+    reach = float(np.hypot(sx, sy).max())
+    n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
+    xy_cell, h_cell = settings.xy_cell, settings.heading_cell
+    tol_p2 = settings.goal_position_tol**2
+    tol_h = settings.goal_heading_tol
+    near = reach + settings.goal_position_tol + 1e-6  # farther than this from the goal: no sample can pass
+    k_a = settings.k_a
+    gx, gy, gpsi = float(goal[0]), float(goal[1]), float(goal[2])
+    terms = quadratic_terms(settings.Q)
+    free_branches = getattr(checker, "free_branches", None)
+
+    def j_h(x: float, y: float, psi: float) -> float:
+        e = (x - gx, y - gy, _wrap(psi - gpsi))
+        acc = 0.0
+        for i, j, q in terms:
+            acc += (e[i] * q) * e[j]
+        return acc
+
+    def cell_key(x: float, y: float, psi: float) -> tuple[int, int, int]:
+        h = int(math.floor((psi % _TWO_PI) / h_cell)) % n_heading
+        return (int(math.floor(x / xy_cell)), int(math.floor(y / xy_cell)), h)
+
+    start = np.asarray(start, dtype=float)
+    x_s, y_s, p_s = float(start[0]), float(start[1]), float(start[2])
+    # Per node id: terminal pose, parent, primitive, N_A, J, J_H (Table 2); the branch is rebuilt at the end.
+    nx_, ny_, np_ = [x_s], [y_s], [p_s]
+    parent_, prim_, na_ = [-1], [-1], [0]
+    h0 = j_h(x_s, y_s, p_s)
+    cost_, heur_ = [h0], [h0]
+    key_ = [cell_key(x_s, y_s, p_s)]
+    best_cost: dict[tuple[int, int, int], float] = {key_[0]: h0}
+    heap: list[tuple[float, int, int]] = [(h0, 0, 0)]
+    counter = 1
+    expansions = generated = collision_free = pruned = 0
+    best_partial = 0
+    best_partial_err = math.hypot(x_s - gx, y_s - gy) + abs(_wrap(p_s - gpsi))
+    reason = "the search queue ran empty: every branch collides or revisits a cell"
+
+    def finish(status, why, goal_node, goal_sample, goal_branch=None):
+        tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi)
+        if goal_branch is not None:
+            tree.branch[goal_node] = goal_branch
+        return SearchOutcome(status, why, tree, goal_node, goal_sample, expansions, generated, collision_free,
+                             pruned, clock() - t0)
+
+    e0 = start - goal
+    if e0[0] ** 2 + e0[1] ** 2 <= tol_p2 and abs(_wrap(float(e0[2]))) <= tol_h:
+        return finish("success", "start is within the goal tolerance", 0, 0)
+
+    pop, push = heapq.heappop, heapq.heappush
+    inf = math.inf
+    while heap:
+        if expansions >= settings.max_expansions:
+            reason = f"max_expansions ({settings.max_expansions}) reached"
+            break
+        if clock() - t0 > settings.time_limit:
+            reason = f"time_limit ({settings.time_limit:g} s) reached"
+            break
+        cost, _, node = pop(heap)
+        if best_cost.get(key_[node], inf) < cost:
+            continue  # its cell was reached more cheaply since it was queued
+        expansions += 1
+        generated += P
+        x0, y0, p0 = nx_[node], ny_[node], np_[node]
+        c, s = math.cos(p0), math.sin(p0)
+        n_a = na_[node] + 1
+        pose = (x0, y0, p0)
+        if math.hypot(x0 - gx, y0 - gy) <= near or free_branches is None:
+            # The reference's goal test, unchanged.
+            first_hit = checker.free_prefix(pose)
+            bx = x0 + c * sx - s * sy
+            by = y0 + s * sx + c * sy
+            bpsi = p0 + spsi
+            dx = bx[:, 1:] - gx
+            dy = by[:, 1:] - gy
+            dpsi = np.abs(_wrap_array(bpsi[:, 1:] - gpsi))
+            ok = sample_fine[None, :] <= first_hit[:, None]
+            at_goal = ok & (dx * dx + dy * dy <= tol_p2) & (dpsi <= tol_h)
+            if at_goal.any():
+                js = np.where(at_goal.any(axis=1), at_goal.argmax(axis=1), S + 1)
+                p = int(np.argmin(js))
+                j = int(js[p]) + 1
+                branch = np.column_stack([bx[p], by[p], bpsi[p]])
+                gxj, gyj, gpj = (float(v) for v in branch[j])
+                h = j_h(gxj, gyj, gpj)
+                nx_.append(gxj), ny_.append(gyj), np_.append(gpj)
+                parent_.append(node), prim_.append(p), na_.append(n_a)
+                cost_.append(h + k_a * n_a), heur_.append(h)
+                collision_free += 1
+                return finish("success", "goal reached", len(nx_) - 1, j, branch)
+            free = np.flatnonzero(first_hit >= n_fine).tolist()
+        else:
+            free = np.flatnonzero(free_branches(pose)).tolist()
+        for p in free:
+            # Branch end = the reference's bx[p, -1], by[p, -1], bpsi[p, -1].
+            ex = x0 + c * ex_[p] - s * ey_[p]
+            ey = y0 + s * ex_[p] + c * ey_[p]
+            ep = p0 + ep_[p]
+            h = j_h(ex, ey, ep)
+            j_cost = h + k_a * n_a
+            key = cell_key(ex, ey, ep)
+            if best_cost.get(key, inf) <= j_cost:
+                pruned += 1
+                continue
+            best_cost[key] = j_cost
+            new = len(nx_)
+            nx_.append(ex), ny_.append(ey), np_.append(ep)
+            parent_.append(node), prim_.append(p), na_.append(n_a)
+            cost_.append(j_cost), heur_.append(h), key_.append(key)
+            collision_free += 1
+            err = math.hypot(ex - gx, ey - gy) + abs(_wrap(ep - gpsi))
+            if err < best_partial_err:
+                best_partial, best_partial_err = new, err
+            push(heap, (j_cost, counter, new))
+            counter += 1
+    return finish("no_path", reason, best_partial, S if best_partial else 0)
+
+
+def _wrap_array(a: np.ndarray) -> np.ndarray:
+    w = np.mod(a + math.pi, 2.0 * math.pi) - math.pi
+    return np.where(w == -math.pi, math.pi, w)
+
+
+def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi) -> SearchTree:
+    """The :class:`SearchTree` the reference search would have built, branches included."""
+    tree = SearchTree()
+    n = len(nx_)
+    poses = np.column_stack([nx_, ny_, np_])
+    tree.pose = [start] + list(poses[1:])
+    tree.parent = list(parent_)
+    tree.prim = list(prim_)
+    tree.n_actions = list(na_)
+    tree.cost = list(cost_)
+    tree.heuristic = list(heur_)
+    tree.branch = [None] * n
+    if n > 1:
+        par = np.array(parent_[1:])
+        pr = np.array(prim_[1:])
+        px0, py0, pp0 = poses[par, 0:1], poses[par, 1:2], poses[par, 2:3]
+        c = np.array([math.cos(v) for v in pp0[:, 0].tolist()])[:, None]
+        s = np.array([math.sin(v) for v in pp0[:, 0].tolist()])[:, None]
+        bx = px0 + c * sx[pr] - s * sy[pr]
+        by = py0 + s * sx[pr] + c * sy[pr]
+        bpsi = pp0 + spsi[pr]
+        br = np.stack([bx, by, bpsi], axis=2)  # (n-1, S+1, 3)
+        tree.branch[1:] = list(br)
+    return tree

@@ -1,0 +1,158 @@
+"""The fast search loop and the fast checker give exactly the straightforward code's answers.
+
+``search_fast`` against ``search`` (same tree, same counts, same outcome) on
+random lots, starts and goals; ``CenterlineChecker`` against the dense
+point-by-point check on random poses (including poses at and past the map
+edge); the scalar arithmetic of the fast loop against the array code.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from hastar_cli.cost import quadratic_rows, quadratic_terms
+from hastar_cli.model import Vehicle, wrap_angle
+from hastar_cli.occupancy import GridSpec, build_occupancy
+from hastar_cli.primitives import CenterlineChecker, DenseCenterlineChecker, build_primitives, sampling_plan
+from hastar_cli.search import SearchSettings, search
+from hastar_cli.search_fast import _wrap, search_fast
+
+from reference_impl import reference_free_prefix
+
+VEH = Vehicle(2.896, 4.878, 1.935, 0.991, 0.75)
+
+
+def _rect(cx, cy, ln, wd, hd):
+    c, s = math.cos(hd), math.sin(hd)
+    local = np.array([[-ln, -wd], [ln, -wd], [ln, wd], [-ln, wd]]) / 2
+    return local @ np.array([[c, -s], [s, c]]).T + [cx, cy]
+
+
+def _world(boxes, res=0.1, steering=(-0.75, -0.35, 0.0, 0.35, 0.75), speed=-1.0, size=(24.0, 16.0)):
+    grid = GridSpec(size[0], size[1], res)
+    sampling = sampling_plan(VEH, res, VEH.max_curvature)
+    occ = build_occupancy(grid, [_rect(*b) for b in boxes], VEH.half_width + sampling.margin)
+    prims = build_primitives(VEH, list(steering), [speed], 1.0, 0.1, sampling)
+    return occ, prims
+
+
+def _settings(max_expansions=400):
+    return SearchSettings(Q=np.diag([1.0, 5.0, 1.0]), k_a=0.1, goal_position_tol=0.3, goal_heading_tol=0.05,
+                          xy_cell=0.5, heading_cell=math.radians(5.0), max_expansions=max_expansions,
+                          time_limit=1e9)
+
+
+def _same_outcome(a, b):
+    assert (a.status, a.reason, a.goal_node, a.goal_sample) == (b.status, b.reason, b.goal_node, b.goal_sample)
+    assert (a.expansions, a.generated, a.collision_free, a.pruned) == (
+        b.expansions, b.generated, b.collision_free, b.pruned)
+    ta, tb = a.tree, b.tree
+    assert ta.parent == tb.parent and ta.prim == tb.prim and ta.n_actions == tb.n_actions
+    assert ta.cost == tb.cost and ta.heuristic == tb.heuristic  # exact float equality
+    assert all(np.array_equal(p, q) for p, q in zip(ta.pose, tb.pose)) and len(ta.pose) == len(tb.pose)
+    assert tb.branch[0] is None and ta.branch[0] is None
+    assert all(np.array_equal(p, q) for p, q in zip(ta.branch[1:], tb.branch[1:]))
+
+
+boxes = st.lists(st.tuples(st.floats(2, 22), st.floats(2, 14), st.floats(0.5, 5), st.floats(0.5, 3),
+                           st.floats(-math.pi, math.pi)), max_size=5)
+poses = st.tuples(st.floats(3, 21), st.floats(3, 13), st.floats(-math.pi, math.pi))
+
+
+@settings(max_examples=25, deadline=None)
+@given(boxes, poses, poses, st.sampled_from([-1.0, 1.0]))
+def test_fast_search_equals_reference_search(bx, start, goal, speed):
+    occ, prims = _world(bx, speed=speed)
+    start, goal = np.array(start), np.array(goal)
+    ref = search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings())
+    fast = search_fast(start, goal, prims, CenterlineChecker(occ, prims), _settings())
+    _same_outcome(fast, ref)
+
+
+def test_fast_search_equals_reference_reaching_the_goal():
+    # Goal = the end of a short primitive sequence from the start: the goal test must fire identically.
+    occ, prims = _world([(12.0, 2.0, 6.0, 2.0, 0.0)])
+    start = np.array([8.0, 8.0, 0.3])
+    goal = start.copy()
+    for p in (0, 0, 4, 2):
+        end = prims.primitives[p].samples[-1]
+        c, s = math.cos(goal[2]), math.sin(goal[2])
+        goal = np.array([goal[0] + c * end[0] - s * end[1], goal[1] + s * end[0] + c * end[1], goal[2] + end[2]])
+    ref = search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(3000))
+    fast = search_fast(start, goal, prims, CenterlineChecker(occ, prims), _settings(3000))
+    assert ref.status == "success"
+    _same_outcome(fast, ref)
+
+
+def test_fast_search_with_a_checker_without_free_branches():
+    occ, prims = _world([(14.0, 9.0, 3.0, 2.0, 0.4)])
+
+    class PrefixOnly:  # the interface other checkers (footprint) provide
+        def __init__(self):
+            self.inner = DenseCenterlineChecker(occ, prims)
+
+        def free_prefix(self, pose):
+            return self.inner.free_prefix(pose)
+
+    start, goal = np.array([6.0, 8.0, 0.0]), np.array([18.0, 6.0, 1.0])
+    _same_outcome(search_fast(start, goal, prims, PrefixOnly(), _settings(150)),
+                  search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(150)))
+
+
+@pytest.mark.parametrize("res", [0.05, 0.1, 0.137])
+def test_fast_checker_equals_dense_check_on_random_poses(res):
+    rng = np.random.default_rng(int(res * 1000))
+    bx = [(rng.uniform(2, 22), rng.uniform(2, 14), rng.uniform(0.3, 5), rng.uniform(0.3, 3), rng.uniform(-3, 3))
+          for _ in range(8)]
+    occ, prims = _world(bx, res=res)
+    fast = CenterlineChecker(occ, prims)
+    shape = (len(prims.primitives), prims.n_fine, prims.n_points)
+    # Random poses over the grid and up to 3 m past its edge (beyond the 1 m reach: the dense fallback).
+    pts = np.column_stack([rng.uniform(-3, 27, 3000), rng.uniform(-3, 19, 3000), rng.uniform(-7, 7, 3000)])
+    for pose in pts:
+        want = reference_free_prefix(occ.inflated, res, prims.all_points, shape, pose)
+        assert np.array_equal(fast.free_prefix(pose), want)
+        assert np.array_equal(fast.free_branches(pose), want >= shape[1])
+
+
+def test_fast_checker_proves_most_open_space_and_still_finds_thin_obstacles():
+    # A 1-cell-wide wall: a group anchor near it is never "proven free", so no collision is skipped.
+    grid = GridSpec(20.0, 12.0, 0.05)
+    sampling = sampling_plan(VEH, 0.05, VEH.max_curvature)
+    wall = np.array([[10.0, 0.0], [10.01, 0.0], [10.01, 12.0], [10.0, 12.0]])
+    occ = build_occupancy(grid, [wall], VEH.half_width + sampling.margin)
+    prims = build_primitives(VEH, [-0.75, 0.0, 0.75], [1.0], 1.0, 0.1, sampling)
+    fast, dense = CenterlineChecker(occ, prims), DenseCenterlineChecker(occ, prims)
+    for x in np.linspace(2.0, 6.5, 91):
+        pose = np.array([x, 6.0, 0.0])
+        assert np.array_equal(fast.free_prefix(pose), dense.free_prefix(pose))
+    assert fast.free_branches(np.array([2.0, 6.0, 0.0])).all()
+    assert not fast.free_branches(np.array([5.0, 6.0, 0.0])).any()  # the front bumper reaches the wall band
+
+
+@given(st.floats(-1e4, 1e4, allow_nan=False))
+def test_scalar_wrap_is_wrap_angle(a):
+    assert _wrap(a) == float(wrap_angle(a)) == float(wrap_angle(np.array([a]))[0])
+
+
+def test_scalar_wrap_edge_values():
+    for a in (math.pi, -math.pi, 3 * math.pi, -3 * math.pi, 0.0, -0.0, 2 * math.pi, np.nextafter(math.pi, 4)):
+        assert _wrap(a) == float(wrap_angle(a))
+
+
+@settings(max_examples=200)
+@given(st.lists(st.tuples(st.floats(-50, 50), st.floats(-50, 50), st.floats(-7, 7)), min_size=1, max_size=9),
+       st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[2.0, 0.3, 0.0], [0.3, 1.0, -0.2], [0.0, -0.2, 0.5]])]))
+def test_quadratic_order_is_einsums_and_the_scalar_terms(rows, Q):
+    e = np.array(rows)
+    got = quadratic_rows(e, Q)
+    assert np.array_equal(got, np.einsum("ni,ij,nj->n", e, Q, e))  # what the search used before
+    for k, row in enumerate(e.tolist()):
+        acc = 0.0
+        for i, j, q in quadratic_terms(Q):
+            acc += (row[i] * q) * row[j]
+        assert acc == got[k]
