@@ -173,16 +173,23 @@ def _erode(free: np.ndarray, m: int) -> np.ndarray:
 class CenterlineChecker(DenseCenterlineChecker):
     """The same check as :class:`DenseCenterlineChecker`, with the same answers, faster.
 
-    Most centerline samples are far from every obstacle; they are proven free
-    in groups instead of one by one.  The samples of each primitive are cut
-    into groups of ``group_poses`` consecutive checked poses x ``group_points``
-    consecutive centerline points, each group covered by a disc (vehicle
-    frame) of centre a and radius r.  A group is *proven free* when every cell
-    within Chebyshev distance M of the cell holding a's transformed position
-    is free (a precomputed erosion of the free cells, :attr:`free_square`),
-    with M the smallest integer above max r / res + 1e-6.  Only the samples of
-    groups not proven free are looked up one by one, with exactly the
-    arithmetic of the dense check.
+    Most centerline samples are far from every obstacle, and proving that in
+    bulk is cheaper than looking each one up.  Two implementations:
+
+    * Compiled (``hastar_cli._kernels``, when built): per primitive, pose by
+      pose, samples are looked up in a padded table holding, for every free
+      cell, its Chebyshev distance to the nearest occupied one; from a sample
+      at distance d every sample (of this and the following poses) provably
+      within d - 1 cells is skipped (proof in hastar_cli/_kernels.c), and a
+      primitive stops at its first colliding pose.
+    * numpy: the samples of each primitive are cut into groups of
+      ``group_poses`` consecutive checked poses x ``group_points`` consecutive
+      centerline points, each covered by a disc (vehicle frame) of centre a and
+      radius r.  A group is *proven free* when every cell within Chebyshev
+      distance M of the cell holding a's transformed position is free (an
+      erosion of the free cells), with M the smallest integer above
+      max r / res + 1e-6.  Only the samples of the other groups are looked up,
+      with exactly the arithmetic of the dense check.
 
     Why a proven group cannot hide a collision.  Let u_q be the value the dense
     check computes for a sample q (world x / res, in floating point) and u_a the
@@ -193,20 +200,39 @@ class CenterlineChecker(DenseCenterlineChecker):
     |u_q - u_a| < M implies |floor(u_q) - floor(u_a)| <= M.  So q's cell is
     within the (2M+1)-square around a's cell, all of whose cells are free and
     on the grid: the dense check finds q free, exactly as the group proof says.
-    Samples off the grid stay occupied: the erosion treats cells past the grid
-    as occupied, and the padded lookup table holds them occupied too.
-
-    Poses far outside the grid (farther than the padding) fall back to the
-    dense check.
+    Cells past the grid are occupied, as the dense check treats them (the
+    compiled kernel tests the bounds; the numpy tables have an occupied
+    border, and poses farther than 1 m outside the grid fall back to the
+    dense check).
     """
 
-    def __init__(self, occ, prims: PrimitiveSet, group_poses: int = 2, group_points: int = 10):
+    def __init__(self, occ, prims: PrimitiveSet, group_poses: int = 2, group_points: int = 10, kernels="auto"):
         super().__init__(occ, prims)
+        from .kernels import KERNELS
+
+        self._c = KERNELS if kernels == "auto" else kernels
         P, K, C = self._shape
         res = occ.grid.resolution
         inv = self._inv_res
+        ny, nx = self._ny, self._nx
+        rmax = float(np.hypot(prims.all_points[:, 0], prims.all_points[:, 1]).max())
+        self._reach = 1.0  # m: poses farther than this outside the grid use the dense check
+        self._width, self._height = nx * res, ny * res
+        if self._c is not None:
+            field = np.empty((ny, nx), dtype=np.uint8)
+            self._c.chebyshev_field(occ.inflated, ny, nx, field)
+            self.distance_field = field  # 0 = occupied; else Chebyshev cells to the nearest occupied one / the edge
+            self._field = field.ravel()
+            # Largest distance (in cells, with a margin far above rounding) between neighbouring samples of one
+            # pose and between the same sample of neighbouring poses: the kernel's proof steps.
+            pts = prims.all_points.reshape(P, K, C, 2)
+            along = float(np.hypot(*np.moveaxis(np.diff(pts, axis=2), -1, 0)).max()) if C > 1 else 0.0
+            across = float(np.hypot(*np.moveaxis(np.diff(pts, axis=1), -1, 0)).max()) if K > 1 else 0.0
+            self._step_sample = max(along, 1e-9) * inv * (1 + 1e-9) + 1e-12
+            self._step_pose = max(across, 1e-9) * inv * (1 + 1e-9) + 1e-12
+            return
+        # numpy: groups of kb poses x cb points; a short last block repeats a sample of its own (harmless).
         pts = prims.all_points.reshape(P, K, C, 2)
-        # Groups: blocks of kb poses x cb points; a short last block repeats its first sample (harmless).
         kb, cb = max(1, min(group_poses, K)), max(1, min(group_points, C))
         nk, nc = -(-K // kb), -(-C // cb)
         kk = np.minimum(np.arange(nk)[:, None] * kb + np.arange(kb)[None, :], K - 1)  # (nk, kb)
@@ -221,16 +247,10 @@ class CenterlineChecker(DenseCenterlineChecker):
         radius = float(np.sqrt(((g_pts - centre[:, None, :]) ** 2).sum(axis=2)).max())
         self.group_radius = radius
         self.proof_cells = M = int(math.floor(radius * inv + 1e-6)) + 1
-        self._g_samples = flat
         self._g_lx = self._lx[flat]  # (G, kb*cb) sample coordinates per group
         self._g_ly = self._ly[flat]
         self._g_prim = np.repeat(np.arange(P), nk * nc)
         self._s_pose = (np.arange(P * K * C) // C)[flat]  # (G, kb*cb) flat (primitive, pose) index per sample
-        # Padded lookup tables: PAD cells of occupied border, so any sample of a pose within ``_reach`` of the grid
-        # lands inside the arrays.
-        ny, nx = self._ny, self._nx
-        rmax = float(np.hypot(prims.all_points[:, 0], prims.all_points[:, 1]).max())
-        self._reach = 1.0  # m: poses farther than this outside the grid use the dense check
         pad = int(math.ceil((rmax + self._reach) * inv)) + M + 2
         self._pad = pad
         Hp, Wp = ny + 2 * pad, nx + 2 * pad
@@ -250,10 +270,13 @@ class CenterlineChecker(DenseCenterlineChecker):
         # are positive): [u; v] = T @ [x; y; 1].  Truncating u + pad instead of flooring u moves the anchor's cell
         # only when u is within ~1e-13 of an integer, inside the proof's 1e-6 slack.
         self._anchors = np.vstack([centre.T * inv, np.ones(len(centre))])  # (3, G)
-        self._width, self._height = nx * res, ny * res
+
+    @property
+    def compiled(self) -> bool:
+        return self._c is not None
 
     def _hits(self, pose):
-        """(groups looked up one by one, their samples' hit flags (n, kb*cb)) -- None when all are proven free."""
+        """numpy: (groups looked up one by one, their samples' hit flags (n, kb*cb)); None when all are proven free."""
         x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
         c, s = math.cos(p0), math.sin(p0)
         inv, pad = self._inv_res, self._pad
@@ -274,12 +297,30 @@ class CenterlineChecker(DenseCenterlineChecker):
         fy += self._base
         return open_groups, self._occp[fy.astype(np.intp)]
 
+    def _kernel_args(self, x0: float, y0: float, c: float, s: float) -> tuple:
+        P, K, C = self._shape
+        return (self._field, self._nx, self._ny, self._lx, self._ly, P, K, C, x0, y0, c, s, self._inv_res,
+                self._step_sample, self._step_pose)
+
+    def free_list(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
+        """Primitives (ascending) whose whole branch from (x0, y0, psi) is free; c, s = math.cos/sin(psi).
+
+        The search's fast path: the same answer as ``np.flatnonzero(free_branches(pose))``.
+        """
+        if self._c is not None:
+            return self._c.free_primitives(*self._kernel_args(x0, y0, c, s))
+        return np.flatnonzero(self.free_branches((x0, y0, psi))).tolist()
+
     def _inside(self, pose) -> bool:
         x, y = float(pose[0]), float(pose[1])
         r = self._reach
         return -r <= x <= self._width + r and -r <= y <= self._height + r
 
     def free_prefix(self, pose) -> np.ndarray:
+        if self._c is not None:
+            p0 = float(pose[2])
+            args = self._kernel_args(float(pose[0]), float(pose[1]), math.cos(p0), math.sin(p0))
+            return np.array(self._c.first_hits(*args), dtype=np.int64)
         if not self._inside(pose):
             return super().free_prefix(pose)
         P, K, _ = self._shape
@@ -292,6 +333,8 @@ class CenterlineChecker(DenseCenterlineChecker):
         return np.where(hp.any(axis=1), hp.argmax(axis=1), K)
 
     def free_branches(self, pose) -> np.ndarray:
+        if self._c is not None:
+            return self.free_prefix(pose) >= self._shape[1]
         if not self._inside(pose):
             return super().free_branches(pose)
         groups, hit = self._hits(pose)

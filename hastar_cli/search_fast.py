@@ -14,7 +14,7 @@ Where the time went, and what changed (see the README's "Performance"):
   tolerance from the goal no sample can pass; the test is skipped.  Near the
   goal it runs exactly as before.
 * Far from the goal only "is the whole branch free" matters
-  (:meth:`~hastar_cli.primitives.CenterlineChecker.free_branches`).
+  (:meth:`~hastar_cli.primitives.CenterlineChecker.free_list`).
 * J_H, the revisit cell and the best-partial distance of each child are
   computed on Python floats with the same IEEE operations, in the same
   order, as the array code (``cost.quadratic_rows``, ``model.wrap_angle``:
@@ -73,7 +73,7 @@ def search_fast(
     k_a = settings.k_a
     gx, gy, gpsi = float(goal[0]), float(goal[1]), float(goal[2])
     terms = quadratic_terms(settings.Q)
-    free_branches = getattr(checker, "free_branches", None)
+    free_list = getattr(checker, "free_list", None)
 
     def j_h(x: float, y: float, psi: float) -> float:
         e = (x - gx, y - gy, _wrap(psi - gpsi))
@@ -114,7 +114,9 @@ def search_fast(
         return finish("success", "start is within the goal tolerance", 0, 0)
 
     pop, push = heapq.heappop, heapq.heappush
-    inf = math.inf
+    inf, pi, two_pi, floor, hypot = math.inf, math.pi, _TWO_PI, math.floor, math.hypot
+    diagonal = [(i, j) for i, j, _ in terms] == [(0, 0), (1, 1), (2, 2)]
+    q0, q1, q2 = (q for _, _, q in terms) if diagonal else (0.0, 0.0, 0.0)
     while heap:
         if expansions >= settings.max_expansions:
             reason = f"max_expansions ({settings.max_expansions}) reached"
@@ -131,7 +133,7 @@ def search_fast(
         c, s = math.cos(p0), math.sin(p0)
         n_a = na_[node] + 1
         pose = (x0, y0, p0)
-        if math.hypot(x0 - gx, y0 - gy) <= near or free_branches is None:
+        if math.hypot(x0 - gx, y0 - gy) <= near or free_list is None:
             # The reference's goal test, unchanged.
             first_hit = checker.free_prefix(pose)
             bx = x0 + c * sx - s * sy
@@ -156,15 +158,25 @@ def search_fast(
                 return finish("success", "goal reached", len(nx_) - 1, j, branch)
             free = np.flatnonzero(first_hit >= n_fine).tolist()
         else:
-            free = np.flatnonzero(free_branches(pose)).tolist()
+            free = free_list(x0, y0, p0, c, s)
         for p in free:
             # Branch end = the reference's bx[p, -1], by[p, -1], bpsi[p, -1].
             ex = x0 + c * ex_[p] - s * ey_[p]
             ey = y0 + s * ex_[p] + c * ey_[p]
             ep = p0 + ep_[p]
-            h = j_h(ex, ey, ep)
+            # J_H (Eq. 10) in quadratic_rows' order; wrap_angle inlined.
+            dx, dy = ex - gx, ey - gy
+            w = (ep - gpsi + pi) % two_pi - pi
+            if w == -pi:
+                w = pi
+            if diagonal:
+                h = 0.0 + (dx * q0) * dx
+                h += (dy * q1) * dy
+                h += (w * q2) * w
+            else:
+                h = j_h(ex, ey, ep)
             j_cost = h + k_a * n_a
-            key = cell_key(ex, ey, ep)
+            key = (floor(ex / xy_cell), floor(ey / xy_cell), floor((ep % two_pi) / h_cell) % n_heading)
             if best_cost.get(key, inf) <= j_cost:
                 pruned += 1
                 continue
@@ -174,7 +186,7 @@ def search_fast(
             parent_.append(node), prim_.append(p), na_.append(n_a)
             cost_.append(j_cost), heur_.append(h), key_.append(key)
             collision_free += 1
-            err = math.hypot(ex - gx, ey - gy) + abs(_wrap(ep - gpsi))
+            err = hypot(dx, dy) + abs(w)  # = the reference's _goal_distance
             if err < best_partial_err:
                 best_partial, best_partial_err = new, err
             push(heap, (j_cost, counter, new))
