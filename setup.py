@@ -11,8 +11,9 @@ setup(
         Extension(
             "hastar_cli._kernels",
             sources=["hastar_cli/_kernels.c"],
-            # Same floating-point results as numpy: no fused multiply-add, no fast-math.
-            extra_compile_args=["-O3", "-ffp-contract=off", "-fno-fast-math"],
+            # Same floating-point results as numpy: no fused multiply-add, no fast-math.  -fno-math-errno and
+            # -fno-trapping-math only let sqrt and comparisons vectorise; they change no value.
+            extra_compile_args=["-O3", "-ffp-contract=off", "-fno-fast-math", "-fno-math-errno", "-fno-trapping-math"],
             optional=True,
         )
     ]

@@ -1,8 +1,9 @@
 /*
  * Optional compiled kernels for hastar (see hastar_cli/kernels.py, which falls back to numpy when this
  * module is not built).  Every function reproduces the numpy code's floating-point arithmetic operation
- * for operation: the build uses -ffp-contract=off (no fused multiply-add) and never -ffast-math, and
- * expressions keep numpy's grouping, so the answers are the same bits.
+ * for operation: the build uses -ffp-contract=off (no fused multiply-add) and never -ffast-math (only
+ * -fno-trapping-math and -fno-math-errno, which let comparisons and sqrt vectorise without changing any
+ * value), and expressions keep numpy's grouping, so the answers are the same bits.
  *
  * Arrays come in through the buffer protocol (contiguous numpy arrays), so no numpy headers are needed.
  */
@@ -10,6 +11,7 @@
 #include <Python.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, Py_ssize_t count, int writable,
@@ -40,42 +42,40 @@ static PyObject *chebyshev_field(PyObject *self, PyObject *args) {
         return NULL;
     }
     const uint8_t *a = (const uint8_t *)occ.buf;
-    uint8_t *d = (uint8_t *)out.buf;
+    uint8_t *dst = (uint8_t *)out.buf;
+    const Py_ssize_t W2 = W + 2;
+    /* (H+2) x (W+2) work array whose border ring is 0: the outside counts as occupied. */
+    uint8_t *d = (uint8_t *)calloc((size_t)((H + 2) * W2), 1);
+    if (d == NULL) {
+        PyBuffer_Release(&occ);
+        PyBuffer_Release(&out);
+        return PyErr_NoMemory();
+    }
     Py_BEGIN_ALLOW_THREADS
-    for (Py_ssize_t i = 0; i < H; i++) {
-        for (Py_ssize_t j = 0; j < W; j++) {
-            Py_ssize_t k = i * W + j;
-            if (a[k]) { d[k] = 0; continue; }
-            int v = 255;
-            /* neighbours already final in this pass; past the array = occupied (distance 0) */
-            int up = (i > 0) ? d[k - W] : 0;
-            int left = (j > 0) ? d[k - 1] : 0;
-            int ul = (i > 0 && j > 0) ? d[k - W - 1] : 0;
-            int ur = (i > 0 && j + 1 < W) ? d[k - W + 1] : 0;
-            int m = up < left ? up : left;
-            m = m < ul ? m : ul;
-            m = m < ur ? m : ur;
-            if (m + 1 < v) v = m + 1;
-            d[k] = (uint8_t)v;
+    for (Py_ssize_t i = 1; i <= H; i++) {
+        uint8_t *row = d + i * W2, *up = row - W2;
+        const uint8_t *arow = a + (i - 1) * W;
+        for (Py_ssize_t j = 1; j <= W; j++) {
+            int m = up[j - 1] < up[j] ? up[j - 1] : up[j];
+            m = m < up[j + 1] ? m : up[j + 1];
+            m = m < row[j - 1] ? m : row[j - 1];
+            m = m < 254 ? m + 1 : 255;
+            row[j] = arow[j - 1] ? 0 : (uint8_t)m;
         }
     }
-    for (Py_ssize_t i = H - 1; i >= 0; i--) {
-        for (Py_ssize_t j = W - 1; j >= 0; j--) {
-            Py_ssize_t k = i * W + j;
-            int v = d[k];
-            if (v == 0) continue;
-            int down = (i + 1 < H) ? d[k + W] : 0;
-            int right = (j + 1 < W) ? d[k + 1] : 0;
-            int dr = (i + 1 < H && j + 1 < W) ? d[k + W + 1] : 0;
-            int dl = (i + 1 < H && j > 0) ? d[k + W - 1] : 0;
-            int m = down < right ? down : right;
-            m = m < dr ? m : dr;
-            m = m < dl ? m : dl;
-            if (m + 1 < v) v = m + 1;
-            d[k] = (uint8_t)v;
+    for (Py_ssize_t i = H; i >= 1; i--) {
+        uint8_t *row = d + i * W2, *dn = row + W2;
+        for (Py_ssize_t j = W; j >= 1; j--) {
+            int m = dn[j - 1] < dn[j] ? dn[j - 1] : dn[j];
+            m = m < dn[j + 1] ? m : dn[j + 1];
+            m = m < row[j + 1] ? m : row[j + 1];
+            m = m < 254 ? m + 1 : 255;
+            row[j] = row[j] < m ? row[j] : (uint8_t)m;
         }
+        memcpy(dst + (i - 1) * W, row + 1, (size_t)W);
     }
     Py_END_ALLOW_THREADS
+    free(d);
     PyBuffer_Release(&occ);
     PyBuffer_Release(&out);
     Py_RETURN_NONE;
@@ -88,8 +88,8 @@ static inline double exact_floor(double x) {
 }
 
 /*
- * first_hits(field: uint8[ny*nx], nx, ny, lx: f64[P*K*C], ly: f64[P*K*C], P, K, C, x0, y0, c, s, inv_res,
- *            step_sample, step_pose) -> tuple of P ints;  free_primitives(same) -> list
+ * first_hits(field: uint8[ny*nx], nx, ny, lx: f64[P*K*C], ly: f64[P*K*C], P, K, C, inv_res, step_sample,
+ *            x0, y0, psi, c, s) -> tuple of P ints;  free_primitives(same) -> list
  *
  * For every primitive p: the index of its first checked pose k with a centerline sample in an occupied cell
  * (K when none).  Sample (p, k, i) sits at lx/ly[(p*K + k)*C + i] in the vehicle frame; a world point
@@ -104,14 +104,13 @@ static inline double exact_floor(double x) {
  * the computed coordinates differ by less than d - 1 in each axis (their rounding errors are far below 1e-6
  * cell); for reals |a - b| < n implies |floor(a) - floor(b)| <= n, so the cell of sample j is within
  * Chebyshev distance d - 1 of the cell of sample i: on the grid and free, as the dense check would find it.
- * (step_pose, the same bound between poses, is accepted for a future cross-pose proof and checked > 0.)
  */
 typedef struct {
     const uint8_t *f;
     Py_ssize_t nx, ny;
     const double *lx, *ly;
     Py_ssize_t P, K, C;
-    double x0, y0, c, s, inv, sc, dc;
+    double x0, y0, c, s, inv, sc;
 } hits_args;
 
 #define LANES 8
@@ -175,13 +174,15 @@ static int first_hits_core(const hits_args *a, Py_ssize_t *first) {
     return 0;
 }
 
-/* Parse (field, nx, ny, lx, ly, P, K, C, x0, y0, c, s, inv_res, step_sample, step_pose) into a; 0 on success. */
-static int parse_hits(PyObject *args, hits_args *a, Py_buffer *bufs, PyObject **rest) {
+/* Parse (field, nx, ny, lx, ly, P, K, C, inv_res, step_sample, x0, y0, psi, c, s) into a; 0 on success.
+ * (psi is not used: c and s are its cosine and sine as the caller computed them.) */
+static int parse_hits(PyObject *args, hits_args *a, Py_buffer *bufs) {
     PyObject *o_field, *o_lx, *o_ly;
-    if (!PyArg_ParseTuple(args, "OnnOOnnnddddddd|O", &o_field, &a->nx, &a->ny, &o_lx, &o_ly, &a->P, &a->K, &a->C,
-                          &a->x0, &a->y0, &a->c, &a->s, &a->inv, &a->sc, &a->dc, rest))
+    double psi;
+    if (!PyArg_ParseTuple(args, "OnnOOnnnddddddd", &o_field, &a->nx, &a->ny, &o_lx, &o_ly, &a->P, &a->K, &a->C,
+                          &a->inv, &a->sc, &a->x0, &a->y0, &psi, &a->c, &a->s))
         return -1;
-    if (!(a->sc > 0.0) || !(a->dc > 0.0) || a->C <= 0 || a->K <= 0 || a->P < 0 || a->nx <= 0 || a->ny <= 0) {
+    if (!(a->sc > 0.0) || a->C <= 0 || a->K <= 0 || a->P < 0 || a->nx <= 0 || a->ny <= 0) {
         PyErr_SetString(PyExc_ValueError, "first_hits: bad sizes or steps");
         return -1;
     }
@@ -205,8 +206,7 @@ static int parse_hits(PyObject *args, hits_args *a, Py_buffer *bufs, PyObject **
 static PyObject *first_hits(PyObject *self, PyObject *args) {
     hits_args a;
     Py_buffer bufs[3];
-    PyObject *rest = NULL;
-    if (parse_hits(args, &a, bufs, &rest) < 0) return NULL;
+    if (parse_hits(args, &a, bufs) < 0) return NULL;
     Py_ssize_t *first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a.P > 0 ? a.P : 1));
     int rc = first == NULL ? -1 : first_hits_core(&a, first);
     for (int i = 2; i >= 0; i--) PyBuffer_Release(&bufs[i]);
@@ -224,8 +224,7 @@ static PyObject *first_hits(PyObject *self, PyObject *args) {
 static PyObject *free_primitives(PyObject *self, PyObject *args) {
     hits_args a;
     Py_buffer bufs[3];
-    PyObject *rest = NULL;
-    if (parse_hits(args, &a, bufs, &rest) < 0) return NULL;
+    if (parse_hits(args, &a, bufs) < 0) return NULL;
     Py_ssize_t *first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a.P > 0 ? a.P : 1));
     int rc = first == NULL ? -1 : first_hits_core(&a, first);
     for (int i = 2; i >= 0; i--) PyBuffer_Release(&bufs[i]);
@@ -249,9 +248,120 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
     return out;
 }
 
+/*
+ * polygon_clearance(clearance: f64[ny*nx] (updated), nx, ny, res, reach, vertices: f64[2*V], starts: int64[n+1],
+ *                   windows: int64[4*n])
+ *
+ * For polygon g (vertices[starts[g]:starts[g+1]], x y interleaved) and its window of cells
+ * windows[4g:4g+4] = (iy0, iy1, ix0, ix1): clearance[iy, ix] = min(clearance[iy, ix], distance from the cell
+ * centre ((ix + 0.5) res, (iy + 0.5) res) to the polygon, 0 inside).  The same numbers as
+ * occupancy.polygon_window_distances, hence as geometry.point_polygon_distance: per edge
+ * t = clip(((px - ax) ex + (py - ay) ey) / ee, 0, 1) (t = 0 for a zero-length edge), d2 = dx^2 + dy^2 with
+ * dx = px - (ax + t ex), dy = py - (ay + t ey), the minimum d2 over the edges evaluated, sqrt once; even-odd
+ * crossings of a ray towards +x with xint = ax + (py - ay) ex / ey.  An edge is evaluated on the cells of its
+ * bounding box grown by `reach` (rounded outwards by a cell); elsewhere it is farther than `reach`, and the
+ * caller passes reach > the clearance cap, so it could not lower a clearance value.
+ */
+static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
+    PyObject *o_cl, *o_v, *o_st, *o_w;
+    Py_ssize_t nx, ny;
+    double res, reach;
+    if (!PyArg_ParseTuple(args, "OnnddOOO", &o_cl, &nx, &ny, &res, &reach, &o_v, &o_st, &o_w)) return NULL;
+    Py_buffer cl, vb, sb, wb;
+    if (get_buffer(o_cl, &cl, 8, nx * ny, 1, "clearance") < 0) return NULL;
+    if (get_buffer(o_st, &sb, 8, 1, 0, "starts") < 0) { PyBuffer_Release(&cl); return NULL; }
+    const Py_ssize_t n = sb.len / 8 - 1;
+    const int64_t *st = (const int64_t *)sb.buf;
+    if (get_buffer(o_v, &vb, 8, 2 * (n >= 0 ? st[n] : 0), 0, "vertices") < 0) {
+        PyBuffer_Release(&sb); PyBuffer_Release(&cl); return NULL;
+    }
+    if (get_buffer(o_w, &wb, 8, 4 * n, 0, "windows") < 0) {
+        PyBuffer_Release(&vb); PyBuffer_Release(&sb); PyBuffer_Release(&cl); return NULL;
+    }
+    double *clr = (double *)cl.buf;
+    const double *v = (const double *)vb.buf;
+    const int64_t *win = (const int64_t *)wb.buf;
+    int nomem = 0;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t g = 0; g < n && !nomem; g++) {
+        const Py_ssize_t iy0 = win[4 * g], iy1 = win[4 * g + 1], ix0 = win[4 * g + 2], ix1 = win[4 * g + 3];
+        const Py_ssize_t H = iy1 - iy0, W = ix1 - ix0;
+        if (H <= 0 || W <= 0) continue;
+        double *best = (double *)malloc(sizeof(double) * (size_t)(H * W));
+        unsigned char *inside = (unsigned char *)calloc((size_t)(H * W), 1);
+        double *pxs = (double *)malloc(sizeof(double) * (size_t)W);
+        if (!best || !inside || !pxs) { free(best); free(inside); free(pxs); nomem = 1; break; }
+        for (Py_ssize_t k = 0; k < H * W; k++) best[k] = INFINITY;
+        for (Py_ssize_t j = 0; j < W; j++) pxs[j] = ((double)(ix0 + j) + 0.5) * res;
+        const Py_ssize_t m0 = st[g], m = st[g + 1] - st[g];
+        for (Py_ssize_t e = 0; e < m; e++) {
+            const double ax = v[2 * (m0 + e)], ay = v[2 * (m0 + e) + 1];
+            const Py_ssize_t e2 = m0 + (e + 1) % m;
+            const double bx = v[2 * e2], by = v[2 * e2 + 1];
+            const double ex = bx - ax, ey = by - ay;
+            const double ee = ex * ex + ey * ey;
+            /* the edge's bounding box grown by reach, in window cells (a superset) */
+            Py_ssize_t c0 = (Py_ssize_t)floor(((ax < bx ? ax : bx) - reach) / res) - 1 - ix0;
+            Py_ssize_t c1 = (Py_ssize_t)ceil(((ax > bx ? ax : bx) + reach) / res) + 1 - ix0;
+            Py_ssize_t r0 = (Py_ssize_t)floor(((ay < by ? ay : by) - reach) / res) - 1 - iy0;
+            Py_ssize_t r1 = (Py_ssize_t)ceil(((ay > by ? ay : by) + reach) / res) + 1 - iy0;
+            if (c0 < 0) c0 = 0;
+            if (r0 < 0) r0 = 0;
+            if (c1 > W) c1 = W;
+            if (r1 > H) r1 = H;
+            const double ee_div = ee > 0.0 ? ee : 1.0, t_on = ee > 0.0 ? 1.0 : 0.0; /* ee = 0: t = 0 */
+            for (Py_ssize_t r = r0; r < r1; r++) {
+                const double py = ((double)(iy0 + r) + 0.5) * res;
+                const double Y = (py - ay) * ey;
+                double *brow = best + r * W;
+                for (Py_ssize_t j = c0; j < c1; j++) { /* branch-free, so the compiler can vectorise it */
+                    const double px = pxs[j];
+                    double t = ((px - ax) * ex + Y) / ee_div;
+                    t = t < 0.0 ? 0.0 : t;
+                    t = t > 1.0 ? 1.0 : t;
+                    t = t * t_on;
+                    const double dx = px - (t * ex + ax);
+                    const double dy = py - (t * ey + ay);
+                    const double d2 = dx * dx + dy * dy;
+                    brow[j] = d2 < brow[j] ? d2 : brow[j];
+                }
+            }
+            /* even-odd crossings */
+            for (Py_ssize_t r = 0; r < H; r++) {
+                const double py = ((double)(iy0 + r) + 0.5) * res;
+                if ((ay > py) == (by > py)) continue;
+                const double xint = ax + (py - ay) * ex / ey;
+                unsigned char *irow = inside + r * W;
+                for (Py_ssize_t j = 0; j < W && pxs[j] < xint; j++) irow[j] ^= 1;
+            }
+        }
+        for (Py_ssize_t r = 0; r < H; r++) {
+            double *crow = clr + (iy0 + r) * nx + ix0;
+            const double *brow = best + r * W;
+            const unsigned char *irow = inside + r * W;
+            for (Py_ssize_t j = 0; j < W; j++) {
+                const double root = sqrt(brow[j]);
+                const double d = irow[j] ? 0.0 : root;
+                crow[j] = d < crow[j] ? d : crow[j];
+            }
+        }
+        free(best);
+        free(inside);
+        free(pxs);
+    }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&wb);
+    PyBuffer_Release(&vb);
+    PyBuffer_Release(&sb);
+    PyBuffer_Release(&cl);
+    if (nomem) return PyErr_NoMemory();
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"chebyshev_field", chebyshev_field, METH_VARARGS, "Capped chessboard distance to the nearest occupied cell."},
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
+    {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
     {NULL, NULL, 0, NULL},
 };

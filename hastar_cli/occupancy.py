@@ -126,7 +126,16 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
         iy0 = max(0, int(math.floor(lo[1] / res)))
         iy1 = min(grid.ny, int(math.ceil(hi[1] / res)) + 1)
         if ix0 < ix1 and iy0 < iy1:
-            windows.setdefault(len(poly), []).append((poly, iy0, iy1, ix0, ix1))
+            windows.setdefault(len(poly), []).append((np.asarray(poly, dtype=float), iy0, iy1, ix0, ix1))
+    from .kernels import KERNELS
+
+    if KERNELS is not None and windows:  # the same numbers, compiled (hastar_cli/_kernels.c)
+        jobs = [w for group in windows.values() for w in group]
+        verts = np.ascontiguousarray(np.concatenate([w[0] for w in jobs]), dtype=float)
+        starts = np.cumsum([0] + [len(w[0]) for w in jobs]).astype(np.int64)
+        wins = np.array([w[1:] for w in jobs], dtype=np.int64)
+        KERNELS.polygon_clearance(clearance, grid.nx, grid.ny, res, cap + res, verts, starts, wins)
+        windows = {}
     for group in windows.values():
         group.sort(key=lambda w: (w[2] - w[1], w[4] - w[3]))  # similar windows batch together
         k = 0

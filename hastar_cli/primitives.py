@@ -11,6 +11,7 @@ transform of that table and one lookup in the inflated grid.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -224,12 +225,13 @@ class CenterlineChecker(DenseCenterlineChecker):
             self.distance_field = field  # 0 = occupied; else Chebyshev cells to the nearest occupied one / the edge
             self._field = field.ravel()
             # Largest distance (in cells, with a margin far above rounding) between neighbouring samples of one
-            # pose and between the same sample of neighbouring poses: the kernel's proof steps.
+            # pose: the kernel's proof step.
             pts = prims.all_points.reshape(P, K, C, 2)
             along = float(np.hypot(*np.moveaxis(np.diff(pts, axis=2), -1, 0)).max()) if C > 1 else 0.0
-            across = float(np.hypot(*np.moveaxis(np.diff(pts, axis=1), -1, 0)).max()) if K > 1 else 0.0
             self._step_sample = max(along, 1e-9) * inv * (1 + 1e-9) + 1e-12
-            self._step_pose = max(across, 1e-9) * inv * (1 + 1e-9) + 1e-12
+            static = (self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample)
+            self._first_hits = functools.partial(self._c.first_hits, *static)  # (x0, y0, psi, c, s) -> tuple
+            self.free_list = functools.partial(self._c.free_primitives, *static)  # same signature as free_list
             return
         # numpy: groups of kb poses x cb points; a short last block repeats a sample of its own (harmless).
         pts = prims.all_points.reshape(P, K, C, 2)
@@ -297,18 +299,12 @@ class CenterlineChecker(DenseCenterlineChecker):
         fy += self._base
         return open_groups, self._occp[fy.astype(np.intp)]
 
-    def _kernel_args(self, x0: float, y0: float, c: float, s: float) -> tuple:
-        P, K, C = self._shape
-        return (self._field, self._nx, self._ny, self._lx, self._ly, P, K, C, x0, y0, c, s, self._inv_res,
-                self._step_sample, self._step_pose)
-
     def free_list(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
         """Primitives (ascending) whose whole branch from (x0, y0, psi) is free; c, s = math.cos/sin(psi).
 
-        The search's fast path: the same answer as ``np.flatnonzero(free_branches(pose))``.
+        The search's fast path: the same answer as ``np.flatnonzero(free_branches(pose))``.  (With the
+        compiled kernel this method is replaced, per instance, by the kernel call itself.)
         """
-        if self._c is not None:
-            return self._c.free_primitives(*self._kernel_args(x0, y0, c, s))
         return np.flatnonzero(self.free_branches((x0, y0, psi))).tolist()
 
     def _inside(self, pose) -> bool:
@@ -319,8 +315,8 @@ class CenterlineChecker(DenseCenterlineChecker):
     def free_prefix(self, pose) -> np.ndarray:
         if self._c is not None:
             p0 = float(pose[2])
-            args = self._kernel_args(float(pose[0]), float(pose[1]), math.cos(p0), math.sin(p0))
-            return np.array(self._c.first_hits(*args), dtype=np.int64)
+            return np.array(self._first_hits(float(pose[0]), float(pose[1]), p0, math.cos(p0), math.sin(p0)),
+                            dtype=np.int64)
         if not self._inside(pose):
             return super().free_prefix(pose)
         P, K, _ = self._shape

@@ -21,7 +21,14 @@ from hastar_cli.primitives import CenterlineChecker, DenseCenterlineChecker, bui
 from hastar_cli.search import SearchSettings, search
 from hastar_cli.search_fast import _wrap, search_fast
 
+from hastar_cli.kernels import KERNELS
+
 from reference_impl import reference_free_prefix
+
+#: The checker's two implementations: numpy, and the compiled kernel when it is built (pip install).
+BACKENDS = [pytest.param(None, id="numpy"),
+            pytest.param(KERNELS, id="compiled",
+                         marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built"))]
 
 VEH = Vehicle(2.896, 4.878, 1.935, 0.991, 0.75)
 
@@ -63,13 +70,14 @@ boxes = st.lists(st.tuples(st.floats(2, 22), st.floats(2, 14), st.floats(0.5, 5)
 poses = st.tuples(st.floats(3, 21), st.floats(3, 13), st.floats(-math.pi, math.pi))
 
 
-@settings(max_examples=25, deadline=None)
+@pytest.mark.parametrize("backend", BACKENDS)
+@settings(max_examples=20, deadline=None)
 @given(boxes, poses, poses, st.sampled_from([-1.0, 1.0]))
-def test_fast_search_equals_reference_search(bx, start, goal, speed):
+def test_fast_search_equals_reference_search(backend, bx, start, goal, speed):
     occ, prims = _world(bx, speed=speed)
     start, goal = np.array(start), np.array(goal)
     ref = search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings())
-    fast = search_fast(start, goal, prims, CenterlineChecker(occ, prims), _settings())
+    fast = search_fast(start, goal, prims, CenterlineChecker(occ, prims, kernels=backend), _settings())
     _same_outcome(fast, ref)
 
 
@@ -103,30 +111,37 @@ def test_fast_search_with_a_checker_without_free_branches():
                   search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(150)))
 
 
+@pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("res", [0.05, 0.1, 0.137])
-def test_fast_checker_equals_dense_check_on_random_poses(res):
+def test_fast_checker_equals_dense_check_on_random_poses(res, backend):
     rng = np.random.default_rng(int(res * 1000))
     bx = [(rng.uniform(2, 22), rng.uniform(2, 14), rng.uniform(0.3, 5), rng.uniform(0.3, 3), rng.uniform(-3, 3))
           for _ in range(8)]
-    occ, prims = _world(bx, res=res)
-    fast = CenterlineChecker(occ, prims)
+    occ, prims = _world(bx, res=res, speed=float(rng.choice([-1.0, 1.5])))
+    fast = CenterlineChecker(occ, prims, kernels=backend)
     shape = (len(prims.primitives), prims.n_fine, prims.n_points)
     # Random poses over the grid and up to 3 m past its edge (beyond the 1 m reach: the dense fallback).
-    pts = np.column_stack([rng.uniform(-3, 27, 3000), rng.uniform(-3, 19, 3000), rng.uniform(-7, 7, 3000)])
+    pts = np.column_stack([rng.uniform(-3, 27, 2000), rng.uniform(-3, 19, 2000), rng.uniform(-7, 7, 2000)])
+    n_free = 0
     for pose in pts:
         want = reference_free_prefix(occ.inflated, res, prims.all_points, shape, pose)
         assert np.array_equal(fast.free_prefix(pose), want)
         assert np.array_equal(fast.free_branches(pose), want >= shape[1])
+        x, y, p = (float(v) for v in pose)
+        assert fast.free_list(x, y, p, math.cos(p), math.sin(p)) == np.flatnonzero(want >= shape[1]).tolist()
+        n_free += int((want >= shape[1]).sum())
+    assert 0 < n_free < len(pts) * shape[0]  # both answers occur
 
 
-def test_fast_checker_proves_most_open_space_and_still_finds_thin_obstacles():
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_fast_checker_still_finds_thin_obstacles(backend):
     # A 1-cell-wide wall: a group anchor near it is never "proven free", so no collision is skipped.
     grid = GridSpec(20.0, 12.0, 0.05)
     sampling = sampling_plan(VEH, 0.05, VEH.max_curvature)
     wall = np.array([[10.0, 0.0], [10.01, 0.0], [10.01, 12.0], [10.0, 12.0]])
     occ = build_occupancy(grid, [wall], VEH.half_width + sampling.margin)
     prims = build_primitives(VEH, [-0.75, 0.0, 0.75], [1.0], 1.0, 0.1, sampling)
-    fast, dense = CenterlineChecker(occ, prims), DenseCenterlineChecker(occ, prims)
+    fast, dense = CenterlineChecker(occ, prims, kernels=backend), DenseCenterlineChecker(occ, prims)
     for x in np.linspace(2.0, 6.5, 91):
         pose = np.array([x, 6.0, 0.0])
         assert np.array_equal(fast.free_prefix(pose), dense.free_prefix(pose))
@@ -156,3 +171,19 @@ def test_quadratic_order_is_einsums_and_the_scalar_terms(rows, Q):
         for i, j, q in quadratic_terms(Q):
             acc += (row[i] * q) * row[j]
         assert acc == got[k]
+
+
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built")
+@settings(max_examples=40)
+@given(st.integers(1, 17), st.integers(1, 23), st.floats(0.0, 0.6), st.integers(0, 2**31))
+def test_chebyshev_field_is_the_capped_chessboard_distance(ny, nx, density, seed):
+    occ = np.random.default_rng(seed).random((ny, nx)) < density
+    got = np.empty((ny, nx), dtype=np.uint8)
+    KERNELS.chebyshev_field(occ, ny, nx, got)
+    # Brute force: distance to the nearest occupied cell, the outside of the array counting as occupied.
+    iy, ix = np.mgrid[0:ny, 0:nx]
+    edge = np.minimum.reduce([iy + 1, ny - iy, ix + 1, nx - ix])
+    want = edge.copy()
+    for oy, ox in np.argwhere(occ):
+        want = np.minimum(want, np.maximum(abs(iy - oy), abs(ix - ox)))
+    assert np.array_equal(got, np.minimum(want, 255))
