@@ -8,6 +8,7 @@ YAML safe loader (no ``!!python/...`` tags), a cap on aliases (so an anchor
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +21,9 @@ from .scenario import Scenario
 MAX_FILE_BYTES = 20 * 1024 * 1024
 MAX_ALIASES = 1000
 MAX_DEPTH = 64
+#: YAML 1.1 reads ``6:11`` as the base-60 integer 371; a scenario never means that
+#: (``sweep: {y: 6:11}`` is a range), so such scalars stay strings.
+_BASE60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
 
 
 class _Loader(yaml.SafeLoader):
@@ -29,6 +33,11 @@ class _Loader(yaml.SafeLoader):
         super().__init__(stream)
         self._aliases = 0
         self._depth = 0
+
+    def resolve(self, kind, value, implicit):  # type: ignore[override]
+        if kind is yaml.ScalarNode and implicit[0] and _BASE60.match(value):
+            return "tag:yaml.org,2002:str"
+        return super().resolve(kind, value, implicit)
 
     def compose_node(self, parent, index):  # type: ignore[override]
         if self.check_event(yaml.AliasEvent):

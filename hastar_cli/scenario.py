@@ -277,6 +277,131 @@ class Pose(_Model):
         return np.array([self.x, self.y, self.psi], dtype=float)
 
 
+#: Largest number of start poses one sweep may define.
+MAX_SWEEP_POSES = 1_000_000
+
+
+def parse_axis(value: object) -> "AxisRange":
+    """One sweep coordinate from the file's or the command line's forms.
+
+    ``"START:STOP:COUNT"`` or ``[START, STOP, COUNT]`` (a grid of COUNT evenly
+    spaced values, ends included), ``"START:STOP"`` or ``[START, STOP]`` (a
+    range for random sampling), or a single number (the coordinate is fixed).
+    Raises ValueError with a one-line message.
+    """
+    if isinstance(value, AxisRange):
+        return value
+    if isinstance(value, dict):
+        return AxisRange.model_validate(value)
+    if isinstance(value, bool):
+        raise ValueError("expected START:STOP:COUNT, START:STOP or a number, got a boolean")
+    if isinstance(value, (int, float)):
+        parts: list = [value]
+    elif isinstance(value, str):
+        text = value.strip()
+        parts = [p.strip() for p in text.split(":")]
+        if not text or len(parts) > 3:
+            raise ValueError(f"{value!r}: expected START:STOP:COUNT, START:STOP or a number")
+        try:
+            nums = [float(p) for p in parts[:2]]
+        except ValueError:
+            raise ValueError(f"{value!r}: START and STOP must be numbers (expected START:STOP:COUNT)") from None
+        if len(parts) == 3:
+            try:
+                count = int(parts[2])
+            except ValueError:
+                raise ValueError(f"{value!r}: COUNT must be a whole number (expected START:STOP:COUNT)") from None
+            parts = [*nums, count]
+        else:
+            parts = nums
+    elif isinstance(value, list):
+        parts = value
+        if not 1 <= len(parts) <= 3 or any(isinstance(p, bool) or not isinstance(p, (int, float)) for p in parts):
+            raise ValueError("expected [START, STOP, COUNT], [START, STOP] or a number")
+        if len(parts) == 3 and parts[2] != int(parts[2]):
+            raise ValueError("COUNT must be a whole number")
+        if len(parts) == 3:
+            parts = [parts[0], parts[1], int(parts[2])]
+    else:
+        raise ValueError(f"expected START:STOP:COUNT, START:STOP or a number, got {type(value).__name__}")
+    for v in parts[:2]:
+        if not math.isfinite(float(v)):
+            raise ValueError("START and STOP must be finite")
+    if len(parts) == 1:
+        return AxisRange(start=float(parts[0]), stop=float(parts[0]), count=1)
+    if float(parts[1]) <= float(parts[0]):
+        raise ValueError(f"STOP ({float(parts[1]):g}) must be greater than START ({float(parts[0]):g})")
+    if len(parts) == 2:
+        return AxisRange(start=float(parts[0]), stop=float(parts[1]), count=None)
+    if parts[2] < 2:
+        raise ValueError("COUNT must be at least 2 (give a single number to fix the coordinate)")
+    if parts[2] > MAX_SWEEP_POSES:
+        raise ValueError(f"COUNT above {MAX_SWEEP_POSES} is not supported")
+    return AxisRange(start=float(parts[0]), stop=float(parts[1]), count=int(parts[2]))
+
+
+class AxisRange(_Model):
+    """One swept coordinate: ``count`` values from ``start`` to ``stop`` (both included).
+
+    ``count == 1`` (with ``start == stop``) fixes the coordinate; ``count``
+    None is a range usable only for random sampling.
+    """
+
+    start: Num
+    stop: Num
+    count: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "AxisRange":
+        if self.count == 1 and self.start != self.stop:
+            raise ValueError("count 1 needs start == stop (a fixed coordinate)")
+        if self.count != 1 and not self.stop > self.start:
+            raise ValueError("stop must be greater than start")
+        return self
+
+    @property
+    def fixed(self) -> bool:
+        return self.start == self.stop
+
+    def text(self) -> str:
+        """The command-line form."""
+        if self.fixed:
+            return repr(self.start)
+        base = f"{self.start!r}:{self.stop!r}"
+        return base if self.count is None else f"{base}:{self.count}"
+
+
+def _axis(v: object) -> object:
+    return None if v is None else parse_axis(v)
+
+
+class SweepSpec(_Model):
+    """A scenario's own sweep of start poses (``hastar sweep``; command-line values override it).
+
+    Each of ``x``, ``y`` (metres, scenario frame) and ``psi`` (radians) is
+    ``START:STOP:COUNT``, ``START:STOP``, a list of those numbers, or one
+    number; an omitted one keeps the scenario's start value.  ``samples``
+    switches to random poses drawn uniformly in the ranges with ``seed``.
+    """
+
+    x: AxisRange | None = None
+    y: AxisRange | None = None
+    psi: AxisRange | None = None
+    samples: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = None
+    seed: Annotated[int, Field(strict=True, ge=0)] | None = None
+
+    @field_validator("x", "y", "psi", mode="before")
+    @classmethod
+    def _parse(cls, v: object) -> object:
+        return _axis(v)
+
+    @model_validator(mode="after")
+    def _seed_needs_samples(self) -> "SweepSpec":
+        if self.seed is not None and self.samples is None:
+            raise ValueError("seed is used only with samples (random poses)")
+        return self
+
+
 class Scenario(_Model):
     """One parking problem: the lot, the vehicle, the planner settings, start and goal."""
 
@@ -286,6 +411,8 @@ class Scenario(_Model):
     planner: PlannerSpec = PlannerSpec()
     start: Pose
     goal: Pose
+    #: Optional: the start poses ``hastar sweep`` plans from (see :class:`SweepSpec`).
+    sweep: SweepSpec | None = None
 
     @model_validator(mode="after")
     def _inside(self) -> "Scenario":
@@ -295,4 +422,19 @@ class Scenario(_Model):
                 raise ValueError(
                     f"{label} ({p.x:g}, {p.y:g}) is outside the map bounds [{xmin:g}, {ymin:g}, {xmax:g}, {ymax:g}]"
                 )
+        if self.sweep is not None:
+            for axis in ("x", "y"):
+                msg = axis_outside_bounds(axis, getattr(self.sweep, axis), self.map.bounds)
+                if msg:
+                    raise ValueError(f"sweep.{msg}")
         return self
+
+
+def axis_outside_bounds(axis: str, rng: AxisRange | None, bounds: list[float]) -> str | None:
+    """A message when a swept x or y range leaves the map bounds, else None."""
+    if rng is None:
+        return None
+    lo, hi = (bounds[0], bounds[2]) if axis == "x" else (bounds[1], bounds[3])
+    if rng.start < lo or rng.stop > hi:
+        return f"{axis}: {rng.start:g}..{rng.stop:g} leaves the map bounds ({lo:g}..{hi:g})"
+    return None
