@@ -117,6 +117,98 @@ def verify(
     raise typer.Exit(0 if rep.passed else 1)
 
 
+@app.command()
+def sweep(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file; its 'sweep:' section, if any, is the default."),
+    x: Optional[str] = typer.Option(None, "--x", help="START:STOP:COUNT, START:STOP (random form) or a number [m]."),
+    y: Optional[str] = typer.Option(None, "--y", help="Same for y [m]; omitted: the scenario's start (or sweep: y)."),
+    psi: Optional[str] = typer.Option(None, "--psi", help="Same for the heading [rad]."),
+    samples: Optional[int] = typer.Option(None, "--samples", help="Random form: this many poses, uniform in the ranges."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Random form: generator seed [default: 0]."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-j", help="Local processes [default: all cores]."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler (tcp://HOST:PORT) to run on."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder [default: outputs/<name>_sweep/]."),
+    resume: bool = typer.Option(False, "--resume", help="Continue the sweep.csv in the folder: skip finished poses."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Discard an existing sweep.csv in the folder."),
+    limit: Optional[int] = typer.Option(None, "--limit", help="Plan at most this many new poses, then stop."),
+    save_paths: bool = typer.Option(False, "--save-paths", help="Also write each success's path to paths/."),
+    no_render: bool = typer.Option(False, "--no-render", help="Skip sweep.png."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no table."),
+) -> None:
+    """Plan from many start poses (a grid or seeded random) and report where the planner succeeds."""
+    from .loader import load_scenario
+    from .sweep import CSV_NAME, resolve_definition, run_sweep, summarise, summary_lines, write_summary
+
+    progress = _SweepProgress(quiet)
+    try:
+        sc = load_scenario(scenario)
+        definition = resolve_definition(sc, x=x, y=y, psi=psi, samples=samples, seed=seed)
+        target = out if out is not None else default_out_dir(f"{sc.name}_sweep")
+        with progress:
+            run = run_sweep(
+                sc, definition, target, workers=workers or os.cpu_count() or 1, scheduler=scheduler,
+                resume=resume, overwrite=overwrite, limit=limit, save_paths=save_paths, source=str(scenario),
+                on_start=progress.start, on_result=progress.advance,
+            )
+        summary = summarise(run)
+        write_summary(run, summary)
+    except HastarError as exc:
+        _fail(exc)
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume", err=True)
+        raise typer.Exit(EXIT["interrupted"])
+    if not no_render:
+        from .sweep_plot import render_sweep
+
+        render_sweep(sc, run.rows, run.out_dir / "sweep.png")
+    if not quiet:
+        for line in summary_lines(summary):
+            typer.echo(line)
+        if run.repaired:
+            typer.echo("note: cut off a partial last line of sweep.csv (that pose was planned again)")
+        if run.remaining:
+            typer.echo(f"{run.remaining} poses not planned yet: rerun with --resume")
+        typer.echo(f"wrote {run.out_dir}/")
+    raise typer.Exit(1 if summary["counts"]["error"] else 0)
+
+
+class _SweepProgress:
+    """A rich progress bar on stderr with ETA and the running success rate; silent when quiet."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+        self.bar = None
+        self.ok = self.n = 0
+
+    def __enter__(self):
+        if not self.quiet:
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+            from rich.progress import TimeRemainingColumn
+
+            self.bar = Progress(
+                TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
+                TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(), console=Console(stderr=True),
+            )
+            self.bar.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
+        return False
+
+    def start(self, total: int, done: int, todo: int) -> None:
+        if self.bar is not None:
+            self.task = self.bar.add_task("sweep", total=done + todo, completed=done, rate="")
+
+    def advance(self, res) -> None:
+        self.n += 1
+        self.ok += res.status == "success"
+        if self.bar is not None:
+            self.bar.update(self.task, advance=1, rate=f"success {100 * self.ok / self.n:.0f}% of {self.n}")
+
+
 def main() -> None:
     """Console-script entry point: maps interrupts and unexpected errors to clean exits."""
     try:
