@@ -140,13 +140,14 @@ def sweep(
     from .sweep import CSV_NAME, resolve_definition, run_sweep, summarise, summary_lines, write_summary
 
     progress = _SweepProgress(quiet)
+    target = out
     try:
         sc = load_scenario(scenario)
         definition = resolve_definition(sc, x=x, y=y, psi=psi, samples=samples, seed=seed)
         target = out if out is not None else default_out_dir(f"{sc.name}_sweep")
         with progress:
             run = run_sweep(
-                sc, definition, target, workers=workers or os.cpu_count() or 1, scheduler=scheduler,
+                sc, definition, target, workers=workers if workers is not None else (os.cpu_count() or 1), scheduler=scheduler,
                 resume=resume, overwrite=overwrite, limit=limit, save_paths=save_paths, source=str(scenario),
                 on_start=progress.start, on_result=progress.advance,
             )
@@ -155,7 +156,10 @@ def sweep(
     except HastarError as exc:
         _fail(exc)
     except KeyboardInterrupt:
-        typer.echo(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume", err=True)
+        if target is not None and (target / CSV_NAME).is_file():
+            typer.echo(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume", err=True)
+        else:
+            typer.echo("interrupted", err=True)
         raise typer.Exit(EXIT["interrupted"])
     if not no_render:
         from .sweep_plot import render_sweep

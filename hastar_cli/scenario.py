@@ -313,16 +313,16 @@ def parse_axis(value: object) -> "AxisRange":
         text = value.strip()
         parts = [p.strip() for p in text.split(":")]
         if not text or len(parts) > 3:
-            raise ValueError(f"{value!r}: expected START:STOP:COUNT, START:STOP or a number")
+            raise ValueError("expected START:STOP:COUNT, START:STOP or a number")
         try:
             nums = [float(p) for p in parts[:2]]
         except ValueError:
-            raise ValueError(f"{value!r}: START and STOP must be numbers (expected START:STOP:COUNT)") from None
+            raise ValueError("START and STOP must be numbers (expected START:STOP:COUNT)") from None
         if len(parts) == 3:
             try:
                 count = int(parts[2])
             except ValueError:
-                raise ValueError(f"{value!r}: COUNT must be a whole number (expected START:STOP:COUNT)") from None
+                raise ValueError("COUNT must be a whole number (expected START:STOP:COUNT)") from None
             parts = [*nums, count]
         else:
             parts = nums

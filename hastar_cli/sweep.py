@@ -61,6 +61,8 @@ SUMMARY_NAME = "sweep_summary.json"
 PLOT_NAME = "sweep.png"
 PATHS_DIR = "paths"
 MAX_REASON = 500
+#: Seconds to wait for a Dask scheduler to answer.
+SCHEDULER_TIMEOUT = 10.0
 
 
 class SweepError(HastarError):
@@ -596,13 +598,17 @@ def _run_local(scenario, todo, workers, keep_path, emit, task) -> None:
 
 def _kill_pool(pool) -> None:
     """Stop a pool now (Ctrl-C): drop queued poses and end the worker processes."""
-    procs = list(getattr(pool, "_processes", {}).values())  # private, but the only handle there is
+    # Private attributes, but the only handles there are; shutdown() forgets them.
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)
     pool.shutdown(wait=False, cancel_futures=True)
     for p in procs:
         if p.is_alive():
             p.terminate()
     for p in procs:
         p.join(timeout=5)
+    if manager is not None:
+        manager.join(timeout=5)
 
 
 # Dask ------------------------------------------------------------------------
@@ -633,7 +639,7 @@ def _run_dask(address, scenario, todo, keep_path, emit, task) -> None:
             "--scheduler: the Dask client is not installed: pip install 'hastar-cli[distributed]'"
         ) from None
     try:
-        client = Client(address, timeout=10, set_as_default=False)
+        client = Client(address, timeout=SCHEDULER_TIMEOUT, set_as_default=False)
     except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, ValueError for a bad address ...
         raise SweepError(f"--scheduler: {address}: cannot connect: {type(exc).__name__}: {exc}") from None
     futures: dict = {}
@@ -645,16 +651,14 @@ def _run_dask(address, scenario, todo, keep_path, emit, task) -> None:
         threads = sum(client.nthreads().values()) or 1
         window = max(4 * threads, 8)
         queue = deque(todo)
-        ac = as_completed()
 
         def submit_next():
             i, pose = queue.popleft()
             fut = client.submit(_dask_task, digest, scen, task, i, pose, keep_path, pure=False)
             futures[fut] = (i, pose)
-            ac.add(fut)
+            return fut
 
-        while queue and len(futures) < window:
-            submit_next()
+        ac = as_completed([submit_next() for _ in range(min(window, len(queue)))], loop=client.loop)
         for fut in ac:
             i, pose = futures.pop(fut)
             try:
@@ -663,7 +667,7 @@ def _run_dask(address, scenario, todo, keep_path, emit, task) -> None:
                 res = error_result(i, pose, f"dask: {type(exc).__name__}: {exc}")
             emit(res)
             if queue:
-                submit_next()
+                ac.add(submit_next())
     finally:
         if futures:
             client.cancel(list(futures))

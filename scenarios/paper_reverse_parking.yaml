@@ -44,3 +44,9 @@ planner:            # Table 3; the rest are the documented defaults
   goal_tolerance: {position: 0.3, heading: 0.05}
 start: {x: 22.0, y: 8.75, psi: 0.0}
 goal:  {x: 13.65, y: 1.35, psi: 1.5708}
+# `hastar sweep` start poses over the driveway (README: Sweeps): a 14 x 6 x 3 grid;
+# `--samples N --seed S` draws N random poses in the same ranges instead.
+sweep:
+  x: 14:27:14
+  y: 6:11.5:6
+  psi: -0.4:0.4:3
