@@ -118,12 +118,18 @@ class SweepDefinition:
         ]
         return np.column_stack(cols)
 
+    def axis_text(self, a: AxisRange) -> str:
+        """An axis in command-line form; the random form shows no COUNT (it plays no part)."""
+        if self.samples is not None and not a.fixed:
+            return f"{a.start!r}:{a.stop!r}"
+        return a.text()
+
     def as_dict(self) -> dict:
         return {
             "mode": self.mode,
-            "x": self.x.text(),
-            "y": self.y.text(),
-            "psi": self.psi.text(),
+            "x": self.axis_text(self.x),
+            "y": self.axis_text(self.y),
+            "psi": self.axis_text(self.psi),
             "samples": self.samples,
             "seed": self.seed,
             "poses": self.size,
@@ -566,8 +572,16 @@ def _run_local(scenario, todo, workers, keep_path, emit, task) -> None:
             broken = False
             while (source or inflight) and not broken:
                 while source and len(inflight) < width:
-                    i, pose = source.popleft()
-                    inflight[pool.submit(_pool_task, task, i, pose, keep_path)] = (i, pose)
+                    i, pose = source[0]
+                    try:
+                        fut = pool.submit(_pool_task, task, i, pose, keep_path)
+                    except BrokenProcessPool:  # a worker died since the last result: this pose never ran
+                        broken = True
+                        break
+                    source.popleft()
+                    inflight[fut] = (i, pose)
+                if not inflight:
+                    break
                 done, _ = wait(inflight, return_when=FIRST_COMPLETED)
                 for fut in sorted(done, key=lambda f: inflight[f][0]):
                     i, pose = inflight.pop(fut)

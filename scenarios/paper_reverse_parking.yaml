@@ -46,7 +46,8 @@ start: {x: 22.0, y: 8.75, psi: 0.0}
 goal:  {x: 13.65, y: 1.35, psi: 1.5708}
 # `hastar sweep` start poses over the driveway (README: Sweeps): a 14 x 6 x 3 grid;
 # `--samples N --seed S` draws N random poses in the same ranges instead.
+# (Quoted so that other YAML 1.1 readers do not take 14:27:14 for a base-60 number.)
 sweep:
-  x: 14:27:14
-  y: 6:11.5:6
-  psi: -0.4:0.4:3
+  x: "14:27:14"
+  y: "6:11.5:6"
+  psi: "-0.4:0.4:3"

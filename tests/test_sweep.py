@@ -60,6 +60,7 @@ EXPECTED = ["no_path", "no_path", "invalid_start", "success", "invalid_start", "
 
 def small_data() -> dict:
     data = yaml.safe_load(PAPER.read_text())
+    del data["sweep"]  # the tests say which poses they sweep
     data["planner"]["max_expansions"] = 150
     data["planner"]["time_limit"] = 600.0
     return data
@@ -149,6 +150,13 @@ def test_scenario_sweep_section_and_overrides():
     data["sweep"] = {"x": "14:27", "samples": 5, "seed": 3}
     d3 = resolve_definition(scenario_from_data(data, "s"))
     assert d3.mode == "random" and d3.size == 5 and d3.seed == 3
+
+
+def test_paper_scenario_ships_a_driveway_sweep():
+    d = resolve_definition(load_scenario(PAPER))
+    assert d.mode == "grid" and d.size == 14 * 6 * 3 >= 200
+    poses = d.poses()
+    assert poses[:, 0].min() == 14 and poses[:, 0].max() == 27 and poses[:, 1].max() == 11.5
 
 
 def test_sweep_section_in_yaml_text_is_a_range_not_base60(tmp_path):
@@ -301,6 +309,18 @@ def test_resume_refuses_a_foreign_csv(small, tmp_path):
     (tmp_path / CSV_NAME).write_text("a,b,c\n1,2,3\n")
     with pytest.raises(SweepError, match="not a hastar sweep.csv"):
         sweep(small, tmp_path, resume=True)
+
+
+def test_two_sweeps_cannot_share_a_csv(tmp_path):
+    from hastar_cli.sweep import SweepLog
+
+    first = SweepLog(tmp_path / CSV_NAME)
+    try:
+        with pytest.raises(SweepError, match="another hastar sweep is writing"):
+            SweepLog(tmp_path / CSV_NAME, resume=True)
+    finally:
+        first.close()
+    SweepLog(tmp_path / CSV_NAME, resume=True).close()  # free again once the first is closed
 
 
 # ----------------------------------------------------------------------------- parallel and Dask
