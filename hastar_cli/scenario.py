@@ -13,7 +13,17 @@ import math
 from typing import Annotated, Literal, Union
 
 import numpy as np
-from pydantic import AfterValidator, BaseModel, Discriminator, Tag, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
 
 #: A finite float; ints are accepted, strings and booleans are not.
 Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -191,10 +201,24 @@ def _q_matrix(v: object) -> list[list[float]]:
     return v  # type: ignore[return-value]
 
 
+_ROW3 = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
+#: Q's JSON Schema: the validator also accepts a 3-list as the diagonal (:func:`_q_matrix`).
+_Q_SCHEMA = {
+    "anyOf": [
+        {"type": "array", "items": _ROW3, "minItems": 3, "maxItems": 3},
+        {**_ROW3, "description": "the diagonal [q_x, q_y, q_psi]"},
+    ]
+}
+
+
 class PlannerSpec(_Model):
     """Search settings; every default is the paper's (Table 3) or documented in the README."""
 
-    Q: Annotated[list[Annotated[list[Num], Field(min_length=3, max_length=3)]], Field(min_length=3, max_length=3)] = [
+    Q: Annotated[
+        list[Annotated[list[Num], Field(min_length=3, max_length=3)]],
+        Field(min_length=3, max_length=3),
+        WithJsonSchema(_Q_SCHEMA),
+    ] = [
         [1.0, 0.0, 0.0],
         [0.0, 5.0, 0.0],
         [0.0, 0.0, 1.0],
@@ -387,6 +411,37 @@ def _axis(v: object) -> object:
     return None if v is None else parse_axis(v)
 
 
+_NUMBER_TEXT = r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*"
+#: What a file may write for one swept coordinate (the JSON Schema editors see).
+AXIS_JSON_SCHEMA = {
+    "anyOf": [
+        {"type": "string", "pattern": f"^{_NUMBER_TEXT}(:{_NUMBER_TEXT}){{0,2}}$"},
+        {"type": "array", "items": {"type": "number"}, "minItems": 1, "maxItems": 3},
+        {"type": "number"},
+        {
+            "type": "object",
+            "properties": {"start": {"type": "number"}, "stop": {"type": "number"},
+                           "count": {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "null"}]}},
+            "required": ["start", "stop"],
+            "additionalProperties": False,
+        },
+        {"type": "null"},
+    ],
+    "default": None,
+}
+
+
+def _axis_field(name: str, unit: str):
+    return Field(
+        default=None,
+        description=f"Swept {name} ({unit}): 'START:STOP:COUNT' (a grid, ends included), 'START:STOP' "
+        "(random form), [START, STOP, COUNT], or one number (fixed); omitted: the start's value.",
+    )
+
+
+SweptAxis = Annotated[AxisRange | None, WithJsonSchema(AXIS_JSON_SCHEMA)]
+
+
 class SweepSpec(_Model):
     """A scenario's own sweep of start poses (``hastar sweep``; command-line values override it).
 
@@ -396,11 +451,15 @@ class SweepSpec(_Model):
     switches to random poses drawn uniformly in the ranges with ``seed``.
     """
 
-    x: AxisRange | None = None
-    y: AxisRange | None = None
-    psi: AxisRange | None = None
-    samples: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = None
-    seed: Annotated[int, Field(strict=True, ge=0)] | None = None
+    x: SweptAxis = _axis_field("x", "metres, scenario frame")
+    y: SweptAxis = _axis_field("y", "metres, scenario frame")
+    psi: SweptAxis = _axis_field("heading psi", "radians")
+    samples: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = Field(
+        default=None, description="Random form: this many start poses drawn uniformly in the ranges."
+    )
+    seed: Annotated[int, Field(strict=True, ge=0)] | None = Field(
+        default=None, description="Random form: numpy default_rng seed (default 0); needs samples."
+    )
 
     @field_validator("x", "y", "psi", mode="before")
     @classmethod
@@ -424,7 +483,9 @@ class Scenario(_Model):
     start: Pose
     goal: Pose
     #: Optional: the start poses ``hastar sweep`` plans from (see :class:`SweepSpec`).
-    sweep: SweepSpec | None = None
+    sweep: SweepSpec | None = Field(
+        default=None, description="Optional: the start poses `hastar sweep` plans from (x, y, psi, samples, seed)."
+    )
 
     @model_validator(mode="after")
     def _inside(self) -> "Scenario":
