@@ -35,3 +35,10 @@ class OutputError(HastarError):
 
     def __init__(self, message: str):
         super().__init__(message)
+
+
+class RenderError(HastarError):
+    """A saved plan folder cannot be drawn: a file is missing or unreadable.  ``str()`` is one line."""
+
+    def __init__(self, message: str):
+        super().__init__(message)

@@ -11,8 +11,12 @@ Folder layout (``outputs/<name>/`` by default):
   ``delta`` (B,), ``speed`` (B,), ``path`` indices of the branches on the path.
 * ``scenario.yaml`` -- the scenario exactly as used (all defaults filled in),
   so the folder can be re-rendered or re-verified anywhere.
-* ``manifest.json`` -- the files hastar wrote here; a re-run removes only
-  those of them it does not write again.
+* ``maneuver.gif``, ``map.png``, ``primitives.png``, ``path.png``,
+  ``steering.png`` -- pictures drawn from the files above by ``hastar render``
+  (:mod:`hastar_cli.render`); absent after ``hastar plan --no-render``.
+* ``manifest.json`` -- the files hastar wrote here; a re-run of ``hastar plan``
+  removes those of them it does not write again (so pictures of an older plan
+  never sit beside a newer path); ``hastar render`` adds its pictures to it.
 
 Numbers are written with Python's shortest round-trip repr, so the same
 input gives byte-identical CSV files.
@@ -108,13 +112,15 @@ def prepare_out_dir(out: Path) -> Path:
     return out
 
 
-def write_files(out: Path, files: dict[str, bytes | str]) -> list[str]:
-    """Write a consistent set of files into ``out``.
+def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -> list[str]:
+    """Write a consistent set of files into ``out``; returns the manifest's file list.
 
     Every file is first written in full to a temporary name; only when all are
-    written are they renamed into place, and files from a previous hastar run
-    (listed in its manifest) that this run does not produce are removed.
-    Nothing else in the folder is touched.
+    written are they renamed into place.  Without ``merge``, files from a
+    previous hastar run (listed in its manifest) that this run does not produce
+    are removed.  With ``merge`` (adding files to an existing set, as
+    ``hastar render`` does) nothing is removed and the manifest keeps its
+    entries for files still present.  Nothing else in the folder is touched.
     """
     out = prepare_out_dir(out)
     for name in files:
@@ -141,10 +147,11 @@ def write_files(out: Path, files: dict[str, bytes | str]) -> list[str]:
         if isinstance(exc, OSError):
             raise OutputError(f"{out}: cannot write outputs: {exc.strerror or exc}") from None
         raise
-    names = sorted(files) + [MANIFEST]
+    keep = {n for n in old if n != MANIFEST and (out / n).is_file()} if merge else set()
+    names = sorted(set(files) | keep) + [MANIFEST]
     for name, tmp in staged:
         os.replace(tmp, out / name)
-    for stale in old - set(names):
+    for stale in set() if merge else old - set(names):
         target = out / stale
         if Path(stale).name == stale and target.is_file():
             target.unlink()
@@ -168,8 +175,12 @@ def npz_bytes(**arrays: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
-def read_csv_table(path: Path, header: list[str]) -> np.ndarray:
-    """Read a numeric CSV with exactly ``header``; raise ValueError with a clear message otherwise."""
+def read_csv_table(path: Path, header: list[str], allow_empty: bool = False) -> np.ndarray:
+    """Read a numeric CSV with exactly ``header``; raise ValueError with a clear message otherwise.
+
+    ``allow_empty``: a header without data rows gives a (0, len(header)) array
+    instead of an error (a steering.csv with no actions).
+    """
     text = Path(path).read_text("utf-8")
     lines = [ln for ln in text.splitlines() if ln.strip()]
     if not lines:
@@ -192,5 +203,7 @@ def read_csv_table(path: Path, header: list[str]) -> np.ndarray:
             raise ValueError(f"line {n}: NaN or infinite value")
         rows.append(vals)
     if not rows:
+        if allow_empty:
+            return np.zeros((0, len(header)))
         raise ValueError("no data rows")
     return np.array(rows, dtype=float)
