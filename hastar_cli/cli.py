@@ -46,7 +46,7 @@ def plan(
     no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success."),
 ) -> None:
-    """Plan a reverse-parking maneuver and write path.csv, steering.csv, summary.json, branches.npz."""
+    """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures."""
     from .loader import load_scenario
     from .output import write_files
     from .planner import plan as run_plan
@@ -69,8 +69,52 @@ def plan(
 
 
 def _render_after_plan(target: Path, quiet: bool) -> None:
-    """Pictures of the plan (provided by :mod:`hastar_cli.render` when present)."""
-    return None
+    """Pictures of the plan just written; a failure leaves the plan's files as they are (exit 2)."""
+    try:
+        _draw(target, None, quiet)
+    except HastarError as exc:
+        _fail(exc)
+
+
+def _draw(folder: Path, options, quiet: bool) -> list[str]:
+    """Render a saved plan with a progress bar on stderr for the GIF's frames (none when quiet)."""
+    import time
+
+    from .render import RenderOptions, render_folder
+
+    options = options or RenderOptions()
+    t0 = time.perf_counter()
+    if quiet:
+        names = render_folder(folder, options)
+    else:
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+        console = Console(stderr=True)
+        columns = (TextColumn("drawing maneuver.gif"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+        # Only on a terminal: piped or captured stderr gets no bar and no stray newline.
+        with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
+            task = bar.add_task("frames", total=None)
+            names = render_folder(folder, options, lambda done, total: bar.update(task, completed=done, total=total))
+        typer.echo(f"drew {', '.join(names)} in {folder}/ ({time.perf_counter() - t0:.1f} s)")
+    return names
+
+
+@app.command()
+def render(
+    folder: Path = typer.Argument(..., help="A folder written by `hastar plan` (e.g. outputs/<name>/)."),
+    fps: int = typer.Option(20, "--fps", min=1, max=50, help="GIF frames per second."),
+    dpi: int = typer.Option(100, "--dpi", min=10, max=600, help="Pixels per inch of every picture."),
+    frames: int = typer.Option(80, "--frames", min=2, max=1000, help="GIF frames spanning the whole maneuver."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, print nothing on success."),
+) -> None:
+    """Redraw maneuver.gif, map.png, primitives.png, path.png, steering.png from a saved plan."""
+    from .render import RenderOptions
+
+    try:
+        _draw(folder, RenderOptions(fps=fps, dpi=dpi, frames=frames), quiet)
+    except HastarError as exc:
+        _fail(exc)
 
 
 @app.command()
