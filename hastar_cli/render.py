@@ -28,7 +28,7 @@ This is the only module that imports matplotlib.  It uses the object-oriented
 API with the Agg canvas -- no pyplot, no window, no change to the global
 backend -- and draws the GIF's static background once, then only the moving
 artists per frame (blitting into the canvas buffer).  The frames share one
-palette and are encoded by Pillow (see :func:`gif_bytes`).
+palette and are encoded by Pillow (see :class:`GifEncoder`).
 """
 
 from __future__ import annotations
@@ -628,11 +628,15 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
     for a in [*moving, text]:
         a.set_animated(True)
 
+    times = gif_times(scene.duration(), options.frames)
+    if len(times) * w_px * h_px > MAX_GIF_PIXELS:
+        mb = len(times) * w_px * h_px * GifEncoder.BYTES_PER_PIXEL / 1e6
+        raise RenderError(f"{saved.folder / 'maneuver.gif'}: {len(times)} frames of {w_px}x{h_px} px would need about {mb:.0f} MB; "
+                          f"lower --dpi or --frames")
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)
-    times = gif_times(scene.duration(), options.frames)
     t0 = float(p[0, 0])
-    frames = []
+    gif = GifEncoder(len(times))
     for k, t in enumerate(times):
         pose, v, delta, i = _interpolate(p, t0 + t)
         shapes = vehicle_shapes(scene.vehicle, pose, delta)
@@ -647,73 +651,95 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
         canvas.restore_region(background)
         for a in [*moving, text]:
             fig.draw_artist(a)
-        frames.append(np.asarray(canvas.buffer_rgba()).view("<u4")[:, :, 0].copy())
+        frame = np.asarray(canvas.buffer_rgba()).view("<u4")[:, :, 0]
+        if frame.shape != (h_px, w_px):  # pragma: no cover - a matplotlib change would show here
+            raise RenderError(f"internal: GIF frame is {frame.shape[1]}x{frame.shape[0]}, expected {w_px}x{h_px}")
+        gif.add(frame)
         if progress is not None:
             progress(k + 1, len(times))
-    stack = np.stack(frames)
-    if stack.shape[1:] != (h_px, w_px):  # pragma: no cover - a matplotlib change would show here
-        raise RenderError(f"internal: GIF frame is {stack.shape[2]}x{stack.shape[1]}, expected {w_px}x{h_px}")
-    durations = [options.frame_ms] * (len(frames) - 1) + [options.last_frame_ms]
-    return gif_bytes(stack, durations)
+    return gif.encode([options.frame_ms] * (len(times) - 1) + [options.last_frame_ms])
 
 
-def gif_bytes(frames: np.ndarray, durations_ms: list[int]) -> bytes:
-    """Encode frames as a looping GIF with one shared palette.
+class GifEncoder:
+    """Collects frames and encodes them as a looping GIF with one shared 256-colour palette.
 
-    ``frames`` (n, h, w) uint32 holds each pixel's R, G, B, A bytes in memory
-    order (as Agg's RGBA buffer viewed as little-endian uint32).  Written with
-    Pillow, the library imageio itself uses for GIF, because imageio's writer
-    takes only RGB or palette-less arrays: Pillow then quantizes every frame on
-    its own, about ten times slower here and twice the file size.  A shared
-    palette also lets Pillow store only the rectangle that changed.
+    Frames arrive as (h, w) uint32 arrays: each pixel's R, G, B, A bytes in
+    memory order (Agg's RGBA buffer viewed as little-endian uint32).  Each is
+    kept only as a 15-bit colour-cube code per pixel (5 bits a channel), plus
+    the exact colours of three sample frames (first, middle, last), from which
+    the palette is the most frequent colours: the flat map colours exactly, then
+    anti-aliasing shades.  A cube cell holding a palette colour maps to it;
+    every other cell that occurs maps to the palette colour nearest its centre.
+
+    Encoded with Pillow, the library imageio itself uses for GIF, because
+    imageio's writer takes only RGB (or palette-less) arrays and Pillow then
+    quantizes every frame on its own: about ten times slower here and twice the
+    file size.  A shared palette also lets Pillow store only the rectangle that
+    changed from one frame to the next.
     """
-    from PIL import Image
 
-    palette, index = _shared_palette(frames)
-    images = []
-    for f in index:
-        im = Image.fromarray(f, mode="P")
-        im.putpalette(palette.tobytes())
-        images.append(im)
-    buf = io.BytesIO()
-    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=durations_ms, loop=0,
-                   disposal=1)
-    return buf.getvalue()
+    BITS = 5
+    #: bytes kept per pixel of every frame (cube code) plus Pillow's palette image
+    BYTES_PER_PIXEL = 3
 
+    def __init__(self, n_frames: int):
+        self.sample_at = set(np.linspace(0, n_frames - 1, min(n_frames, 3)).round().astype(int).tolist())
+        self.codes: list[np.ndarray] = []
+        self.samples: list[np.ndarray] = []
 
-def _shared_palette(frames: np.ndarray, bits: int = 5) -> tuple[np.ndarray, np.ndarray]:
-    """One 256-colour palette (256, 3) for every frame, and the frames as palette indices (uint8).
-
-    The palette holds the most frequent exact colours of a few sample frames
-    (the flat map colours, then anti-aliasing shades).  Pixels map to palette
-    entries through a lookup table over a ``bits``-per-channel colour cube:
-    a cell holding a palette colour maps to it (flat colours stay exact), any
-    other occurring cell to the palette colour nearest its centre.
-    """
-    b, shift = bits, 8 - bits
-    mask = (1 << b) - 1
-
-    def cube(px: np.ndarray) -> np.ndarray:  # R | G << b | B << 2b, each channel's top ``bits`` bits
+    @classmethod
+    def cube(cls, px: np.ndarray) -> np.ndarray:
+        """R | G << b | B << 2b of each channel's top b bits (b = BITS), as uint16."""
+        b, shift = cls.BITS, 8 - cls.BITS
+        mask = (1 << b) - 1
         px = px.astype(np.uint32, copy=False)
         return (((px >> shift) & mask) | ((px >> (8 + shift - b)) & (mask << b))
                 | ((px >> (16 + shift - 2 * b)) & (mask << 2 * b))).astype(np.uint16)
 
-    picks = np.unique(np.linspace(0, len(frames) - 1, min(len(frames), 3)).round().astype(int))
-    colours, counts = np.unique(frames[picks] & 0xFFFFFF, return_counts=True)
-    top = colours[np.argsort(counts, kind="stable")[::-1][:256]]
-    palette = np.stack([top & 255, (top >> 8) & 255, (top >> 16) & 255], axis=1).astype(np.int32)
-    codes = np.stack([cube(f) for f in frames])  # frame by frame: stays in cache, ~3x faster than at once
-    cells = np.flatnonzero(np.bincount(codes.ravel(), minlength=1 << 3 * b))
-    centres = np.stack([cells & mask, (cells >> b) & mask, (cells >> 2 * b) & mask], axis=1) << shift
-    centres += (1 << shift) // 2
-    lut = np.zeros(1 << 3 * b, dtype=np.uint8)
-    for chunk in range(0, len(cells), 2048):  # bounded memory: 2048 x 256 distances at a time
-        c = centres[chunk : chunk + 2048]
-        lut[cells[chunk : chunk + 2048]] = ((c[:, None, :] - palette[None]) ** 2).sum(axis=2).argmin(axis=1)
-    lut[cube(top[::-1])] = np.arange(len(top) - 1, -1, -1)  # most frequent colour wins a shared cell
-    full = np.zeros((256, 3), dtype=np.uint8)
-    full[: len(palette)] = palette
-    return full, lut[codes]
+    def add(self, frame: np.ndarray) -> None:
+        if len(self.codes) in self.sample_at:
+            self.samples.append(frame.copy())
+        self.codes.append(self.cube(frame))
+
+    def palette(self) -> tuple[np.ndarray, np.ndarray]:
+        """The palette (256, 3) uint8 and the lookup table cube code -> palette index."""
+        b, shift = self.BITS, 8 - self.BITS
+        mask = (1 << b) - 1
+        colours, counts = np.unique(np.stack(self.samples) & 0xFFFFFF, return_counts=True)
+        top = colours[np.argsort(counts, kind="stable")[::-1][:256]]
+        pal = np.stack([top & 255, (top >> 8) & 255, (top >> 16) & 255], axis=1).astype(np.int32)
+        seen = np.zeros(1 << 3 * b, dtype=np.int64)
+        for c in self.codes:
+            seen += np.bincount(c.ravel(), minlength=1 << 3 * b)
+        cells = np.flatnonzero(seen)
+        centres = (np.stack([cells & mask, (cells >> b) & mask, (cells >> 2 * b) & mask], axis=1) << shift)
+        centres += (1 << shift) // 2
+        lut = np.zeros(1 << 3 * b, dtype=np.uint8)
+        for i in range(0, len(cells), 2048):  # bounded memory: 2048 x 256 distances at a time
+            c = centres[i : i + 2048]
+            lut[cells[i : i + 2048]] = ((c[:, None, :] - pal[None]) ** 2).sum(axis=2).argmin(axis=1)
+        lut[self.cube(top[::-1])] = np.arange(len(top) - 1, -1, -1)  # the most frequent wins a shared cell
+        full = np.zeros((256, 3), dtype=np.uint8)
+        full[: len(pal)] = pal
+        return full, lut
+
+    def encode(self, durations_ms: list[int]) -> bytes:
+        from PIL import Image
+
+        palette, lut = self.palette()
+        images = []
+        for c in self.codes:
+            im = Image.fromarray(lut[c], mode="P")
+            im.putpalette(palette.tobytes())
+            images.append(im)
+        buf = io.BytesIO()
+        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=durations_ms,
+                       loop=0, disposal=1)
+        return buf.getvalue()
+
+
+#: Largest GIF (frames x pixels per frame) we agree to hold in memory (about 1.5 GB).
+MAX_GIF_PIXELS = 500_000_000
 
 
 # --------------------------------------------------------------------------- entry points

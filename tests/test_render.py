@@ -220,11 +220,16 @@ def test_cli_render_not_a_plan_folder(tmp_path, target):
                                                 else "not a folder (expected a folder written by `hastar plan`)")
 
 
-def test_render_options_are_checked():
+def test_render_options_are_checked(plan_only):
     with pytest.raises(RenderError, match="fps 0"):
         render.RenderOptions(fps=0)
     res = CliRunner().invoke(app, ["render", "anywhere", "--frames", "1"])
     assert res.exit_code == 2
+    before = sorted(p.name for p in plan_only.iterdir())
+    res = CliRunner().invoke(app, ["render", str(plan_only), "--dpi", "600", "--frames", "1000"])
+    assert res.exit_code == 2
+    assert res.stderr.startswith(f"{plan_only / 'maneuver.gif'}: 1000 frames of 3840x") and res.stderr.count("\n") == 1
+    assert sorted(p.name for p in plan_only.iterdir()) == before
 
 
 def test_bad_input_in_a_real_process(plan_only, tmp_path):
