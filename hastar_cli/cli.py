@@ -77,7 +77,7 @@ def _render_after_plan(target: Path, quiet: bool) -> None:
 
 
 def _draw(folder: Path, options, quiet: bool) -> list[str]:
-    """Render a saved plan with a progress bar on stderr for the GIF's frames (none when quiet)."""
+    """Render a saved plan with a progress bar on stderr (GIF frames, then PNGs; none when quiet)."""
     import time
 
     from .render import RenderOptions, render_folder
@@ -91,7 +91,7 @@ def _draw(folder: Path, options, quiet: bool) -> list[str]:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
         console = Console(stderr=True)
-        columns = (TextColumn("drawing maneuver.gif"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+        columns = (TextColumn("drawing pictures"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
         # Only on a terminal: piped or captured stderr gets no bar and no stray newline.
         with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
             task = bar.add_task("frames", total=None)

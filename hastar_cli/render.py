@@ -747,13 +747,20 @@ MAX_GIF_PIXELS = 500_000_000
 
 def render_files(saved: SavedPlan, options: RenderOptions = RenderOptions(),
                  progress: Callable[[int, int], None] | None = None) -> dict[str, bytes]:
-    """File name -> bytes for every picture of ``saved`` (see :data:`PICTURES`).  Writes nothing."""
+    """File name -> bytes for every picture of ``saved`` (see :data:`PICTURES`).  Writes nothing.
+
+    ``progress(done, total)`` is called after each GIF frame and each PNG.
+    """
     scene = Scene(saved)
     dpi = options.dpi
-    files = {"maneuver.gif": render_gif(scene, options, progress)}
-    for name, build in (("map.png", figure_map), ("primitives.png", figure_primitives),
-                        ("path.png", figure_path), ("steering.png", figure_steering)):
+    pngs = (("map.png", figure_map), ("primitives.png", figure_primitives), ("path.png", figure_path),
+            ("steering.png", figure_steering))
+    report = progress or (lambda done, total: None)
+    total = len(gif_times(scene.duration(), options.frames)) + len(pngs)
+    files = {"maneuver.gif": render_gif(scene, options, lambda k, n: report(k, total))}
+    for i, (name, build) in enumerate(pngs, start=total - len(pngs) + 1):
         files[name] = _png(build(scene, dpi), dpi)
+        report(i, total)
     return files
 
 

@@ -332,3 +332,17 @@ def test_planning_never_imports_matplotlib():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "[]"
+
+
+def test_cli_defaults_are_the_render_options_defaults():
+    import typer.main
+
+    params = {p.name: p.default for p in typer.main.get_command(app).commands["render"].params}
+    d = render.RenderOptions()
+    assert (params["fps"], params["dpi"], params["frames"]) == (d.fps, d.dpi, d.frames)
+
+
+def test_progress_counts_every_frame_and_picture(rendered, tmp_path):
+    calls = []
+    render.render_files(render.load_plan(rendered), SMALL, lambda done, total: calls.append((done, total)))
+    assert calls == [(k, SMALL.frames + 4) for k in range(1, SMALL.frames + 5)]
