@@ -584,9 +584,62 @@ def gif_times(duration: float, frames: int) -> np.ndarray:
     return np.linspace(0.0, duration, min(frames, max(2, int(duration * 100) + 1)))
 
 
-def caption(t: float, v: float, delta: float, t_width: int = 5) -> str:
-    """The GIF's caption: time, rear-axle speed, steering angle (rad and degrees)."""
-    return f"t = {t:{t_width}.2f} s    v = {v:+.2f} m/s    δ = {delta:+.3f} rad ({math.degrees(delta):+5.1f}°)"
+class Caption:
+    """The GIF's caption: ``t = 4.82 s    v = -1.00 m/s    δ = +0.750 rad (+43.0°)``.
+
+    Drawing text is most of a frame's cost, so the labels are part of the
+    static background and each number is its own monospace text, redrawn (over
+    its own saved patch of background) only when its digits change: the time
+    every frame, the speed and steering only when the action changes.
+    """
+
+    LABELS = ("t = ", " s    v = ", " m/s    δ = ", " rad (", "°)")
+
+    def __init__(self, fig: Figure, x: float, y: float, duration: float, max_speed: float, fontsize: float = 9):
+        """``x``, ``y``: the caption's left end and baseline in figure pixels."""
+        self.fig = fig
+        self.widths = (len(f"{duration:.2f}"), len(f"{-abs(max_speed):+.2f}"), 6, 5)
+        w_px, h_px = fig.canvas.get_width_height()
+        props = {"ha": "left", "va": "baseline", "fontsize": fontsize, "family": "monospace"}
+        template = "".join(lab + " " * w for lab, w in zip(self.LABELS, self.widths + (0,)))
+        static = fig.text(x / w_px, y / h_px, template, **props)
+        renderer = fig.canvas.get_renderer()
+        advance = renderer.get_text_width_height_descent("0" * 64, static.get_fontproperties(), ismath=False)[0] / 64
+        em = fontsize * fig.dpi / 72.0
+        self.fields = []
+        self.boxes = []
+        col = 0
+        for lab, w in zip(self.LABELS, self.widths):
+            col += len(lab)
+            x0 = x + col * advance
+            self.fields.append(fig.text(x0 / w_px, y / h_px, "", animated=True, **props))
+            self.boxes.append((x0 - 2, y - 0.4 * em, x0 + w * advance + 2, y + 1.1 * em))
+            col += w
+        self.shown: list[str | None] = [None] * len(self.fields)
+        self.patches: list = []
+
+    def values(self, t: float, v: float, delta: float) -> tuple[str, ...]:
+        wt, wv, wd, wg = self.widths
+        return (f"{t:{wt}.2f}", f"{v:+{wv}.2f}", f"{delta:+{wd}.3f}", f"{math.degrees(delta):+{wg}.1f}")
+
+    def text(self, t: float, v: float, delta: float) -> str:
+        """The whole caption as one string (what a reader sees)."""
+        return "".join(lab + val for lab, val in zip(self.LABELS, self.values(t, v, delta) + ("",)))
+
+    def save_background(self) -> None:
+        """Keep the background under each number (call after the static drawing)."""
+        from matplotlib.transforms import Bbox
+
+        self.patches = [self.fig.canvas.copy_from_bbox(Bbox.from_extents(*b)) for b in self.boxes]
+        self.shown = [None] * len(self.fields)
+
+    def draw(self, t: float, v: float, delta: float) -> None:
+        for k, value in enumerate(self.values(t, v, delta)):
+            if value != self.shown[k]:
+                self.fig.canvas.restore_region(self.patches[k])
+                self.fields[k].set_text(value)
+                self.fig.draw_artist(self.fields[k])
+                self.shown[k] = value
 
 
 def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, int], None] | None = None) -> bytes:
@@ -616,16 +669,14 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
     axles = {k: Line2D([], [], color=WHEEL, lw=1.2, zorder=6) for k in ("rear_axle", "front_axle")}
     axle_dot = Line2D([], [], marker="o", ms=3.5, color=PATH, mec="black", mew=0.5, zorder=7)
     # Monospace, left-aligned, fixed-width numbers: the caption does not jitter from frame to frame.
-    t_width = len(f"{scene.duration():.2f}")
-    text = fig.text(rect[0], 1.0 - 0.26 / (h_px / dpi), "", ha="left", va="baseline", fontsize=9,
-                    family="monospace")
+    cap = Caption(fig, rect[0] * w_px, h_px - 0.26 * dpi, scene.duration(), float(np.abs(p[:, 4]).max()))
     moving = [trace, body, *wheels.values(), *axles.values(), axle_dot]
     for a in moving:
         if isinstance(a, Line2D):
             ax.add_line(a)
         else:
             ax.add_patch(a)
-    for a in [*moving, text]:
+    for a in moving:
         a.set_animated(True)
 
     times = gif_times(scene.duration(), options.frames)
@@ -634,7 +685,11 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
         raise RenderError(f"{saved.folder / 'maneuver.gif'}: {len(times)} frames of {w_px}x{h_px} px would need about {mb:.0f} MB; "
                           f"lower --dpi or --frames")
     canvas.draw()
-    background = canvas.copy_from_bbox(fig.bbox)
+    # Only the map and the numbers change: restore just those parts of the background per frame.
+    from matplotlib.transforms import Bbox
+
+    background = canvas.copy_from_bbox(Bbox.from_extents(*ax.bbox.padded(2).extents))
+    cap.save_background()
     t0 = float(p[0, 0])
     gif = GifEncoder(len(times))
     for k, t in enumerate(times):
@@ -647,10 +702,10 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
         for name, line in axles.items():
             line.set_data(shapes[name][:, 0], shapes[name][:, 1])
         axle_dot.set_data([pose[0]], [pose[1]])
-        text.set_text(caption(t, v, delta, t_width))
         canvas.restore_region(background)
-        for a in [*moving, text]:
+        for a in moving:
             fig.draw_artist(a)
+        cap.draw(t, v, delta)
         frame = np.asarray(canvas.buffer_rgba()).view("<u4")[:, :, 0]
         if frame.shape != (h_px, w_px):  # pragma: no cover - a matplotlib change would show here
             raise RenderError(f"internal: GIF frame is {frame.shape[1]}x{frame.shape[0]}, expected {w_px}x{h_px}")
