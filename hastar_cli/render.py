@@ -49,6 +49,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon as PolygonPatch
 from matplotlib.patches import Rectangle as RectanglePatch
+from matplotlib.transforms import Bbox
 
 from .errors import RenderError
 from .loader import load_scenario
@@ -628,8 +629,6 @@ class Caption:
 
     def save_background(self) -> None:
         """Keep the background under each number (call after the static drawing)."""
-        from matplotlib.transforms import Bbox
-
         self.patches = [self.fig.canvas.copy_from_bbox(Bbox.from_extents(*b)) for b in self.boxes]
         self.shown = [None] * len(self.fields)
 
@@ -682,12 +681,10 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
     times = gif_times(scene.duration(), options.frames)
     if len(times) * w_px * h_px > MAX_GIF_PIXELS:
         mb = len(times) * w_px * h_px * GifEncoder.BYTES_PER_PIXEL / 1e6
-        raise RenderError(f"{saved.folder / 'maneuver.gif'}: {len(times)} frames of {w_px}x{h_px} px would need about {mb:.0f} MB; "
-                          f"lower --dpi or --frames")
+        raise RenderError(f"{saved.folder / 'maneuver.gif'}: {len(times)} frames of {w_px}x{h_px} px would need "
+                          f"about {mb:.0f} MB; lower --dpi or --frames")
     canvas.draw()
     # Only the map and the numbers change: restore just those parts of the background per frame.
-    from matplotlib.transforms import Bbox
-
     background = canvas.copy_from_bbox(Bbox.from_extents(*ax.bbox.padded(2).extents))
     cap.save_background()
     t0 = float(p[0, 0])

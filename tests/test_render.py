@@ -346,3 +346,10 @@ def test_progress_counts_every_frame_and_picture(rendered, tmp_path):
     calls = []
     render.render_files(render.load_plan(rendered), SMALL, lambda done, total: calls.append((done, total)))
     assert calls == [(k, SMALL.frames + 4) for k in range(1, SMALL.frames + 5)]
+
+
+def test_caption_reads_as_one_line():
+    fig = render._figure(6.4, 1.0, 50)
+    cap = render.Caption(fig, 10.0, 20.0, duration=12.7, max_speed=1.0)
+    assert cap.text(4.82, -1.0, 0.75) == "t =  4.82 s    v = -1.00 m/s    δ = +0.750 rad (+43.0°)"
+    assert cap.text(12.7, -1.0, -0.35) == "t = 12.70 s    v = -1.00 m/s    δ = -0.350 rad (-20.1°)"
