@@ -43,7 +43,7 @@ def default_out_dir(name: str) -> Path:
 @app.command()
 def plan(
     scenario: Path = typer.Argument(..., help="Scenario YAML file (see README: 'Scenario file')."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder [default: outputs/<name>/]."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>/)."),
     no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success."),
 ) -> None:
