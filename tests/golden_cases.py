@@ -30,7 +30,9 @@ PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
 
 
 def _paper() -> dict:
-    return yaml.safe_load(PAPER.read_text())
+    d = yaml.safe_load(PAPER.read_text())
+    d.pop("sweep", None)  # a sweep section does not change a plan, and would not follow _shifted's offset
+    return d
 
 
 def _with(**changes) -> dict:
