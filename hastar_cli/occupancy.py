@@ -96,6 +96,8 @@ class OccupancyMap:
 
 #: Cells per batch of polygon windows processed together (keeps the work arrays cache-sized).
 _BATCH_CELLS = 60_000
+#: Most cells of one polygon window measured at a time.
+_MAX_WINDOW = 1 << 18
 
 
 def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius: float) -> OccupancyMap:
@@ -126,7 +128,12 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
         iy0 = max(0, int(math.floor(lo[1] / res)))
         iy1 = min(grid.ny, int(math.ceil(hi[1] / res)) + 1)
         if ix0 < ix1 and iy0 < iy1:
-            windows.setdefault(len(poly), []).append((np.asarray(poly, dtype=float), iy0, iy1, ix0, ix1))
+            # Row blocks of at most _MAX_WINDOW cells bound the working memory (a polygon covering a 20 M-cell
+            # map would otherwise need GBs); a cell's value depends on its own centre only.
+            rows = max(1, _MAX_WINDOW // (ix1 - ix0))
+            for jy in range(iy0, iy1, rows):
+                windows.setdefault(len(poly), []).append(
+                    (np.asarray(poly, dtype=float), jy, min(iy1, jy + rows), ix0, ix1))
     from .kernels import KERNELS
 
     if KERNELS is not None and windows:  # the same numbers, compiled (hastar_cli/_kernels.c)

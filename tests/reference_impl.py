@@ -59,3 +59,14 @@ def reference_free_prefix(inflated, resolution, all_points, shape, pose):
     idx = np.where(off, 0, iy * nx + ix)
     hit = (flat[idx] | off).reshape(shape).any(axis=2)
     return np.where(hit.any(axis=1), hit.argmax(axis=1), shape[1])
+
+
+def backend_params():
+    """pytest params for the two implementations: numpy, and the compiled kernels when built."""
+    import pytest
+
+    from hastar_cli.kernels import KERNELS
+
+    return [pytest.param(None, id="numpy"),
+            pytest.param(KERNELS, id="compiled",
+                         marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built"))]

@@ -9,11 +9,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given, settings, strategies as st
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 from hastar_cli.occupancy import GridSpec, build_occupancy
 
-from reference_impl import reference_clearance
+from reference_impl import backend_params, reference_clearance
+
+
+@pytest.fixture(params=backend_params(), autouse=True)
+def backend(request, monkeypatch):
+    """Every test here runs against both implementations (numpy, compiled)."""
+    import hastar_cli.kernels
+
+    monkeypatch.setattr(hastar_cli.kernels, "KERNELS", request.param)
+    return request.param
 
 
 def _rect(cx, cy, ln, wd, hd):
@@ -44,7 +54,7 @@ def assert_same_map(grid, polys, radius):
     assert np.array_equal(occ.inflated, inflated)
 
 
-@settings(max_examples=60)
+@settings(max_examples=60, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(grids, st.lists(st.one_of(rects, stars), min_size=0, max_size=6), st.floats(0.0, 1.5))
 def test_map_matches_reference(grid, polys, radius):
     assert_same_map(grid, polys, radius)
@@ -62,3 +72,11 @@ def test_map_with_zero_length_edge_matches_reference():
     # build_occupancy accepts raw arrays; a repeated vertex is a zero-length edge (0/0 in the projection).
     poly = np.array([[1.0, 1.0], [3.0, 1.0], [3.0, 1.0], [3.0, 2.5], [1.0, 2.5]])
     assert_same_map(GridSpec(5.0, 4.0, 0.1), [poly, poly + 0.3], 0.4)
+
+
+def test_map_large_window_is_split_and_still_matches(monkeypatch):
+    import hastar_cli.occupancy as occupancy
+
+    monkeypatch.setattr(occupancy, "_MAX_WINDOW", 500)  # force many row blocks per polygon
+    polys = [_rect(5.0, 4.0, 7.0, 5.0, 0.3), _star(8.0, 6.0, 0.5, 2.5, 5, 0.2)]
+    assert_same_map(GridSpec(12.0, 9.0, 0.05), polys, 0.8)

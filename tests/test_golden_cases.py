@@ -7,6 +7,7 @@ import json
 import pytest
 
 from golden_cases import GOLDEN, cases, run_case
+from reference_impl import backend_params
 
 EXPECTED = json.loads(GOLDEN.read_text())
 CASES = cases()
@@ -16,6 +17,10 @@ def test_case_list_matches_golden_file():
     assert sorted(CASES) == sorted(EXPECTED)
 
 
+@pytest.mark.parametrize("backend", backend_params())
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_case_unchanged(name):
+def test_case_unchanged(name, backend, monkeypatch):
+    import hastar_cli.kernels
+
+    monkeypatch.setattr(hastar_cli.kernels, "KERNELS", backend)
     assert run_case(CASES[name]) == EXPECTED[name]

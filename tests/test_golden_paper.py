@@ -20,6 +20,8 @@ from hastar_cli.loader import load_scenario
 from hastar_cli.planner import build_world, plan
 from hastar_cli.results import plan_files
 
+from reference_impl import backend_params
+
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = Path(__file__).resolve().parent / "golden"
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
@@ -30,9 +32,22 @@ def golden() -> dict:
     return json.loads((GOLDEN / "paper_counts.json").read_text())
 
 
+@pytest.fixture(scope="module", params=backend_params())
+def backend(request):
+    return request.param
+
+
 @pytest.fixture(scope="module")
-def result():
-    return plan(load_scenario(PAPER))
+def result(backend):
+    """The paper plan with the numpy code and (when built) with the compiled kernels."""
+    import hastar_cli.kernels
+
+    saved = hastar_cli.kernels.KERNELS
+    hastar_cli.kernels.KERNELS = backend
+    try:
+        return plan(load_scenario(PAPER))
+    finally:
+        hastar_cli.kernels.KERNELS = saved
 
 
 def test_path_and_steering_bytes_unchanged(result):
@@ -60,7 +75,10 @@ def test_search_tree_unchanged(result, golden):
     assert h.hexdigest() == golden["branches_sha256"]
 
 
-def test_binary_maps_unchanged(golden):
+def test_binary_maps_unchanged(golden, backend, monkeypatch):
+    import hastar_cli.kernels
+
+    monkeypatch.setattr(hastar_cli.kernels, "KERNELS", backend)
     occ = build_world(load_scenario(PAPER)).occupancy
     assert list(occ.inflated.shape) == golden["grid_shape"]
     assert int(occ.inflated.sum()) == golden["inflated_cells"]

@@ -23,12 +23,10 @@ from hastar_cli.search_fast import _wrap, search_fast
 
 from hastar_cli.kernels import KERNELS
 
-from reference_impl import reference_free_prefix
+from reference_impl import backend_params, reference_free_prefix
 
 #: The checker's two implementations: numpy, and the compiled kernel when it is built (pip install).
-BACKENDS = [pytest.param(None, id="numpy"),
-            pytest.param(KERNELS, id="compiled",
-                         marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built"))]
+BACKENDS = backend_params()
 
 VEH = Vehicle(2.896, 4.878, 1.935, 0.991, 0.75)
 
