@@ -27,6 +27,9 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=True,
     pretty_exceptions_enable=False,
+    # Plain (click) help: formatting it with rich imports rich's markdown/console stack, which alone costs more
+    # than the 0.3 s budget for `hastar --help` leaves (README "Performance").
+    rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
 
