@@ -18,7 +18,10 @@ plus expansions, expansions per second of search time and the path length.
 ``--cli`` adds the wall time (interpreter start included) of
 ``hastar --help`` and ``hastar plan --no-render SCENARIO --out <tmp>`` run as
 subprocesses (``python -m hastar_cli.cli``), median of ``--cli-runs`` runs.
-``-n 0`` skips the in-process part.
+``-n 0`` skips the in-process part.  The header line says whether the
+compiled kernels are in use (``HASTAR_PURE_NUMPY=1`` measures the numpy code)
+and whether Python may cache bytecode (``PYTHONDONTWRITEBYTECODE`` makes every
+CLI start recompile hastar's modules).
 
 No timing is asserted anywhere; this is a measuring tool, not a test.
 """
@@ -103,7 +106,11 @@ def _child_cpu() -> float:
 
 
 def _wall(cmd: list[str], runs: int) -> dict:
-    """Wall and CPU (user + sys) seconds of ``cmd``; CPU time is less disturbed by a busy machine."""
+    """Wall and CPU (user + sys) seconds of ``cmd``; CPU time is less disturbed by a busy machine.
+
+    One untimed run first, so that Python's bytecode cache is warm where it may be written.
+    """
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     times, cpus = [], []
     code = None
     for _ in range(runs):
@@ -115,6 +122,19 @@ def _wall(cmd: list[str], runs: int) -> dict:
         code = proc.returncode
     return {"command": " ".join(cmd), "runs": runs, "exit_code": code, "median_s": statistics.median(times),
             "min_s": min(times), "max_s": max(times), "cpu_median_s": statistics.median(cpus)}
+
+
+def environment() -> dict:
+    """What the numbers depend on: Python, cores, load, the compiled kernels, bytecode caching."""
+    from .kernels import KERNELS
+
+    return {
+        "python": sys.version.split()[0],
+        "cpus": os.cpu_count(),
+        "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
+        "compiled_kernels": KERNELS is not None,
+        "bytecode_cache": not os.environ.get("PYTHONDONTWRITEBYTECODE"),
+    }
 
 
 def bench_cli(scenario: Path, runs: int) -> list[dict]:
@@ -131,8 +151,14 @@ def _fmt(st: dict) -> str:
     return f"{st['median']:7.1f} ({st['min']:.1f}-{st['max']:.1f})"
 
 
-def format_table(rows: list[dict], cli: list[dict] | None) -> str:
+def format_table(rows: list[dict], cli: list[dict] | None, env: dict | None = None) -> str:
     lines = []
+    if env:
+        lines.append(
+            f"python {env['python']}, {env['cpus']} cpus, load {env['load_average_1min']:.2f}, "
+            f"compiled kernels {'on' if env['compiled_kernels'] else 'off (numpy)'}, "
+            f"bytecode cache {'on' if env['bytecode_cache'] else 'off (PYTHONDONTWRITEBYTECODE)'}"
+        )
     if rows:
         head = (
             f"{'scenario':<28} {'status':<10} {'map ms':>20} {'grid ms':>8} {'search ms':>20} {'total ms':>20} "
@@ -179,11 +205,11 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("no scenario files given and none found under scenarios/")
     rows = [bench_scenario(p, args.runs, args.warmup) for p in paths] if args.runs else []
     cli = bench_cli(paths[0], args.cli_runs) if args.cli else None
+    env = environment()
     if args.json:
-        print(json.dumps({"python": sys.version.split()[0], "cpus": os.cpu_count(), "scenarios": rows,
-                          "cli": cli}, indent=2))
+        print(json.dumps({**env, "scenarios": rows, "cli": cli}, indent=2))
     else:
-        print(format_table(rows, cli))
+        print(format_table(rows, cli, env))
     return 0 if all(r["status"] != "invalid" for r in rows) else 2
 
 

@@ -23,6 +23,7 @@ def test_bench_json_once_on_paper(capsys):
         assert 0 < st["min"] <= st["median"] <= st["max"]
     assert row["total_ms"]["median"] >= row["search_ms"]["median"]
     assert out["cli"] is None
+    assert isinstance(out["compiled_kernels"], bool) and out["cpus"] >= 1
 
 
 def test_bench_table_and_invalid_scenario(tmp_path, capsys):
