@@ -358,6 +358,127 @@ static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
+/*
+ * CenterlineKernel(field, nx, ny, lx, ly, P, K, C, inv_res, step_sample): the same two calls with the tables
+ * bound once (their buffers are held until the object goes away), taking only (x0, y0, psi, c, s) -- the
+ * search calls this once per expansion, where argument parsing would otherwise be a fair share of the cost.
+ */
+typedef struct {
+    PyObject_HEAD
+    Py_buffer bufs[3];
+    int held;
+    hits_args a;
+    Py_ssize_t *first;
+} KernelObject;
+
+static void Kernel_dealloc(KernelObject *self) {
+    if (self->held)
+        for (int i = 2; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+    PyMem_Free(self->first);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Kernel_init(KernelObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *o_field, *o_lx, *o_ly;
+    hits_args *a = &self->a;
+    if (self->held) {
+        PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is already initialised");
+        return -1;
+    }
+    if (!PyArg_ParseTuple(args, "OnnOOnnndd", &o_field, &a->nx, &a->ny, &o_lx, &o_ly, &a->P, &a->K, &a->C, &a->inv,
+                          &a->sc))
+        return -1;
+    if (!(a->sc > 0.0) || a->C <= 0 || a->K <= 0 || a->P < 0 || a->nx <= 0 || a->ny <= 0) {
+        PyErr_SetString(PyExc_ValueError, "CenterlineKernel: bad sizes or step");
+        return -1;
+    }
+    if (get_buffer(o_field, &self->bufs[0], 1, a->nx * a->ny, 0, "field") < 0) return -1;
+    if (get_buffer(o_lx, &self->bufs[1], 8, a->P * a->K * a->C, 0, "lx") < 0) {
+        PyBuffer_Release(&self->bufs[0]);
+        return -1;
+    }
+    if (get_buffer(o_ly, &self->bufs[2], 8, a->P * a->K * a->C, 0, "ly") < 0) {
+        PyBuffer_Release(&self->bufs[1]);
+        PyBuffer_Release(&self->bufs[0]);
+        return -1;
+    }
+    self->first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a->P > 0 ? a->P : 1));
+    if (self->first == NULL) {
+        for (int i = 2; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+        PyErr_NoMemory();
+        return -1;
+    }
+    a->f = (const uint8_t *)self->bufs[0].buf;
+    a->lx = (const double *)self->bufs[1].buf;
+    a->ly = (const double *)self->bufs[2].buf;
+    self->held = 1;
+    return 0;
+}
+
+/* (x0, y0, psi, c, s) -> run the core on self->first; -1 on a bad call */
+static int Kernel_run(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!self->held) {
+        PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is not initialised");
+        return -1;
+    }
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "expected (x0, y0, psi, c, s)");
+        return -1;
+    }
+    hits_args a = self->a;
+    a.x0 = PyFloat_AsDouble(args[0]);
+    a.y0 = PyFloat_AsDouble(args[1]);
+    a.c = PyFloat_AsDouble(args[3]);
+    a.s = PyFloat_AsDouble(args[4]);
+    if (PyErr_Occurred()) return -1;
+    return first_hits_core(&a, self->first);
+}
+
+static PyObject *Kernel_free_primitives(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (Kernel_run(self, args, nargs) < 0) return NULL;
+    PyObject *out = PyList_New(0);
+    for (Py_ssize_t p = 0; out != NULL && p < self->a.P; p++) {
+        if (self->first[p] == self->a.K) {
+            PyObject *v = PyLong_FromSsize_t(p);
+            if (v == NULL || PyList_Append(out, v) < 0) {
+                Py_XDECREF(v);
+                Py_CLEAR(out);
+                break;
+            }
+            Py_DECREF(v);
+        }
+    }
+    return out;
+}
+
+static PyObject *Kernel_first_hits(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (Kernel_run(self, args, nargs) < 0) return NULL;
+    PyObject *out = PyTuple_New(self->a.P);
+    for (Py_ssize_t p = 0; out != NULL && p < self->a.P; p++)
+        PyTuple_SET_ITEM(out, p, PyLong_FromSsize_t(self->first[p]));
+    return out;
+}
+
+static PyMethodDef Kernel_methods[] = {
+    {"free_primitives", (PyCFunction)(void (*)(void))Kernel_free_primitives, METH_FASTCALL,
+     "free_primitives(x0, y0, psi, c, s) -> list of the primitives whose whole branch is free"},
+    {"first_hits", (PyCFunction)(void (*)(void))Kernel_first_hits, METH_FASTCALL,
+     "first_hits(x0, y0, psi, c, s) -> tuple: first colliding checked pose per primitive (K when none)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject KernelType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "hastar_cli._kernels.CenterlineKernel",
+    .tp_basicsize = sizeof(KernelObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "The centerline check with its tables bound (see first_hits).",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Kernel_init,
+    .tp_dealloc = (destructor)Kernel_dealloc,
+    .tp_methods = Kernel_methods,
+};
+
 static PyMethodDef methods[] = {
     {"chebyshev_field", chebyshev_field, METH_VARARGS, "Capped chessboard distance to the nearest occupied cell."},
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
@@ -368,4 +489,15 @@ static PyMethodDef methods[] = {
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_kernels", "hastar compiled kernels", -1, methods};
 
-PyMODINIT_FUNC PyInit__kernels(void) { return PyModule_Create(&module); }
+PyMODINIT_FUNC PyInit__kernels(void) {
+    if (PyType_Ready(&KernelType) < 0) return NULL;
+    PyObject *m = PyModule_Create(&module);
+    if (m == NULL) return NULL;
+    Py_INCREF(&KernelType);
+    if (PyModule_AddObject(m, "CenterlineKernel", (PyObject *)&KernelType) < 0) {
+        Py_DECREF(&KernelType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

@@ -11,7 +11,6 @@ transform of that table and one lookup in the inflated grid.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -229,9 +228,9 @@ class CenterlineChecker(DenseCenterlineChecker):
             pts = prims.all_points.reshape(P, K, C, 2)
             along = float(np.hypot(*np.moveaxis(np.diff(pts, axis=2), -1, 0)).max()) if C > 1 else 0.0
             self._step_sample = max(along, 1e-9) * inv * (1 + 1e-9) + 1e-12
-            static = (self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample)
-            self._first_hits = functools.partial(self._c.first_hits, *static)  # (x0, y0, psi, c, s) -> tuple
-            self.free_list = functools.partial(self._c.free_primitives, *static)  # same signature as free_list
+            kernel = self._c.CenterlineKernel(self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample)
+            self._first_hits = kernel.first_hits  # (x0, y0, psi, c, s) -> tuple
+            self.free_list = kernel.free_primitives  # same signature and answer as the free_list method
             return
         # numpy: groups of kb poses x cb points; a short last block repeats a sample of its own (harmless).
         pts = prims.all_points.reshape(P, K, C, 2)
