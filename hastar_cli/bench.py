@@ -54,6 +54,7 @@ def _stats(values_s: list[float]) -> dict:
     return {"median": statistics.median(ms), "min": min(ms), "max": max(ms)}
 
 
+
 def bench_scenario(path: Path, runs: int, warmup: int = 1) -> dict:
     """Plan ``path`` ``warmup + runs`` times; timings (ms) of the last ``runs``."""
     from .errors import HastarError
@@ -78,7 +79,7 @@ def bench_scenario(path: Path, runs: int, warmup: int = 1) -> dict:
         if i < warmup:
             continue
         maps.append(world.build_time_s)
-        grids.append(world.occupancy_time_s)
+        grids.append(getattr(world, "occupancy_time_s", float("nan")))  # (absent before the speed work)
         searches.append(result.search_time_s)
         totals.append(world.build_time_s + result.search_time_s)
         plans.append(t_plan)
@@ -126,8 +127,10 @@ def _wall(cmd: list[str], runs: int) -> dict:
 
 def environment() -> dict:
     """What the numbers depend on: Python, cores, load, the compiled kernels, bytecode caching."""
-    from .kernels import KERNELS
-
+    try:
+        from .kernels import KERNELS
+    except ImportError:  # (the package before the speed work)
+        KERNELS = None
     return {
         "python": sys.version.split()[0],
         "cpus": os.cpu_count(),
