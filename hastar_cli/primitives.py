@@ -177,11 +177,12 @@ class CenterlineChecker(DenseCenterlineChecker):
     bulk is cheaper than looking each one up.  Two implementations:
 
     * Compiled (``hastar_cli._kernels``, when built): per primitive, pose by
-      pose, samples are looked up in a padded table holding, for every free
-      cell, its Chebyshev distance to the nearest occupied one; from a sample
-      at distance d every sample (of this and the following poses) provably
-      within d - 1 cells is skipped (proof in hastar_cli/_kernels.c), and a
-      primitive stops at its first colliding pose.
+      pose, samples are looked up in a table holding, for every free cell, its
+      Chebyshev distance to the nearest occupied one (or to the grid's edge);
+      from a sample at distance d the following samples of its pose that lie
+      provably within d - 1 cells are skipped (proof in hastar_cli/_kernels.c),
+      and a primitive stops at its first colliding pose.  ``kernels=None``
+      forces the numpy code.
     * numpy: the samples of each primitive are cut into groups of
       ``group_poses`` consecutive checked poses x ``group_points`` consecutive
       centerline points, each covered by a disc (vehicle frame) of centre a and
