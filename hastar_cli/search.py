@@ -14,6 +14,11 @@ the ``parent`` links; cost ``cost``; terminal node states ``pose``; expanded
 branch trajectory ``branch``; the overall trajectory and input history are
 recovered by following ``parent`` (:meth:`SearchTree.path_nodes`).
 
+This is the readable definition; :func:`hastar_cli.planner.plan` runs
+:func:`hastar_cli.search_fast.search_fast`, the same loop with the
+per-expansion overhead taken out, which ``tests/test_search_fast.py`` holds to
+identical outcomes (tree, counts, path) on random lots.
+
 Revisits (as Hybrid A* does): the (x, y, psi) space is cut into cells of
 ``xy_cell`` x ``xy_cell`` x ``heading_cell``; a branch whose end falls in a cell
 already reached at a cost <= its own is pruned, and a queued node whose cell
