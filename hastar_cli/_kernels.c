@@ -118,8 +118,11 @@ typedef struct {
 /* The loop described above; writes the first colliding pose of every primitive into first[P].
  * Each lookup's result decides the next sample, so one walk is a chain of dependent latencies; up to LANES
  * primitives are walked side by side (independent chains the CPU overlaps), each pose after pose, stopping
- * at its first colliding pose exactly as a walk on its own would. */
-static int first_hits_core(const hits_args *a, Py_ssize_t *first) {
+ * at its first colliding pose exactly as a walk on its own would.
+ * any_order: only "is the whole branch free" is wanted (first[p] == K exactly when it is; otherwise first[p]
+ * is some colliding pose, not necessarily the first).  The last pose is then checked first: a branch that
+ * collides anywhere usually collides there, which ends its walk early. */
+static int first_hits_core(const hits_args *a, Py_ssize_t *first, int any_order) {
     const Py_ssize_t K = a->K, C = a->C, nx = a->nx;
     const double dnx = (double)a->nx, dny = (double)a->ny, inv = a->inv;
     const double x0 = a->x0, y0 = a->y0, c = a->c, s = a->s, inv_sc = 1.0 / a->sc;
@@ -135,9 +138,9 @@ static int first_hits_core(const hits_args *a, Py_ssize_t *first) {
         Py_ssize_t q[LANES], end[LANES], k[LANES];
         int active = nl;
         for (int l = 0; l < nl; l++) {
-            k[l] = 0;
-            q[l] = (p0 + l) * K * C; /* flat index of the lane's next sample */
-            end[l] = q[l] + C;       /* one past the last sample of its current pose */
+            k[l] = 0; /* poses done; the pose being walked is pose_at(k) */
+            q[l] = ((p0 + l) * K + (any_order ? K - 1 : 0)) * C; /* flat index of the lane's next sample */
+            end[l] = q[l] + C;                                  /* one past the last sample of its pose */
         }
         while (active > 0) {
             for (int l = 0; l < nl; l++) {
@@ -151,7 +154,7 @@ static int first_hits_core(const hits_args *a, Py_ssize_t *first) {
                 int d = 0;
                 if (fx >= 0.0 && fx < dnx && fy >= 0.0 && fy < dny) d = f[(Py_ssize_t)fy * nx + (Py_ssize_t)fx];
                 if (d == 0) {
-                    first[p0 + l] = k[l];
+                    first[p0 + l] = any_order ? (k[l] == 0 ? K - 1 : k[l] - 1) : k[l];
                     k[l] = -1;
                     active--;
                     continue;
@@ -165,8 +168,10 @@ static int first_hits_core(const hits_args *a, Py_ssize_t *first) {
                         active--;
                         continue;
                     }
-                    q[l] = end[l];
-                    end[l] += C;
+                    /* natural order: pose k; any_order: K-1, then 0, 1, ..., K-2 */
+                    const Py_ssize_t pose = any_order ? k[l] - 1 : k[l];
+                    q[l] = ((p0 + l) * K + pose) * C;
+                    end[l] = q[l] + C;
                 }
             }
         }
@@ -208,7 +213,7 @@ static PyObject *first_hits(PyObject *self, PyObject *args) {
     Py_buffer bufs[3];
     if (parse_hits(args, &a, bufs) < 0) return NULL;
     Py_ssize_t *first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a.P > 0 ? a.P : 1));
-    int rc = first == NULL ? -1 : first_hits_core(&a, first);
+    int rc = first == NULL ? -1 : first_hits_core(&a, first, 0);
     for (int i = 2; i >= 0; i--) PyBuffer_Release(&bufs[i]);
     if (rc < 0) {
         PyMem_Free(first);
@@ -226,7 +231,7 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
     Py_buffer bufs[3];
     if (parse_hits(args, &a, bufs) < 0) return NULL;
     Py_ssize_t *first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a.P > 0 ? a.P : 1));
-    int rc = first == NULL ? -1 : first_hits_core(&a, first);
+    int rc = first == NULL ? -1 : first_hits_core(&a, first, 1);
     for (int i = 2; i >= 0; i--) PyBuffer_Release(&bufs[i]);
     if (rc < 0) {
         PyMem_Free(first);
@@ -416,7 +421,7 @@ static int Kernel_init(KernelObject *self, PyObject *args, PyObject *kwds) {
 }
 
 /* (x0, y0, psi, c, s) -> run the core on self->first; -1 on a bad call */
-static int Kernel_run(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
+static int Kernel_run(KernelObject *self, PyObject *const *args, Py_ssize_t nargs, int any_order) {
     if (!self->held) {
         PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is not initialised");
         return -1;
@@ -431,11 +436,11 @@ static int Kernel_run(KernelObject *self, PyObject *const *args, Py_ssize_t narg
     a.c = PyFloat_AsDouble(args[3]);
     a.s = PyFloat_AsDouble(args[4]);
     if (PyErr_Occurred()) return -1;
-    return first_hits_core(&a, self->first);
+    return first_hits_core(&a, self->first, any_order);
 }
 
 static PyObject *Kernel_free_primitives(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (Kernel_run(self, args, nargs) < 0) return NULL;
+    if (Kernel_run(self, args, nargs, 1) < 0) return NULL;
     PyObject *out = PyList_New(0);
     for (Py_ssize_t p = 0; out != NULL && p < self->a.P; p++) {
         if (self->first[p] == self->a.K) {
@@ -452,7 +457,7 @@ static PyObject *Kernel_free_primitives(KernelObject *self, PyObject *const *arg
 }
 
 static PyObject *Kernel_first_hits(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (Kernel_run(self, args, nargs) < 0) return NULL;
+    if (Kernel_run(self, args, nargs, 0) < 0) return NULL;
     PyObject *out = PyTuple_New(self->a.P);
     for (Py_ssize_t p = 0; out != NULL && p < self->a.P; p++)
         PyTuple_SET_ITEM(out, p, PyLong_FromSsize_t(self->first[p]));
