@@ -73,29 +73,31 @@ def _render_after_plan(target: Path, quiet: bool) -> None:
     return None
 
 
+#: Largest path CSV ``hastar verify`` reads (a 10 km path at 0.1 s rows is about 10 MB).
+MAX_CSV_BYTES = 64 * 1024 * 1024
+
+
 @app.command()
 def verify(
     scenario: Path = typer.Argument(..., help="Scenario YAML file the path is meant for."),
     path_csv: Path = typer.Argument(..., help="CSV with columns t,x,y,psi,v,delta (any planner's)."),
 ) -> None:
-    """Check a path exactly against the scenario's polygons: collision, kinematics, start, goal."""
-    from .loader import load_scenario
+    """Check a path exactly against the scenario's polygons: collision, bounds, kinematics, start, goal.
+
+    Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid.
+    """
+    from .errors import ScenarioError
+    from .loader import load_scenario, read_text
     from .model import Vehicle
-    from .output import PATH_HEADER, read_csv_table
+    from .output import PATH_HEADER, parse_csv_table
     from .planner import directions_of
     from .verify import verify_path
-    from .errors import ScenarioError
 
     try:
         sc = load_scenario(scenario)
+        text = read_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
         try:
-            path = read_csv_table(path_csv, PATH_HEADER)
-        except FileNotFoundError:
-            raise ScenarioError(str(path_csv), "", "no such file") from None
-        except IsADirectoryError:
-            raise ScenarioError(str(path_csv), "", "is a directory, not a CSV file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ScenarioError(str(path_csv), "", f"cannot read: {exc}") from None
+            path = parse_csv_table(text, PATH_HEADER)
         except ValueError as exc:
             raise ScenarioError(str(path_csv), "", str(exc)) from None
     except HastarError as exc:
@@ -110,10 +112,10 @@ def verify(
         typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<12} {c.detail}")
     if rep.min_clearance != float("inf"):
         typer.echo(
-            f"min clearance {rep.min_clearance:.4f} m at t = {rep.min_clearance_t:.2f} s "
+            f"min clearance {rep.min_clearance:.4f} m to the {rep.min_clearance_to} at t = {rep.min_clearance_t:.2f} s "
             f"(rear axle at {rep.min_clearance_xy[0]:.3f}, {rep.min_clearance_xy[1]:.3f})"
         )
-    typer.echo("verified" if rep.passed else "NOT verified")
+    typer.echo("verified" if rep.passed else "NOT verified: " + ", ".join(c.name for c in rep.failures()))
     raise typer.Exit(0 if rep.passed else 1)
 
 

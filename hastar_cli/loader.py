@@ -1,8 +1,20 @@
 """Reading scenario files: bytes -> YAML -> :class:`Scenario`, every failure a one-line ScenarioError.
 
-Defences against hostile files: a size cap before parsing, strict UTF-8, the
-YAML safe loader (no ``!!python/...`` tags), a cap on aliases (so an anchor
-"bomb" cannot expand into a huge document), and a cap on nesting depth.
+Defences against hostile files, in the order they run:
+
+1. a size cap before reading further (:data:`MAX_FILE_BYTES`) and strict UTF-8;
+2. one streaming pass over the YAML *events* (no objects built yet) that
+   refuses nesting deeper than :data:`MAX_DEPTH` (libyaml's composer recurses
+   in C and would crash the process on a document 100 000 brackets deep) and
+   documents whose aliases would expand to more than :data:`MAX_NODES` nodes
+   (the "billion laughs" anchor bomb: aliases share one object, but every
+   consumer that walks the data pays for the expansion);
+3. the YAML *safe* loader (no ``!!python/...`` tags), libyaml's fast C parser
+   when available, refusing duplicate keys (YAML forbids them; PyYAML would
+   silently keep the last one);
+4. keys must be strings; then the pydantic schema.
+
+Worst case with libyaml: a 1 MB file of numbers takes about 3 s and 150 MB.
 """
 
 from __future__ import annotations
@@ -15,33 +27,107 @@ import yaml
 from pydantic import ValidationError
 
 from .errors import ScenarioError
-from .scenario import Scenario
+from .scenario import FieldError, Scenario
 
-MAX_FILE_BYTES = 20 * 1024 * 1024
-MAX_ALIASES = 1000
+#: Scenario files are a few kilobytes; the paper's lot is 2 kB.  A 1 MB cap
+#: keeps the (pure-Python) YAML construction to a few seconds.
+MAX_FILE_BYTES = 1024 * 1024
+#: Deepest nesting of sequences/mappings accepted (a scenario needs 5).
 MAX_DEPTH = 64
+#: Most YAML nodes the document may hold once aliases are expanded.
+MAX_NODES = 2_000_000
+
+_Base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_MERGE_TAG = "tag:yaml.org,2002:merge"
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that refuses documents with too many aliases or too deep nesting."""
+class _Loader(_Base):  # type: ignore[misc, valid-type]
+    """The safe loader, refusing duplicate mapping keys."""
 
-    def __init__(self, stream):
-        super().__init__(stream)
-        self._aliases = 0
-        self._depth = 0
+    def construct_mapping(self, node, deep=False):  # type: ignore[override]
+        if isinstance(node, yaml.MappingNode):
+            seen: set = set()
+            for key_node, _ in node.value:
+                if key_node.tag == _MERGE_TAG:
+                    continue
+                key = self.construct_object(key_node, deep=False)
+                try:
+                    dup = key in seen
+                    seen.add(key)
+                except TypeError:  # unhashable: the base class reports it
+                    continue
+                if dup:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"duplicate key {key!r} (YAML keys must be unique)", key_node.start_mark
+                    )
+        return super().construct_mapping(node, deep=deep)
 
-    def compose_node(self, parent, index):  # type: ignore[override]
-        if self.check_event(yaml.AliasEvent):
-            self._aliases += 1
-            if self._aliases > MAX_ALIASES:
-                raise yaml.YAMLError(f"more than {MAX_ALIASES} YAML aliases: refusing a document that may expand hugely")
-        self._depth += 1
-        if self._depth > MAX_DEPTH:
-            raise yaml.YAMLError(f"nesting deeper than {MAX_DEPTH} levels")
-        try:
-            return super().compose_node(parent, index)
-        finally:
-            self._depth -= 1
+
+def _prescan(text: str) -> None:
+    """Refuse too-deep nesting and alias bombs from the event stream (raises yaml.YAMLError)."""
+    depth = 0
+    total = 0
+    sizes: dict[str, int] = {}  # anchor -> expanded node count
+    stack: list[tuple[str | None, int]] = []
+    for ev in yaml.parse(text, Loader=_Base):
+        if isinstance(ev, yaml.AliasEvent):
+            total += sizes.get(ev.anchor, 1)
+        elif isinstance(ev, yaml.ScalarEvent):
+            total += 1
+            if ev.anchor:
+                sizes[ev.anchor] = 1
+        elif isinstance(ev, yaml.CollectionStartEvent):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise _Refused(f"nesting deeper than {MAX_DEPTH} levels", ev.start_mark)
+            total += 1
+            stack.append((ev.anchor, total))
+        elif isinstance(ev, yaml.CollectionEndEvent):
+            depth -= 1
+            anchor, start = stack.pop()
+            if anchor:
+                sizes[anchor] = total - start + 1
+        else:
+            continue
+        if total > MAX_NODES:
+            raise _Refused(
+                f"the document expands to more than {MAX_NODES:,} nodes "
+                "(YAML aliases repeating an anchor?); refusing to load it",
+                ev.start_mark,
+            )
+
+
+class _Refused(yaml.YAMLError):
+    def __init__(self, message: str, mark):
+        super().__init__(message)
+        self.message = message
+        self.mark = mark
+
+
+def _check_keys(data: Any, source: str, path: str = "", depth: int = 0) -> None:
+    """Every mapping key must be a string (YAML allows 1.5:, ~: or dates as keys)."""
+    if depth > MAX_DEPTH:
+        raise ScenarioError(source, path or "(top level)", f"nested deeper than {MAX_DEPTH} levels")
+    if isinstance(data, dict):
+        for k, v in data.items():
+            if not isinstance(k, str):
+                raise ScenarioError(source, path or "(top level)", f"key {_show(k)} is not a name (keys must be text)")
+            _check_keys(v, source, f"{path}.{k}" if path else k, depth + 1)
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            _check_keys(v, source, f"{path}[{i}]", depth + 1)
+
+
+def _show(key: Any) -> str:
+    """A key as YAML would spell it (``1.5``, ``null``, ``true``, ``2020-01-01``)."""
+    try:
+        text = yaml.safe_dump(key, default_flow_style=True)
+    except yaml.YAMLError:
+        return repr(key)[:60]
+    text = text.strip()
+    if text.endswith("..."):
+        text = text[:-3].strip()
+    return text[:60]
 
 
 def _fmt_loc(loc: tuple) -> str:
@@ -50,11 +136,16 @@ def _fmt_loc(loc: tuple) -> str:
         if isinstance(item, int):
             parts.append(f"[{item}]")
         else:
+            item = str(item)
             # pydantic names union branches by type; they only add noise.
             if item in ("list[list[float]]", "Rectangle") or item.startswith(("list[", "function-")):
                 continue
-            parts.append(("." if parts else "") + str(item))
+            parts.append(("." if parts else "") + item)
     return "".join(parts) or "(top level)"
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
 
 
 def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
@@ -67,29 +158,41 @@ def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
         msg = msg[len("Value error, "):]
     if first["type"] == "extra_forbidden":
         msg = "unknown key (check the spelling; see the README for the fields)"
+    elif first["type"] == "float_type" and isinstance(first.get("input"), int):
+        msg = "number too large"
+    loc = tuple(first["loc"])
+    cause = (first.get("ctx") or {}).get("error")
+    if isinstance(cause, FieldError):
+        loc = loc + tuple(cause.field.split("."))
     extra = f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
-    return ScenarioError(source, _fmt_loc(tuple(first["loc"])), msg + extra)
+    return ScenarioError(source, _fmt_loc(loc), _one_line(msg + extra))
 
 
 def parse_scenario(text: str, source: str = "scenario", default_name: str | None = None) -> Scenario:
     """Parse YAML text into a validated Scenario (raises ScenarioError)."""
     try:
+        _prescan(text)
         data = yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+    except _Refused as exc:
+        where = f"line {exc.mark.line + 1}" if exc.mark is not None else "YAML"
+        raise ScenarioError(source, where, exc.message) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         where = f"line {mark.line + 1}" if mark is not None else "YAML"
-        raise ScenarioError(source, where, f"YAML syntax error: {exc.problem or exc}") from None
-    except (yaml.YAMLError, RecursionError) as exc:
-        raise ScenarioError(source, "YAML", str(exc).splitlines()[0] if str(exc) else "unreadable YAML") from None
+        raise ScenarioError(source, where, _one_line(f"YAML syntax error: {exc.problem or exc}")) from None
+    except (yaml.YAMLError, RecursionError, ValueError, TypeError, OverflowError) as exc:
+        # ValueError & co.: a well-formed scalar the safe constructor cannot build (e.g. a bad !!timestamp).
+        raise ScenarioError(source, "YAML", _one_line(f"unreadable YAML: {exc}" if str(exc) else "unreadable YAML")) from None
     return scenario_from_data(data, source, default_name)
 
 
 def scenario_from_data(data: Any, source: str = "scenario", default_name: str | None = None) -> Scenario:
-    """Validate an already-parsed document."""
+    """Validate an already-parsed document (mappings with text keys, lists, numbers, strings)."""
     if data is None:
         raise ScenarioError(source, "", "the file is empty")
     if not isinstance(data, dict):
-        raise ScenarioError(source, "(top level)", f"expected a mapping of sections, got {type(data).__name__}")
+        raise ScenarioError(source, "(top level)", f"expected a mapping of sections, got {_kind(data)}")
+    _check_keys(data, source)
     if "name" not in data and default_name is not None:
         data = {"name": default_name, **data}
     try:
@@ -100,7 +203,13 @@ def scenario_from_data(data: Any, source: str = "scenario", default_name: str | 
         raise ScenarioError(source, "(top level)", "document nested too deeply") from None
 
 
-def read_text(path: str | os.PathLike, what: str = "file") -> str:
+def _kind(data: Any) -> str:
+    return {list: "a list", str: "text", int: "a number", float: "a number", bool: "a boolean"}.get(
+        type(data), type(data).__name__
+    )
+
+
+def read_text(path: str | os.PathLike, what: str = "file", max_bytes: int = MAX_FILE_BYTES) -> str:
     """Read a small UTF-8 text file; every failure becomes a ScenarioError naming the file."""
     p = Path(path)
     src = str(path)
@@ -108,7 +217,7 @@ def read_text(path: str | os.PathLike, what: str = "file") -> str:
         if p.is_dir():
             raise ScenarioError(src, "", f"is a directory, not a {what}")
         with open(p, "rb") as fh:
-            raw = fh.read(MAX_FILE_BYTES + 1)
+            raw = fh.read(max_bytes + 1)
     except ScenarioError:
         raise
     except FileNotFoundError:
@@ -117,12 +226,16 @@ def read_text(path: str | os.PathLike, what: str = "file") -> str:
         raise ScenarioError(src, "", "permission denied") from None
     except OSError as exc:
         raise ScenarioError(src, "", f"cannot read: {exc.strerror or exc}") from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise ScenarioError(src, "", f"larger than {MAX_FILE_BYTES // (1024 * 1024)} MB; refusing to parse")
+    if len(raw) > max_bytes:
+        raise ScenarioError(src, "", f"larger than {_size(max_bytes)}; refusing to parse")
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ScenarioError(src, "", f"not valid UTF-8 (byte {exc.start})") from None
+
+
+def _size(n: int) -> str:
+    return f"{n / (1024 * 1024):g} MB" if n >= 1024 * 1024 else f"{n // 1024} kB"
 
 
 def load_scenario(path: str | os.PathLike) -> Scenario:

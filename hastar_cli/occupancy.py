@@ -31,6 +31,9 @@ import numpy as np
 
 from .geometry import point_polygon_distance
 
+#: Most cell centres measured against one polygon at a time (bounds working memory).
+_CHUNK = 1 << 18
+
 
 @dataclass(frozen=True)
 class GridSpec:
@@ -112,11 +115,16 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
         iy1 = min(grid.ny, int(math.ceil(hi[1] / res)) + 1)
         if ix0 >= ix1 or iy0 >= iy1:
             continue
-        gx, gy = np.meshgrid(cx[ix0:ix1], cy[iy0:iy1])
-        pts = np.column_stack([gx.ravel(), gy.ravel()])
-        d = point_polygon_distance(pts, poly).reshape(gx.shape)
-        window = clearance[iy0:iy1, ix0:ix1]
-        np.minimum(window, d, out=window)
+        # Row blocks of at most _CHUNK centres keep the work arrays small
+        # (a polygon covering a 20 M-cell map would otherwise need GBs).
+        rows = max(1, _CHUNK // (ix1 - ix0))
+        for jy in range(iy0, iy1, rows):
+            jy1 = min(iy1, jy + rows)
+            gx, gy = np.meshgrid(cx[ix0:ix1], cy[jy:jy1])
+            pts = np.column_stack([gx.ravel(), gy.ravel()])
+            d = point_polygon_distance(pts, poly).reshape(gx.shape)
+            window = clearance[jy:jy1, ix0:ix1]
+            np.minimum(window, d, out=window)
     original = clearance <= h
     inflated = clearance <= inflation_radius + h
     return OccupancyMap(grid, original, inflated, clearance, cap, inflation_radius)

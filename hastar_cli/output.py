@@ -11,8 +11,9 @@ Folder layout (``outputs/<name>/`` by default):
   ``delta`` (B,), ``speed`` (B,), ``path`` indices of the branches on the path.
 * ``scenario.yaml`` -- the scenario exactly as used (all defaults filled in),
   so the folder can be re-rendered or re-verified anywhere.
-* ``manifest.json`` -- the files hastar wrote here; a re-run removes only
-  those of them it does not write again.
+* ``manifest.json`` -- the files hastar wrote here and their SHA-256; a
+  re-run removes only those of them it does not write again, and refuses to
+  overwrite any file it did not write (see :func:`write_files`).
 
 Numbers are written with Python's shortest round-trip repr, so the same
 input gives byte-identical CSV files.
@@ -20,6 +21,7 @@ input gives byte-identical CSV files.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import math
@@ -108,58 +110,110 @@ def prepare_out_dir(out: Path) -> Path:
     return out
 
 
-def write_files(out: Path, files: dict[str, bytes | str]) -> list[str]:
-    """Write a consistent set of files into ``out``.
+def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -> list[str]:
+    """Write a consistent set of files into ``out``; returns the manifest's file list.
 
-    Every file is first written in full to a temporary name; only when all are
-    written are they renamed into place, and files from a previous hastar run
-    (listed in its manifest) that this run does not produce are removed.
-    Nothing else in the folder is touched.
+    Nothing is lost and nothing is half-written:
+
+    * every target must be absent or a regular file that hastar wrote here
+      before (listed in the folder's manifest): a user's own ``summary.json``
+      or a directory in the way is refused before anything is touched;
+    * every file is first written in full (and fsync'd) to a hidden temporary
+      name; a failure there leaves the folder exactly as it was;
+    * the manifest is then rewritten to list the old and new files (so a run
+      killed from here on leaves a folder the next run can still clean up),
+      files of the previous run that this one does not produce are removed
+      (unless ``merge``: adding pictures to a plan), the new files are renamed
+      into place with ``summary.json`` last, and the final manifest records
+      each file's SHA-256.
+
+    Files hastar did not write are never deleted or overwritten.
     """
     out = prepare_out_dir(out)
     for name in files:
-        if Path(name).name != name or name.startswith("."):
+        if not name or Path(name).name != name or name.startswith(".") or name == MANIFEST:
             raise OutputError(f"{name}: refusing to write outside {out}")
-    old = read_manifest(out)
-    staged: list[tuple[str, Path]] = []
+    old_data = read_manifest_data(out)
+    owned = set(old_data["files"]) if old_data is not None else set()
+    for name in [*files, MANIFEST]:
+        target = out / name
+        if not os.path.lexists(target):
+            continue
+        if target.is_symlink() or not target.is_file():
+            raise OutputError(f"{target}: is in the way (not a regular file); move it or choose another --out")
+        if (name == MANIFEST and old_data is None) or (name != MANIFEST and name not in owned):
+            raise OutputError(
+                f"{target}: exists and was not written by hastar (not in {out / MANIFEST}); "
+                "refusing to overwrite it: move it or choose another --out"
+            )
+    staged: dict[str, Path] = {}
+    hashes: dict[str, str] = {}
     try:
         for name, data in files.items():
             raw = data.encode("utf-8") if isinstance(data, str) else data
+            hashes[name] = hashlib.sha256(raw).hexdigest()
             fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=out)
+            staged[name] = Path(tmp)
             with os.fdopen(fd, "wb") as fh:
                 fh.write(raw)
                 fh.flush()
                 os.fsync(fh.fileno())
             os.chmod(tmp, _FILE_MODE)
-            staged.append((name, Path(tmp)))
+        if merge:
+            keep = {n for n in owned if n != MANIFEST and n not in files and (out / n).is_file()}
+            stale: set[str] = set()
+        else:
+            keep = set()
+            stale = {n for n in owned - set(files) - {MANIFEST} if Path(n).name == n and not n.startswith(".")}
+        names = sorted(set(files) | keep) + [MANIFEST]
+        atomic_write(out / MANIFEST, _manifest(sorted((owned | set(files)) - {MANIFEST}) + [MANIFEST], {}, False))
+        for name in sorted(stale):
+            target = out / name
+            if target.is_file() and not target.is_symlink():
+                target.unlink()
+        for name in sorted(staged, key=lambda n: (n == "summary.json", n)):
+            os.replace(staged[name], out / name)
+            del staged[name]
+        old_hashes = old_data.get("sha256", {}) if old_data is not None else {}
+        for name in keep:
+            if isinstance(old_hashes.get(name), str):
+                hashes[name] = old_hashes[name]
+        atomic_write(out / MANIFEST, _manifest(names, hashes, True))
     except BaseException as exc:
-        for _, tmp in staged:
+        for tmp in staged.values():
             tmp.unlink(missing_ok=True)
-        for leftover in out.glob(".*.tmp"):
-            if any(leftover.name.startswith(f".{n}.") for n in files):
-                leftover.unlink(missing_ok=True)
         if isinstance(exc, OSError):
             raise OutputError(f"{out}: cannot write outputs: {exc.strerror or exc}") from None
         raise
-    names = sorted(files) + [MANIFEST]
-    for name, tmp in staged:
-        os.replace(tmp, out / name)
-    for stale in old - set(names):
-        target = out / stale
-        if Path(stale).name == stale and target.is_file():
-            target.unlink()
-    atomic_write(out / MANIFEST, json_text({"written_by": "hastar", "files": names}))
     return names
 
 
-def read_manifest(out: Path) -> set[str]:
+def _manifest(names: list[str], hashes: dict[str, str], complete: bool) -> str:
+    return json_text(
+        {"written_by": "hastar", "complete": complete, "files": names,
+         "sha256": {n: hashes[n] for n in names if n in hashes}}
+    )
+
+
+def read_manifest_data(out: Path) -> dict | None:
+    """The folder's manifest when hastar wrote it (``files`` a list of names), else None."""
     try:
         data = json.loads((Path(out) / MANIFEST).read_text("utf-8"))
-        if data.get("written_by") == "hastar":
-            return {str(f) for f in data.get("files", []) if isinstance(f, str)}
-    except (OSError, ValueError, AttributeError):
-        pass
-    return set()
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or data.get("written_by") != "hastar":
+        return None
+    files = data.get("files")
+    data["files"] = [f for f in files if isinstance(f, str)] if isinstance(files, list) else []
+    if not isinstance(data.get("sha256"), dict):
+        data["sha256"] = {}
+    return data
+
+
+def read_manifest(out: Path) -> set[str]:
+    """Names hastar recorded as written in ``out`` (empty when there is no hastar manifest)."""
+    data = read_manifest_data(out)
+    return set(data["files"]) if data is not None else set()
 
 
 def npz_bytes(**arrays: np.ndarray) -> bytes:
@@ -168,10 +222,18 @@ def npz_bytes(**arrays: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
-def read_csv_table(path: Path, header: list[str]) -> np.ndarray:
+def read_csv_table(path: Path, header: list[str], allow_empty: bool = False) -> np.ndarray:
     """Read a numeric CSV with exactly ``header``; raise ValueError with a clear message otherwise."""
-    text = Path(path).read_text("utf-8")
-    lines = [ln for ln in text.splitlines() if ln.strip()]
+    return parse_csv_table(Path(path).read_text("utf-8"), header, allow_empty)
+
+
+def parse_csv_table(text: str, header: list[str], allow_empty: bool = False) -> np.ndarray:
+    """Parse numeric CSV text whose header holds ``header`` (any order, extra columns ignored).
+
+    ``allow_empty``: a header without data rows gives a (0, len(header)) array
+    instead of an error (a steering.csv with no actions).
+    """
+    lines = [ln for ln in text.lstrip("\ufeff").splitlines() if ln.strip()]
     if not lines:
         raise ValueError("the file is empty")
     cols = [c.strip() for c in lines[0].split(",")]
@@ -192,5 +254,7 @@ def read_csv_table(path: Path, header: list[str]) -> np.ndarray:
             raise ValueError(f"line {n}: NaN or infinite value")
         rows.append(vals)
     if not rows:
+        if allow_empty:
+            return np.zeros((0, len(header)))
         raise ValueError("no data rows")
     return np.array(rows, dtype=float)

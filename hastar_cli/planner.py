@@ -132,30 +132,49 @@ def pose_collides(world: World, local_pose: np.ndarray) -> bool:
 
 
 def check_endpoints(world: World, source: str = "scenario") -> None:
-    """Raise :class:`PoseInCollision` when the start or goal fails the collision check."""
+    """Raise :class:`PoseInCollision` when the start or goal fails the planner's collision check.
+
+    The message says how far the pose is from being free.  The check is the
+    paper's (centerline samples against the inflated grid, inflation radius R),
+    so it is conservative: a pose whose centerline clears R may still land a
+    sample in an inflated cell, but one whose centerline clears R + 2h (h the
+    cell half-diagonal) never does -- a sample p lies within h of its cell's
+    centre, which is then farther than R + h from every obstacle.  The
+    shortfall reported is (R + 2h) - clearance: moving the pose that much
+    farther away always frees it.
+    """
     sc = world.scenario
     for which, pose in (("start", sc.start), ("goal", sc.goal)):
         local = world.to_local(pose.as_array())
         if not pose_collides(world, local):
             continue
-        need = world.occupancy.inflation_radius
+        R = world.occupancy.inflation_radius
+        two_h = 2.0 * world.occupancy.grid.half_diagonal
         offs = np.array([world.vehicle.rear_extent, world.vehicle.front_extent])
         seg = np.column_stack([local[0] + offs * math.cos(local[2]), local[1] + offs * math.sin(local[2])])
         clear_line = _segment_clearance(seg, world)
         body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
         if body <= 0:
-            body_txt = "the vehicle body overlaps an obstacle or the map edge"
+            body_txt = "the vehicle body itself overlaps an obstacle or leaves the map"
         else:
             body_txt = f"the vehicle body itself is {body:.3f} m clear"
+        free_at = R + two_h
+        if clear_line > 0:
+            where = f"its centerline is {clear_line:.3f} m from the nearest obstacle or map edge"
+            fix = f"move it {free_at - clear_line:.3f} m farther away"
+        else:
+            where = "its centerline crosses an obstacle or leaves the map"
+            fix = f"it must be moved until its centerline is {free_at:.3f} m clear"
         raise PoseInCollision(
             source,
             which,
-            f"{which} pose ({pose.x:g}, {pose.y:g}, {pose.psi:g}) is in collision: its centerline is "
-            f"{max(clear_line, 0.0):.3f} m from the nearest obstacle or map edge, the centerline check needs "
-            f"more than {need:.3f} m (half width {world.vehicle.half_width:.3f} m + sampling margin "
-            f"{need - world.vehicle.half_width:.3f} m); short by {need - clear_line:.3f} m ({body_txt})",
+            f"{which} pose ({pose.x:g}, {pose.y:g}, {pose.psi:g}) is in collision: {where} ({body_txt}); "
+            f"the planner's check frees every pose whose centerline clears {free_at:.3f} m (inflation "
+            f"{R:.3f} m = half width {world.vehicle.half_width:.3f} m + sampling margin "
+            f"{R - world.vehicle.half_width:.3f} m, plus {two_h:.3f} m for the "
+            f"{world.occupancy.grid.resolution:g} m grid): {fix}",
             clearance=clear_line,
-            required=need,
+            required=free_at,
         )
 
 

@@ -10,6 +10,7 @@ This module never touches the file system (see :mod:`hastar_cli.loader`).
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Literal, Union
 
 import numpy as np
@@ -24,6 +25,27 @@ MAX_CELLS = 20_000_000
 #: Coordinates beyond this magnitude are refused: even UTM-sized maps (1e7 m)
 #: fit well inside it, and float64 keeps sub-micrometre precision there.
 MAX_COORD = 1e8
+#: Largest |entry| of Q and largest K_A: far above any sensible weight, and
+#: small enough that J (Eq. 10-12) can never overflow to inf or NaN.
+MAX_WEIGHT = 1e9
+#: Most centerline points in the primitive table (steering angles x checked
+#: poses x points per pose); every expansion transforms all of them once.
+#: The paper's scenario needs 19 700.
+MAX_PRIMITIVE_POINTS = 2_000_000
+#: Most (cell centre, polygon edge) distance evaluations building the map may
+#: cost (each obstacle's window of cells times its edges); about 10-50 s at
+#: the limit.  The paper's lot needs 1.1 M.
+MAX_MAP_WORK = 200_000_000
+#: Smallest vehicle dimension accepted, metres.
+MIN_VEHICLE_DIM = 0.1
+
+
+class FieldError(ValueError):
+    """A cross-field problem attributed to one field (pydantic puts model-level errors at the top level)."""
+
+    def __init__(self, field: str, message: str):
+        super().__init__(message)
+        self.field = field
 
 
 class _Model(BaseModel):
@@ -33,6 +55,12 @@ class _Model(BaseModel):
 def _check_coord(v: float) -> float:
     if abs(v) > MAX_COORD:
         raise ValueError(f"coordinate {v:g} is beyond ±{MAX_COORD:g} m")
+    return v
+
+
+def _check_heading(v: float) -> float:
+    if abs(v) > 1000:
+        raise ValueError("heading magnitude above 1000 rad is not plausible")
     return v
 
 
@@ -52,6 +80,11 @@ class Rectangle(_Model):
         for c in v:
             _check_coord(c)
         return v
+
+    @field_validator("heading")
+    @classmethod
+    def _heading(cls, v: float) -> float:
+        return _check_heading(v)
 
     def vertices(self) -> np.ndarray:
         """Corners (4, 2), counter-clockwise."""
@@ -152,9 +185,9 @@ class MapSpec(_Model):
 class VehicleSpec(_Model):
     """Vehicle geometry (Table 3).  ``rear_overhang``: rear axle to rear bumper."""
 
-    wheelbase: PosNum = 2.896
-    length: PosNum = 4.878
-    width: PosNum = 1.935
+    wheelbase: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 2.896
+    length: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 4.878
+    width: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 1.935
     rear_overhang: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] | None = None
 
     @model_validator(mode="after")
@@ -169,8 +202,10 @@ class VehicleSpec(_Model):
 
 
 class GoalTolerance(_Model):
-    position: PosNum = 0.3
-    heading: PosNum = 0.05
+    """How close the path's last pose must come to the goal: metres and radians (|wrapped error|)."""
+
+    position: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)] = 0.3
+    heading: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=math.pi)] = 0.05
 
 
 def _q_matrix(v: object) -> list[list[float]]:
@@ -187,7 +222,7 @@ class PlannerSpec(_Model):
         [0.0, 5.0, 0.0],
         [0.0, 0.0, 1.0],
     ]
-    K_A: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] = 0.1
+    K_A: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=MAX_WEIGHT)] = 0.1
     speed: Num = -1.0
     duration: PosNum = 1.0
     steering_angles: Annotated[list[Num], Field(min_length=1, max_length=64)] = [-0.75, -0.35, 0.0, 0.35, 0.75]
@@ -209,6 +244,8 @@ class PlannerSpec(_Model):
     @classmethod
     def _q_spd(cls, v: list[list[float]]) -> list[list[float]]:
         q = np.asarray(v, dtype=float)
+        if float(np.abs(q).max()) > MAX_WEIGHT:
+            raise ValueError(f"Q entries must be at most {MAX_WEIGHT:g} in magnitude")
         if not np.allclose(q, q.T, rtol=0, atol=1e-12 * max(1.0, float(np.abs(q).max()))):
             raise ValueError("Q must be symmetric")
         if float(np.linalg.eigvalsh(q).min()) <= 0.0:
@@ -269,30 +306,89 @@ class Pose(_Model):
     @field_validator("psi")
     @classmethod
     def _psi(cls, v: float) -> float:
-        if abs(v) > 1000:
-            raise ValueError("heading magnitude above 1000 rad is not plausible")
-        return v
+        return _check_heading(v)
 
     def as_array(self) -> np.ndarray:
         return np.array([self.x, self.y, self.psi], dtype=float)
 
 
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")
+
+
 class Scenario(_Model):
     """One parking problem: the lot, the vehicle, the planner settings, start and goal."""
 
-    name: Annotated[str, Field(min_length=1, max_length=200, pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")] | None = None
+    #: Names the default output folder ``outputs/<name>/``, so it may hold no
+    #: path separators and cannot be ``.`` or ``..``.
+    name: Annotated[str, Field(strict=True, max_length=200)] | None = None
     map: MapSpec
     vehicle: VehicleSpec = VehicleSpec()
     planner: PlannerSpec = PlannerSpec()
     start: Pose
     goal: Pose
 
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v: str | None) -> str | None:
+        if v is not None and not _NAME.fullmatch(v):
+            raise ValueError(
+                "name may hold only letters, digits, '_', '.' and '-', and must not start with '.' "
+                "(it names the output folder)"
+            )
+        return v
+
     @model_validator(mode="after")
     def _inside(self) -> "Scenario":
         xmin, ymin, xmax, ymax = self.map.bounds
         for label, p in (("start", self.start), ("goal", self.goal)):
             if not (xmin <= p.x <= xmax and ymin <= p.y <= ymax):
-                raise ValueError(
+                raise FieldError(
+                    label,
                     f"{label} ({p.x:g}, {p.y:g}) is outside the map bounds [{xmin:g}, {ymin:g}, {xmax:g}, {ymax:g}]"
                 )
+        _check_work(self)
         return self
+
+
+def _check_work(sc: "Scenario") -> None:
+    """Refuse scenarios whose primitive table or map rasterization would be unreasonably large.
+
+    Uses the planner's own formulas (:func:`~hastar_cli.primitives.sampling_plan`,
+    :func:`~hastar_cli.model.Vehicle.centerline_offsets`) so the estimate is the
+    real size, not a guess.
+    """
+    from .model import Vehicle
+    from .primitives import sampling_plan
+
+    spec, res = sc.planner, sc.map.resolution
+    vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
+    sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
+    per_pose = max(2, math.ceil(vehicle.length / sampling.centerline_spacing) + 1)
+    n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / sampling.pose_step - 1e-9))
+    points = len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
+    if points > MAX_PRIMITIVE_POINTS:
+        raise FieldError(
+            "planner",
+            f"the motion primitives would need {points:.3g} collision points (limit {MAX_PRIMITIVE_POINTS:.0e}): "
+            "coarsen map.resolution, shorten planner.duration or lower |planner.speed|"
+        )
+    # Map rasterization: every obstacle is measured from the cell centres within
+    # its bounding box grown by the inflation radius (see build_occupancy).
+    xmin, ymin, xmax, ymax = sc.map.bounds
+    h = res / math.sqrt(2.0)
+    cap = vehicle.half_width + sampling.margin + h + res
+    nx, ny = math.ceil((xmax - xmin) / res), math.ceil((ymax - ymin) / res)
+    work = 0.0
+    for poly in sc.map.polygons():
+        lo = poly.min(axis=0) - (xmin, ymin) - cap
+        hi = poly.max(axis=0) - (xmin, ymin) + cap
+        wx = min(nx, math.ceil(hi[0] / res) + 1) - max(0, math.floor(lo[0] / res))
+        wy = min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res))
+        if wx > 0 and wy > 0:
+            work += float(wx) * float(wy) * len(poly)
+    if work > MAX_MAP_WORK:
+        raise FieldError(
+            "map.obstacles",
+            f"rasterizing the obstacles would take {work:.3g} distance evaluations (limit {MAX_MAP_WORK:.0e}): "
+            "coarsen map.resolution or simplify the obstacle polygons"
+        )

@@ -1,16 +1,36 @@
 """Exact, grid-independent verification of a path against the scenario's original polygons.
 
-The vehicle rectangle is placed at every path row and at fine steps between
-rows (no body point moves more than ``step`` metres between two placements),
-and its exact distance to the obstacle polygons and to the outside of the map
-bounds is computed with shapely.  A body point between two placements is
-within step/2 of itself at one of them, so a minimum clearance above step/2
-proves the continuous motion never touches an obstacle.
+What is checked (each a named :class:`Check`):
 
-Kinematics are checked row to row: each step must be a circular arc tangent
-to the heading (no sideways motion) whose curvature is within tan(delta_max)/L,
-in an allowed direction; the first row must be the start pose and the last
-within the goal tolerance.
+``format``       rows of finite t, x, y, psi, v, delta
+``time``         t strictly increasing
+``start``        the first row is the start pose (1e-6 m / rad)
+``goal``         the last row is within the goal tolerance
+``steering``     |delta| column within the steering limit
+``no_sideways``  every row-to-row step is tangent to the heading (a circular arc)
+``curvature``    each step's curvature within tan(delta_max) / L
+``direction``    each step moves in an allowed direction (reverse / forward)
+``bounds``       the vehicle rectangle never leaves the map bounds
+``collision``    the vehicle rectangle never touches an obstacle polygon
+
+The motion between two rows is reconstructed as the vehicle would drive it:
+the constant-steer arc given by the row's v and delta when that arc lands on
+the next row (hastar's own paths, exact to 1e-6); otherwise the circular arc
+through both rows (another planner's output) with its small residual spread
+along it; or, for a step no car can make, straight interpolation of
+(x, y, psi).
+
+The rectangle is placed along that motion so that no body point moves more
+than :data:`STEP` between two placements, and its exact distance to the
+obstacles (and, separately, to the outside of the bounds) is computed with
+shapely.  Why that proves the continuous motion clear: distance is
+1-Lipschitz in body-point motion, so if a body point moves at most D between
+placements with clearances c0 and c1, at every moment in between it is within
+l0 of where it was at the first and l1 of where it is at the second, with
+l0 + l1 <= D; it can only touch an obstacle if c0 <= l0 and c1 <= l1, i.e.
+c0 + c1 <= D.  Every interval with c0 + c1 <= D (a graze) is bisected until
+it is proven or shrinks below :data:`MIN_STEP`; a placement with clearance 0
+is contact.
 
 Works on any path with the ``path.csv`` columns t, x, y, psi, v, delta, so it
 can check another planner's output too.  Pure: no files.
@@ -23,14 +43,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .model import Vehicle, arc_poses, body_point_speed_factor, curvature, wrap_angle
+from .model import Vehicle, curvature, wrap_angle
 
 #: Largest body-point displacement between two checked placements, metres.
 STEP = 0.005
+#: Bisection of a grazing interval stops below this displacement, metres.
+MIN_STEP = 1e-9
+#: Most placements one verification evaluates (a 10 km path at STEP).
+MAX_PLACEMENTS = 2_000_000
+#: Most extra placements bisection may add.
+MAX_REFINE = 200_000
 #: Tolerances for kinematic checks (absolute, metres / radians).
 POSE_TOL = 1e-6
 LATERAL_TOL = 1e-6
 LATERAL_REL = 1e-3
+_CHUNK = 65_536
+
+CHECK_NAMES = (
+    "format", "time", "start", "goal", "steering", "no_sideways", "curvature", "direction", "bounds", "collision",
+)
 
 
 @dataclass
@@ -46,48 +77,21 @@ class VerificationReport:
     min_clearance: float = math.inf  # m, to any obstacle or the map boundary
     min_clearance_t: float = math.nan  # s, path time where it occurs
     min_clearance_xy: tuple[float, float] = (math.nan, math.nan)  # rear-axle position there (scenario frame)
+    min_clearance_to: str = ""  # "obstacle" or "map edge"
     placements: int = 0
 
     @property
     def passed(self) -> bool:
-        return all(c.passed for c in self.checks)
+        return bool(self.checks) and all(c.passed for c in self.checks)
 
     def failures(self) -> list[Check]:
         return [c for c in self.checks if not c.passed]
 
-
-def _interpolate(path: np.ndarray, vehicle: Vehicle, kappa_max: float) -> tuple[np.ndarray, np.ndarray]:
-    """Poses at every row and between rows (n, 3) plus their times (n,)."""
-    f = body_point_speed_factor(vehicle, max(kappa_max, 1e-12))
-    reach = max(abs(vehicle.rear_extent), abs(vehicle.front_extent), vehicle.half_width) + vehicle.half_width
-    poses = [path[:1, 1:4]]
-    times = [path[:1, 0]]
-    for i in range(len(path) - 1):
-        t0, x0, y0, p0, v0, d0 = path[i]
-        t1 = path[i + 1, 0]
-        dt = t1 - t0
-        k = float(curvature(d0, vehicle.wheelbase))
-        end = arc_poses(path[i, 1:4], np.array([v0 * dt]), k)[0]
-        exact = (
-            np.hypot(end[0] - path[i + 1, 1], end[1] - path[i + 1, 2]) <= POSE_TOL
-            and abs(float(wrap_angle(end[2] - path[i + 1, 3]))) <= POSE_TOL
-        )
-        if exact:
-            n = max(1, int(math.ceil(abs(v0 * dt) * f / STEP)))
-            tau = np.arange(1, n + 1) / n
-            seg = arc_poses(path[i, 1:4], v0 * dt * tau, k)
-            seg[-1] = path[i + 1, 1:4]
-        else:
-            dpsi = float(wrap_angle(path[i + 1, 3] - p0))
-            disp = math.hypot(path[i + 1, 1] - x0, path[i + 1, 2] - y0) + reach * abs(dpsi)
-            n = max(1, int(math.ceil(disp / STEP)))
-            tau = np.arange(1, n + 1) / n
-            seg = np.column_stack(
-                [x0 + tau * (path[i + 1, 1] - x0), y0 + tau * (path[i + 1, 2] - y0), p0 + tau * dpsi]
-            )
-        poses.append(seg)
-        times.append(t0 + tau * dt)
-    return np.concatenate(poses), np.concatenate(times)
+    def check(self, name: str) -> Check:
+        for c in self.checks:
+            if c.name == name:
+                return c
+        raise KeyError(name)
 
 
 def rectangles(poses: np.ndarray, vehicle: Vehicle) -> np.ndarray:
@@ -99,6 +103,34 @@ def rectangles(poses: np.ndarray, vehicle: Vehicle) -> np.ndarray:
     return np.stack([x, y], axis=-1)
 
 
+def _obstacle_union(polygons: list[np.ndarray]):
+    import shapely
+
+    if not polygons:
+        return None
+    geom = shapely.union_all([shapely.Polygon(p) for p in polygons])
+    shapely.prepare(geom)
+    return geom
+
+
+def _clearances(poses: np.ndarray, vehicle: Vehicle, obstacles, bounds) -> tuple[np.ndarray, np.ndarray]:
+    """(distance to the obstacles, signed distance to the outside of the bounds) per pose, chunked."""
+    import shapely
+
+    n = len(poses)
+    to_obst = np.full(n, np.inf)
+    to_bounds = np.empty(n)
+    xmin, ymin, xmax, ymax = bounds
+    for lo in range(0, n, _CHUNK):
+        rects = rectangles(poses[lo : lo + _CHUNK], vehicle)
+        cx, cy = rects[..., 0], rects[..., 1]
+        # The rectangle is convex and the bounds axis-aligned: the corners are the extreme points.
+        to_bounds[lo : lo + _CHUNK] = np.minimum.reduce([cx - xmin, xmax - cx, cy - ymin, ymax - cy]).min(axis=1)
+        if obstacles is not None:
+            to_obst[lo : lo + _CHUNK] = shapely.distance(shapely.polygons(rects), obstacles)
+    return to_obst, to_bounds
+
+
 def body_clearance(
     poses: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds: tuple[float, float, float, float]
 ) -> np.ndarray:
@@ -107,19 +139,184 @@ def body_clearance(
     0 (or negative, for the bounds) means touching or overlapping.  Coordinates
     must share one frame; use a local one for maps far from the origin.
     """
-    import shapely
+    to_obst, to_bounds = _clearances(np.asarray(poses, dtype=float), vehicle, _obstacle_union(polygons), bounds)
+    return np.minimum(to_obst, to_bounds)
 
-    rects = rectangles(poses, vehicle)
-    xmin, ymin, xmax, ymax = bounds
-    cx, cy = rects[..., 0], rects[..., 1]
-    to_bounds = np.minimum.reduce([cx - xmin, xmax - cx, cy - ymin, ymax - cy]).min(axis=1)
-    if not polygons:
-        return to_bounds
-    obstacles = shapely.union_all([shapely.Polygon(p) for p in polygons])
-    shapely.prepare(obstacles)
-    geoms = shapely.polygons(rects)
-    d = shapely.distance(geoms, obstacles)
-    return np.minimum(d, to_bounds)
+
+@dataclass
+class _Motion:
+    """Row-to-row motions, one per step, evaluated at fractions tau in [0, 1]."""
+
+    p0: np.ndarray  # (m, 3) start pose of each step
+    arc: np.ndarray  # (m,) True: arc of signed length s and curvature k; False: linear in (x, y, psi)
+    s: np.ndarray  # (m,)
+    k: np.ndarray  # (m,)
+    delta: np.ndarray  # (m, 3) residual added * tau (arc) or the whole change (linear)
+    t0: np.ndarray  # (m,)
+    dt: np.ndarray  # (m,)
+    disp: np.ndarray  # (m,) bound on any body point's travel over the step, metres
+
+    def poses(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        p0, s, k = self.p0[i], self.s[i] * tau, self.k[i]
+        half = 0.5 * k * s
+        chord = s * np.sinc(half / math.pi)
+        mid = p0[:, 2] + half
+        arc = np.column_stack([p0[:, 0] + chord * np.cos(mid), p0[:, 1] + chord * np.sin(mid), p0[:, 2] + k * s])
+        lin = p0 + 0.0
+        out = np.where(self.arc[i][:, None], arc, lin) + tau[:, None] * self.delta[i]
+        return out
+
+    def times(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        return self.t0[i] + tau * self.dt[i]
+
+
+def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
+    corners = vehicle.corners()
+    a, b = corners[:, 0], corners[:, 1]
+    rmax = float(np.hypot(a, b).max())
+    m = len(local) - 1
+    p0 = local[:-1, 1:4].copy()
+    p1 = local[1:, 1:4]
+    is_arc = np.zeros(m, dtype=bool)
+    s = np.zeros(m)
+    k = np.zeros(m)
+    delta = np.zeros((m, 3))
+    disp = np.zeros(m)
+    for i in range(m):
+        t0, _, _, psi0, v0, d0 = local[i]
+        dt = local[i + 1, 0] - t0
+        dpsi = float(wrap_angle(p1[i, 2] - psi0))
+        dx, dy = p1[i, 0] - p0[i, 0], p1[i, 1] - p0[i, 1]
+        chord = math.hypot(dx, dy)
+        # 1. the row's own input: constant-steer arc of length v * dt.
+        ki, si = float(curvature(d0, vehicle.wheelbase)), float(v0 * dt)
+        end = _arc_end(p0[i], si, ki)
+        res = np.array([p1[i, 0] - end[0], p1[i, 1] - end[1], float(wrap_angle(p1[i, 2] - end[2]))])
+        if not (math.hypot(res[0], res[1]) <= POSE_TOL and abs(res[2]) <= POSE_TOL):
+            # 2. the circular arc tangent to the first row's heading, through the second row.
+            mid = psi0 + dpsi / 2.0
+            lat = -math.sin(mid) * dx + math.cos(mid) * dy
+            lon = math.cos(mid) * dx + math.sin(mid) * dy
+            half = abs(dpsi) / 2.0
+            if chord > 1e-12 and abs(lat) <= LATERAL_TOL + LATERAL_REL * chord:
+                arc_len = chord * (half / math.sin(half)) if half > 1e-9 else chord
+                si = math.copysign(arc_len, lon)
+                ki = dpsi / si
+                end = _arc_end(p0[i], si, ki)
+                res = np.array([p1[i, 0] - end[0], p1[i, 1] - end[1], float(wrap_angle(p1[i, 2] - end[2]))])
+            else:
+                ki = si = math.nan
+        if math.isfinite(si):
+            is_arc[i], s[i], k[i], delta[i] = True, si, ki, res
+            # Body point (a, b) travels |s| * sqrt((1 - b k)^2 + (a k)^2) along an arc: largest at a corner.
+            f = float(np.sqrt((1.0 - b * ki) ** 2 + (a * ki) ** 2).max())
+            disp[i] = abs(si) * f + math.hypot(res[0], res[1]) + rmax * abs(res[2])
+        else:
+            # 3. no arc fits: interpolate (x, y, psi) linearly.
+            delta[i] = (dx, dy, dpsi)
+            disp[i] = chord + rmax * abs(dpsi)
+    return _Motion(p0, is_arc, s, k, delta, local[:-1, 0].copy(), np.diff(local[:, 0]), disp)
+
+
+def _arc_end(p0: np.ndarray, s: float, k: float) -> np.ndarray:
+    half = 0.5 * k * s
+    chord = s * float(np.sinc(half / math.pi))
+    mid = p0[2] + half
+    return np.array([p0[0] + chord * math.cos(mid), p0[1] + chord * math.sin(mid), p0[2] + k * s])
+
+
+def _sweep_check(
+    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin
+) -> tuple[Check, Check]:
+    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring)."""
+    if len(local) == 1:
+        idx, tau = np.zeros(1, dtype=np.int64), np.zeros(1)
+        mot = None
+        poses, times = local[:, 1:4].copy(), local[:, 0].copy()
+        counts = np.zeros(0, dtype=np.int64)
+        step = np.zeros(0)
+    else:
+        mot = _motions(local, vehicle)
+        counts = np.maximum(1, np.ceil(mot.disp / STEP)).astype(np.int64)
+        total = int(counts.sum()) + len(counts)
+        if total > MAX_PLACEMENTS:
+            msg = (f"the path needs {total:,} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); "
+                   "not verified")
+            return Check("bounds", False, msg), Check("collision", False, msg)
+        # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
+        idx = np.repeat(np.arange(len(counts)), counts + 1)
+        start = np.cumsum(counts + 1) - (counts + 1)
+        tau = (np.arange(len(idx)) - np.repeat(start, counts + 1)) / np.repeat(counts, counts + 1)
+        poses, times = mot.poses(idx, tau), mot.times(idx, tau)
+        last = start + counts
+        poses[last] = local[1:, 1:4]  # land exactly on the rows
+        poses[start] = local[:-1, 1:4]
+        step = mot.disp / counts
+    obstacles = _obstacle_union(polygons)
+    to_obst, to_bounds = _clearances(poses, vehicle, obstacles, bounds)
+    rep.placements = len(poses)
+
+    def at(t: float, pose) -> str:
+        return f"at t = {t:.3f} s (rear axle x = {pose[0] + origin[0]:.3f}, y = {pose[1] + origin[1]:.3f})"
+
+    def prove(clear: np.ndarray, what: str) -> tuple[bool, str, tuple[float, float, tuple]]:
+        """Contact anywhere?  Returns (proven clear, failure text, (min clearance, t, pose))."""
+        touch = "leaves the map" if what == "map edge" else "touches an obstacle"
+        j = int(np.argmin(clear))
+        best = (float(clear[j]), float(times[j]), tuple(poses[j]))
+        if clear[j] <= 0:
+            first = int(np.argmax(clear <= 0))
+            return False, f"the vehicle {touch} {at(float(times[first]), poses[first])}", best
+        if mot is None:
+            return True, "", best
+        # Intervals (k, k+1) within one step whose clearances do not prove them clear
+        # are bisected, all of them a level at a time.
+        same = idx[1:] == idx[:-1]
+        need = step[idx[:-1]]
+        q = np.nonzero(same & (clear[:-1] + clear[1:] <= need))[0]
+        si, ta, tb = idx[q], tau[q], tau[q + 1]
+        ca, cb, d = clear[q], clear[q + 1], need[q]
+        budget = MAX_REFINE
+        while len(si):
+            if float(d.max()) < MIN_STEP or len(si) > budget:
+                w = int(np.argmin(np.minimum(ca, cb)))
+                tq = float(mot.times(si[w : w + 1], ta[w : w + 1])[0])
+                return False, (f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
+                               f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"), best
+            budget -= len(si)
+            tm = 0.5 * (ta + tb)
+            pm = mot.poses(si, tm)
+            o, bd = _clearances(pm, vehicle, obstacles, bounds)
+            cm = o if what == "obstacle" else bd
+            rep.placements += len(si)
+            w = int(np.argmin(cm))
+            if cm[w] < best[0]:
+                best = (float(cm[w]), float(mot.times(si[w : w + 1], tm[w : w + 1])[0]), tuple(pm[w]))
+            if cm[w] <= 0:
+                return False, f"the vehicle {touch} between placements {at(best[1], pm[w])}", best
+            d = d / 2.0
+            left = ca + cm <= d
+            right = cm + cb <= d
+            si = np.concatenate([si[left], si[right]])
+            ta, tb = np.concatenate([ta[left], tm[right]]), np.concatenate([tm[left], tb[right]])
+            ca, cb = np.concatenate([ca[left], cm[right]]), np.concatenate([cm[left], cb[right]])
+            d = np.concatenate([d[left], d[right]])
+        return True, "", best
+
+    ok_b, why_b, best_b = prove(to_bounds, "map edge")
+    ok_o, why_o, best_o = prove(to_obst, "obstacle") if obstacles is not None else (True, "", (math.inf, math.nan, ()))
+    best, to = (best_o, "obstacle") if best_o[0] <= best_b[0] else (best_b, "map edge")
+    rep.min_clearance, rep.min_clearance_t, rep.min_clearance_to = best[0], best[1], to
+    rep.min_clearance_xy = (float(best[2][0] + origin[0]), float(best[2][1] + origin[1]))
+    cb = Check("bounds", ok_b, f"inside the map, {best_b[0]:.3f} m from its edge at the closest" if ok_b else why_b)
+    if obstacles is None:
+        co = Check("collision", True, "no obstacles")
+    elif ok_o:
+        co = Check("collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s "
+                   f"({rep.placements} placements)")
+    else:
+        co = Check("collision", False, why_o)
+    return cb, co
 
 
 def verify_path(
@@ -156,9 +353,9 @@ def verify_path(
 
     # Time.
     dt = np.diff(local[:, 0])
+    t_ok = bool((dt > 0).all())
     rep.checks.append(
-        Check("time", bool((dt > 0).all()) if len(dt) else True, "t strictly increasing" if (dt > 0).all() else
-              f"t not increasing at row {int(np.argmin(dt > 0)) + 1}")
+        Check("time", t_ok, "t strictly increasing" if t_ok else f"t not increasing at row {int(np.argmin(dt > 0)) + 1}")
     )
 
     # Start and goal.
@@ -195,6 +392,7 @@ def verify_path(
         if chord <= 1e-12:
             if abs(dpsi) > 1e-9:
                 bad_curv.append(i)
+                worst_curv = math.inf
             continue
         m = p0 + dpsi / 2.0
         lat = abs(-math.sin(m) * dx + math.cos(m) * dy)
@@ -222,26 +420,9 @@ def verify_path(
     names = {(-1,): "reverse only", (1,): "forward only"}
     rep.checks.append(Check("direction", not bad_dir,
                             names.get(tuple(sorted(directions)), "forward and reverse") if not bad_dir
-                            else f"motion against the allowed direction at rows {rows(bad_dir)}"))
+                            else f"motion against the allowed direction "
+                                 f"({names.get(tuple(sorted(directions)), 'forward and reverse')}) at rows {rows(bad_dir)}"))
 
-    # Collision: exact rectangles at rows and between rows.
-    poses, times = _interpolate(local, vehicle, kmax)
-    clear = body_clearance(poses, vehicle, lpolys, lb)
-    rep.placements = len(poses)
-    k = int(np.argmin(clear))
-    rep.min_clearance = float(clear[k])
-    rep.min_clearance_t = float(times[k])
-    rep.min_clearance_xy = (float(poses[k, 0] + origin[0]), float(poses[k, 1] + origin[1]))
-    ok = rep.min_clearance > STEP / 2.0
-    if ok:
-        detail = (f"min clearance {rep.min_clearance:.3f} m at t = {rep.min_clearance_t:.2f} s "
-                  f"({len(poses)} placements)")
-    elif rep.min_clearance > 0:
-        detail = (f"clearance {rep.min_clearance:.4f} m at t = {rep.min_clearance_t:.2f} s is below the "
-                  f"{STEP / 2:.4f} m needed to prove no contact between placements")
-    else:
-        first = int(np.argmax(clear <= 0))
-        detail = (f"vehicle touches an obstacle or leaves the map at t = {float(times[first]):.2f} s "
-                  f"(x = {poses[first, 0] + origin[0]:.3f}, y = {poses[first, 1] + origin[1]:.3f})")
-    rep.checks.append(Check("collision", ok, detail))
+    # Bounds and collision: exact rectangles along the continuous motion.
+    rep.checks.extend(_sweep_check(local, vehicle, lpolys, lb, rep, origin))
     return rep
