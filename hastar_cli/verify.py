@@ -57,6 +57,17 @@ MAX_REFINE = 200_000
 POSE_TOL = 1e-6
 LATERAL_TOL = 1e-6
 LATERAL_REL = 1e-3
+
+
+def lateral_limit(chord: float, kappa_max: float) -> float:
+    """Largest sideways offset (m) of a step of length ``chord`` a car can produce.
+
+    Relative to the mean heading of the step's two rows, a path whose curvature
+    stays within kappa_max deviates by at most kappa_max * chord / 2 in heading,
+    hence by at most kappa_max * chord^2 / 4 sideways (exactly 0 for one arc).
+    Anything more is sideways motion.
+    """
+    return LATERAL_TOL + LATERAL_REL * chord + kappa_max * chord * chord / 4.0
 _CHUNK = 65_536
 
 CHECK_NAMES = (
@@ -155,6 +166,7 @@ class _Motion:
     t0: np.ndarray  # (m,)
     dt: np.ndarray  # (m,)
     disp: np.ndarray  # (m,) bound on any body point's travel over the step, metres
+    resid: np.ndarray  # (m,) how far (m, body point) the reconstruction is from a single arc; 0 when exact
 
     def poses(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
         p0, s, k = self.p0[i], self.s[i] * tau, self.k[i]
@@ -171,6 +183,7 @@ class _Motion:
 
 
 def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
+    """Reconstruct the motion of every step (see the module docstring)."""
     corners = vehicle.corners()
     a, b = corners[:, 0], corners[:, 1]
     rmax = float(np.hypot(a, b).max())
@@ -182,6 +195,8 @@ def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
     k = np.zeros(m)
     delta = np.zeros((m, 3))
     disp = np.zeros(m)
+    resid = np.zeros(m)
+    kmax = vehicle.max_curvature
     for i in range(m):
         t0, _, _, psi0, v0, d0 = local[i]
         dt = local[i + 1, 0] - t0
@@ -198,12 +213,14 @@ def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
             lat = -math.sin(mid) * dx + math.cos(mid) * dy
             lon = math.cos(mid) * dx + math.sin(mid) * dy
             half = abs(dpsi) / 2.0
-            if chord > 1e-12 and abs(lat) <= LATERAL_TOL + LATERAL_REL * chord:
+            if chord > 1e-12 and abs(lat) <= lateral_limit(chord, kmax):
                 arc_len = chord * (half / math.sin(half)) if half > 1e-9 else chord
                 si = math.copysign(arc_len, lon)
                 ki = dpsi / si
                 end = _arc_end(p0[i], si, ki)
                 res = np.array([p1[i, 0] - end[0], p1[i, 1] - end[1], float(wrap_angle(p1[i, 2] - end[2]))])
+                r = math.hypot(res[0], res[1]) + rmax * abs(res[2])
+                resid[i] = r if r > POSE_TOL else 0.0
             else:
                 ki = si = math.nan
         if math.isfinite(si):
@@ -215,7 +232,8 @@ def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
             # 3. no arc fits: interpolate (x, y, psi) linearly.
             delta[i] = (dx, dy, dpsi)
             disp[i] = chord + rmax * abs(dpsi)
-    return _Motion(p0, is_arc, s, k, delta, local[:-1, 0].copy(), np.diff(local[:, 0]), disp)
+            resid[i] = math.inf
+    return _Motion(p0, is_arc, s, k, delta, local[:-1, 0].copy(), np.diff(local[:, 0]), disp, resid)
 
 
 def _arc_end(p0: np.ndarray, s: float, k: float) -> np.ndarray:
@@ -259,6 +277,38 @@ def _sweep_check(
     def at(t: float, pose) -> str:
         return f"at t = {t:.3f} s (rear axle x = {pose[0] + origin[0]:.3f}, y = {pose[1] + origin[1]:.3f})"
 
+    def refine_min(clear: np.ndarray, j: int, what: str, best):
+        """The continuous minimum near placement j, by golden-section search on its two intervals."""
+        g = (math.sqrt(5.0) - 1.0) / 2.0
+        for lo, hi in ((j - 1, j), (j, j + 1)):
+            if lo < 0 or hi >= len(idx) or idx[lo] != idx[hi]:
+                continue
+            i = idx[lo : lo + 1]
+            a_, b_ = float(tau[lo]), float(tau[hi])
+
+            def f(t: float) -> tuple[float, np.ndarray]:
+                pm = mot.poses(i, np.array([t]))
+                o, bd = _clearances(pm, vehicle, obstacles, bounds)
+                return float(o[0] if what == "obstacle" else bd[0]), pm[0]
+
+            c_ = b_ - g * (b_ - a_)
+            d_ = a_ + g * (b_ - a_)
+            fc, fd = f(c_), f(d_)
+            for _ in range(30):
+                if fc[0] < fd[0]:
+                    b_, d_, fd = d_, c_, fc
+                    c_ = b_ - g * (b_ - a_)
+                    fc = f(c_)
+                else:
+                    a_, c_, fc = c_, d_, fd
+                    d_ = a_ + g * (b_ - a_)
+                    fd = f(d_)
+            rep.placements += 32
+            for t_, (cv, pv) in ((c_, fc), (d_, fd)):
+                if cv < best[0]:
+                    best = (cv, float(mot.times(i, np.array([t_]))[0]), tuple(pv))
+        return best
+
     def prove(clear: np.ndarray, what: str) -> tuple[bool, str, tuple[float, float, tuple]]:
         """Contact anywhere?  Returns (proven clear, failure text, (min clearance, t, pose))."""
         touch = "leaves the map" if what == "map edge" else "touches an obstacle"
@@ -269,6 +319,7 @@ def _sweep_check(
             return False, f"the vehicle {touch} {at(float(times[first]), poses[first])}", best
         if mot is None:
             return True, "", best
+        best = refine_min(clear, j, what, best)
         # Intervals (k, k+1) within one step whose clearances do not prove them clear
         # are bisected, all of them a level at a time.
         same = idx[1:] == idx[:-1]
@@ -316,6 +367,13 @@ def _sweep_check(
                    f"({rep.placements} placements)")
     else:
         co = Check("collision", False, why_o)
+    if mot is not None:
+        approx = np.isfinite(mot.resid) & (mot.resid > 0)
+        if approx.any():
+            note = (f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
+                    f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm")
+            cb.detail += note
+            co.detail += note
     return cb, co
 
 
@@ -397,7 +455,7 @@ def verify_path(
         m = p0 + dpsi / 2.0
         lat = abs(-math.sin(m) * dx + math.cos(m) * dy)
         lon = math.cos(m) * dx + math.sin(m) * dy
-        if lat > LATERAL_TOL + LATERAL_REL * chord:
+        if lat > lateral_limit(chord, kmax):
             bad_lat.append(i)
         sign = 1 if lon > 0 else -1
         if sign not in directions:
