@@ -105,9 +105,12 @@ class _Refused(yaml.YAMLError):
 
 
 def _check_keys(data: Any, source: str, path: str = "", depth: int = 0) -> None:
-    """Every mapping key must be a string (YAML allows 1.5:, ~: or dates as keys)."""
+    """Every mapping key must be a string (YAML allows 1.5:, ~: or dates as keys); bounded depth."""
     if depth > MAX_DEPTH:
-        raise ScenarioError(source, path or "(top level)", f"nested deeper than {MAX_DEPTH} levels")
+        # Name where the runaway nesting starts, not all 64 levels of it.
+        head = path.replace("[", ".[").split(".")
+        field = ".".join(head[:3]).replace(".[", "[")
+        raise ScenarioError(source, field, f"nested deeper than {MAX_DEPTH} levels (an alias that contains itself?)")
     if isinstance(data, dict):
         for k, v in data.items():
             if not isinstance(k, str):
@@ -158,7 +161,7 @@ def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
         msg = msg[len("Value error, "):]
     if first["type"] == "extra_forbidden":
         msg = "unknown key (check the spelling; see the README for the fields)"
-    elif first["type"] == "float_type" and isinstance(first.get("input"), int):
+    elif first["type"] == "float_type" and type(first.get("input")) is int:
         msg = "number too large"
     loc = tuple(first["loc"])
     cause = (first.get("ctx") or {}).get("error")
@@ -179,7 +182,17 @@ def parse_scenario(text: str, source: str = "scenario", default_name: str | None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         where = f"line {mark.line + 1}" if mark is not None else "YAML"
-        raise ScenarioError(source, where, _one_line(f"YAML syntax error: {exc.problem or exc}")) from None
+        what = exc.problem or str(exc)
+        if exc.context:
+            ctx = exc.context
+            if exc.context_mark is not None and (mark is None or exc.context_mark.line != mark.line):
+                ctx += f" (from line {exc.context_mark.line + 1})"
+            what = f"{ctx}: {what}"
+        raise ScenarioError(source, where, _one_line(f"YAML syntax error: {what}")) from None
+    except yaml.reader.ReaderError as exc:
+        ch = exc.character if isinstance(exc.character, int) else ord(exc.character)
+        line = text.count("\n", 0, max(exc.position, 0)) + 1
+        raise ScenarioError(source, f"line {line}", f"character U+{ch:04X} is not allowed in YAML") from None
     except (yaml.YAMLError, RecursionError, ValueError, TypeError, OverflowError) as exc:
         # ValueError & co.: a well-formed scalar the safe constructor cannot build (e.g. a bad !!timestamp).
         raise ScenarioError(source, "YAML", _one_line(f"unreadable YAML: {exc}" if str(exc) else "unreadable YAML")) from None

@@ -350,12 +350,13 @@ class Scenario(_Model):
         return self
 
 
-def _check_work(sc: "Scenario") -> None:
-    """Refuse scenarios whose primitive table or map rasterization would be unreasonably large.
+def estimate_work(sc: "Scenario") -> tuple[int, float]:
+    """(collision points in the primitive table, distance evaluations to rasterize the map).
 
     Uses the planner's own formulas (:func:`~hastar_cli.primitives.sampling_plan`,
-    :func:`~hastar_cli.model.Vehicle.centerline_offsets`) so the estimate is the
-    real size, not a guess.
+    :meth:`~hastar_cli.model.Vehicle.centerline_offsets`, the windows of
+    :func:`~hastar_cli.occupancy.build_occupancy`), so the first number is the
+    real table size, not a guess.
     """
     from .model import Vehicle
     from .primitives import sampling_plan
@@ -366,14 +367,8 @@ def _check_work(sc: "Scenario") -> None:
     per_pose = max(2, math.ceil(vehicle.length / sampling.centerline_spacing) + 1)
     n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / sampling.pose_step - 1e-9))
     points = len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
-    if points > MAX_PRIMITIVE_POINTS:
-        raise FieldError(
-            "planner",
-            f"the motion primitives would need {points:.3g} collision points (limit {MAX_PRIMITIVE_POINTS:.0e}): "
-            "coarsen map.resolution, shorten planner.duration or lower |planner.speed|"
-        )
-    # Map rasterization: every obstacle is measured from the cell centres within
-    # its bounding box grown by the inflation radius (see build_occupancy).
+    # Every obstacle is measured from the cell centres within its bounding box
+    # grown by the inflation radius plus a cell.
     xmin, ymin, xmax, ymax = sc.map.bounds
     h = res / math.sqrt(2.0)
     cap = vehicle.half_width + sampling.margin + h + res
@@ -386,9 +381,21 @@ def _check_work(sc: "Scenario") -> None:
         wy = min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res))
         if wx > 0 and wy > 0:
             work += float(wx) * float(wy) * len(poly)
+    return points, work
+
+
+def _check_work(sc: "Scenario") -> None:
+    """Refuse scenarios whose primitive table or map rasterization would be unreasonably large."""
+    points, work = estimate_work(sc)
+    if points > MAX_PRIMITIVE_POINTS:
+        raise FieldError(
+            "planner",
+            f"the motion primitives would need {points:.3g} collision points (limit {MAX_PRIMITIVE_POINTS:.0e}): "
+            "coarsen map.resolution, shorten planner.duration or lower |planner.speed|",
+        )
     if work > MAX_MAP_WORK:
         raise FieldError(
             "map.obstacles",
             f"rasterizing the obstacles would take {work:.3g} distance evaluations (limit {MAX_MAP_WORK:.0e}): "
-            "coarsen map.resolution or simplify the obstacle polygons"
+            "coarsen map.resolution or simplify the obstacle polygons",
         )
