@@ -38,6 +38,10 @@ MAX_PRIMITIVE_POINTS = 2_000_000
 MAX_MAP_WORK = 200_000_000
 #: Smallest vehicle dimension accepted, metres.
 MIN_VEHICLE_DIM = 0.1
+#: Finest map resolution accepted, metres (below it cell and sample counts overflow).
+MIN_RESOLUTION = 1e-3
+#: Finest revisit lattice accepted (metres, radians): cell indices stay exact integers.
+MIN_LATTICE = 1e-4
 
 
 class FieldError(ValueError):
@@ -71,7 +75,8 @@ class Rectangle(_Model):
     """An oriented rectangle: ``size`` = [length along heading, width]."""
 
     center: Point
-    size: Annotated[list[PosNum], Field(min_length=2, max_length=2)]
+    size: Annotated[list[Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)]],
+                    Field(min_length=2, max_length=2)]
     heading: Num = 0.0
 
     @field_validator("center")
@@ -135,7 +140,7 @@ class MapSpec(_Model):
     """The lot: bounds (outside is occupied), grid resolution, obstacles."""
 
     bounds: Annotated[list[Num], Field(min_length=4, max_length=4)]
-    resolution: PosNum
+    resolution: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_RESOLUTION)]
     obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
 
     @field_validator("bounds")
@@ -231,9 +236,9 @@ class PlannerSpec(_Model):
     max_expansions: Annotated[int, Field(strict=True, ge=1, le=100_000_000)] = 200_000
     time_limit: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=86_400.0)] = 30.0
     #: Revisit pruning: cell size of the (x, y) lattice, metres.
-    xy_cell: PosNum = 0.5
+    xy_cell: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_LATTICE)] = 0.5
     #: Revisit pruning: cell size of the heading lattice, radians.
-    heading_cell: PosNum = math.radians(5.0)
+    heading_cell: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_LATTICE)] = math.radians(5.0)
 
     @field_validator("Q", mode="before")
     @classmethod
@@ -276,10 +281,10 @@ class PlannerSpec(_Model):
         if self.time_step > self.duration:
             raise ValueError("time_step must not exceed duration")
         n = self.duration / self.time_step
+        if not n <= 10_000.5:  # also catches inf from a denormal time_step
+            raise ValueError("duration / time_step is above 10000 samples per primitive")
         if abs(n - round(n)) > 1e-6:
             raise ValueError("duration must be a whole number of time_steps")
-        if round(n) > 10_000:
-            raise ValueError("duration / time_step is above 10000 samples per primitive")
         return self
 
     @property
