@@ -26,7 +26,10 @@ import io
 import json
 import math
 import os
+import secrets
+import shutil
 import tempfile
+import zipfile
 from pathlib import Path
 from typing import Iterable
 
@@ -148,6 +151,8 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
             )
     staged: dict[str, Path] = {}
     hashes: dict[str, str] = {}
+    backups: dict[str, Path] = {}  # old files set aside until the new set is complete
+    created: list[str] = []  # names that did not exist before this call
     try:
         for name, data in files.items():
             raw = data.encode("utf-8") if isinstance(data, str) else data
@@ -165,13 +170,20 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
         else:
             keep = set()
             stale = {n for n in owned - set(files) - {MANIFEST} if Path(n).name == n and not n.startswith(".")}
+            stale = {n for n in stale if (out / n).is_file() and not (out / n).is_symlink()}
         names = sorted(set(files) | keep) + [MANIFEST]
+        # Keep the old versions (hard links) so any failure below can put the folder back as it was.
+        for name in sorted(set(files) | {MANIFEST}):
+            if (out / name).is_file():
+                backups[name] = _set_aside(out, name, move=False)
+        if MANIFEST not in backups:
+            created.append(MANIFEST)
         atomic_write(out / MANIFEST, _manifest(sorted((owned | set(files)) - {MANIFEST}) + [MANIFEST], {}, False))
-        for name in sorted(stale):
-            target = out / name
-            if target.is_file() and not target.is_symlink():
-                target.unlink()
+        for name in sorted(stale):  # removed first: never an old path.csv beside a new summary.json
+            backups[name] = _set_aside(out, name, move=True)
         for name in sorted(staged, key=lambda n: (n == "summary.json", n)):
+            if name not in backups:
+                created.append(name)
             os.replace(staged[name], out / name)
             del staged[name]
         old_hashes = old_data.get("sha256", {}) if old_data is not None else {}
@@ -182,10 +194,32 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
     except BaseException as exc:
         for tmp in staged.values():
             tmp.unlink(missing_ok=True)
+        for name in created:
+            (out / name).unlink(missing_ok=True)
+        for name, bak in backups.items():
+            try:
+                os.replace(bak, out / name)
+            except OSError:
+                pass
         if isinstance(exc, OSError):
             raise OutputError(f"{out}: cannot write outputs: {exc.strerror or exc}") from None
         raise
+    for bak in backups.values():
+        bak.unlink(missing_ok=True)
     return names
+
+
+def _set_aside(out: Path, name: str, move: bool) -> Path:
+    """A hidden second name for ``out/name``: moved there (``move``) or hard-linked (copied if links fail)."""
+    bak = out / f".{name}.{secrets.token_hex(6)}.bak"
+    if move:
+        os.replace(out / name, bak)
+    else:
+        try:
+            os.link(out / name, bak)
+        except OSError:
+            shutil.copy2(out / name, bak)
+    return bak
 
 
 def _manifest(names: list[str], hashes: dict[str, str], complete: bool) -> str:
@@ -217,8 +251,20 @@ def read_manifest(out: Path) -> set[str]:
 
 
 def npz_bytes(**arrays: np.ndarray) -> bytes:
+    """A compressed ``.npz`` (what :func:`numpy.savez_compressed` writes) with fixed zip timestamps.
+
+    ``numpy.savez_compressed`` stamps each member with the current time, so
+    two identical runs would differ byte for byte; this does not.
+    """
     buf = io.BytesIO()
-    np.savez_compressed(buf, **arrays)
+    with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_DEFLATED, allowZip64=True) as zf:
+        for key, value in arrays.items():
+            member = io.BytesIO()
+            np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, member.getvalue())
     return buf.getvalue()
 
 
