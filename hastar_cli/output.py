@@ -149,6 +149,7 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
                 f"{target}: exists and was not written by hastar (not in {out / MANIFEST}); "
                 "refusing to overwrite it: move it or choose another --out"
             )
+    _remove_leftovers(out, owned | set(files) | {MANIFEST})
     staged: dict[str, Path] = {}
     hashes: dict[str, str] = {}
     backups: dict[str, Path] = {}  # old files set aside until the new set is complete
@@ -198,7 +199,10 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
             (out / name).unlink(missing_ok=True)
         for name, bak in backups.items():
             try:
-                os.replace(bak, out / name)
+                if (out / name).exists() and os.path.samefile(bak, out / name):
+                    bak.unlink()  # never replaced: rename() between two links of one file does nothing
+                else:
+                    os.replace(bak, out / name)
             except OSError:
                 pass
         if isinstance(exc, OSError):
@@ -207,6 +211,17 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
     for bak in backups.values():
         bak.unlink(missing_ok=True)
     return names
+
+
+def _remove_leftovers(out: Path, names: set[str]) -> None:
+    """Delete hidden temporaries and backups a killed hastar run left for these names."""
+    for p in out.iterdir():
+        n = p.name
+        if n.startswith(".") and (n.endswith(".tmp") or n.endswith(".bak")) and p.is_file() and not p.is_symlink():
+            stem = n[1:].rsplit(".", 2)[0]
+            token = n[1:].rsplit(".", 2)[1] if n.count(".") >= 3 else ""
+            if stem in names and token and all(c.isalnum() or c == "_" for c in token):
+                p.unlink(missing_ok=True)
 
 
 def _set_aside(out: Path, name: str, move: bool) -> Path:
