@@ -16,7 +16,8 @@ from typing import Optional
 
 import typer
 
-from .errors import HastarError
+from . import templates
+from .errors import HastarError, OutputError
 
 EXIT = {"success": 0, "no_path": 1, "verification_failed": 1, "invalid": 2, "interrupted": 130}
 
@@ -42,11 +43,11 @@ def default_out_dir(name: str) -> Path:
 @app.command()
 def plan(
     scenario: Path = typer.Argument(..., help="Scenario YAML file (see README: 'Scenario file')."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder [default: outputs/<name>/]."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>/)."),
     no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success."),
 ) -> None:
-    """Plan a reverse-parking maneuver and write path.csv, steering.csv, summary.json, branches.npz."""
+    """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures."""
     from .loader import load_scenario
     from .output import write_files
     from .planner import plan as run_plan
@@ -69,8 +70,52 @@ def plan(
 
 
 def _render_after_plan(target: Path, quiet: bool) -> None:
-    """Pictures of the plan (provided by :mod:`hastar_cli.render` when present)."""
-    return None
+    """Pictures of the plan just written; a failure leaves the plan's files as they are (exit 2)."""
+    try:
+        _draw(target, None, quiet)
+    except HastarError as exc:
+        _fail(exc)
+
+
+def _draw(folder: Path, options, quiet: bool) -> list[str]:
+    """Render a saved plan with a progress bar on stderr (GIF frames, then PNGs; none when quiet)."""
+    import time
+
+    from .render import RenderOptions, render_folder
+
+    options = options or RenderOptions()
+    t0 = time.perf_counter()
+    if quiet:
+        names = render_folder(folder, options)
+    else:
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+        console = Console(stderr=True)
+        columns = (TextColumn("drawing pictures"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+        # Only on a terminal: piped or captured stderr gets no bar and no stray newline.
+        with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
+            task = bar.add_task("frames", total=None)
+            names = render_folder(folder, options, lambda done, total: bar.update(task, completed=done, total=total))
+        typer.echo(f"drew {', '.join(names)} in {folder}/ ({time.perf_counter() - t0:.1f} s)")
+    return names
+
+
+@app.command()
+def render(
+    folder: Path = typer.Argument(..., help="A folder written by `hastar plan` (e.g. outputs/<name>/)."),
+    fps: int = typer.Option(20, "--fps", min=1, max=50, help="GIF frames per second."),
+    dpi: int = typer.Option(100, "--dpi", min=10, max=600, help="Pixels per inch of every picture."),
+    frames: int = typer.Option(80, "--frames", min=2, max=1000, help="GIF frames spanning the whole maneuver."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, print nothing on success."),
+) -> None:
+    """Redraw maneuver.gif, map.png, primitives.png, path.png, steering.png from a saved plan."""
+    from .render import RenderOptions
+
+    try:
+        _draw(folder, RenderOptions(fps=fps, dpi=dpi, frames=frames), quiet)
+    except HastarError as exc:
+        _fail(exc)
 
 
 #: Largest path CSV ``hastar verify`` reads (a 10 km path at 0.1 s rows is about 10 MB).
@@ -117,6 +162,205 @@ def verify(
         )
     typer.echo("verified" if rep.passed else "NOT verified: " + ", ".join(c.name for c in rep.failures()))
     raise typer.Exit(0 if rep.passed else 1)
+
+
+@app.command()
+def sweep(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file; its 'sweep:' section, if any, is the default."),
+    x: Optional[str] = typer.Option(None, "--x", help="START:STOP:COUNT, START:STOP (random form) or a number, metres."),
+    y: Optional[str] = typer.Option(None, "--y", help="Same for y, metres; omitted: the scenario's start (or sweep: y)."),
+    psi: Optional[str] = typer.Option(None, "--psi", help="Same for the heading, radians."),
+    samples: Optional[int] = typer.Option(None, "--samples", help="Random form: this many poses, uniform in the ranges."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Random form: generator seed (default 0)."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-j", help="Local processes (default: all cores)."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler (tcp://HOST:PORT) to run on."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>_sweep/)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue the sweep.csv in the folder: skip finished poses."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Discard an existing sweep.csv in the folder."),
+    limit: Optional[int] = typer.Option(None, "--limit", help="Plan at most this many new poses, then stop."),
+    save_paths: bool = typer.Option(False, "--save-paths", help="Also write each success's path to paths/."),
+    no_render: bool = typer.Option(False, "--no-render", help="Skip sweep.png."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no table."),
+) -> None:
+    """Plan from many start poses (a grid or seeded random) and report where the planner succeeds."""
+    from .loader import load_scenario
+    from .sweep import CSV_NAME, resolve_definition, run_sweep, summarise, summary_lines, write_summary
+
+    progress = _SweepProgress(quiet)
+    target = out
+    try:
+        sc = load_scenario(scenario)
+        definition = resolve_definition(sc, x=x, y=y, psi=psi, samples=samples, seed=seed)
+        target = out if out is not None else default_out_dir(f"{sc.name}_sweep")
+        with progress:
+            run = run_sweep(
+                sc, definition, target, workers=workers if workers is not None else (os.cpu_count() or 1), scheduler=scheduler,
+                resume=resume, overwrite=overwrite, limit=limit, save_paths=save_paths, source=str(scenario),
+                on_start=progress.start, on_result=progress.advance,
+            )
+        summary = summarise(run)
+        write_summary(run, summary)
+    except HastarError as exc:
+        _fail(exc)
+    except KeyboardInterrupt:
+        if target is not None and (target / CSV_NAME).is_file():
+            typer.echo(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume", err=True)
+        else:
+            typer.echo("interrupted", err=True)
+        raise typer.Exit(EXIT["interrupted"])
+    if not no_render:
+        from .sweep_plot import render_sweep
+
+        render_sweep(sc, run.rows, run.out_dir / "sweep.png")
+    if not quiet:
+        for line in summary_lines(summary):
+            typer.echo(line)
+        if run.repaired:
+            typer.echo("note: cut off a partial last line of sweep.csv (that pose was planned again)")
+        if run.remaining:
+            typer.echo(f"{run.remaining} poses not planned yet: rerun with --resume")
+        typer.echo(f"wrote {run.out_dir}/")
+    raise typer.Exit(1 if summary["counts"]["error"] else 0)
+
+
+class _SweepProgress:
+    """A rich progress bar on stderr with ETA and the running success rate; silent when quiet."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+        self.bar = None
+        self.ok = self.n = 0
+
+    def __enter__(self):
+        if not self.quiet:
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+            from rich.progress import TimeRemainingColumn
+
+            self.bar = Progress(
+                TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
+                TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(), console=Console(stderr=True),
+            )
+            self.bar.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
+        return False
+
+    def start(self, total: int, done: int, todo: int) -> None:
+        if self.bar is not None:
+            self.task = self.bar.add_task("sweep", total=done + todo, completed=done, rate="")
+
+    def advance(self, res) -> None:
+        self.n += 1
+        self.ok += res.status == "success"
+        if self.bar is not None:
+            self.bar.update(self.task, advance=1, rate=f"success {100 * self.ok / self.n:.0f}% of {self.n}")
+
+
+@app.command()
+def validate(
+    scenario: Path = typer.Argument(..., help="Scenario YAML file."),
+) -> None:
+    """Check a scenario as `plan` does before searching, and describe the lot (exit 0 valid, 2 invalid)."""
+    from .loader import load_scenario
+    from .lotinfo import lot_info
+    from .planner import build_world, check_endpoints
+
+    try:
+        sc = load_scenario(scenario)
+        world = build_world(sc)
+        check_endpoints(world, str(scenario))
+    except HastarError as exc:
+        _fail(exc)
+    typer.echo(f"{scenario}: valid")
+    for line in lot_info(world).lines():
+        typer.echo(f"  {line}")
+
+
+@app.command()
+def schema() -> None:
+    """Print the scenario file's JSON Schema (for editors; see README 'Writing scenarios')."""
+    import json
+
+    from .schema import scenario_json_schema
+
+    typer.echo(json.dumps(scenario_json_schema(), indent=2))
+
+
+new_app = typer.Typer(
+    name="new",
+    help="Write a commented scenario template for a common lot to stdout (or -o FILE).",
+    no_args_is_help=True,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+app.add_typer(new_app)
+
+
+def _emit_template(kind: str, out: Optional[Path], options: dict) -> None:
+    """Generate, write (stdout or atomically to ``out``), then warn on stderr if it does not validate."""
+    from .loader import parse_scenario
+    from .output import atomic_write
+    from .planner import build_world, check_endpoints
+
+    try:
+        text = templates.generate(kind, **options)
+        if out is not None:
+            try:
+                atomic_write(out, text)
+            except OSError as exc:
+                raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
+    except HastarError as exc:
+        _fail(exc)
+    if out is None:
+        typer.echo(text, nl=False)
+    label = str(out) if out is not None else f"hastar new {kind}"
+    try:
+        check_endpoints(build_world(parse_scenario(text, label)), label)
+    except HastarError as exc:
+        typer.echo(f"warning: the template does not validate: {exc}", err=True)
+
+
+def _template_command(kind: str):
+    """A `hastar new KIND` command whose options are the fields of the template's options class.
+
+    Defaults, help texts and limits live in :mod:`hastar_cli.templates`; this only
+    turns each field into a Typer option.
+    """
+    import inspect
+    import typing
+
+    hints = typing.get_type_hints(templates.LOTS[kind])
+    params = [
+        inspect.Parameter(
+            "out", inspect.Parameter.KEYWORD_ONLY, annotation=Optional[Path],
+            default=typer.Option(None, "--out", "-o", help="Write to this file (atomically) instead of stdout."),
+        )
+    ]
+    for f in templates.option_fields(kind):
+        meta = f.metadata
+        decl = meta["flag"] or f"--{f.name.replace('_', '-')}"
+        limits = {k: meta[k] for k in ("min", "max") if meta[k] is not None}
+        params.append(inspect.Parameter(
+            f.name, inspect.Parameter.KEYWORD_ONLY, annotation=hints[f.name],
+            default=typer.Option(f.default, decl, help=meta["help"], **limits),
+        ))
+
+    def command(**kwargs) -> None:
+        out = kwargs.pop("out")
+        _emit_template(kind, out, kwargs)
+
+    command.__signature__ = inspect.Signature(params)
+    command.__annotations__ = {p.name: p.annotation for p in params}
+    command.__doc__ = (templates.LOTS[kind].__doc__ or "").strip()
+    command.__name__ = kind
+    return command
+
+
+for _kind in templates.LOTS:
+    new_app.command(_kind)(_template_command(_kind))
 
 
 def main() -> None:

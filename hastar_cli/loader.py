@@ -20,6 +20,7 @@ Worst case with libyaml: a 1 MB file of numbers takes about 3 s and 150 MB.
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -39,10 +40,18 @@ MAX_NODES = 2_000_000
 
 _Base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 _MERGE_TAG = "tag:yaml.org,2002:merge"
+#: YAML 1.1 reads ``6:11`` as the base-60 integer 371; a scenario never means that
+#: (``sweep: {y: 6:11}`` is a range), so such scalars stay strings.
+_BASE60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
 
 
 class _Loader(_Base):  # type: ignore[misc, valid-type]
-    """The safe loader, refusing duplicate mapping keys."""
+    """The safe loader, refusing duplicate mapping keys and keeping ``6:11`` a string."""
+
+    def resolve(self, kind, value, implicit):  # type: ignore[override]
+        if kind is yaml.ScalarNode and implicit[0] and _BASE60.match(value):
+            return "tag:yaml.org,2002:str"
+        return super().resolve(kind, value, implicit)
 
     def construct_mapping(self, node, deep=False):  # type: ignore[override]
         if isinstance(node, yaml.MappingNode):
@@ -141,7 +150,7 @@ def _fmt_loc(loc: tuple) -> str:
         else:
             item = str(item)
             # pydantic names union branches by type; they only add noise.
-            if item in ("list[list[float]]", "Rectangle") or item.startswith(("list[", "function-")):
+            if item in ("polygon", "rectangle", "list[list[float]]", "Rectangle") or item.startswith(("list[", "function-")):
                 continue
             parts.append(("." if parts else "") + item)
     return "".join(parts) or "(top level)"

@@ -11,9 +11,13 @@ Folder layout (``outputs/<name>/`` by default):
   ``delta`` (B,), ``speed`` (B,), ``path`` indices of the branches on the path.
 * ``scenario.yaml`` -- the scenario exactly as used (all defaults filled in),
   so the folder can be re-rendered or re-verified anywhere.
+* ``maneuver.gif``, ``map.png``, ``primitives.png``, ``path.png``,
+  ``steering.png`` -- pictures drawn from the files above by ``hastar render``
+  (:mod:`hastar_cli.render`); absent after ``hastar plan --no-render``.
 * ``manifest.json`` -- the files hastar wrote here and their SHA-256; a
   re-run removes only those of them it does not write again, and refuses to
-  overwrite any file it did not write (see :func:`write_files`).
+  overwrite any file it did not write (see :func:`write_files`);
+  ``hastar render`` adds its pictures to it.
 
 Numbers are written with Python's shortest round-trip repr, so the same
 input gives byte-identical CSV files.

@@ -122,11 +122,11 @@ rectangle_zero_size.yaml:
   field: map.obstacles[1].size[1]
   message: greater than 0
 repeated_vertex_polygon.yaml:
-  field: map.obstacles
+  field: map.obstacles[0]
   message: at least 3 distinct vertices
 self_intersecting_polygon.yaml:
-  field: map.obstacles
-  message: 'obstacle 0: polygon is not simple'
+  field: map.obstacles[0]
+  message: polygon is not simple (its edges cross)
 self_referencing_alias.yaml:
   field: map.obstacles[0]
   message: nested deeper than 64 levels (an alias that contains itself?)
@@ -206,5 +206,5 @@ yaml_two_documents.yaml:
   field: line 12
   message: 'expected a single document in the stream (from line 1): but found another document'
 zero_area_polygon.yaml:
-  field: map.obstacles
-  message: 'obstacle 0: polygon has zero area'
+  field: map.obstacles[0]
+  message: polygon has zero area
