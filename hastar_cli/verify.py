@@ -470,7 +470,7 @@ def verify_path(
     def rows(b: list[int]) -> str:
         return ", ".join(str(i) for i in b[:5]) + (" ..." if len(b) > 5 else "")
 
-    rep.checks.append(Check("no_sideways", not bad_lat, "every step tangent to the heading" if not bad_lat
+    rep.checks.append(Check("no_sideways", not bad_lat, "every step is one a car can make (along its heading)" if not bad_lat
                             else f"sideways motion at rows {rows(bad_lat)}"))
     rep.checks.append(Check("curvature", not bad_curv,
                             f"max curvature {worst_curv:.4f} 1/m (limit {kmax:.4f})" if not bad_curv
