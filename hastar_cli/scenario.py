@@ -44,7 +44,7 @@ MAX_WEIGHT = 1e9
 MAX_PRIMITIVE_POINTS = 2_000_000
 #: Most (cell centre, polygon edge) distance evaluations building the map may
 #: cost (each obstacle's window of cells times its edges); about 10-50 s at
-#: the limit.  The paper's lot needs 1.1 M.
+#: the limit.  The paper's lot needs 1.0 M.
 MAX_MAP_WORK = 200_000_000
 #: Smallest vehicle dimension accepted, metres.
 MIN_VEHICLE_DIM = 0.1

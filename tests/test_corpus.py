@@ -172,3 +172,25 @@ def test_bad_file_in_verify_too(tmp_path):
     path = BAD / "unknown_key_wheelbse.yaml"
     r = CliRunner().invoke(app, ["verify", str(path), str(csv)])
     assert_one_line(r, path, "vehicle.wheelbse", "unknown key")
+
+
+def test_the_size_limits_measure_the_real_work(monkeypatch):
+    # estimate_work (behind the "would need" refusals) must count what build_world really does.
+    import hastar_cli.occupancy as occupancy
+    from hastar_cli.loader import load_scenario
+    from hastar_cli.planner import build_world
+    from hastar_cli.scenario import estimate_work
+
+    done = {"pairs": 0}
+    real = occupancy.point_polygon_distance
+
+    def counting(points, poly):
+        done["pairs"] += len(points) * len(poly)
+        return real(points, poly)
+
+    monkeypatch.setattr(occupancy, "point_polygon_distance", counting)
+    sc = load_scenario(REPO / "scenarios" / "paper_reverse_parking.yaml")
+    points, work = estimate_work(sc)
+    world = build_world(sc)
+    assert points == len(world.primitives.all_points) == 19_700
+    assert work == done["pairs"]
