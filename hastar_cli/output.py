@@ -15,8 +15,8 @@ Folder layout (``outputs/<name>/`` by default):
   ``steering.png`` -- pictures drawn from the files above by ``hastar render``
   (:mod:`hastar_cli.render`); absent after ``hastar plan --no-render``.
 * ``manifest.json`` -- the files hastar wrote here and their SHA-256; a
-  re-run removes only those of them it does not write again, and refuses to
-  overwrite any file it did not write (see :func:`write_files`);
+  re-run removes only those of them it does not write again; without one,
+  hastar overwrites nothing in the folder (see :func:`write_files`);
   ``hastar render`` adds its pictures to it.
 
 Numbers are written with Python's shortest round-trip repr, so the same
@@ -122,9 +122,11 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
 
     Nothing is lost and nothing is half-written:
 
-    * every target must be absent or a regular file that hastar wrote here
-      before (listed in the folder's manifest): a user's own ``summary.json``
-      or a directory in the way is refused before anything is touched;
+    * a folder without a hastar manifest is the user's: no existing file in
+      it is overwritten (a user's own ``summary.json`` is refused, before
+      anything is touched); a folder with one is hastar's, and the names
+      hastar writes may be replaced.  A directory or link where a file should
+      go is always refused;
     * every file is first written in full (and fsync'd) to a hidden temporary
       name; a failure there leaves the folder exactly as it was;
     * the manifest is then rewritten to list the old and new files (so a run
@@ -134,7 +136,7 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
       into place with ``summary.json`` last, and the final manifest records
       each file's SHA-256.
 
-    Files hastar did not write are never deleted or overwritten.
+    Only files listed in the manifest are ever deleted.
     """
     out = prepare_out_dir(out)
     for name in files:
@@ -148,9 +150,9 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
             continue
         if target.is_symlink() or not target.is_file():
             raise OutputError(f"{target}: is in the way (not a regular file); move it or choose another --out")
-        if (name == MANIFEST and old_data is None) or (name != MANIFEST and name not in owned):
+        if old_data is None:
             raise OutputError(
-                f"{target}: exists and was not written by hastar (not in {out / MANIFEST}); "
+                f"{target}: exists and was not written by hastar (the folder has no hastar {MANIFEST}); "
                 "refusing to overwrite it: move it or choose another --out"
             )
     _remove_leftovers(out, owned | set(files) | {MANIFEST})

@@ -159,6 +159,18 @@ def test_a_file_hastar_did_not_write_is_never_overwritten(tmp_path):
     assert (out / "summary.json").read_text() == "the user's own summary"
 
 
+def test_in_a_hastar_folder_its_own_unlisted_names_are_replaced(tmp_path):
+    # e.g. a path.csv left by a run whose manifest was since replaced: hastar's folder, hastar's name.
+    out = tmp_path / "out"
+    output.write_files(out, {"steering.csv": "old"})
+    (out / "path.csv").write_text("stray")
+    (out / "notes.txt").write_text("mine")
+    assert run(tmp_path, SUCCESS, out).exit_code == 0
+    assert_consistent(out)
+    assert (out / "path.csv").read_text().startswith("t,x,y,psi,v,delta")
+    assert (out / "notes.txt").read_text() == "mine"
+
+
 def test_a_foreign_manifest_is_not_trusted(tmp_path):
     out = tmp_path / "out"
     out.mkdir()
