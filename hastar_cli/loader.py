@@ -264,5 +264,7 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
     """Read and validate a scenario YAML file (raises :class:`ScenarioError`)."""
     text = read_text(path, "scenario file")
     stem = Path(path).stem
-    safe = "".join(ch if ch.isalnum() or ch in "_.-" else "_" for ch in stem) or "scenario"
+    safe = "".join(ch if (ch.isascii() and ch.isalnum()) or ch in "_.-" else "_" for ch in stem) or "scenario"
+    if safe.startswith("."):  # a name may not start with '.' (outputs/.. would leave outputs/)
+        safe = "_" + safe
     return parse_scenario(text, str(path), default_name=safe)

@@ -267,3 +267,15 @@ def test_a_run_killed_mid_write_is_cleaned_up_by_the_next(tmp_path, die_at):
     assert sorted(p.name for p in out.iterdir()) == [
         "manifest.json", "mine.txt", "partial_path.csv", "steering.csv", "summary.json"]
     assert (out / "summary.json").read_text() == "3"
+
+
+@pytest.mark.parametrize("stem, name", [("..", "_."), (".hidden", "_.hidden"), ("é lot", "__lot"), ("lot 1", "lot_1")])
+def test_default_name_from_an_odd_file_name_is_a_safe_folder_name(tmp_path, stem, name):
+    # Without a `name:` key the file's stem names the folder; it must pass the same rule, not fail it.
+    from hastar_cli.loader import load_scenario
+
+    p = tmp_path / f"{stem}.yaml"
+    p.write_text("map: {bounds: [0, 0, 10, 10], resolution: 0.1}\nstart: {x: 1, y: 1, psi: 0}\n"
+                 "goal: {x: 2, y: 2, psi: 0}\n")
+    assert load_scenario(p).name == name
+    assert default_out_dir(name).resolve().parent == Path("outputs").resolve()
