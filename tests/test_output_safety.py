@@ -269,7 +269,7 @@ def test_a_run_killed_mid_write_is_cleaned_up_by_the_next(tmp_path, die_at):
     assert (out / "summary.json").read_text() == "3"
 
 
-@pytest.mark.parametrize("stem, name", [("..", "_."), (".hidden", "_.hidden"), ("é lot", "__lot"), ("lot 1", "lot_1")])
+@pytest.mark.parametrize("stem, name", [("..", "_.."), (".hidden", "_.hidden"), ("é lot", "__lot"), ("lot 1", "lot_1")])
 def test_default_name_from_an_odd_file_name_is_a_safe_folder_name(tmp_path, stem, name):
     # Without a `name:` key the file's stem names the folder; it must pass the same rule, not fail it.
     from hastar_cli.loader import load_scenario
