@@ -39,6 +39,7 @@ can check another planner's output too.  Pure: no files.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -138,7 +139,9 @@ def _clearances(poses: np.ndarray, vehicle: Vehicle, obstacles, bounds) -> tuple
         # The rectangle is convex and the bounds axis-aligned: the corners are the extreme points.
         to_bounds[lo : lo + _CHUNK] = np.minimum.reduce([cx - xmin, xmax - cx, cy - ymin, ymax - cy]).min(axis=1)
         if obstacles is not None:
-            to_obst[lo : lo + _CHUNK] = shapely.distance(shapely.polygons(rects), obstacles)
+            with warnings.catch_warnings():  # coordinates near 1e300 overflow; the NaN/inf is handled by the caller
+                warnings.simplefilter("ignore", RuntimeWarning)
+                to_obst[lo : lo + _CHUNK] = shapely.distance(shapely.polygons(rects), obstacles)
     return to_obst, to_bounds
 
 
@@ -183,64 +186,64 @@ class _Motion:
 
 
 def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
-    """Reconstruct the motion of every step (see the module docstring)."""
+    """Reconstruct the motion of every step (see the module docstring); vectorised over the steps."""
     corners = vehicle.corners()
     a, b = corners[:, 0], corners[:, 1]
     rmax = float(np.hypot(a, b).max())
-    m = len(local) - 1
+    kmax = vehicle.max_curvature
     p0 = local[:-1, 1:4].copy()
     p1 = local[1:, 1:4]
-    is_arc = np.zeros(m, dtype=bool)
-    s = np.zeros(m)
-    k = np.zeros(m)
-    delta = np.zeros((m, 3))
-    disp = np.zeros(m)
-    resid = np.zeros(m)
-    kmax = vehicle.max_curvature
-    for i in range(m):
-        t0, _, _, psi0, v0, d0 = local[i]
-        dt = local[i + 1, 0] - t0
-        dpsi = float(wrap_angle(p1[i, 2] - psi0))
-        dx, dy = p1[i, 0] - p0[i, 0], p1[i, 1] - p0[i, 1]
-        chord = math.hypot(dx, dy)
-        # 1. the row's own input: constant-steer arc of length v * dt.
-        ki, si = float(curvature(d0, vehicle.wheelbase)), float(v0 * dt)
-        end = _arc_end(p0[i], si, ki)
-        res = np.array([p1[i, 0] - end[0], p1[i, 1] - end[1], float(wrap_angle(p1[i, 2] - end[2]))])
-        if not (math.hypot(res[0], res[1]) <= POSE_TOL and abs(res[2]) <= POSE_TOL):
-            # 2. the circular arc tangent to the first row's heading, through the second row.
-            mid = psi0 + dpsi / 2.0
-            lat = -math.sin(mid) * dx + math.cos(mid) * dy
-            lon = math.cos(mid) * dx + math.sin(mid) * dy
-            half = abs(dpsi) / 2.0
-            if chord > 1e-12 and abs(lat) <= lateral_limit(chord, kmax):
-                arc_len = chord * (half / math.sin(half)) if half > 1e-9 else chord
-                si = math.copysign(arc_len, lon)
-                ki = dpsi / si
-                end = _arc_end(p0[i], si, ki)
-                res = np.array([p1[i, 0] - end[0], p1[i, 1] - end[1], float(wrap_angle(p1[i, 2] - end[2]))])
-                r = math.hypot(res[0], res[1]) + rmax * abs(res[2])
-                resid[i] = r if r > POSE_TOL else 0.0
-            else:
-                ki = si = math.nan
-        if math.isfinite(si):
-            is_arc[i], s[i], k[i], delta[i] = True, si, ki, res
-            # Body point (a, b) travels |s| * sqrt((1 - b k)^2 + (a k)^2) along an arc: largest at a corner.
-            f = float(np.sqrt((1.0 - b * ki) ** 2 + (a * ki) ** 2).max())
-            disp[i] = abs(si) * f + math.hypot(res[0], res[1]) + rmax * abs(res[2])
-        else:
-            # 3. no arc fits: interpolate (x, y, psi) linearly.
-            delta[i] = (dx, dy, dpsi)
-            disp[i] = chord + rmax * abs(dpsi)
-            resid[i] = math.inf
-    return _Motion(p0, is_arc, s, k, delta, local[:-1, 0].copy(), np.diff(local[:, 0]), disp, resid)
+    t0, dt = local[:-1, 0].copy(), np.diff(local[:, 0])
+    psi0, v0, d0 = local[:-1, 3], local[:-1, 4], local[:-1, 5]
+    dpsi = np.asarray(wrap_angle(p1[:, 2] - psi0), dtype=float).reshape(-1)
+    dx, dy = p1[:, 0] - p0[:, 0], p1[:, 1] - p0[:, 1]
+    chord = np.hypot(dx, dy)
+    with np.errstate(all="ignore"):
+        # 1. the row's own input: the constant-steer arc of length v * dt.
+        k1 = np.asarray(curvature(d0, vehicle.wheelbase), dtype=float)
+        s1 = v0 * dt
+        res1 = _residual(p0, p1, s1, k1)
+        exact = (np.hypot(res1[:, 0], res1[:, 1]) <= POSE_TOL) & (np.abs(res1[:, 2]) <= POSE_TOL)
+        # 2. the circular arc tangent to the first row's heading, through the second row.
+        mid = psi0 + dpsi / 2.0
+        lat = -np.sin(mid) * dx + np.cos(mid) * dy
+        lon = np.cos(mid) * dx + np.sin(mid) * dy
+        half = np.abs(dpsi) / 2.0
+        arc_len = np.where(half > 1e-9, chord * half / np.sin(half), chord)
+        fits = (chord > 1e-12) & (np.abs(lat) <= lateral_limit(chord, kmax))
+        s2 = np.copysign(arc_len, lon)
+        k2 = np.where(fits, dpsi / np.where(fits, s2, 1.0), 0.0)
+        res2 = _residual(p0, p1, s2, k2)
+        is_arc = exact | fits
+        s = np.where(exact, s1, np.where(fits, s2, 0.0))
+        k = np.where(exact, k1, k2)
+        res = np.where(exact[:, None], res1, res2)
+        r2 = np.hypot(res[:, 0], res[:, 1]) + rmax * np.abs(res[:, 2])
+        resid = np.where(exact, 0.0, np.where(fits, np.where(r2 > POSE_TOL, r2, 0.0), np.inf))
+        # Body point (a, b) travels |s| * sqrt((1 - b k)^2 + (a k)^2) along an arc: largest at a corner.
+        f = np.sqrt((1.0 - b[None, :] * k[:, None]) ** 2 + (a[None, :] * k[:, None]) ** 2).max(axis=1)
+        disp_arc = np.abs(s) * f + np.hypot(res[:, 0], res[:, 1]) + rmax * np.abs(res[:, 2])
+        # 3. no arc fits: interpolate (x, y, psi) linearly.
+        lin = np.column_stack([dx, dy, dpsi])
+        delta = np.where(is_arc[:, None], res, lin)
+        disp = np.where(is_arc, disp_arc, chord + rmax * np.abs(dpsi))
+        k = np.where(is_arc, k, 0.0)
+    return _Motion(p0, is_arc, s, k, delta, t0, dt, disp, resid)
 
 
-def _arc_end(p0: np.ndarray, s: float, k: float) -> np.ndarray:
+def _num(v: float) -> str:
+    return f"{v:.3f}" if abs(v) < 1e6 else f"{v:.4g}"
+
+
+def _residual(p0: np.ndarray, p1: np.ndarray, s: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Row p1 minus the end of the arc (s, k) from p0, heading wrapped; (m, 3)."""
     half = 0.5 * k * s
-    chord = s * float(np.sinc(half / math.pi))
-    mid = p0[2] + half
-    return np.array([p0[0] + chord * math.cos(mid), p0[1] + chord * math.sin(mid), p0[2] + k * s])
+    chord = s * np.sinc(half / math.pi)
+    mid = p0[:, 2] + half
+    end = np.column_stack([p0[:, 0] + chord * np.cos(mid), p0[:, 1] + chord * np.sin(mid), p0[:, 2] + k * s])
+    out = p1 - end
+    out[:, 2] = np.asarray(wrap_angle(out[:, 2]), dtype=float).reshape(-1)
+    return out
 
 
 def _sweep_check(
@@ -255,12 +258,21 @@ def _sweep_check(
         step = np.zeros(0)
     else:
         mot = _motions(local, vehicle)
-        counts = np.maximum(1, np.ceil(mot.disp / STEP)).astype(np.int64)
-        total = int(counts.sum()) + len(counts)
-        if total > MAX_PLACEMENTS:
-            msg = (f"the path needs {total:,} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); "
-                   "not verified")
+        with np.errstate(over="ignore", invalid="ignore"):
+            need = np.maximum(1.0, np.ceil(mot.disp / STEP))
+            total_f = float(need.sum()) + len(need)
+        if not math.isfinite(total_f) or total_f > MAX_PLACEMENTS:
+            shown = f"{total_f:.3g}" if math.isfinite(total_f) else "unboundedly many"
+            msg = f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            x, y = local[:, 1], local[:, 2]
+            out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
+            if len(out):  # the rear axle itself is off the map: no need to look between rows
+                j = int(out[0])
+                return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
+                              f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
+                        Check("collision", False, msg))
             return Check("bounds", False, msg), Check("collision", False, msg)
+        counts = need.astype(np.int64)
         # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
         idx = np.repeat(np.arange(len(counts)), counts + 1)
         start = np.cumsum(counts + 1) - (counts + 1)
@@ -312,6 +324,10 @@ def _sweep_check(
     def prove(clear: np.ndarray, what: str) -> tuple[bool, str, tuple[float, float, tuple]]:
         """Contact anywhere?  Returns (proven clear, failure text, (min clearance, t, pose))."""
         touch = "leaves the map" if what == "map edge" else "touches an obstacle"
+        if np.isnan(clear).any():
+            k = int(np.argmax(np.isnan(clear)))
+            return False, f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}", \
+                (math.nan, float(times[k]), tuple(poses[k]))
         j = int(np.argmin(clear))
         best = (float(clear[j]), float(times[j]), tuple(poses[j]))
         if clear[j] <= 0:
@@ -393,6 +409,12 @@ def verify_path(
     ``directions`` holds the allowed signs of motion (-1 reverse, +1 forward).
     All geometry is shifted to a local frame (the bounds' corner) first.
     """
+    # Hostile rows (coordinates near 1e300) overflow harmlessly into inf: the checks fail on them.
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, exact_goal)
+
+
+def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, exact_goal) -> VerificationReport:
     rep = VerificationReport()
     path = np.asarray(path, dtype=float)
     if path.ndim != 2 or path.shape[1] != 6 or len(path) < 1:
@@ -421,14 +443,15 @@ def verify_path(
     s_herr = abs(float(wrap_angle(path[0, 3] - start[2])))
     rep.checks.append(
         Check("start", s_err <= POSE_TOL and s_herr <= POSE_TOL,
-              f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose")
+              f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose")  # .3g: any magnitude
     )
     g_err = math.hypot(path[-1, 1] - goal[0], path[-1, 2] - goal[1])
     g_herr = abs(float(wrap_angle(path[-1, 3] - goal[2])))
     tol_p, tol_h = (POSE_TOL, POSE_TOL) if exact_goal else goal_tolerance
     rep.checks.append(
         Check("goal", g_err <= tol_p + 1e-12 and g_herr <= tol_h + 1e-12,
-              f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)")
+              f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)"
+              if g_err < 1e6 else f"last row is {g_err:.4g} m from the goal (tolerance {tol_p:g} m)")
     )
 
     # Steering column within the limit.
@@ -438,34 +461,25 @@ def verify_path(
               f"max |delta| {dmax:.4f} rad (limit {vehicle.max_steer:.4f})")
     )
 
-    # Row-to-row kinematics.
-    bad_lat, bad_curv, bad_dir = [], [], []
-    worst_curv = 0.0
-    for i in range(len(local) - 1):
-        x0, y0, p0 = local[i, 1:4]
-        x1, y1, p1 = local[i + 1, 1:4]
-        dx, dy = x1 - x0, y1 - y0
-        chord = math.hypot(dx, dy)
-        dpsi = float(wrap_angle(p1 - p0))
-        if chord <= 1e-12:
-            if abs(dpsi) > 1e-9:
-                bad_curv.append(i)
-                worst_curv = math.inf
-            continue
-        m = p0 + dpsi / 2.0
-        lat = abs(-math.sin(m) * dx + math.cos(m) * dy)
-        lon = math.cos(m) * dx + math.sin(m) * dy
-        if lat > lateral_limit(chord, kmax):
-            bad_lat.append(i)
-        sign = 1 if lon > 0 else -1
-        if sign not in directions:
-            bad_dir.append(i)
-        half = abs(dpsi) / 2.0
-        arc = chord * (half / math.sin(half)) if half > 1e-9 else chord
-        kk = abs(dpsi) / arc
-        worst_curv = max(worst_curv, kk)
-        if kk > kmax * (1 + 1e-6) + 1e-9:
-            bad_curv.append(i)
+    # Row-to-row kinematics, vectorised over the steps.
+    p0, p1 = local[:-1, 1:4], local[1:, 1:4]
+    dx, dy = p1[:, 0] - p0[:, 0], p1[:, 1] - p0[:, 1]
+    chord = np.hypot(dx, dy)
+    dpsi = np.asarray(wrap_angle(p1[:, 2] - p0[:, 2]), dtype=float).reshape(-1)
+    with np.errstate(all="ignore"):
+        m = p0[:, 2] + dpsi / 2.0
+        lat = np.abs(-np.sin(m) * dx + np.cos(m) * dy)
+        lon = np.cos(m) * dx + np.sin(m) * dy
+        half = np.abs(dpsi) / 2.0
+        arc = np.where(half > 1e-9, chord * half / np.sin(half), chord)
+        kk = np.where(chord > 1e-12, np.abs(dpsi) / arc, np.where(np.abs(dpsi) > 1e-9, np.inf, 0.0))
+    moving = chord > 1e-12
+    with np.errstate(over="ignore"):
+        bad_lat = np.nonzero(moving & (lat > lateral_limit(chord, kmax)))[0].tolist()
+    sign = np.where(lon > 0, 1, -1)
+    bad_dir = np.nonzero(moving & ~np.isin(sign, list(directions)))[0].tolist()
+    bad_curv = np.nonzero(kk > kmax * (1 + 1e-6) + 1e-9)[0].tolist()
+    worst_curv = float(kk.max()) if len(kk) else 0.0
 
     def rows(b: list[int]) -> str:
         return ", ".join(str(i) for i in b[:5]) + (" ..." if len(b) > 5 else "")

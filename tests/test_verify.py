@@ -444,3 +444,40 @@ def test_cli_verify_bad_scenario_exits_2(verify_files, tmp_path):
     scen = _write(tmp_path, "bad.yaml", "map: {bounds: [0, 0, 1, 1], resolution: 0.1}\nstart: 3\n")
     r = CliRunner().invoke(app, ["verify", str(scen), str(good)])
     assert r.exit_code == 2 and r.stderr.count("\n") == 1 and str(scen) in r.stderr
+
+
+def test_a_path_far_off_the_map_is_refused_quickly():
+    sc = scenario()
+    path = np.array([[0.0, 5.0, 5.0, 0.0, 1.0, 0.0], [1.0, 1e7, 5.0, 0.0, 1.0, 0.0]])
+    rep = check(sc, path)
+    assert "bounds" in failed(rep) and "collision" in failed(rep)
+    assert "row 1 (rear axle x = 1e+07, y = 5.000) is outside it" in rep.check("bounds").detail
+    assert "more than 2,000,000" in rep.check("collision").detail
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+finite = st.floats(allow_nan=False, allow_infinity=False)
+near = st.floats(min_value=-40, max_value=40)
+
+
+@settings(max_examples=150, derandomize=True, deadline=None)
+@given(st.lists(st.tuples(st.one_of(near, finite), st.one_of(near, finite), st.one_of(near, finite),
+                          st.one_of(near, finite), st.one_of(near, finite), st.one_of(near, finite)),
+                min_size=1, max_size=8))
+def test_any_finite_rows_give_a_report_and_never_a_false_pass(rows):
+    sc = scenario(f"[{box(8, 7, 12, 9)}]")
+    path = np.array(rows, dtype=float)
+    path[:, 0] = np.arange(len(path)) * 0.5  # keep time valid so the geometry checks are exercised
+    rep = check(sc, path)
+    assert [c.name for c in rep.checks] == list(verify_mod.CHECK_NAMES)
+    if rep.check("collision").passed and rep.check("bounds").passed:
+        assert math.isfinite(rep.min_clearance) and rep.min_clearance > 0
+        # Spot check: every row really is clear, computed independently with plain shapely objects.
+        import shapely
+
+        vehicle = Vehicle.from_spec(sc.vehicle, 0.75)
+        lot, wall = shapely.box(0, 0, 30, 12), shapely.box(8, 7, 12, 9)
+        for rect in verify_mod.rectangles(path[:, 1:4], vehicle):
+            body = shapely.Polygon(rect)
+            assert lot.contains(body) and body.distance(wall) > 0
