@@ -112,23 +112,27 @@ class Rectangle(_Model):
 
 def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
     """Drop repeated (consecutive, and closing) vertices; validate the rest."""
-    arr = np.asarray(pts, dtype=float)
-    for c in arr.ravel():
-        _check_coord(float(c))
-    keep = [0]
-    for i in range(1, len(arr)):
-        if not np.array_equal(arr[i], arr[keep[-1]]):
-            keep.append(i)
+    arr = np.asarray(pts, dtype=float).reshape(-1, 2)
+    far = np.abs(arr) > MAX_COORD
+    if far.any():
+        _check_coord(float(arr.ravel()[np.argmax(far.ravel())]))
+    # Vectorised (a 1 MB file holds ~15 000 polygons): drop consecutive repeats, then a closing one.
+    keep = np.ones(len(arr), dtype=bool)
+    keep[1:] = (arr[1:] != arr[:-1]).any(axis=1)
     arr = arr[keep]
     if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
         arr = arr[:-1]
-    if len(np.unique(arr, axis=0)) < 3:
+    distinct = len(set(map(tuple, arr.tolist()))) if len(arr) <= 256 else len(np.unique(arr, axis=0))
+    if distinct < 3:
         raise ValueError("a polygon needs at least 3 distinct vertices")
     # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
     local = arr - arr.min(axis=0)
     extent = float(np.max(np.ptp(local, axis=0)))
+    # Collinear: every vertex on the line from the first vertex to the farthest one.  O(n): an
+    # all-pairs cross-product matrix would need n^2 floats (80 GB for a 100 000-vertex polygon).
     d = local - local[0]
-    cross = d[:, 0][:, None] * d[:, 1][None, :] - d[:, 1][:, None] * d[:, 0][None, :]
+    far = d[int(np.argmax(np.hypot(d[:, 0], d[:, 1])))]
+    cross = far[0] * d[:, 1] - far[1] * d[:, 0]
     if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
         raise ValueError("polygon has zero area (all vertices collinear)")
     from shapely import Polygon as _SPolygon  # local import: shapely is only needed here

@@ -194,3 +194,24 @@ def test_the_size_limits_measure_the_real_work(monkeypatch):
     world = build_world(sc)
     assert points == len(world.primitives.all_points) == 19_700
     assert work == done["pairs"]
+
+
+def test_a_polygon_with_many_vertices_is_checked_in_bounded_memory():
+    # 20 000 vertices (a 600 kB file): an all-pairs collinearity check would allocate 3.2 GB per temporary.
+    import math
+
+    from hastar_cli.loader import scenario_from_data
+
+    n = 20_000
+    ring = [[50 + 40 * math.cos(2 * math.pi * i / n), 50 + 40 * math.sin(2 * math.pi * i / n)] for i in range(n)]
+    assert len(str(ring)) < MAX_FILE_BYTES
+    data = {"map": {"bounds": [0, 0, 100, 100], "resolution": 1.0, "obstacles": [ring]},
+            "start": {"x": 3, "y": 3, "psi": 0}, "goal": {"x": 95, "y": 5, "psi": 0}}
+    tracemalloc.start()
+    try:
+        sc = scenario_from_data(data, "ring.yaml")
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert len(sc.map.polygons()[0]) == n
+    assert peak < 100 * 1024 * 1024
