@@ -14,7 +14,9 @@ Defences against hostile files, in the order they run:
    silently keep the last one);
 4. keys must be strings; then the pydantic schema.
 
-Worst case with libyaml: a 1 MB file of numbers takes about 3 s and 150 MB.
+Worst case measured (libyaml, this project's 2-core machine): a 1 MB file of
+27 000 small obstacles takes about 10 s and 210 MB to read and validate; the
+paper's 2 kB file takes milliseconds.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from .errors import ScenarioError
 from .scenario import FieldError, Scenario
 
 #: Scenario files are a few kilobytes; the paper's lot is 2 kB.  A 1 MB cap
-#: keeps the (pure-Python) YAML construction to a few seconds.
+#: bounds the (pure-Python) YAML construction and validation to about 10 s.
 MAX_FILE_BYTES = 1024 * 1024
 #: Deepest nesting of sequences/mappings accepted (a scenario needs 5).
 MAX_DEPTH = 64

@@ -20,6 +20,7 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    PrivateAttr,
     Tag,
     WithJsonSchema,
     field_validator,
@@ -112,19 +113,38 @@ class Rectangle(_Model):
 
 def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
     """Drop repeated (consecutive, and closing) vertices; validate the rest."""
-    arr = np.asarray(pts, dtype=float).reshape(-1, 2)
-    far = np.abs(arr) > MAX_COORD
-    if far.any():
-        _check_coord(float(arr.ravel()[np.argmax(far.ravel())]))
-    # Vectorised (a 1 MB file holds ~15 000 polygons): drop consecutive repeats, then a closing one.
-    keep = np.ones(len(arr), dtype=bool)
-    keep[1:] = (arr[1:] != arr[:-1]).any(axis=1)
-    arr = arr[keep]
-    if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
-        arr = arr[:-1]
-    distinct = len(set(map(tuple, arr.tolist()))) if len(arr) <= 256 else len(np.unique(arr, axis=0))
-    if distinct < 3:
-        raise ValueError("a polygon needs at least 3 distinct vertices")
+    if len(pts) <= 32:  # the common case, in plain Python: numpy's per-call overhead dominates here
+        flat = [float(c) for p in pts for c in p]
+        for c in flat:
+            _check_coord(c)
+        pairs = list(zip(flat[0::2], flat[1::2]))
+        kept = [q for i, q in enumerate(pairs) if i == 0 or q != pairs[i - 1]]
+        if len(kept) > 1 and kept[0] == kept[-1]:
+            kept.pop()
+        if len(set(kept)) < 3:
+            raise ValueError("a polygon needs at least 3 distinct vertices")
+        x0, y0 = min(q[0] for q in kept), min(q[1] for q in kept)
+        local_pts = [(qx - x0, qy - y0) for qx, qy in kept]
+        extent = max(max(q[0] for q in local_pts), max(q[1] for q in local_pts))
+        _check_area([q[0] - local_pts[0][0] for q in local_pts], [q[1] - local_pts[0][1] for q in local_pts],
+                    extent)
+        arr = np.array(kept, dtype=float)
+        if len(kept) > 3:  # a triangle of non-zero area is always simple
+            _check_simple(np.array(local_pts, dtype=float))
+        return arr
+    else:
+        arr = np.asarray(pts, dtype=float).reshape(-1, 2)
+        far = np.abs(arr) > MAX_COORD
+        if far.any():
+            _check_coord(float(arr.ravel()[np.argmax(far.ravel())]))
+        # Drop consecutive repeats, then a closing one.
+        keep = np.ones(len(arr), dtype=bool)
+        keep[1:] = (arr[1:] != arr[:-1]).any(axis=1)
+        arr = arr[keep]
+        if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
+            arr = arr[:-1]
+        if len(np.unique(arr, axis=0)) < 3:
+            raise ValueError("a polygon needs at least 3 distinct vertices")
     # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
     local = arr - arr.min(axis=0)
     extent = float(np.max(np.ptp(local, axis=0)))
@@ -135,14 +155,26 @@ def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
     cross = far[0] * d[:, 1] - far[1] * d[:, 0]
     if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
         raise ValueError("polygon has zero area (all vertices collinear)")
-    from shapely import Polygon as _SPolygon  # local import: shapely is only needed here
+    _check_simple(local)
+    return arr
 
-    poly = _SPolygon(local)
-    if not poly.is_valid:
+
+def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
+    """Collinear: every vertex on the line from the first vertex to the farthest one (O(n))."""
+    k = max(range(len(dx)), key=lambda i: dx[i] * dx[i] + dy[i] * dy[i])
+    fx, fy = dx[k], dy[k]
+    if max(abs(fx * y - fy * x) for x, y in zip(dx, dy)) <= 1e-12 * max(extent, 1.0) ** 2:
+        raise ValueError("polygon has zero area (all vertices collinear)")
+
+
+def _check_simple(local: np.ndarray) -> None:
+    import shapely  # local import: shapely is only needed here
+
+    poly = shapely.polygons(local)
+    if not shapely.is_valid(poly):
         from shapely.validation import explain_validity
 
         raise ValueError(f"polygon is not simple (its edges cross): {explain_validity(poly)}")
-    return arr
 
 
 def _check_obstacle(ob):
@@ -179,6 +211,7 @@ class MapSpec(_Model):
     bounds: Annotated[list[Num], Field(min_length=4, max_length=4)]
     resolution: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_RESOLUTION)]
     obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
+    _polygons: list | None = PrivateAttr(default=None)
 
     @field_validator("bounds")
     @classmethod
@@ -209,8 +242,11 @@ class MapSpec(_Model):
         return (self.bounds[0], self.bounds[1])
 
     def polygons(self) -> list[np.ndarray]:
-        """Every obstacle as an (n, 2) vertex array in scenario coordinates."""
-        return [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob) for ob in self.obstacles]
+        """Every obstacle as an (n, 2) vertex array in scenario coordinates (computed once, then copied)."""
+        if self._polygons is None:
+            self._polygons = [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob)
+                              for ob in self.obstacles]
+        return [p.copy() for p in self._polygons]
 
 
 class VehicleSpec(_Model):
