@@ -211,7 +211,7 @@ class MapSpec(_Model):
     bounds: Annotated[list[Num], Field(min_length=4, max_length=4)]
     resolution: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_RESOLUTION)]
     obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
-    _polygons: list | None = PrivateAttr(default=None)
+    _polygons: tuple | None = PrivateAttr(default=None)
 
     @field_validator("bounds")
     @classmethod
@@ -243,10 +243,11 @@ class MapSpec(_Model):
 
     def polygons(self) -> list[np.ndarray]:
         """Every obstacle as an (n, 2) vertex array in scenario coordinates (computed once, then copied)."""
-        if self._polygons is None:
-            self._polygons = [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob)
-                              for ob in self.obstacles]
-        return [p.copy() for p in self._polygons]
+        # Keyed by the obstacle list itself: model_copy(update={"obstacles": ...}) copies private state.
+        if self._polygons is None or self._polygons[0] is not self.obstacles:
+            self._polygons = (self.obstacles, [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob)
+                                               for ob in self.obstacles])
+        return [p.copy() for p in self._polygons[1]]
 
 
 class VehicleSpec(_Model):
