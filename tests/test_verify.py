@@ -374,6 +374,28 @@ def test_plan_marks_a_path_that_fails_verification(paper_plan, monkeypatch):
     assert "forced" in res.reason
 
 
+def test_cli_plan_exits_1_on_a_failed_verification(paper_plan, monkeypatch, tmp_path):
+    import json
+
+    import hastar_cli.planner as planner_mod
+
+    real = planner_mod.verify_path
+
+    def strict(*a, **k):
+        rep = real(*a, **k)
+        rep.checks[-1] = verify_mod.Check("collision", False, "forced failure")
+        return rep
+
+    monkeypatch.setattr(planner_mod, "verify_path", strict)
+    out = tmp_path / "out"
+    r = CliRunner().invoke(app, ["plan", "scenarios/paper_reverse_parking.yaml", "--out", str(out), "--no-render"])
+    assert r.exit_code == 1
+    assert r.stdout.startswith("verification_failed: ") and "collision: forced failure" in r.stdout
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "verification_failed" and summary["verified"] is False
+    assert not (out / "path.csv").exists() and (out / "partial_path.csv").exists()
+
+
 # ---------------------------------------------------------------- the CLI
 
 
