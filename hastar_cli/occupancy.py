@@ -35,6 +35,7 @@ except ImportError:  # numpy < 2
     from numpy.core.umath import clip as _clip
 
 
+
 @dataclass(frozen=True)
 class GridSpec:
     """Grid geometry in the local frame: ``nx`` x ``ny`` cells of ``resolution`` metres."""
@@ -163,8 +164,11 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
             for (_, iy0, iy1, ix0, ix1), dg in zip(batch, d):
                 window = clearance[iy0:iy1, ix0:ix1]
                 np.minimum(window, dg[: iy1 - iy0, : ix1 - ix0], out=window)
-    original = clearance <= h
-    inflated = clearance <= inflation_radius + h
+    # The thresholds are widened by a few ulps' worth so that rounding in the
+    # distance computation can never make a touching cell look free.
+    eps = 1e-9
+    original = clearance <= h * (1 + eps) + eps * res
+    inflated = clearance <= (inflation_radius + h) * (1 + eps) + eps * res
     return OccupancyMap(grid, original, inflated, clearance, cap, inflation_radius)
 
 

@@ -10,6 +10,7 @@ This module never touches the file system (see :mod:`hastar_cli.loader`).
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Literal, Union
 
 import numpy as np
@@ -19,6 +20,7 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    PrivateAttr,
     Tag,
     WithJsonSchema,
     field_validator,
@@ -34,6 +36,31 @@ MAX_CELLS = 20_000_000
 #: Coordinates beyond this magnitude are refused: even UTM-sized maps (1e7 m)
 #: fit well inside it, and float64 keeps sub-micrometre precision there.
 MAX_COORD = 1e8
+#: Largest |entry| of Q and largest K_A: far above any sensible weight, and
+#: small enough that J (Eq. 10-12) can never overflow to inf or NaN.
+MAX_WEIGHT = 1e9
+#: Most centerline points in the primitive table (steering angles x checked
+#: poses x points per pose); every expansion transforms all of them once.
+#: The paper's scenario needs 19 700.
+MAX_PRIMITIVE_POINTS = 2_000_000
+#: Most (cell centre, polygon edge) distance evaluations building the map may
+#: cost (each obstacle's window of cells times its edges); about 10-50 s at
+#: the limit.  The paper's lot needs 1.0 M.
+MAX_MAP_WORK = 200_000_000
+#: Smallest vehicle dimension accepted, metres.
+MIN_VEHICLE_DIM = 0.1
+#: Finest map resolution accepted, metres (below it cell and sample counts overflow).
+MIN_RESOLUTION = 1e-3
+#: Finest revisit lattice accepted (metres, radians): cell indices stay exact integers.
+MIN_LATTICE = 1e-4
+
+
+class FieldError(ValueError):
+    """A cross-field problem attributed to one field (pydantic puts model-level errors at the top level)."""
+
+    def __init__(self, field: str, message: str):
+        super().__init__(message)
+        self.field = field
 
 
 class _Model(BaseModel):
@@ -46,6 +73,12 @@ def _check_coord(v: float) -> float:
     return v
 
 
+def _check_heading(v: float) -> float:
+    if abs(v) > 1000:
+        raise ValueError("heading magnitude above 1000 rad is not plausible")
+    return v
+
+
 Point = Annotated[list[Num], Field(min_length=2, max_length=2)]
 
 
@@ -53,7 +86,8 @@ class Rectangle(_Model):
     """An oriented rectangle: ``size`` = [length along heading, width]."""
 
     center: Point
-    size: Annotated[list[PosNum], Field(min_length=2, max_length=2)]
+    size: Annotated[list[Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)]],
+                    Field(min_length=2, max_length=2)]
     heading: Num = 0.0
 
     @field_validator("center")
@@ -62,6 +96,11 @@ class Rectangle(_Model):
         for c in v:
             _check_coord(c)
         return v
+
+    @field_validator("heading")
+    @classmethod
+    def _heading(cls, v: float) -> float:
+        return _check_heading(v)
 
     def vertices(self) -> np.ndarray:
         """Corners (4, 2), counter-clockwise."""
@@ -74,33 +113,68 @@ class Rectangle(_Model):
 
 def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
     """Drop repeated (consecutive, and closing) vertices; validate the rest."""
-    arr = np.asarray(pts, dtype=float)
-    for c in arr.ravel():
-        _check_coord(float(c))
-    keep = [0]
-    for i in range(1, len(arr)):
-        if not np.array_equal(arr[i], arr[keep[-1]]):
-            keep.append(i)
-    arr = arr[keep]
-    if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
-        arr = arr[:-1]
-    if len(np.unique(arr, axis=0)) < 3:
-        raise ValueError("a polygon needs at least 3 distinct vertices")
+    if len(pts) <= 32:  # the common case, in plain Python: numpy's per-call overhead dominates here
+        flat = [float(c) for p in pts for c in p]
+        for c in flat:
+            _check_coord(c)
+        pairs = list(zip(flat[0::2], flat[1::2]))
+        kept = [q for i, q in enumerate(pairs) if i == 0 or q != pairs[i - 1]]
+        if len(kept) > 1 and kept[0] == kept[-1]:
+            kept.pop()
+        if len(set(kept)) < 3:
+            raise ValueError("a polygon needs at least 3 distinct vertices")
+        x0, y0 = min(q[0] for q in kept), min(q[1] for q in kept)
+        local_pts = [(qx - x0, qy - y0) for qx, qy in kept]
+        extent = max(max(q[0] for q in local_pts), max(q[1] for q in local_pts))
+        _check_area([q[0] - local_pts[0][0] for q in local_pts], [q[1] - local_pts[0][1] for q in local_pts],
+                    extent)
+        arr = np.array(kept, dtype=float)
+        if len(kept) > 3:  # a triangle of non-zero area is always simple
+            _check_simple(np.array(local_pts, dtype=float))
+        return arr
+    else:
+        arr = np.asarray(pts, dtype=float).reshape(-1, 2)
+        far = np.abs(arr) > MAX_COORD
+        if far.any():
+            _check_coord(float(arr.ravel()[np.argmax(far.ravel())]))
+        # Drop consecutive repeats, then a closing one.
+        keep = np.ones(len(arr), dtype=bool)
+        keep[1:] = (arr[1:] != arr[:-1]).any(axis=1)
+        arr = arr[keep]
+        if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
+            arr = arr[:-1]
+        if len(np.unique(arr, axis=0)) < 3:
+            raise ValueError("a polygon needs at least 3 distinct vertices")
     # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
     local = arr - arr.min(axis=0)
     extent = float(np.max(np.ptp(local, axis=0)))
+    # Collinear: every vertex on the line from the first vertex to the farthest one.  O(n): an
+    # all-pairs cross-product matrix would need n^2 floats (80 GB for a 100 000-vertex polygon).
     d = local - local[0]
-    cross = d[:, 0][:, None] * d[:, 1][None, :] - d[:, 1][:, None] * d[:, 0][None, :]
+    far = d[int(np.argmax(np.hypot(d[:, 0], d[:, 1])))]
+    cross = far[0] * d[:, 1] - far[1] * d[:, 0]
     if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
         raise ValueError("polygon has zero area (all vertices collinear)")
-    from shapely import Polygon as _SPolygon  # local import: shapely is only needed here
+    _check_simple(local)
+    return arr
 
-    poly = _SPolygon(local)
-    if not poly.is_valid:
+
+def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
+    """Collinear: every vertex on the line from the first vertex to the farthest one (O(n))."""
+    k = max(range(len(dx)), key=lambda i: dx[i] * dx[i] + dy[i] * dy[i])
+    fx, fy = dx[k], dy[k]
+    if max(abs(fx * y - fy * x) for x, y in zip(dx, dy)) <= 1e-12 * max(extent, 1.0) ** 2:
+        raise ValueError("polygon has zero area (all vertices collinear)")
+
+
+def _check_simple(local: np.ndarray) -> None:
+    import shapely  # local import: shapely is only needed here
+
+    poly = shapely.polygons(local)
+    if not shapely.is_valid(poly):
         from shapely.validation import explain_validity
 
         raise ValueError(f"polygon is not simple (its edges cross): {explain_validity(poly)}")
-    return arr
 
 
 def _check_obstacle(ob):
@@ -135,8 +209,9 @@ class MapSpec(_Model):
     """The lot: bounds (outside is occupied), grid resolution, obstacles."""
 
     bounds: Annotated[list[Num], Field(min_length=4, max_length=4)]
-    resolution: PosNum
+    resolution: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_RESOLUTION)]
     obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
+    _polygons: tuple | None = PrivateAttr(default=None)
 
     @field_validator("bounds")
     @classmethod
@@ -167,16 +242,20 @@ class MapSpec(_Model):
         return (self.bounds[0], self.bounds[1])
 
     def polygons(self) -> list[np.ndarray]:
-        """Every obstacle as an (n, 2) vertex array in scenario coordinates."""
-        return [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob) for ob in self.obstacles]
+        """Every obstacle as an (n, 2) vertex array in scenario coordinates (computed once, then copied)."""
+        # Keyed by the obstacle list itself: model_copy(update={"obstacles": ...}) copies private state.
+        if self._polygons is None or self._polygons[0] is not self.obstacles:
+            self._polygons = (self.obstacles, [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob)
+                                               for ob in self.obstacles])
+        return [p.copy() for p in self._polygons[1]]
 
 
 class VehicleSpec(_Model):
     """Vehicle geometry (Table 3).  ``rear_overhang``: rear axle to rear bumper."""
 
-    wheelbase: PosNum = 2.896
-    length: PosNum = 4.878
-    width: PosNum = 1.935
+    wheelbase: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 2.896
+    length: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 4.878
+    width: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 1.935
     rear_overhang: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] | None = None
 
     @model_validator(mode="after")
@@ -191,8 +270,10 @@ class VehicleSpec(_Model):
 
 
 class GoalTolerance(_Model):
-    position: PosNum = 0.3
-    heading: PosNum = 0.05
+    """How close the path's last pose must come to the goal: metres and radians (|wrapped error|)."""
+
+    position: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)] = 0.3
+    heading: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=math.pi)] = 0.05
 
 
 def _q_matrix(v: object) -> list[list[float]]:
@@ -223,7 +304,7 @@ class PlannerSpec(_Model):
         [0.0, 5.0, 0.0],
         [0.0, 0.0, 1.0],
     ]
-    K_A: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] = 0.1
+    K_A: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=MAX_WEIGHT)] = 0.1
     speed: Num = -1.0
     duration: PosNum = 1.0
     steering_angles: Annotated[list[Num], Field(min_length=1, max_length=64)] = [-0.75, -0.35, 0.0, 0.35, 0.75]
@@ -232,9 +313,9 @@ class PlannerSpec(_Model):
     max_expansions: Annotated[int, Field(strict=True, ge=1, le=100_000_000)] = 200_000
     time_limit: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=86_400.0)] = 30.0
     #: Revisit pruning: cell size of the (x, y) lattice, metres.
-    xy_cell: PosNum = 0.5
+    xy_cell: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_LATTICE)] = 0.5
     #: Revisit pruning: cell size of the heading lattice, radians.
-    heading_cell: PosNum = math.radians(5.0)
+    heading_cell: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_LATTICE)] = math.radians(5.0)
 
     @field_validator("Q", mode="before")
     @classmethod
@@ -245,6 +326,8 @@ class PlannerSpec(_Model):
     @classmethod
     def _q_spd(cls, v: list[list[float]]) -> list[list[float]]:
         q = np.asarray(v, dtype=float)
+        if float(np.abs(q).max()) > MAX_WEIGHT:
+            raise ValueError(f"Q entries must be at most {MAX_WEIGHT:g} in magnitude")
         if not np.allclose(q, q.T, rtol=0, atol=1e-12 * max(1.0, float(np.abs(q).max()))):
             raise ValueError("Q must be symmetric")
         if float(np.linalg.eigvalsh(q).min()) <= 0.0:
@@ -275,10 +358,10 @@ class PlannerSpec(_Model):
         if self.time_step > self.duration:
             raise ValueError("time_step must not exceed duration")
         n = self.duration / self.time_step
+        if not n <= 10_000.5:  # also catches inf from a denormal time_step
+            raise ValueError("duration / time_step is above 10000 samples per primitive")
         if abs(n - round(n)) > 1e-6:
             raise ValueError("duration must be a whole number of time_steps")
-        if round(n) > 10_000:
-            raise ValueError("duration / time_step is above 10000 samples per primitive")
         return self
 
     @property
@@ -305,9 +388,7 @@ class Pose(_Model):
     @field_validator("psi")
     @classmethod
     def _psi(cls, v: float) -> float:
-        if abs(v) > 1000:
-            raise ValueError("heading magnitude above 1000 rad is not plausible")
-        return v
+        return _check_heading(v)
 
     def as_array(self) -> np.ndarray:
         return np.array([self.x, self.y, self.psi], dtype=float)
@@ -473,10 +554,16 @@ class SweepSpec(_Model):
         return self
 
 
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")
+
+
 class Scenario(_Model):
     """One parking problem: the lot, the vehicle, the planner settings, start and goal."""
 
-    name: Annotated[str, Field(min_length=1, max_length=200, pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")] | None = None
+    #: Names the default output folder ``outputs/<name>/``, so it may hold no
+    #: path separators and cannot be ``.`` or ``..``.
+    name: Annotated[str, Field(strict=True, max_length=200,
+                               json_schema_extra={"pattern": "^[A-Za-z0-9_][A-Za-z0-9_.\\-]*$"})] | None = None
     map: MapSpec
     vehicle: VehicleSpec = VehicleSpec()
     planner: PlannerSpec = PlannerSpec()
@@ -487,12 +574,23 @@ class Scenario(_Model):
         default=None, description="Optional: the start poses `hastar sweep` plans from (x, y, psi, samples, seed)."
     )
 
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v: str | None) -> str | None:
+        if v is not None and not _NAME.fullmatch(v):
+            raise ValueError(
+                "name may hold only letters, digits, '_', '.' and '-', and must not start with '.' "
+                "(it names the output folder)"
+            )
+        return v
+
     @model_validator(mode="after")
     def _inside(self) -> "Scenario":
         xmin, ymin, xmax, ymax = self.map.bounds
         for label, p in (("start", self.start), ("goal", self.goal)):
             if not (xmin <= p.x <= xmax and ymin <= p.y <= ymax):
-                raise ValueError(
+                raise FieldError(
+                    label,
                     f"{label} ({p.x:g}, {p.y:g}) is outside the map bounds [{xmin:g}, {ymin:g}, {xmax:g}, {ymax:g}]"
                 )
         if self.sweep is not None:
@@ -500,6 +598,7 @@ class Scenario(_Model):
                 msg = axis_outside_bounds(axis, getattr(self.sweep, axis), self.map.bounds)
                 if msg:
                     raise ValueError(f"sweep.{msg}")
+        _check_work(self)
         return self
 
 
@@ -511,3 +610,54 @@ def axis_outside_bounds(axis: str, rng: AxisRange | None, bounds: list[float]) -
     if rng.start < lo or rng.stop > hi:
         return f"{axis}: {rng.start:g}..{rng.stop:g} leaves the map bounds ({lo:g}..{hi:g})"
     return None
+
+
+def estimate_work(sc: "Scenario") -> tuple[int, float]:
+    """(collision points in the primitive table, distance evaluations to rasterize the map).
+
+    Uses the planner's own formulas (:func:`~hastar_cli.primitives.sampling_plan`,
+    :meth:`~hastar_cli.model.Vehicle.centerline_offsets`, the windows of
+    :func:`~hastar_cli.occupancy.build_occupancy`), so the first number is the
+    real table size, not a guess.
+    """
+    from .model import Vehicle
+    from .primitives import sampling_plan
+
+    spec, res = sc.planner, sc.map.resolution
+    vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
+    sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
+    per_pose = max(2, math.ceil(vehicle.length / sampling.centerline_spacing) + 1)
+    n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / sampling.pose_step - 1e-9))
+    points = len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
+    # Every obstacle is measured from the cell centres within its bounding box
+    # grown by the inflation radius plus a cell.
+    xmin, ymin, xmax, ymax = sc.map.bounds
+    h = res / math.sqrt(2.0)
+    cap = vehicle.half_width + sampling.margin + h + res
+    nx, ny = math.ceil((xmax - xmin) / res), math.ceil((ymax - ymin) / res)
+    work = 0.0
+    for poly in sc.map.polygons():
+        lo = poly.min(axis=0) - (xmin, ymin) - cap
+        hi = poly.max(axis=0) - (xmin, ymin) + cap
+        wx = min(nx, math.ceil(hi[0] / res) + 1) - max(0, math.floor(lo[0] / res))
+        wy = min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res))
+        if wx > 0 and wy > 0:
+            work += float(wx) * float(wy) * len(poly)
+    return points, work
+
+
+def _check_work(sc: "Scenario") -> None:
+    """Refuse scenarios whose primitive table or map rasterization would be unreasonably large."""
+    points, work = estimate_work(sc)
+    if points > MAX_PRIMITIVE_POINTS:
+        raise FieldError(
+            "planner",
+            f"the motion primitives would need {points:.3g} collision points (limit {MAX_PRIMITIVE_POINTS:.0e}): "
+            "coarsen map.resolution, shorten planner.duration or lower |planner.speed|",
+        )
+    if work > MAX_MAP_WORK:
+        raise FieldError(
+            "map.obstacles",
+            f"rasterizing the obstacles would take {work:.3g} distance evaluations (limit {MAX_MAP_WORK:.0e}): "
+            "coarsen map.resolution or simplify the obstacle polygons",
+        )

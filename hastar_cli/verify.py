@@ -1,16 +1,36 @@
 """Exact, grid-independent verification of a path against the scenario's original polygons.
 
-The vehicle rectangle is placed at every path row and at fine steps between
-rows (no body point moves more than ``step`` metres between two placements),
-and its exact distance to the obstacle polygons and to the outside of the map
-bounds is computed with shapely.  A body point between two placements is
-within step/2 of itself at one of them, so a minimum clearance above step/2
-proves the continuous motion never touches an obstacle.
+What is checked (each a named :class:`Check`):
 
-Kinematics are checked row to row: each step must be a circular arc tangent
-to the heading (no sideways motion) whose curvature is within tan(delta_max)/L,
-in an allowed direction; the first row must be the start pose and the last
-within the goal tolerance.
+``format``       rows of finite t, x, y, psi, v, delta
+``time``         t strictly increasing
+``start``        the first row is the start pose (1e-6 m / rad)
+``goal``         the last row is within the goal tolerance
+``steering``     |delta| column within the steering limit
+``no_sideways``  every row-to-row step is tangent to the heading (a circular arc)
+``curvature``    each step's curvature within tan(delta_max) / L
+``direction``    each step moves in an allowed direction (reverse / forward)
+``bounds``       the vehicle rectangle never leaves the map bounds
+``collision``    the vehicle rectangle never touches an obstacle polygon
+
+The motion between two rows is reconstructed as the vehicle would drive it:
+the constant-steer arc given by the row's v and delta when that arc lands on
+the next row (hastar's own paths, exact to 1e-6); otherwise the circular arc
+through both rows (another planner's output) with its small residual spread
+along it; or, for a step no car can make, straight interpolation of
+(x, y, psi).
+
+The rectangle is placed along that motion so that no body point moves more
+than :data:`STEP` between two placements, and its exact distance to the
+obstacles (and, separately, to the outside of the bounds) is computed with
+shapely.  Why that proves the continuous motion clear: distance is
+1-Lipschitz in body-point motion, so if a body point moves at most D between
+placements with clearances c0 and c1, at every moment in between it is within
+l0 of where it was at the first and l1 of where it is at the second, with
+l0 + l1 <= D; it can only touch an obstacle if c0 <= l0 and c1 <= l1, i.e.
+c0 + c1 <= D.  Every interval with c0 + c1 <= D (a graze) is bisected until
+it is proven or shrinks below :data:`MIN_STEP`; a placement with clearance 0
+is contact.
 
 Works on any path with the ``path.csv`` columns t, x, y, psi, v, delta, so it
 can check another planner's output too.  Pure: no files.
@@ -19,18 +39,41 @@ can check another planner's output too.  Pure: no files.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .model import Vehicle, arc_poses, body_point_speed_factor, curvature, wrap_angle
+from .model import Vehicle, curvature, wrap_angle
 
 #: Largest body-point displacement between two checked placements, metres.
 STEP = 0.005
+#: Bisection of a grazing interval stops below this displacement, metres.
+MIN_STEP = 1e-9
+#: Most placements one verification evaluates (a 10 km path at STEP).
+MAX_PLACEMENTS = 2_000_000
+#: Most extra placements bisection may add.
+MAX_REFINE = 200_000
 #: Tolerances for kinematic checks (absolute, metres / radians).
 POSE_TOL = 1e-6
 LATERAL_TOL = 1e-6
 LATERAL_REL = 1e-3
+
+
+def lateral_limit(chord: float, kappa_max: float) -> float:
+    """Largest sideways offset (m) of a step of length ``chord`` a car can produce.
+
+    Relative to the mean heading of the step's two rows, a path whose curvature
+    stays within kappa_max deviates by at most kappa_max * chord / 2 in heading,
+    hence by at most kappa_max * chord^2 / 4 sideways (exactly 0 for one arc).
+    Anything more is sideways motion.
+    """
+    return LATERAL_TOL + LATERAL_REL * chord + kappa_max * chord * chord / 4.0
+_CHUNK = 65_536
+
+CHECK_NAMES = (
+    "format", "time", "start", "goal", "steering", "no_sideways", "curvature", "direction", "bounds", "collision",
+)
 
 
 @dataclass
@@ -46,48 +89,21 @@ class VerificationReport:
     min_clearance: float = math.inf  # m, to any obstacle or the map boundary
     min_clearance_t: float = math.nan  # s, path time where it occurs
     min_clearance_xy: tuple[float, float] = (math.nan, math.nan)  # rear-axle position there (scenario frame)
+    min_clearance_to: str = ""  # "obstacle" or "map edge"
     placements: int = 0
 
     @property
     def passed(self) -> bool:
-        return all(c.passed for c in self.checks)
+        return bool(self.checks) and all(c.passed for c in self.checks)
 
     def failures(self) -> list[Check]:
         return [c for c in self.checks if not c.passed]
 
-
-def _interpolate(path: np.ndarray, vehicle: Vehicle, kappa_max: float) -> tuple[np.ndarray, np.ndarray]:
-    """Poses at every row and between rows (n, 3) plus their times (n,)."""
-    f = body_point_speed_factor(vehicle, max(kappa_max, 1e-12))
-    reach = max(abs(vehicle.rear_extent), abs(vehicle.front_extent), vehicle.half_width) + vehicle.half_width
-    poses = [path[:1, 1:4]]
-    times = [path[:1, 0]]
-    for i in range(len(path) - 1):
-        t0, x0, y0, p0, v0, d0 = path[i]
-        t1 = path[i + 1, 0]
-        dt = t1 - t0
-        k = float(curvature(d0, vehicle.wheelbase))
-        end = arc_poses(path[i, 1:4], np.array([v0 * dt]), k)[0]
-        exact = (
-            np.hypot(end[0] - path[i + 1, 1], end[1] - path[i + 1, 2]) <= POSE_TOL
-            and abs(float(wrap_angle(end[2] - path[i + 1, 3]))) <= POSE_TOL
-        )
-        if exact:
-            n = max(1, int(math.ceil(abs(v0 * dt) * f / STEP)))
-            tau = np.arange(1, n + 1) / n
-            seg = arc_poses(path[i, 1:4], v0 * dt * tau, k)
-            seg[-1] = path[i + 1, 1:4]
-        else:
-            dpsi = float(wrap_angle(path[i + 1, 3] - p0))
-            disp = math.hypot(path[i + 1, 1] - x0, path[i + 1, 2] - y0) + reach * abs(dpsi)
-            n = max(1, int(math.ceil(disp / STEP)))
-            tau = np.arange(1, n + 1) / n
-            seg = np.column_stack(
-                [x0 + tau * (path[i + 1, 1] - x0), y0 + tau * (path[i + 1, 2] - y0), p0 + tau * dpsi]
-            )
-        poses.append(seg)
-        times.append(t0 + tau * dt)
-    return np.concatenate(poses), np.concatenate(times)
+    def check(self, name: str) -> Check:
+        for c in self.checks:
+            if c.name == name:
+                return c
+        raise KeyError(name)
 
 
 def rectangles(poses: np.ndarray, vehicle: Vehicle) -> np.ndarray:
@@ -99,6 +115,36 @@ def rectangles(poses: np.ndarray, vehicle: Vehicle) -> np.ndarray:
     return np.stack([x, y], axis=-1)
 
 
+def _obstacle_union(polygons: list[np.ndarray]):
+    import shapely
+
+    if not polygons:
+        return None
+    geom = shapely.union_all([shapely.Polygon(p) for p in polygons])
+    shapely.prepare(geom)
+    return geom
+
+
+def _clearances(poses: np.ndarray, vehicle: Vehicle, obstacles, bounds) -> tuple[np.ndarray, np.ndarray]:
+    """(distance to the obstacles, signed distance to the outside of the bounds) per pose, chunked."""
+    import shapely
+
+    n = len(poses)
+    to_obst = np.full(n, np.inf)
+    to_bounds = np.empty(n)
+    xmin, ymin, xmax, ymax = bounds
+    for lo in range(0, n, _CHUNK):
+        rects = rectangles(poses[lo : lo + _CHUNK], vehicle)
+        cx, cy = rects[..., 0], rects[..., 1]
+        # The rectangle is convex and the bounds axis-aligned: the corners are the extreme points.
+        to_bounds[lo : lo + _CHUNK] = np.minimum.reduce([cx - xmin, xmax - cx, cy - ymin, ymax - cy]).min(axis=1)
+        if obstacles is not None:
+            with warnings.catch_warnings():  # coordinates near 1e300 overflow; the NaN/inf is handled by the caller
+                warnings.simplefilter("ignore", RuntimeWarning)
+                to_obst[lo : lo + _CHUNK] = shapely.distance(shapely.polygons(rects), obstacles)
+    return to_obst, to_bounds
+
+
 def body_clearance(
     poses: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds: tuple[float, float, float, float]
 ) -> np.ndarray:
@@ -107,19 +153,244 @@ def body_clearance(
     0 (or negative, for the bounds) means touching or overlapping.  Coordinates
     must share one frame; use a local one for maps far from the origin.
     """
-    import shapely
+    to_obst, to_bounds = _clearances(np.asarray(poses, dtype=float), vehicle, _obstacle_union(polygons), bounds)
+    return np.minimum(to_obst, to_bounds)
 
-    rects = rectangles(poses, vehicle)
-    xmin, ymin, xmax, ymax = bounds
-    cx, cy = rects[..., 0], rects[..., 1]
-    to_bounds = np.minimum.reduce([cx - xmin, xmax - cx, cy - ymin, ymax - cy]).min(axis=1)
-    if not polygons:
-        return to_bounds
-    obstacles = shapely.union_all([shapely.Polygon(p) for p in polygons])
-    shapely.prepare(obstacles)
-    geoms = shapely.polygons(rects)
-    d = shapely.distance(geoms, obstacles)
-    return np.minimum(d, to_bounds)
+
+@dataclass
+class _Motion:
+    """Row-to-row motions, one per step, evaluated at fractions tau in [0, 1]."""
+
+    p0: np.ndarray  # (m, 3) start pose of each step
+    arc: np.ndarray  # (m,) True: arc of signed length s and curvature k; False: linear in (x, y, psi)
+    s: np.ndarray  # (m,)
+    k: np.ndarray  # (m,)
+    delta: np.ndarray  # (m, 3) residual added * tau (arc) or the whole change (linear)
+    t0: np.ndarray  # (m,)
+    dt: np.ndarray  # (m,)
+    disp: np.ndarray  # (m,) bound on any body point's travel over the step, metres
+    resid: np.ndarray  # (m,) how far (m, body point) the reconstruction is from a single arc; 0 when exact
+
+    def poses(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        p0, s, k = self.p0[i], self.s[i] * tau, self.k[i]
+        half = 0.5 * k * s
+        chord = s * np.sinc(half / math.pi)
+        mid = p0[:, 2] + half
+        arc = np.column_stack([p0[:, 0] + chord * np.cos(mid), p0[:, 1] + chord * np.sin(mid), p0[:, 2] + k * s])
+        lin = p0 + 0.0
+        out = np.where(self.arc[i][:, None], arc, lin) + tau[:, None] * self.delta[i]
+        return out
+
+    def times(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        return self.t0[i] + tau * self.dt[i]
+
+
+def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
+    """Reconstruct the motion of every step (see the module docstring); vectorised over the steps."""
+    corners = vehicle.corners()
+    a, b = corners[:, 0], corners[:, 1]
+    rmax = float(np.hypot(a, b).max())
+    kmax = vehicle.max_curvature
+    p0 = local[:-1, 1:4].copy()
+    p1 = local[1:, 1:4]
+    t0, dt = local[:-1, 0].copy(), np.diff(local[:, 0])
+    psi0, v0, d0 = local[:-1, 3], local[:-1, 4], local[:-1, 5]
+    dpsi = np.asarray(wrap_angle(p1[:, 2] - psi0), dtype=float).reshape(-1)
+    dx, dy = p1[:, 0] - p0[:, 0], p1[:, 1] - p0[:, 1]
+    chord = np.hypot(dx, dy)
+    with np.errstate(all="ignore"):
+        # 1. the row's own input: the constant-steer arc of length v * dt.
+        k1 = np.asarray(curvature(d0, vehicle.wheelbase), dtype=float)
+        s1 = v0 * dt
+        res1 = _residual(p0, p1, s1, k1)
+        exact = (np.hypot(res1[:, 0], res1[:, 1]) <= POSE_TOL) & (np.abs(res1[:, 2]) <= POSE_TOL)
+        # 2. the circular arc tangent to the first row's heading, through the second row.
+        mid = psi0 + dpsi / 2.0
+        lat = -np.sin(mid) * dx + np.cos(mid) * dy
+        lon = np.cos(mid) * dx + np.sin(mid) * dy
+        half = np.abs(dpsi) / 2.0
+        arc_len = np.where(half > 1e-9, chord * half / np.sin(half), chord)
+        fits = (chord > 1e-12) & (np.abs(lat) <= lateral_limit(chord, kmax))
+        s2 = np.copysign(arc_len, lon)
+        k2 = np.where(fits, dpsi / np.where(fits, s2, 1.0), 0.0)
+        res2 = _residual(p0, p1, s2, k2)
+        is_arc = exact | fits
+        s = np.where(exact, s1, np.where(fits, s2, 0.0))
+        k = np.where(exact, k1, k2)
+        res = np.where(exact[:, None], res1, res2)
+        r2 = np.hypot(res[:, 0], res[:, 1]) + rmax * np.abs(res[:, 2])
+        resid = np.where(exact, 0.0, np.where(fits, np.where(r2 > POSE_TOL, r2, 0.0), np.inf))
+        # Body point (a, b) travels |s| * sqrt((1 - b k)^2 + (a k)^2) along an arc: largest at a corner.
+        f = np.sqrt((1.0 - b[None, :] * k[:, None]) ** 2 + (a[None, :] * k[:, None]) ** 2).max(axis=1)
+        disp_arc = np.abs(s) * f + np.hypot(res[:, 0], res[:, 1]) + rmax * np.abs(res[:, 2])
+        # 3. no arc fits: interpolate (x, y, psi) linearly.
+        lin = np.column_stack([dx, dy, dpsi])
+        delta = np.where(is_arc[:, None], res, lin)
+        disp = np.where(is_arc, disp_arc, chord + rmax * np.abs(dpsi))
+        k = np.where(is_arc, k, 0.0)
+    return _Motion(p0, is_arc, s, k, delta, t0, dt, disp, resid)
+
+
+def _num(v: float) -> str:
+    return f"{v:.3f}" if abs(v) < 1e6 else f"{v:.4g}"
+
+
+def _residual(p0: np.ndarray, p1: np.ndarray, s: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Row p1 minus the end of the arc (s, k) from p0, heading wrapped; (m, 3)."""
+    half = 0.5 * k * s
+    chord = s * np.sinc(half / math.pi)
+    mid = p0[:, 2] + half
+    end = np.column_stack([p0[:, 0] + chord * np.cos(mid), p0[:, 1] + chord * np.sin(mid), p0[:, 2] + k * s])
+    out = p1 - end
+    out[:, 2] = np.asarray(wrap_angle(out[:, 2]), dtype=float).reshape(-1)
+    return out
+
+
+def _sweep_check(
+    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin
+) -> tuple[Check, Check]:
+    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring)."""
+    if len(local) == 1:
+        idx, tau = np.zeros(1, dtype=np.int64), np.zeros(1)
+        mot = None
+        poses, times = local[:, 1:4].copy(), local[:, 0].copy()
+        counts = np.zeros(0, dtype=np.int64)
+        step = np.zeros(0)
+    else:
+        mot = _motions(local, vehicle)
+        with np.errstate(over="ignore", invalid="ignore"):
+            need = np.maximum(1.0, np.ceil(mot.disp / STEP))
+            total_f = float(need.sum()) + len(need)
+        if not math.isfinite(total_f) or total_f > MAX_PLACEMENTS:
+            shown = f"{total_f:.3g}" if math.isfinite(total_f) else "unboundedly many"
+            msg = f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            x, y = local[:, 1], local[:, 2]
+            out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
+            if len(out):  # the rear axle itself is off the map: no need to look between rows
+                j = int(out[0])
+                return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
+                              f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
+                        Check("collision", False, msg))
+            return Check("bounds", False, msg), Check("collision", False, msg)
+        counts = need.astype(np.int64)
+        # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
+        idx = np.repeat(np.arange(len(counts)), counts + 1)
+        start = np.cumsum(counts + 1) - (counts + 1)
+        tau = (np.arange(len(idx)) - np.repeat(start, counts + 1)) / np.repeat(counts, counts + 1)
+        poses, times = mot.poses(idx, tau), mot.times(idx, tau)
+        last = start + counts
+        poses[last] = local[1:, 1:4]  # land exactly on the rows
+        poses[start] = local[:-1, 1:4]
+        step = mot.disp / counts
+    obstacles = _obstacle_union(polygons)
+    to_obst, to_bounds = _clearances(poses, vehicle, obstacles, bounds)
+    rep.placements = len(poses)
+
+    def at(t: float, pose) -> str:
+        return f"at t = {t:.3f} s (rear axle x = {pose[0] + origin[0]:.3f}, y = {pose[1] + origin[1]:.3f})"
+
+    def refine_min(clear: np.ndarray, j: int, what: str, best):
+        """The continuous minimum near placement j, by golden-section search on its two intervals."""
+        g = (math.sqrt(5.0) - 1.0) / 2.0
+        for lo, hi in ((j - 1, j), (j, j + 1)):
+            if lo < 0 or hi >= len(idx) or idx[lo] != idx[hi]:
+                continue
+            i = idx[lo : lo + 1]
+            a_, b_ = float(tau[lo]), float(tau[hi])
+
+            def f(t: float) -> tuple[float, np.ndarray]:
+                pm = mot.poses(i, np.array([t]))
+                o, bd = _clearances(pm, vehicle, obstacles, bounds)
+                return float(o[0] if what == "obstacle" else bd[0]), pm[0]
+
+            c_ = b_ - g * (b_ - a_)
+            d_ = a_ + g * (b_ - a_)
+            fc, fd = f(c_), f(d_)
+            for _ in range(30):
+                if fc[0] < fd[0]:
+                    b_, d_, fd = d_, c_, fc
+                    c_ = b_ - g * (b_ - a_)
+                    fc = f(c_)
+                else:
+                    a_, c_, fc = c_, d_, fd
+                    d_ = a_ + g * (b_ - a_)
+                    fd = f(d_)
+            rep.placements += 32
+            for t_, (cv, pv) in ((c_, fc), (d_, fd)):
+                if cv < best[0]:
+                    best = (cv, float(mot.times(i, np.array([t_]))[0]), tuple(pv))
+        return best
+
+    def prove(clear: np.ndarray, what: str) -> tuple[bool, str, tuple[float, float, tuple]]:
+        """Contact anywhere?  Returns (proven clear, failure text, (min clearance, t, pose))."""
+        touch = "leaves the map" if what == "map edge" else "touches an obstacle"
+        if np.isnan(clear).any():
+            k = int(np.argmax(np.isnan(clear)))
+            return False, f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}", \
+                (math.nan, float(times[k]), tuple(poses[k]))
+        j = int(np.argmin(clear))
+        best = (float(clear[j]), float(times[j]), tuple(poses[j]))
+        if clear[j] <= 0:
+            first = int(np.argmax(clear <= 0))
+            return False, f"the vehicle {touch} {at(float(times[first]), poses[first])}", best
+        if mot is None:
+            return True, "", best
+        best = refine_min(clear, j, what, best)
+        # Intervals (k, k+1) within one step whose clearances do not prove them clear
+        # are bisected, all of them a level at a time.
+        same = idx[1:] == idx[:-1]
+        need = step[idx[:-1]]
+        q = np.nonzero(same & (clear[:-1] + clear[1:] <= need))[0]
+        si, ta, tb = idx[q], tau[q], tau[q + 1]
+        ca, cb, d = clear[q], clear[q + 1], need[q]
+        budget = MAX_REFINE
+        while len(si):
+            if float(d.max()) < MIN_STEP or len(si) > budget:
+                w = int(np.argmin(np.minimum(ca, cb)))
+                tq = float(mot.times(si[w : w + 1], ta[w : w + 1])[0])
+                return False, (f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
+                               f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"), best
+            budget -= len(si)
+            tm = 0.5 * (ta + tb)
+            pm = mot.poses(si, tm)
+            o, bd = _clearances(pm, vehicle, obstacles, bounds)
+            cm = o if what == "obstacle" else bd
+            rep.placements += len(si)
+            w = int(np.argmin(cm))
+            if cm[w] < best[0]:
+                best = (float(cm[w]), float(mot.times(si[w : w + 1], tm[w : w + 1])[0]), tuple(pm[w]))
+            if cm[w] <= 0:
+                return False, f"the vehicle {touch} between placements {at(best[1], pm[w])}", best
+            d = d / 2.0
+            left = ca + cm <= d
+            right = cm + cb <= d
+            si = np.concatenate([si[left], si[right]])
+            ta, tb = np.concatenate([ta[left], tm[right]]), np.concatenate([tm[left], tb[right]])
+            ca, cb = np.concatenate([ca[left], cm[right]]), np.concatenate([cm[left], cb[right]])
+            d = np.concatenate([d[left], d[right]])
+        return True, "", best
+
+    ok_b, why_b, best_b = prove(to_bounds, "map edge")
+    ok_o, why_o, best_o = prove(to_obst, "obstacle") if obstacles is not None else (True, "", (math.inf, math.nan, ()))
+    best, to = (best_o, "obstacle") if best_o[0] <= best_b[0] else (best_b, "map edge")
+    rep.min_clearance, rep.min_clearance_t, rep.min_clearance_to = best[0], best[1], to
+    rep.min_clearance_xy = (float(best[2][0] + origin[0]), float(best[2][1] + origin[1]))
+    cb = Check("bounds", ok_b, f"inside the map, {best_b[0]:.3f} m from its edge at the closest" if ok_b else why_b)
+    if obstacles is None:
+        co = Check("collision", True, "no obstacles")
+    elif ok_o:
+        co = Check("collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s "
+                   f"({rep.placements} placements)")
+    else:
+        co = Check("collision", False, why_o)
+    if mot is not None:
+        approx = np.isfinite(mot.resid) & (mot.resid > 0)
+        if approx.any():
+            note = (f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
+                    f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm")
+            cb.detail += note
+            co.detail += note
+    return cb, co
 
 
 def verify_path(
@@ -138,6 +409,12 @@ def verify_path(
     ``directions`` holds the allowed signs of motion (-1 reverse, +1 forward).
     All geometry is shifted to a local frame (the bounds' corner) first.
     """
+    # Hostile rows (coordinates near 1e300) overflow harmlessly into inf: the checks fail on them.
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, exact_goal)
+
+
+def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, exact_goal) -> VerificationReport:
     rep = VerificationReport()
     path = np.asarray(path, dtype=float)
     if path.ndim != 2 or path.shape[1] != 6 or len(path) < 1:
@@ -156,9 +433,9 @@ def verify_path(
 
     # Time.
     dt = np.diff(local[:, 0])
+    t_ok = bool((dt > 0).all())
     rep.checks.append(
-        Check("time", bool((dt > 0).all()) if len(dt) else True, "t strictly increasing" if (dt > 0).all() else
-              f"t not increasing at row {int(np.argmin(dt > 0)) + 1}")
+        Check("time", t_ok, "t strictly increasing" if t_ok else f"t not increasing at row {int(np.argmin(dt > 0)) + 1}")
     )
 
     # Start and goal.
@@ -166,14 +443,15 @@ def verify_path(
     s_herr = abs(float(wrap_angle(path[0, 3] - start[2])))
     rep.checks.append(
         Check("start", s_err <= POSE_TOL and s_herr <= POSE_TOL,
-              f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose")
+              f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose")  # .3g: any magnitude
     )
     g_err = math.hypot(path[-1, 1] - goal[0], path[-1, 2] - goal[1])
     g_herr = abs(float(wrap_angle(path[-1, 3] - goal[2])))
     tol_p, tol_h = (POSE_TOL, POSE_TOL) if exact_goal else goal_tolerance
     rep.checks.append(
         Check("goal", g_err <= tol_p + 1e-12 and g_herr <= tol_h + 1e-12,
-              f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)")
+              f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)"
+              if g_err < 1e6 else f"last row is {g_err:.4g} m from the goal (tolerance {tol_p:g} m)")
     )
 
     # Steering column within the limit.
@@ -183,38 +461,30 @@ def verify_path(
               f"max |delta| {dmax:.4f} rad (limit {vehicle.max_steer:.4f})")
     )
 
-    # Row-to-row kinematics.
-    bad_lat, bad_curv, bad_dir = [], [], []
-    worst_curv = 0.0
-    for i in range(len(local) - 1):
-        x0, y0, p0 = local[i, 1:4]
-        x1, y1, p1 = local[i + 1, 1:4]
-        dx, dy = x1 - x0, y1 - y0
-        chord = math.hypot(dx, dy)
-        dpsi = float(wrap_angle(p1 - p0))
-        if chord <= 1e-12:
-            if abs(dpsi) > 1e-9:
-                bad_curv.append(i)
-            continue
-        m = p0 + dpsi / 2.0
-        lat = abs(-math.sin(m) * dx + math.cos(m) * dy)
-        lon = math.cos(m) * dx + math.sin(m) * dy
-        if lat > LATERAL_TOL + LATERAL_REL * chord:
-            bad_lat.append(i)
-        sign = 1 if lon > 0 else -1
-        if sign not in directions:
-            bad_dir.append(i)
-        half = abs(dpsi) / 2.0
-        arc = chord * (half / math.sin(half)) if half > 1e-9 else chord
-        kk = abs(dpsi) / arc
-        worst_curv = max(worst_curv, kk)
-        if kk > kmax * (1 + 1e-6) + 1e-9:
-            bad_curv.append(i)
+    # Row-to-row kinematics, vectorised over the steps.
+    p0, p1 = local[:-1, 1:4], local[1:, 1:4]
+    dx, dy = p1[:, 0] - p0[:, 0], p1[:, 1] - p0[:, 1]
+    chord = np.hypot(dx, dy)
+    dpsi = np.asarray(wrap_angle(p1[:, 2] - p0[:, 2]), dtype=float).reshape(-1)
+    with np.errstate(all="ignore"):
+        m = p0[:, 2] + dpsi / 2.0
+        lat = np.abs(-np.sin(m) * dx + np.cos(m) * dy)
+        lon = np.cos(m) * dx + np.sin(m) * dy
+        half = np.abs(dpsi) / 2.0
+        arc = np.where(half > 1e-9, chord * half / np.sin(half), chord)
+        kk = np.where(chord > 1e-12, np.abs(dpsi) / arc, np.where(np.abs(dpsi) > 1e-9, np.inf, 0.0))
+    moving = chord > 1e-12
+    with np.errstate(over="ignore"):
+        bad_lat = np.nonzero(moving & (lat > lateral_limit(chord, kmax)))[0].tolist()
+    sign = np.where(lon > 0, 1, -1)
+    bad_dir = np.nonzero(moving & ~np.isin(sign, list(directions)))[0].tolist()
+    bad_curv = np.nonzero(kk > kmax * (1 + 1e-6) + 1e-9)[0].tolist()
+    worst_curv = float(kk.max()) if len(kk) else 0.0
 
     def rows(b: list[int]) -> str:
         return ", ".join(str(i) for i in b[:5]) + (" ..." if len(b) > 5 else "")
 
-    rep.checks.append(Check("no_sideways", not bad_lat, "every step tangent to the heading" if not bad_lat
+    rep.checks.append(Check("no_sideways", not bad_lat, "every step is one a car can make (along its heading)" if not bad_lat
                             else f"sideways motion at rows {rows(bad_lat)}"))
     rep.checks.append(Check("curvature", not bad_curv,
                             f"max curvature {worst_curv:.4f} 1/m (limit {kmax:.4f})" if not bad_curv
@@ -222,26 +492,9 @@ def verify_path(
     names = {(-1,): "reverse only", (1,): "forward only"}
     rep.checks.append(Check("direction", not bad_dir,
                             names.get(tuple(sorted(directions)), "forward and reverse") if not bad_dir
-                            else f"motion against the allowed direction at rows {rows(bad_dir)}"))
+                            else f"motion against the allowed direction "
+                                 f"({names.get(tuple(sorted(directions)), 'forward and reverse')}) at rows {rows(bad_dir)}"))
 
-    # Collision: exact rectangles at rows and between rows.
-    poses, times = _interpolate(local, vehicle, kmax)
-    clear = body_clearance(poses, vehicle, lpolys, lb)
-    rep.placements = len(poses)
-    k = int(np.argmin(clear))
-    rep.min_clearance = float(clear[k])
-    rep.min_clearance_t = float(times[k])
-    rep.min_clearance_xy = (float(poses[k, 0] + origin[0]), float(poses[k, 1] + origin[1]))
-    ok = rep.min_clearance > STEP / 2.0
-    if ok:
-        detail = (f"min clearance {rep.min_clearance:.3f} m at t = {rep.min_clearance_t:.2f} s "
-                  f"({len(poses)} placements)")
-    elif rep.min_clearance > 0:
-        detail = (f"clearance {rep.min_clearance:.4f} m at t = {rep.min_clearance_t:.2f} s is below the "
-                  f"{STEP / 2:.4f} m needed to prove no contact between placements")
-    else:
-        first = int(np.argmax(clear <= 0))
-        detail = (f"vehicle touches an obstacle or leaves the map at t = {float(times[first]):.2f} s "
-                  f"(x = {poses[first, 0] + origin[0]:.3f}, y = {poses[first, 1] + origin[1]:.3f})")
-    rep.checks.append(Check("collision", ok, detail))
+    # Bounds and collision: exact rectangles along the continuous motion.
+    rep.checks.extend(_sweep_check(local, vehicle, lpolys, lb, rep, origin))
     return rep

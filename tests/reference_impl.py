@@ -15,7 +15,7 @@ from hastar_cli.geometry import point_polygon_distance
 
 
 def reference_clearance(grid, polygons, inflation_radius):
-    """(clearance, original, inflated) exactly as the first build_occupancy computed them."""
+    """(clearance, original, inflated) exactly as build_occupancy computed them before the speed work."""
     h = grid.half_diagonal
     res = grid.resolution
     cap = inflation_radius + h + res
@@ -39,7 +39,9 @@ def reference_clearance(grid, polygons, inflation_radius):
         d = point_polygon_distance(pts, poly).reshape(gx.shape)
         window = clearance[iy0:iy1, ix0:ix1]
         np.minimum(window, d, out=window)
-    return clearance, clearance <= h, clearance <= inflation_radius + h
+    eps = 1e-9  # the thresholds as build_occupancy defines them (widened by a few ulps)
+    return (clearance, clearance <= h * (1 + eps) + eps * res,
+            clearance <= (inflation_radius + h) * (1 + eps) + eps * res)
 
 
 def reference_free_prefix(inflated, resolution, all_points, shape, pose):

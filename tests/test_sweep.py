@@ -161,7 +161,9 @@ def test_paper_scenario_ships_a_driveway_sweep():
 
 def test_sweep_section_in_yaml_text_is_a_range_not_base60(tmp_path):
     p = tmp_path / "lot.yaml"
-    p.write_text(PAPER.read_text() + "sweep:\n  x: 14:22:3\n  y: 6:11\n  samples: 4\n")
+    base = PAPER.read_text()
+    base = base[: base.index("\nsweep:") + 1]  # the paper file has its own sweep section; keys must be unique
+    p.write_text(base + "sweep:\n  x: 14:22:3\n  y: 6:11\n  samples: 4\n")
     sc = load_scenario(p)
     assert sc.sweep.x == AxisRange(start=14.0, stop=22.0, count=3)
     assert sc.sweep.y == AxisRange(start=6.0, stop=11.0, count=None)
