@@ -121,20 +121,8 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
     clearance = np.minimum(dy[:, None], dx[None, :])
     np.minimum(clearance, cap, out=clearance)
     windows: dict[int, list[tuple[np.ndarray, int, int, int, int]]] = {}
-    for poly in polygons:
-        lo = poly.min(axis=0) - cap
-        hi = poly.max(axis=0) + cap
-        ix0 = max(0, int(math.floor(lo[0] / res)))
-        ix1 = min(grid.nx, int(math.ceil(hi[0] / res)) + 1)
-        iy0 = max(0, int(math.floor(lo[1] / res)))
-        iy1 = min(grid.ny, int(math.ceil(hi[1] / res)) + 1)
-        if ix0 < ix1 and iy0 < iy1:
-            # Row blocks of at most _MAX_WINDOW cells bound the working memory (a polygon covering a 20 M-cell
-            # map would otherwise need GBs); a cell's value depends on its own centre only.
-            rows = max(1, _MAX_WINDOW // (ix1 - ix0))
-            for jy in range(iy0, iy1, rows):
-                windows.setdefault(len(poly), []).append(
-                    (np.asarray(poly, dtype=float), jy, min(iy1, jy + rows), ix0, ix1))
+    for w in polygon_windows(grid, polygons, cap):
+        windows.setdefault(len(w[0]), []).append(w)
     from .kernels import KERNELS
 
     if KERNELS is not None and windows:  # the same numbers, compiled (hastar_cli/_kernels.c)
@@ -170,6 +158,30 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
     original = clearance <= h * (1 + eps) + eps * res
     inflated = clearance <= (inflation_radius + h) * (1 + eps) + eps * res
     return OccupancyMap(grid, original, inflated, clearance, cap, inflation_radius)
+
+
+def polygon_windows(grid: GridSpec, polygons: list[np.ndarray], cap: float) -> list[tuple[np.ndarray, int, int, int, int]]:
+    """(polygon, iy0, iy1, ix0, ix1): the cells each polygon is measured on -- its bounding box grown by ``cap``.
+
+    Row blocks of at most ``_MAX_WINDOW`` cells bound the working memory (a polygon covering a 20 M-cell map
+    would otherwise need GBs); a cell's value depends on its own centre only.  Every edge is evaluated on at
+    most these cells, so cells x vertices summed over the windows bounds the map's work
+    (:func:`hastar_cli.scenario.estimate_work` counts exactly that).
+    """
+    res = grid.resolution
+    out = []
+    for poly in polygons:
+        lo = poly.min(axis=0) - cap
+        hi = poly.max(axis=0) + cap
+        ix0 = max(0, int(math.floor(lo[0] / res)))
+        ix1 = min(grid.nx, int(math.ceil(hi[0] / res)) + 1)
+        iy0 = max(0, int(math.floor(lo[1] / res)))
+        iy1 = min(grid.ny, int(math.ceil(hi[1] / res)) + 1)
+        if ix0 < ix1 and iy0 < iy1:
+            rows = max(1, _MAX_WINDOW // (ix1 - ix0))
+            for jy in range(iy0, iy1, rows):
+                out.append((np.asarray(poly, dtype=float), jy, min(iy1, jy + rows), ix0, ix1))
+    return out
 
 
 def polygon_window_distances(

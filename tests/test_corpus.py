@@ -181,14 +181,17 @@ def test_the_size_limits_measure_the_real_work(monkeypatch):
     from hastar_cli.planner import build_world
     from hastar_cli.scenario import estimate_work
 
+    # The map build measures each polygon on the cells of its windows (each edge on at most those cells):
+    # count cells x vertices over the windows build_occupancy really asks for.
     done = {"pairs": 0}
-    real = occupancy.point_polygon_distance
+    real = occupancy.polygon_windows
 
-    def counting(points, poly):
-        done["pairs"] += len(points) * len(poly)
-        return real(points, poly)
+    def counting(grid, polygons, cap):
+        windows = real(grid, polygons, cap)
+        done["pairs"] += sum((iy1 - iy0) * (ix1 - ix0) * len(poly) for poly, iy0, iy1, ix0, ix1 in windows)
+        return windows
 
-    monkeypatch.setattr(occupancy, "point_polygon_distance", counting)
+    monkeypatch.setattr(occupancy, "polygon_windows", counting)
     sc = load_scenario(REPO / "scenarios" / "paper_reverse_parking.yaml")
     points, work = estimate_work(sc)
     world = build_world(sc)
