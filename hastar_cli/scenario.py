@@ -200,6 +200,28 @@ class PlannerSpec(_Model):
     #: Revisit pruning: cell size of the heading lattice, radians.
     heading_cell: PosNum = math.radians(5.0)
 
+    # --- Beyond the paper (README "Planner options beyond the paper"); the defaults are the paper's method.
+    #: centerline: the paper's centerline samples on the inflated map (Fig. 6-7); footprint: the vehicle
+    #: rectangle against the uninflated map (:mod:`hastar_cli.footprint`).
+    collision: Literal["centerline", "footprint"] = "centerline"
+    #: reverse: one speed, exactly ``speed`` (the paper; reverse when it is negative); forward: +|speed|;
+    #: both: -|speed| and +|speed| (gear changes allowed).
+    directions: Literal["reverse", "forward", "both"] = "reverse"
+    #: Multiplier on the cost of reverse motion when ``directions`` is both (>= 1 keeps the
+    #: length heuristics optimistic).
+    reverse_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 1.0
+    #: Added to J at every gear change (cost units: metres for the length heuristics).
+    direction_switch_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1e6)] = 0.0
+    #: quadratic: Eq. 10 (the paper); reeds_shepp / holonomic / max: lengths in metres, combined with the
+    #: travelled length as an A* cost (:mod:`hastar_cli.heuristics`).
+    heuristic: Literal["quadratic", "reeds_shepp", "holonomic", "max"] = "quadratic"
+    #: Scales the length heuristics (1 = plain A*; above 1 trades optimality for speed).
+    heuristic_weight: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 1.0
+    #: Try a Reeds-Shepp curve from expanded nodes straight to the goal (the path then ends exactly there).
+    analytic_expansion: Annotated[bool, Field(strict=True)] = False
+    #: Try it at every N-th expansion (1 = every expansion).
+    analytic_interval: Annotated[int, Field(strict=True, ge=1, le=1_000_000)] = 1
+
     @field_validator("Q", mode="before")
     @classmethod
     def _q_diag(cls, v: object) -> object:
@@ -252,6 +274,12 @@ class PlannerSpec(_Model):
     @property
     def max_steer(self) -> float:
         return max(abs(d) for d in self.steering_angles)
+
+    @property
+    def speeds(self) -> list[float]:
+        """Signed primitive speeds (m/s), in primitive order, for ``directions``."""
+        v = abs(self.speed)
+        return {"reverse": [self.speed], "forward": [v], "both": [-v, v]}[self.directions]
 
 
 class Pose(_Model):

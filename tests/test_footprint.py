@@ -1,0 +1,150 @@
+"""The footprint check is conservative: whenever the grid check passes, the exact polygon test passes.
+
+Random star-shaped (often non-convex) polygons, random poses near them, a few
+grid resolutions.  Single poses use :meth:`FootprintChecker.pose_free`;
+motions (a checked start pose, then poses every ``pose_step`` along an arc
+at up to full lock) use :meth:`FootprintChecker.first_collision`, and the
+exact test then runs at 5 mm steps along the whole continuous arc.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hastar_cli.footprint import FootprintChecker, body_speed_factor, boundary_offsets
+from hastar_cli.model import Vehicle, arc_poses
+from hastar_cli.occupancy import GridSpec, build_occupancy
+from hastar_cli.verify import body_clearance
+
+VEH = Vehicle(wheelbase=2.8, length=4.689, width=1.942, rear_overhang=0.929, max_steer=0.75)
+SIZE = 12.0  # m, square map
+
+
+def star_polygon(rng: np.random.Generator, centre: np.ndarray, n: int, r_max: float) -> np.ndarray:
+    ang = np.sort(rng.uniform(0, 2 * math.pi, n))
+    rad = rng.uniform(0.05, r_max, n)
+    pts = centre + np.column_stack([rad * np.cos(ang), rad * np.sin(ang)])
+    if rng.random() < 0.5:
+        pts = pts[::-1]  # mixed orientation
+    return pts
+
+
+def world(seed: int, res: float):
+    rng = np.random.default_rng(seed)
+    polys = []
+    for _ in range(int(rng.integers(1, 4))):
+        p = star_polygon(rng, rng.uniform(2, SIZE - 2, 2), int(rng.integers(3, 9)), float(rng.uniform(0.1, 2.5)))
+        if shapely.Polygon(p).is_valid and shapely.Polygon(p).area > 1e-3:
+            polys.append(p)
+    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
+    return rng, polys, occ
+
+
+def exact_clearance(poses: np.ndarray, polys) -> np.ndarray:
+    return body_clearance(poses, VEH, polys, (0.0, 0.0, SIZE, SIZE))
+
+
+def near_poses(rng, polys, n: int, band: float = 0.3) -> np.ndarray:
+    """Up to ``n`` poses whose body is within ``band`` of an obstacle (or overlapping one slightly)."""
+    out = []
+    for _ in range(20):
+        k = rng.integers(len(polys), size=200) if polys else np.zeros(200, dtype=int)
+        anchor = np.array([polys[i][0] for i in k]) if polys else np.full((200, 2), SIZE / 2)
+        cand = np.column_stack([anchor + rng.uniform(-3.5, 3.5, (200, 2)), rng.uniform(-math.pi, math.pi, 200)])
+        clr = exact_clearance(cand, polys)
+        out.extend(cand[(clr > -0.05) & (clr < band)])
+        if len(out) >= n:
+            break
+    return np.array(out[:n]).reshape(-1, 3)
+
+
+CASES = settings(max_examples=30, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+
+
+@CASES
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1, 0.2]),
+       spacing=st.sampled_from([None, 0.4]))
+def test_single_pose_passes_only_when_exactly_free(seed, res, spacing):
+    rng, polys, occ = world(seed, res)
+    chk = FootprintChecker(occ, None, VEH, pose_step=res, kappa_max=VEH.max_curvature, spacing=spacing)
+    poses = near_poses(rng, polys, 40, band=chk.margin + 0.1)
+    free = np.array([chk.pose_free(p) for p in poses], dtype=bool)
+    exact = exact_clearance(poses, polys)
+    assert (exact[free] > 0).all()
+    # and it is not much more conservative than the rasterization: far enough means free
+    assert free[exact > chk.margin].all()
+
+
+@CASES
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]), ds=st.sampled_from([0.05, 0.1, 0.6]),
+       spacing=st.sampled_from([None, 0.4]))
+def test_checked_motion_is_exactly_free_throughout(seed, res, ds, spacing):
+    rng, polys, occ = world(seed, res)
+    chk = FootprintChecker(occ, None, VEH, pose_step=ds, kappa_max=VEH.max_curvature, spacing=spacing)
+    for start in near_poses(rng, polys, 30, band=1.0):
+        if not chk.pose_free(start):
+            continue
+        kappa = float(rng.choice([-1.0, -0.5, 0.0, 0.5, 1.0])) * VEH.max_curvature
+        length = float(rng.uniform(0.2, 3.0)) * float(rng.choice([-1, 1]))
+        n = int(math.ceil(abs(length) / ds))
+        checked = arc_poses(start, np.arange(1, n + 1) * (length / n), kappa)
+        if chk.first_collision(checked) < n:
+            continue
+        dense = arc_poses(start, np.linspace(0.0, length, int(abs(length) / 0.005) + 2), kappa)
+        assert exact_clearance(dense, polys).min() > 0
+
+
+def test_some_motions_pass_and_some_fail():
+    """The motion property above is not vacuous: over these seeds, checked motions both pass and fail."""
+    passed = failed = 0
+    for seed in range(10):
+        rng, polys, occ = world(seed, 0.1)
+        chk = FootprintChecker(occ, None, VEH, pose_step=0.1, kappa_max=VEH.max_curvature)
+        for start in near_poses(rng, polys, 20, band=1.0):
+            if not chk.pose_free(start):
+                continue
+            checked = arc_poses(start, np.arange(1, 21) * 0.1, VEH.max_curvature)
+            if chk.first_collision(checked) == 20:
+                passed += 1
+            else:
+                failed += 1
+    assert passed > 5 and failed > 5
+
+
+def test_small_obstacle_inside_the_rectangle_is_found():
+    """An obstacle wholly inside the body never touches the boundary samples; pose_free still refuses it."""
+    pebble = np.array([[5.0, 5.0], [5.1, 5.0], [5.1, 5.1], [5.0, 5.1]])
+    occ = build_occupancy(GridSpec(SIZE, SIZE, 0.05), [pebble], 1.1)
+    chk = FootprintChecker(occ, None, VEH, pose_step=0.05, kappa_max=VEH.max_curvature)
+    pose = np.array([4.0, 5.05, 0.0])  # rear axle 1 m behind the pebble, which is on the centerline
+    assert chk.first_collision(pose[None, :]) == 1  # boundary alone: clear
+    assert not chk.pose_free(pose)
+    assert chk.pose_free(np.array([4.0, 8.0, 0.0]))
+
+
+def test_stops_close_to_a_curb():
+    """A curb 0.15 m behind the rear bumper is fine for the footprint check at 0.05 m resolution."""
+    curb = np.array([[0.0, 0.0], [SIZE, 0.0], [SIZE, 0.2], [0.0, 0.2]])
+    occ = build_occupancy(GridSpec(SIZE, SIZE, 0.05), [curb], 1.1)
+    chk = FootprintChecker(occ, None, VEH, pose_step=0.05, kappa_max=VEH.max_curvature)
+    y = 0.2 + 0.15 + VEH.rear_overhang
+    assert chk.pose_free(np.array([6.0, y, math.pi / 2]))
+    assert not chk.pose_free(np.array([6.0, 0.2 + 0.01 + VEH.rear_overhang, math.pi / 2]))
+    assert chk.margin < 0.13
+
+
+def test_margins_by_hand():
+    """rho is half the boundary sample spacing; F at full lock for the TPCAP car."""
+    pts, rho = boundary_offsets(VEH, 0.025)
+    assert rho <= 0.0125 + 1e-12
+    k = VEH.max_curvature
+    assert body_speed_factor(VEH, k) == pytest.approx(math.hypot(1 + 0.971 * k, 3.76 * k))
+    # corners are samples
+    for c in VEH.corners():
+        assert np.min(np.hypot(*(pts - c).T)) < 1e-12
