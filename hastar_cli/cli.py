@@ -117,6 +117,35 @@ def verify(
     raise typer.Exit(0 if rep.passed else 1)
 
 
+@app.command("import-tpcap")
+def import_tpcap(
+    case: Path = typer.Argument(..., help="A TPCAP case file (CaseN.csv: start, goal, polygons as one number list)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Scenario YAML to write [default: print it]."),
+    margin: float = typer.Option(5.0, "--margin", help="Metres added around start, goal and obstacles."),
+    resolution: float = typer.Option(0.05, "--resolution", help="Occupancy grid resolution, metres."),
+) -> None:
+    """Convert a TPCAP benchmark case to a scenario file (benchmark vehicle, forward+reverse footprint search)."""
+    from .loader import read_text, scenario_from_data
+    from .output import atomic_write, prepare_out_dir
+    from .tpcap import parse_tpcap, scenario_yaml, tpcap_scenario
+
+    try:
+        case_obj = parse_tpcap(read_text(case, "TPCAP case file"), str(case))
+        name = "tpcap_" + "".join(ch if ch.isalnum() else "_" for ch in case.stem.lower())
+        doc = tpcap_scenario(case_obj, name, margin=margin, resolution=resolution)
+        scenario_from_data(doc, str(case))  # the result must load: validate before writing
+        text = scenario_yaml(doc, case.name, case_obj.notes)
+        if out is None:
+            typer.echo(text, nl=False)
+            raise typer.Exit(0)
+        prepare_out_dir(out.parent if str(out.parent) else Path("."))
+        atomic_write(out, text)
+    except HastarError as exc:
+        _fail(exc)
+    typer.echo(f"wrote {out} ({len(doc['map']['obstacles'])} obstacles"
+               + (f"; {len(case_obj.notes)} repair note(s) in the file" if case_obj.notes else "") + ")")
+
+
 def main() -> None:
     """Console-script entry point: maps interrupts and unexpected errors to clean exits."""
     try:

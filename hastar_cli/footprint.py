@@ -2,12 +2,12 @@
 
 The paper's check (centerline samples on a map inflated by half the vehicle
 width, Fig. 6-7) treats the car as a stadium that reaches w/2 beyond both
-bumpers.  This check tests the rectangle itself, so a car can stop a
-rasterization step or so from a curb.  ``planner.collision: footprint``.
+bumpers.  This check tests the rectangle itself, so a car can stop a few
+centimetres from a curb.  ``planner.collision: footprint``.
 
-Grid field.  ``lb[iy, ix]`` is a lower bound on the distance (m) from the
-centre c of cell (iy, ix) to the nearest obstacle point or point outside the
-bounds:
+Grid field (the fast part).  ``lb[iy, ix]`` is a lower bound on the distance
+(m) from the centre c of cell (iy, ix) to the nearest obstacle point or point
+outside the bounds:
 
     lb(c) = max(clearance(c), res * edt(c) - h)
 
@@ -16,19 +16,26 @@ so never above the true one).  ``edt(c)`` is the Euclidean distance, in cells,
 from c to the nearest cell centre of the *original* map (occupied when its
 centre is within h = res/sqrt(2) of an obstacle, or outside the bounds); every
 obstacle point o lies in a cell whose centre c_o is within h of it, and that
-cell is occupied, so |c - o| >= |c - c_o| - h >= res * edt(c) - h.
+cell is occupied, so |c - o| >= |c - c_o| - h >= res * edt(c) - h.  For a
+point p in the cell with centre c, ``slack(p) = lb(c) - |p - c|`` is a lower
+bound on dist(p, obstacles) (triangle inequality); off the grid it is -inf.
 
-Slack of a point.  For a point p in the cell with centre c,
-``slack(p) = lb(c) - |p - c|`` <= dist(p, obstacles) (triangle inequality).
-Points off the grid have slack -inf.
+The test of one checked pose, coarse to fine.  The first two levels only
+*accept* early, on a proof; the last one decides exactly:
 
-The test of one checked pose.  The rectangle's boundary is sampled with
-corners included, neighbours at most ``sigma`` apart along each edge, so every
-boundary point is within rho = sigma/2 of a sample.  The pose passes when
-every sample has slack > rho + d + EPS, where d is the motion margin below.
-Poses far from everything pass sooner: ``n_discs`` discs centred on the
-centerline, of radius r, cover the rectangle; when every disc centre has
-slack > r + d + EPS no obstacle point is within d of the rectangle at all.
+1. ``n_discs`` discs of radius r centred on the centerline cover the
+   rectangle: when every disc centre has slack > r + d + EPS, nothing is
+   within d of the rectangle.  Most poses in the open stop here.
+2. The boundary is cut into pieces (segments) at most ``piece`` metres long;
+   a piece whose centre has slack > (its half-length) + d + EPS is clear.
+3. Exact fallback near obstacles: each remaining piece is measured against
+   the obstacle edges (and the bounds' edges) near it, with exact
+   segment-segment distances (:func:`segment_distance`, 0 when they cross);
+   the pose passes when every such distance exceeds d + EPS.
+
+So a checked pose passes exactly when its rectangle's boundary is farther
+than d (+ EPS) from every obstacle boundary; the grid never makes the check
+more conservative, it only makes it fast.
 
 Why the motion between checked poses is safe (the proof).  Consecutive
 checked poses are at most ``ds`` of rear-axle arc apart, on arcs of curvature
@@ -36,23 +43,20 @@ at most kappa_max.  A body point at (a, b) in the vehicle frame moves at
 |V_R| sqrt((1 - b kappa)^2 + (a kappa)^2) <= |V_R| F with
 F = sqrt((1 + w/2 kappa_max)^2 + (a_max kappa_max)^2)
 (:func:`body_speed_factor`), so at any moment between two checked poses each
-body point is within d = ds F / 2 of where it is at one of them.  Take a
-boundary point q of the rectangle at such a moment: it is within d of a
-boundary point at a checked pose, which is within rho of a sample p, so
-dist(q, obstacles) >= slack(p) - rho - d > 0.  So the rectangle's boundary
-never touches an obstacle during the whole motion.  The interior cannot meet
-one either: for a fixed obstacle point o, the signed distance from o to the
-moving rectangle is continuous in time; it is positive at the start (the start
-pose is checked completely, interior included, by
-:meth:`FootprintChecker.pose_free` in the planner's ``check_endpoints``), so reaching the inside would need a moment with o on the
-boundary, which we just excluded.  Every node of the search is reached from
-the start by such checked motion, so the argument covers every branch and
-every analytic curve (:mod:`hastar_cli.analytic`) checked with the same poses.
-How conservative it is.  clearance(c) >= dist(p) - |p - c|, so a sample's
-slack is at least dist(p) - 2|p - c| >= dist(p) - 2h: a pose whose rectangle
-is farther than rho + d + 2h (+ EPS) from every obstacle always passes
-(:attr:`FootprintChecker.margin`; about 0.1 m at resolution 0.05 m with a
-0.05 m pose step, typically half that).
+body point is within d = ds F / 2 of where it is at one of them.  A boundary
+point of the rectangle at such a moment is therefore within d of a boundary
+point at a checked pose, which is farther than d from every obstacle
+boundary: the rectangle's boundary never meets an obstacle's boundary during
+the motion.  Nor can the rectangle and an obstacle overlap without that:
+they are disjoint at the start (the start pose is checked completely,
+interior included, by :meth:`FootprintChecker.pose_free` in the planner's
+``check_endpoints``), both are closed and the motion is continuous, so at a
+first moment of contact they would touch along their boundaries.  Every node
+of the search is reached from the start by such checked motion, so the
+argument covers every branch and every analytic curve
+(:mod:`hastar_cli.analytic`) checked with the same pose step.  The check is
+conservative by d alone (about 0.023 m with the footprint pose step of
+res/2 at 0.05 m resolution and the TPCAP car at full lock).
 """
 
 from __future__ import annotations
@@ -65,7 +69,7 @@ from scipy.ndimage import distance_transform_edt
 from .model import Vehicle, transform
 from .occupancy import OccupancyMap
 
-#: Absolute slack (m) against floating-point rounding in the distance field.
+#: Absolute slack (m) against floating-point rounding.
 EPS = 1e-9
 
 
@@ -80,19 +84,18 @@ def motion_margin(vehicle: Vehicle, pose_step: float, kappa_max: float) -> float
     return pose_step * body_speed_factor(vehicle, kappa_max) / 2.0
 
 
-def boundary_offsets(vehicle: Vehicle, spacing: float) -> tuple[np.ndarray, float]:
-    """Samples (n, 2) on the rectangle's boundary, vehicle frame, and rho (max distance to a sample)."""
+def boundary_pieces(vehicle: Vehicle, piece: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """The rectangle's boundary (vehicle frame) cut into segments at most ``piece`` long: starts, ends (n, 2)."""
     corners = vehicle.corners()
-    pts = []
-    rho = 0.0
+    starts, ends = [], []
     for i in range(4):
         a, b = corners[i], corners[(i + 1) % 4]
-        length = float(np.hypot(*(b - a)))
-        n = max(1, int(math.ceil(length / spacing - 1e-9)))
-        rho = max(rho, length / n / 2.0)
-        t = np.arange(n) / n  # the next edge adds this edge's end corner
-        pts.append(a[None, :] + t[:, None] * (b - a)[None, :])
-    return np.concatenate(pts), rho
+        n = max(1, int(math.ceil(float(np.hypot(*(b - a))) / piece - 1e-9)))
+        t = np.arange(n + 1) / n
+        pts = a[None, :] + t[:, None] * (b - a)[None, :]
+        starts.append(pts[:-1])
+        ends.append(pts[1:])
+    return np.concatenate(starts), np.concatenate(ends)
 
 
 def disc_cover(vehicle: Vehicle, n: int) -> tuple[np.ndarray, float]:
@@ -112,6 +115,77 @@ def lower_bound_field(occ: OccupancyMap) -> np.ndarray:
     return np.maximum(occ.clearance, edt)
 
 
+def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from points p to segments ab; all (..., 2), broadcast."""
+    ab = b - a
+    ap = p - a
+    den = (ab * ab).sum(-1)
+    t = np.clip(np.where(den > 0, (ap * ab).sum(-1) / np.where(den > 0, den, 1.0), 0.0), 0.0, 1.0)
+    d = ap - t[..., None] * ab
+    return np.sqrt((d * d).sum(-1))
+
+
+def segment_distance(p1: np.ndarray, p2: np.ndarray, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    """Exact distance between segments p1p2 and q1q2 (..., 2), broadcast; 0 when they cross or touch."""
+
+    def orient(a, b, c):
+        return (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1]) - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0])
+
+    d = np.minimum(
+        np.minimum(point_segment_distance(p1, q1, q2), point_segment_distance(p2, q1, q2)),
+        np.minimum(point_segment_distance(q1, p1, p2), point_segment_distance(q2, p1, p2)),
+    )
+    cross = (orient(p1, p2, q1) * orient(p1, p2, q2) < 0) & (orient(q1, q2, p1) * orient(q1, q2, p2) < 0)
+    return np.where(cross, 0.0, d)
+
+
+class EdgeIndex:
+    """Obstacle edges (and the bounds' four edges) bucketed on a coarse square grid, local frame.
+
+    ``near(points)`` gives, per point, the indices of every edge within
+    ``reach`` of it (padded with a dummy edge far away), so an exact distance
+    test needs only a handful of edges.
+    """
+
+    FAR = 1e12
+
+    def __init__(self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0):
+        a, b = [], []
+        for poly in polygons:
+            p = np.asarray(poly, dtype=float)
+            a.append(p)
+            b.append(np.roll(p, -1, axis=0))
+        box = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]])
+        a.append(box)
+        b.append(np.roll(box, -1, axis=0))
+        self.a = np.concatenate(a + [np.full((1, 2), self.FAR)])
+        self.b = np.concatenate(b + [np.full((1, 2), self.FAR)])
+        dummy = len(self.a) - 1
+        self.bucket = float(bucket)
+        self.nbx = max(1, int(math.ceil(width / bucket)))
+        self.nby = max(1, int(math.ceil(height / bucket)))
+        cx = (np.arange(self.nbx) + 0.5) * bucket
+        cy = (np.arange(self.nby) + 0.5) * bucket
+        gx, gy = np.meshgrid(cx, cy)
+        centres = np.column_stack([gx.ravel(), gy.ravel()])  # bucket id = iy * nbx + ix
+        radius = reach + bucket / math.sqrt(2.0)
+        lists = []
+        step = max(1, 2_000_000 // max(1, dummy))
+        for lo in range(0, len(centres), step):
+            c = centres[lo:lo + step, None, :]
+            d = point_segment_distance(c, self.a[None, :dummy], self.b[None, :dummy])
+            lists.extend(np.nonzero(row <= radius)[0] for row in d)
+        width_ = max(1, max(len(x) for x in lists))
+        self.table = np.full((len(lists), width_), dummy, dtype=np.int64)
+        for i, x in enumerate(lists):
+            self.table[i, :len(x)] = x
+
+    def near(self, points: np.ndarray) -> np.ndarray:
+        ix = np.clip(np.floor(points[:, 0] / self.bucket), 0, self.nbx - 1).astype(np.int64)
+        iy = np.clip(np.floor(points[:, 1] / self.bucket), 0, self.nby - 1).astype(np.int64)
+        return self.table[iy * self.nbx + ix]
+
+
 class FootprintChecker:
     """The vehicle rectangle against the original map; same interface as the centerline checker.
 
@@ -119,33 +193,40 @@ class FootprintChecker:
     before the first collision) drives the search; :meth:`first_collision`
     checks any sequence of poses no more than ``pose_step`` of arc apart (an
     analytic curve) that starts from a free pose; :meth:`pose_free` checks one
-    pose completely (interior included); :meth:`pose_slack` explains a pose.
+    pose completely (interior included); :meth:`pose_clearance` explains one.
+    ``polygons`` are the obstacles in the local frame (the map's).
     """
 
     def __init__(self, occ: OccupancyMap, prims, vehicle: Vehicle, pose_step: float, kappa_max: float,
-                 spacing: float | None = None, n_discs: int = 6):
+                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5):
         res = occ.grid.resolution
         self.prims = prims
         self.vehicle = vehicle
         self.occupancy = occ
+        self.polygons = [np.asarray(p, dtype=float) for p in polygons]
         self._lb = lower_bound_field(occ).ravel()
         self._ny, self._nx = occ.original.shape
         self._res = res
         self._inv_res = 1.0 / res
-        self.boundary, self.rho = boundary_offsets(vehicle, res / 2.0 if spacing is None else spacing)
+        self.piece_a, self.piece_b = boundary_pieces(vehicle, piece)
+        self.piece_c = (self.piece_a + self.piece_b) / 2.0
+        half = np.hypot(*(self.piece_b - self.piece_a).T) / 2.0
         self.discs, self.disc_radius = disc_cover(vehicle, n_discs)
         self.motion_margin = motion_margin(vehicle, pose_step, kappa_max)
-        #: A boundary sample passes when its slack exceeds this (m).
-        self.threshold = self.rho + self.motion_margin + EPS
-        self._disc_threshold = self.disc_radius + self.motion_margin + EPS
+        #: A pose passes when its boundary is farther than this (m) from every obstacle boundary.
+        self.threshold = self.motion_margin + EPS
+        self._disc_threshold = self.disc_radius + self.threshold
+        self._piece_threshold = half + self.threshold
+        g = occ.grid
+        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(half.max()) + self.threshold)
         if prims is not None:
             self._fine = np.concatenate([p.fine for p in prims.primitives])  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
 
     @property
     def margin(self) -> float:
-        """Worst-case conservatism (m): a pose may be refused when the rectangle is this close to an obstacle."""
-        return self.threshold + 2.0 * self.occupancy.grid.half_diagonal
+        """Conservatism (m): a pose whose rectangle is farther than this from every obstacle passes."""
+        return self.threshold
 
     def slack(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Lower bound on the distance (m) from each point (local frame) to obstacles; -inf off the grid."""
@@ -159,8 +240,23 @@ class FootprintChecker:
         v[off] = -np.inf
         return v
 
+    def _piece_distance(self, cx, cy, cc, ss, piece_k) -> np.ndarray:
+        """Exact distance from boundary pieces (of poses given by position / cos / sin) to the edges near them,
+        and whether each piece lies inside the bounds (a piece wholly outside is far from every edge)."""
+        def world(u):
+            return np.column_stack([cx + cc * u[:, 0] - ss * u[:, 1], cy + ss * u[:, 0] + cc * u[:, 1]])
+
+        pa = world(self.piece_a[piece_k])
+        pb = world(self.piece_b[piece_k])
+        ids = self.edges.near((pa + pb) / 2.0)  # (Q, E)
+        d = segment_distance(pa[:, None, :], pb[:, None, :], self.edges.a[ids], self.edges.b[ids]).min(axis=1)
+        g = self.occupancy.grid
+        both = np.stack([pa, pb])
+        inside = ((both[..., 0] > 0) & (both[..., 0] < g.width) & (both[..., 1] > 0) & (both[..., 1] < g.height)).all(0)
+        return d, inside
+
     def _hits(self, poses: np.ndarray) -> np.ndarray:
-        """True where a pose (local frame) fails the check."""
+        """True where a pose (local frame) fails the check (levels 1-3 of the module docstring)."""
         c = np.cos(poses[:, 2])[:, None]
         s = np.sin(poses[:, 2])[:, None]
         px, py = poses[:, 0:1], poses[:, 1:2]
@@ -168,12 +264,17 @@ class FootprintChecker:
         fast = (self.slack(px + c * dx - s * dy, py + s * dx + c * dy) > self._disc_threshold).all(axis=1)
         hit = np.zeros(len(poses), dtype=bool)
         cand = np.nonzero(~fast)[0]
-        if cand.size:
-            bx, by = self.boundary[:, 0], self.boundary[:, 1]
-            cc, ss = c[cand], s[cand]
-            wx = px[cand] + cc * bx - ss * by
-            wy = py[cand] + ss * bx + cc * by
-            hit[cand] = ~(self.slack(wx, wy) > self.threshold).all(axis=1)
+        if cand.size == 0:
+            return hit
+        cc, ss, cx, cy = c[cand], s[cand], px[cand], py[cand]
+        ux, uy = self.piece_c[:, 0], self.piece_c[:, 1]
+        near = ~(self.slack(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy) > self._piece_threshold)  # (M, pieces)
+        pose_k, piece_k = np.nonzero(near)
+        if pose_k.size == 0:
+            return hit
+        d, inside = self._piece_distance(cx[pose_k, 0], cy[pose_k, 0], cc[pose_k, 0], ss[pose_k, 0], piece_k)
+        bad = ~((d > self.threshold) & inside)
+        hit[cand[pose_k[bad]]] = True
         return hit
 
     def free_prefix(self, pose: np.ndarray) -> np.ndarray:
@@ -185,39 +286,36 @@ class FootprintChecker:
         hit = self._hits(np.asarray(poses, dtype=float).reshape(-1, 3))
         return int(hit.argmax()) if hit.any() else len(hit)
 
+    def rectangle(self, pose: np.ndarray) -> np.ndarray:
+        """Body corners (4, 2) at one pose, local frame."""
+        return transform(np.column_stack([self.vehicle.corners(), np.zeros(4)]), np.asarray(pose, dtype=float))[:, :2]
+
     def pose_free(self, pose: np.ndarray) -> bool:
         """Complete check of one pose on its own (the start of every motion), interior included.
 
-        The boundary test of :meth:`first_collision` plus: no occupied cell of
-        the original map has its centre inside the rectangle grown by
-        max(h - d, 0).  With the boundary passing, an obstacle point o inside
-        the rectangle lies deeper than d (every boundary point is farther than
-        d from obstacles); o's cell is occupied and its centre is within h of
-        o, so that centre lies inside the rectangle grown by h - d: found.
+        The boundary test of :meth:`first_collision` plus: no obstacle vertex
+        inside the rectangle and no rectangle corner inside an obstacle (even-odd
+        rule).  With the boundaries apart, one of those holds exactly when the
+        two overlap (one would contain the other).
         """
         pose = np.asarray(pose, dtype=float)
         if self.first_collision(pose[None, :]) == 0:
             return False
         v = self.vehicle
-        grow = max(self.occupancy.grid.half_diagonal - self.motion_margin, 0.0) + EPS
-        rect = transform(np.column_stack([v.corners(), np.zeros(4)]), pose)[:, :2]
-        # The boundary test keeps the rectangle inside the grid; clip the grown window to it.
-        lo = np.maximum(np.floor((rect.min(axis=0) - grow) * self._inv_res).astype(int), 0)
-        hi = np.minimum(np.floor((rect.max(axis=0) + grow) * self._inv_res).astype(int),
-                        [self._nx - 1, self._ny - 1])
-        ix = np.arange(lo[0], hi[0] + 1)
-        iy = np.arange(lo[1], hi[1] + 1)
-        gx, gy = np.meshgrid((ix + 0.5) * self._res, (iy + 0.5) * self._res)
         c, s = math.cos(pose[2]), math.sin(pose[2])
-        ux = c * (gx - pose[0]) + s * (gy - pose[1])
-        uy = -s * (gx - pose[0]) + c * (gy - pose[1])
-        inside = ((ux >= v.rear_extent - grow) & (ux <= v.front_extent + grow)
-                  & (np.abs(uy) <= v.half_width + grow))
-        occ = self.occupancy.original[lo[1]:hi[1] + 1, lo[0]:hi[0] + 1]
-        return not bool((inside & occ).any())
+        for poly in self.polygons:
+            ux = c * (poly[:, 0] - pose[0]) + s * (poly[:, 1] - pose[1])
+            uy = -s * (poly[:, 0] - pose[0]) + c * (poly[:, 1] - pose[1])
+            if ((ux >= v.rear_extent) & (ux <= v.front_extent) & (np.abs(uy) <= v.half_width)).any():
+                return False
+        from .geometry import point_polygon_distance
 
-    def pose_slack(self, pose: np.ndarray) -> float:
-        """The smallest boundary-sample slack (m) at one pose; the pose passes when it exceeds ``threshold``."""
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        bx, by = self.boundary[:, 0], self.boundary[:, 1]
-        return float(self.slack(pose[0] + c * bx - s * by, pose[1] + s * bx + c * by).min())
+        corners = self.rectangle(pose)
+        return not any((point_polygon_distance(corners, poly) == 0).any() for poly in self.polygons)
+
+    def pose_clearance(self, pose: np.ndarray) -> float:
+        """Exact distance (m) from the rectangle's boundary to the nearest obstacle edge or map edge."""
+        r = self.rectangle(pose)
+        a, b = r, np.roll(r, -1, axis=0)
+        return float(segment_distance(a[:, None, :], b[:, None, :], self.edges.a[None, :-1],
+                                      self.edges.b[None, :-1]).min())

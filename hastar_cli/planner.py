@@ -10,14 +10,15 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .errors import PoseInCollision
+from .heuristics import cost_model
 from .model import Vehicle, wrap_angle
 from .occupancy import GridSpec, OccupancyMap, build_occupancy
-from .primitives import CenterlineChecker, PrimitiveSet, build_primitives, sampling_plan
+from .primitives import CenterlineChecker, PrimitiveSet, SamplingPlan, build_primitives, sampling_plan
 from .scenario import Scenario
 from .search import SearchOutcome, SearchSettings, search
 from .verify import VerificationReport, body_clearance, verify_path
@@ -35,6 +36,8 @@ class World:
     primitives: PrimitiveSet
     checker: CenterlineChecker
     build_time_s: float
+    #: Checks arbitrary pose sequences with the search's semantics (``first_collision``), for analytic curves.
+    pose_checker: object = None
 
     def to_local(self, pose: np.ndarray) -> np.ndarray:
         p = np.array(pose, dtype=float)
@@ -97,6 +100,12 @@ class PlanResult:
         return len(self.steering)
 
     @property
+    def gear_changes(self) -> int:
+        """Number of direction reversals (sign changes of v between consecutive actions)."""
+        v = np.sign(self.steering[:, 4]) if len(self.steering) else np.zeros(0)
+        return int(np.count_nonzero(v[1:] != v[:-1]))
+
+    @property
     def goal_position_error(self) -> float:
         g = self.scenario.goal
         return float(math.hypot(self.path[-1, 1] - g.x, self.path[-1, 2] - g.y))
@@ -118,13 +127,32 @@ def build_world(scenario: Scenario) -> World:
     sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
     grid = GridSpec(xmax - xmin, ymax - ymin, res)
     occ = build_occupancy(grid, polygons, vehicle.half_width + sampling.margin)
-    prims = build_primitives(vehicle, spec.steering_angles, [spec.speed], spec.duration, spec.time_step, sampling)
-    checker = CenterlineChecker(occ, prims)
-    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0)
+    if spec.collision == "footprint":
+        # >>> beyond the paper: the rectangle against the original map (hastar_cli.footprint)
+        from .footprint import FootprintChecker
+
+        sampling = footprint_sampling(sampling, res)
+        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+        checker = FootprintChecker(occ, prims, vehicle, sampling.pose_step, vehicle.max_curvature, polygons)
+        pose_checker = checker
+    else:
+        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+        checker = CenterlineChecker(occ, prims)
+        from .analytic import CenterlinePoses
+
+        pose_checker = CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
+    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0, pose_checker)
+
+
+def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:
+    """Footprint mode checks poses every res/2 of arc (the motion margin is about 0.9 * pose_step)."""
+    return SamplingPlan(centerline.centerline_spacing, resolution / 2.0, centerline.margin)
 
 
 def pose_collides(world: World, local_pose: np.ndarray) -> bool:
-    """The planner's own check of one pose: any centerline sample in an inflated cell."""
+    """The planner's own check of one pose: any centerline sample in an inflated cell (footprint: see below)."""
+    if world.scenario.planner.collision == "footprint":
+        return not world.checker.pose_free(local_pose)
     offs = world.vehicle.centerline_offsets(world.primitives.sampling.centerline_spacing)
     x, y, p = local_pose
     pts = np.column_stack([x + offs * math.cos(p), y + offs * math.sin(p)])
@@ -138,6 +166,8 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
         local = world.to_local(pose.as_array())
         if not pose_collides(world, local):
             continue
+        if sc.planner.collision == "footprint":
+            _footprint_collision(world, source, which, pose, local)
         need = world.occupancy.inflation_radius
         offs = np.array([world.vehicle.rear_extent, world.vehicle.front_extent])
         seg = np.column_stack([local[0] + offs * math.cos(local[2]), local[1] + offs * math.sin(local[2])])
@@ -157,6 +187,20 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
             clearance=clear_line,
             required=need,
         )
+
+
+def _footprint_collision(world: World, source: str, which: str, pose, local: np.ndarray) -> None:
+    chk = world.checker
+    body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
+    if body <= 0:
+        body_txt = "the vehicle body overlaps an obstacle or the map edge"
+    else:
+        body_txt = (f"the vehicle body is {body:.3f} m clear; the footprint check (resolution "
+                    f"{world.occupancy.grid.resolution:g} m) needs up to {chk.margin:.3f} m")
+    raise PoseInCollision(
+        source, which, f"{which} pose ({pose.x:g}, {pose.y:g}, {pose.psi:g}) is in collision: {body_txt}",
+        clearance=body, required=chk.margin,
+    )
 
 
 def _segment_clearance(seg: np.ndarray, world: World) -> float:
@@ -197,8 +241,56 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     )
     start = world.to_local(scenario.start.as_array())
     goal = world.to_local(scenario.goal.as_array())
-    out = search(start, goal, world.primitives, world.checker, settings)
-    return assemble(world, out, map_time)
+    t_prep = time.perf_counter()
+    heuristic, analytic = beyond_the_paper(world, goal)
+    settings = replace(settings, costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
+                       analytic_interval=spec.analytic_interval, partial_branches=spec.partial_branches)
+    prep_time = time.perf_counter() - t_prep
+    out = search(start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic)
+    out.search_time_s += prep_time
+    result = assemble(world, out, map_time)
+    if analytic is not None:
+        result.extra["analytic_expansion"] = {
+            "attempts": analytic.attempts,
+            "collided": analytic.collided,
+            "used": out.analytic is not None,
+            "curve": None if out.analytic is None else out.analytic.word,
+            "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
+        }
+    return result
+
+
+def beyond_the_paper(world: World, goal: np.ndarray):
+    """The heuristic (None = Eq. 10) and the analytic expander (None = off) a planner spec asks for."""
+    from .analytic import AnalyticExpander, rs_directions
+    from .heuristics import HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic
+
+    spec = world.scenario.planner
+    veh = world.vehicle
+    heuristic = None
+    if spec.heuristic != "quadratic":
+        parts = []
+        if spec.heuristic in ("reeds_shepp", "max"):
+            parts.append(ReedsSheppHeuristic(goal, veh.min_turning_radius, rs_directions(spec)))
+        if spec.heuristic in ("holonomic", "max"):
+            parts.append(HolonomicHeuristic(world.occupancy, goal, rear_axle_clearance(world)))
+        heuristic = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
+        if spec.heuristic_weight != 1.0:
+            heuristic = WeightedHeuristic(heuristic, spec.heuristic_weight)
+    analytic = None
+    if spec.analytic_expansion:
+        analytic = AnalyticExpander(goal, veh, rs_directions(spec), world.pose_checker,
+                                    world.primitives.sampling.pose_step)
+    return heuristic, analytic
+
+
+def rear_axle_clearance(world: World) -> float:
+    """A distance (m) from the rear axle to every obstacle that any pose passing the check guarantees."""
+    veh = world.vehicle
+    if world.scenario.planner.collision == "footprint":
+        return min(veh.rear_overhang, veh.half_width)
+    # every centerline sample is farther than R; the rear axle is within half a spacing of one
+    return world.occupancy.inflation_radius - world.primitives.sampling.centerline_spacing / 2.0
 
 
 def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
@@ -216,7 +308,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
     speeds: list[float] = []
     for k, n in enumerate(nodes[1:]):
         last = k == len(nodes) - 2
-        m = out.goal_sample if last else world.primitives.n_samples
+        m = out.goal_sample if last else out.branch_samples.get(n, world.primitives.n_samples)
         br = tree.branch[n][1 : m + 1]
         prim = prims[tree.prim[n]]
         rows.append(br)
@@ -225,10 +317,25 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
         steer_rows.append([k, t, t + m * dt, prim.delta, prim.speed])
         t += m * dt
     poses = np.concatenate(rows)
+    times = np.arange(len(poses)) * dt
+    if out.analytic is not None:
+        # >>> beyond the paper: the analytic curve to the goal, rows every time_step and at each piece's end
+        from .analytic import shot_rows
+
+        ts, sp, sv, sd, srows = shot_rows(out.analytic, float(times[-1]), spec.speed, dt)
+        times = np.concatenate([times, ts])
+        poses = np.concatenate([poses, sp])
+        speeds.extend(sv.tolist())
+        deltas.extend(sd.tolist())
+        for r in srows:
+            steer_rows.append([len(steer_rows), *r])
     n = len(poses)
     path = np.zeros((n, 6))
-    path[:, 0] = np.arange(n) * dt
+    path[:, 0] = times
     path[:, 1:4] = world.to_scenario(poses)
+    if out.analytic is not None:
+        g = sc.goal
+        path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
     if deltas:
         path[:-1, 4] = speeds
         path[:-1, 5] = deltas
@@ -255,6 +362,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
             path, world.vehicle, [p + world.origin for p in world.polygons], tuple(sc.map.bounds),
             sc.start.as_array(), sc.goal.as_array(),
             (spec.goal_tolerance.position, spec.goal_tolerance.heading), directions_of(spec),
+            exact_goal=out.analytic is not None,
         )
         if not report.passed:
             status = "verification_failed"
@@ -269,5 +377,5 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
 
 
 def directions_of(spec) -> tuple[int, ...]:
-    """Allowed signs of motion for a planner spec (-1 reverse, +1 forward)."""
-    return tuple(sorted({1 if v > 0 else -1 for v in [spec.speed]}))
+    """Allowed signs of motion for a planner spec (-1 reverse, +1 forward), following ``directions``."""
+    return tuple(sorted({1 if v > 0 else -1 for v in spec.speeds}))

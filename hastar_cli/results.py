@@ -33,6 +33,7 @@ def summary_dict(result: PlanResult) -> dict:
         "pruned": result.pruned,
         "path_length_m": _r(result.path_length_m),
         "actions": result.actions,
+        "gear_changes": result.gear_changes,
         "duration_s": _r(result.path[-1, 0]),
         "final_pose": {"x": float(fp[0]), "y": float(fp[1]), "psi": float(fp[2])},
         "goal_position_error": _r(result.goal_position_error, 9),

@@ -221,6 +221,9 @@ class PlannerSpec(_Model):
     analytic_expansion: Annotated[bool, Field(strict=True)] = False
     #: Try it at every N-th expansion (1 = every expansion).
     analytic_interval: Annotated[int, Field(strict=True, ge=1, le=1_000_000)] = 1
+    #: Keep a branch that collides up to its last free path sample, as a shorter branch (the
+    #: multi-point turns of tight slots: drive up to the obstacle, then change gear).
+    partial_branches: Annotated[bool, Field(strict=True)] = False
 
     @field_validator("Q", mode="before")
     @classmethod

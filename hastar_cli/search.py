@@ -44,6 +44,10 @@ class SearchSettings:
     heading_cell: float
     max_expansions: int
     time_limit: float
+    # --- Beyond the paper (hastar_cli.heuristics.CostModel); None = the paper's J = J_H + K_A * N_A.
+    costs: object = None
+    analytic_interval: int = 1  # try the analytic hook at every N-th expansion
+    partial_branches: bool = False  # keep colliding branches up to their last free sample
 
 
 @dataclass
@@ -89,6 +93,8 @@ class SearchOutcome:
     collision_free: int
     pruned: int
     search_time_s: float
+    analytic: object = None  # the accepted analytic curve (hastar_cli.analytic.Shot), when it ended the search
+    branch_samples: dict = field(default_factory=dict)  # node id -> samples used, for partial branches only
 
 
 class QuadraticHeuristic:
@@ -110,6 +116,7 @@ def search(
     settings: SearchSettings,
     heuristic=None,
     clock=time.perf_counter,
+    analytic=None,
 ) -> SearchOutcome:
     """Run the search in the map's local frame; ``start`` and ``goal`` are (x, y, psi).
 
@@ -117,6 +124,13 @@ def search(
     poses free before the first collision (see
     :class:`~hastar_cli.primitives.CenterlineChecker`); ``heuristic(poses)``
     gives J_H for an (n, 3) array (default: Eq. 10 with ``settings.Q``).
+
+    Beyond the paper: ``settings.costs`` (a :class:`~hastar_cli.heuristics.CostModel`)
+    adds an accumulated cost g to J (travelled length, reverse multiplier, gear
+    changes); ``analytic(pose)`` is tried on the popped node at every
+    ``settings.analytic_interval``-th expansion and ends the search when it
+    returns a curve to the goal.  A heuristic of +inf marks a node that cannot
+    reach the goal: it is not queued.
     """
     t0 = clock()
     if heuristic is None:
@@ -140,6 +154,12 @@ def search(
     start = np.asarray(start, dtype=float)
     h0 = float(heuristic(start[None, :])[0])
     root = tree.add(start, -1, -1, 0, h0, h0, None)
+    # >>> beyond the paper: accumulated cost g and direction of the last branch, per node id
+    costs = settings.costs
+    g_node = [0.0]
+    dir_node = [0]
+    branch_samples: dict[int, int] = {}  # node id -> samples of its branch, for partial branches
+    # <<<
     best_cost: dict[tuple[int, int, int], float] = {cell_key(*start): h0}
     heap: list[tuple[float, int, int]] = [(h0, 0, root)]
     counter = 1
@@ -165,6 +185,16 @@ def search(
         if best_cost.get(cell_key(*pose), math.inf) < cost:
             continue  # its cell was reached more cheaply since it was queued
         expansions += 1
+        # >>> beyond the paper: analytic expansion (a direct curve to the goal)
+        if analytic is not None and (expansions - 1) % settings.analytic_interval == 0:
+            shot = analytic(pose)
+            if shot is not None:
+                return SearchOutcome(
+                    "success", "analytic curve reached the goal", tree, node, branch_samples.get(node, S),
+                    expansions, generated, collision_free, pruned, clock() - t0, analytic=shot,
+                    branch_samples=branch_samples,
+                )
+        # <<<
         first_hit = checker.free_prefix(pose)
         generated += P
         x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
@@ -186,28 +216,53 @@ def search(
             j = int(js[p]) + 1
             branch = np.column_stack([bx[p], by[p], bpsi[p]])
             h = float(heuristic(branch[j][None, :])[0])
-            goal_node = tree.add(branch[j].copy(), node, p, n_a, h + settings.k_a * n_a, h, branch)
+            g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], p, j)
+            goal_node = tree.add(branch[j].copy(), node, p, n_a, h + settings.k_a * n_a + g, h, branch)
             collision_free += 1
             return SearchOutcome(
                 "success", "goal reached", tree, goal_node, j, expansions, generated, collision_free, pruned,
-                clock() - t0,
+                clock() - t0, branch_samples=branch_samples,
             )
         free = np.nonzero(first_hit >= prims.n_fine)[0]
+        # >>> beyond the paper: a colliding branch kept up to its last free sample (partial_branches)
+        cut = None
+        if settings.partial_branches:
+            last_free = first_hit // n_sub
+            part = np.nonzero((first_hit < prims.n_fine) & (last_free >= 1))[0]
+            cut = np.concatenate([np.full(free.size, S), last_free[part]])
+            free = np.concatenate([free, part])
+        # <<<
         if free.size == 0:
             continue
-        ends = np.column_stack([bx[free, -1], by[free, -1], bpsi[free, -1]])
+        if cut is None:
+            ends = np.column_stack([bx[free, -1], by[free, -1], bpsi[free, -1]])
+        else:
+            ends = np.column_stack([bx[free, cut], by[free, cut], bpsi[free, cut]])
         heur = heuristic(ends)
         for k, p in enumerate(free):
             end = ends[k]
             h = float(heur[k])
-            j_cost = h + settings.k_a * n_a
+            # >>> beyond the paper: g (0.0 for the paper, so J is bit-identical); +inf heuristic = dead end
+            m = S if cut is None else int(cut[k])
+            g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], int(p), m)
+            if h == math.inf:
+                pruned += 1
+                continue
+            j_cost = h + settings.k_a * n_a + g
+            # <<<
             key = cell_key(end[0], end[1], end[2])
             if best_cost.get(key, math.inf) <= j_cost:
                 pruned += 1
                 continue
             best_cost[key] = j_cost
             branch = np.column_stack([bx[p], by[p], bpsi[p]])
+            if m < S:
+                branch[m + 1:] = branch[m]  # a partial branch stands still after its last free sample
             new = tree.add(end.copy(), node, int(p), n_a, j_cost, h, branch)
+            if m < S:
+                branch_samples[new] = m
+            g_node.append(g)
+            dir_node.append(0 if costs is None else costs.direction[p])
             collision_free += 1
             err = _goal_distance(end, goal)
             if err < best_partial_err:
@@ -215,8 +270,8 @@ def search(
             heapq.heappush(heap, (j_cost, counter, new))
             counter += 1
     return SearchOutcome(
-        "no_path", reason, tree, best_partial, S if best_partial else 0, expansions, generated, collision_free,
-        pruned, clock() - t0,
+        "no_path", reason, tree, best_partial, branch_samples.get(best_partial, S) if best_partial else 0, expansions,
+        generated, collision_free, pruned, clock() - t0, branch_samples=branch_samples,
     )
 
 

@@ -17,7 +17,7 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hastar_cli.footprint import FootprintChecker, body_speed_factor, boundary_offsets
+from hastar_cli.footprint import FootprintChecker, body_speed_factor, boundary_pieces, segment_distance
 from hastar_cli.model import Vehicle, arc_poses
 from hastar_cli.occupancy import GridSpec, build_occupancy
 from hastar_cli.verify import body_clearance
@@ -69,10 +69,10 @@ CASES = settings(max_examples=30, deadline=None, derandomize=True, suppress_heal
 
 @CASES
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1, 0.2]),
-       spacing=st.sampled_from([None, 0.4]))
-def test_single_pose_passes_only_when_exactly_free(seed, res, spacing):
+       piece=st.sampled_from([0.5, 5.0]))
+def test_single_pose_passes_only_when_exactly_free(seed, res, piece):
     rng, polys, occ = world(seed, res)
-    chk = FootprintChecker(occ, None, VEH, pose_step=res, kappa_max=VEH.max_curvature, spacing=spacing)
+    chk = FootprintChecker(occ, None, VEH, pose_step=res, kappa_max=VEH.max_curvature, polygons=polys, piece=piece)
     poses = near_poses(rng, polys, 40, band=chk.margin + 0.1)
     free = np.array([chk.pose_free(p) for p in poses], dtype=bool)
     exact = exact_clearance(poses, polys)
@@ -83,10 +83,10 @@ def test_single_pose_passes_only_when_exactly_free(seed, res, spacing):
 
 @CASES
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]), ds=st.sampled_from([0.05, 0.1, 0.6]),
-       spacing=st.sampled_from([None, 0.4]))
-def test_checked_motion_is_exactly_free_throughout(seed, res, ds, spacing):
+       piece=st.sampled_from([0.5, 5.0]))
+def test_checked_motion_is_exactly_free_throughout(seed, res, ds, piece):
     rng, polys, occ = world(seed, res)
-    chk = FootprintChecker(occ, None, VEH, pose_step=ds, kappa_max=VEH.max_curvature, spacing=spacing)
+    chk = FootprintChecker(occ, None, VEH, pose_step=ds, kappa_max=VEH.max_curvature, polygons=polys, piece=piece)
     for start in near_poses(rng, polys, 30, band=1.0):
         if not chk.pose_free(start):
             continue
@@ -105,7 +105,7 @@ def test_some_motions_pass_and_some_fail():
     passed = failed = 0
     for seed in range(10):
         rng, polys, occ = world(seed, 0.1)
-        chk = FootprintChecker(occ, None, VEH, pose_step=0.1, kappa_max=VEH.max_curvature)
+        chk = FootprintChecker(occ, None, VEH, pose_step=0.1, kappa_max=VEH.max_curvature, polygons=polys)
         for start in near_poses(rng, polys, 20, band=1.0):
             if not chk.pose_free(start):
                 continue
@@ -118,33 +118,72 @@ def test_some_motions_pass_and_some_fail():
 
 
 def test_small_obstacle_inside_the_rectangle_is_found():
-    """An obstacle wholly inside the body never touches the boundary samples; pose_free still refuses it."""
+    """An obstacle wholly inside the body is far from its boundary; pose_free still refuses it."""
     pebble = np.array([[5.0, 5.0], [5.1, 5.0], [5.1, 5.1], [5.0, 5.1]])
     occ = build_occupancy(GridSpec(SIZE, SIZE, 0.05), [pebble], 1.1)
-    chk = FootprintChecker(occ, None, VEH, pose_step=0.05, kappa_max=VEH.max_curvature)
+    chk = FootprintChecker(occ, None, VEH, pose_step=0.05, kappa_max=VEH.max_curvature, polygons=[pebble])
     pose = np.array([4.0, 5.05, 0.0])  # rear axle 1 m behind the pebble, which is on the centerline
     assert chk.first_collision(pose[None, :]) == 1  # boundary alone: clear
     assert not chk.pose_free(pose)
     assert chk.pose_free(np.array([4.0, 8.0, 0.0]))
+    # and the car inside a big obstacle: no obstacle vertex inside the car, but a car corner inside the obstacle
+    slab = np.array([[1.0, 1.0], [11.0, 1.0], [11.0, 11.0], [1.0, 11.0]])
+    occ = build_occupancy(GridSpec(SIZE, SIZE, 0.05), [slab], 1.1)
+    chk = FootprintChecker(occ, None, VEH, pose_step=0.05, kappa_max=VEH.max_curvature, polygons=[slab])
+    assert not chk.pose_free(np.array([5.0, 6.0, 0.3]))
 
 
 def test_stops_close_to_a_curb():
-    """A curb 0.15 m behind the rear bumper is fine for the footprint check at 0.05 m resolution."""
+    """A curb 3 cm behind the rear bumper is fine for the footprint check: it is conservative by d alone."""
     curb = np.array([[0.0, 0.0], [SIZE, 0.0], [SIZE, 0.2], [0.0, 0.2]])
     occ = build_occupancy(GridSpec(SIZE, SIZE, 0.05), [curb], 1.1)
-    chk = FootprintChecker(occ, None, VEH, pose_step=0.05, kappa_max=VEH.max_curvature)
-    y = 0.2 + 0.15 + VEH.rear_overhang
-    assert chk.pose_free(np.array([6.0, y, math.pi / 2]))
-    assert not chk.pose_free(np.array([6.0, 0.2 + 0.01 + VEH.rear_overhang, math.pi / 2]))
-    assert chk.margin < 0.13
+    chk = FootprintChecker(occ, None, VEH, pose_step=0.025, kappa_max=VEH.max_curvature, polygons=[curb])
+    assert chk.margin == pytest.approx(0.025 * math.hypot(1 + 0.971 * VEH.max_curvature, 3.76 * VEH.max_curvature) / 2)
+    y = 0.2 + VEH.rear_overhang
+    assert chk.pose_free(np.array([6.0, y + 0.03, math.pi / 2]))
+    assert not chk.pose_free(np.array([6.0, y + 0.02, math.pi / 2]))
+    assert chk.pose_clearance(np.array([6.0, y + 0.03, math.pi / 2])) == pytest.approx(0.03)
 
 
-def test_margins_by_hand():
-    """rho is half the boundary sample spacing; F at full lock for the TPCAP car."""
-    pts, rho = boundary_offsets(VEH, 0.025)
-    assert rho <= 0.0125 + 1e-12
+def test_pieces_cover_the_boundary():
+    """The boundary pieces are the rectangle's four sides cut into segments of at most 0.5 m."""
+    a, b = boundary_pieces(VEH, 0.5)
+    lengths = np.hypot(*(b - a).T)
+    assert lengths.max() <= 0.5 + 1e-12
+    assert lengths.sum() == pytest.approx(2 * (VEH.length + VEH.width))
+    assert len(a) == 2 * (10 + 4)
     k = VEH.max_curvature
     assert body_speed_factor(VEH, k) == pytest.approx(math.hypot(1 + 0.971 * k, 3.76 * k))
-    # corners are samples
-    for c in VEH.corners():
-        assert np.min(np.hypot(*(pts - c).T)) < 1e-12
+
+
+def test_segment_distance_by_hand():
+    p1, p2 = np.array([0.0, 0.0]), np.array([2.0, 0.0])
+    assert segment_distance(p1, p2, np.array([1.0, 1.0]), np.array([1.0, 3.0])) == pytest.approx(1.0)
+    assert segment_distance(p1, p2, np.array([1.0, -1.0]), np.array([1.0, 3.0])) == 0.0  # crossing
+    assert segment_distance(p1, p2, np.array([3.0, 4.0]), np.array([5.0, 4.0])) == pytest.approx(math.sqrt(17.0))
+    assert segment_distance(p1, p2, np.array([0.5, 0.0]), np.array([1.5, 0.0])) == 0.0  # overlapping
+
+
+def test_coarse_pose_steps_cannot_jump_over_a_pole():
+    """Between two checked poses a small pole would pass the bumper into the body; the motion margin catches it.
+
+    Both poses alone have every boundary sample well clear of the pole (0.35 m ahead of the bumper, then
+    0.35 m inside the body), so only the margin d = ds F / 2 for the motion between them refuses the step.
+    """
+    pole = np.array([[8.0, 5.7], [8.05, 5.7], [8.05, 5.75], [8.0, 5.75]])
+    occ = build_occupancy(GridSpec(SIZE, SIZE, 0.05), [pole], 1.1)
+    ds = 0.7
+    chk = FootprintChecker(occ, None, VEH, pose_step=ds, kappa_max=VEH.max_curvature, polygons=[pole])
+    x0 = 8.0 - 0.35 - VEH.front_extent
+    poses = np.array([[x0, 5.0, 0.0], [x0 + ds, 5.0, 0.0]])
+    assert chk.first_collision(poses) < 2
+    assert exact_clearance(poses, [pole])[0] > 0.3  # the first pose alone is clear by 0.35 m
+
+
+def test_a_pose_off_the_map_fails():
+    """The outside of the bounds is obstacle, even for a rectangle far from every edge."""
+    occ = build_occupancy(GridSpec(SIZE, SIZE, 0.05), [], 1.1)
+    chk = FootprintChecker(occ, None, VEH, pose_step=0.05, kappa_max=VEH.max_curvature, polygons=[])
+    assert chk.first_collision(np.array([[6.0, 6.0, 0.0]])) == 1
+    assert chk.first_collision(np.array([[6.0, 6.0, 0.0], [30.0, 30.0, 0.0]])) == 1
+    assert chk.first_collision(np.array([[SIZE - 3.0, 6.0, 0.0]])) == 0  # the nose sticks out

@@ -1,0 +1,179 @@
+"""Heuristics and the accumulated cost beyond the paper (``planner.heuristic``, ``reverse_cost``, ...).
+
+The paper orders the queue by J = J_H + K_A N_A (Eq. 10-12) with the
+quadratic J_H; that stays the default and is computed exactly as before.
+
+The other heuristics are lengths in metres, so they are combined A*-style
+with the cost already paid:
+
+    J = w * h(pose) + g + K_A * N_A
+
+    g = sum over branches of  length * (reverse_cost if reversing else 1)
+        + direction_switch_cost * (number of gear changes)
+
+h is ``reeds_shepp`` (the Reeds-Shepp length to the goal at the minimum
+turning radius, ignoring obstacles; reverse-only or forward-only curves when
+``directions`` is reverse or forward), ``holonomic`` (the 2-D grid distance
+from the rear axle to the goal around the obstacles) or ``max`` of the two;
+w is ``heuristic_weight`` (1 = A*).  Both are lower bounds of the length still
+to drive (the holonomic one up to the grid's octile rounding), and g counts
+what was driven, so the search is a true shortest-path search.  K_A N_A keeps
+its paper role of telling apart equal-cost partial paths.
+
+With the quadratic heuristic (Eq. 10 mixes m^2 and rad^2, so a length cannot
+be added to it) g holds only what the options add: each reverse action costs
+K_A * reverse_cost instead of K_A, and every gear change adds
+``direction_switch_cost``.  The multiplier and the gear-change cost only act
+when ``directions`` is both.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .occupancy import OccupancyMap
+
+
+@dataclass(frozen=True)
+class CostModel:
+    """What a branch adds to g.  ``extra[p]``: a full branch of primitive p; ``direction[p]``: its sign."""
+
+    extra: tuple[float, ...]
+    direction: tuple[int, ...]
+    switch_cost: float
+    n_samples: int
+
+    def child(self, g_parent: float, dir_parent: int, p: int, samples: int) -> float:
+        """g of a branch of primitive ``p`` followed for ``samples`` of its samples, from a node with g_parent."""
+        g = g_parent + self.extra[p] * (samples / self.n_samples)
+        if dir_parent != 0 and dir_parent != self.direction[p]:
+            g += self.switch_cost
+        return g
+
+
+def cost_model(spec, primitives, length_cost: bool) -> CostModel | None:
+    """The accumulated cost for a planner spec; None when it is the paper's (nothing added)."""
+    both = spec.directions == "both"
+    rc = spec.reverse_cost if both else 1.0
+    sw = spec.direction_switch_cost if both else 0.0
+    if not length_cost and rc == 1.0 and sw == 0.0:
+        return None
+    extra, direction = [], []
+    for prim in primitives.primitives:
+        rev = prim.speed < 0
+        if length_cost:
+            e = abs(prim.speed) * spec.duration * (rc if rev else 1.0)
+        else:
+            e = spec.K_A * (rc - 1.0) if rev else 0.0
+        extra.append(float(e))
+        direction.append(-1 if rev else 1)
+    return CostModel(tuple(extra), tuple(direction), float(sw), primitives.n_samples)
+
+
+class ReedsSheppHeuristic:
+    """Reeds-Shepp length (m) from each pose to the goal, obstacles ignored, in the allowed directions."""
+
+    def __init__(self, goal: np.ndarray, radius: float, directions: tuple[int, ...]):
+        from . import reeds_shepp
+
+        self._length = reeds_shepp.path_length
+        self.goal = np.asarray(goal, dtype=float)
+        self.radius = float(radius)
+        self.directions = directions
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        return np.atleast_1d(self._length(np.atleast_2d(poses), self.goal, self.radius, self.directions))
+
+
+class HolonomicHeuristic:
+    """2-D shortest distance (m) from the rear axle to the goal around the obstacles, on a coarse grid.
+
+    Computed once per plan.  A fine cell is blocked when no rear-axle
+    position inside it can be valid: its centre's clearance plus the
+    half-diagonal h is at most ``need`` (the clearance any valid pose gives
+    its rear axle).  A coarse cell of ``cell`` metres is free when any of its
+    fine cells is, so narrow passages stay open.  Dijkstra over the 8-connected
+    free coarse cells from the goal's cell; the value at a pose is that
+    distance minus one coarse diagonal (so the goal's neighbourhood reads 0),
+    +inf where the goal cannot be reached.
+    """
+
+    def __init__(self, occ: OccupancyMap, goal: np.ndarray, need: float, cell: float = 0.25):
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        res = occ.grid.resolution
+        k = max(1, int(round(cell / res)))
+        self.cell = k * res
+        ny, nx = occ.clearance.shape
+        free_fine = occ.clearance + occ.grid.half_diagonal > need
+        cy, cx = -(-ny // k), -(-nx // k)
+        pad = np.zeros((cy * k, cx * k), dtype=bool)
+        pad[:ny, :nx] = free_fine
+        free = pad.reshape(cy, k, cx, k).any(axis=(1, 3))
+        gi = (min(int(goal[1] // self.cell), cy - 1), min(int(goal[0] // self.cell), cx - 1))
+        free[gi] = True
+        idx = np.arange(cy * cx).reshape(cy, cx)
+        rows, cols, w = [], [], []
+        for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
+            src = (_from(cy, dy), _from(cx, dx))
+            dst = (_to(cy, dy), _to(cx, dx))
+            both = free[src] & free[dst]
+            rows.append(idx[src][both])
+            cols.append(idx[dst][both])
+            w.append(np.full(int(both.sum()), self.cell * math.hypot(dx, dy)))
+        r = np.concatenate(rows)
+        c = np.concatenate(cols)
+        ww = np.concatenate(w)
+        graph = coo_matrix((ww, (r, c)), shape=(cy * cx, cy * cx)).tocsr()
+        dist = dijkstra(graph, directed=False, indices=int(idx[gi]))
+        self.distance = dist.reshape(cy, cx)  # m, between coarse cell centres; inf where unreachable
+        self._offset = self.cell * math.sqrt(2.0)
+        self._shape = (cy, cx)
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        poses = np.atleast_2d(poses)
+        iy = np.floor(poses[:, 1] / self.cell).astype(np.int64)
+        ix = np.floor(poses[:, 0] / self.cell).astype(np.int64)
+        cy, cx = self._shape
+        ok = (ix >= 0) & (ix < cx) & (iy >= 0) & (iy < cy)
+        out = np.full(len(poses), np.inf)
+        out[ok] = np.maximum(self.distance[iy[ok], ix[ok]] - self._offset, 0.0)
+        return out
+
+
+def _from(n: int, d: int) -> slice:
+    """Indices i of an axis of length n with i + d also on it."""
+    return slice(max(0, -d), n - max(0, d))
+
+
+def _to(n: int, d: int) -> slice:
+    """The indices i + d for :func:`_from`."""
+    return slice(max(0, d), n + min(0, d))
+
+
+class MaxHeuristic:
+    """The larger of several heuristics (each a lower bound, so the maximum is one too)."""
+
+    def __init__(self, *parts):
+        self.parts = parts
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        out = self.parts[0](poses)
+        for h in self.parts[1:]:
+            out = np.maximum(out, h(poses))
+        return out
+
+
+class WeightedHeuristic:
+    """w * h (weighted A*: faster, at most w times longer than the best path in the graph)."""
+
+    def __init__(self, h, weight: float):
+        self.h = h
+        self.weight = float(weight)
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        return self.weight * self.h(poses)
