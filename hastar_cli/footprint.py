@@ -26,16 +26,24 @@ The test of one checked pose, coarse to fine.  The first two levels only
 1. ``n_discs`` discs of radius r centred on the centerline cover the
    rectangle: when every disc centre has slack > r + d + EPS, nothing is
    within d of the rectangle.  Most poses in the open stop here.
-2. The boundary is cut into pieces (segments) at most ``piece`` metres long;
-   a piece whose centre has slack > (its half-length) + d + EPS is clear.
-3. Exact fallback near obstacles: each remaining piece is measured against
-   the obstacle edges (and the bounds' edges) near it, with exact
+2. The boundary is cut into pieces (segments) at most ``piece`` metres long,
+   and those into sub-pieces at most ``piece / n_split`` long; a piece or
+   sub-piece whose centre has slack > (its half-length) + d + EPS is clear.
+3. Exact fallback near obstacles: each remaining sub-piece is measured
+   against the obstacle edges (and the bounds' edges) near it, with exact
    segment-segment distances (:func:`segment_distance`, 0 when they cross);
    the pose passes when every such distance exceeds d + EPS.
 
 So a checked pose passes exactly when its rectangle's boundary is farther
 than d (+ EPS) from every obstacle boundary; the grid never makes the check
-more conservative, it only makes it fast.
+more conservative, it only makes it fast.  One shortcut decides failures
+early: where the capped clearance is exact, clearance(c) + |p - c| is an
+upper bound on dist(p, obstacles); a (sub-)piece centre with that bound
+<= d + EPS is within d of an obstacle, so the pose fails.  When that obstacle
+point is not on the boundary (the piece is inside an obstacle), an earlier
+pose of the same checked motion already fails the exact test (see the proof
+below: the boundary would have crossed the obstacle's), so the index of the
+first failing pose is the same with or without the shortcut.
 
 Why the motion between checked poses is safe (the proof).  Consecutive
 checked poses are at most ``ds`` of rear-axle arc apart, on arcs of curvature
@@ -198,7 +206,7 @@ class FootprintChecker:
     """
 
     def __init__(self, occ: OccupancyMap, prims, vehicle: Vehicle, pose_step: float, kappa_max: float,
-                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5):
+                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5, n_split: int = 5):
         res = occ.grid.resolution
         self.prims = prims
         self.vehicle = vehicle
@@ -211,14 +219,22 @@ class FootprintChecker:
         self.piece_a, self.piece_b = boundary_pieces(vehicle, piece)
         self.piece_c = (self.piece_a + self.piece_b) / 2.0
         half = np.hypot(*(self.piece_b - self.piece_a).T) / 2.0
+        t = np.arange(n_split + 1) / n_split
+        pts = self.piece_a[:, None, :] + t[None, :, None] * (self.piece_b - self.piece_a)[:, None, :]
+        self.sub_a, self.sub_b = pts[:, :-1], pts[:, 1:]  # (pieces, n_split, 2)
+        self.sub_c = (self.sub_a + self.sub_b) / 2.0
+        sub_half = half / n_split
+        self._clear = occ.clearance.ravel()
+        self._cap = occ.clearance_cap
         self.discs, self.disc_radius = disc_cover(vehicle, n_discs)
         self.motion_margin = motion_margin(vehicle, pose_step, kappa_max)
         #: A pose passes when its boundary is farther than this (m) from every obstacle boundary.
         self.threshold = self.motion_margin + EPS
         self._disc_threshold = self.disc_radius + self.threshold
         self._piece_threshold = half + self.threshold
+        self._sub_threshold = sub_half[:, None] + self.threshold  # (pieces, 1)
         g = occ.grid
-        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(half.max()) + self.threshold)
+        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold)
         if prims is not None:
             self._fine = np.concatenate([p.fine for p in prims.primitives])  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
@@ -230,51 +246,74 @@ class FootprintChecker:
 
     def slack(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Lower bound on the distance (m) from each point (local frame) to obstacles; -inf off the grid."""
+        return self.bounds(x, y)[0]
+
+    def bounds(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds on the distance (m) from each point to obstacles (upper: +inf when unknown)."""
         fx = x * self._inv_res
         fy = y * self._inv_res
         ix = np.floor(fx)
         iy = np.floor(fy)
         off = (ix < 0) | (ix >= self._nx) | (iy < 0) | (iy >= self._ny)
         idx = np.where(off, 0, iy * self._nx + ix).astype(np.int64)
-        v = self._lb[idx] - np.hypot(fx - ix - 0.5, fy - iy - 0.5) * self._res
-        v[off] = -np.inf
-        return v
+        r = np.hypot(fx - ix - 0.5, fy - iy - 0.5) * self._res
+        lo = self._lb[idx] - r
+        clr = self._clear[idx]
+        hi = np.where(clr < self._cap, clr + r, np.inf)
+        lo[off] = -np.inf
+        hi[off] = 0.0  # off the grid is outside the bounds: an obstacle
+        return lo, hi
 
-    def _piece_distance(self, cx, cy, cc, ss, piece_k) -> np.ndarray:
-        """Exact distance from boundary pieces (of poses given by position / cos / sin) to the edges near them,
-        and whether each piece lies inside the bounds (a piece wholly outside is far from every edge)."""
+    def _exact(self, cx, cy, cc, ss, a, b) -> np.ndarray:
+        """Exact distance from segments ab (vehicle frame, (Q, 2)) of the given poses to the edges near them;
+        0 for a segment not inside the bounds (one wholly outside is far from every edge)."""
         def world(u):
             return np.column_stack([cx + cc * u[:, 0] - ss * u[:, 1], cy + ss * u[:, 0] + cc * u[:, 1]])
 
-        pa = world(self.piece_a[piece_k])
-        pb = world(self.piece_b[piece_k])
+        pa, pb = world(a), world(b)
         ids = self.edges.near((pa + pb) / 2.0)  # (Q, E)
         d = segment_distance(pa[:, None, :], pb[:, None, :], self.edges.a[ids], self.edges.b[ids]).min(axis=1)
         g = self.occupancy.grid
         both = np.stack([pa, pb])
         inside = ((both[..., 0] > 0) & (both[..., 0] < g.width) & (both[..., 1] > 0) & (both[..., 1] < g.height)).all(0)
-        return d, inside
+        return np.where(inside, d, 0.0)
 
     def _hits(self, poses: np.ndarray) -> np.ndarray:
         """True where a pose (local frame) fails the check (levels 1-3 of the module docstring)."""
-        c = np.cos(poses[:, 2])[:, None]
-        s = np.sin(poses[:, 2])[:, None]
-        px, py = poses[:, 0:1], poses[:, 1:2]
+        c = np.cos(poses[:, 2])
+        s = np.sin(poses[:, 2])
+        px, py = poses[:, 0], poses[:, 1]
         dx, dy = self.discs[:, 0], self.discs[:, 1]
-        fast = (self.slack(px + c * dx - s * dy, py + s * dx + c * dy) > self._disc_threshold).all(axis=1)
+        lo, _ = self.bounds(px[:, None] + c[:, None] * dx - s[:, None] * dy,
+                            py[:, None] + s[:, None] * dx + c[:, None] * dy)
         hit = np.zeros(len(poses), dtype=bool)
-        cand = np.nonzero(~fast)[0]
+        cand = np.nonzero(~(lo > self._disc_threshold).all(axis=1))[0]
         if cand.size == 0:
             return hit
-        cc, ss, cx, cy = c[cand], s[cand], px[cand], py[cand]
+        # level 2: pieces
+        cc, ss, cx, cy = c[cand, None], s[cand, None], px[cand, None], py[cand, None]
         ux, uy = self.piece_c[:, 0], self.piece_c[:, 1]
-        near = ~(self.slack(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy) > self._piece_threshold)  # (M, pieces)
+        lo, hi = self.bounds(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy)  # (M, pieces)
+        failed = (hi <= self.threshold).any(axis=1)
+        hit[cand[failed]] = True
+        near = ~(lo > self._piece_threshold) & ~failed[:, None]
         pose_k, piece_k = np.nonzero(near)
         if pose_k.size == 0:
             return hit
-        d, inside = self._piece_distance(cx[pose_k, 0], cy[pose_k, 0], cc[pose_k, 0], ss[pose_k, 0], piece_k)
-        bad = ~((d > self.threshold) & inside)
-        hit[cand[pose_k[bad]]] = True
+        # level 2b: sub-pieces of the near pieces
+        cc, ss, cx, cy = c[cand[pose_k], None], s[cand[pose_k], None], px[cand[pose_k], None], py[cand[pose_k], None]
+        ux, uy = self.sub_c[piece_k, :, 0], self.sub_c[piece_k, :, 1]  # (Q, n_split)
+        lo, hi = self.bounds(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy)
+        failed = (hi <= self.threshold).any(axis=1)
+        hit[cand[pose_k[failed]]] = True
+        near = ~(lo > self._sub_threshold[piece_k]) & ~failed[:, None]
+        q_k, sub_k = np.nonzero(near)
+        if q_k.size == 0:
+            return hit
+        # level 3: exact
+        pk = cand[pose_k[q_k]]
+        d = self._exact(px[pk], py[pk], c[pk], s[pk], self.sub_a[piece_k[q_k], sub_k], self.sub_b[piece_k[q_k], sub_k])
+        hit[pk[~(d > self.threshold)]] = True
         return hit
 
     def free_prefix(self, pose: np.ndarray) -> np.ndarray:

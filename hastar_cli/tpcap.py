@@ -50,7 +50,7 @@ TPCAP_PLANNER = {
     "reverse_cost": 1.0,
     "direction_switch_cost": 2.0,
     "heuristic": "max",
-    "heuristic_weight": 1.5,
+    "heuristic_weight": 2.0,
     "analytic_expansion": True,
     "analytic_interval": 5,
     "xy_cell": 0.4,

@@ -100,6 +100,19 @@ def test_checked_motion_is_exactly_free_throughout(seed, res, ds, piece):
         assert exact_clearance(dense, polys).min() > 0
 
 
+@CASES
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.2]), ds=st.sampled_from([0.025, 0.3]))
+def test_a_free_pose_passes_exactly_when_its_boundary_clears_d(seed, res, ds):
+    """The grid only speeds the check up: for a pose not overlapping anything, pass <=> exact distance > d."""
+    rng, polys, occ = world(seed, res)
+    chk = FootprintChecker(occ, None, VEH, pose_step=ds, kappa_max=VEH.max_curvature, polygons=polys)
+    poses = near_poses(rng, polys, 40, band=chk.threshold + 0.3)
+    poses = poses[exact_clearance(poses, polys) > 0]
+    for p in poses:
+        passed = chk.first_collision(p[None, :]) == 1
+        assert passed == (chk.pose_clearance(p) > chk.threshold)
+
+
 def test_some_motions_pass_and_some_fail():
     """The motion property above is not vacuous: over these seeds, checked motions both pass and fail."""
     passed = failed = 0

@@ -31,7 +31,7 @@ planner:
   reverse_cost: 1.0
   direction_switch_cost: 2.0
   heuristic: max
-  heuristic_weight: 1.5
+  heuristic_weight: 2.0
   analytic_expansion: true
   analytic_interval: 5
   xy_cell: 0.4
