@@ -138,7 +138,7 @@ def clean_polygons(polys: list[np.ndarray], origin: np.ndarray, notes: list[str]
         if len(np.unique(local, axis=0)) == 1:
             notes.append(f"polygon {i}: a single point; kept as a {200 * SEGMENT_HALF_WIDTH:g} cm square")
             parts = [shapely.Point(local[0]).buffer(SEGMENT_HALF_WIDTH, cap_style="square")]
-        elif poly is None or poly.area <= 1e-12 * extent**2:
+        elif poly is None or _collinear(local, extent):
             notes.append(f"polygon {i}: zero area (a segment); kept as a {200 * SEGMENT_HALF_WIDTH:g} cm wide strip")
             parts = [shapely.LineString(local).buffer(SEGMENT_HALF_WIDTH, cap_style="square", join_style="mitre")]
         elif not poly.is_valid:
@@ -155,6 +155,13 @@ def clean_polygons(polys: list[np.ndarray], origin: np.ndarray, notes: list[str]
             if len(xy) >= 3:
                 out.append(xy + origin)
     return out
+
+
+def _collinear(pts: np.ndarray, extent: float) -> bool:
+    """All vertices on one line (up to rounding): the polygon is a segment.  (A zero *signed* area is not
+    enough: a bow-tie has one.)"""
+    centred = pts - pts.mean(axis=0)
+    return float(np.linalg.svd(centred, compute_uv=False)[-1]) <= 1e-9 * extent
 
 
 def _body_corners(pose: tuple[float, float, float]) -> np.ndarray:

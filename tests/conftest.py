@@ -49,7 +49,7 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
 
     Returns the minimum clearance to the original polygons and the map bounds;
     asserts the kinematic rules (curvature within the limit, no sideways
-    motion, direction of travel from the scenario's speed sign).
+    motion, direction of travel allowed by the scenario's speed and ``directions``).
     """
     v = scenario.vehicle
     L = v.wheelbase
@@ -91,7 +91,9 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
                        y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_)
             assert math.hypot(nxt[0] - path[i + 1, 1], nxt[1] - path[i + 1, 2]) < 1e-6
             assert abs(nxt[2] - path[i + 1, 3]) < 1e-6
-            assert np.sign(speed) == np.sign(scenario.planner.speed)
+            from hastar_cli.planner import directions_of
+
+            assert int(np.sign(speed)) in directions_of(scenario.planner)
         for (px, py, pp) in steps:
             body = body_polygon(px, py, pp, v)
             assert box.contains(body), f"vehicle leaves the map at row {i}"
