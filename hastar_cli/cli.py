@@ -168,6 +168,7 @@ def import_tpcap(
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Scenario YAML to write [default: print it]."),
     margin: float = typer.Option(5.0, "--margin", help="Metres added around start, goal and obstacles."),
     resolution: float = typer.Option(0.05, "--resolution", help="Occupancy grid resolution, metres."),
+    tight: bool = typer.Option(False, "--tight", help="Short primitives, fine lattice: for very narrow slots."),
 ) -> None:
     """Convert a TPCAP benchmark case to a scenario file (benchmark vehicle, forward+reverse footprint search)."""
     from .loader import read_text, scenario_from_data
@@ -177,9 +178,9 @@ def import_tpcap(
     try:
         case_obj = parse_tpcap(read_text(case, "TPCAP case file"), str(case))
         name = "tpcap_" + "".join(ch if ch.isalnum() else "_" for ch in case.stem.lower())
-        doc = tpcap_scenario(case_obj, name, margin=margin, resolution=resolution)
+        doc = tpcap_scenario(case_obj, name, margin=margin, resolution=resolution, tight=tight)
         scenario_from_data(doc, str(case))  # the result must load: validate before writing
-        text = scenario_yaml(doc, case.name, case_obj.notes)
+        text = scenario_yaml(doc, case.name, case_obj.notes, tight)
         if out is None:
             typer.echo(text, nl=False)
             raise typer.Exit(0)

@@ -241,6 +241,12 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     )
     start = world.to_local(scenario.start.as_array())
     goal = world.to_local(scenario.goal.as_array())
+    backwards = spec.search_from == "goal"
+    if backwards:
+        # >>> beyond the paper: grow the tree from the goal; only an analytic curve may end it, exactly
+        # at the start; the path is then driven in reverse order (see reverse_path)
+        start, goal = goal, start
+        settings = replace(settings, goal_position_tol=0.0, goal_heading_tol=0.0)
     t_prep = time.perf_counter()
     heuristic, analytic = beyond_the_paper(world, goal)
     settings = replace(settings, costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
@@ -248,7 +254,7 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     prep_time = time.perf_counter() - t_prep
     out = search(start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic)
     out.search_time_s += prep_time
-    result = assemble(world, out, map_time)
+    result = assemble(world, out, map_time, backwards=backwards)
     if analytic is not None:
         result.extra["analytic_expansion"] = {
             "attempts": analytic.attempts,
@@ -293,8 +299,12 @@ def rear_axle_clearance(world: World) -> float:
     return world.occupancy.inflation_radius - world.primitives.sampling.centerline_spacing / 2.0
 
 
-def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
-    """Turn the search tree into path rows, the input history, the branch table, and verify."""
+def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool = False) -> PlanResult:
+    """Turn the search tree into path rows, the input history, the branch table, and verify.
+
+    ``backwards``: the tree was grown from the goal (``search_from: goal``); the
+    path found runs goal -> start and is reversed (:func:`reverse_path`).
+    """
     sc = world.scenario
     spec = sc.planner
     tree = out.tree
@@ -334,7 +344,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
     path[:, 0] = times
     path[:, 1:4] = world.to_scenario(poses)
     if out.analytic is not None:
-        g = sc.goal
+        g = sc.start if backwards else sc.goal
         path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
     if deltas:
         path[:-1, 4] = speeds
@@ -343,6 +353,10 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
     else:
         path[:, 4] = spec.speed
     steering = np.array(steer_rows, dtype=float).reshape(-1, 5)
+    if backwards:
+        path, steering = reverse_path(path, steering)
+        g = sc.goal
+        path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
     # Branch b ends at node b + 1 (node 0, the start, has no branch).
     if len(tree.pose) > 1:
         branches = world.to_scenario(np.stack(tree.branch[1:]))
@@ -355,6 +369,8 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
         parent = np.zeros(0, dtype=np.int64)
         bdelta = bspeed = np.zeros(0)
     path_branches = np.array(nodes[1:], dtype=np.int64) - 1
+    if backwards:
+        path_branches = path_branches[::-1].copy()  # in driving order (each branch drawn as the tree grew it)
 
     status, reason, report = out.status, out.reason, None
     if status == "success":
@@ -374,6 +390,29 @@ def assemble(world: World, out: SearchOutcome, map_time: float) -> PlanResult:
         branches=branches, branch_parent=parent, branch_delta=bdelta, branch_speed=bspeed,
         path_branches=path_branches, inflation_radius=world.occupancy.inflation_radius,
     )
+
+
+def reverse_path(path: np.ndarray, steering: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same motion driven the other way round: rows in reverse order, each step backwards in time.
+
+    Row i of ``path`` holds the inputs (v, delta) from row i to row i + 1; the
+    step from row i + 1 back to row i follows the same arc at -v with the same
+    delta.  Times become T - t.  Steering rows likewise, re-indexed.
+    """
+    T = float(path[-1, 0])
+    out = path[::-1].copy()
+    out[:, 0] = T - out[:, 0]
+    out[0, 0] = 0.0
+    if len(path) > 1:
+        out[:-1, 4] = -path[::-1][1:, 4]
+        out[:-1, 5] = path[::-1][1:, 5]
+        out[-1, 4:6] = out[-2, 4:6]
+    st = steering[::-1].copy()
+    if len(st):
+        st[:, 0] = np.arange(len(st))
+        st[:, 1], st[:, 2] = T - steering[::-1, 2], T - steering[::-1, 1]
+        st[:, 4] = -st[:, 4]
+    return out, st
 
 
 def directions_of(spec) -> tuple[int, ...]:

@@ -260,6 +260,10 @@ class PlannerSpec(_Model):
     #: Keep a branch that collides up to its last free path sample, as a shorter branch (the
     #: multi-point turns of tight slots: drive up to the obstacle, then change gear).
     partial_branches: Annotated[bool, Field(strict=True)] = False
+    #: start (the paper): grow the tree from the start; goal: grow it from the goal and connect to the
+    #: start with an analytic curve (a tight goal is easier to leave than to find), then drive it in
+    #: reverse order.  Needs ``directions: both`` and ``analytic_expansion: true``.
+    search_from: Literal["start", "goal"] = "start"
 
     @field_validator("Q", mode="before")
     @classmethod
@@ -294,6 +298,13 @@ class PlannerSpec(_Model):
         if len(set(v)) != len(v):
             raise ValueError("steering angles must be distinct")
         return v
+
+    @model_validator(mode="after")
+    def _from_goal(self) -> "PlannerSpec":
+        if self.search_from == "goal" and not (self.directions == "both" and self.analytic_expansion):
+            raise ValueError("search_from: goal needs directions: both and analytic_expansion: true "
+                             "(the path must start exactly at the start and may be driven either way)")
+        return self
 
     @model_validator(mode="after")
     def _steps(self) -> "PlannerSpec":

@@ -67,6 +67,8 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
         "analytic_interval": "Try it at every N-th expansion.",
         "partial_branches": "Keep a colliding branch up to its last free path sample (multi-point turns in "
         "tight slots).",
+        "search_from": "start (the paper) or goal: grow the tree from the goal and connect to the start with an "
+        "analytic curve (needs directions: both and analytic_expansion: true).",
     },
     "GoalTolerance": {
         "position": "Metres.",

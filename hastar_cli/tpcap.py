@@ -53,9 +53,23 @@ TPCAP_PLANNER = {
     "heuristic_weight": 2.0,
     "analytic_expansion": True,
     "analytic_interval": 5,
+    "partial_branches": True,
+    "search_from": "goal",
     "xy_cell": 0.4,
     "max_expansions": 200000,
     "time_limit": 120.0,
+}
+
+#: ``--tight``: for slots only a few centimetres longer than the manoeuvre needs (TPCAP case 7,
+#: 0.3 m ahead and 0.2 m behind a parallel slot): 0.24 m primitives, a 2 cm / 0.5 degree revisit
+#: lattice and five steering angles, so the search can find a many-point turn.
+TIGHT_PLANNER = {
+    "duration": 0.24,
+    "time_step": 0.03,
+    "steering_angles": [-0.75, -0.375, 0.0, 0.375, 0.75],
+    "xy_cell": 0.02,
+    "heading_cell": 0.008726646259971648,  # 0.5 degree
+    "time_limit": 300.0,
 }
 
 #: Strip half-width (m) given to an obstacle that is a line segment.
@@ -174,7 +188,7 @@ def _body_corners(pose: tuple[float, float, float]) -> np.ndarray:
 
 
 def tpcap_scenario(case: TpcapCase, name: str, margin: float = 5.0, resolution: float = 0.05,
-                   reach: float = 40.0) -> dict:
+                   reach: float = 40.0, tight: bool = False) -> dict:
     """The scenario document (dict, file frame) for a parsed case.
 
     Bounds: the bounding box of the start and goal bodies and the obstacles,
@@ -199,18 +213,21 @@ def tpcap_scenario(case: TpcapCase, name: str, margin: float = 5.0, resolution: 
             "obstacles": [[[float(x), float(y)] for x, y in p] for p in polys],
         },
         "vehicle": dict(TPCAP_VEHICLE),
-        "planner": {**TPCAP_PLANNER, "steering_angles": list(TPCAP_PLANNER["steering_angles"])},
+        "planner": {**TPCAP_PLANNER, **(TIGHT_PLANNER if tight else {})},
         "start": {"x": case.start[0], "y": case.start[1], "psi": case.start[2]},
         "goal": {"x": case.goal[0], "y": case.goal[1], "psi": case.goal[2]},
     }
 
 
-def scenario_yaml(doc: dict, source: str, notes: list[str]) -> str:
+def scenario_yaml(doc: dict, source: str, notes: list[str], tight: bool = False) -> str:
     import yaml
 
-    head = [f"# Imported from the TPCAP case {source} by `hastar import-tpcap`.",
+    how = "hastar import-tpcap --tight" if tight else "hastar import-tpcap"
+    head = [f"# Imported from the TPCAP case {source} by `{how}`.",
             "# Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,",
             "# steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin."]
+    if tight:
+        head.append("# --tight: short primitives and a fine revisit lattice for a very narrow slot.")
     head += [f"# note: {n}" for n in notes] or ["# The polygons needed no repair."]
     body = yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=120)
     return "\n".join(head) + "\n" + body

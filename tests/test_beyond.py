@@ -173,6 +173,37 @@ def test_partial_branches_keep_the_free_part_of_a_colliding_branch():
     assert exact_path_check(r.path, sc) > 0.0
 
 
+def test_search_from_the_goal_gives_a_path_from_the_start():
+    sc = scenario_from_data(parallel_lot(search_from="goal", partial_branches=True))
+    r = plan(sc)
+    assert r.success and r.verification.passed
+    assert tuple(r.path[0, 1:4]) == (sc.start.x, sc.start.y, sc.start.psi)
+    assert tuple(r.path[-1, 1:3]) == (sc.goal.x, sc.goal.y)
+    assert exact_path_check(r.path, sc) > 0.0
+    assert r.steering[0, 1] == 0.0 and r.steering[-1, 2] == pytest.approx(r.path[-1, 0])
+
+
+def test_search_from_goal_needs_both_directions_and_the_analytic_curve():
+    from hastar_cli.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match="search_from: goal needs directions: both"):
+        scenario_from_data(parallel_lot(search_from="goal", analytic_expansion=False))
+
+
+def test_reverse_path_drives_the_same_arcs_backwards(parallel_result):
+    from hastar_cli.planner import reverse_path
+
+    sc, r = parallel_result
+    back, st = reverse_path(r.path, r.steering)
+    assert np.allclose(back[::-1, 1:4], r.path[:, 1:4])
+    assert back[0, 0] == 0.0 and back[-1, 0] == pytest.approx(r.path[-1, 0])
+    # driving the reversed path from the goal ends at the start: an exact check of every row's arc
+    rev = sc.model_copy(update={"start": sc.goal, "goal": sc.start})
+    assert exact_path_check(back, rev) > 0.0
+    again, st2 = reverse_path(back, st)
+    assert np.allclose(again, r.path) and np.allclose(st2, r.steering)
+
+
 # ------------------------------------------------------------------------------------------ the curb lot
 
 def test_paper_curb_plans_with_the_footprint_check():

@@ -2,8 +2,8 @@
 
 The tests rebuild each case's number list from the shipped scenario (start,
 goal, polygons), so they need no file from outside the repository.  Three
-fast cases plan here; all ten plan when HASTAR_BENCHMARK=1 is set (a few
-seconds to a minute each).
+fast cases plan here; all ten plan when HASTAR_BENCHMARK=1 is set (about
+1-2 s each, case 7 about 20 s).
 """
 
 from __future__ import annotations
@@ -43,12 +43,14 @@ def case_text(sc, shift: float = 0.0) -> str:
 @pytest.mark.parametrize("path", CASES, ids=[p.stem for p in CASES])
 def test_shipped_case_is_what_the_importer_makes(path):
     sc = load_scenario(path)
-    doc = tpcap_scenario(parse_tpcap(case_text(sc)), sc.name)
+    tight = "import-tpcap --tight" in path.read_text().splitlines()[0]
+    assert tight == (path.stem == "case7")  # the one very narrow slot (README: TPCAP)
+    doc = tpcap_scenario(parse_tpcap(case_text(sc)), sc.name, tight=tight)
     assert scenario_from_data(doc) == sc
     assert sc.vehicle.wheelbase == 2.8 and sc.vehicle.length == pytest.approx(4.689)
     assert sc.vehicle.rear_overhang == 0.929 and sc.planner.max_steer == 0.75
     p = sc.planner
-    assert (p.collision, p.directions, p.analytic_expansion) == ("footprint", "both", True)
+    assert (p.collision, p.directions, p.analytic_expansion, p.search_from) == ("footprint", "both", True, "goal")
 
 
 @pytest.mark.parametrize("i", sorted(FAST) if not BENCH else range(1, 11))

@@ -154,6 +154,8 @@ planner:
   heuristic_weight: 2.0
   analytic_expansion: true
   analytic_interval: 5
+  partial_branches: true
+  search_from: goal
   xy_cell: 0.4
   max_expansions: 200000
   time_limit: 120.0

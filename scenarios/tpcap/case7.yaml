@@ -1,6 +1,7 @@
-# Imported from the TPCAP case Case7.csv by `hastar import-tpcap`.
+# Imported from the TPCAP case Case7.csv by `hastar import-tpcap --tight`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# --tight: short primitives and a fine revisit lattice for a very narrow slot.
 # The polygons needed no repair.
 name: tpcap_case7
 map:
@@ -22,9 +23,9 @@ map:
 vehicle: {wheelbase: 2.8, length: 4.689, width: 1.942, rear_overhang: 0.929}
 planner:
   speed: -1.0
-  duration: 1.0
-  time_step: 0.1
-  steering_angles: [-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75]
+  duration: 0.24
+  time_step: 0.03
+  steering_angles: [-0.75, -0.375, 0.0, 0.375, 0.75]
   goal_tolerance: {position: 0.1, heading: 0.05}
   collision: footprint
   directions: both
@@ -34,8 +35,11 @@ planner:
   heuristic_weight: 2.0
   analytic_expansion: true
   analytic_interval: 5
-  xy_cell: 0.4
+  partial_branches: true
+  search_from: goal
+  xy_cell: 0.02
   max_expansions: 200000
-  time_limit: 120.0
+  time_limit: 300.0
+  heading_cell: 0.008726646259971648
 start: {x: -11.2935323383085, y: 1.06965174129354, psi: 1.01580059945631}
 goal: {x: -16.318407960199, y: -2.2636815920398, psi: 1.06108913266801}
