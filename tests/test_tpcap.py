@@ -46,7 +46,7 @@ def test_shipped_case_is_what_the_importer_makes(path):
     tight = "import-tpcap --tight" in path.read_text().splitlines()[0]
     assert tight == (path.stem == "case7")  # the one very narrow slot (README: TPCAP)
     doc = tpcap_scenario(parse_tpcap(case_text(sc)), sc.name, tight=tight)
-    assert scenario_from_data(doc) == sc
+    assert scenario_from_data(doc).model_dump() == sc.model_dump()
     assert sc.vehicle.wheelbase == 2.8 and sc.vehicle.length == pytest.approx(4.689)
     assert sc.vehicle.rear_overhang == 0.929 and sc.planner.max_steer == 0.75
     p = sc.planner
@@ -84,7 +84,7 @@ def test_cli_import_writes_a_loadable_scenario(tmp_path):
     out = tmp_path / "c1.yaml"
     res = runner.invoke(app, ["import-tpcap", str(src), "-o", str(out)])
     assert res.exit_code == 0, res.output
-    assert load_scenario(out) == sc.model_copy(update={"name": "tpcap_case1"})
+    assert load_scenario(out).model_dump() == {**sc.model_dump(), "name": "tpcap_case1"}
     res = runner.invoke(app, ["import-tpcap", str(src)])
     assert res.exit_code == 0 and yaml.safe_load(res.stdout)["name"] == "tpcap_case1"
 
