@@ -167,9 +167,9 @@ def verify(
 @app.command("import-tpcap")
 def import_tpcap(
     case: Path = typer.Argument(..., help="A TPCAP case file (CaseN.csv: start, goal, polygons as one number list)."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Scenario YAML to write [default: print it]."),
-    margin: float = typer.Option(5.0, "--margin", help="Metres added around start, goal and obstacles."),
-    resolution: float = typer.Option(0.05, "--resolution", help="Occupancy grid resolution, metres."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Scenario YAML to write (default: print it)."),
+    margin: float = typer.Option(5.0, "--margin", min=0.0, help="Metres added around start, goal and obstacles."),
+    resolution: float = typer.Option(0.05, "--resolution", min=0.001, help="Occupancy grid resolution, metres."),
     tight: bool = typer.Option(False, "--tight", help="Short primitives, fine lattice: for very narrow slots."),
 ) -> None:
     """Convert a TPCAP benchmark case to a scenario file (benchmark vehicle, forward+reverse footprint search)."""
