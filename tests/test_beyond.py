@@ -142,6 +142,17 @@ def test_path_rows_every_time_step_plus_curve_breaks(parallel_result):
     assert np.allclose(st[1:, 1], st[:-1, 2])
 
 
+def test_analytic_curve_on_the_paper_lot_is_reverse_only_and_exact(paper_scenario):
+    d = paper_scenario.model_dump(mode="json")
+    d["planner"].update(analytic_expansion=True, goal_tolerance={"position": 0.01, "heading": 0.01})
+    sc = scenario_from_data(d)
+    r = plan(sc)
+    assert r.success and r.verification.passed and r.extra["analytic_expansion"]["used"]
+    assert (r.path[:, 4] < 0).all()  # the Reeds-Shepp curve is restricted to reverse
+    assert r.goal_position_error == 0.0
+    assert exact_path_check(r.path, sc) > 0.0
+
+
 def test_forward_only_never_reverses():
     sc = scenario_from_data(parallel_lot(directions="forward", heuristic="reeds_shepp", analytic_expansion=True))
     sc = sc.model_copy(update={"goal": sc.start.model_copy(update={"x": 15.0, "y": 6.0, "psi": 0.5})})
