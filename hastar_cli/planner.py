@@ -141,7 +141,8 @@ def build_world(scenario: Scenario) -> World:
         from .analytic import CenterlinePoses
 
         pose_checker = CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
-    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0, pose_checker)
+    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0,
+                 pose_checker=pose_checker)
 
 
 def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:
