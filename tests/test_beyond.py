@@ -292,3 +292,14 @@ def test_analytic_rows_end_exactly_on_a_known_curve():
     assert t[-1] == pytest.approx(math.pi * R / 2) and np.allclose(poses[-1], goal)
     assert (v == 1.0).all() and (d == 0.75).all()
     assert steer == [[0.0, pytest.approx(math.pi * R / 2), 0.75, 1.0]]
+
+
+def test_footprint_endpoint_message_says_how_close():
+    sc = load_scenario(SCENARIOS / "paper_curb.yaml")
+    y = 0.2 + (sc.vehicle.length - sc.vehicle.wheelbase) / 2 + 0.01  # rear bumper 1 cm from the curb
+    sc = sc.model_copy(update={"goal": sc.goal.model_copy(update={"y": y})})
+    with pytest.raises(PoseInCollision) as err:
+        check_endpoints(build_world(sc), "curb")
+    msg = str(err.value)
+    assert "the vehicle body is 0.010 m clear" in msg and "footprint check" in msg
+    assert err.value.required == pytest.approx(build_world(sc).checker.margin)
