@@ -301,6 +301,11 @@ class Scene:
         self.saved = saved
         self.sc = saved.scenario
         self.world = build_world(self.sc)
+        # The footprint check tests the body against the original map; only the
+        # paper's centerline check uses the inflated one.
+        occ0 = self.world.occupancy
+        self.footprint = getattr(self.sc.planner, "collision", "centerline") == "footprint"
+        self.search_map = occ0.original if self.footprint else occ0.inflated
         self.vehicle = self.world.vehicle
         self.bounds = tuple(float(b) for b in self.sc.map.bounds)
         self.polygons = self.sc.map.polygons()
@@ -329,7 +334,7 @@ class Scene:
         ax.set_facecolor("white")
         occ = self.world.occupancy
         rgba = np.zeros(occ.inflated.shape + (4,), dtype=np.uint8)
-        rgba[occ.inflated] = _rgba(INFLATED)
+        rgba[self.search_map] = _rgba(INFLATED)
         ax.imshow(rgba, origin="lower", extent=self.extent, interpolation="nearest", zorder=0)
         if self.polygons:
             ax.add_collection(PolyCollection(self.polygons, facecolors=OBSTACLE, edgecolors="none", zorder=1))
@@ -419,7 +424,8 @@ def figure_map(scene: Scene, dpi: int) -> Figure:
         ("(a) original occupancy map", [(occ.original, OBSTACLE)], "white"),
         (f"(b) inflated regions (R = {occ.inflation_radius:.3f} m)", [(band, INFLATED), (occ.original, OBSTACLE)],
          "white"),
-        ("(c) map used by the search", [(occ.inflated, "#000000")], FREE_SEARCH),
+        ("(c) map used by the search" + (" (footprint check: original map)" if scene.footprint else ""),
+         [(scene.search_map, "#000000")], FREE_SEARCH),
     ]
     axes = []
     for k, (title, layers, free) in enumerate(panels):
