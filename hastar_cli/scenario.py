@@ -317,6 +317,35 @@ class PlannerSpec(_Model):
     #: Revisit pruning: cell size of the heading lattice, radians.
     heading_cell: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_LATTICE)] = math.radians(5.0)
 
+    # --- Beyond the paper (README "Planner options beyond the paper"); the defaults are the paper's method.
+    #: centerline: the paper's centerline samples on the inflated map (Fig. 6-7); footprint: the vehicle
+    #: rectangle against the uninflated map (:mod:`hastar_cli.footprint`).
+    collision: Literal["centerline", "footprint"] = "centerline"
+    #: reverse: one speed, exactly ``speed`` (the paper; reverse when it is negative); forward: +|speed|;
+    #: both: -|speed| and +|speed| (gear changes allowed).
+    directions: Literal["reverse", "forward", "both"] = "reverse"
+    #: Multiplier on the cost of reverse motion when ``directions`` is both (>= 1 keeps the
+    #: length heuristics optimistic).
+    reverse_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 1.0
+    #: Added to J at every gear change (cost units: metres for the length heuristics).
+    direction_switch_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1e6)] = 0.0
+    #: quadratic: Eq. 10 (the paper); reeds_shepp / holonomic / max: lengths in metres, combined with the
+    #: travelled length as an A* cost (:mod:`hastar_cli.heuristics`).
+    heuristic: Literal["quadratic", "reeds_shepp", "holonomic", "max"] = "quadratic"
+    #: Scales the length heuristics (1 = plain A*; above 1 trades optimality for speed).
+    heuristic_weight: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 1.0
+    #: Try a Reeds-Shepp curve from expanded nodes straight to the goal (the path then ends exactly there).
+    analytic_expansion: Annotated[bool, Field(strict=True)] = False
+    #: Try it at every N-th expansion (1 = every expansion).
+    analytic_interval: Annotated[int, Field(strict=True, ge=1, le=1_000_000)] = 1
+    #: Keep a branch that collides up to its last free path sample, as a shorter branch (the
+    #: multi-point turns of tight slots: drive up to the obstacle, then change gear).
+    partial_branches: Annotated[bool, Field(strict=True)] = False
+    #: start (the paper): grow the tree from the start; goal: grow it from the goal and connect to the
+    #: start with an analytic curve (a tight goal is easier to leave than to find), then drive it in
+    #: reverse order.  Needs ``directions: both`` and ``analytic_expansion: true``.
+    search_from: Literal["start", "goal"] = "start"
+
     @field_validator("Q", mode="before")
     @classmethod
     def _q_diag(cls, v: object) -> object:
@@ -354,6 +383,13 @@ class PlannerSpec(_Model):
         return v
 
     @model_validator(mode="after")
+    def _from_goal(self) -> "PlannerSpec":
+        if self.search_from == "goal" and not (self.directions == "both" and self.analytic_expansion):
+            raise ValueError("search_from: goal needs directions: both and analytic_expansion: true "
+                             "(the path must start exactly at the start and may be driven either way)")
+        return self
+
+    @model_validator(mode="after")
     def _steps(self) -> "PlannerSpec":
         if self.time_step > self.duration:
             raise ValueError("time_step must not exceed duration")
@@ -371,6 +407,12 @@ class PlannerSpec(_Model):
     @property
     def max_steer(self) -> float:
         return max(abs(d) for d in self.steering_angles)
+
+    @property
+    def speeds(self) -> list[float]:
+        """Signed primitive speeds (m/s), in primitive order, for ``directions``."""
+        v = abs(self.speed)
+        return {"reverse": [self.speed], "forward": [v], "both": [-v, v]}[self.directions]
 
 
 class Pose(_Model):
@@ -627,8 +669,10 @@ def estimate_work(sc: "Scenario") -> tuple[int, float]:
     vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
     sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
     per_pose = max(2, math.ceil(vehicle.length / sampling.centerline_spacing) + 1)
-    n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / sampling.pose_step - 1e-9))
-    points = len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
+    # footprint mode checks poses twice as densely (planner.footprint_sampling); both directions double P
+    pose_step = sampling.pose_step / 2.0 if spec.collision == "footprint" else sampling.pose_step
+    n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / pose_step - 1e-9))
+    points = len(spec.speeds) * len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
     # Every obstacle is measured from the cell centres within its bounding box
     # grown by the inflation radius plus a cell.
     xmin, ymin, xmax, ymax = sc.map.bounds
