@@ -195,7 +195,7 @@ def format_table(rows: list[dict], cli: list[dict] | None, env: dict | None = No
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m hastar_cli.bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("scenarios", nargs="*", type=Path, help="scenario files [default: scenarios/**/*.yaml]")
-    ap.add_argument("-n", "--runs", type=int, default=20, help="timed runs per scenario (0: skip) [20]")
+    ap.add_argument("-n", "--runs", type=int, default=10, help="timed runs per scenario (0: skip) [10]")
     ap.add_argument("--warmup", type=int, default=1, help="untimed runs before timing [1]")
     ap.add_argument("--json", action="store_true", help="print JSON instead of the table")
     ap.add_argument("--cli", action="store_true", help="also time hastar --help and hastar plan --no-render")
