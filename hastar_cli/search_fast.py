@@ -102,8 +102,11 @@ def search_fast(
     best_partial_err = math.hypot(x_s - gx, y_s - gy) + abs(_wrap(p_s - gpsi))
     reason = "the search queue ran empty: every branch collides or revisits a cell"
 
+    cos_: dict[int, float] = {}  # cos and sin of the heading of every expanded node (the parents)
+    sin_: dict[int, float] = {}
+
     def finish(status, why, goal_node, goal_sample, goal_branch=None):
-        tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi)
+        tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cos_, sin_)
         if goal_branch is not None:
             tree.branch[goal_node] = goal_branch
         return SearchOutcome(status, why, tree, goal_node, goal_sample, expansions, generated, collision_free,
@@ -131,6 +134,7 @@ def search_fast(
         generated += P
         x0, y0, p0 = nx_[node], ny_[node], np_[node]
         c, s = math.cos(p0), math.sin(p0)
+        cos_[node], sin_[node] = c, s
         n_a = na_[node] + 1
         pose = (x0, y0, p0)
         if math.hypot(x0 - gx, y0 - gy) <= near or free_list is None:
@@ -199,8 +203,11 @@ def _wrap_array(a: np.ndarray) -> np.ndarray:
     return np.where(w == -math.pi, math.pi, w)
 
 
-def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi) -> SearchTree:
-    """The :class:`SearchTree` the reference search would have built, branches included."""
+def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cos_, sin_) -> SearchTree:
+    """The :class:`SearchTree` the reference search would have built, branches included.
+
+    ``cos_``/``sin_`` hold math.cos/sin of every parent's heading, as the search computed them.
+    """
     tree = SearchTree()
     n = len(nx_)
     poses = np.column_stack([nx_, ny_, np_])
@@ -215,8 +222,8 @@ def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy,
         par = np.array(parent_[1:])
         pr = np.array(prim_[1:])
         px0, py0, pp0 = poses[par, 0:1], poses[par, 1:2], poses[par, 2:3]
-        c = np.array([math.cos(v) for v in pp0[:, 0].tolist()])[:, None]
-        s = np.array([math.sin(v) for v in pp0[:, 0].tolist()])[:, None]
+        c = np.array([cos_[q] for q in parent_[1:]])[:, None]
+        s = np.array([sin_[q] for q in parent_[1:]])[:, None]
         bx = px0 + c * sx[pr] - s * sy[pr]
         by = py0 + s * sx[pr] + c * sy[pr]
         bpsi = pp0 + spsi[pr]
