@@ -4,7 +4,11 @@ Same algorithm, same queue order, same tree, same counts, bit for bit: the
 straightforward :func:`~hastar_cli.search.search` stays the definition (and
 the one extensions hook into); this loop is what :func:`hastar_cli.planner.plan`
 runs for the paper's method, and ``tests/test_search_fast.py`` holds the two
-to identical outcomes on random lots.
+to identical outcomes on random lots.  It covers the paper's configuration
+only: Eq. 10 as the heuristic, no analytic curve, no accumulated cost, no
+partial branches (``planner.plan`` runs ``search`` for anything else).  Any
+checker works; one without ``free_list`` (the footprint check) gets the
+reference's per-expansion ``free_prefix`` call and goal test.
 
 Where the time went, and what changed (see the README's "Performance"):
 
