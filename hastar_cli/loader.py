@@ -194,6 +194,10 @@ def parse_scenario(text: str, source: str = "scenario", default_name: str | None
         mark = exc.problem_mark
         where = f"line {mark.line + 1}" if mark is not None else "YAML"
         what = exc.problem or str(exc)
+        if "maximum nesting depth" in what:
+            # libyaml >= 0.2.5 (PyYAML >= 6.0.4) has its own, larger nesting cap, which its
+            # scanner can hit while looking ahead, before _prescan sees level MAX_DEPTH + 1.
+            raise ScenarioError(source, where, f"nesting deeper than {MAX_DEPTH} levels") from None
         if exc.context:
             ctx = exc.context
             if exc.context_mark is not None and (mark is None or exc.context_mark.line != mark.line):
