@@ -4,7 +4,11 @@ Same algorithm, same queue order, same tree, same counts, bit for bit: the
 straightforward :func:`~hastar_cli.search.search` stays the definition (and
 the one extensions hook into); this loop is what :func:`hastar_cli.planner.plan`
 runs for the paper's method, and ``tests/test_search_fast.py`` holds the two
-to identical outcomes on random lots.
+to identical outcomes on random lots.  It covers the paper's configuration
+only: Eq. 10 as the heuristic, no analytic curve, no accumulated cost, no
+partial branches (``planner.plan`` runs ``search`` for anything else).  Any
+checker works; one without ``free_list`` (the footprint check) gets the
+reference's per-expansion ``free_prefix`` call and goal test.
 
 Where the time went, and what changed (see the README's "Performance"):
 
@@ -102,8 +106,11 @@ def search_fast(
     best_partial_err = math.hypot(x_s - gx, y_s - gy) + abs(_wrap(p_s - gpsi))
     reason = "the search queue ran empty: every branch collides or revisits a cell"
 
+    cos_: dict[int, float] = {}  # cos and sin of the heading of every expanded node (the parents)
+    sin_: dict[int, float] = {}
+
     def finish(status, why, goal_node, goal_sample, goal_branch=None):
-        tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi)
+        tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cos_, sin_)
         if goal_branch is not None:
             tree.branch[goal_node] = goal_branch
         return SearchOutcome(status, why, tree, goal_node, goal_sample, expansions, generated, collision_free,
@@ -131,6 +138,7 @@ def search_fast(
         generated += P
         x0, y0, p0 = nx_[node], ny_[node], np_[node]
         c, s = math.cos(p0), math.sin(p0)
+        cos_[node], sin_[node] = c, s
         n_a = na_[node] + 1
         pose = (x0, y0, p0)
         if math.hypot(x0 - gx, y0 - gy) <= near or free_list is None:
@@ -199,8 +207,11 @@ def _wrap_array(a: np.ndarray) -> np.ndarray:
     return np.where(w == -math.pi, math.pi, w)
 
 
-def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi) -> SearchTree:
-    """The :class:`SearchTree` the reference search would have built, branches included."""
+def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cos_, sin_) -> SearchTree:
+    """The :class:`SearchTree` the reference search would have built, branches included.
+
+    ``cos_``/``sin_`` hold math.cos/sin of every parent's heading, as the search computed them.
+    """
     tree = SearchTree()
     n = len(nx_)
     poses = np.column_stack([nx_, ny_, np_])
@@ -215,8 +226,8 @@ def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy,
         par = np.array(parent_[1:])
         pr = np.array(prim_[1:])
         px0, py0, pp0 = poses[par, 0:1], poses[par, 1:2], poses[par, 2:3]
-        c = np.array([math.cos(v) for v in pp0[:, 0].tolist()])[:, None]
-        s = np.array([math.sin(v) for v in pp0[:, 0].tolist()])[:, None]
+        c = np.array([cos_[q] for q in parent_[1:]])[:, None]
+        s = np.array([sin_[q] for q in parent_[1:]])[:, None]
         bx = px0 + c * sx[pr] - s * sy[pr]
         by = py0 + s * sx[pr] + c * sy[pr]
         bpsi = pp0 + spsi[pr]
