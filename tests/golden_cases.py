@@ -8,9 +8,14 @@ pruning cells, a non-convex obstacle, and a map far from the origin (UTM-like
 coordinates).  Every case caps ``max_expansions`` so that ``time_limit`` can
 never decide a result.
 
-Regenerate (only when a result is *meant* to change)::
+Regenerate (only when a result is *meant* to change, e.g. a new map
+threshold; run it with the code whose results are the reference)::
 
     PYTHONPATH=. python tests/golden_cases.py --write
+
+which rewrites ``cases.json`` and the paper scenario's files
+(``paper_path.csv``, ``paper_steering.csv``, ``paper_counts.json``) checked by
+``test_golden_paper.py``.
 """
 
 from __future__ import annotations
@@ -145,9 +150,36 @@ def run_case(data: dict) -> dict:
         return {"status": "pose_in_collision", "detail": str(exc)}
 
 
+def write_paper_golden() -> dict:
+    """The paper scenario's golden files: path/steering bytes, counts, tree and map hashes."""
+    from hastar_cli.loader import load_scenario
+    from hastar_cli.planner import build_world, plan
+    from hastar_cli.results import plan_files
+
+    sc = load_scenario(PAPER)
+    r = plan(sc)
+    files = plan_files(r)
+    (GOLDEN.parent / "paper_path.csv").write_text(files["path.csv"])
+    (GOLDEN.parent / "paper_steering.csv").write_text(files["steering.csv"])
+    h = hashlib.sha256()
+    for a in (r.branches, r.branch_parent, r.branch_delta, r.branch_speed, r.path_branches):
+        h.update(np.ascontiguousarray(a).tobytes())
+    occ = build_world(sc).occupancy
+    d = {
+        "expansions": r.expansions, "generated": r.generated, "collision_free": r.collision_free,
+        "pruned": r.pruned, "branches_sha256": h.hexdigest(), "n_branches": len(r.branches),
+        "inflated_sha256": hashlib.sha256(np.packbits(occ.inflated).tobytes()).hexdigest(),
+        "original_sha256": hashlib.sha256(np.packbits(occ.original).tobytes()).hexdigest(),
+        "grid_shape": list(occ.inflated.shape), "inflated_cells": int(occ.inflated.sum()),
+    }
+    (GOLDEN.parent / "paper_counts.json").write_text(json.dumps(d, indent=2) + "\n")
+    return d
+
+
 if __name__ == "__main__":
     if sys.argv[1:] != ["--write"]:
         sys.exit("usage: PYTHONPATH=. python tests/golden_cases.py --write")
+    print("paper:", write_paper_golden())
     table = {name: run_case(data) for name, data in cases().items()}
     GOLDEN.write_text(json.dumps(table, indent=2) + "\n")
     for name, d in table.items():

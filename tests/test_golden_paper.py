@@ -4,7 +4,8 @@ The golden files in ``tests/golden/`` were written by the planner *before* any
 optimisation (commit "golden files for the paper scenario"): path.csv and
 steering.csv bytes, the search counts, a hash of the whole search tree
 (every collision-free branch), and hashes of the binary maps.  Any speed-up
-that alters a single bit of these fails here.
+that alters a single bit of these fails here.  ``tests/golden_cases.py --write``
+rewrites them, for when a result is meant to change.
 """
 
 from __future__ import annotations
