@@ -13,6 +13,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, Py_ssize_t count, int writable,
                       const char *name) {
@@ -111,7 +112,34 @@ typedef struct {
     const double *lx, *ly;
     Py_ssize_t P, K, C;
     double x0, y0, c, s, inv, sc;
+    /* Optional (NULL = none) covering discs, triples (ax, ay, need) in the vehicle frame: discs[3p..] covers
+     * every sample of primitive p (in open space one lookup then proves the whole branch free). */
+    const double *discs;
 } hits_args;
+
+/*
+ * Covering discs.  A disc of centre a and radius r (vehicle frame) holding a group of samples is stored with
+ * need = M + 1, M = floor(r / res + 1e-6) + 1 (or 256, never met, when that exceeds the field's cap).  When
+ * the field value d at a's cell (computed with the samples' arithmetic) is >= need, every cell within
+ * Chebyshev distance d - 1 >= M of a's cell is free and on the grid.  Every sample q of the group has
+ * computed cell coordinates u_q with |u_q - u_a| < r / res + 1e-6 < M in each axis (rigid transform; the
+ * rounding of a few-hundred-metre coordinates is far below 1e-6 cell), so |floor(u_q) - floor(u_a)| <= M:
+ * q's cell is free, as the dense check would find it, and the group needs no lookup.
+ */
+static inline int field_at(const hits_args *a, double px, double py) {
+    const double wx = a->x0 + a->c * px - a->s * py;
+    const double wy = a->y0 + a->s * px + a->c * py;
+    const double fx = exact_floor(wx * a->inv);
+    const double fy = exact_floor(wy * a->inv);
+    if (fx >= 0.0 && fx < (double)a->nx && fy >= 0.0 && fy < (double)a->ny)
+        return a->f[(Py_ssize_t)fy * a->nx + (Py_ssize_t)fx];
+    return 0;
+}
+
+static inline int disc_free(const hits_args *a, Py_ssize_t i) {
+    const double *d = a->discs + 3 * i;
+    return (double)field_at(a, d[0], d[1]) >= d[2];
+}
 
 #define LANES 8
 
@@ -141,37 +169,44 @@ static int first_hits_core(const hits_args *a, Py_ssize_t *first, int any_order)
             k[l] = 0; /* poses done; the pose being walked is pose_at(k) */
             q[l] = ((p0 + l) * K + (any_order ? K - 1 : 0)) * C; /* flat index of the lane's next sample */
             end[l] = q[l] + C;                                  /* one past the last sample of its pose */
+            if (a->discs != NULL && disc_free(a, p0 + l)) { /* the whole branch is proven free */
+                first[p0 + l] = K;
+                k[l] = -1;
+                active--;
+            }
         }
         while (active > 0) {
             for (int l = 0; l < nl; l++) {
                 if (k[l] < 0) continue; /* finished */
-                const double px = lx[q[l]], py = ly[q[l]];
-                const double wx = x0 + c * px - s * py;
-                const double wy = y0 + s * px + c * py;
-                const double fx = exact_floor(wx * inv);
-                const double fy = exact_floor(wy * inv);
-                /* off the grid = occupied, as in the dense check */
-                int d = 0;
-                if (fx >= 0.0 && fx < dnx && fy >= 0.0 && fy < dny) d = f[(Py_ssize_t)fy * nx + (Py_ssize_t)fx];
-                if (d == 0) {
-                    first[p0 + l] = any_order ? (k[l] == 0 ? K - 1 : k[l] - 1) : k[l];
-                    k[l] = -1;
-                    active--;
-                    continue;
-                }
-                q[l] += skip[d] + 1;
-                if (q[l] >= end[l]) { /* pose free: on to the next */
-                    k[l]++;
-                    if (k[l] == K) {
-                        first[p0 + l] = K;
+                if (q[l] < end[l]) {
+                    const double px = lx[q[l]], py = ly[q[l]];
+                    const double wx = x0 + c * px - s * py;
+                    const double wy = y0 + s * px + c * py;
+                    const double fx = exact_floor(wx * inv);
+                    const double fy = exact_floor(wy * inv);
+                    /* off the grid = occupied, as in the dense check */
+                    int d = 0;
+                    if (fx >= 0.0 && fx < dnx && fy >= 0.0 && fy < dny) d = f[(Py_ssize_t)fy * nx + (Py_ssize_t)fx];
+                    if (d == 0) {
+                        first[p0 + l] = any_order ? (k[l] == 0 ? K - 1 : k[l] - 1) : k[l];
                         k[l] = -1;
                         active--;
                         continue;
                     }
+                    q[l] += skip[d] + 1;
+                }
+                while (q[l] >= end[l]) { /* pose free: on to the next (past those their disc proves free) */
+                    k[l]++;
+                    if (k[l] == K) break;
                     /* natural order: pose k; any_order: K-1, then 0, 1, ..., K-2 */
                     const Py_ssize_t pose = any_order ? k[l] - 1 : k[l];
                     q[l] = ((p0 + l) * K + pose) * C;
                     end[l] = q[l] + C;
+                }
+                if (k[l] == K) {
+                    first[p0 + l] = K;
+                    k[l] = -1;
+                    active--;
                 }
             }
         }
@@ -204,6 +239,7 @@ static int parse_hits(PyObject *args, hits_args *a, Py_buffer *bufs) {
     a->f = (const uint8_t *)bufs[0].buf;
     a->lx = (const double *)bufs[1].buf;
     a->ly = (const double *)bufs[2].buf;
+    a->discs = NULL;
     return 0;
 }
 
@@ -364,34 +400,34 @@ static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
 }
 
 /*
- * CenterlineKernel(field, nx, ny, lx, ly, P, K, C, inv_res, step_sample): the same two calls with the tables
+ * CenterlineKernel(field, nx, ny, lx, ly, P, K, C, inv_res, step_sample[, discs]): the same two calls with the tables
  * bound once (their buffers are held until the object goes away), taking only (x0, y0, psi, c, s) -- the
  * search calls this once per expansion, where argument parsing would otherwise be a fair share of the cost.
  */
 typedef struct {
     PyObject_HEAD
-    Py_buffer bufs[3];
-    int held;
+    Py_buffer bufs[4];
+    int held, nbufs;
     hits_args a;
     Py_ssize_t *first;
 } KernelObject;
 
 static void Kernel_dealloc(KernelObject *self) {
     if (self->held)
-        for (int i = 2; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+        for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
     PyMem_Free(self->first);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
 static int Kernel_init(KernelObject *self, PyObject *args, PyObject *kwds) {
-    PyObject *o_field, *o_lx, *o_ly;
+    PyObject *o_field, *o_lx, *o_ly, *o_discs = Py_None;
     hits_args *a = &self->a;
     if (self->held) {
         PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is already initialised");
         return -1;
     }
-    if (!PyArg_ParseTuple(args, "OnnOOnnndd", &o_field, &a->nx, &a->ny, &o_lx, &o_ly, &a->P, &a->K, &a->C, &a->inv,
-                          &a->sc))
+    if (!PyArg_ParseTuple(args, "OnnOOnnndd|O", &o_field, &a->nx, &a->ny, &o_lx, &o_ly, &a->P, &a->K, &a->C, &a->inv,
+                          &a->sc, &o_discs))
         return -1;
     if (!(a->sc > 0.0) || a->C <= 0 || a->K <= 0 || a->P < 0 || a->nx <= 0 || a->ny <= 0) {
         PyErr_SetString(PyExc_ValueError, "CenterlineKernel: bad sizes or step");
@@ -407,15 +443,26 @@ static int Kernel_init(KernelObject *self, PyObject *args, PyObject *kwds) {
         PyBuffer_Release(&self->bufs[0]);
         return -1;
     }
+    int nbufs = 3;
+    a->discs = NULL;
+    if (o_discs != Py_None) {
+        if (get_buffer(o_discs, &self->bufs[3], 8, 3 * a->P, 0, "discs") < 0) {
+            for (int i = 2; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+            return -1;
+        }
+        a->discs = (const double *)self->bufs[3].buf;
+        nbufs = 4;
+    }
     self->first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a->P > 0 ? a->P : 1));
     if (self->first == NULL) {
-        for (int i = 2; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+        for (int i = nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
         PyErr_NoMemory();
         return -1;
     }
     a->f = (const uint8_t *)self->bufs[0].buf;
     a->lx = (const double *)self->bufs[1].buf;
     a->ly = (const double *)self->bufs[2].buf;
+    self->nbufs = nbufs;
     self->held = 1;
     return 0;
 }
@@ -464,11 +511,333 @@ static PyObject *Kernel_first_hits(KernelObject *self, PyObject *const *args, Py
     return out;
 }
 
+
+/*
+ * CenterlineKernel.search(...): the loop of hastar_cli.search_fast.search_fast (the paper's search) in C,
+ * for the compiled centerline check.  Same algorithm, same floating-point operations in the same order
+ * (no fused multiply-add in this build), so the same tree: search_fast.py documents the loop; this is its
+ * transcription, and tests/test_search_fast.py holds the two to identical outcomes.
+ *
+ * Python semantics reproduced exactly: float % (fmod, then the divisor's sign; +-0 as Python gives it),
+ * math.floor to an integer, integer % with a non-negative result, heapq's order on (J, counter) -- a strict
+ * total order, so any correct binary heap pops the same sequence -- and dict lookups on the cell key.  The
+ * best-partial error uses math.hypot, which CPython computes its own way: libm's hypot (within an ulp or two
+ * of it) decides only when the comparison is clear by a relative 1e-9; otherwise, and for every stored
+ * value, math.hypot itself is called back.  The "near the goal" test needs no such care: both sides of it
+ * lead to the same children (search_fast.py), it only decides whether the goal test runs.
+ */
+static double py_mod(double a, double b) { /* Python's float a % b for finite a, b > 0 */
+    double m = fmod(a, b);
+    if (m != 0.0) {
+        if ((b < 0.0) != (m < 0.0)) m += b;
+    } else {
+        m = copysign(0.0, b);
+    }
+    return m;
+}
+
+typedef struct { int64_t ix, iy, ih; double cost; int used; } cell_slot;
+typedef struct { cell_slot *s; size_t cap, n; } cell_map;
+
+static size_t cell_hash(int64_t ix, int64_t iy, int64_t ih) {
+    uint64_t h = (uint64_t)ix * 0x9E3779B97F4A7C15ull;
+    h ^= (uint64_t)iy * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+    h ^= (uint64_t)ih * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+    return (size_t)(h ^ (h >> 29));
+}
+
+static cell_slot *cell_find(cell_map *m, int64_t ix, int64_t iy, int64_t ih) { /* the slot, or the empty one */
+    size_t i = cell_hash(ix, iy, ih) & (m->cap - 1);
+    while (m->s[i].used && !(m->s[i].ix == ix && m->s[i].iy == iy && m->s[i].ih == ih)) i = (i + 1) & (m->cap - 1);
+    return &m->s[i];
+}
+
+static int cell_grow(cell_map *m) {
+    cell_map g = {(cell_slot *)calloc(m->cap * 2, sizeof(cell_slot)), m->cap * 2, m->n};
+    if (g.s == NULL) return -1;
+    for (size_t i = 0; i < m->cap; i++)
+        if (m->s[i].used) *cell_find(&g, m->s[i].ix, m->s[i].iy, m->s[i].ih) = m->s[i];
+    free(m->s);
+    *m = g;
+    return 0;
+}
+
+typedef struct { double cost; int64_t counter, node; } heap_item;
+
+static int heap_less(const heap_item *a, const heap_item *b) {
+    return a->cost < b->cost || (a->cost == b->cost && a->counter < b->counter);
+}
+
+static void heap_push(heap_item *h, size_t *n, heap_item it) {
+    size_t i = (*n)++;
+    while (i > 0) {
+        size_t up = (i - 1) / 2;
+        if (!heap_less(&it, &h[up])) break;
+        h[i] = h[up];
+        i = up;
+    }
+    h[i] = it;
+}
+
+static heap_item heap_pop(heap_item *h, size_t *n) {
+    heap_item top = h[0], last = h[--(*n)];
+    size_t i = 0;
+    for (;;) {
+        size_t l = 2 * i + 1;
+        if (l >= *n) break;
+        if (l + 1 < *n && heap_less(&h[l + 1], &h[l])) l++;
+        if (!heap_less(&h[l], &last)) break;
+        h[i] = h[l];
+        i = l;
+    }
+    if (*n > 0) h[i] = last;
+    return top;
+}
+
+/* Per node (Table 2): terminal pose, parent, primitive, N_A, J, J_H, cell key; cos/sin of expanded nodes. */
+typedef struct {
+    double *x, *y, *p, *cost, *heur, *c, *s;
+    int64_t *parent, *prim, *na, *kx, *ky, *kh;
+    size_t n, cap;
+} node_store;
+
+static int nodes_reserve(node_store *ns, size_t want) {
+    if (want <= ns->cap) return 0;
+    size_t cap = ns->cap ? ns->cap : 1024;
+    while (cap < want) cap *= 2;
+    double **d[] = {&ns->x, &ns->y, &ns->p, &ns->cost, &ns->heur, &ns->c, &ns->s};
+    int64_t **q[] = {&ns->parent, &ns->prim, &ns->na, &ns->kx, &ns->ky, &ns->kh};
+    for (int i = 0; i < 7; i++) {
+        double *r = (double *)realloc(*d[i], cap * sizeof(double));
+        if (r == NULL) return -1;
+        *d[i] = r;
+    }
+    for (int i = 0; i < 6; i++) {
+        int64_t *r = (int64_t *)realloc(*q[i], cap * sizeof(int64_t));
+        if (r == NULL) return -1;
+        *q[i] = r;
+    }
+    ns->cap = cap;
+    return 0;
+}
+
+static void nodes_free(node_store *ns) {
+    free(ns->x); free(ns->y); free(ns->p); free(ns->cost); free(ns->heur); free(ns->c); free(ns->s);
+    free(ns->parent); free(ns->prim); free(ns->na); free(ns->kx); free(ns->ky); free(ns->kh);
+}
+
+static double monotonic_s(void) { /* time.perf_counter's clock on Linux */
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* math.hypot(dx, dy) via the callback; NAN with an exception set on failure. */
+static double py_hypot(PyObject *fn, double dx, double dy) {
+    PyObject *r = PyObject_CallFunction(fn, "dd", dx, dy);
+    if (r == NULL) return NAN;
+    const double v = PyFloat_AsDouble(r);
+    Py_DECREF(r);
+    return v;
+}
+
+static PyObject *bytes_of(const void *p, size_t n, size_t item) {
+    return PyBytes_FromStringAndSize((const char *)p, (Py_ssize_t)(n * item));
+}
+
+/*
+ * search(start (x, y, psi), goal (x, y, psi), h0, key0 (ix, iy, ih), best_err0, ends (bytes: P x 3 doubles,
+ *        each primitive's terminal offset), samples (bytes: P x (S+1) x 3 doubles), terms (bytes: T x 3 doubles
+ *        (i, j, q)), S, n_sub, n_fine, k_a, tol_p2, tol_h, near, xy_cell, h_cell, n_heading, max_expansions,
+ *        time_limit, t0, hypot)
+ * -> (status, reason, goal_node, goal_prim, goal_sample, best_partial, expansions, generated, collision_free,
+ *     pruned, x, y, psi, parent, prim, n_actions, cost, heuristic, cos, sin) with the per-node columns as bytes.
+ * status: 0 no_path (reason 0 queue empty, 1 max_expansions, 2 time_limit), 1 goal reached by the branch of
+ * goal_node along goal_prim at goal_sample (the caller appends the goal node, as search_fast does).
+ */
+static PyObject *Kernel_search(KernelObject *self, PyObject *args) {
+    double xs, ys, ps, gx, gy, gp, h0, best_err, k_a, tol_p2, tol_h, near, xy_cell, h_cell, time_limit, t0;
+    long long k0x, k0y, k0h, max_exp;
+    Py_ssize_t S, n_sub, n_fine, n_heading;
+    Py_buffer ends_b, samp_b, terms_b;
+    PyObject *hypot_fn;
+    if (!self->held) {
+        PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is not initialised");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "(ddd)(ddd)d(LLL)dy*y*y*nnnddddddnLddO", &xs, &ys, &ps, &gx, &gy, &gp, &h0, &k0x, &k0y,
+                          &k0h, &best_err, &ends_b, &samp_b, &terms_b, &S, &n_sub, &n_fine, &k_a, &tol_p2, &tol_h,
+                          &near, &xy_cell, &h_cell, &n_heading, &max_exp, &time_limit, &t0, &hypot_fn))
+        return NULL;
+    const Py_ssize_t P = self->a.P;
+    PyObject *result = NULL;
+    const double *ends = (const double *)ends_b.buf, *samp = (const double *)samp_b.buf;
+    const double *terms = (const double *)terms_b.buf;
+    const Py_ssize_t T = terms_b.len / (Py_ssize_t)(3 * sizeof(double));
+    node_store ns = {0};
+    cell_map cells = {(cell_slot *)calloc(1024, sizeof(cell_slot)), 1024, 0};
+    size_t hcap = 1024, hn = 0;
+    heap_item *heap = (heap_item *)malloc(hcap * sizeof(heap_item));
+    Py_ssize_t *first = self->first;
+    int *tidx = (int *)malloc(sizeof(int) * 2 * (size_t)(T > 0 ? T : 1));
+    if (ends_b.len < (Py_ssize_t)(P * 3 * sizeof(double)) || samp_b.len < (Py_ssize_t)(P * (S + 1) * 3 * sizeof(double)) ||
+        n_heading < 1 || !(xy_cell > 0.0) || !(h_cell > 0.0) || S < 1) {
+        PyErr_SetString(PyExc_ValueError, "search: bad tables");
+        goto done;
+    }
+    if (cells.s == NULL || heap == NULL || tidx == NULL || nodes_reserve(&ns, 1) < 0) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (Py_ssize_t t = 0; t < T; t++) {
+        tidx[2 * t] = (int)terms[3 * t];
+        tidx[2 * t + 1] = (int)terms[3 * t + 1];
+        if (tidx[2 * t] < 0 || tidx[2 * t] > 2 || tidx[2 * t + 1] < 0 || tidx[2 * t + 1] > 2) {
+            PyErr_SetString(PyExc_ValueError, "search: bad heuristic terms");
+            goto done;
+        }
+    }
+    ns.x[0] = xs; ns.y[0] = ys; ns.p[0] = ps; ns.parent[0] = -1; ns.prim[0] = -1; ns.na[0] = 0;
+    ns.cost[0] = h0; ns.heur[0] = h0; ns.kx[0] = k0x; ns.ky[0] = k0y; ns.kh[0] = k0h; ns.c[0] = ns.s[0] = 0.0;
+    ns.n = 1;
+    {
+        cell_slot *sl = cell_find(&cells, k0x, k0y, k0h);
+        sl->ix = k0x; sl->iy = k0y; sl->ih = k0h; sl->cost = h0; sl->used = 1;
+        cells.n = 1;
+    }
+    heap_item start_item = {h0, 0, 0};
+    heap_push(heap, &hn, start_item);
+    int64_t counter = 1, expansions = 0, generated = 0, collision_free = 0, pruned = 0, best_partial = 0;
+    int status = 0, reason = 0;
+    int64_t goal_node = -1, goal_prim = -1, goal_sample = -1;
+    const double two_pi = 2.0 * M_PI, pi = M_PI;
+    hits_args a = self->a;
+    while (hn > 0) {
+        if (expansions >= max_exp) { reason = 1; break; }
+        if (monotonic_s() - t0 > time_limit) { reason = 2; break; }
+        if ((expansions & 1023) == 1023 && PyErr_CheckSignals() < 0) goto done; /* Ctrl-C */
+        const heap_item it = heap_pop(heap, &hn);
+        const int64_t node = it.node;
+        {
+            const cell_slot *sl = cell_find(&cells, ns.kx[node], ns.ky[node], ns.kh[node]);
+            if (sl->used && sl->cost < it.cost) continue; /* its cell was reached more cheaply since */
+        }
+        expansions++;
+        generated += P;
+        const double x0 = ns.x[node], y0 = ns.y[node], p0 = ns.p[node];
+        const double c = cos(p0), s = sin(p0);
+        ns.c[node] = c; ns.s[node] = s;
+        const int64_t n_a = ns.na[node] + 1;
+        a.x0 = x0; a.y0 = y0; a.c = c; a.s = s;
+        int near_goal = hypot(x0 - gx, y0 - gy) <= near;
+        first_hits_core(&a, first, near_goal ? 0 : 1);
+        if (near_goal) { /* the reference's goal test: first path sample at the goal, lowest primitive first */
+            Py_ssize_t best_j = S + 1, best_p = -1;
+            for (Py_ssize_t p = 0; p < P; p++) {
+                for (Py_ssize_t j = 0; j < S && j < best_j; j++) {
+                    if ((j + 1) * n_sub > first[p]) break;
+                    const double *q = samp + 3 * (p * (S + 1) + j + 1);
+                    const double bx = x0 + c * q[0] - s * q[1];
+                    const double by = y0 + s * q[0] + c * q[1];
+                    const double dx = bx - gx, dy = by - gy;
+                    const double w = py_mod(p0 + q[2] - gp + pi, two_pi) - pi;
+                    const double dpsi = fabs(w == -pi ? pi : w);
+                    if (dx * dx + dy * dy <= tol_p2 && dpsi <= tol_h) {
+                        best_j = j;
+                        best_p = p;
+                        break;
+                    }
+                }
+            }
+            if (best_p >= 0) {
+                status = 1;
+                goal_node = node;
+                goal_prim = best_p;
+                goal_sample = best_j + 1;
+                break;
+            }
+        }
+        if (nodes_reserve(&ns, ns.n + (size_t)P) < 0) { PyErr_NoMemory(); goto done; }
+        if (hn + (size_t)P > hcap) {
+            heap_item *r = (heap_item *)realloc(heap, 2 * (hcap + (size_t)P) * sizeof(heap_item));
+            if (r == NULL) { PyErr_NoMemory(); goto done; }
+            heap = r;
+            hcap = 2 * (hcap + (size_t)P);
+        }
+        for (Py_ssize_t p = 0; p < P; p++) {
+            if (near_goal ? first[p] < n_fine : first[p] != a.K) continue;
+            const double *e = ends + 3 * p;
+            const double ex = x0 + c * e[0] - s * e[1];
+            const double ey = y0 + s * e[0] + c * e[1];
+            const double ep = p0 + e[2];
+            const double dx = ex - gx, dy = ey - gy;
+            double w = py_mod(ep - gp + pi, two_pi) - pi;
+            if (w == -pi) w = pi;
+            const double ev[3] = {dx, dy, w};
+            double h = 0.0;
+            for (Py_ssize_t t = 0; t < T; t++) h += (ev[tidx[2 * t]] * terms[3 * t + 2]) * ev[tidx[2 * t + 1]];
+            const double j_cost = h + k_a * (double)n_a;
+            const int64_t kx = (int64_t)floor(ex / xy_cell), ky = (int64_t)floor(ey / xy_cell);
+            int64_t kh = (int64_t)floor(py_mod(ep, two_pi) / h_cell) % (int64_t)n_heading;
+            if (kh < 0) kh += (int64_t)n_heading;
+            cell_slot *sl = cell_find(&cells, kx, ky, kh);
+            if (sl->used && sl->cost <= j_cost) {
+                pruned++;
+                continue;
+            }
+            if (!sl->used) {
+                sl->ix = kx; sl->iy = ky; sl->ih = kh; sl->used = 1;
+                cells.n++;
+            }
+            sl->cost = j_cost;
+            if (2 * cells.n > cells.cap && cell_grow(&cells) < 0) { PyErr_NoMemory(); goto done; }
+            const size_t nw = ns.n++;
+            ns.x[nw] = ex; ns.y[nw] = ey; ns.p[nw] = ep; ns.parent[nw] = node; ns.prim[nw] = p; ns.na[nw] = n_a;
+            ns.cost[nw] = j_cost; ns.heur[nw] = h; ns.kx[nw] = kx; ns.ky[nw] = ky; ns.kh[nw] = kh;
+            ns.c[nw] = ns.s[nw] = 0.0;
+            collision_free++;
+            /* err = math.hypot(dx, dy) + abs(w), compared with the best so far */
+            const double approx = hypot(dx, dy) + fabs(w);
+            if (!(approx > best_err * (1.0 + 1e-9))) {
+                const double hy = py_hypot(hypot_fn, dx, dy);
+                if (PyErr_Occurred()) goto done;
+                const double err = hy + fabs(w);
+                if (err < best_err) {
+                    best_partial = (int64_t)nw;
+                    best_err = err;
+                }
+            }
+            heap_item child = {j_cost, counter++, (int64_t)nw};
+            heap_push(heap, &hn, child);
+        }
+    }
+    {
+        const size_t n = ns.n;
+        result = Py_BuildValue("iiLLLLLLLLNNNNNNNNNN", status, reason, (long long)goal_node, (long long)goal_prim,
+                               (long long)goal_sample, (long long)best_partial, (long long)expansions,
+                               (long long)generated, (long long)collision_free, (long long)pruned,
+                               bytes_of(ns.x, n, 8), bytes_of(ns.y, n, 8), bytes_of(ns.p, n, 8),
+                               bytes_of(ns.parent, n, 8), bytes_of(ns.prim, n, 8), bytes_of(ns.na, n, 8),
+                               bytes_of(ns.cost, n, 8), bytes_of(ns.heur, n, 8), bytes_of(ns.c, n, 8),
+                               bytes_of(ns.s, n, 8));
+    }
+done:
+    nodes_free(&ns);
+    free(cells.s);
+    free(heap);
+    free(tidx);
+    PyBuffer_Release(&ends_b);
+    PyBuffer_Release(&samp_b);
+    PyBuffer_Release(&terms_b);
+    return result;
+}
+
 static PyMethodDef Kernel_methods[] = {
     {"free_primitives", (PyCFunction)(void (*)(void))Kernel_free_primitives, METH_FASTCALL,
      "free_primitives(x0, y0, psi, c, s) -> list of the primitives whose whole branch is free"},
     {"first_hits", (PyCFunction)(void (*)(void))Kernel_first_hits, METH_FASTCALL,
      "first_hits(x0, y0, psi, c, s) -> tuple: first colliding checked pose per primitive (K when none)"},
+    {"search", (PyCFunction)Kernel_search, METH_VARARGS, "The paper's search loop (see hastar_cli/search_fast.py)"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -142,6 +142,22 @@ class DenseCenterlineChecker:
         return self.free_prefix(pose) >= self._shape[1]
 
 
+def _covering_discs(pts: np.ndarray, inv_res: float) -> np.ndarray:
+    """The compiled kernel's covering discs (proof in hastar_cli/_kernels.c), flat (ax, ay, need) triples.
+
+    ``pts`` is (P, K, C, 2) in the vehicle frame; one disc per primitive holds all its samples.  The centre
+    is the middle of their bounding box, r the largest distance from it to a sample; ``need`` = M + 1 with
+    M = floor(r / res + 1e-6) + 1, or 256 (never met: the field is capped at 255) when larger.  (Discs per
+    checked pose were measured too: on the paper lot they never proved a pose and cost 12 % more lookups.)
+    """
+    P = pts.shape[0]
+    groups = pts.reshape(P, -1, 2)
+    centre = (groups.min(axis=1) + groups.max(axis=1)) / 2.0
+    r = np.sqrt(((groups - centre[:, None, :]) ** 2).sum(axis=2)).max(axis=1)
+    need = np.floor(r * inv_res + 1e-6) + 2.0
+    return np.ascontiguousarray(np.column_stack([centre, np.where(need > 255.0, 256.0, need)]).ravel())
+
+
 def _erode(free: np.ndarray, m: int) -> np.ndarray:
     """True where every cell within Chebyshev distance ``m`` is True (cells past the array count as False)."""
     out = free.copy()
@@ -229,7 +245,10 @@ class CenterlineChecker(DenseCenterlineChecker):
             pts = prims.all_points.reshape(P, K, C, 2)
             along = float(np.hypot(*np.moveaxis(np.diff(pts, axis=2), -1, 0)).max()) if C > 1 else 0.0
             self._step_sample = max(along, 1e-9) * inv * (1 + 1e-9) + 1e-12
-            kernel = self._c.CenterlineKernel(self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample)
+            self._discs = _covering_discs(pts, inv)
+            kernel = self._c.CenterlineKernel(self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample,
+                                              self._discs)
+            self.kernel = kernel  # search_fast runs the whole paper search in it (CenterlineKernel.search)
             self._first_hits = kernel.first_hits  # (x0, y0, psi, c, s) -> tuple
             self.free_list = kernel.free_primitives  # same signature and answer as the free_list method
             return

@@ -27,6 +27,12 @@ Where the time went, and what changed (see the README's "Performance"):
 * The (S+1, 3) branch trajectory of every node is built once at the end, from
   the parent pose and primitive, with the same array expression; nothing is
   allocated per child during the search.
+* With the compiled centerline kernel (``hastar_cli/_kernels.c``) the loop
+  below runs in C (``CenterlineKernel.search``, :func:`_search_compiled`): the
+  same operations in the same order, Python's ``%``, ``math.floor`` and heap
+  order reproduced exactly (see the C file), so the same tree again.  This
+  Python loop is then the documentation of that one, and what runs with the
+  numpy checker (``HASTAR_PURE_NUMPY=1``), any other checker or a custom clock.
 """
 
 from __future__ import annotations
@@ -104,7 +110,7 @@ def search_fast(
     expansions = generated = collision_free = pruned = 0
     best_partial = 0
     best_partial_err = math.hypot(x_s - gx, y_s - gy) + abs(_wrap(p_s - gpsi))
-    reason = "the search queue ran empty: every branch collides or revisits a cell"
+    reason = _QUEUE_EMPTY
 
     cos_: dict[int, float] = {}  # cos and sin of the heading of every expanded node (the parents)
     sin_: dict[int, float] = {}
@@ -119,6 +125,12 @@ def search_fast(
     e0 = start - goal
     if e0[0] ** 2 + e0[1] ** 2 <= tol_p2 and abs(_wrap(float(e0[2]))) <= tol_h:
         return finish("success", "start is within the goal tolerance", 0, 0)
+
+    kernel = getattr(checker, "kernel", None)
+    if kernel is not None and clock is time.perf_counter:
+        # The same loop in C (hastar_cli/_kernels.c, CenterlineKernel.search): same operations, same tree.
+        return _search_compiled(kernel, start, (gx, gy, gpsi), h0, key_[0], best_partial_err, local, terms, n_sub,
+                                n_fine, n_heading, near, settings, j_h, t0)
 
     pop, push = heapq.heappop, heapq.heappush
     inf, pi, two_pi, floor, hypot = math.inf, math.pi, _TWO_PI, math.floor, math.hypot
@@ -200,6 +212,66 @@ def search_fast(
             push(heap, (j_cost, counter, new))
             counter += 1
     return finish("no_path", reason, best_partial, S if best_partial else 0)
+
+
+_QUEUE_EMPTY = "the search queue ran empty: every branch collides or revisits a cell"
+
+
+def _search_compiled(kernel, start, goal, h0, key0, best_err0, local, terms, n_sub, n_fine, n_heading, near,
+                     settings: SearchSettings, j_h, t0) -> SearchOutcome:
+    """The loop of :func:`search_fast` run by the compiled kernel (``CenterlineKernel.search``), same outcome.
+
+    The arguments are the values search_fast has set up; the kernel returns the node columns, and the goal
+    node and the tree are made here exactly as search_fast makes them.
+    """
+    S = local.shape[1] - 1
+    ends = np.ascontiguousarray(local[:, -1, :], dtype=np.float64)
+    term_table = np.array(terms, dtype=np.float64).reshape(-1, 3)
+    r = kernel.search(
+        tuple(float(v) for v in start), goal, h0, key0, best_err0, ends.tobytes(),
+        np.ascontiguousarray(local, dtype=np.float64).tobytes(), term_table.tobytes(), S, n_sub, n_fine,
+        settings.k_a, settings.goal_position_tol**2, settings.goal_heading_tol, near, settings.xy_cell,
+        settings.heading_cell, n_heading, int(settings.max_expansions), float(settings.time_limit), t0, math.hypot,
+    )
+    (status, why, goal_node, goal_prim, goal_sample, best_partial, expansions, generated, collision_free, pruned,
+     *cols) = r
+    f64 = [np.frombuffer(b, dtype=np.float64) for b in cols]
+    i64 = [np.frombuffer(b, dtype=np.int64) for b in cols[3:6]]
+    nx_, ny_, np_ = f64[0].tolist(), f64[1].tolist(), f64[2].tolist()
+    parent_, prim_, na_ = (a.tolist() for a in i64)
+    cost_, heur_ = f64[6].tolist(), f64[7].tolist()
+    cosv, sinv = f64[8].tolist(), f64[9].tolist()
+    sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
+    clock = time.perf_counter
+    if status == 1:
+        # The goal node, as search_fast appends it.
+        node, p, j = goal_node, goal_prim, goal_sample
+        x0, y0, p0 = nx_[node], ny_[node], np_[node]
+        c, s = cosv[node], sinv[node]
+        bx = x0 + c * sx[p] - s * sy[p]
+        by = y0 + s * sx[p] + c * sy[p]
+        bpsi = p0 + spsi[p]
+        branch = np.column_stack([bx, by, bpsi])
+        gxj, gyj, gpj = (float(val) for val in branch[j])
+        h = j_h(gxj, gyj, gpj)
+        n_a = na_[node] + 1
+        nx_.append(gxj), ny_.append(gyj), np_.append(gpj)
+        parent_.append(node), prim_.append(p), na_.append(n_a)
+        cost_.append(h + settings.k_a * n_a), heur_.append(h)
+        collision_free += 1
+        tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cosv, sinv)
+        tree.branch[-1] = branch
+        return SearchOutcome("success", "goal reached", tree, len(nx_) - 1, j, expansions, generated, collision_free,
+                             pruned, clock() - t0)
+    if why == 1:
+        reason = f"max_expansions ({settings.max_expansions}) reached"
+    elif why == 2:
+        reason = f"time_limit ({settings.time_limit:g} s) reached"
+    else:
+        reason = _QUEUE_EMPTY
+    tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cosv, sinv)
+    return SearchOutcome("no_path", reason, tree, best_partial, S if best_partial else 0, expansions, generated,
+                         collision_free, pruned, clock() - t0)
 
 
 def _wrap_array(a: np.ndarray) -> np.ndarray:

@@ -185,3 +185,44 @@ def test_chebyshev_field_is_the_capped_chessboard_distance(ny, nx, density, seed
     for oy, ox in np.argwhere(occ):
         want = np.minimum(want, np.maximum(abs(iy - oy), abs(ix - ox)))
     assert np.array_equal(got, np.minimum(want, 255))
+
+
+def _rolled_goal(prims, start, seq):
+    goal = np.array(start, dtype=float)
+    for p in seq:
+        end = prims.primitives[p].samples[-1]
+        c, s = math.cos(goal[2]), math.sin(goal[2])
+        goal = np.array([goal[0] + c * end[0] - s * end[1], goal[1] + s * end[0] + c * end[1], goal[2] + end[2]])
+    return goal
+
+
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built")
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(boxes, poses, st.lists(st.integers(0, 4), min_size=0, max_size=6), st.sampled_from([-1.0, 1.0]),
+       st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[1.0, 0.3, 0.0], [0.3, 2.0, -0.2], [0.0, -0.2, 0.5]])]),
+       st.integers(1, 600), st.sampled_from([0.5, 0.37]))
+def test_compiled_search_loop_equals_python_loop(bx, start, seq, speed, Q, max_exp, xy_cell):
+    # CenterlineKernel.search (C) against search_fast's Python loop on the same compiled checker: goals made
+    # by rolling out primitives (so the goal test fires), random goals (no_path, best partial), budgets.
+    occ, prims = _world(bx, speed=speed)
+    start = np.array(start)
+    goal = _rolled_goal(prims, start, seq)
+    st_ = SearchSettings(Q=Q, k_a=0.1, goal_position_tol=0.3, goal_heading_tol=0.05, xy_cell=xy_cell,
+                         heading_cell=math.radians(5.0), max_expansions=max_exp, time_limit=1e9)
+    checker = CenterlineChecker(occ, prims)
+    assert checker.kernel is not None
+    compiled = search_fast(start, goal, prims, checker, st_)
+    python_loop = search_fast(start, goal, prims, checker, st_, clock=lambda: 0.0)  # a custom clock: Python loop
+    _same_outcome(compiled, python_loop)
+
+
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built")
+def test_compiled_search_stops_on_time_limit_and_budget():
+    occ, prims = _world([(20.0, 3.0, 2.0, 2.0, 0.0)])
+    start, goal = np.array([12.0, 8.0, 0.0]), np.array([3.0, 3.0, 2.0])
+    s0 = _settings(50)
+    out = search_fast(start, goal, prims, CenterlineChecker(occ, prims), s0)
+    assert out.status == "no_path" and out.reason == "max_expansions (50) reached" and out.expansions == 50
+    from dataclasses import replace
+    out = search_fast(start, goal, prims, CenterlineChecker(occ, prims), replace(s0, time_limit=0.0))
+    assert out.status == "no_path" and out.reason == "time_limit (0 s) reached" and out.expansions == 0
