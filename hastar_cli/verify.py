@@ -32,6 +32,15 @@ c0 + c1 <= D.  Every interval with c0 + c1 <= D (a graze) is bisected until
 it is proven or shrinks below :data:`MIN_STEP`; a placement with clearance 0
 is contact.
 
+Most placements never need shapely: clearance is 1-Lipschitz along the motion
+too, so an exact value at a placement bounds every placement near it from
+below.  The obstacle distance is computed exactly at spaced anchors and then
+only where that bound cannot rule a placement out of deciding anything (the
+minimum, a contact, an interval to bisect); see
+:func:`_bounded_obstacle_clearance`.  The answer, every number reported
+included, is the one evaluating every placement gives
+(``tests/test_verify_fast.py`` checks it against that slower form).
+
 Works on any path with the ``path.csv`` columns t, x, y, psi, v, delta, so it
 can check another planner's output too.  Pure: no files.
 """
@@ -70,6 +79,11 @@ def lateral_limit(chord: float, kappa_max: float) -> float:
     """
     return LATERAL_TOL + LATERAL_REL * chord + kappa_max * chord * chord / 4.0
 _CHUNK = 65_536
+#: The obstacle distance is computed exactly at every this many placements first; a
+#: lower bound then decides where else it is needed (:func:`_bounded_obstacle_clearance`).
+ANCHOR_EVERY = 64
+#: Local coordinates (m) beyond which the bound is not used: every placement is evaluated.
+_BOUND_SCALE_LIMIT = 1e9
 
 CHECK_NAMES = (
     "format", "time", "start", "goal", "steering", "no_sideways", "curvature", "direction", "bounds", "collision",
@@ -90,7 +104,8 @@ class VerificationReport:
     min_clearance_t: float = math.nan  # s, path time where it occurs
     min_clearance_xy: tuple[float, float] = (math.nan, math.nan)  # rear-axle position there (scenario frame)
     min_clearance_to: str = ""  # "obstacle" or "map edge"
-    placements: int = 0
+    placements: int = 0  # placements proven clear or not (by a bound or exactly), refinements included
+    distance_evaluations: int = 0  # of them, exact rectangle-to-obstacle distances computed (shapely)
 
     @property
     def passed(self) -> bool:
@@ -246,10 +261,183 @@ def _residual(p0: np.ndarray, p1: np.ndarray, s: np.ndarray, k: np.ndarray) -> n
     return out
 
 
+def _bounds_clearance(rects: np.ndarray, bounds) -> np.ndarray:
+    """Signed distance of each rectangle (n, 4, 2) to the outside of the axis-aligned bounds."""
+    xmin, ymin, xmax, ymax = bounds
+    cx, cy = rects[..., 0], rects[..., 1]
+    # The rectangle is convex and the bounds axis-aligned: the corners are the extreme points.
+    return np.minimum.reduce([cx - xmin, xmax - cx, cy - ymin, ymax - cy]).min(axis=1)
+
+
+def _obstacle_distance(rects: np.ndarray, obstacles) -> np.ndarray:
+    """Exact shapely distance of each rectangle (n, 4, 2) to the obstacle union."""
+    import shapely
+
+    with warnings.catch_warnings():  # coordinates near 1e300 overflow; the NaN/inf is handled by the caller
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return shapely.distance(shapely.polygons(rects), obstacles)
+
+
+class _NoBound(Exception):
+    """A number the lower bound rests on is not finite: evaluate every placement instead."""
+
+
+def _bounded_obstacle_clearance(
+    rects: np.ndarray, trans: np.ndarray, pair_need: np.ndarray, obstacles, margin: float, best: float
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """Obstacle clearance of consecutive placements: exact where it can matter, a proven lower bound elsewhere.
+
+    ``rects`` (n, 4, 2) are consecutive placements; ``trans[k]`` bounds how far
+    any body point moves from placement k to k + 1 (0 between the two copies of
+    a row); ``pair_need[k]`` is the bisection threshold of the pair (k, k + 1)
+    (``-inf`` for a pair that straddles a row); ``best`` is the smallest exact
+    clearance found so far (earlier chunks).  Returns ``(clear, exact, best)``:
+    ``clear[k]`` is the exact shapely distance where ``exact[k]``, and else a
+    lower bound of it such that
+
+    * ``clear[k] > best``, the smallest exact value: no placement left out can
+      be (or tie with) the minimum, nor be in contact (``best >= 0``), and
+    * ``clear[k] + clear[k + 1] > pair_need[k]`` for every pair with a member
+      left out: no pair the bisection would refine is left out.
+
+    So the minimum, its first index, the first contact and the set of pairs to
+    bisect (with their end values) are exactly those of evaluating every
+    placement.
+
+    The bound.  Distance to a fixed set is 1-Lipschitz in the moving body: if
+    every body point moves at most D from placement a to placement k, then
+    clear(k) >= clear(a) - D.  With D(a, k) = cum[k] - cum[a] (``cum`` the
+    running sum of ``trans``: a body point's travel is at most the sum of its
+    travels over the steps in between), for k between exactly evaluated
+    placements a < k < b::
+
+        clear(k) >= max(clear(a) - D(a, k), clear(b) - D(k, b)) - margin       (lb)
+                 >= (clear(a) + clear(b) - D(a, b)) / 2 - margin               (the gap's floor)
+
+    ``margin`` covers floating point (the poses, corners and shapely distances
+    are rounded, a few ulps of the coordinates, far below the ``1e-9 + 1e-12 *
+    scale`` the caller passes) plus the rounding of the running sum.  A gap
+    whose floor is above both ``best`` and half the largest ``pair_need`` needs
+    nothing inside it; any other gap is split at its middle placement, which is
+    evaluated exactly.  Finally every left-out placement's own bound (lb) is
+    tested against both conditions above, and any that fails is evaluated
+    exactly, until none fails: the guarantee is checked, not assumed.
+    """
+    n = len(rects)
+    cum = np.concatenate([[0.0], np.cumsum(trans)])
+    margin = margin + 1e-10 * float(cum[-1])  # cumsum rounds; at most n * 2^-53 of the total
+    half = max(0.0, float(pair_need.max()) / 2.0)
+
+    def exact(sel: np.ndarray) -> np.ndarray:
+        v = _obstacle_distance(rects[sel], obstacles)
+        if not np.isfinite(v).all():
+            raise _NoBound
+        return v
+
+    ev_idx = np.unique(np.r_[np.arange(0, n, ANCHOR_EVERY), n - 1])
+    vals = exact(ev_idx)
+    best = min(best, float(vals.min()))
+    while True:  # split the gaps whose floor does not clear max(best, half), a level at a time
+        a, b = ev_idx[:-1], ev_idx[1:]
+        floor = 0.5 * (vals[:-1] + vals[1:] - (cum[b] - cum[a])) - margin
+        split = np.nonzero((b - a > 1) & (floor <= max(best, half)))[0]
+        if not len(split):
+            break
+        mid = (a[split] + b[split]) // 2
+        mv = exact(mid)
+        best = min(best, float(mv.min()))
+        ev_idx, vals = np.insert(ev_idx, split + 1, mid), np.insert(vals, split + 1, mv)
+    k = np.arange(n)
+    while True:  # every left-out placement's own bound must satisfy both conditions
+        pos = np.minimum(np.searchsorted(ev_idx, k, side="right") - 1, len(ev_idx) - 2)
+        a, b = ev_idx[pos], ev_idx[pos + 1]
+        clear = np.maximum(vals[pos] - (cum[k] - cum[a]), vals[pos + 1] - (cum[b] - cum[k])) - margin
+        clear[ev_idx] = vals
+        ev = np.zeros(n, dtype=bool)
+        ev[ev_idx] = True
+        bad = ~ev & (clear <= best)
+        pair = (clear[:-1] + clear[1:] <= pair_need) & ~(ev[:-1] & ev[1:])
+        bad[:-1] |= pair & ~ev[:-1]
+        bad[1:] |= pair & ~ev[1:]
+        if not bad.any():
+            return clear, ev, best
+        new = np.nonzero(bad)[0]
+        nv = exact(new)
+        best = min(best, float(nv.min()))
+        ev_idx = np.concatenate([ev_idx, new])
+        order = np.argsort(ev_idx)
+        ev_idx, vals = ev_idx[order], np.concatenate([vals, nv])[order]
+
+
+def _placement_clearances(
+    poses: np.ndarray, idx: np.ndarray, counts: np.ndarray, step: np.ndarray, mot: "_Motion | None",
+    vehicle: Vehicle, obstacles, polygons: list[np.ndarray], bounds, rep: VerificationReport,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(obstacle clearance, signed map-edge clearance) per placement, chunked.
+
+    The map-edge clearance is exact everywhere (numpy, cheap).  The obstacle
+    clearance is exact wherever it can decide anything and a proven lower bound
+    elsewhere (:func:`_bounded_obstacle_clearance`); with numbers the bound
+    cannot rest on (not finite, or beyond 1e9 m in the local frame) every
+    placement is evaluated exactly instead.
+    """
+    n = len(poses)
+    fast = obstacles is not None and mot is not None and n > 2
+    if fast:
+        corners = vehicle.corners()
+        rmax = float(np.hypot(corners[:, 0], corners[:, 1]).max())
+        with np.errstate(all="ignore"):
+            sizes = [float(np.abs(poses[:, :2]).max()), float(np.abs(np.asarray(bounds, dtype=float)).max())]
+            sizes += [float(np.abs(p).max()) for p in polygons if np.size(p)]
+            scale = max(sizes) + rmax * (1.0 + float(np.abs(poses[:, 2]).max()))
+            # mot.disp bounds the travel of the arc and of the residual separately; the residual's
+            # turn also tilts the arc's rotation, by at most rmax * |k s| * |residual heading|.
+            extra = np.where(mot.arc, rmax * np.abs(mot.k * mot.s) * np.abs(mot.delta[:, 2]), 0.0)
+            lstep = (mot.disp + extra) / counts
+        fast = math.isfinite(scale) and scale <= _BOUND_SCALE_LIMIT and bool(np.isfinite(lstep).all())
+    to_obst = np.full(n, np.inf)
+    to_bounds = np.empty(n)
+    if fast:
+        same = idx[1:] == idx[:-1]
+        trans = np.where(same, lstep[idx[:-1]], 0.0)  # the two copies of a row are the same pose
+        pair_need = np.where(same, step[idx[:-1]], -np.inf)
+        margin = 1e-9 + 1e-12 * scale
+    best = math.inf
+    try:
+        for lo in range(0, n, _CHUNK):
+            hi = min(n, lo + _CHUNK)
+            rects = rectangles(poses[lo:hi], vehicle)
+            to_bounds[lo:hi] = _bounds_clearance(rects, bounds)
+            if obstacles is None:
+                continue
+            if fast and hi - lo > 2:
+                clear, ev, best = _bounded_obstacle_clearance(
+                    rects, trans[lo : hi - 1], pair_need[lo : hi - 1], obstacles, margin, best
+                )
+                to_obst[lo:hi] = clear
+                rep.distance_evaluations += int(ev.sum())
+            else:
+                to_obst[lo:hi] = _obstacle_distance(rects, obstacles)
+                rep.distance_evaluations += hi - lo
+    except _NoBound:
+        to_obst, to_bounds = _clearances(poses, vehicle, obstacles, bounds)
+        rep.distance_evaluations = n
+    return to_obst, to_bounds
+
+
 def _sweep_check(
     local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin
 ) -> tuple[Check, Check]:
-    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring)."""
+    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring).
+
+    The answer is that of evaluating the rectangle's exact distance at every
+    placement (``tests/reference_impl.py`` keeps that slower form); the work is
+    not: the obstacle distance is computed exactly only where a proven lower
+    bound cannot rule a placement out (:func:`_bounded_obstacle_clearance`), and
+    the independent golden-section searches for the minimum run side by side.
+    ``rep.placements`` still counts every placement checked (proven clear, by a
+    bound or exactly); ``rep.distance_evaluations`` counts the exact ones.
+    """
     if len(local) == 1:
         idx, tau = np.zeros(1, dtype=np.int64), np.zeros(1)
         mot = None
@@ -283,61 +471,128 @@ def _sweep_check(
         poses[start] = local[:-1, 1:4]
         step = mot.disp / counts
     obstacles = _obstacle_union(polygons)
-    to_obst, to_bounds = _clearances(poses, vehicle, obstacles, bounds)
+    to_obst, to_bounds = _placement_clearances(poses, idx, counts, step, mot, vehicle, obstacles, polygons, bounds, rep)
     rep.placements = len(poses)
 
     def at(t: float, pose) -> str:
         return f"at t = {t:.3f} s (rear axle x = {pose[0] + origin[0]:.3f}, y = {pose[1] + origin[1]:.3f})"
 
-    def refine_min(clear: np.ndarray, j: int, what: str, best):
-        """The continuous minimum near placement j, by golden-section search on its two intervals."""
+    def evaluate(pm: np.ndarray, obst: np.ndarray) -> np.ndarray:
+        """Clearance of poses ``pm``: to the obstacles where ``obst``, else to the map edge (chunked)."""
+        out = np.empty(len(pm))
+        for lo in range(0, len(pm), _CHUNK):
+            rects = rectangles(pm[lo : lo + _CHUNK], vehicle)
+            o = obst[lo : lo + _CHUNK]
+            part = np.empty(len(rects))
+            if o.any():
+                part[o] = _obstacle_distance(rects[o], obstacles)
+                rep.distance_evaluations += int(o.sum())
+            if not o.all():
+                part[~o] = _bounds_clearance(rects[~o], bounds)
+            out[lo : lo + _CHUNK] = part
+        return out
+
+    def golden(searches: list[tuple[bool, np.ndarray, float, float]]) -> list[tuple]:
+        """Golden-section search for the minimum on each (obstacle?, step, tau_a, tau_b), side by side.
+
+        Each search makes the very evaluations, in the very order, that it
+        would make alone (30 iterations after the first two points).  Only the
+        shapely / numpy calls are shared: each call evaluates, for every
+        search, every point the next few iterations can ask for (both
+        outcomes of each comparison not yet made), so 30 iterations take a
+        dozen calls.  Returns per search ((tau_c, (clearance, pose)), (tau_d,
+        (clearance, pose))).
+        """
         g = (math.sqrt(5.0) - 1.0) / 2.0
-        for lo, hi in ((j - 1, j), (j, j + 1)):
-            if lo < 0 or hi >= len(idx) or idx[lo] != idx[hi]:
-                continue
-            i = idx[lo : lo + 1]
-            a_, b_ = float(tau[lo]), float(tau[hi])
+        m_ = len(searches)
+        cache: list[dict[float, tuple[float, np.ndarray]]] = [{} for _ in range(m_)]
 
-            def f(t: float) -> tuple[float, np.ndarray]:
-                pm = mot.poses(i, np.array([t]))
-                o, bd = _clearances(pm, vehicle, obstacles, bounds)
-                return float(o[0] if what == "obstacle" else bd[0]), pm[0]
+        def after(a, b, c, d, left: bool):
+            """The bracket after one iteration, and the point it evaluates (as the search computes them)."""
+            if left:
+                b, d = d, c
+                c = b - g * (b - a)
+                return (a, b, c, d), c
+            a, c = c, d
+            d = a + g * (b - a)
+            return (a, b, c, d), d
 
-            c_ = b_ - g * (b_ - a_)
-            d_ = a_ + g * (b_ - a_)
-            fc, fd = f(c_), f(d_)
-            for _ in range(30):
-                if fc[0] < fd[0]:
-                    b_, d_, fd = d_, c_, fc
-                    c_ = b_ - g * (b_ - a_)
-                    fc = f(c_)
-                else:
-                    a_, c_, fc = c_, d_, fd
-                    d_ = a_ + g * (b_ - a_)
-                    fd = f(d_)
-            rep.placements += 32
-            for t_, (cv, pv) in ((c_, fc), (d_, fd)):
-                if cv < best[0]:
-                    best = (cv, float(mot.times(i, np.array([t_]))[0]), tuple(pv))
-        return best
+        def reach(state, left, depth: int, out: list) -> None:
+            for lf in ((True, False) if left is None else (left,)):
+                nxt, t = after(*state, lf)
+                out.append(t)
+                if depth > 1:
+                    reach(nxt, None, depth - 1, out)
 
-    def prove(clear: np.ndarray, what: str) -> tuple[bool, str, tuple[float, float, tuple]]:
-        """Contact anywhere?  Returns (proven clear, failure text, (min clearance, t, pose))."""
+        def fill(wanted: list[list[float]]) -> None:
+            q_, t_ = [], []
+            for q in range(m_):
+                for t in wanted[q]:
+                    if t not in cache[q]:
+                        cache[q][t] = None  # placeholder: each point once
+                        q_.append(q)
+                        t_.append(t)
+            if not q_:
+                return
+            qa = np.array(q_)
+            pm = mot.poses(np.concatenate([searches[q][1] for q in q_]), np.array(t_))
+            v = evaluate(pm, np.array([searches[q][0] for q in q_], dtype=bool))
+            for n_, (q, t) in enumerate(zip(qa.tolist(), t_)):
+                cache[q][t] = (float(v[n_]), pm[n_])
+
+        state = []
+        for _, _, a, b in searches:
+            c, d = b - g * (b - a), a + g * (b - a)
+            state.append((a, b, c, d))
+        wanted = []
+        for q in range(m_):
+            w = [state[q][2], state[q][3]]
+            reach(state[q], None, 2, w)
+            wanted.append(w)
+        fill(wanted)
+        fc = [cache[q][state[q][2]] for q in range(m_)]
+        fd = [cache[q][state[q][3]] for q in range(m_)]
+        done = 0
+        while done < 30:
+            depth = 2 if done == 0 else min(3, 30 - done)
+            if done:
+                wanted = []
+                for q in range(m_):
+                    w: list[float] = []
+                    reach(state[q], fc[q][0] < fd[q][0], depth, w)
+                    wanted.append(w)
+                fill(wanted)
+            for _ in range(depth):
+                for q in range(m_):
+                    left = fc[q][0] < fd[q][0]
+                    state[q], t = after(*state[q], left)
+                    if left:
+                        fd[q], fc[q] = fc[q], cache[q][t]
+                    else:
+                        fc[q], fd[q] = fd[q], cache[q][t]
+            done += depth
+        return [((state[q][2], fc[q]), (state[q][3], fd[q])) for q in range(m_)]
+
+    def open_(clear: np.ndarray, what: str):
+        """A finished (proven clear, failure text, (min clearance, t, pose)), or the index of the minimum."""
         touch = "leaves the map" if what == "map edge" else "touches an obstacle"
         if np.isnan(clear).any():
             k = int(np.argmax(np.isnan(clear)))
-            return False, f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}", \
-                (math.nan, float(times[k]), tuple(poses[k]))
+            return (False, f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}",
+                    (math.nan, float(times[k]), tuple(poses[k]))), None
         j = int(np.argmin(clear))
         best = (float(clear[j]), float(times[j]), tuple(poses[j]))
         if clear[j] <= 0:
             first = int(np.argmax(clear <= 0))
-            return False, f"the vehicle {touch} {at(float(times[first]), poses[first])}", best
+            return (False, f"the vehicle {touch} {at(float(times[first]), poses[first])}", best), None
         if mot is None:
-            return True, "", best
-        best = refine_min(clear, j, what, best)
-        # Intervals (k, k+1) within one step whose clearances do not prove them clear
-        # are bisected, all of them a level at a time.
+            return (True, "", best), None
+        return None, (j, best)
+
+    def bisect(clear: np.ndarray, what: str, best) -> tuple[bool, str, tuple[float, float, tuple]]:
+        """Intervals (k, k+1) within one step whose clearances do not prove them clear
+        are bisected, all of them a level at a time."""
+        touch = "leaves the map" if what == "map edge" else "touches an obstacle"
         same = idx[1:] == idx[:-1]
         need = step[idx[:-1]]
         q = np.nonzero(same & (clear[:-1] + clear[1:] <= need))[0]
@@ -353,8 +608,7 @@ def _sweep_check(
             budget -= len(si)
             tm = 0.5 * (ta + tb)
             pm = mot.poses(si, tm)
-            o, bd = _clearances(pm, vehicle, obstacles, bounds)
-            cm = o if what == "obstacle" else bd
+            cm = evaluate(pm, np.full(len(si), what == "obstacle"))
             rep.placements += len(si)
             w = int(np.argmin(cm))
             if cm[w] < best[0]:
@@ -370,8 +624,36 @@ def _sweep_check(
             d = np.concatenate([d[left], d[right]])
         return True, "", best
 
-    ok_b, why_b, best_b = prove(to_bounds, "map edge")
-    ok_o, why_o, best_o = prove(to_obst, "obstacle") if obstacles is not None else (True, "", (math.inf, math.nan, ()))
+    # Map edge first, then obstacles (each on its own; the order only fixes how the work is shared).
+    whats = [(to_bounds, "map edge")] + ([(to_obst, "obstacle")] if obstacles is not None else [])
+    done, pending = {}, {}
+    for clear, what in whats:
+        done[what], pending[what] = open_(clear, what)
+    searches, owner = [], []
+    for clear, what in whats:
+        if pending[what] is None:
+            continue
+        j = pending[what][0]
+        for lo, hi in ((j - 1, j), (j, j + 1)):  # the continuous minimum near placement j, on its two intervals
+            if lo < 0 or hi >= len(idx) or idx[lo] != idx[hi]:
+                continue
+            searches.append((what == "obstacle", idx[lo : lo + 1], float(tau[lo]), float(tau[hi])))
+            owner.append(what)
+    found = golden(searches) if searches else []
+    for clear, what in whats:
+        if pending[what] is None:
+            continue
+        best = pending[what][1]
+        for (_, i, _, _), who, res in zip(searches, owner, found):
+            if who != what:
+                continue
+            rep.placements += 32
+            for t_, (cv, pv) in res:
+                if cv < best[0]:
+                    best = (cv, float(mot.times(i, np.array([t_]))[0]), tuple(pv))
+        done[what] = bisect(clear, what, best)
+    ok_b, why_b, best_b = done["map edge"]
+    ok_o, why_o, best_o = done["obstacle"] if obstacles is not None else (True, "", (math.inf, math.nan, ()))
     best, to = (best_o, "obstacle") if best_o[0] <= best_b[0] else (best_b, "map edge")
     rep.min_clearance, rep.min_clearance_t, rep.min_clearance_to = best[0], best[1], to
     rep.min_clearance_xy = (float(best[2][0] + origin[0]), float(best[2][1] + origin[1]))

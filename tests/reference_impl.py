@@ -72,3 +72,177 @@ def backend_params():
     return [pytest.param(None, id="numpy"),
             pytest.param(KERNELS, id="compiled",
                          marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built"))]
+
+
+# ---------------------------------------------------------------- exact path verification
+# hastar_cli.verify._sweep_check as it was before the verification speed work
+# (every placement's distance computed with shapely, one golden-section
+# evaluation per call), copied verbatim but for the name.  It uses the
+# verify module's helpers (_motions, _clearances, _obstacle_union, ...),
+# which the speed work left unchanged.
+
+from hastar_cli.verify import (  # noqa: E402
+    MAX_PLACEMENTS, MAX_REFINE, MIN_STEP, STEP, Check, VerificationReport, _clearances, _motions, _num,
+    _obstacle_union,
+)
+from hastar_cli.model import Vehicle  # noqa: E402
+
+
+def reference_sweep_check(
+    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin
+) -> tuple[Check, Check]:
+    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring)."""
+    if len(local) == 1:
+        idx, tau = np.zeros(1, dtype=np.int64), np.zeros(1)
+        mot = None
+        poses, times = local[:, 1:4].copy(), local[:, 0].copy()
+        counts = np.zeros(0, dtype=np.int64)
+        step = np.zeros(0)
+    else:
+        mot = _motions(local, vehicle)
+        with np.errstate(over="ignore", invalid="ignore"):
+            need = np.maximum(1.0, np.ceil(mot.disp / STEP))
+            total_f = float(need.sum()) + len(need)
+        if not math.isfinite(total_f) or total_f > MAX_PLACEMENTS:
+            shown = f"{total_f:.3g}" if math.isfinite(total_f) else "unboundedly many"
+            msg = f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            x, y = local[:, 1], local[:, 2]
+            out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
+            if len(out):  # the rear axle itself is off the map: no need to look between rows
+                j = int(out[0])
+                return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
+                              f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
+                        Check("collision", False, msg))
+            return Check("bounds", False, msg), Check("collision", False, msg)
+        counts = need.astype(np.int64)
+        # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
+        idx = np.repeat(np.arange(len(counts)), counts + 1)
+        start = np.cumsum(counts + 1) - (counts + 1)
+        tau = (np.arange(len(idx)) - np.repeat(start, counts + 1)) / np.repeat(counts, counts + 1)
+        poses, times = mot.poses(idx, tau), mot.times(idx, tau)
+        last = start + counts
+        poses[last] = local[1:, 1:4]  # land exactly on the rows
+        poses[start] = local[:-1, 1:4]
+        step = mot.disp / counts
+    obstacles = _obstacle_union(polygons)
+    to_obst, to_bounds = _clearances(poses, vehicle, obstacles, bounds)
+    rep.placements = len(poses)
+
+    def at(t: float, pose) -> str:
+        return f"at t = {t:.3f} s (rear axle x = {pose[0] + origin[0]:.3f}, y = {pose[1] + origin[1]:.3f})"
+
+    def refine_min(clear: np.ndarray, j: int, what: str, best):
+        """The continuous minimum near placement j, by golden-section search on its two intervals."""
+        g = (math.sqrt(5.0) - 1.0) / 2.0
+        for lo, hi in ((j - 1, j), (j, j + 1)):
+            if lo < 0 or hi >= len(idx) or idx[lo] != idx[hi]:
+                continue
+            i = idx[lo : lo + 1]
+            a_, b_ = float(tau[lo]), float(tau[hi])
+
+            def f(t: float) -> tuple[float, np.ndarray]:
+                pm = mot.poses(i, np.array([t]))
+                o, bd = _clearances(pm, vehicle, obstacles, bounds)
+                return float(o[0] if what == "obstacle" else bd[0]), pm[0]
+
+            c_ = b_ - g * (b_ - a_)
+            d_ = a_ + g * (b_ - a_)
+            fc, fd = f(c_), f(d_)
+            for _ in range(30):
+                if fc[0] < fd[0]:
+                    b_, d_, fd = d_, c_, fc
+                    c_ = b_ - g * (b_ - a_)
+                    fc = f(c_)
+                else:
+                    a_, c_, fc = c_, d_, fd
+                    d_ = a_ + g * (b_ - a_)
+                    fd = f(d_)
+            rep.placements += 32
+            for t_, (cv, pv) in ((c_, fc), (d_, fd)):
+                if cv < best[0]:
+                    best = (cv, float(mot.times(i, np.array([t_]))[0]), tuple(pv))
+        return best
+
+    def prove(clear: np.ndarray, what: str) -> tuple[bool, str, tuple[float, float, tuple]]:
+        """Contact anywhere?  Returns (proven clear, failure text, (min clearance, t, pose))."""
+        touch = "leaves the map" if what == "map edge" else "touches an obstacle"
+        if np.isnan(clear).any():
+            k = int(np.argmax(np.isnan(clear)))
+            return False, f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}", \
+                (math.nan, float(times[k]), tuple(poses[k]))
+        j = int(np.argmin(clear))
+        best = (float(clear[j]), float(times[j]), tuple(poses[j]))
+        if clear[j] <= 0:
+            first = int(np.argmax(clear <= 0))
+            return False, f"the vehicle {touch} {at(float(times[first]), poses[first])}", best
+        if mot is None:
+            return True, "", best
+        best = refine_min(clear, j, what, best)
+        # Intervals (k, k+1) within one step whose clearances do not prove them clear
+        # are bisected, all of them a level at a time.
+        same = idx[1:] == idx[:-1]
+        need = step[idx[:-1]]
+        q = np.nonzero(same & (clear[:-1] + clear[1:] <= need))[0]
+        si, ta, tb = idx[q], tau[q], tau[q + 1]
+        ca, cb, d = clear[q], clear[q + 1], need[q]
+        budget = MAX_REFINE
+        while len(si):
+            if float(d.max()) < MIN_STEP or len(si) > budget:
+                w = int(np.argmin(np.minimum(ca, cb)))
+                tq = float(mot.times(si[w : w + 1], ta[w : w + 1])[0])
+                return False, (f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
+                               f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"), best
+            budget -= len(si)
+            tm = 0.5 * (ta + tb)
+            pm = mot.poses(si, tm)
+            o, bd = _clearances(pm, vehicle, obstacles, bounds)
+            cm = o if what == "obstacle" else bd
+            rep.placements += len(si)
+            w = int(np.argmin(cm))
+            if cm[w] < best[0]:
+                best = (float(cm[w]), float(mot.times(si[w : w + 1], tm[w : w + 1])[0]), tuple(pm[w]))
+            if cm[w] <= 0:
+                return False, f"the vehicle {touch} between placements {at(best[1], pm[w])}", best
+            d = d / 2.0
+            left = ca + cm <= d
+            right = cm + cb <= d
+            si = np.concatenate([si[left], si[right]])
+            ta, tb = np.concatenate([ta[left], tm[right]]), np.concatenate([tm[left], tb[right]])
+            ca, cb = np.concatenate([ca[left], cm[right]]), np.concatenate([cm[left], cb[right]])
+            d = np.concatenate([d[left], d[right]])
+        return True, "", best
+
+    ok_b, why_b, best_b = prove(to_bounds, "map edge")
+    ok_o, why_o, best_o = prove(to_obst, "obstacle") if obstacles is not None else (True, "", (math.inf, math.nan, ()))
+    best, to = (best_o, "obstacle") if best_o[0] <= best_b[0] else (best_b, "map edge")
+    rep.min_clearance, rep.min_clearance_t, rep.min_clearance_to = best[0], best[1], to
+    rep.min_clearance_xy = (float(best[2][0] + origin[0]), float(best[2][1] + origin[1]))
+    cb = Check("bounds", ok_b, f"inside the map, {best_b[0]:.3f} m from its edge at the closest" if ok_b else why_b)
+    if obstacles is None:
+        co = Check("collision", True, "no obstacles")
+    elif ok_o:
+        co = Check("collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s "
+                   f"({rep.placements} placements)")
+    else:
+        co = Check("collision", False, why_o)
+    if mot is not None:
+        approx = np.isfinite(mot.resid) & (mot.resid > 0)
+        if approx.any():
+            note = (f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
+                    f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm")
+            cb.detail += note
+            co.detail += note
+    return cb, co
+
+
+
+def reference_verify_path(*args, **kwargs):
+    """:func:`hastar_cli.verify.verify_path` with the sweep check above (the slow oracle)."""
+    import hastar_cli.verify as verify_mod
+
+    saved = verify_mod._sweep_check
+    verify_mod._sweep_check = reference_sweep_check
+    try:
+        return verify_mod.verify_path(*args, **kwargs)
+    finally:
+        verify_mod._sweep_check = saved

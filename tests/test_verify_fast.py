@@ -1,0 +1,256 @@
+"""The bounded verification gives exactly the answers of evaluating every placement.
+
+:func:`hastar_cli.verify.verify_path` computes the exact obstacle distance only
+where a lower bound cannot rule a placement out, and runs its golden-section
+searches side by side.  ``reference_verify_path`` (tests/reference_impl.py) is
+the code as it was before: every placement's distance, one search at a time.
+On random paths near random polygons -- grazing ones, touching ones, paths that
+cut a corner between two rows, paths along the map edge -- every check, every
+detail text, the minimum clearance, its time and position must be identical.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, event, given, settings, strategies as st
+
+import hastar_cli.verify as verify_mod
+from hastar_cli.model import Vehicle, arc_poses, curvature
+from hastar_cli.scenario import VehicleSpec
+from hastar_cli.verify import verify_path
+
+from reference_impl import reference_verify_path
+
+VEHICLE = Vehicle.from_spec(VehicleSpec(), 0.75)
+WB = VEHICLE.wheelbase
+BOUNDS = (0.0, 0.0, 30.0, 20.0)
+GAPS = [0.0, 1e-12, 1e-10, 1e-9, 1e-7, 1e-5, 1e-4, 1e-3, 2.4e-3, 2.5e-3, 5e-3, 0.02, 0.1]
+SETTINGS = dict(derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def drive(start, segments, dt):
+    """Rows t, x, y, psi, v, delta for constant-input segments [(v, delta, seconds)], exact arcs."""
+    rows = [[0.0, *start, 0.0, 0.0]]
+    pose = np.array(start, dtype=float)
+    t = 0.0
+    for v, delta, dur in segments:
+        n = max(1, int(round(dur / dt)))
+        rows[-1][4:6] = [v, delta]
+        poses = arc_poses(pose, v * dt * np.arange(1, n + 1), float(curvature(delta, WB)))
+        for p in poses:
+            t += dt
+            rows.append([t, *p, v, delta])
+        pose = poses[-1]
+    return np.array(rows)
+
+
+def run_both(path, polygons, bounds=BOUNDS):
+    args = (path, VEHICLE, polygons, bounds, path[0, 1:4], path[-1, 1:4], (0.3, 0.05), (-1, 1))
+    return verify_path(*args), reference_verify_path(*args)
+
+
+def observable(rep) -> tuple:
+    """Everything verification reports, floats by their exact repr (NaN equal to NaN)."""
+    return (
+        [(c.name, c.passed, c.detail) for c in rep.checks],
+        repr(rep.min_clearance), repr(rep.min_clearance_t), repr(tuple(rep.min_clearance_xy)),
+        rep.min_clearance_to, rep.placements, rep.passed,
+    )
+
+
+def outcome(rep) -> str:
+    """A label for hypothesis' statistics: which way the collision and bounds checks went."""
+    def one(c):
+        if c.passed:
+            return "pass"
+        for word in ("cannot be proven", "between placements", "touches", "leaves", "computed", "placements at"):
+            if word in c.detail:
+                return word
+        return "fail"
+    return f"collision {one(rep.check('collision'))}, bounds {one(rep.check('bounds'))}"
+
+
+def assert_same(path, polygons, bounds=BOUNDS):
+    fast, ref = run_both(path, polygons, bounds)
+    assert observable(fast) == observable(ref)
+    event(outcome(fast))
+    share = fast.distance_evaluations / max(1, fast.placements)
+    event("exact distances " + ("< 25%" if share < 0.25 else "< 75%" if share < 0.75 else ">= 75%") + " of placements")
+    return fast, ref
+
+
+def snap(poly: np.ndarray, pose, gap: float) -> np.ndarray:
+    """``poly`` moved straight towards the vehicle at ``pose`` until its distance is ``gap`` (0: touching)."""
+    body = shapely.Polygon(verify_mod.rectangles(np.asarray(pose, dtype=float)[None, :], VEHICLE)[0])
+    line = shapely.shortest_line(body, shapely.Polygon(poly))
+    (ax, ay), (bx, by) = np.asarray(line.coords)
+    d = math.hypot(bx - ax, by - ay)
+    if d == 0.0:
+        return poly
+    u = np.array([bx - ax, by - ay]) / d
+    return poly - (d - gap) * u
+
+
+def snap_to_path(poly: np.ndarray, rows: np.ndarray, gap: float) -> np.ndarray:
+    """``poly`` moved towards the nearest row, repeatedly, until the rows' minimum distance is about ``gap``.
+
+    Each move is the nearest row's distance less ``gap``, so no row comes
+    closer than ``gap`` (a row's distance changes by at most the move); the
+    motion between rows may still cut into it.
+    """
+    for _ in range(6):
+        d = shapely.distance(shapely.polygons(verify_mod.rectangles(rows, VEHICLE)), shapely.Polygon(poly))
+        k = int(np.argmin(d))
+        if d[k] == 0.0 or d[k] - gap <= 1e-15:
+            break
+        poly = snap(poly, rows[k], gap)
+    return poly
+
+
+@st.composite
+def path_and_obstacles(draw):
+    start = (draw(st.floats(6.0, 24.0)), draw(st.floats(5.0, 15.0)), draw(st.floats(-math.pi, math.pi)))
+    dt = draw(st.sampled_from([0.05, 0.1, 0.25, 0.5, 1.0]))
+    steer = st.one_of(st.sampled_from([0.0, 0.75, -0.75, 0.35]), st.floats(-0.75, 0.75))
+    segs = draw(st.lists(st.tuples(st.sampled_from([1.0, -1.0, 0.5, -2.0]), steer, st.floats(0.5, 5.0)),
+                         min_size=1, max_size=3))
+    path = drive(start, segs, dt)
+    if draw(st.integers(0, 3)) == 0:  # another planner's rows: no inputs, the arc through the rows
+        path[:, 4:6] = 0.0
+    rows = path[:, 1:4]
+    polys = []
+    for _ in range(draw(st.integers(1, 3))):
+        r = rows[draw(st.integers(0, len(rows) - 1))]
+        side = draw(st.sampled_from([1.0, -1.0])) * (VEHICLE.half_width + draw(st.floats(0.3, 5.0)))
+        along = draw(st.floats(-3.0, 5.0))
+        c = r[:2] + along * np.array([math.cos(r[2]), math.sin(r[2])]) + side * np.array([-math.sin(r[2]), math.cos(r[2])])
+        w, h, a = draw(st.floats(0.05, 3.0)), draw(st.floats(0.05, 3.0)), draw(st.floats(0, math.pi))
+        shape = draw(st.sampled_from(["box", "triangle", "spike"]))
+        if shape == "box":
+            pts = np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / 2
+        elif shape == "triangle":
+            pts = np.array([[-w, -h], [w, -h], [0.0, h]]) / 2
+        else:  # a thin spike: its tip can reach into the bulge of a corner between rows
+            pts = np.array([[0.0, 0.0], [w, 0.01], [w, -0.01]])
+        rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        polys.append(pts @ rot.T + c)
+    how = draw(st.sampled_from(["as drawn", "one row", "the path", "the path"]))
+    gap = draw(st.one_of(st.sampled_from(GAPS), st.floats(0.0, 0.05)))
+    if how == "one row":  # graze / touch one row; others may overlap
+        polys[0] = snap(polys[0], rows[draw(st.integers(0, len(rows) - 1))], gap)
+    elif how == "the path":  # no row closer than gap: a graze, or a cut between rows
+        polys[0] = snap_to_path(polys[0], rows, gap)
+    return path, polys
+
+
+@settings(max_examples=120, **SETTINGS)
+@given(path_and_obstacles())
+def test_fast_verification_matches_the_reference_on_random_paths_and_polygons(case):
+    path, polys = case
+    assert_same(path, polys)
+
+
+@st.composite
+def corner_cuts(draw):
+    """Full-lock turns with rows 1 s apart and a spike at the outer front corner's arc between two rows."""
+    k = math.tan(0.75) / WB
+    sign = draw(st.sampled_from([1.0, -1.0]))
+    v = draw(st.sampled_from([1.0, -1.0]))
+    start = (10.0, 10.0, draw(st.floats(-math.pi, math.pi)))
+    path = drive(start, [(v, sign * 0.75, 4.0)], dt=1.0)
+    row = draw(st.integers(0, 3))
+    p = path[row, 1:4]
+    # Turn centre, and the outer front corner's circle around it.
+    centre = p[:2] + sign * np.array([-math.sin(p[2]), math.cos(p[2])]) / k
+    rects = verify_mod.rectangles(path[:, 1:4], VEHICLE)
+    corner = int(np.argmax(np.hypot(*(rects[row] - centre).T)))
+    radius = float(np.hypot(*(rects[row, corner] - centre)))
+    a1 = math.atan2(*(rects[row, corner] - centre)[::-1])
+    a2 = math.atan2(*(rects[row + 1, corner] - centre)[::-1])
+    am = a1 + 0.5 * math.remainder(a2 - a1, 2 * math.pi)
+    am += draw(st.floats(-0.1, 0.1))
+    inward = draw(st.one_of(st.sampled_from([0.0, 1e-12, -1e-12, 1e-6, -1e-6, 1e-4, -1e-4, 0.01, -0.01]),
+                            st.floats(-0.05, 0.05)))
+    u = np.array([math.cos(am), math.sin(am)])
+    n = np.array([-u[1], u[0]])
+    tip = centre + (radius - inward) * u
+    base = tip + 1.0 * u
+    return path, [np.array([tip, base + 0.005 * n, base - 0.005 * n])]
+
+
+@settings(max_examples=60, **SETTINGS)
+@given(corner_cuts())
+def test_fast_verification_matches_the_reference_on_corner_cuts(case):
+    path, polys = case
+    fast, ref = assert_same(path, polys)
+    # Every row is clear of the spike unless it was pushed far in; a failure is the motion's, between rows.
+    assert fast.check("collision").passed == ref.check("collision").passed
+
+
+@settings(max_examples=40, **SETTINGS)
+@given(st.floats(0.2, 8.0), st.sampled_from(GAPS + [-1e-9, -1e-3]), st.sampled_from(["ymax", "ymin", "xmax"]),
+       st.floats(-0.75, 0.75))
+def test_fast_verification_matches_the_reference_along_the_map_edge(length, gap, side, delta):
+    path = drive((8.0, 6.0, 0.0), [(1.0, delta, length)], dt=0.1)
+    rects = verify_mod.rectangles(path[:, 1:4], VEHICLE)
+    xmin, ymin, xmax, ymax = 0.0, 0.0, 30.0, 20.0
+    if side == "ymax":
+        ymax = float(rects[..., 1].max()) + gap
+    elif side == "ymin":
+        ymin = float(rects[..., 1].min()) - gap
+    else:
+        xmax = float(rects[..., 0].max()) + gap
+    box = np.array([[20.0, 1.0], [21.0, 1.0], [21.0, 2.0], [20.0, 2.0]])
+    assert_same(path, [box], (xmin, ymin, xmax, ymax))
+
+
+def test_straight_drive_along_a_wall_ties_resolve_to_the_same_first_minimum():
+    # Clearance constant along the whole drive: the reported time is the first placement at the minimum.
+    path = drive((5.0, 5.0, 0.0), [(1.0, 0.0, 10.0)], dt=0.1)
+    top = 5.0 + VEHICLE.half_width + 0.05
+    fast, _ = assert_same(path, [np.array([[0.0, top], [30.0, top], [30.0, top + 1], [0.0, top + 1]])])
+    assert fast.passed and fast.min_clearance == pytest.approx(0.05, abs=1e-12)
+
+
+@pytest.mark.parametrize("gap, ok", [(1e-4, True), (1e-12, False), (0.0, False)])
+def test_grazes_and_touches_match_the_reference_and_the_rules(gap, ok):
+    path = drive((5.0, 5.0, 0.0), [(1.0, 0.0, 10.0)], dt=0.1)
+    top = 5.0 + VEHICLE.half_width + gap
+    fast, _ = assert_same(path, [np.array([[8.0, top], [12.0, top], [12.0, top + 1], [8.0, top + 1]])])
+    assert fast.check("collision").passed is ok
+
+
+def test_the_bound_leaves_most_placements_to_the_bound(paper_result, paper_scenario):
+    # The point of the exercise: on the paper path only a small share of placements need shapely.
+    rep = paper_result.verification
+    assert rep.passed
+    assert rep.distance_evaluations < rep.placements / 4
+
+
+def test_paper_path_matches_the_reference(paper_result, paper_scenario):
+    sc = paper_scenario
+    args = (paper_result.path, Vehicle.from_spec(sc.vehicle, sc.planner.max_steer), sc.map.polygons(),
+            tuple(sc.map.bounds), sc.start.as_array(), sc.goal.as_array(),
+            (sc.planner.goal_tolerance.position, sc.planner.goal_tolerance.heading), (-1,))
+    assert observable(verify_path(*args)) == observable(reference_verify_path(*args))
+
+
+@pytest.mark.parametrize("chunk, every", [(97, 64), (5000, 1), (5000, 2), (5000, 7), (5000, 100_000)])
+def test_chunking_and_anchor_spacing_do_not_change_the_answer(monkeypatch, chunk, every):
+    # Several chunks (each bounded on its own), and anchors from every placement to only the ends.
+    path = drive((8.0, 6.0, 0.3), [(1.0, 0.75, 3.0), (-1.0, -0.4, 3.0)], dt=0.25)
+    post = snap(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]) + path[8, 1:3], path[8, 1:4], 2e-3)
+    monkeypatch.setattr(verify_mod, "_CHUNK", chunk)
+    monkeypatch.setattr(verify_mod, "ANCHOR_EVERY", every)
+    assert_same(path, [post, post + [6.0, -3.0]])
+
+
+def test_far_away_coordinates_fall_back_to_evaluating_every_placement():
+    # Rows 2e9 m from the map corner: the bound is not used, the answer is still the reference's.
+    path = drive((2e9, 5.0, 0.0), [(1.0, 0.2, 3.0)], dt=0.1)
+    fast, _ = assert_same(path, [np.array([[2e9 + 5, 7.0], [2e9 + 6, 7.0], [2e9 + 6, 8.0]])])
+    assert fast.distance_evaluations >= fast.placements - 64 * 4  # every grid placement, bar the searches' count
