@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import HealthCheck, event, given, settings, strategies as st
+from hypothesis import HealthCheck, currently_in_test_context, event, given, settings, strategies as st
 
 import hastar_cli.verify as verify_mod
 from hastar_cli.model import Vehicle, arc_poses, curvature
@@ -77,7 +77,9 @@ def outcome(rep) -> str:
 def assert_same(path, polygons, bounds=BOUNDS):
     fast, ref = run_both(path, polygons, bounds)
     assert observable(fast) == observable(ref)
-    event(outcome(fast))
+    if not currently_in_test_context():
+        return fast, ref
+    event(outcome(fast))  # see pytest --hypothesis-show-statistics
     share = fast.distance_evaluations / max(1, fast.placements)
     event("exact distances " + ("< 25%" if share < 0.25 else "< 75%" if share < 0.75 else ">= 75%") + " of placements")
     return fast, ref
