@@ -129,7 +129,8 @@ def path_and_obstacles(draw):
         r = rows[draw(st.integers(0, len(rows) - 1))]
         side = draw(st.sampled_from([1.0, -1.0])) * (VEHICLE.half_width + draw(st.floats(0.3, 5.0)))
         along = draw(st.floats(-3.0, 5.0))
-        c = r[:2] + along * np.array([math.cos(r[2]), math.sin(r[2])]) + side * np.array([-math.sin(r[2]), math.cos(r[2])])
+        heading, normal = np.array([math.cos(r[2]), math.sin(r[2])]), np.array([-math.sin(r[2]), math.cos(r[2])])
+        c = r[:2] + along * heading + side * normal
         w, h, a = draw(st.floats(0.05, 3.0)), draw(st.floats(0.05, 3.0)), draw(st.floats(0, math.pi))
         shape = draw(st.sampled_from(["box", "triangle", "spike"]))
         if shape == "box":
@@ -255,4 +256,5 @@ def test_far_away_coordinates_fall_back_to_evaluating_every_placement():
     # Rows 2e9 m from the map corner: the bound is not used, the answer is still the reference's.
     path = drive((2e9, 5.0, 0.0), [(1.0, 0.2, 3.0)], dt=0.1)
     fast, _ = assert_same(path, [np.array([[2e9 + 5, 7.0], [2e9 + 6, 7.0], [2e9 + 6, 8.0]])])
-    assert fast.distance_evaluations >= fast.placements - 64 * 4  # every grid placement, bar the searches' count
+    assert not fast.check("bounds").passed  # off the map at once: no map-edge search or bisection counted
+    assert fast.distance_evaluations >= fast.placements  # so every placement was evaluated exactly
