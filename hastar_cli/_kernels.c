@@ -853,23 +853,564 @@ static PyTypeObject KernelType = {
     .tp_methods = Kernel_methods,
 };
 
+/*
+ * FootprintKernel(...): the footprint check's per-pose test (hastar_cli/footprint.py, FootprintChecker._hits,
+ * levels 1-3 of that module's docstring) in C, with the checker's tables bound once.
+ *
+ * Every number that decides a pose is computed with the numpy code's operations in the same order (no fused
+ * multiply-add in this build): world points x + c*u - s*v and y + s*u + c*v; the grid bounds
+ * fx = x*inv_res, ix = floor(fx), r = hypot((fx - ix) - 0.5, (fy - iy) - 0.5)*res (np.hypot is libm's hypot),
+ * lo = lb - r, hi = clr + r when clr < cap (else +inf), off the grid lo = -inf and hi = 0; the exact
+ * segment distances of footprint.segment_distance.  The cosines and sines of the headings are numpy's, passed
+ * in.  So every comparison has the numpy code's outcome, and a pose is a hit here exactly when it is there:
+ * the numpy code ORs the same per-pose conditions (a disc not clear, then a piece or sub-piece whose upper
+ * bound is <= threshold, or an exact distance that is not > threshold over the sub-pieces not proven clear),
+ * and an OR does not depend on the order it is evaluated in, so the walk below stops at the first true one.
+ * The padding edge of EdgeIndex's table (the last edge, 1e12 m away) is skipped: its distance to a
+ * sub-piece inside the bounds is above any threshold, so it never decides a minimum that is compared with
+ * one (a sub-piece not inside the bounds is a hit before any edge is looked at, as in the numpy code).
+ *
+ * first_hits(poses f64[3n], cos f64[n], sin f64[n], P, K, out int64[P]): poses are P runs of K; out[p] is
+ * the index within run p of its first hit, K when none (FootprintChecker.free_prefix / first_collision):
+ * the poses after a run's first hit are not tested, they cannot change that index.
+ */
+typedef struct {
+    PyObject_HEAD
+    Py_buffer bufs[12];
+    int nbufs;
+    const double *lb, *clear;
+    Py_ssize_t nx, ny;
+    double res, inv_res, cap, thr, disc_thr, rmax;
+    const double *discs;
+    Py_ssize_t nd;
+    const double *piece_c, *piece_thr;
+    Py_ssize_t npc;
+    const double *sub_c, *sub_a, *sub_b, *sub_thr;
+    Py_ssize_t ns;
+    const double *ea, *eb;
+    Py_ssize_t ne;
+    const int64_t *table;
+    Py_ssize_t tw, nbx, nby;
+    double bucket, width, height;
+    Py_ssize_t *near, *near_sub;
+} FootprintObject;
+
+static void Footprint_dealloc(FootprintObject *self) {
+    for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+    PyMem_Free(self->near);
+    PyMem_Free(self->near_sub);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *o[12];
+    if (self->nbufs) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel is already initialised");
+        return -1;
+    }
+    /* lb, clear, nx, ny, res, inv_res, cap, threshold, disc_threshold, discs, nd, piece_c, piece_thr, npc,
+     * sub_c, sub_a, sub_b, sub_thr, ns, edge_a, edge_b, ne, table, tw, nbx, nby, bucket, width, height */
+    if (!PyArg_ParseTuple(args, "OOnnddddd" "On" "OOn" "OOOOn" "OOn" "Onnnddd", &o[0], &o[1], &self->nx, &self->ny,
+                          &self->res, &self->inv_res, &self->cap, &self->thr, &self->disc_thr, &o[2], &self->nd, &o[3],
+                          &o[4], &self->npc, &o[5], &o[6], &o[7], &o[8], &self->ns, &o[9], &o[10], &self->ne, &o[11],
+                          &self->tw, &self->nbx, &self->nby, &self->bucket, &self->width, &self->height))
+        return -1;
+    if (self->nx <= 0 || self->ny <= 0 || self->nd < 0 || self->npc <= 0 || self->ns <= 0 || self->ne <= 0 ||
+        self->tw <= 0 || self->nbx <= 0 || self->nby <= 0 || !(self->bucket > 0.0) || !(self->res > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "FootprintKernel: bad sizes");
+        return -1;
+    }
+    const Py_ssize_t cells = self->nx * self->ny, subs = self->npc * self->ns;
+    const Py_ssize_t items[12] = {cells, cells, 2 * self->nd, 2 * self->npc, self->npc, 2 * subs, 2 * subs,
+                                  2 * subs, self->npc, 2 * self->ne, 2 * self->ne, self->nbx * self->nby * self->tw};
+    const char *names[12] = {"lb", "clear", "discs", "piece_c", "piece_thr", "sub_c", "sub_a", "sub_b", "sub_thr",
+                             "edge_a", "edge_b", "table"};
+    for (int i = 0; i < 12; i++) {
+        if (get_buffer(o[i], &self->bufs[i], 8, items[i], 0, names[i]) < 0) return -1; /* dealloc releases */
+        self->nbufs = i + 1;
+    }
+    self->rmax = 0.71 * self->res;
+    self->lb = (const double *)self->bufs[0].buf;
+    self->clear = (const double *)self->bufs[1].buf;
+    self->discs = (const double *)self->bufs[2].buf;
+    self->piece_c = (const double *)self->bufs[3].buf;
+    self->piece_thr = (const double *)self->bufs[4].buf;
+    self->sub_c = (const double *)self->bufs[5].buf;
+    self->sub_a = (const double *)self->bufs[6].buf;
+    self->sub_b = (const double *)self->bufs[7].buf;
+    self->sub_thr = (const double *)self->bufs[8].buf;
+    self->ea = (const double *)self->bufs[9].buf;
+    self->eb = (const double *)self->bufs[10].buf;
+    self->table = (const int64_t *)self->bufs[11].buf;
+    for (Py_ssize_t i = 0; i < items[11]; i++)
+        if (self->table[i] < 0 || self->table[i] >= self->ne) {
+            PyErr_SetString(PyExc_ValueError, "FootprintKernel: edge index out of range");
+            return -1;
+        }
+    self->near = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)self->npc);
+    self->near_sub = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)subs);
+    if (self->near == NULL || self->near_sub == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    return 0;
+}
+
+/*
+ * A point's cell for FootprintChecker.bounds.  The numpy code computes, for a point on the grid,
+ * r = hypot(...) * res, lo = lb - r and hi = clr + r (clr < cap); every use of lo and hi is a comparison
+ * with a threshold T.  Most comparisons are decided without r, by r's range: |(fx - ix) - 0.5| <= 0.5 and
+ * likewise for y (fx - ix is exact, and rounding cannot take v - 0.5 past -0.5 for v in [0, 1)), so the
+ * computed hypot is below 0.7072 (libm's hypot is within an ulp), and by the monotonicity of rounded
+ * arithmetic 0 <= r <= rmax = fl(0.71 * res), lb - rmax <= lo <= lb and clr <= hi <= clr + rmax (each
+ * side computed as the numpy code would with r replaced by the bound).  So lo > T is true when
+ * lb - rmax > T, false when lb <= T; hi <= T is false when clr > T, true when clr + rmax <= T; r itself is
+ * computed (exactly as numpy does) only in between.
+ */
+typedef struct {
+    Py_ssize_t idx; /* flat cell index; -1 off the grid (lo = -inf, hi = 0) */
+    double fx, ix, fy, iy, r;
+    int have_r;
+} fp_point;
+
+static inline void fp_locate(const FootprintObject *k, double x, double y, fp_point *q) {
+    q->fx = x * k->inv_res;
+    q->fy = y * k->inv_res;
+    q->have_r = 0;
+    /* floor: the integer conversion is exact below 2^62; a larger |f| (or NaN) is off the grid anyway */
+    if (!(fabs(q->fx) < 1e18 && fabs(q->fy) < 1e18)) {
+        q->idx = -1;
+        return;
+    }
+    q->ix = exact_floor(q->fx);
+    q->iy = exact_floor(q->fy);
+    if (!(q->ix >= 0.0 && q->ix < (double)k->nx && q->iy >= 0.0 && q->iy < (double)k->ny)) {
+        q->idx = -1;
+        return;
+    }
+    q->idx = (Py_ssize_t)(q->iy * (double)k->nx + q->ix);
+}
+
+static inline double fp_r(const FootprintObject *k, fp_point *q) {
+    if (!q->have_r) {
+        q->r = hypot((q->fx - q->ix) - 0.5, (q->fy - q->iy) - 0.5) * k->res;
+        q->have_r = 1;
+    }
+    return q->r;
+}
+
+/* lo > T (for a point on the grid) */
+static inline int fp_lo_above(const FootprintObject *k, fp_point *q, double T) {
+    const double lb = k->lb[q->idx];
+    if (lb - k->rmax > T) return 1;
+    if (!(lb > T)) return 0;
+    return lb - fp_r(k, q) > T;
+}
+
+/* hi <= T (for a point on the grid) */
+static inline int fp_hi_within(const FootprintObject *k, fp_point *q, double T) {
+    const double clr = k->clear[q->idx];
+    if (!(clr < k->cap)) return 0; /* hi = +inf */
+    if (clr > T) return 0;
+    if (clr + k->rmax <= T) return 1;
+    return clr + fp_r(k, q) <= T;
+}
+
+/* footprint.point_segment_distance for one point p and segment ab. */
+static inline double fp_point_segment(double px, double py, double ax, double ay, double bx, double by) {
+    const double abx = bx - ax, aby = by - ay, apx = px - ax, apy = py - ay;
+    const double den = abx * abx + aby * aby;
+    double t = den > 0.0 ? (apx * abx + apy * aby) / den : 0.0;
+    if (t < 0.0) t = 0.0; /* np.clip(t, 0, 1); NaN stays NaN */
+    else if (t > 1.0) t = 1.0;
+    const double dx = apx - t * abx, dy = apy - t * aby;
+    return sqrt(dx * dx + dy * dy);
+}
+
+static inline double fp_orient(double ax, double ay, double bx, double by, double cx, double cy) {
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+/* 1 when footprint.segment_distance(p1p2, q1q2) is not > thr (np.minimum propagates NaN: so does this). */
+static inline int fp_segments_within(double p1x, double p1y, double p2x, double p2y, double q1x, double q1y,
+                                     double q2x, double q2y, double thr) {
+    if (fp_orient(p1x, p1y, p2x, p2y, q1x, q1y) * fp_orient(p1x, p1y, p2x, p2y, q2x, q2y) < 0.0 &&
+        fp_orient(q1x, q1y, q2x, q2y, p1x, p1y) * fp_orient(q1x, q1y, q2x, q2y, p2x, p2y) < 0.0)
+        return 1; /* they cross: distance 0 */
+    return !(fp_point_segment(p1x, p1y, q1x, q1y, q2x, q2y) > thr) ||
+           !(fp_point_segment(p2x, p2y, q1x, q1y, q2x, q2y) > thr) ||
+           !(fp_point_segment(q1x, q1y, p1x, p1y, p2x, p2y) > thr) ||
+           !(fp_point_segment(q2x, q2y, p1x, p1y, p2x, p2y) > thr);
+}
+
+/* 1 when the pose (px, py) with heading cosine c and sine s fails the check (FootprintChecker._hits). */
+static int fp_pose_hits(FootprintObject *k, double px, double py, double c, double s) {
+    const double thr = k->thr;
+    /* level 1: discs */
+    int clear = 1;
+    for (Py_ssize_t j = 0; j < k->nd; j++) {
+        const double dx = k->discs[2 * j], dy = k->discs[2 * j + 1];
+        fp_point q;
+        fp_locate(k, px + c * dx - s * dy, py + s * dx + c * dy, &q);
+        if (q.idx < 0 || !fp_lo_above(k, &q, k->disc_thr)) {
+            clear = 0;
+            break;
+        }
+    }
+    if (clear) return 0;
+    /* level 2: pieces */
+    Py_ssize_t nn = 0;
+    for (Py_ssize_t q = 0; q < k->npc; q++) {
+        const double ux = k->piece_c[2 * q], uy = k->piece_c[2 * q + 1];
+        fp_point pt;
+        fp_locate(k, px + c * ux - s * uy, py + s * ux + c * uy, &pt);
+        if (pt.idx < 0 || fp_hi_within(k, &pt, thr)) return 1;
+        if (!fp_lo_above(k, &pt, k->piece_thr[q])) k->near[nn++] = q;
+    }
+    /* level 2b: sub-pieces of the near pieces */
+    Py_ssize_t nm = 0;
+    for (Py_ssize_t i = 0; i < nn; i++) {
+        const Py_ssize_t q = k->near[i];
+        const double need = k->sub_thr[q];
+        for (Py_ssize_t m = q * k->ns; m < (q + 1) * k->ns; m++) {
+            const double ux = k->sub_c[2 * m], uy = k->sub_c[2 * m + 1];
+            fp_point pt;
+            fp_locate(k, px + c * ux - s * uy, py + s * ux + c * uy, &pt);
+            if (pt.idx < 0 || fp_hi_within(k, &pt, thr)) return 1;
+            if (!fp_lo_above(k, &pt, need)) k->near_sub[nm++] = m;
+        }
+    }
+    /* level 3: exact distances to the edges near each remaining sub-piece */
+    const Py_ssize_t dummy = k->ne - 1;
+    for (Py_ssize_t i = 0; i < nm; i++) {
+        const Py_ssize_t m = k->near_sub[i];
+        const double ax = k->sub_a[2 * m], ay = k->sub_a[2 * m + 1], bx = k->sub_b[2 * m], by = k->sub_b[2 * m + 1];
+        const double pax = px + c * ax - s * ay, pay = py + s * ax + c * ay;
+        const double pbx = px + c * bx - s * by, pby = py + s * bx + c * by;
+        if (!(pax > 0.0 && pax < k->width && pay > 0.0 && pay < k->height && pbx > 0.0 && pbx < k->width &&
+              pby > 0.0 && pby < k->height))
+            return 1; /* not inside the bounds: distance 0 */
+        double fx = floor(((pax + pbx) / 2.0) / k->bucket), fy = floor(((pay + pby) / 2.0) / k->bucket);
+        /* np.clip(..., 0, n - 1) */
+        fx = fx < 0.0 ? 0.0 : (fx > (double)(k->nbx - 1) ? (double)(k->nbx - 1) : fx);
+        fy = fy < 0.0 ? 0.0 : (fy > (double)(k->nby - 1) ? (double)(k->nby - 1) : fy);
+        const int64_t *row = k->table + ((Py_ssize_t)fy * k->nbx + (Py_ssize_t)fx) * k->tw;
+        for (Py_ssize_t e = 0; e < k->tw; e++) {
+            const Py_ssize_t id = (Py_ssize_t)row[e];
+            if (id == dummy) break; /* the padding: the rest of the row */
+            if (fp_segments_within(pax, pay, pbx, pby, k->ea[2 * id], k->ea[2 * id + 1], k->eb[2 * id],
+                                   k->eb[2 * id + 1], thr))
+                return 1;
+        }
+    }
+    return 0;
+}
+
+static PyObject *Footprint_first_hits(FootprintObject *self, PyObject *args) {
+    PyObject *o_poses, *o_c, *o_s, *o_out;
+    Py_ssize_t P, K;
+    if (!self->nbufs) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel is not initialised");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "OOOnnO", &o_poses, &o_c, &o_s, &P, &K, &o_out)) return NULL;
+    if (P < 0 || K < 0) {
+        PyErr_SetString(PyExc_ValueError, "first_hits: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[4];
+    if (get_buffer(o_poses, &b[0], 8, 3 * P * K, 0, "poses") < 0) return NULL;
+    if (get_buffer(o_c, &b[1], 8, P * K, 0, "cos") < 0) goto fail0;
+    if (get_buffer(o_s, &b[2], 8, P * K, 0, "sin") < 0) goto fail1;
+    if (get_buffer(o_out, &b[3], 8, P, 1, "out") < 0) goto fail2;
+    const double *poses = (const double *)b[0].buf, *cs = (const double *)b[1].buf, *sn = (const double *)b[2].buf;
+    int64_t *out = (int64_t *)b[3].buf;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        Py_ssize_t k = 0;
+        for (; k < K; k++) {
+            const Py_ssize_t i = p * K + k;
+            if (fp_pose_hits(self, poses[3 * i], poses[3 * i + 1], cs[i], sn[i])) break;
+        }
+        out[p] = (int64_t)k;
+    }
+    PyBuffer_Release(&b[3]);
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+fail2:
+    PyBuffer_Release(&b[2]);
+fail1:
+    PyBuffer_Release(&b[1]);
+fail0:
+    PyBuffer_Release(&b[0]);
+    return NULL;
+}
+
+static PyMethodDef Footprint_methods[] = {
+    {"first_hits", (PyCFunction)Footprint_first_hits, METH_VARARGS,
+     "first_hits(poses, cos, sin, P, K, out): first failing pose of each of P runs of K poses (K when none)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject FootprintType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "hastar_cli._kernels.FootprintKernel",
+    .tp_basicsize = sizeof(FootprintObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "The footprint check's per-pose test with its tables bound (see first_hits).",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Footprint_init,
+    .tp_dealloc = (destructor)Footprint_dealloc,
+    .tp_methods = Footprint_methods,
+};
+
+/*
+ * Reeds-Shepp / Dubins candidate lengths (hastar_cli/reeds_shepp.py, _solve and path_length) in C.
+ *
+ * The candidates of a set are passed as a program: RS_W doubles each, in _solve's order (see
+ * reeds_shepp._compiled_program): kind (0 a word with a straight, 1 LRL, 2 L R_u L_-u R, 3 L R_u L_u R),
+ * transform (0-3), and the block constants of that candidate.  For every goal the transformed goals, zm,
+ * zp, r2 and th are computed as _solve computes its (4, n) arrays, then every candidate's t, u, v and total
+ * with _solve's operations in the same order (no fused multiply-add in this build); np.remainder is
+ * reproduced exactly (fmod, then the divisor's sign, +0 for a zero result), np.clip and the NaN rules of
+ * _acos and of the tangency fixes likewise.  The transcendental functions are libm's (cos, sin, atan2,
+ * asin, acos; sqrt is exact everywhere): the same numbers as numpy's only where numpy calls libm for them,
+ * so reeds_shepp.py uses this code only after checking that it returns numpy's bits on a fixed set of
+ * goals (see reeds_shepp._compiled_solver).
+ *
+ * rs_solve(x, y, phi f64[n], n, program f64[RS_W*C], C, flip, rep, t, u, v, total f64[C*n] (written))
+ * rs_lengths(poses f64[3n], n, gx, gy, gpsi, radius, program, C, flip, rep, out f64[n] (written)):
+ *   path_length(poses, goal, radius): _relative of every pose to the goal, then
+ *   np.fmin.reduce(total, axis=0) * radius (fmin skips NaN; the minimum does not depend on the order).
+ * flip: the dubins set for reverse-only (goal (-x, y, -phi), every segment negated); rep: 0 both,
+ * 1 forward, 2 reverse (the restriction of _rep).
+ */
+#define RS_W 18
+#define RS_PI 3.141592653589793
+#define RS_TWO_PI (2.0 * RS_PI)
+#define RS_HALF_PI (0.5 * RS_PI)
+#define RS_DISC_EPS 1e-10
+#define RS_SIGN_EPS 1e-10
+
+static inline double np_remainder(double a, double b) { /* np.remainder for b > 0 (npy_divmod) */
+    double mod = fmod(a, b);
+    if (mod != 0.0) {
+        if ((b < 0.0) != (mod < 0.0)) mod += b;
+    } else {
+        mod = copysign(0.0, b);
+    }
+    return mod;
+}
+
+static inline double rs_rep(double a, int rep) {
+    if (rep == 0) return np_remainder(a + RS_PI, RS_TWO_PI) - RS_PI;
+    double m = np_remainder(rep == 1 ? a : -a, RS_TWO_PI);
+    if (m > RS_TWO_PI - RS_SIGN_EPS) m = 0.0;
+    return rep == 1 ? m : -m;
+}
+
+static inline double rs_acos(double c) { /* reeds_shepp._acos */
+    double cl = c < -1.0 ? -1.0 : (c > 1.0 ? 1.0 : c); /* np.clip; NaN stays NaN */
+    double out = acos(cl);
+    if (fabs(c) > 1.0 + RS_DISC_EPS) out = NAN;
+    return out;
+}
+
+/* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores. */
+static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
+                    double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
+                    double *min_out) {
+    const double c = cos(phi), s = sin(phi);
+    double X[4], Y[4], P[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
+    X[0] = X[1] = x;
+    X[2] = X[3] = x * c + y * s;
+    Y[0] = y;
+    Y[1] = -y;
+    Y[2] = x * s - y * c;
+    Y[3] = -Y[2];
+    P[0] = P[2] = phi;
+    P[1] = P[3] = -phi;
+    for (int tr = 0; tr < 4; tr++) {
+        const double sp = sin(P[tr]), cp = cos(P[tr]);
+        zr[0][tr] = X[tr] - sp;
+        zr[1][tr] = X[tr] + sp;
+        zi[0][tr] = Y[tr] - 1.0 + cp;
+        zi[1][tr] = Y[tr] - 1.0 - cp;
+        for (int z = 0; z < 2; z++) {
+            r2[z][tr] = zr[z][tr] * zr[z][tr] + zi[z][tr] * zi[z][tr];
+            th[z][tr] = atan2(zi[z][tr], zr[z][tr]);
+        }
+    }
+    /* per transform, computed once (as _solve computes them once per block) */
+    double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
+    int have_lrl = 0, have_r = 0;
+    double best = NAN;
+    for (Py_ssize_t k = 0; k < C; k++) {
+        const double *q = prog + RS_W * k;
+        const int kind = (int)q[0], tr = (int)q[1];
+        double t, u;
+        if (kind == 0) {
+            const int z = (int)q[2];
+            const double Ar = q[3], Ai = q[4], Br = q[5], Bi = q[6], beta = q[7], a2 = q[8], sign = q[9];
+            double disc = beta * beta - a2 + r2[z][tr];
+            if (disc < 0.0 && disc > -RS_DISC_EPS) disc = 0.0;
+            u = sign * sqrt(disc) - beta;
+            t = th[z][tr] - atan2(Ai + u * Bi, Ar + u * Br);
+        } else if (kind == 1) {
+            if (!have_lrl) {
+                for (int i = 0; i < 4; i++) {
+                    double qq = sqrt(r2[0][i]) / 4.0;
+                    if (qq > 1.0 && qq < 1.0 + RS_DISC_EPS) qq = 1.0;
+                    lrl_a[i] = 2.0 * asin(qq);
+                }
+                have_lrl = 1;
+            }
+            u = q[9] * lrl_a[tr] + q[10];
+            t = th[0][tr] + 0.5 * u + q[11];
+        } else {
+            if (!have_r) {
+                for (int i = 0; i < 4; i++) {
+                    rr[i] = sqrt(r2[1][i]);
+                    u1[i] = rs_acos((2.0 + rr[i]) / 4.0);
+                    u2[i] = rs_acos((2.0 - rr[i]) / 4.0);
+                    u0[i] = rs_acos((20.0 - rr[i] * rr[i]) / 16.0);
+                }
+                have_r = 1;
+            }
+            const double arg_w = th[1][tr] - RS_HALF_PI;
+            const int j = (int)q[9];
+            if (kind == 2) {
+                u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
+                t = u + arg_w + (j < 2 ? RS_PI : 0.0);
+            } else {
+                u = j == 0 ? u0[tr] : -u0[tr];
+                t = arg_w + atan2(sin(u), cos(u) - 2.0);
+            }
+        }
+        const double alpha = q[12], beta = q[13], gamma = q[14], delta = q[15], n_u = q[16], cst = q[17];
+        const double v = rs_rep(alpha * t + beta * u + gamma * phi + delta, rep);
+        const double tt = rs_rep(t, rep);
+        const double total = fabs(tt) + fabs(v) + n_u * fabs(u) + cst;
+        if (t_out != NULL) {
+            t_out[k * stride] = flip ? -tt : tt;
+            u_out[k * stride] = flip ? -u : u;
+            v_out[k * stride] = flip ? -v : v;
+            tot_out[k * stride] = total;
+        }
+        best = fmin(best, total);
+    }
+    if (min_out != NULL) *min_out = best;
+}
+
+static int rs_program(PyObject *o, Py_buffer *b, Py_ssize_t C) {
+    if (C <= 0) {
+        PyErr_SetString(PyExc_ValueError, "rs: no candidates");
+        return -1;
+    }
+    return get_buffer(o, b, 8, RS_W * C, 0, "program");
+}
+
+static PyObject *rs_solve(PyObject *self, PyObject *args) {
+    PyObject *o[8], *o_prog;
+    Py_ssize_t n, C;
+    int flip, rep;
+    if (!PyArg_ParseTuple(args, "OOOnOnpiOOOO", &o[0], &o[1], &o[2], &n, &o_prog, &C, &flip, &rep, &o[3], &o[4],
+                          &o[5], &o[6]))
+        return NULL;
+    Py_buffer b[8], pb;
+    if (n < 0 || rs_program(o_prog, &pb, C) < 0) {
+        if (n < 0) PyErr_SetString(PyExc_ValueError, "rs_solve: n < 0");
+        return NULL;
+    }
+    int nb = 0;
+    for (; nb < 7; nb++)
+        if (get_buffer(o[nb], &b[nb], 8, nb < 3 ? n : C * n, nb >= 3, "rs_solve array") < 0) break;
+    if (nb == 7) {
+        const double *x = (const double *)b[0].buf, *y = (const double *)b[1].buf, *ph = (const double *)b[2].buf;
+        for (Py_ssize_t i = 0; i < n; i++) {
+            const double xi = flip ? -x[i] : x[i], pi_ = flip ? -ph[i] : ph[i];
+            rs_goal(xi, y[i], pi_, (const double *)pb.buf, C, flip, rep, (double *)b[3].buf + i,
+                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL);
+        }
+    }
+    for (int i = nb - 1; i >= 0; i--) PyBuffer_Release(&b[i]);
+    PyBuffer_Release(&pb);
+    if (nb < 7) return NULL;
+    Py_RETURN_NONE;
+}
+
+static PyObject *rs_lengths(PyObject *self, PyObject *args) {
+    PyObject *o_poses, *o_prog, *o_out;
+    Py_ssize_t n, C;
+    double gx, gy, gp, radius;
+    int flip, rep;
+    if (!PyArg_ParseTuple(args, "OnddddOnpiO", &o_poses, &n, &gx, &gy, &gp, &radius, &o_prog, &C, &flip, &rep,
+                          &o_out))
+        return NULL;
+    if (n < 0 || !(radius > 0.0) || rep < 0 || rep > 2) {
+        PyErr_SetString(PyExc_ValueError, "rs_lengths: bad arguments");
+        return NULL;
+    }
+    Py_buffer bp, bo, pb;
+    if (rs_program(o_prog, &pb, C) < 0) return NULL;
+    if (get_buffer(o_poses, &bp, 8, 3 * n, 0, "poses") < 0) {
+        PyBuffer_Release(&pb);
+        return NULL;
+    }
+    if (get_buffer(o_out, &bo, 8, n, 1, "out") < 0) {
+        PyBuffer_Release(&bp);
+        PyBuffer_Release(&pb);
+        return NULL;
+    }
+    const double *p = (const double *)bp.buf;
+    double *out = (double *)bo.buf;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        /* reeds_shepp._relative */
+        const double c = cos(p[3 * i + 2]), sn = sin(p[3 * i + 2]);
+        const double dx = gx - p[3 * i], dy = gy - p[3 * i + 1];
+        double x = (c * dx + sn * dy) / radius;
+        const double y = (c * dy - sn * dx) / radius;
+        double phi = np_remainder(gp - p[3 * i + 2] + RS_PI, RS_TWO_PI) - RS_PI;
+        if (flip) {
+            x = -x;
+            phi = -phi;
+        }
+        double m;
+        rs_goal(x, y, phi, (const double *)pb.buf, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m);
+        out[i] = m * radius;
+    }
+    PyBuffer_Release(&bo);
+    PyBuffer_Release(&bp);
+    PyBuffer_Release(&pb);
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"chebyshev_field", chebyshev_field, METH_VARARGS, "Capped chessboard distance to the nearest occupied cell."},
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
     {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
+    {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
+    {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_kernels", "hastar compiled kernels", -1, methods};
 
 PyMODINIT_FUNC PyInit__kernels(void) {
-    if (PyType_Ready(&KernelType) < 0) return NULL;
+    if (PyType_Ready(&KernelType) < 0 || PyType_Ready(&FootprintType) < 0) return NULL;
     PyObject *m = PyModule_Create(&module);
     if (m == NULL) return NULL;
     Py_INCREF(&KernelType);
     if (PyModule_AddObject(m, "CenterlineKernel", (PyObject *)&KernelType) < 0) {
         Py_DECREF(&KernelType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    Py_INCREF(&FootprintType);
+    if (PyModule_AddObject(m, "FootprintKernel", (PyObject *)&FootprintType) < 0) {
+        Py_DECREF(&FootprintType);
         Py_DECREF(m);
         return NULL;
     }

@@ -72,7 +72,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt
 
 from .model import Vehicle, transform
 from .occupancy import OccupancyMap
@@ -119,6 +118,8 @@ def lower_bound_field(occ: OccupancyMap) -> np.ndarray:
     h = occ.grid.half_diagonal
     if occ.original.all():
         return np.zeros(occ.original.shape)
+    from scipy.ndimage import distance_transform_edt  # here, not at import: scipy costs the CLI a third of a second
+
     edt = distance_transform_edt(~occ.original) * res - h
     return np.maximum(occ.clearance, edt)
 
@@ -206,7 +207,8 @@ class FootprintChecker:
     """
 
     def __init__(self, occ: OccupancyMap, prims, vehicle: Vehicle, pose_step: float, kappa_max: float,
-                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5, n_split: int = 5):
+                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5, n_split: int = 5,
+                 kernels="auto"):
         res = occ.grid.resolution
         self.prims = prims
         self.vehicle = vehicle
@@ -238,6 +240,26 @@ class FootprintChecker:
         if prims is not None:
             self._fine = np.concatenate([p.fine for p in prims.primitives])  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
+        # The compiled per-pose test (hastar_cli/_kernels.c, FootprintKernel): the same answers, see there.
+        # kernels=None forces the numpy code.
+        from .kernels import KERNELS
+
+        lib = KERNELS if kernels == "auto" else kernels
+        self._fk = None
+        if lib is not None and hasattr(lib, "FootprintKernel"):
+            f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+            self._kernel_tables = tables = (  # kept alive with the kernel, which holds their buffers
+                f64(self._lb), f64(self._clear), f64(self.discs), f64(self.piece_c), f64(self._piece_threshold),
+                f64(self.sub_c), f64(self.sub_a), f64(self.sub_b), f64(self._sub_threshold.ravel()),
+                f64(self.edges.a), f64(self.edges.b), np.ascontiguousarray(self.edges.table, dtype=np.int64),
+            )
+            lb, clr, discs, pc, pt, sc, sa, sb, st, ea, eb, table = tables
+            self._fk = lib.FootprintKernel(
+                lb, clr, self._nx, self._ny, float(res), float(self._inv_res), float(self._cap), float(self.threshold),
+                float(self._disc_threshold), discs, len(discs), pc, pt, len(pc), sc, sa, sb, st, int(n_split), ea, eb,
+                len(ea), table, table.shape[1], self.edges.nbx, self.edges.nby, self.edges.bucket, float(g.width),
+                float(g.height),
+            )
 
     @property
     def margin(self) -> float:
@@ -316,13 +338,27 @@ class FootprintChecker:
         hit[pk[~(d > self.threshold)]] = True
         return hit
 
+    def _first_hits(self, poses: np.ndarray, P: int, K: int) -> np.ndarray:
+        """Compiled: per run of K poses (P runs), the index of its first failing pose, K when none."""
+        c = np.cos(poses[:, 2])  # the numpy code's cosines and sines, same expression on the same array
+        s = np.sin(poses[:, 2])
+        out = np.empty(P, dtype=np.int64)
+        self._fk.first_hits(np.ascontiguousarray(poses), c, s, P, K, out)
+        return out
+
     def free_prefix(self, pose: np.ndarray) -> np.ndarray:
-        hit = self._hits(transform(self._fine, pose)).reshape(self._shape)
+        poses = transform(self._fine, pose)
+        if self._fk is not None:
+            return self._first_hits(poses, *self._shape)
+        hit = self._hits(poses).reshape(self._shape)
         return np.where(hit.any(axis=1), hit.argmax(axis=1), self._shape[1])
 
     def first_collision(self, poses: np.ndarray) -> int:
         """Index of the first pose (local frame, (n, 3)) that fails, or n when all pass."""
-        hit = self._hits(np.asarray(poses, dtype=float).reshape(-1, 3))
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        if self._fk is not None:
+            return int(self._first_hits(poses, 1, len(poses))[0])
+        hit = self._hits(poses)
         return int(hit.argmax()) if hit.any() else len(hit)
 
     def rectangle(self, pose: np.ndarray) -> np.ndarray:

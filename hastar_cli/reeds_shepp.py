@@ -176,6 +176,11 @@ def path_length(start, goal, radius: float, directions: Directions = "both"):
     one call for many poses costs about as much as a few single calls.
     """
     _check(radius, directions)
+    solver = _compiled_solver()
+    if solver is not None:
+        lengths = solver.lengths(start, goal, radius, directions)
+        if lengths is not None:  # the common case, (n, 3) poses to one goal, in one call
+            return lengths
     x, y, phi, scalar = _relative(start, goal, radius)
     lengths = _min_lengths(x, y, phi, directions) * radius
     return float(lengths[0]) if scalar else lengths
@@ -472,11 +477,21 @@ def _solve(x, y, phi, directions, which=None):
     """t, u, v and total length of every candidate for goals (x, y, phi) (each (n,)): arrays (C, n).
 
     ``which`` names the candidate set (default: "rs" for both directions, "dubins" otherwise;
-    "full" filters the generic set by sign).  Unsolvable roots have length NaN.  Written for
-    few numpy calls: the search calls it on every expansion.  Returns the set too.
+    "full" filters the generic set by sign).  Unsolvable roots have length NaN.  Returns the set
+    too.  The compiled kernel's copy (:func:`_compiled_solver`) when it is in use, else
+    :func:`_solve_numpy`: the same numbers.
     """
     if which is None:
         which = "rs" if directions == "both" else "dubins"
+    solver = _compiled_solver()
+    if solver is not None and which != "full":
+        return solver.solve(x, y, phi, directions, which)
+    return _solve_numpy(x, y, phi, directions, which)
+
+
+def _solve_numpy(x, y, phi, directions, which):
+    """:func:`_solve` in numpy (the definition).  Written for few numpy calls: the search calls it on every
+    expansion."""
     cs = _CANDIDATE_SETS[which]
     flip = which == "dubins" and directions == "reverse"
     if flip:  # reverse-only = forward-only to the time-reversed goal, every segment negated
@@ -567,3 +582,140 @@ def _solve(x, y, phi, directions, which=None):
 
 def _min_lengths(x, y, phi, directions, which=None) -> np.ndarray:
     return np.fmin.reduce(_solve(x, y, phi, directions, which)[3], axis=0)  # fmin skips NaN (no root)
+
+
+def _min_lengths_numpy(x, y, phi, directions) -> np.ndarray:
+    which = "rs" if directions == "both" else "dubins"
+    return np.fmin.reduce(_solve_numpy(x, y, phi, directions, which)[3], axis=0)
+
+
+# --------------------------------------------------------------------- the compiled copy
+
+
+def _program(cs: _CandidateSet) -> np.ndarray:
+    """The candidates of ``cs`` as the compiled kernel's program (hastar_cli/_kernels.c, rs_solve): one row of
+    18 numbers per candidate, in _solve's order: kind, transform, and its block's constants."""
+    rows = []
+    for blk in cs.blocks:
+        if blk.kind == "straight":
+            n_l, Ar, Ai, Br, Bi, beta, a2, signs = blk.consts
+            for k in range(Ar.shape[0]):
+                for ri in range(len(blk.roots)):
+                    for tr in blk.transforms:
+                        rows.append([0, tr, 0 if k < n_l else 1, Ar[k, 0, 0, 0], Ai[k, 0, 0, 0], Br[k, 0, 0, 0],
+                                     Bi[k, 0, 0, 0], beta[k, 0, 0, 0], a2[k, 0, 0, 0], signs[0, ri, 0, 0], 0, 0])
+        elif blk.kind == "LRL":
+            (roots,) = blk.consts
+            for ri in range(len(blk.roots)):
+                for tr in blk.transforms:
+                    rows.append([1, tr, 0, 0, 0, 0, 0, 0, 0, roots[ri, 0, 0, 0], roots[ri, 1, 0, 0], roots[ri, 2, 0, 0]])
+        else:
+            for j in blk.roots:
+                for tr in blk.transforms:
+                    rows.append([2 if blk.kind == "LRLR_A" else 3, tr, 0, 0, 0, 0, 0, 0, 0, j, 0, 0])
+    prog = np.array(rows, dtype=np.float64)
+    assert len(prog) == len(cs.table)
+    tail = np.column_stack([cs.alpha[:, 0], cs.beta[:, 0], cs.gamma[:, 0], cs.delta[:, 0], cs.n_u[:, 0], cs.const[:, 0]])
+    return np.ascontiguousarray(np.column_stack([prog, tail.astype(np.float64)]))
+
+
+class _CompiledSolver:
+    """:func:`_solve_numpy` and :func:`path_length` by the compiled kernel (rs_solve, rs_lengths)."""
+
+    _REP = {"both": 0, "forward": 1, "reverse": 2}
+
+    def __init__(self, lib):
+        self.lib = lib
+        self.programs = {name: _program(_CANDIDATE_SETS[name]) for name in ("rs", "dubins")}
+
+    def _mode(self, directions, which):
+        flip = which == "dubins" and directions == "reverse"
+        rep = "forward" if which == "dubins" else directions
+        return flip, self._REP[rep]
+
+    def solve(self, x, y, phi, directions, which):
+        prog = self.programs[which]
+        flip, rep = self._mode(directions, which)
+        n = x.shape[0]
+        C = len(prog)
+        t, u, v, total = (np.empty((C, n)) for _ in range(4))
+        f64 = np.ascontiguousarray
+        self.lib.rs_solve(f64(x, dtype=np.float64), f64(y, dtype=np.float64), f64(phi, dtype=np.float64), n, prog, C,
+                          flip, rep, t, u, v, total)
+        return t, u, v, total, _CANDIDATE_SETS[which]
+
+    def lengths(self, start, goal, radius, directions):
+        """path_length for (n, 3) poses to one (3,) goal; None for other shapes."""
+        s = np.asarray(start, dtype=float)
+        g = np.asarray(goal, dtype=float)
+        if s.ndim != 2 or s.shape[1] != 3 or g.shape != (3,):
+            return None
+        which = "rs" if directions == "both" else "dubins"
+        prog = self.programs[which]
+        flip, rep = self._mode(directions, which)
+        out = np.empty(len(s))
+        self.lib.rs_lengths(np.ascontiguousarray(s), len(s), float(g[0]), float(g[1]), float(g[2]), float(radius),
+                            prog, len(prog), flip, rep, out)
+        return out
+
+
+_SOLVERS: dict = {}  # id(kernels module) -> solver or None, decided once per module
+
+
+def _compiled_solver():
+    """The compiled solver, or None (no kernels, HASTAR_PURE_NUMPY=1, or it would not give numpy's bits).
+
+    The kernel uses libm's cos, sin, atan2, asin and acos; numpy calls libm for them on most builds, but a
+    build may use its own vectorised versions (e.g. SVML on AVX-512 machines), whose last bits differ.  So
+    the kernel is used only when it returns numpy's bits for t, u, v and the total of every candidate, and
+    for path_length, on a fixed set of goals (near and far, every heading, the tangency cases) in every
+    restriction; otherwise the numpy code runs.
+    """
+    from .kernels import KERNELS
+
+    if KERNELS is None:
+        return None
+    key = id(KERNELS)
+    if key not in _SOLVERS:
+        solver = None
+        if hasattr(KERNELS, "rs_solve"):
+            solver = _CompiledSolver(KERNELS)
+            if not _agrees(solver):
+                solver = None
+        _SOLVERS[key] = solver
+    return _SOLVERS[key]
+
+
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    """Equal bit for bit, every NaN counting as one value."""
+    na, nb = np.isnan(a), np.isnan(b)
+    return bool((na == nb).all() and (a[~na].view(np.int64) == b[~nb].view(np.int64)).all())
+
+
+def _probe_goals() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    k = np.arange(1, 201)
+    scale = np.repeat([0.05, 0.5, 2.0, 8.0, 40.0], 40)
+    x = (2.0 * np.modf(k * 0.7548776662466927)[0] - 1.0) * scale  # additive recurrences (no RNG to import)
+    y = (2.0 * np.modf(k * 0.5698402909980532)[0] - 1.0) * scale
+    phi = (2.0 * np.modf(k * 0.6180339887498949)[0] - 1.0) * math.pi
+    special = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, math.pi / 2], [0.0, 0.0, -math.pi], [2.0, 0.0, 0.0],
+                        [0.0, 2.0, math.pi], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0], [1.0, 1.0, math.pi / 2],
+                        [-1.0, 1.0, -math.pi / 2], [2.0, 2.0, 0.0]])
+    return np.concatenate([x, special[:, 0]]), np.concatenate([y, special[:, 1]]), np.concatenate([phi, special[:, 2]])
+
+
+def _agrees(solver: _CompiledSolver) -> bool:
+    x, y, phi = _probe_goals()
+    with np.errstate(all="ignore"):
+        for directions, which in (("both", "rs"), ("forward", "dubins"), ("reverse", "dubins")):
+            ref = _solve_numpy(x, y, phi, directions, which)
+            got = solver.solve(x, y, phi, directions, which)
+            if not all(_same(a, b) for a, b in zip(ref[:4], got[:4])):
+                return False
+            poses = np.column_stack([x, y, phi]) * [3.0, 3.0, 1.0]
+            goal = np.array([0.7, -1.3, 0.4])
+            xr, yr, pr, _ = _relative(poses, goal, 2.5)
+            want = _min_lengths_numpy(xr, yr, pr, directions) * 2.5
+            if not _same(want, solver.lengths(poses, goal, 2.5, directions)):
+                return False
+    return True

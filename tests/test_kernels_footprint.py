@@ -1,0 +1,178 @@
+"""The compiled footprint check and Reeds-Shepp solver against their numpy code, answer for answer.
+
+``FootprintKernel`` (hastar_cli/_kernels.c) must decide every pose exactly as
+``FootprintChecker._hits`` does, and ``rs_solve`` / ``rs_lengths`` must give
+``reeds_shepp._solve_numpy``'s bits; the planner then builds the same tree
+with and without the compiled kernels.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hastar_cli import reeds_shepp
+from hastar_cli.footprint import FootprintChecker
+from hastar_cli.kernels import KERNELS
+from hastar_cli.model import arc_poses, transform
+from hastar_cli.occupancy import GridSpec, build_occupancy
+from hastar_cli.primitives import SamplingPlan, build_primitives
+
+from test_footprint import SIZE, VEH, near_poses, star_polygon
+
+pytestmark = pytest.mark.skipif(KERNELS is None or not hasattr(KERNELS, "FootprintKernel"),
+                                reason="hastar_cli._kernels not built")
+
+CASES = settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+
+
+def lot(seed: int, res: float, n_max: int = 5):
+    rng = np.random.default_rng(seed)
+    polys = []
+    for _ in range(int(rng.integers(0, n_max + 1))):
+        p = star_polygon(rng, rng.uniform(0.5, SIZE - 0.5, 2), int(rng.integers(3, 9)), float(rng.uniform(0.1, 3.0)))
+        if shapely.Polygon(p).is_valid and shapely.Polygon(p).area > 1e-3:
+            polys.append(p)
+    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
+    return rng, polys, occ
+
+
+def checkers(occ, polys, prims=None, **kw):
+    numpy_ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=None, **kw)
+    compiled = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, **kw)
+    assert numpy_ck._fk is None and compiled._fk is not None
+    return numpy_ck, compiled
+
+
+def random_poses(rng, polys, n: int) -> np.ndarray:
+    """Poses near obstacles (most decided by the exact level), anywhere on and off the map, and on its edges."""
+    near = near_poses(rng, polys, n // 2, band=0.4) if polys else np.zeros((0, 3))
+    anywhere = np.column_stack([rng.uniform(-1.0, SIZE + 1.0, (n, 2)), rng.uniform(-7.0, 7.0, n)])
+    edge = anywhere[: n // 4].copy()
+    edge[:, 0] = rng.choice([0.0, SIZE, 1.0, SIZE - 1.0], len(edge))
+    return np.concatenate([near, anywhere, edge])
+
+
+@CASES
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1, 0.137, 0.2]),
+       ds=st.sampled_from([0.025, 0.1, 0.5]), piece=st.sampled_from([0.3, 0.5, 5.0]),
+       n_split=st.sampled_from([1, 3, 5]), n_discs=st.sampled_from([1, 6]))
+def test_every_pose_decided_alike(seed, res, ds, piece, n_split, n_discs):
+    rng, polys, occ = lot(seed, res)
+    a, b = checkers(occ, polys, pose_step=ds, kappa_max=VEH.max_curvature, piece=piece, n_split=n_split,
+                    n_discs=n_discs)
+    poses = random_poses(rng, polys, 120)
+    hit = a._hits(poses)
+    assert np.array_equal(b._first_hits(poses, len(poses), 1) == 0, hit)  # each pose on its own
+    assert hit.any() and not hit.all() or len(polys) == 0
+    # runs: first failing pose of a motion, as first_collision
+    for start in poses[:20]:
+        kappa = float(rng.choice([-1.0, 0.0, 0.6])) * VEH.max_curvature
+        motion = arc_poses(start, np.arange(1, 41) * ds * float(rng.choice([-1.0, 1.0])), kappa)
+        assert a.first_collision(motion) == b.first_collision(motion)
+        assert a.pose_free(start) == b.pose_free(start)
+
+
+@CASES
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]),
+       speeds=st.sampled_from([(-1.0,), (-1.0, 1.0)]), duration=st.sampled_from([0.24, 1.0]))
+def test_free_prefix_alike(seed, res, speeds, duration):
+    rng, polys, occ = lot(seed, res)
+    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
+    prims = build_primitives(VEH, [-0.75, -0.3, 0.0, 0.4, 0.75], speeds, duration, 0.1, sampling)
+    a, b = checkers(occ, polys, prims, pose_step=res / 2.0, kappa_max=VEH.max_curvature)
+    for pose in random_poses(rng, polys, 40):
+        fa, fb = a.free_prefix(pose), b.free_prefix(pose)
+        assert fa.dtype == fb.dtype and np.array_equal(fa, fb)
+
+
+def test_kernel_walk_stops_at_the_first_hit():
+    """A run's poses after its first hit do not change its answer (the numpy code tests them all)."""
+    rng, polys, occ = lot(3, 0.05)
+    a, b = checkers(occ, polys, pose_step=0.025, kappa_max=VEH.max_curvature)
+    starts = [p for p in near_poses(rng, polys, 200, band=1.0) if a.pose_free(p)][:40]
+    poses = np.concatenate([arc_poses(p, np.arange(1, 11) * 0.2, VEH.max_curvature * float(rng.uniform(-1, 1)))
+                            for p in starts])
+    hit = a._hits(poses).reshape(len(starts), 10)
+    want = np.where(hit.any(axis=1), hit.argmax(axis=1), 10)
+    assert np.array_equal(b._first_hits(poses, len(starts), 10), want)
+    assert (want == 10).any() and ((want > 0) & (want < 10)).any()
+
+
+# --------------------------------------------------------------------- Reeds-Shepp
+
+
+def solver():
+    s = reeds_shepp._compiled_solver()
+    if s is None:
+        pytest.skip("the compiled Reeds-Shepp solver does not match this numpy build (see _compiled_solver)")
+    return s
+
+
+def same(a, b) -> bool:
+    return reeds_shepp._same(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+
+
+goals = st.lists(st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-math.pi, math.pi)), min_size=1,
+                 max_size=30)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(goals, st.sampled_from([("both", "rs"), ("forward", "dubins"), ("reverse", "dubins")]))
+def test_rs_solve_alike(gs, mode):
+    directions, which = mode
+    g = np.array(gs, dtype=float)
+    x, y, phi = g[:, 0], g[:, 1], g[:, 2]
+    with np.errstate(all="ignore"):
+        ref = reeds_shepp._solve_numpy(x, y, phi, directions, which)
+    got = solver().solve(x, y, phi, directions, which)
+    for r, q in zip(ref[:4], got[:4]):
+        assert same(r, q)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(goals, st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-7, 7)),
+       st.sampled_from([0.5, 3.0, 5.2]), st.sampled_from(["both", "forward", "reverse"]))
+def test_rs_lengths_alike(gs, goal, radius, directions):
+    poses = np.array(gs, dtype=float)
+    goal = np.array(goal, dtype=float)
+    x, y, phi, _ = reeds_shepp._relative(poses, goal, radius)
+    with np.errstate(all="ignore"):
+        want = reeds_shepp._min_lengths_numpy(x, y, phi, directions) * radius
+    assert same(want, solver().lengths(poses, goal, radius, directions))
+    assert same(want, reeds_shepp.path_length(poses, goal, radius, directions))
+
+
+def test_tangencies_alike():
+    """Goals on the boundaries of the words' solvability (|z| = 2, 4, discriminant 0)."""
+    ang = np.linspace(-math.pi, math.pi, 61)
+    pts = [(r * math.cos(a), r * math.sin(a), p) for r in (0.0, 1.0, 2.0, 4.0, 2.0 + 1e-12, 4.0 - 1e-11)
+           for a in ang[::6] for p in ang[::10]]
+    g = np.array(pts)
+    for directions, which in (("both", "rs"), ("forward", "dubins"), ("reverse", "dubins")):
+        with np.errstate(all="ignore"):
+            ref = reeds_shepp._solve_numpy(g[:, 0], g[:, 1], g[:, 2], directions, which)
+        got = solver().solve(g[:, 0], g[:, 1], g[:, 2], directions, which)
+        assert all(same(r, q) for r, q in zip(ref[:4], got[:4]))
+
+
+def test_solver_not_used_when_it_disagrees(monkeypatch):
+    """A kernel whose numbers differ from numpy's in the last bit is refused (numpy then runs)."""
+
+    class Off:
+        def __getattr__(self, name):
+            return getattr(KERNELS, name)
+
+        def rs_solve(self, *args):
+            KERNELS.rs_solve(*args)
+            total = args[-1]
+            total[0, 0] = np.nextafter(total[0, 0], math.inf)
+
+    s = reeds_shepp._CompiledSolver(Off())
+    assert not reeds_shepp._agrees(s)
+    assert reeds_shepp._agrees(reeds_shepp._CompiledSolver(KERNELS)) == (reeds_shepp._compiled_solver() is not None)
