@@ -874,6 +874,12 @@ static PyTypeObject KernelType = {
  * the index within run p of its first hit, K when none (FootprintChecker.free_prefix / first_collision):
  * the poses after a run's first hit are not tested, they cannot change that index.
  */
+/* A point of the rectangle at one pose: its grid coordinates and its cell's values (see fp_gather). */
+typedef struct {
+    double fx, ix, fy, iy, lb, clr, r;
+    int off, have_r; /* off the grid: lo = -inf, hi = 0 */
+} fp_point;
+
 typedef struct {
     PyObject_HEAD
     Py_buffer bufs[12];
@@ -893,12 +899,14 @@ typedef struct {
     Py_ssize_t tw, nbx, nby;
     double bucket, width, height;
     Py_ssize_t *near, *near_sub;
+    fp_point *pts; /* scratch: one per disc, piece or sub-piece */
 } FootprintObject;
 
 static void Footprint_dealloc(FootprintObject *self) {
     for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
     PyMem_Free(self->near);
     PyMem_Free(self->near_sub);
+    PyMem_Free(self->pts);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -949,7 +957,9 @@ static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds)
         }
     self->near = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)self->npc);
     self->near_sub = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)subs);
-    if (self->near == NULL || self->near_sub == NULL) {
+    Py_ssize_t npts = subs > self->nd ? subs : self->nd;
+    self->pts = (fp_point *)PyMem_Malloc(sizeof(fp_point) * (size_t)(npts > 0 ? npts : 1));
+    if (self->near == NULL || self->near_sub == NULL || self->pts == NULL) {
         PyErr_NoMemory();
         return -1;
     }
@@ -967,28 +977,28 @@ static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds)
  * lb - rmax > T, false when lb <= T; hi <= T is false when clr > T, true when clr + rmax <= T; r itself is
  * computed (exactly as numpy does) only in between.
  */
-typedef struct {
-    Py_ssize_t idx; /* flat cell index; -1 off the grid (lo = -inf, hi = 0) */
-    double fx, ix, fy, iy, r;
-    int have_r;
-} fp_point;
-
-static inline void fp_locate(const FootprintObject *k, double x, double y, fp_point *q) {
-    q->fx = x * k->inv_res;
-    q->fy = y * k->inv_res;
-    q->have_r = 0;
-    /* floor: the integer conversion is exact below 2^62; a larger |f| (or NaN) is off the grid anyway */
-    if (!(fabs(q->fx) < 1e18 && fabs(q->fy) < 1e18)) {
-        q->idx = -1;
-        return;
+/* Locate n points u (vehicle frame, (n, 2)) of the pose (px, py, c, s) and load their cells' lb and clr.
+ * The points are independent, so this loop has no data-dependent branch and the loads overlap; the
+ * decisions come afterwards (a pose's tests are an OR, in any order). */
+static inline void fp_gather(const FootprintObject *k, double px, double py, double c, double s, const double *u,
+                             Py_ssize_t n, fp_point *out) {
+    const double inv = k->inv_res, dnx = (double)k->nx, dny = (double)k->ny;
+    for (Py_ssize_t j = 0; j < n; j++) {
+        const double ux = u[2 * j], uy = u[2 * j + 1];
+        fp_point *q = out + j;
+        q->fx = (px + c * ux - s * uy) * inv;
+        q->fy = (py + s * ux + c * uy) * inv;
+        q->have_r = 0;
+        /* floor: the integer conversion is exact below 2^62; a larger |f| (or NaN) is off the grid anyway */
+        const int finite = fabs(q->fx) < 1e18 && fabs(q->fy) < 1e18;
+        q->ix = exact_floor(finite ? q->fx : 0.0);
+        q->iy = exact_floor(finite ? q->fy : 0.0);
+        const int on = finite && q->ix >= 0.0 && q->ix < dnx && q->iy >= 0.0 && q->iy < dny;
+        const Py_ssize_t idx = on ? (Py_ssize_t)(q->iy * dnx + q->ix) : 0;
+        q->off = !on;
+        q->lb = k->lb[idx];
+        q->clr = k->clear[idx];
     }
-    q->ix = exact_floor(q->fx);
-    q->iy = exact_floor(q->fy);
-    if (!(q->ix >= 0.0 && q->ix < (double)k->nx && q->iy >= 0.0 && q->iy < (double)k->ny)) {
-        q->idx = -1;
-        return;
-    }
-    q->idx = (Py_ssize_t)(q->iy * (double)k->nx + q->ix);
 }
 
 static inline double fp_r(const FootprintObject *k, fp_point *q) {
@@ -1001,15 +1011,14 @@ static inline double fp_r(const FootprintObject *k, fp_point *q) {
 
 /* lo > T (for a point on the grid) */
 static inline int fp_lo_above(const FootprintObject *k, fp_point *q, double T) {
-    const double lb = k->lb[q->idx];
-    if (lb - k->rmax > T) return 1;
-    if (!(lb > T)) return 0;
-    return lb - fp_r(k, q) > T;
+    if (q->lb - k->rmax > T) return 1;
+    if (!(q->lb > T)) return 0;
+    return q->lb - fp_r(k, q) > T;
 }
 
 /* hi <= T (for a point on the grid) */
 static inline int fp_hi_within(const FootprintObject *k, fp_point *q, double T) {
-    const double clr = k->clear[q->idx];
+    const double clr = q->clr;
     if (!(clr < k->cap)) return 0; /* hi = +inf */
     if (clr > T) return 0;
     if (clr + k->rmax <= T) return 1;
@@ -1046,38 +1055,34 @@ static inline int fp_segments_within(double p1x, double p1y, double p2x, double 
 /* 1 when the pose (px, py) with heading cosine c and sine s fails the check (FootprintChecker._hits). */
 static int fp_pose_hits(FootprintObject *k, double px, double py, double c, double s) {
     const double thr = k->thr;
+    fp_point *pt = k->pts;
     /* level 1: discs */
+    fp_gather(k, px, py, c, s, k->discs, k->nd, pt);
     int clear = 1;
-    for (Py_ssize_t j = 0; j < k->nd; j++) {
-        const double dx = k->discs[2 * j], dy = k->discs[2 * j + 1];
-        fp_point q;
-        fp_locate(k, px + c * dx - s * dy, py + s * dx + c * dy, &q);
-        if (q.idx < 0 || !fp_lo_above(k, &q, k->disc_thr)) {
+    for (Py_ssize_t j = 0; j < k->nd; j++)
+        if (pt[j].off || !fp_lo_above(k, &pt[j], k->disc_thr)) {
             clear = 0;
             break;
         }
-    }
     if (clear) return 0;
     /* level 2: pieces */
+    fp_gather(k, px, py, c, s, k->piece_c, k->npc, pt);
     Py_ssize_t nn = 0;
     for (Py_ssize_t q = 0; q < k->npc; q++) {
-        const double ux = k->piece_c[2 * q], uy = k->piece_c[2 * q + 1];
-        fp_point pt;
-        fp_locate(k, px + c * ux - s * uy, py + s * ux + c * uy, &pt);
-        if (pt.idx < 0 || fp_hi_within(k, &pt, thr)) return 1;
-        if (!fp_lo_above(k, &pt, k->piece_thr[q])) k->near[nn++] = q;
+        if (pt[q].off || fp_hi_within(k, &pt[q], thr)) return 1;
+        if (!fp_lo_above(k, &pt[q], k->piece_thr[q])) k->near[nn++] = q;
     }
     /* level 2b: sub-pieces of the near pieces */
     Py_ssize_t nm = 0;
+    const Py_ssize_t ns = k->ns;
+    for (Py_ssize_t i = 0; i < nn; i++) fp_gather(k, px, py, c, s, k->sub_c + 2 * ns * k->near[i], ns, pt + ns * i);
     for (Py_ssize_t i = 0; i < nn; i++) {
         const Py_ssize_t q = k->near[i];
         const double need = k->sub_thr[q];
-        for (Py_ssize_t m = q * k->ns; m < (q + 1) * k->ns; m++) {
-            const double ux = k->sub_c[2 * m], uy = k->sub_c[2 * m + 1];
-            fp_point pt;
-            fp_locate(k, px + c * ux - s * uy, py + s * ux + c * uy, &pt);
-            if (pt.idx < 0 || fp_hi_within(k, &pt, thr)) return 1;
-            if (!fp_lo_above(k, &pt, need)) k->near_sub[nm++] = m;
+        for (Py_ssize_t j = 0; j < ns; j++) {
+            fp_point *e = pt + ns * i + j;
+            if (e->off || fp_hi_within(k, e, thr)) return 1;
+            if (!fp_lo_above(k, e, need)) k->near_sub[nm++] = q * ns + j;
         }
     }
     /* level 3: exact distances to the edges near each remaining sub-piece */

@@ -20,8 +20,8 @@ from .model import Vehicle, wrap_angle
 from .occupancy import GridSpec, OccupancyMap, build_occupancy
 from .primitives import CenterlineChecker, PrimitiveSet, SamplingPlan, build_primitives, sampling_plan
 from .scenario import Scenario
-from .search import SearchOutcome, SearchSettings, search
-from .search_fast import search_fast
+from .search import SearchOutcome, SearchSettings
+from .search_fast import search_beyond_fast, search_fast
 from .verify import VerificationReport, body_clearance, verify_path
 
 
@@ -252,6 +252,32 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     else:
         map_time = 0.0
     check_endpoints(world, source)
+    start, goal, settings, heuristic, analytic, prep_time = search_setup(world, scenario)
+    backwards = scenario.planner.search_from == "goal"
+    if heuristic is None and analytic is None and settings.costs is None and not settings.partial_branches:
+        # The paper's method: the same search, bit for bit, with the per-expansion overhead taken out.
+        out = search_fast(start, goal, world.primitives, world.checker, settings)
+    else:
+        # The same search as hastar_cli.search.search (the definition), its bookkeeping on Python floats.
+        out = search_beyond_fast(start, goal, world.primitives, world.checker, settings, heuristic=heuristic,
+                                 analytic=analytic)
+    out.search_time_s += prep_time
+    result = assemble(world, out, map_time, backwards=backwards)
+    if analytic is not None:
+        result.extra["analytic_expansion"] = {
+            "attempts": analytic.attempts,
+            "collided": analytic.collided,
+            "used": out.analytic is not None,
+            "curve": None if out.analytic is None else out.analytic.word,
+            "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
+        }
+    return result
+
+
+def search_setup(world: World, scenario: Scenario):
+    """What :func:`plan` hands the search for ``scenario`` on ``world``: local start and goal (swapped for
+    ``search_from: goal``), the settings, the heuristic and analytic expander (None = the paper's), and the
+    seconds spent making the latter two."""
     spec = scenario.planner
     settings = SearchSettings(
         Q=np.asarray(spec.Q, dtype=float),
@@ -265,8 +291,7 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     )
     start = world.to_local(scenario.start.as_array())
     goal = world.to_local(scenario.goal.as_array())
-    backwards = spec.search_from == "goal"
-    if backwards:
+    if spec.search_from == "goal":
         # >>> beyond the paper: grow the tree from the goal; only an analytic curve may end it, exactly
         # at the start; the path is then driven in reverse order (see reverse_path)
         start, goal = goal, start
@@ -275,23 +300,7 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     heuristic, analytic = beyond_the_paper(world, goal)
     settings = replace(settings, costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
                        analytic_interval=spec.analytic_interval, partial_branches=spec.partial_branches)
-    prep_time = time.perf_counter() - t_prep
-    if heuristic is None and analytic is None and settings.costs is None and not settings.partial_branches:
-        # The paper's method: the same search, bit for bit, with the per-expansion overhead taken out.
-        out = search_fast(start, goal, world.primitives, world.checker, settings)
-    else:
-        out = search(start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic)
-    out.search_time_s += prep_time
-    result = assemble(world, out, map_time, backwards=backwards)
-    if analytic is not None:
-        result.extra["analytic_expansion"] = {
-            "attempts": analytic.attempts,
-            "collided": analytic.collided,
-            "used": out.analytic is not None,
-            "curve": None if out.analytic is None else out.analytic.word,
-            "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
-        }
-    return result
+    return start, goal, settings, heuristic, analytic, time.perf_counter() - t_prep
 
 
 def beyond_the_paper(world: World, goal: np.ndarray):

@@ -15,8 +15,10 @@ branch trajectory ``branch``; the overall trajectory and input history are
 recovered by following ``parent`` (:meth:`SearchTree.path_nodes`).
 
 This is the readable definition; :func:`hastar_cli.planner.plan` runs
-:func:`hastar_cli.search_fast.search_fast`, the same loop with the
-per-expansion overhead taken out, which ``tests/test_search_fast.py`` holds to
+:func:`hastar_cli.search_fast.search_fast` (the paper's method) or
+:func:`hastar_cli.search_fast.search_beyond_fast` (any option beyond it), the
+same loop with the per-expansion overhead taken out, which
+``tests/test_search_fast.py`` and ``tests/test_search_beyond_fast.py`` hold to
 identical outcomes (tree, counts, path) on random lots.
 
 Revisits (as Hybrid A* does): the (x, y, psi) space is cut into cells of

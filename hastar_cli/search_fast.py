@@ -6,7 +6,9 @@ the one extensions hook into); this loop is what :func:`hastar_cli.planner.plan`
 runs for the paper's method, and ``tests/test_search_fast.py`` holds the two
 to identical outcomes on random lots.  It covers the paper's configuration
 only: Eq. 10 as the heuristic, no analytic curve, no accumulated cost, no
-partial branches (``planner.plan`` runs ``search`` for anything else).  Any
+partial branches; for anything else ``planner.plan`` runs
+:func:`search_beyond_fast` (end of this file), ``search`` with the same
+bookkeeping taken out.  Any
 checker works; one without ``free_list`` (the footprint check) gets the
 reference's per-expansion ``free_prefix`` call and goal test.
 
@@ -306,3 +308,184 @@ def _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy,
         br = np.stack([bx, by, bpsi], axis=2)  # (n-1, S+1, 3)
         tree.branch[1:] = list(br)
     return tree
+
+
+def search_beyond_fast(
+    start: np.ndarray,
+    goal: np.ndarray,
+    prims: PrimitiveSet,
+    checker,
+    settings: SearchSettings,
+    heuristic=None,
+    clock=time.perf_counter,
+    analytic=None,
+) -> SearchOutcome:
+    """:func:`hastar_cli.search.search` with every option beyond the paper, faster; the same outcome.
+
+    The options (a length heuristic, the accumulated cost g, analytic expansion, partial branches) are
+    :func:`~hastar_cli.search.search`'s, called the same way: ``checker.free_prefix`` once per expansion,
+    ``heuristic`` once per expansion on the same (n, 3) array of branch ends (same rows, same order),
+    ``analytic`` on the same poses.  What changes is the bookkeeping around them, on Python floats with
+    the reference's IEEE operations in the same order:
+
+    * branch ends x0 + c*sx - s*sy, y0 + s*sx + c*sy, p0 + spsi per child instead of (P, S+1) arrays;
+    * the revisit cell (``math.floor`` of the same quotients; Python's float ``%`` is numpy's),
+      J = h + K_A N_A + g, and the best-partial distance (``_wrap`` is ``wrap_angle`` bit for bit);
+    * the goal test is skipped when the expanded pose is farther than reach + tolerance from the goal
+      (no sample of any branch can pass it then, see :func:`search_fast`); near the goal it runs as the
+      reference's, on the reference's arrays;
+    * the (S+1, 3) branch trajectories (partial ones standing still after their last sample) are built
+      once at the end, with the reference's array expression.
+
+    ``tests/test_search_fast.py`` holds it to :func:`~hastar_cli.search.search`'s tree, counts and
+    outcome on random lots with every option.
+    """
+    from .search import QuadraticHeuristic
+
+    t0 = clock()
+    if heuristic is None:
+        heuristic = QuadraticHeuristic(goal, settings.Q)
+    P = len(prims.primitives)
+    S = prims.n_samples
+    n_sub = prims.n_sub
+    n_fine = prims.n_fine
+    local = np.stack([p.samples for p in prims.primitives])  # (P, S+1, 3)
+    sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
+    sxl, syl, spl = sx.tolist(), sy.tolist(), spsi.tolist()
+    sample_fine = np.arange(1, S + 1) * n_sub
+    reach = float(np.hypot(sx, sy).max())
+    n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
+    xy_cell, h_cell = settings.xy_cell, settings.heading_cell
+    tol_p2 = settings.goal_position_tol**2
+    tol_h = settings.goal_heading_tol
+    near = reach + settings.goal_position_tol + 1e-6  # farther than this from the goal: no sample can pass
+    k_a = settings.k_a
+    goal = np.asarray(goal, dtype=float)
+    gx, gy, gpsi = float(goal[0]), float(goal[1]), float(goal[2])
+    costs = settings.costs
+    partial = settings.partial_branches
+    interval = settings.analytic_interval
+    floor, hypot, inf, two_pi = math.floor, math.hypot, math.inf, _TWO_PI
+
+    def cell_key(x: float, y: float, psi: float) -> tuple[int, int, int]:
+        return (floor(x / xy_cell), floor(y / xy_cell), floor((psi % two_pi) / h_cell) % n_heading)
+
+    start = np.asarray(start, dtype=float)
+    x_s, y_s, p_s = float(start[0]), float(start[1]), float(start[2])
+    h0 = float(heuristic(start[None, :])[0])
+    # Per node id (Table 2): terminal pose, parent, primitive, N_A, J, J_H; g and the last direction.
+    nx_, ny_, np_ = [x_s], [y_s], [p_s]
+    parent_, prim_, na_, cost_, heur_ = [-1], [-1], [0], [h0], [h0]
+    g_node, dir_node = [0.0], [0]
+    branch_samples: dict[int, int] = {}
+    cos_: dict[int, float] = {}  # math.cos/sin of the heading of every expanded node (the parents)
+    sin_: dict[int, float] = {}
+    best_cost: dict[tuple[int, int, int], float] = {cell_key(x_s, y_s, p_s): h0}
+    heap: list[tuple[float, int, int]] = [(h0, 0, 0)]
+    counter = 1
+    expansions = generated = collision_free = pruned = 0
+    best_partial = 0
+    best_partial_err = hypot(x_s - gx, y_s - gy) + abs(_wrap(p_s - gpsi))
+    reason = _QUEUE_EMPTY
+
+    def finish(status, why, goal_node, goal_sample, goal_branch=None, shot=None):
+        tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cos_, sin_)
+        for n, m in branch_samples.items():
+            tree.branch[n][m + 1:] = tree.branch[n][m]  # a partial branch stands still after its last sample
+        if goal_branch is not None:
+            tree.branch[goal_node] = goal_branch
+        return SearchOutcome(status, why, tree, goal_node, goal_sample, expansions, generated, collision_free,
+                             pruned, clock() - t0, analytic=shot, branch_samples=branch_samples)
+
+    e0 = start - goal
+    if e0[0] ** 2 + e0[1] ** 2 <= tol_p2 and abs(_wrap(float(e0[2]))) <= tol_h:
+        return finish("success", "start is within the goal tolerance", 0, 0)
+
+    pop, push = heapq.heappop, heapq.heappush
+    while heap:
+        if expansions >= settings.max_expansions:
+            reason = f"max_expansions ({settings.max_expansions}) reached"
+            break
+        if clock() - t0 > settings.time_limit:
+            reason = f"time_limit ({settings.time_limit:g} s) reached"
+            break
+        cost, _, node = pop(heap)
+        x0, y0, p0 = nx_[node], ny_[node], np_[node]
+        if best_cost.get(cell_key(x0, y0, p0), inf) < cost:
+            continue  # its cell was reached more cheaply since it was queued
+        expansions += 1
+        pose = start if node == 0 else np.array([x0, y0, p0])
+        if analytic is not None and (expansions - 1) % interval == 0:
+            shot = analytic(pose)
+            if shot is not None:
+                return finish("success", "analytic curve reached the goal", node, branch_samples.get(node, S),
+                              shot=shot)
+        first_hit = checker.free_prefix(pose)
+        generated += P
+        c, s = math.cos(p0), math.sin(p0)
+        cos_[node], sin_[node] = c, s
+        n_a = na_[node] + 1
+        if hypot(x0 - gx, y0 - gy) <= near:
+            # The reference's goal test, unchanged.
+            bx = x0 + c * sx - s * sy
+            by = y0 + s * sx + c * sy
+            bpsi = p0 + spsi
+            dx = bx[:, 1:] - gx
+            dy = by[:, 1:] - gy
+            dpsi = np.abs(_wrap_array(bpsi[:, 1:] - gpsi))
+            ok = sample_fine[None, :] <= np.asarray(first_hit)[:, None]
+            at_goal = ok & (dx * dx + dy * dy <= tol_p2) & (dpsi <= tol_h)
+            if at_goal.any():
+                js = np.where(at_goal.any(axis=1), at_goal.argmax(axis=1), S + 1)
+                p = int(np.argmin(js))  # earliest sample; ties go to the first primitive
+                j = int(js[p]) + 1
+                branch = np.column_stack([bx[p], by[p], bpsi[p]])
+                h = float(heuristic(branch[j][None, :])[0])
+                g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], p, j)
+                gxj, gyj, gpj = (float(v) for v in branch[j])
+                nx_.append(gxj), ny_.append(gyj), np_.append(gpj)
+                parent_.append(node), prim_.append(p), na_.append(n_a)
+                cost_.append(h + k_a * n_a + g), heur_.append(h)
+                collision_free += 1
+                return finish("success", "goal reached", len(nx_) - 1, j, goal_branch=branch)
+        fh = [int(v) for v in first_hit]
+        free = [p for p in range(P) if fh[p] >= n_fine]
+        cut = [S] * len(free)
+        if partial:  # a colliding branch kept up to its last free sample
+            for p in range(P):
+                if fh[p] < n_fine and fh[p] // n_sub >= 1:
+                    free.append(p)
+                    cut.append(fh[p] // n_sub)
+        if not free:
+            continue
+        ends = []
+        for p, m in zip(free, cut):
+            a, b = sxl[p][m], syl[p][m]
+            ends.append((x0 + c * a - s * b, y0 + s * a + c * b, p0 + spl[p][m]))
+        heur = heuristic(np.array(ends)).tolist()
+        for p, m, (ex, ey, ep), h in zip(free, cut, ends, heur):
+            g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], p, m)
+            if h == inf:
+                pruned += 1
+                continue
+            j_cost = h + k_a * n_a + g
+            key = cell_key(ex, ey, ep)
+            if best_cost.get(key, inf) <= j_cost:
+                pruned += 1
+                continue
+            best_cost[key] = j_cost
+            new = len(nx_)
+            nx_.append(ex), ny_.append(ey), np_.append(ep)
+            parent_.append(node), prim_.append(p), na_.append(n_a)
+            cost_.append(j_cost), heur_.append(h)
+            if m < S:
+                branch_samples[new] = m
+            g_node.append(g)
+            dir_node.append(0 if costs is None else costs.direction[p])
+            collision_free += 1
+            err = hypot(ex - gx, ey - gy) + abs(_wrap(ep - gpsi))  # = the reference's _goal_distance
+            if err < best_partial_err:
+                best_partial, best_partial_err = new, err
+            push(heap, (j_cost, counter, new))
+            counter += 1
+    return finish("no_path", reason, best_partial, branch_samples.get(best_partial, S) if best_partial else 0)
