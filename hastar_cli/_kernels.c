@@ -1391,11 +1391,243 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
+/*
+ * edt(feature: uint8[H*W], H, W, out: f64[H*W]) -> bool
+ * out[i] = the Euclidean distance (in cells) from cell i to the nearest cell with feature != 0, as
+ * scipy.ndimage.distance_transform_edt(feature == 0) computes it: that function finds an exact nearest
+ * feature (Maurer et al.'s algorithm) and returns sqrt(float(dy^2 + dx^2)) of its integer offsets, so
+ * its value is sqrt of the exact minimum squared integer distance, which this computes by Meijster et al.'s
+ * exact two-pass algorithm in integers (the nearest feature found may differ in a tie, the distance
+ * cannot) and rounds the same way (an integer below 2^53, one correctly rounded sqrt).  Returns False,
+ * writing nothing, when no cell is a feature (scipy then returns values of its own; the caller asks it).
+ */
+static PyObject *edt(PyObject *self, PyObject *args) {
+    PyObject *o_f, *o_out;
+    Py_ssize_t H, W;
+    if (!PyArg_ParseTuple(args, "OnnO", &o_f, &H, &W, &o_out)) return NULL;
+    if (H <= 0 || W <= 0 || H > (1 << 24) || W > (1 << 24)) {
+        PyErr_SetString(PyExc_ValueError, "edt: bad shape");
+        return NULL;
+    }
+    Py_buffer fb, ob;
+    if (get_buffer(o_f, &fb, 1, H * W, 0, "feature") < 0) return NULL;
+    if (get_buffer(o_out, &ob, 8, H * W, 1, "out") < 0) {
+        PyBuffer_Release(&fb);
+        return NULL;
+    }
+    const uint8_t *f = (const uint8_t *)fb.buf;
+    double *out = (double *)ob.buf;
+    int any = 0;
+    for (Py_ssize_t i = 0; i < H * W && !any; i++) any = f[i] != 0;
+    int ok = 1;
+    if (any) {
+        const int64_t inf = (int64_t)H + W; /* "no feature in this column": larger than any real offset */
+        int64_t *g = (int64_t *)malloc(sizeof(int64_t) * (size_t)(H * W));
+        int64_t *s = (int64_t *)malloc(sizeof(int64_t) * (size_t)W);
+        int64_t *t = (int64_t *)malloc(sizeof(int64_t) * (size_t)W);
+        if (g == NULL || s == NULL || t == NULL) {
+            ok = 0;
+        } else {
+            /* phase 1: per column, the distance to the nearest feature in that column */
+            for (Py_ssize_t x = 0; x < W; x++) g[x] = f[x] ? 0 : inf; /* row by row: every column at once */
+            for (Py_ssize_t y = 1; y < H; y++)
+                for (Py_ssize_t x = 0; x < W; x++) g[y * W + x] = f[y * W + x] ? 0 : g[(y - 1) * W + x] + 1;
+            for (Py_ssize_t y = H - 2; y >= 0; y--)
+                for (Py_ssize_t x = 0; x < W; x++)
+                    if (g[(y + 1) * W + x] < g[y * W + x]) g[y * W + x] = g[(y + 1) * W + x] + 1;
+            /* phase 2: per row, the lower envelope of the parabolas (x - i)^2 + g(i)^2 */
+            for (Py_ssize_t y = 0; y < H; y++) {
+                const int64_t *gy = g + y * W;
+                double *row = out + y * W;
+#define MJ_F(x, i) (((int64_t)(x) - (int64_t)(i)) * ((int64_t)(x) - (int64_t)(i)) + gy[i] * gy[i])
+                Py_ssize_t q = 0;
+                s[0] = 0;
+                t[0] = 0;
+                for (Py_ssize_t u = 1; u < W; u++) {
+                    while (q >= 0 && MJ_F(t[q], s[q]) > MJ_F(t[q], u)) q--;
+                    if (q < 0) {
+                        q = 0;
+                        s[0] = u;
+                    } else {
+                        /* Sep(i, u) = floor((u^2 - i^2 + g(u)^2 - g(i)^2) / (2 (u - i))), u > i */
+                        const int64_t i = s[q];
+                        const int64_t num = (int64_t)u * u - i * i + gy[u] * gy[u] - gy[i] * gy[i];
+                        const int64_t den = 2 * ((int64_t)u - i);
+                        int64_t sep = num / den;
+                        if ((num % den != 0) && (num < 0)) sep -= 1;
+                        const int64_t w = 1 + sep;
+                        if (w < W) {
+                            q++;
+                            s[q] = u;
+                            t[q] = w;
+                        }
+                    }
+                }
+                for (Py_ssize_t u = W - 1; u >= 0; u--) {
+                    row[u] = sqrt((double)MJ_F(u, s[q]));
+                    if (u == t[q]) q--;
+                }
+#undef MJ_F
+            }
+        }
+        free(g);
+        free(s);
+        free(t);
+    }
+    PyBuffer_Release(&fb);
+    PyBuffer_Release(&ob);
+    if (!ok) return PyErr_NoMemory();
+    return PyBool_FromLong(any);
+}
+
+/*
+ * near_edges(centres: f64[2*nc], nc, a: f64[2*ne], b: f64[2*ne], ne, radius, out: uint8[nc*ne])
+ * out[i*ne + e] = footprint.point_segment_distance(centre i, edge a_e b_e) <= radius, with that function's
+ * arithmetic (EdgeIndex's bucket lists).
+ */
+static PyObject *near_edges(PyObject *self, PyObject *args) {
+    PyObject *o_c, *o_a, *o_b, *o_out;
+    Py_ssize_t nc, ne;
+    double radius;
+    if (!PyArg_ParseTuple(args, "OnOOndO", &o_c, &nc, &o_a, &o_b, &ne, &radius, &o_out)) return NULL;
+    if (nc < 0 || ne < 0) {
+        PyErr_SetString(PyExc_ValueError, "near_edges: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[4];
+    if (get_buffer(o_c, &b[0], 8, 2 * nc, 0, "centres") < 0) return NULL;
+    if (get_buffer(o_a, &b[1], 8, 2 * ne, 0, "a") < 0) goto f0;
+    if (get_buffer(o_b, &b[2], 8, 2 * ne, 0, "b") < 0) goto f1;
+    if (get_buffer(o_out, &b[3], 1, nc * ne, 1, "out") < 0) goto f2;
+    const double *c = (const double *)b[0].buf, *a = (const double *)b[1].buf, *e = (const double *)b[2].buf;
+    uint8_t *out = (uint8_t *)b[3].buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t i = 0; i < nc; i++)
+        for (Py_ssize_t j = 0; j < ne; j++)
+            out[i * ne + j] =
+                fp_point_segment(c[2 * i], c[2 * i + 1], a[2 * j], a[2 * j + 1], e[2 * j], e[2 * j + 1]) <= radius;
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&b[3]);
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+f2:
+    PyBuffer_Release(&b[2]);
+f1:
+    PyBuffer_Release(&b[1]);
+f0:
+    PyBuffer_Release(&b[0]);
+    return NULL;
+}
+
+/*
+ * grid_dijkstra(free: uint8[ny*nx], ny, nx, source, w_axis, w_diag, out: f64[ny*nx])
+ * The distances scipy.sparse.csgraph.dijkstra(directed=False, indices=source) finds on the 8-connected
+ * graph of free cells (HolonomicHeuristic: an edge between neighbours that are both free, w_axis across a
+ * side, w_diag across a corner), inf where unreachable.  Both compute every distance as
+ * D(v) = min over neighbours u settled before v of fl(D(u) + w(u, v)), D(source) = 0.  A neighbour settled
+ * later has D(u) >= D(v), so the minimum may as well run over all neighbours; and since fl(d + w) > d for
+ * these weights (w >= 0.005 m against distances far below 10^10 m), that system has one solution: at a
+ * vertex v where two solutions differ, with the smaller of its two values least among such vertices,
+ * the neighbour u achieving D(v) = fl(D(u) + w) has D(u) < D(v), so both solutions agree at u, and then
+ * the other solution's D'(v) <= fl(D(u) + w) = D(v) < D'(v).  So any Dijkstra (here a binary heap with
+ * lazy deletion, scipy a Fibonacci heap) gives the same bits, whatever its order among ties.  Returns
+ * False when some fl(d + w) == d was met (the caller then asks scipy).
+ */
+typedef struct { double d; int64_t v; } dj_item;
+
+static void dj_push(dj_item *h, size_t *n, dj_item it) {
+    size_t i = (*n)++;
+    while (i > 0) {
+        size_t p = (i - 1) / 2;
+        if (h[p].d <= it.d) break;
+        h[i] = h[p];
+        i = p;
+    }
+    h[i] = it;
+}
+
+static dj_item dj_pop(dj_item *h, size_t *n) {
+    dj_item top = h[0], last = h[--(*n)];
+    size_t i = 0;
+    for (;;) {
+        size_t l = 2 * i + 1, r = l + 1, m = i;
+        double md = last.d;
+        if (l < *n && h[l].d < md) { m = l; md = h[l].d; }
+        if (r < *n && h[r].d < md) m = r;
+        if (m == i) break;
+        h[i] = h[m];
+        i = m;
+    }
+    if (*n > 0) h[i] = last;
+    return top;
+}
+
+static PyObject *grid_dijkstra(PyObject *self, PyObject *args) {
+    PyObject *o_free, *o_out;
+    Py_ssize_t ny, nx, src;
+    double wa, wd;
+    if (!PyArg_ParseTuple(args, "OnnnddO", &o_free, &ny, &nx, &src, &wa, &wd, &o_out)) return NULL;
+    if (ny <= 0 || nx <= 0 || src < 0 || src >= ny * nx || !(wa > 0.0) || !(wd > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "grid_dijkstra: bad arguments");
+        return NULL;
+    }
+    Py_buffer fb, ob;
+    if (get_buffer(o_free, &fb, 1, ny * nx, 0, "free") < 0) return NULL;
+    if (get_buffer(o_out, &ob, 8, ny * nx, 1, "out") < 0) {
+        PyBuffer_Release(&fb);
+        return NULL;
+    }
+    const uint8_t *fr = (const uint8_t *)fb.buf;
+    double *dist = (double *)ob.buf;
+    const size_t N = (size_t)(ny * nx);
+    /* every improvement pushes one item: at most 8 per vertex, plus the source */
+    dj_item *heap = (dj_item *)malloc(sizeof(dj_item) * (8 * N + 1));
+    uint8_t *done = (uint8_t *)calloc(N, 1);
+    int ok = heap != NULL && done != NULL, degenerate = 0;
+    if (ok) {
+        for (size_t i = 0; i < N; i++) dist[i] = INFINITY;
+        size_t n = 0;
+        dist[src] = 0.0;
+        dj_push(heap, &n, (dj_item){0.0, (int64_t)src});
+        static const int DY[8] = {-1, -1, -1, 0, 0, 1, 1, 1}, DX[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+        while (n > 0) {
+            dj_item it = dj_pop(heap, &n);
+            if (done[it.v]) continue;
+            done[it.v] = 1;
+            const Py_ssize_t y = it.v / nx, x = it.v % nx;
+            if (!fr[it.v]) continue; /* no edges leave a blocked cell (only the source can be one) */
+            for (int k = 0; k < 8; k++) {
+                const Py_ssize_t yy = y + DY[k], xx = x + DX[k];
+                if (yy < 0 || yy >= ny || xx < 0 || xx >= nx) continue;
+                const Py_ssize_t v = yy * nx + xx;
+                if (done[v] || !fr[v]) continue;
+                const double nd = it.d + ((DY[k] != 0 && DX[k] != 0) ? wd : wa);
+                if (!(nd > it.d)) degenerate = 1; /* the argument above needs fl(d + w) > d */
+                if (nd < dist[v]) {
+                    dist[v] = nd;
+                    dj_push(heap, &n, (dj_item){nd, (int64_t)v});
+                }
+            }
+        }
+    }
+    free(heap);
+    free(done);
+    PyBuffer_Release(&fb);
+    PyBuffer_Release(&ob);
+    if (!ok) return PyErr_NoMemory();
+    return PyBool_FromLong(!degenerate);
+}
+
 static PyMethodDef methods[] = {
     {"chebyshev_field", chebyshev_field, METH_VARARGS, "Capped chessboard distance to the nearest occupied cell."},
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
     {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
+    {"edt", edt, METH_VARARGS, "Exact Euclidean distance (cells) to the nearest feature cell."},
+    {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
+    {"grid_dijkstra", grid_dijkstra, METH_VARARGS, "Dijkstra distances on an 8-connected grid of free cells."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},
     {NULL, NULL, 0, NULL},

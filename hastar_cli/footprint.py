@@ -80,6 +80,15 @@ from .occupancy import OccupancyMap
 EPS = 1e-9
 
 
+def _lib(lib):
+    """The kernels module to use: ``"auto"`` = :data:`hastar_cli.kernels.KERNELS` (None when not built)."""
+    if isinstance(lib, str) and lib == "auto":
+        from .kernels import KERNELS
+
+        return KERNELS
+    return lib
+
+
 def body_speed_factor(vehicle: Vehicle, kappa_max: float) -> float:
     """Largest (speed of a point of the rectangle) / |V_R| at curvatures up to ``kappa_max``."""
     a = max(abs(vehicle.rear_extent), abs(vehicle.front_extent))
@@ -112,16 +121,29 @@ def disc_cover(vehicle: Vehicle, n: int) -> tuple[np.ndarray, float]:
     return np.column_stack([x, np.zeros(n)]), math.hypot(seg / 2.0, vehicle.half_width)
 
 
-def lower_bound_field(occ: OccupancyMap) -> np.ndarray:
+def lower_bound_field(occ: OccupancyMap, lib="auto") -> np.ndarray:
     """lb (m) per cell: a lower bound on the distance from its centre to obstacles or the bounds' outside."""
     res = occ.grid.resolution
     h = occ.grid.half_diagonal
     if occ.original.all():
         return np.zeros(occ.original.shape)
+    edt = distance_cells(occ.original, lib) * res - h
+    return np.maximum(occ.clearance, edt)
+
+
+def distance_cells(occupied: np.ndarray, lib="auto") -> np.ndarray:
+    """Euclidean distance (cells) from every cell centre to the nearest occupied one:
+    ``scipy.ndimage.distance_transform_edt(~occupied)``, or the compiled kernel's exact copy of it
+    (hastar_cli/_kernels.c, edt: the same numbers) when it is built, which spares the CLI scipy's import.
+    ``lib``: the kernels module, None for scipy, "auto" for :data:`hastar_cli.kernels.KERNELS`."""
+    lib = _lib(lib)
+    if lib is not None and hasattr(lib, "edt"):
+        out = np.empty(occupied.shape)
+        if lib.edt(np.ascontiguousarray(occupied, dtype=np.uint8), occupied.shape[0], occupied.shape[1], out):
+            return out
     from scipy.ndimage import distance_transform_edt  # here, not at import: scipy costs the CLI a third of a second
 
-    edt = distance_transform_edt(~occ.original) * res - h
-    return np.maximum(occ.clearance, edt)
+    return distance_transform_edt(~occupied)
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -158,7 +180,8 @@ class EdgeIndex:
 
     FAR = 1e12
 
-    def __init__(self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0):
+    def __init__(self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0,
+                 lib="auto"):
         a, b = [], []
         for poly in polygons:
             p = np.asarray(poly, dtype=float)
@@ -178,6 +201,18 @@ class EdgeIndex:
         gx, gy = np.meshgrid(cx, cy)
         centres = np.column_stack([gx.ravel(), gy.ravel()])  # bucket id = iy * nbx + ix
         radius = reach + bucket / math.sqrt(2.0)
+        lib = _lib(lib)
+        if lib is not None and hasattr(lib, "near_edges"):
+            # compiled: the same distances and comparison, as a (buckets, edges) mask
+            a, b = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
+            mask = np.empty((len(centres), dummy), dtype=np.uint8)
+            lib.near_edges(np.ascontiguousarray(centres), len(centres), a, b, dummy, float(radius), mask)
+            rows, cols = np.nonzero(mask)  # row by row, edges ascending: the lists below
+            counts = np.bincount(rows, minlength=len(centres))
+            self.table = np.full((len(centres), max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
+            first = np.cumsum(counts) - counts
+            self.table[rows, np.arange(len(rows)) - first[rows]] = cols
+            return
         lists = []
         step = max(1, 2_000_000 // max(1, dummy))
         for lo in range(0, len(centres), step):
@@ -214,7 +249,9 @@ class FootprintChecker:
         self.vehicle = vehicle
         self.occupancy = occ
         self.polygons = [np.asarray(p, dtype=float) for p in polygons]
-        self._lb = lower_bound_field(occ).ravel()
+        # The compiled kernels (hastar_cli/_kernels.c): the same answers, see there.  kernels=None: numpy only.
+        lib = _lib(kernels)
+        self._lb = lower_bound_field(occ, lib).ravel()
         self._ny, self._nx = occ.original.shape
         self._res = res
         self._inv_res = 1.0 / res
@@ -236,15 +273,11 @@ class FootprintChecker:
         self._piece_threshold = half + self.threshold
         self._sub_threshold = sub_half[:, None] + self.threshold  # (pieces, 1)
         g = occ.grid
-        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold)
+        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold, lib=lib)
         if prims is not None:
             self._fine = np.concatenate([p.fine for p in prims.primitives])  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
-        # The compiled per-pose test (hastar_cli/_kernels.c, FootprintKernel): the same answers, see there.
-        # kernels=None forces the numpy code.
-        from .kernels import KERNELS
-
-        lib = KERNELS if kernels == "auto" else kernels
+        # The compiled per-pose test (FootprintKernel).
         self._fk = None
         if lib is not None and hasattr(lib, "FootprintKernel"):
             f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731

@@ -101,10 +101,7 @@ class HolonomicHeuristic:
     +inf where the goal cannot be reached.
     """
 
-    def __init__(self, occ: OccupancyMap, goal: np.ndarray, need: float, cell: float = 0.25):
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import dijkstra
-
+    def __init__(self, occ: OccupancyMap, goal: np.ndarray, need: float, cell: float = 0.25, kernels="auto"):
         res = occ.grid.resolution
         k = max(1, int(round(cell / res)))
         self.cell = k * res
@@ -117,25 +114,50 @@ class HolonomicHeuristic:
         gi = (min(int(goal[1] // self.cell), cy - 1), min(int(goal[0] // self.cell), cx - 1))
         free[gi] = True
         idx = np.arange(cy * cx).reshape(cy, cx)
-        rows, cols, w = [], [], []
-        for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
-            src = (_from(cy, dy), _from(cx, dx))
-            dst = (_to(cy, dy), _to(cx, dx))
-            both = free[src] & free[dst]
-            rows.append(idx[src][both])
-            cols.append(idx[dst][both])
-            w.append(np.full(int(both.sum()), self.cell * math.hypot(dx, dy)))
-        r = np.concatenate(rows)
-        c = np.concatenate(cols)
-        ww = np.concatenate(w)
-        graph = coo_matrix((ww, (r, c)), shape=(cy * cx, cy * cx)).tocsr()
-        dist = dijkstra(graph, directed=False, indices=int(idx[gi]))
+        dist = _grid_distances(free, int(idx[gi]), self.cell * math.hypot(0, 1), self.cell * math.hypot(1, 1),
+                               kernels)
+        if dist is None:
+            from scipy.sparse import coo_matrix
+            from scipy.sparse.csgraph import dijkstra
+
+            rows, cols, w = [], [], []
+            for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
+                src = (_from(cy, dy), _from(cx, dx))
+                dst = (_to(cy, dy), _to(cx, dx))
+                both = free[src] & free[dst]
+                rows.append(idx[src][both])
+                cols.append(idx[dst][both])
+                w.append(np.full(int(both.sum()), self.cell * math.hypot(dx, dy)))
+            r = np.concatenate(rows)
+            c = np.concatenate(cols)
+            ww = np.concatenate(w)
+            graph = coo_matrix((ww, (r, c)), shape=(cy * cx, cy * cx)).tocsr()
+            dist = dijkstra(graph, directed=False, indices=int(idx[gi]))
         self.distance = dist.reshape(cy, cx)  # m, between coarse cell centres; inf where unreachable
         self._offset = self.cell * math.sqrt(2.0)
         self._shape = (cy, cx)
+        self._rows = self.distance.tolist()  # for the per-pose loop of __call__
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
         poses = np.atleast_2d(poses)
+        if len(poses) <= 32:
+            # The search's batches (one expansion's children), per pose on Python floats: the same
+            # quotient, floor, lookup, difference and clamp as the array code below.
+            cy, cx = self._shape
+            cell, off, rows = self.cell, self._offset, self._rows
+            out = []
+            for x, y in poses[:, :2].tolist():
+                qx, qy = x / cell, y / cell
+                if not (math.isfinite(qx) and math.isfinite(qy)):  # the array code's int64 cast: off the grid
+                    out.append(math.inf)
+                    continue
+                iy, ix = math.floor(qy), math.floor(qx)
+                if 0 <= ix < cx and 0 <= iy < cy:
+                    v = rows[iy][ix] - off
+                    out.append(v if v > 0.0 else 0.0)  # np.maximum(v, 0.0); v is never NaN
+                else:
+                    out.append(math.inf)
+            return np.array(out, dtype=float)
         iy = np.floor(poses[:, 1] / self.cell).astype(np.int64)
         ix = np.floor(poses[:, 0] / self.cell).astype(np.int64)
         cy, cx = self._shape
@@ -143,6 +165,23 @@ class HolonomicHeuristic:
         out = np.full(len(poses), np.inf)
         out[ok] = np.maximum(self.distance[iy[ok], ix[ok]] - self._offset, 0.0)
         return out
+
+
+def _grid_distances(free: np.ndarray, source: int, w_axis: float, w_diag: float, kernels="auto"):
+    """Dijkstra distances from ``source`` over the 8-connected free cells (flat, inf where unreachable) by the
+    compiled kernel (hastar_cli/_kernels.c, grid_dijkstra: scipy's numbers, bit for bit, see there), or None
+    when it is not built (the caller then builds the graph for scipy)."""
+    if isinstance(kernels, str) and kernels == "auto":
+        from .kernels import KERNELS
+
+        kernels = KERNELS
+    if kernels is None or not hasattr(kernels, "grid_dijkstra"):
+        return None
+    cy, cx = free.shape
+    out = np.empty(cy * cx)
+    if not kernels.grid_dijkstra(np.ascontiguousarray(free, dtype=np.uint8), cy, cx, source, w_axis, w_diag, out):
+        return None
+    return out
 
 
 def _from(n: int, d: int) -> slice:

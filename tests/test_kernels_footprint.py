@@ -176,3 +176,95 @@ def test_solver_not_used_when_it_disagrees(monkeypatch):
     s = reeds_shepp._CompiledSolver(Off())
     assert not reeds_shepp._agrees(s)
     assert reeds_shepp._agrees(reeds_shepp._CompiledSolver(KERNELS)) == (reeds_shepp._compiled_solver() is not None)
+
+
+# --------------------------------------------------------------------- map tables: distance field, edge lists
+
+
+masks = st.builds(
+    lambda h, w, p, seed: np.random.default_rng(seed).random((h, w)) < p,
+    st.integers(1, 40), st.integers(1, 40), st.sampled_from([0.0005, 0.01, 0.1, 0.5, 0.95, 1.0]),
+    st.integers(0, 2**31 - 1))
+
+
+@settings(max_examples=150, deadline=None, derandomize=True)
+@given(masks)
+def test_distance_field_is_scipys(occupied):
+    from scipy.ndimage import distance_transform_edt
+
+    from hastar_cli.footprint import distance_cells
+
+    want = distance_transform_edt(~occupied)
+    got = distance_cells(occupied, KERNELS)
+    assert got.dtype == want.dtype and same(got, want)
+    out = np.full(occupied.shape, -1.0)
+    assert bool(KERNELS.edt(np.ascontiguousarray(occupied, dtype=np.uint8), *occupied.shape, out)) == occupied.any()
+
+
+def test_distance_field_on_a_large_grid():
+    from scipy.ndimage import distance_transform_edt
+
+    rng = np.random.default_rng(7)
+    occupied = np.zeros((330, 460), dtype=bool)
+    occupied[rng.integers(0, 330, 40), rng.integers(0, 460, 40)] = True
+    occupied[100:140, 200:320] = True
+    from hastar_cli.footprint import distance_cells
+
+    assert same(distance_cells(occupied, KERNELS), distance_transform_edt(~occupied))
+
+
+@CASES
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.2]), piece=st.sampled_from([0.5, 5.0]))
+def test_tables_alike(seed, res, piece):
+    """The compiled field and edge lists are the numpy ones, entry for entry."""
+    _, polys, occ = lot(seed, res)
+    a, b = checkers(occ, polys, pose_step=res / 2, kappa_max=VEH.max_curvature, piece=piece)
+    assert same(a._lb, b._lb)
+    assert np.array_equal(a.edges.table, b.edges.table) and a.edges.table.dtype == b.edges.table.dtype
+
+
+# --------------------------------------------------------------------- holonomic heuristic
+
+
+@settings(max_examples=100, deadline=None, derandomize=True)
+@given(masks, st.integers(0, 2**31 - 1), st.sampled_from([0.05, 0.25, 1.0]))
+def test_grid_dijkstra_is_scipys(blocked, seed, cell):
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from hastar_cli.heuristics import _from, _grid_distances, _to
+
+    free = ~blocked
+    cy, cx = free.shape
+    src = int(np.random.default_rng(seed).integers(cy * cx))
+    free.flat[src] = True
+    idx = np.arange(cy * cx).reshape(cy, cx)
+    rows, cols, w = [], [], []
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        s_, d_ = (_from(cy, dy), _from(cx, dx)), (_to(cy, dy), _to(cx, dx))
+        both = free[s_] & free[d_]
+        rows.append(idx[s_][both])
+        cols.append(idx[d_][both])
+        w.append(np.full(int(both.sum()), cell * math.hypot(dx, dy)))
+    graph = coo_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(cy * cx,) * 2)
+    want = dijkstra(graph.tocsr(), directed=False, indices=src)
+    got = _grid_distances(free, src, cell * math.hypot(0, 1), cell * math.hypot(1, 1), KERNELS)
+    assert same(got, want)
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]))
+def test_holonomic_heuristic_alike(seed, res):
+    from hastar_cli.heuristics import HolonomicHeuristic
+
+    rng, polys, occ = lot(seed, res)
+    goal = np.array([rng.uniform(1, SIZE - 1), rng.uniform(1, SIZE - 1), 0.0])
+    a = HolonomicHeuristic(occ, goal, 0.9, kernels=None)
+    b = HolonomicHeuristic(occ, goal, 0.9, kernels=KERNELS)
+    assert same(a.distance, b.distance)
+    poses = np.column_stack([rng.uniform(-2, SIZE + 2, (300, 2)), np.zeros(300)])
+    poses[:3, 0] = [math.nan, math.inf, 1e300]
+    with np.errstate(invalid="ignore"):
+        want = b(poses)  # the array code (more than 32 poses)
+    for lo in range(0, 300, 10):  # the search's small batches: the per-pose loop
+        assert same(b(poses[lo:lo + 10]), want[lo:lo + 10])
