@@ -1198,8 +1198,17 @@ static PyTypeObject FootprintType = {
 #define RS_DISC_EPS 1e-10
 #define RS_SIGN_EPS 1e-10
 
+/* fmod(x, y) for y > 0, exactly (fmod's result is exact; these are too): |x| < y gives x itself, and for
+ * y <= |x| < 2y the quotient is +-1 and x -+ y is exact by Sterbenz's lemma.  Otherwise libm's fmod. */
+static inline double exact_fmod(double x, double y) {
+    const double ax = fabs(x);
+    if (ax < y) return x;
+    if (ax < 2.0 * y) return x > 0.0 ? x - y : x + y;
+    return fmod(x, y);
+}
+
 static inline double np_remainder(double a, double b) { /* np.remainder for b > 0 (npy_divmod) */
-    double mod = fmod(a, b);
+    double mod = exact_fmod(a, b);
     if (mod != 0.0) {
         if ((b < 0.0) != (mod < 0.0)) mod += b;
     } else {
@@ -1247,41 +1256,43 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
             th[z][tr] = atan2(zi[z][tr], zr[z][tr]);
         }
     }
-    /* per transform, computed once (as _solve computes them once per block) */
+    /* per transform, computed once when first needed (as _solve computes them once per block) */
     double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
-    int have_lrl = 0, have_r = 0;
+    int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0};
     double best = NAN;
     for (Py_ssize_t k = 0; k < C; k++) {
         const double *q = prog + RS_W * k;
         const int kind = (int)q[0], tr = (int)q[1];
         double t, u;
+        const double n_u = q[16], cst = q[17];
         if (kind == 0) {
             const int z = (int)q[2];
             const double Ar = q[3], Ai = q[4], Br = q[5], Bi = q[6], beta = q[7], a2 = q[8], sign = q[9];
             double disc = beta * beta - a2 + r2[z][tr];
             if (disc < 0.0 && disc > -RS_DISC_EPS) disc = 0.0;
             u = sign * sqrt(disc) - beta;
+            /* Only the minimum wanted: a candidate whose total cannot be below the best so far is skipped.
+             * total = ((|t| + |v|) + n_u |u|) + const >= n_u |u| + const computed alike (|t| + |v| >= 0 and
+             * rounding is monotone), so when that bound exceeds the best, so does the total (NaN: not
+             * skipped).  The minimum does not depend on which other candidates were computed. */
+            if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue;
             t = th[z][tr] - atan2(Ai + u * Bi, Ar + u * Br);
         } else if (kind == 1) {
-            if (!have_lrl) {
-                for (int i = 0; i < 4; i++) {
-                    double qq = sqrt(r2[0][i]) / 4.0;
-                    if (qq > 1.0 && qq < 1.0 + RS_DISC_EPS) qq = 1.0;
-                    lrl_a[i] = 2.0 * asin(qq);
-                }
-                have_lrl = 1;
+            if (!have_lrl[tr]) {
+                double qq = sqrt(r2[0][tr]) / 4.0;
+                if (qq > 1.0 && qq < 1.0 + RS_DISC_EPS) qq = 1.0;
+                lrl_a[tr] = 2.0 * asin(qq);
+                have_lrl[tr] = 1;
             }
             u = q[9] * lrl_a[tr] + q[10];
             t = th[0][tr] + 0.5 * u + q[11];
         } else {
-            if (!have_r) {
-                for (int i = 0; i < 4; i++) {
-                    rr[i] = sqrt(r2[1][i]);
-                    u1[i] = rs_acos((2.0 + rr[i]) / 4.0);
-                    u2[i] = rs_acos((2.0 - rr[i]) / 4.0);
-                    u0[i] = rs_acos((20.0 - rr[i] * rr[i]) / 16.0);
-                }
-                have_r = 1;
+            if (!have_r[tr]) {
+                rr[tr] = sqrt(r2[1][tr]);
+                u1[tr] = rs_acos((2.0 + rr[tr]) / 4.0);
+                u2[tr] = rs_acos((2.0 - rr[tr]) / 4.0);
+                u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
+                have_r[tr] = 1;
             }
             const double arg_w = th[1][tr] - RS_HALF_PI;
             const int j = (int)q[9];
@@ -1290,10 +1301,11 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
                 t = u + arg_w + (j < 2 ? RS_PI : 0.0);
             } else {
                 u = j == 0 ? u0[tr] : -u0[tr];
+                if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue; /* as above */
                 t = arg_w + atan2(sin(u), cos(u) - 2.0);
             }
         }
-        const double alpha = q[12], beta = q[13], gamma = q[14], delta = q[15], n_u = q[16], cst = q[17];
+        const double alpha = q[12], beta = q[13], gamma = q[14], delta = q[15];
         const double v = rs_rep(alpha * t + beta * u + gamma * phi + delta, rep);
         const double tt = rs_rep(t, rep);
         const double total = fabs(tt) + fabs(v) + n_u * fabs(u) + cst;

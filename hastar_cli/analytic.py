@@ -87,11 +87,12 @@ class AnalyticExpander:
         segs = [s for s in path.segments if abs(s.length) > 0.0]
         if not segs:
             return Shot(np.array(pose, dtype=float), self.goal.copy(), (), (), 0.0, "")
-        parts = path.segment_poses(self.pose_step)
-        poses = np.concatenate([p[1:] for p in parts])
-        if self.checker.first_collision(poses) < len(poses):
-            self.collided += 1
-            return None
+        # Every pose after the start is checked; each pose's answer is its own, so the curve is refused at
+        # the first segment holding a failing pose, before the later segments are even sampled.
+        for part in path.iter_segment_poses(self.pose_step):
+            if self.checker.first_collision(part[1:]) < len(part) - 1:
+                self.collided += 1
+                return None
         steer = self.vehicle.max_steer
         return Shot(
             start=np.array(pose, dtype=float),

@@ -132,18 +132,20 @@ class RSPath:
         Headings are continuous (not wrapped).  Arcs are closed-form
         (:func:`hastar_cli.model.arc_poses`), so every sample is on the curve.
         """
+        return list(self.iter_segment_poses(step))
+
+    def iter_segment_poses(self, step: float):
+        """:meth:`segment_poses` one segment at a time (the same arrays), for a caller that may stop early."""
         if not step > 0.0:
             raise ValueError(f"step must be > 0, got {step}")
         pose = np.array(self.start, dtype=float)
-        out = []
         for seg in self.segments:
             n = max(1, int(math.ceil(abs(seg.length) / step - 1e-9)))
             s = np.linspace(0.0, seg.length, n + 1)
             poses = arc_poses(pose, s, seg.curvature(self.radius))
             poses[0] = pose
-            out.append(poses)
+            yield poses
             pose = poses[-1]
-        return out
 
     def sample(self, step: float) -> np.ndarray:
         """Poses along the path, (n, 4): x (m), y (m), psi (rad, continuous), direction (+1 / -1).
