@@ -1152,7 +1152,57 @@ fail0:
     return NULL;
 }
 
+/* free_prefix(x0, y0, psi, local f64[3n], cos f64[n], sin f64[n], P, K, out int64[P]): first_hits of the poses
+ * model.transform(local, (x0, y0, psi)) gives, their positions computed here as transform computes them
+ * (x0 + c*u - s*v, y0 + s*u + c*v with c, s = cos, sin(psi): libm's, as math.cos and math.sin are), and
+ * cos / sin those of their headings as the caller computed them. */
+static PyObject *Footprint_free_prefix(FootprintObject *self, PyObject *args) {
+    PyObject *o_l, *o_c, *o_s, *o_out;
+    Py_ssize_t P, K;
+    double x0, y0, psi;
+    if (!self->nbufs) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel is not initialised");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "dddOOOnnO", &x0, &y0, &psi, &o_l, &o_c, &o_s, &P, &K, &o_out)) return NULL;
+    if (P < 0 || K < 0) {
+        PyErr_SetString(PyExc_ValueError, "free_prefix: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[4];
+    if (get_buffer(o_l, &b[0], 8, 3 * P * K, 0, "local") < 0) return NULL;
+    if (get_buffer(o_c, &b[1], 8, P * K, 0, "cos") < 0) goto fail0;
+    if (get_buffer(o_s, &b[2], 8, P * K, 0, "sin") < 0) goto fail1;
+    if (get_buffer(o_out, &b[3], 8, P, 1, "out") < 0) goto fail2;
+    const double *l = (const double *)b[0].buf, *cs = (const double *)b[1].buf, *sn = (const double *)b[2].buf;
+    int64_t *out = (int64_t *)b[3].buf;
+    const double c0 = cos(psi), s0 = sin(psi);
+    for (Py_ssize_t p = 0; p < P; p++) {
+        Py_ssize_t k = 0;
+        for (; k < K; k++) {
+            const Py_ssize_t i = p * K + k;
+            const double u = l[3 * i], v = l[3 * i + 1];
+            if (fp_pose_hits(self, x0 + c0 * u - s0 * v, y0 + s0 * u + c0 * v, cs[i], sn[i])) break;
+        }
+        out[p] = (int64_t)k;
+    }
+    PyBuffer_Release(&b[3]);
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+fail2:
+    PyBuffer_Release(&b[2]);
+fail1:
+    PyBuffer_Release(&b[1]);
+fail0:
+    PyBuffer_Release(&b[0]);
+    return NULL;
+}
+
 static PyMethodDef Footprint_methods[] = {
+    {"free_prefix", (PyCFunction)Footprint_free_prefix, METH_VARARGS,
+     "free_prefix(x0, y0, psi, local, cos, sin, P, K, out): first_hits of local's poses placed at (x0, y0, psi)"},
     {"first_hits", (PyCFunction)Footprint_first_hits, METH_VARARGS,
      "first_hits(poses, cos, sin, P, K, out): first failing pose of each of P runs of K poses (K when none)"},
     {NULL, NULL, 0, NULL},
@@ -1632,6 +1682,48 @@ static PyObject *grid_dijkstra(PyObject *self, PyObject *args) {
     return PyBool_FromLong(!degenerate);
 }
 
+/*
+ * holonomic_lookup(poses f64[3n], n, cell, offset, distance f64[cy*cx], cy, cx, out f64[n]): HolonomicHeuristic's
+ * value at each pose: with ix = floor(x / cell), iy = floor(y / cell) (the array code's quotient and floor; a
+ * value off the grid, infinite or NaN gives +inf as its int64 cast does), max(distance[iy, ix] - offset, 0).
+ */
+static PyObject *holonomic_lookup(PyObject *self, PyObject *args) {
+    PyObject *o_p, *o_d, *o_out;
+    Py_ssize_t n, cy, cx;
+    double cell, off;
+    if (!PyArg_ParseTuple(args, "OnddOnnO", &o_p, &n, &cell, &off, &o_d, &cy, &cx, &o_out)) return NULL;
+    if (n < 0 || cy <= 0 || cx <= 0) {
+        PyErr_SetString(PyExc_ValueError, "holonomic_lookup: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[3];
+    if (get_buffer(o_p, &b[0], 8, 3 * n, 0, "poses") < 0) return NULL;
+    if (get_buffer(o_d, &b[1], 8, cy * cx, 0, "distance") < 0) {
+        PyBuffer_Release(&b[0]);
+        return NULL;
+    }
+    if (get_buffer(o_out, &b[2], 8, n, 1, "out") < 0) {
+        PyBuffer_Release(&b[1]);
+        PyBuffer_Release(&b[0]);
+        return NULL;
+    }
+    const double *p = (const double *)b[0].buf, *d = (const double *)b[1].buf;
+    double *out = (double *)b[2].buf;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        const double fx = floor(p[3 * i] / cell), fy = floor(p[3 * i + 1] / cell);
+        if (fx >= 0.0 && fx < (double)cx && fy >= 0.0 && fy < (double)cy) {
+            const double v = d[(Py_ssize_t)fy * cx + (Py_ssize_t)fx] - off;
+            out[i] = v >= 0.0 ? v : 0.0; /* np.maximum(v, 0.0); v is never NaN (distances are >= 0 or inf) */
+        } else {
+            out[i] = INFINITY;
+        }
+    }
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"chebyshev_field", chebyshev_field, METH_VARARGS, "Capped chessboard distance to the nearest occupied cell."},
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
@@ -1639,6 +1731,7 @@ static PyMethodDef methods[] = {
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
     {"edt", edt, METH_VARARGS, "Exact Euclidean distance (cells) to the nearest feature cell."},
     {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
+    {"holonomic_lookup", holonomic_lookup, METH_VARARGS, "The holonomic heuristic's grid lookup."},
     {"grid_dijkstra", grid_dijkstra, METH_VARARGS, "Dijkstra distances on an 8-connected grid of free cells."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},

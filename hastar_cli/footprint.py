@@ -275,7 +275,8 @@ class FootprintChecker:
         g = occ.grid
         self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold, lib=lib)
         if prims is not None:
-            self._fine = np.concatenate([p.fine for p in prims.primitives])  # (P*K, 3) vehicle frame
+            self._fine = np.ascontiguousarray(np.concatenate([p.fine for p in prims.primitives]),
+                                              dtype=np.float64)  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
         # The compiled per-pose test (FootprintKernel).
         self._fk = None
@@ -380,9 +381,18 @@ class FootprintChecker:
         return out
 
     def free_prefix(self, pose: np.ndarray) -> np.ndarray:
-        poses = transform(self._fine, pose)
         if self._fk is not None:
-            return self._first_hits(poses, *self._shape)
+            # transform()'s headings, in a (n, 3) array like its output so that cos and sin run on the same
+            # kind of view as in _hits; the kernel places the positions itself, with transform's arithmetic.
+            x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
+            poses = np.empty(self._fine.shape)
+            np.add(p0, self._fine[:, 2], out=poses[:, 2])
+            c = np.cos(poses[:, 2])
+            s = np.sin(poses[:, 2])
+            out = np.empty(self._shape[0], dtype=np.int64)
+            self._fk.free_prefix(x0, y0, p0, self._fine, c, s, *self._shape, out)
+            return out
+        poses = transform(self._fine, pose)
         hit = self._hits(poses).reshape(self._shape)
         return np.where(hit.any(axis=1), hit.argmax(axis=1), self._shape[1])
 

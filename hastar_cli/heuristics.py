@@ -137,9 +137,17 @@ class HolonomicHeuristic:
         self._offset = self.cell * math.sqrt(2.0)
         self._shape = (cy, cx)
         self._rows = self.distance.tolist()  # for the per-pose loop of __call__
+        lib = _kernels(kernels)
+        self._lookup = getattr(lib, "holonomic_lookup", None)
+        self._flat = np.ascontiguousarray(self.distance.ravel())
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
         poses = np.atleast_2d(poses)
+        if self._lookup is not None and poses.dtype == np.float64 and poses.shape[1:] == (3,):
+            out = np.empty(len(poses))  # compiled: the same quotient, floor, lookup, difference and clamp
+            self._lookup(np.ascontiguousarray(poses), len(poses), self.cell, self._offset, self._flat,
+                         *self._shape, out)
+            return out
         if len(poses) <= 32:
             # The search's batches (one expansion's children), per pose on Python floats: the same
             # quotient, floor, lookup, difference and clamp as the array code below.
@@ -167,14 +175,20 @@ class HolonomicHeuristic:
         return out
 
 
+def _kernels(kernels):
+    """The kernels module: ``"auto"`` = :data:`hastar_cli.kernels.KERNELS` (None when not built)."""
+    if isinstance(kernels, str) and kernels == "auto":
+        from .kernels import KERNELS
+
+        return KERNELS
+    return kernels
+
+
 def _grid_distances(free: np.ndarray, source: int, w_axis: float, w_diag: float, kernels="auto"):
     """Dijkstra distances from ``source`` over the 8-connected free cells (flat, inf where unreachable) by the
     compiled kernel (hastar_cli/_kernels.c, grid_dijkstra: scipy's numbers, bit for bit, see there), or None
     when it is not built (the caller then builds the graph for scipy)."""
-    if isinstance(kernels, str) and kernels == "auto":
-        from .kernels import KERNELS
-
-        kernels = KERNELS
+    kernels = _kernels(kernels)
     if kernels is None or not hasattr(kernels, "grid_dijkstra"):
         return None
     cy, cx = free.shape

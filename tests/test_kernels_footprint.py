@@ -265,6 +265,8 @@ def test_holonomic_heuristic_alike(seed, res):
     poses = np.column_stack([rng.uniform(-2, SIZE + 2, (300, 2)), np.zeros(300)])
     poses[:3, 0] = [math.nan, math.inf, 1e300]
     with np.errstate(invalid="ignore"):
-        want = b(poses)  # the array code (more than 32 poses)
-    for lo in range(0, 300, 10):  # the search's small batches: the per-pose loop
+        want = a(poses)  # the numpy array code (more than 32 poses)
+    assert same(b(poses), want)  # compiled lookup
+    for lo in range(0, 300, 10):  # the search's small batches: numpy's per-pose loop, and compiled
+        assert same(a(poses[lo:lo + 10]), want[lo:lo + 10])
         assert same(b(poses[lo:lo + 10]), want[lo:lo + 10])
