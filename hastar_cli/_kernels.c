@@ -866,6 +866,9 @@ static PyTypeObject KernelType = {
  * the numpy code ORs the same per-pose conditions (a disc not clear, then a piece or sub-piece whose upper
  * bound is <= threshold, or an exact distance that is not > threshold over the sub-pieces not proven clear),
  * and an OR does not depend on the order it is evaluated in, so the walk below stops at the first true one.
+ * Some of those conditions are settled without computing their numbers, each on a proof that the outcome
+ * is the one the number would give: r's range and an estimate of r (fp_lo_above, fp_hi_within), and whole
+ * pieces a disc proves clear (fp_pose_hits).
  * The padding edge of EdgeIndex's table (the last edge, 1e12 m away) is skipped: its distance to a
  * sub-piece inside the bounds is above any threshold, so it never decides a minimum that is compared with
  * one (a sub-piece not inside the bounds is a hit before any edge is looked at, as in the numpy code).
@@ -877,12 +880,12 @@ static PyTypeObject KernelType = {
 /* A point of the rectangle at one pose: its grid coordinates and its cell's values (see fp_gather). */
 typedef struct {
     double fx, ix, fy, iy, lb, clr, r;
-    int off, have_r; /* off the grid: lo = -inf, hi = 0 */
+    int off, have_r; /* off the grid: lo = -inf, hi = 0; have_r: 0 none, 1 r estimated, 2 r exact */
 } fp_point;
 
 typedef struct {
     PyObject_HEAD
-    Py_buffer bufs[12];
+    Py_buffer bufs[14];
     int nbufs;
     const double *lb, *clear;
     Py_ssize_t nx, ny;
@@ -898,8 +901,13 @@ typedef struct {
     const int64_t *table;
     Py_ssize_t tw, nbx, nby;
     double bucket, width, height;
-    Py_ssize_t *near, *near_sub;
+    Py_ssize_t *near, *near_sub, *active;
     fp_point *pts; /* scratch: one per disc, piece or sub-piece */
+    /* piece q is proven clear when disc piece_disc[q]'s lb - rmax - piece_reach[q] > thr + skip_margin */
+    const int64_t *piece_disc;
+    const double *piece_reach;
+    double skip_margin;
+    double *disc_lb; /* scratch: lb - rmax of each disc's cell (-inf off the grid) */
 } FootprintObject;
 
 static void Footprint_dealloc(FootprintObject *self) {
@@ -907,21 +915,25 @@ static void Footprint_dealloc(FootprintObject *self) {
     PyMem_Free(self->near);
     PyMem_Free(self->near_sub);
     PyMem_Free(self->pts);
+    PyMem_Free(self->active);
+    PyMem_Free(self->disc_lb);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
 static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds) {
-    PyObject *o[12];
+    PyObject *o[14];
     if (self->nbufs) {
         PyErr_SetString(PyExc_RuntimeError, "FootprintKernel is already initialised");
         return -1;
     }
     /* lb, clear, nx, ny, res, inv_res, cap, threshold, disc_threshold, discs, nd, piece_c, piece_thr, npc,
-     * sub_c, sub_a, sub_b, sub_thr, ns, edge_a, edge_b, ne, table, tw, nbx, nby, bucket, width, height */
-    if (!PyArg_ParseTuple(args, "OOnnddddd" "On" "OOn" "OOOOn" "OOn" "Onnnddd", &o[0], &o[1], &self->nx, &self->ny,
+     * sub_c, sub_a, sub_b, sub_thr, ns, edge_a, edge_b, ne, table, tw, nbx, nby, bucket, width, height,
+     * piece_disc, piece_reach, skip_margin */
+    if (!PyArg_ParseTuple(args, "OOnnddddd" "On" "OOn" "OOOOn" "OOn" "Onnnddd" "OOd", &o[0], &o[1], &self->nx, &self->ny,
                           &self->res, &self->inv_res, &self->cap, &self->thr, &self->disc_thr, &o[2], &self->nd, &o[3],
                           &o[4], &self->npc, &o[5], &o[6], &o[7], &o[8], &self->ns, &o[9], &o[10], &self->ne, &o[11],
-                          &self->tw, &self->nbx, &self->nby, &self->bucket, &self->width, &self->height))
+                          &self->tw, &self->nbx, &self->nby, &self->bucket, &self->width, &self->height, &o[12],
+                          &o[13], &self->skip_margin))
         return -1;
     if (self->nx <= 0 || self->ny <= 0 || self->nd < 0 || self->npc <= 0 || self->ns <= 0 || self->ne <= 0 ||
         self->tw <= 0 || self->nbx <= 0 || self->nby <= 0 || !(self->bucket > 0.0) || !(self->res > 0.0)) {
@@ -929,11 +941,16 @@ static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds)
         return -1;
     }
     const Py_ssize_t cells = self->nx * self->ny, subs = self->npc * self->ns;
-    const Py_ssize_t items[12] = {cells, cells, 2 * self->nd, 2 * self->npc, self->npc, 2 * subs, 2 * subs,
-                                  2 * subs, self->npc, 2 * self->ne, 2 * self->ne, self->nbx * self->nby * self->tw};
-    const char *names[12] = {"lb", "clear", "discs", "piece_c", "piece_thr", "sub_c", "sub_a", "sub_b", "sub_thr",
-                             "edge_a", "edge_b", "table"};
-    for (int i = 0; i < 12; i++) {
+    const Py_ssize_t items[14] = {cells, cells, 2 * self->nd, 2 * self->npc, self->npc, 2 * subs, 2 * subs,
+                                  2 * subs, self->npc, 2 * self->ne, 2 * self->ne, self->nbx * self->nby * self->tw,
+                                  self->npc, self->npc};
+    const char *names[14] = {"lb", "clear", "discs", "piece_c", "piece_thr", "sub_c", "sub_a", "sub_b", "sub_thr",
+                             "edge_a", "edge_b", "table", "piece_disc", "piece_reach"};
+    if (!(self->skip_margin > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "FootprintKernel: skip_margin must be > 0");
+        return -1;
+    }
+    for (int i = 0; i < 14; i++) {
         if (get_buffer(o[i], &self->bufs[i], 8, items[i], 0, names[i]) < 0) return -1; /* dealloc releases */
         self->nbufs = i + 1;
     }
@@ -950,6 +967,13 @@ static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds)
     self->ea = (const double *)self->bufs[9].buf;
     self->eb = (const double *)self->bufs[10].buf;
     self->table = (const int64_t *)self->bufs[11].buf;
+    self->piece_disc = (const int64_t *)self->bufs[12].buf;
+    self->piece_reach = (const double *)self->bufs[13].buf;
+    for (Py_ssize_t i = 0; i < self->npc; i++)
+        if (self->piece_disc[i] < 0 || self->piece_disc[i] >= self->nd) {
+            PyErr_SetString(PyExc_ValueError, "FootprintKernel: disc index out of range");
+            return -1;
+        }
     for (Py_ssize_t i = 0; i < items[11]; i++)
         if (self->table[i] < 0 || self->table[i] >= self->ne) {
             PyErr_SetString(PyExc_ValueError, "FootprintKernel: edge index out of range");
@@ -959,7 +983,10 @@ static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds)
     self->near_sub = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)subs);
     Py_ssize_t npts = subs > self->nd ? subs : self->nd;
     self->pts = (fp_point *)PyMem_Malloc(sizeof(fp_point) * (size_t)(npts > 0 ? npts : 1));
-    if (self->near == NULL || self->near_sub == NULL || self->pts == NULL) {
+    self->active = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)self->npc);
+    self->disc_lb = (double *)PyMem_Malloc(sizeof(double) * (size_t)(self->nd > 0 ? self->nd : 1));
+    if (self->near == NULL || self->near_sub == NULL || self->pts == NULL || self->active == NULL ||
+        self->disc_lb == NULL) {
         PyErr_NoMemory();
         return -1;
     }
@@ -1001,27 +1028,55 @@ static inline void fp_gather(const FootprintObject *k, double px, double py, dou
     }
 }
 
+/* r exactly as the numpy code computes it (libm's hypot, as np.hypot) */
 static inline double fp_r(const FootprintObject *k, fp_point *q) {
-    if (!q->have_r) {
+    if (q->have_r < 2) {
         q->r = hypot((q->fx - q->ix) - 0.5, (q->fy - q->iy) - 0.5) * k->res;
-        q->have_r = 1;
+        q->have_r = 2;
     }
     return q->r;
 }
 
-/* lo > T (for a point on the grid) */
+/* Bounds rl <= r <= rh without hypot: sqrt(a*a + b*b) is within a few ulps of the true length and so is
+ * libm's hypot, so r = fl(hypot * res) lies within a relative 1e-9 of sqrt(a*a + b*b) * res (a margin
+ * millions of times wider than the rounding errors involved); rl and rh are that product scaled by
+ * 1 -+ 1e-9 (their own rounding is far inside the margin). */
+static inline void fp_r_bounds(const FootprintObject *k, fp_point *q, double *rl, double *rh) {
+    if (q->have_r == 0) {
+        const double a = (q->fx - q->ix) - 0.5, b = (q->fy - q->iy) - 0.5;
+        q->r = sqrt(a * a + b * b) * k->res; /* the estimate, until have_r == 2 */
+        q->have_r = 1;
+    }
+    if (q->have_r == 2) {
+        *rl = *rh = q->r;
+        return;
+    }
+    *rl = q->r * (1.0 - 1e-9);
+    *rh = q->r * (1.0 + 1e-9);
+}
+
+/* lo > T (for a point on the grid).  lo = fl(lb - r) is monotone in r: decided by a bound on r when both
+ * ends agree, by r itself otherwise. */
 static inline int fp_lo_above(const FootprintObject *k, fp_point *q, double T) {
     if (q->lb - k->rmax > T) return 1;
     if (!(q->lb > T)) return 0;
+    double rl, rh;
+    fp_r_bounds(k, q, &rl, &rh);
+    if (q->lb - rh > T) return 1;
+    if (!(q->lb - rl > T)) return 0;
     return q->lb - fp_r(k, q) > T;
 }
 
-/* hi <= T (for a point on the grid) */
+/* hi <= T (for a point on the grid); hi = fl(clr + r), monotone in r likewise */
 static inline int fp_hi_within(const FootprintObject *k, fp_point *q, double T) {
     const double clr = q->clr;
     if (!(clr < k->cap)) return 0; /* hi = +inf */
     if (clr > T) return 0;
     if (clr + k->rmax <= T) return 1;
+    double rl, rh;
+    fp_r_bounds(k, q, &rl, &rh);
+    if (clr + rh <= T) return 1;
+    if (!(clr + rl <= T)) return 0;
     return clr + fp_r(k, q) <= T;
 }
 
@@ -1065,12 +1120,28 @@ static int fp_pose_hits(FootprintObject *k, double px, double py, double c, doub
             break;
         }
     if (clear) return 0;
+    /* Pieces proven clear by a disc: nothing the numpy code computes for them can make a hit.  lb of the
+     * disc centre D's cell (centre C) is a lower bound on the distance from C to the obstacles or the outside
+     * of the bounds (footprint.py), so a point X is farther than lb - |X - C| >= lb - rmax - |X - D| from
+     * them; piece_reach[q] bounds |X - D| (vehicle frame, the transform is a rotation up to rounding) over
+     * every point of piece q the check uses (piece and sub-piece centres, sub-piece segments).  When
+     * lb - rmax - piece_reach > thr + skip_margin (skip_margin dwarfs every rounding error in these
+     * quantities, see FootprintChecker), each such point is farther than thr from the obstacles and the
+     * outside: on the grid, hi > thr at the centres (hi bounds the distance from above), every sub-piece
+     * strictly inside the bounds and farther than thr from every edge, so no hi test fails and every exact
+     * distance passes. */
+    for (Py_ssize_t j = 0; j < k->nd; j++) k->disc_lb[j] = pt[j].off ? -INFINITY : pt[j].lb - k->rmax;
+    Py_ssize_t na = 0;
+    const double need_skip = thr + k->skip_margin;
+    for (Py_ssize_t q = 0; q < k->npc; q++)
+        if (!(k->disc_lb[k->piece_disc[q]] - k->piece_reach[q] > need_skip)) k->active[na++] = q;
     /* level 2: pieces */
-    fp_gather(k, px, py, c, s, k->piece_c, k->npc, pt);
+    for (Py_ssize_t i = 0; i < na; i++) fp_gather(k, px, py, c, s, k->piece_c + 2 * k->active[i], 1, pt + i);
     Py_ssize_t nn = 0;
-    for (Py_ssize_t q = 0; q < k->npc; q++) {
-        if (pt[q].off || fp_hi_within(k, &pt[q], thr)) return 1;
-        if (!fp_lo_above(k, &pt[q], k->piece_thr[q])) k->near[nn++] = q;
+    for (Py_ssize_t i = 0; i < na; i++) {
+        const Py_ssize_t q = k->active[i];
+        if (pt[i].off || fp_hi_within(k, &pt[i], thr)) return 1;
+        if (!fp_lo_above(k, &pt[i], k->piece_thr[q])) k->near[nn++] = q;
     }
     /* level 2b: sub-pieces of the near pieces */
     Py_ssize_t nm = 0;

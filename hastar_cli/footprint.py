@@ -287,12 +287,21 @@ class FootprintChecker:
                 f64(self.sub_c), f64(self.sub_a), f64(self.sub_b), f64(self._sub_threshold.ravel()),
                 f64(self.edges.a), f64(self.edges.b), np.ascontiguousarray(self.edges.table, dtype=np.int64),
             )
+            # For each piece, the disc whose centre is nearest to all of it and that distance (vehicle frame), over
+            # every point of the piece the check uses, rounded up: the kernel skips a piece that disc proves clear.
+            pts = np.concatenate([self.sub_a, self.sub_b, self.sub_c, self.piece_c[:, None, :]], axis=1)
+            reach = np.sqrt(((pts[None] - self.discs[:, None, None, :]) ** 2).sum(-1)).max(-1)  # (discs, pieces)
+            piece_disc = np.ascontiguousarray(reach.argmin(axis=0), dtype=np.int64)
+            piece_reach = f64(reach.min(axis=0) * (1.0 + 1e-9) + 1e-9)
+            # Rounding errors in coordinates, distances and bounds are ~1e-15 of the map's size; this is 10^6 times that.
+            skip_margin = 1e-9 * (1.0 + float(g.width) + float(g.height) + float(vehicle.length))
+            self._kernel_tables += (piece_disc, piece_reach)
             lb, clr, discs, pc, pt, sc, sa, sb, st, ea, eb, table = tables
             self._fk = lib.FootprintKernel(
                 lb, clr, self._nx, self._ny, float(res), float(self._inv_res), float(self._cap), float(self.threshold),
                 float(self._disc_threshold), discs, len(discs), pc, pt, len(pc), sc, sa, sb, st, int(n_split), ea, eb,
                 len(ea), table, table.shape[1], self.edges.nbx, self.edges.nby, self.edges.bucket, float(g.width),
-                float(g.height),
+                float(g.height), piece_disc, piece_reach, skip_margin,
             )
 
     @property
