@@ -80,12 +80,19 @@ class ReedsSheppHeuristic:
         from . import reeds_shepp
 
         self._length = reeds_shepp.path_length
+        self._solver = reeds_shepp._compiled_solver
         self.goal = np.asarray(goal, dtype=float)
         self.radius = float(radius)
         self.directions = directions
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
-        return np.atleast_1d(self._length(np.atleast_2d(poses), self.goal, self.radius, self.directions))
+        poses = np.atleast_2d(poses)
+        solver = self._solver()
+        if solver is not None:  # path_length's compiled case, called directly (the search calls this per expansion)
+            out = solver.lengths(poses, self.goal, self.radius, self.directions)
+            if out is not None:
+                return out
+        return np.atleast_1d(self._length(poses, self.goal, self.radius, self.directions))
 
 
 class HolonomicHeuristic:

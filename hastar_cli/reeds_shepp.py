@@ -673,8 +673,9 @@ def _compiled_solver():
     for path_length, on a fixed set of goals (near and far, every heading, the tangency cases) in every
     restriction; otherwise the numpy code runs.
     """
-    from .kernels import KERNELS
+    from . import kernels  # (cheap after the first time; the attribute is read anew, tests replace it)
 
+    KERNELS = kernels.KERNELS
     if KERNELS is None:
         return None
     key = id(KERNELS)
