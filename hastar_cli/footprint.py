@@ -65,6 +65,12 @@ argument covers every branch and every analytic curve
 (:mod:`hastar_cli.analytic`) checked with the same pose step.  The check is
 conservative by d alone (about 0.023 m with the footprint pose step of
 res/2 at 0.05 m resolution and the TPCAP car at full lock).
+
+Compiled.  When hastar_cli/_kernels.c is built, ``FootprintKernel`` decides
+each pose with this code's arithmetic and reaches the same answer (the
+argument is in that file; ``tests/test_kernels_footprint.py`` compares the
+two), and the distance field and the edge buckets are built there too.
+``FootprintChecker(..., kernels=None)`` runs the numpy code.
 """
 
 from __future__ import annotations
