@@ -211,9 +211,16 @@ class EdgeIndex:
         if lib is not None and hasattr(lib, "near_edges"):
             # compiled: the same distances and comparison, as a (buckets, edges) mask
             a, b = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
-            mask = np.empty((len(centres), dummy), dtype=np.uint8)
-            lib.near_edges(np.ascontiguousarray(centres), len(centres), a, b, dummy, float(radius), mask)
-            rows, cols = np.nonzero(mask)  # row by row, edges ascending: the lists below
+            step = max(1, 4_000_000 // max(1, dummy))  # buckets per call: a mask of at most 4 MB
+            found = []
+            for lo in range(0, len(centres), step):
+                c = np.ascontiguousarray(centres[lo:lo + step])
+                mask = np.empty((len(c), dummy), dtype=np.uint8)
+                lib.near_edges(c, len(c), a, b, dummy, float(radius), mask)
+                r, e = np.nonzero(mask)  # row by row, edges ascending: the lists below
+                found.append((r + lo, e))
+            rows = np.concatenate([r for r, _ in found])
+            cols = np.concatenate([e for _, e in found])
             counts = np.bincount(rows, minlength=len(centres))
             self.table = np.full((len(centres), max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
             first = np.cumsum(counts) - counts
