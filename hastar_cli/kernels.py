@@ -1,7 +1,11 @@
 """The optional compiled kernels (hastar_cli/_kernels.c), or None.
 
 Built by ``pip install`` when a C compiler is available (see setup.py); the
-callers fall back to numpy otherwise, with the same results bit for bit.
+callers fall back to numpy (or scipy) otherwise, with the same results bit for
+bit.  One caller checks first: the Reeds-Shepp solver calls libm's
+trigonometric functions, which are numpy's only on some numpy builds, so
+:func:`hastar_cli.reeds_shepp._compiled_solver` uses it only after it has
+returned numpy's bits on a fixed set of goals.
 ``HASTAR_PURE_NUMPY=1`` in the environment forces the numpy code (tests use
 it to compare the two).
 """
