@@ -1478,6 +1478,23 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
+/* path_length from pose p (x, y, psi) to the goal: reeds_shepp._relative, then the minimum total * radius */
+static double rs_length_one(const double *p, double gx, double gy, double gp, double radius, const double *prog,
+                            Py_ssize_t C, int flip, int rep) {
+    const double c = cos(p[2]), sn = sin(p[2]);
+    const double dx = gx - p[0], dy = gy - p[1];
+    double x = (c * dx + sn * dy) / radius;
+    const double y = (c * dy - sn * dx) / radius;
+    double phi = np_remainder(gp - p[2] + RS_PI, RS_TWO_PI) - RS_PI;
+    if (flip) {
+        x = -x;
+        phi = -phi;
+    }
+    double m;
+    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m);
+    return m * radius;
+}
+
 static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     PyObject *o_poses, *o_prog, *o_out;
     Py_ssize_t n, C;
@@ -1503,21 +1520,8 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     }
     const double *p = (const double *)bp.buf;
     double *out = (double *)bo.buf;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        /* reeds_shepp._relative */
-        const double c = cos(p[3 * i + 2]), sn = sin(p[3 * i + 2]);
-        const double dx = gx - p[3 * i], dy = gy - p[3 * i + 1];
-        double x = (c * dx + sn * dy) / radius;
-        const double y = (c * dy - sn * dx) / radius;
-        double phi = np_remainder(gp - p[3 * i + 2] + RS_PI, RS_TWO_PI) - RS_PI;
-        if (flip) {
-            x = -x;
-            phi = -phi;
-        }
-        double m;
-        rs_goal(x, y, phi, (const double *)pb.buf, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m);
-        out[i] = m * radius;
-    }
+    for (Py_ssize_t i = 0; i < n; i++)
+        out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)pb.buf, C, flip, rep);
     PyBuffer_Release(&bo);
     PyBuffer_Release(&bp);
     PyBuffer_Release(&pb);
@@ -1758,6 +1762,16 @@ static PyObject *grid_dijkstra(PyObject *self, PyObject *args) {
  * value at each pose: with ix = floor(x / cell), iy = floor(y / cell) (the array code's quotient and floor; a
  * value off the grid, infinite or NaN gives +inf as its int64 cast does), max(distance[iy, ix] - offset, 0).
  */
+static inline double holonomic_one(const double *p, double cell, double off, const double *d, Py_ssize_t cy,
+                                   Py_ssize_t cx) {
+    const double fx = floor(p[0] / cell), fy = floor(p[1] / cell);
+    if (fx >= 0.0 && fx < (double)cx && fy >= 0.0 && fy < (double)cy) {
+        const double v = d[(Py_ssize_t)fy * cx + (Py_ssize_t)fx] - off;
+        return v >= 0.0 ? v : 0.0; /* np.maximum(v, 0.0); v is never NaN (distances are >= 0 or inf) */
+    }
+    return INFINITY;
+}
+
 static PyObject *holonomic_lookup(PyObject *self, PyObject *args) {
     PyObject *o_p, *o_d, *o_out;
     Py_ssize_t n, cy, cx;
@@ -1780,18 +1794,72 @@ static PyObject *holonomic_lookup(PyObject *self, PyObject *args) {
     }
     const double *p = (const double *)b[0].buf, *d = (const double *)b[1].buf;
     double *out = (double *)b[2].buf;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        const double fx = floor(p[3 * i] / cell), fy = floor(p[3 * i + 1] / cell);
-        if (fx >= 0.0 && fx < (double)cx && fy >= 0.0 && fy < (double)cy) {
-            const double v = d[(Py_ssize_t)fy * cx + (Py_ssize_t)fx] - off;
-            out[i] = v >= 0.0 ? v : 0.0; /* np.maximum(v, 0.0); v is never NaN (distances are >= 0 or inf) */
-        } else {
-            out[i] = INFINITY;
-        }
-    }
+    for (Py_ssize_t i = 0; i < n; i++) out[i] = holonomic_one(p + 3 * i, cell, off, d, cy, cx);
     PyBuffer_Release(&b[2]);
     PyBuffer_Release(&b[1]);
     PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+}
+
+/*
+ * heuristic_eval(poses f64[3n], n, rs (None or (gx, gy, gp, radius, program, C, flip, rep)),
+ *                hol (None or (cell, offset, distance f64[cy*cx], cy, cx)), weight (None or w), out f64[n])
+ * The planner's heuristics in one call, value for value: ReedsSheppHeuristic (rs_lengths), HolonomicHeuristic
+ * (holonomic_lookup), MaxHeuristic(ReedsShepp, Holonomic) = np.maximum(rs, hol) (the first argument when it
+ * is >= the second or NaN, else the second), each optionally WeightedHeuristic: w * value.
+ */
+static inline double np_maximum(double a, double b) { return (a >= b || a != a) ? a : b; }
+
+static PyObject *heuristic_eval(PyObject *self, PyObject *args) {
+    PyObject *o_p, *o_rs, *o_hol, *o_w, *o_out;
+    Py_ssize_t n;
+    if (!PyArg_ParseTuple(args, "OnOOOO", &o_p, &n, &o_rs, &o_hol, &o_w, &o_out)) return NULL;
+    int use_rs = o_rs != Py_None, use_hol = o_hol != Py_None, weighted = o_w != Py_None;
+    double gx = 0, gy = 0, gp = 0, radius = 1, cell = 1, off = 0, w = 1;
+    PyObject *o_prog = NULL, *o_d = NULL;
+    Py_ssize_t C = 0, cy = 0, cx = 0;
+    int flip = 0, rep = 0;
+    if (n < 0 || (!use_rs && !use_hol)) {
+        PyErr_SetString(PyExc_ValueError, "heuristic_eval: bad arguments");
+        return NULL;
+    }
+    if (use_rs && !PyArg_ParseTuple(o_rs, "ddddOnpi", &gx, &gy, &gp, &radius, &o_prog, &C, &flip, &rep)) return NULL;
+    if (use_hol && !PyArg_ParseTuple(o_hol, "ddOnn", &cell, &off, &o_d, &cy, &cx)) return NULL;
+    if (weighted && (w = PyFloat_AsDouble(o_w), PyErr_Occurred())) return NULL;
+    if ((use_rs && (!(radius > 0.0) || rep < 0 || rep > 2)) || (use_hol && (cy <= 0 || cx <= 0))) {
+        PyErr_SetString(PyExc_ValueError, "heuristic_eval: bad arguments");
+        return NULL;
+    }
+    Py_buffer bp, bo, bprog, bd;
+    int got = 0;
+    if (get_buffer(o_p, &bp, 8, 3 * n, 0, "poses") < 0) return NULL;
+    got = 1;
+    if (get_buffer(o_out, &bo, 8, n, 1, "out") < 0) goto done;
+    got = 2;
+    if (use_rs && rs_program(o_prog, &bprog, C) < 0) goto done;
+    got = 3;
+    if (use_hol && get_buffer(o_d, &bd, 8, cy * cx, 0, "distance") < 0) goto done;
+    got = 4;
+    {
+        const double *p = (const double *)bp.buf;
+        double *out = (double *)bo.buf;
+        for (Py_ssize_t i = 0; i < n; i++) {
+            double v;
+            if (use_rs) {
+                v = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)bprog.buf, C, flip, rep);
+                if (use_hol) v = np_maximum(v, holonomic_one(p + 3 * i, cell, off, (const double *)bd.buf, cy, cx));
+            } else {
+                v = holonomic_one(p + 3 * i, cell, off, (const double *)bd.buf, cy, cx);
+            }
+            out[i] = weighted ? w * v : v;
+        }
+    }
+done:
+    if (got >= 4 && use_hol) PyBuffer_Release(&bd);
+    if (got >= 3 && use_rs) PyBuffer_Release(&bprog);
+    if (got >= 2) PyBuffer_Release(&bo);
+    PyBuffer_Release(&bp);
+    if (got < 4) return NULL;
     Py_RETURN_NONE;
 }
 
@@ -1803,6 +1871,7 @@ static PyMethodDef methods[] = {
     {"edt", edt, METH_VARARGS, "Exact Euclidean distance (cells) to the nearest feature cell."},
     {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
     {"holonomic_lookup", holonomic_lookup, METH_VARARGS, "The holonomic heuristic's grid lookup."},
+    {"heuristic_eval", heuristic_eval, METH_VARARGS, "The planner's length heuristics in one call."},
     {"grid_dijkstra", grid_dijkstra, METH_VARARGS, "Dijkstra distances on an 8-connected grid of free cells."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},

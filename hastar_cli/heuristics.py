@@ -237,3 +237,54 @@ class WeightedHeuristic:
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
         return self.weight * self.h(poses)
+
+
+class CompiledHeuristic:
+    """The planner's length heuristic in one compiled call (hastar_cli/_kernels.c, heuristic_eval), value for
+    value: ReedsShepp, Holonomic, Max(ReedsShepp, Holonomic), each optionally weighted (see
+    :func:`compile_heuristic`).  ``source`` is the heuristic it stands for."""
+
+    def __init__(self, source, lib, rs, hol, weight):
+        self.source = source
+        self._eval = lib.heuristic_eval
+        self._rs, self._hol, self._weight = rs, hol, weight
+        self._keep = (rs, hol)  # the buffers the tuples hold
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        poses = np.ascontiguousarray(np.atleast_2d(poses), dtype=np.float64)
+        if poses.shape[1:] != (3,):
+            return self.source(poses)
+        out = np.empty(len(poses))
+        self._eval(poses, len(poses), self._rs, self._hol, self._weight, out)
+        return out
+
+
+def compile_heuristic(h, kernels="auto"):
+    """``h`` as one compiled call when it is one of the compositions the planner builds (Reeds-Shepp and / or
+    holonomic, Reeds-Shepp first under Max, optionally weighted) and the kernels can give its values
+    (Reeds-Shepp: only when :func:`hastar_cli.reeds_shepp._compiled_solver` is in use); otherwise ``h``."""
+    lib = _kernels(kernels)
+    if h is None or lib is None or not hasattr(lib, "heuristic_eval"):
+        return h
+    inner, weight = h, None
+    if isinstance(inner, WeightedHeuristic):
+        inner, weight = inner.h, inner.weight
+    parts = list(inner.parts) if isinstance(inner, MaxHeuristic) else [inner]
+    kinds = [type(p) for p in parts]
+    if kinds not in ([ReedsSheppHeuristic], [HolonomicHeuristic], [ReedsSheppHeuristic, HolonomicHeuristic]):
+        return h
+    rs = hol = None
+    for p in parts:
+        if isinstance(p, ReedsSheppHeuristic):
+            solver = p._solver()
+            if solver is None or solver.lib is not lib:
+                return h
+            which = "rs" if p.directions == "both" else "dubins"
+            flip, rep = solver._mode(p.directions, which)
+            prog = solver.programs[which]
+            g = p.goal
+            rs = (float(g[0]), float(g[1]), float(g[2]), float(p.radius), prog, len(prog), flip, rep)
+        else:
+            cy, cx = p._shape
+            hol = (float(p.cell), float(p._offset), p._flat, cy, cx)
+    return CompiledHeuristic(h, lib, rs, hol, None if weight is None else float(weight))

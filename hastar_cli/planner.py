@@ -306,7 +306,8 @@ def search_setup(world: World, scenario: Scenario):
 def beyond_the_paper(world: World, goal: np.ndarray):
     """The heuristic (None = Eq. 10) and the analytic expander (None = off) a planner spec asks for."""
     from .analytic import AnalyticExpander, rs_directions
-    from .heuristics import HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic
+    from .heuristics import (HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic,
+                             compile_heuristic)
 
     spec = world.scenario.planner
     veh = world.vehicle
@@ -320,6 +321,7 @@ def beyond_the_paper(world: World, goal: np.ndarray):
         heuristic = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
         if spec.heuristic_weight != 1.0:
             heuristic = WeightedHeuristic(heuristic, spec.heuristic_weight)
+        heuristic = compile_heuristic(heuristic)  # the same values in one compiled call, when the kernels allow
     analytic = None
     if spec.analytic_expansion:
         analytic = AnalyticExpander(goal, veh, rs_directions(spec), world.pose_checker,

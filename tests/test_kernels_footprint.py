@@ -270,3 +270,47 @@ def test_holonomic_heuristic_alike(seed, res):
     for lo in range(0, 300, 10):  # the search's small batches: numpy's per-pose loop, and compiled
         assert same(a(poses[lo:lo + 10]), want[lo:lo + 10])
         assert same(b(poses[lo:lo + 10]), want[lo:lo + 10])
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 2**31 - 1), kind=st.sampled_from(["reeds_shepp", "holonomic", "max"]),
+       weight=st.sampled_from([None, 2.0, 1.7]), directions=st.sampled_from(["both", "forward", "reverse"]))
+def test_compiled_heuristic_alike(seed, kind, weight, directions):
+    from hastar_cli.heuristics import (CompiledHeuristic, HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic,
+                                       WeightedHeuristic, compile_heuristic)
+
+    rng, polys, occ = lot(seed, 0.1)
+    goal = np.array([rng.uniform(1, SIZE - 1), rng.uniform(1, SIZE - 1), rng.uniform(-4, 4)])
+    parts = []
+    if kind in ("reeds_shepp", "max"):
+        parts.append(ReedsSheppHeuristic(goal, float(rng.uniform(2, 6)), directions))
+    if kind in ("holonomic", "max"):
+        parts.append(HolonomicHeuristic(occ, goal, 0.9, kernels=None))
+    h = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
+    if weight is not None:
+        h = WeightedHeuristic(h, weight)
+    c = compile_heuristic(h, KERNELS)
+    if kind != "holonomic" and reeds_shepp._compiled_solver() is None:
+        assert c is h
+        return
+    assert isinstance(c, CompiledHeuristic)
+    poses = np.column_stack([rng.uniform(-2, SIZE + 2, (60, 2)), rng.uniform(-7, 7, 60)])
+    poses[0] = goal
+    with np.errstate(invalid="ignore"):
+        want = h(poses)
+    assert same(c(poses), want)
+    for lo in range(0, 60, 7):
+        assert same(c(poses[lo:lo + 7]), h(poses[lo:lo + 7]))
+
+
+def test_other_heuristics_are_left_alone():
+    from hastar_cli.heuristics import HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, compile_heuristic
+    from hastar_cli.search import QuadraticHeuristic
+
+    _, polys, occ = lot(1, 0.1)
+    goal = np.array([5.0, 5.0, 0.0])
+    q = QuadraticHeuristic(goal, np.eye(3))
+    assert compile_heuristic(q, KERNELS) is q
+    swapped = MaxHeuristic(HolonomicHeuristic(occ, goal, 0.9), ReedsSheppHeuristic(goal, 3.0, "both"))
+    assert compile_heuristic(swapped, KERNELS) is swapped  # np.maximum's argument order: not compiled
+    assert compile_heuristic(None, KERNELS) is None
