@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from hastar_cli import reeds_shepp
 from hastar_cli.footprint import FootprintChecker
 from hastar_cli.kernels import KERNELS
-from hastar_cli.model import arc_poses, transform
+from hastar_cli.model import arc_poses
 from hastar_cli.occupancy import GridSpec, build_occupancy
 from hastar_cli.primitives import SamplingPlan, build_primitives
 
