@@ -65,6 +65,12 @@ argument covers every branch and every analytic curve
 (:mod:`hastar_cli.analytic`) checked with the same pose step.  The check is
 conservative by d alone (about 0.023 m with the footprint pose step of
 res/2 at 0.05 m resolution and the TPCAP car at full lock).
+
+Compiled.  When hastar_cli/_kernels.c is built, ``FootprintKernel`` decides
+each pose with this code's arithmetic and reaches the same answer (the
+argument is in that file; ``tests/test_kernels_footprint.py`` compares the
+two), and the distance field and the edge buckets are built there too.
+``FootprintChecker(..., kernels=None)`` runs the numpy code.
 """
 
 from __future__ import annotations
@@ -72,13 +78,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt
 
 from .model import Vehicle, transform
 from .occupancy import OccupancyMap
 
 #: Absolute slack (m) against floating-point rounding.
 EPS = 1e-9
+
+
+def _lib(lib):
+    """The kernels module to use: ``"auto"`` = :data:`hastar_cli.kernels.KERNELS` (None when not built)."""
+    if isinstance(lib, str) and lib == "auto":
+        from .kernels import KERNELS
+
+        return KERNELS
+    return lib
 
 
 def body_speed_factor(vehicle: Vehicle, kappa_max: float) -> float:
@@ -113,14 +127,29 @@ def disc_cover(vehicle: Vehicle, n: int) -> tuple[np.ndarray, float]:
     return np.column_stack([x, np.zeros(n)]), math.hypot(seg / 2.0, vehicle.half_width)
 
 
-def lower_bound_field(occ: OccupancyMap) -> np.ndarray:
+def lower_bound_field(occ: OccupancyMap, lib="auto") -> np.ndarray:
     """lb (m) per cell: a lower bound on the distance from its centre to obstacles or the bounds' outside."""
     res = occ.grid.resolution
     h = occ.grid.half_diagonal
     if occ.original.all():
         return np.zeros(occ.original.shape)
-    edt = distance_transform_edt(~occ.original) * res - h
+    edt = distance_cells(occ.original, lib) * res - h
     return np.maximum(occ.clearance, edt)
+
+
+def distance_cells(occupied: np.ndarray, lib="auto") -> np.ndarray:
+    """Euclidean distance (cells) from every cell centre to the nearest occupied one:
+    ``scipy.ndimage.distance_transform_edt(~occupied)``, or the compiled kernel's exact copy of it
+    (hastar_cli/_kernels.c, edt: the same numbers) when it is built, which spares the CLI scipy's import.
+    ``lib``: the kernels module, None for scipy, "auto" for :data:`hastar_cli.kernels.KERNELS`."""
+    lib = _lib(lib)
+    if lib is not None and hasattr(lib, "edt"):
+        out = np.empty(occupied.shape)
+        if lib.edt(np.ascontiguousarray(occupied, dtype=np.uint8), occupied.shape[0], occupied.shape[1], out):
+            return out
+    from scipy.ndimage import distance_transform_edt  # here, not at import: scipy costs the CLI a third of a second
+
+    return distance_transform_edt(~occupied)
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -157,7 +186,8 @@ class EdgeIndex:
 
     FAR = 1e12
 
-    def __init__(self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0):
+    def __init__(self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0,
+                 lib="auto"):
         a, b = [], []
         for poly in polygons:
             p = np.asarray(poly, dtype=float)
@@ -177,6 +207,25 @@ class EdgeIndex:
         gx, gy = np.meshgrid(cx, cy)
         centres = np.column_stack([gx.ravel(), gy.ravel()])  # bucket id = iy * nbx + ix
         radius = reach + bucket / math.sqrt(2.0)
+        lib = _lib(lib)
+        if lib is not None and hasattr(lib, "near_edges"):
+            # compiled: the same distances and comparison, as a (buckets, edges) mask
+            a, b = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
+            step = max(1, 4_000_000 // max(1, dummy))  # buckets per call: a mask of at most 4 MB
+            found = []
+            for lo in range(0, len(centres), step):
+                c = np.ascontiguousarray(centres[lo:lo + step])
+                mask = np.empty((len(c), dummy), dtype=np.uint8)
+                lib.near_edges(c, len(c), a, b, dummy, float(radius), mask)
+                r, e = np.nonzero(mask)  # row by row, edges ascending: the lists below
+                found.append((r + lo, e))
+            rows = np.concatenate([r for r, _ in found])
+            cols = np.concatenate([e for _, e in found])
+            counts = np.bincount(rows, minlength=len(centres))
+            self.table = np.full((len(centres), max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
+            first = np.cumsum(counts) - counts
+            self.table[rows, np.arange(len(rows)) - first[rows]] = cols
+            return
         lists = []
         step = max(1, 2_000_000 // max(1, dummy))
         for lo in range(0, len(centres), step):
@@ -206,13 +255,16 @@ class FootprintChecker:
     """
 
     def __init__(self, occ: OccupancyMap, prims, vehicle: Vehicle, pose_step: float, kappa_max: float,
-                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5, n_split: int = 5):
+                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5, n_split: int = 5,
+                 kernels="auto"):
         res = occ.grid.resolution
         self.prims = prims
         self.vehicle = vehicle
         self.occupancy = occ
         self.polygons = [np.asarray(p, dtype=float) for p in polygons]
-        self._lb = lower_bound_field(occ).ravel()
+        # The compiled kernels (hastar_cli/_kernels.c): the same answers, see there.  kernels=None: numpy only.
+        lib = _lib(kernels)
+        self._lb = lower_bound_field(occ, lib).ravel()
         self._ny, self._nx = occ.original.shape
         self._res = res
         self._inv_res = 1.0 / res
@@ -234,10 +286,36 @@ class FootprintChecker:
         self._piece_threshold = half + self.threshold
         self._sub_threshold = sub_half[:, None] + self.threshold  # (pieces, 1)
         g = occ.grid
-        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold)
+        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold, lib=lib)
         if prims is not None:
-            self._fine = np.concatenate([p.fine for p in prims.primitives])  # (P*K, 3) vehicle frame
+            self._fine = np.ascontiguousarray(np.concatenate([p.fine for p in prims.primitives]),
+                                              dtype=np.float64)  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
+        # The compiled per-pose test (FootprintKernel).
+        self._fk = None
+        if lib is not None and hasattr(lib, "FootprintKernel"):
+            f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+            self._kernel_tables = tables = (  # kept alive with the kernel, which holds their buffers
+                f64(self._lb), f64(self._clear), f64(self.discs), f64(self.piece_c), f64(self._piece_threshold),
+                f64(self.sub_c), f64(self.sub_a), f64(self.sub_b), f64(self._sub_threshold.ravel()),
+                f64(self.edges.a), f64(self.edges.b), np.ascontiguousarray(self.edges.table, dtype=np.int64),
+            )
+            # For each piece, the disc whose centre is nearest to all of it and that distance (vehicle frame), over
+            # every point of the piece the check uses, rounded up: the kernel skips a piece that disc proves clear.
+            pts = np.concatenate([self.sub_a, self.sub_b, self.sub_c, self.piece_c[:, None, :]], axis=1)
+            reach = np.sqrt(((pts[None] - self.discs[:, None, None, :]) ** 2).sum(-1)).max(-1)  # (discs, pieces)
+            piece_disc = np.ascontiguousarray(reach.argmin(axis=0), dtype=np.int64)
+            piece_reach = f64(reach.min(axis=0) * (1.0 + 1e-9) + 1e-9)
+            # Rounding errors in coordinates, distances and bounds are ~1e-15 of the map's size; this is 10^6 times that.
+            skip_margin = 1e-9 * (1.0 + float(g.width) + float(g.height) + float(vehicle.length))
+            self._kernel_tables += (piece_disc, piece_reach)
+            lb, clr, discs, pc, pt, sc, sa, sb, st, ea, eb, table = tables
+            self._fk = lib.FootprintKernel(
+                lb, clr, self._nx, self._ny, float(res), float(self._inv_res), float(self._cap), float(self.threshold),
+                float(self._disc_threshold), discs, len(discs), pc, pt, len(pc), sc, sa, sb, st, int(n_split), ea, eb,
+                len(ea), table, table.shape[1], self.edges.nbx, self.edges.nby, self.edges.bucket, float(g.width),
+                float(g.height), piece_disc, piece_reach, skip_margin,
+            )
 
     @property
     def margin(self) -> float:
@@ -316,13 +394,36 @@ class FootprintChecker:
         hit[pk[~(d > self.threshold)]] = True
         return hit
 
+    def _first_hits(self, poses: np.ndarray, P: int, K: int) -> np.ndarray:
+        """Compiled: per run of K poses (P runs), the index of its first failing pose, K when none."""
+        c = np.cos(poses[:, 2])  # the numpy code's cosines and sines, same expression on the same array
+        s = np.sin(poses[:, 2])
+        out = np.empty(P, dtype=np.int64)
+        self._fk.first_hits(np.ascontiguousarray(poses), c, s, P, K, out)
+        return out
+
     def free_prefix(self, pose: np.ndarray) -> np.ndarray:
-        hit = self._hits(transform(self._fine, pose)).reshape(self._shape)
+        if self._fk is not None:
+            # transform()'s headings, in a (n, 3) array like its output so that cos and sin run on the same
+            # kind of view as in _hits; the kernel places the positions itself, with transform's arithmetic.
+            x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
+            poses = np.empty(self._fine.shape)
+            np.add(p0, self._fine[:, 2], out=poses[:, 2])
+            c = np.cos(poses[:, 2])
+            s = np.sin(poses[:, 2])
+            out = np.empty(self._shape[0], dtype=np.int64)
+            self._fk.free_prefix(x0, y0, p0, self._fine, c, s, *self._shape, out)
+            return out
+        poses = transform(self._fine, pose)
+        hit = self._hits(poses).reshape(self._shape)
         return np.where(hit.any(axis=1), hit.argmax(axis=1), self._shape[1])
 
     def first_collision(self, poses: np.ndarray) -> int:
         """Index of the first pose (local frame, (n, 3)) that fails, or n when all pass."""
-        hit = self._hits(np.asarray(poses, dtype=float).reshape(-1, 3))
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        if self._fk is not None:
+            return int(self._first_hits(poses, 1, len(poses))[0])
+        hit = self._hits(poses)
         return int(hit.argmax()) if hit.any() else len(hit)
 
     def rectangle(self, pose: np.ndarray) -> np.ndarray:

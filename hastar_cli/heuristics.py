@@ -80,12 +80,19 @@ class ReedsSheppHeuristic:
         from . import reeds_shepp
 
         self._length = reeds_shepp.path_length
+        self._solver = reeds_shepp._compiled_solver
         self.goal = np.asarray(goal, dtype=float)
         self.radius = float(radius)
         self.directions = directions
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
-        return np.atleast_1d(self._length(np.atleast_2d(poses), self.goal, self.radius, self.directions))
+        poses = np.atleast_2d(poses)
+        solver = self._solver()
+        if solver is not None:  # path_length's compiled case, called directly (the search calls this per expansion)
+            out = solver.lengths(poses, self.goal, self.radius, self.directions)
+            if out is not None:
+                return out
+        return np.atleast_1d(self._length(poses, self.goal, self.radius, self.directions))
 
 
 class HolonomicHeuristic:
@@ -101,10 +108,7 @@ class HolonomicHeuristic:
     +inf where the goal cannot be reached.
     """
 
-    def __init__(self, occ: OccupancyMap, goal: np.ndarray, need: float, cell: float = 0.25):
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import dijkstra
-
+    def __init__(self, occ: OccupancyMap, goal: np.ndarray, need: float, cell: float = 0.25, kernels="auto"):
         res = occ.grid.resolution
         k = max(1, int(round(cell / res)))
         self.cell = k * res
@@ -117,25 +121,58 @@ class HolonomicHeuristic:
         gi = (min(int(goal[1] // self.cell), cy - 1), min(int(goal[0] // self.cell), cx - 1))
         free[gi] = True
         idx = np.arange(cy * cx).reshape(cy, cx)
-        rows, cols, w = [], [], []
-        for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
-            src = (_from(cy, dy), _from(cx, dx))
-            dst = (_to(cy, dy), _to(cx, dx))
-            both = free[src] & free[dst]
-            rows.append(idx[src][both])
-            cols.append(idx[dst][both])
-            w.append(np.full(int(both.sum()), self.cell * math.hypot(dx, dy)))
-        r = np.concatenate(rows)
-        c = np.concatenate(cols)
-        ww = np.concatenate(w)
-        graph = coo_matrix((ww, (r, c)), shape=(cy * cx, cy * cx)).tocsr()
-        dist = dijkstra(graph, directed=False, indices=int(idx[gi]))
+        dist = _grid_distances(free, int(idx[gi]), self.cell * math.hypot(0, 1), self.cell * math.hypot(1, 1),
+                               kernels)
+        if dist is None:
+            from scipy.sparse import coo_matrix
+            from scipy.sparse.csgraph import dijkstra
+
+            rows, cols, w = [], [], []
+            for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
+                src = (_from(cy, dy), _from(cx, dx))
+                dst = (_to(cy, dy), _to(cx, dx))
+                both = free[src] & free[dst]
+                rows.append(idx[src][both])
+                cols.append(idx[dst][both])
+                w.append(np.full(int(both.sum()), self.cell * math.hypot(dx, dy)))
+            r = np.concatenate(rows)
+            c = np.concatenate(cols)
+            ww = np.concatenate(w)
+            graph = coo_matrix((ww, (r, c)), shape=(cy * cx, cy * cx)).tocsr()
+            dist = dijkstra(graph, directed=False, indices=int(idx[gi]))
         self.distance = dist.reshape(cy, cx)  # m, between coarse cell centres; inf where unreachable
         self._offset = self.cell * math.sqrt(2.0)
         self._shape = (cy, cx)
+        self._rows = self.distance.tolist()  # for the per-pose loop of __call__
+        lib = _kernels(kernels)
+        self._lookup = getattr(lib, "holonomic_lookup", None)
+        self._flat = np.ascontiguousarray(self.distance.ravel())
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
         poses = np.atleast_2d(poses)
+        if self._lookup is not None and poses.dtype == np.float64 and poses.shape[1:] == (3,):
+            out = np.empty(len(poses))  # compiled: the same quotient, floor, lookup, difference and clamp
+            self._lookup(np.ascontiguousarray(poses), len(poses), self.cell, self._offset, self._flat,
+                         *self._shape, out)
+            return out
+        if len(poses) <= 32:
+            # The search's batches (one expansion's children), per pose on Python floats: the same
+            # quotient, floor, lookup, difference and clamp as the array code below.
+            cy, cx = self._shape
+            cell, off, rows = self.cell, self._offset, self._rows
+            out = []
+            for x, y in poses[:, :2].tolist():
+                qx, qy = x / cell, y / cell
+                if not (math.isfinite(qx) and math.isfinite(qy)):  # the array code's int64 cast: off the grid
+                    out.append(math.inf)
+                    continue
+                iy, ix = math.floor(qy), math.floor(qx)
+                if 0 <= ix < cx and 0 <= iy < cy:
+                    v = rows[iy][ix] - off
+                    out.append(v if v > 0.0 else 0.0)  # np.maximum(v, 0.0); v is never NaN
+                else:
+                    out.append(math.inf)
+            return np.array(out, dtype=float)
         iy = np.floor(poses[:, 1] / self.cell).astype(np.int64)
         ix = np.floor(poses[:, 0] / self.cell).astype(np.int64)
         cy, cx = self._shape
@@ -143,6 +180,29 @@ class HolonomicHeuristic:
         out = np.full(len(poses), np.inf)
         out[ok] = np.maximum(self.distance[iy[ok], ix[ok]] - self._offset, 0.0)
         return out
+
+
+def _kernels(kernels):
+    """The kernels module: ``"auto"`` = :data:`hastar_cli.kernels.KERNELS` (None when not built)."""
+    if isinstance(kernels, str) and kernels == "auto":
+        from .kernels import KERNELS
+
+        return KERNELS
+    return kernels
+
+
+def _grid_distances(free: np.ndarray, source: int, w_axis: float, w_diag: float, kernels="auto"):
+    """Dijkstra distances from ``source`` over the 8-connected free cells (flat, inf where unreachable) by the
+    compiled kernel (hastar_cli/_kernels.c, grid_dijkstra: scipy's numbers, bit for bit, see there), or None
+    when it is not built (the caller then builds the graph for scipy)."""
+    kernels = _kernels(kernels)
+    if kernels is None or not hasattr(kernels, "grid_dijkstra"):
+        return None
+    cy, cx = free.shape
+    out = np.empty(cy * cx)
+    if not kernels.grid_dijkstra(np.ascontiguousarray(free, dtype=np.uint8), cy, cx, source, w_axis, w_diag, out):
+        return None
+    return out
 
 
 def _from(n: int, d: int) -> slice:
@@ -177,3 +237,54 @@ class WeightedHeuristic:
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
         return self.weight * self.h(poses)
+
+
+class CompiledHeuristic:
+    """The planner's length heuristic in one compiled call (hastar_cli/_kernels.c, heuristic_eval), value for
+    value: ReedsShepp, Holonomic, Max(ReedsShepp, Holonomic), each optionally weighted (see
+    :func:`compile_heuristic`).  ``source`` is the heuristic it stands for."""
+
+    def __init__(self, source, lib, rs, hol, weight):
+        self.source = source
+        self._eval = lib.heuristic_eval
+        self._rs, self._hol, self._weight = rs, hol, weight
+        self._keep = (rs, hol)  # the buffers the tuples hold
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        poses = np.ascontiguousarray(np.atleast_2d(poses), dtype=np.float64)
+        if poses.shape[1:] != (3,):
+            return self.source(poses)
+        out = np.empty(len(poses))
+        self._eval(poses, len(poses), self._rs, self._hol, self._weight, out)
+        return out
+
+
+def compile_heuristic(h, kernels="auto"):
+    """``h`` as one compiled call when it is one of the compositions the planner builds (Reeds-Shepp and / or
+    holonomic, Reeds-Shepp first under Max, optionally weighted) and the kernels can give its values
+    (Reeds-Shepp: only when :func:`hastar_cli.reeds_shepp._compiled_solver` is in use); otherwise ``h``."""
+    lib = _kernels(kernels)
+    if h is None or lib is None or not hasattr(lib, "heuristic_eval"):
+        return h
+    inner, weight = h, None
+    if isinstance(inner, WeightedHeuristic):
+        inner, weight = inner.h, inner.weight
+    parts = list(inner.parts) if isinstance(inner, MaxHeuristic) else [inner]
+    kinds = [type(p) for p in parts]
+    if kinds not in ([ReedsSheppHeuristic], [HolonomicHeuristic], [ReedsSheppHeuristic, HolonomicHeuristic]):
+        return h
+    rs = hol = None
+    for p in parts:
+        if isinstance(p, ReedsSheppHeuristic):
+            solver = p._solver()
+            if solver is None or solver.lib is not lib:
+                return h
+            which = "rs" if p.directions == "both" else "dubins"
+            flip, rep = solver._mode(p.directions, which)
+            prog = solver.programs[which]
+            g = p.goal
+            rs = (float(g[0]), float(g[1]), float(g[2]), float(p.radius), prog, len(prog), flip, rep)
+        else:
+            cy, cx = p._shape
+            hol = (float(p.cell), float(p._offset), p._flat, cy, cx)
+    return CompiledHeuristic(h, lib, rs, hol, None if weight is None else float(weight))

@@ -20,8 +20,8 @@ from .model import Vehicle, wrap_angle
 from .occupancy import GridSpec, OccupancyMap, build_occupancy
 from .primitives import CenterlineChecker, PrimitiveSet, SamplingPlan, build_primitives, sampling_plan
 from .scenario import Scenario
-from .search import SearchOutcome, SearchSettings, search
-from .search_fast import search_fast
+from .search import SearchOutcome, SearchSettings
+from .search_fast import search_beyond_fast, search_fast
 from .verify import VerificationReport, body_clearance, verify_path
 
 
@@ -252,35 +252,15 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     else:
         map_time = 0.0
     check_endpoints(world, source)
-    spec = scenario.planner
-    settings = SearchSettings(
-        Q=np.asarray(spec.Q, dtype=float),
-        k_a=spec.K_A,
-        goal_position_tol=spec.goal_tolerance.position,
-        goal_heading_tol=spec.goal_tolerance.heading,
-        xy_cell=spec.xy_cell,
-        heading_cell=spec.heading_cell,
-        max_expansions=spec.max_expansions,
-        time_limit=spec.time_limit,
-    )
-    start = world.to_local(scenario.start.as_array())
-    goal = world.to_local(scenario.goal.as_array())
-    backwards = spec.search_from == "goal"
-    if backwards:
-        # >>> beyond the paper: grow the tree from the goal; only an analytic curve may end it, exactly
-        # at the start; the path is then driven in reverse order (see reverse_path)
-        start, goal = goal, start
-        settings = replace(settings, goal_position_tol=0.0, goal_heading_tol=0.0)
-    t_prep = time.perf_counter()
-    heuristic, analytic = beyond_the_paper(world, goal)
-    settings = replace(settings, costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
-                       analytic_interval=spec.analytic_interval, partial_branches=spec.partial_branches)
-    prep_time = time.perf_counter() - t_prep
+    start, goal, settings, heuristic, analytic, prep_time = search_setup(world, scenario)
+    backwards = scenario.planner.search_from == "goal"
     if heuristic is None and analytic is None and settings.costs is None and not settings.partial_branches:
         # The paper's method: the same search, bit for bit, with the per-expansion overhead taken out.
         out = search_fast(start, goal, world.primitives, world.checker, settings)
     else:
-        out = search(start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic)
+        # The same search as hastar_cli.search.search (the definition), its bookkeeping on Python floats.
+        out = search_beyond_fast(start, goal, world.primitives, world.checker, settings, heuristic=heuristic,
+                                 analytic=analytic)
     out.search_time_s += prep_time
     result = assemble(world, out, map_time, backwards=backwards)
     if analytic is not None:
@@ -294,10 +274,40 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     return result
 
 
+def search_setup(world: World, scenario: Scenario):
+    """What :func:`plan` hands the search for ``scenario`` on ``world``: local start and goal (swapped for
+    ``search_from: goal``), the settings, the heuristic and analytic expander (None = the paper's), and the
+    seconds spent making the latter two."""
+    spec = scenario.planner
+    settings = SearchSettings(
+        Q=np.asarray(spec.Q, dtype=float),
+        k_a=spec.K_A,
+        goal_position_tol=spec.goal_tolerance.position,
+        goal_heading_tol=spec.goal_tolerance.heading,
+        xy_cell=spec.xy_cell,
+        heading_cell=spec.heading_cell,
+        max_expansions=spec.max_expansions,
+        time_limit=spec.time_limit,
+    )
+    start = world.to_local(scenario.start.as_array())
+    goal = world.to_local(scenario.goal.as_array())
+    if spec.search_from == "goal":
+        # >>> beyond the paper: grow the tree from the goal; only an analytic curve may end it, exactly
+        # at the start; the path is then driven in reverse order (see reverse_path)
+        start, goal = goal, start
+        settings = replace(settings, goal_position_tol=0.0, goal_heading_tol=0.0)
+    t_prep = time.perf_counter()
+    heuristic, analytic = beyond_the_paper(world, goal)
+    settings = replace(settings, costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
+                       analytic_interval=spec.analytic_interval, partial_branches=spec.partial_branches)
+    return start, goal, settings, heuristic, analytic, time.perf_counter() - t_prep
+
+
 def beyond_the_paper(world: World, goal: np.ndarray):
     """The heuristic (None = Eq. 10) and the analytic expander (None = off) a planner spec asks for."""
     from .analytic import AnalyticExpander, rs_directions
-    from .heuristics import HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic
+    from .heuristics import (HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic,
+                             compile_heuristic)
 
     spec = world.scenario.planner
     veh = world.vehicle
@@ -311,6 +321,7 @@ def beyond_the_paper(world: World, goal: np.ndarray):
         heuristic = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
         if spec.heuristic_weight != 1.0:
             heuristic = WeightedHeuristic(heuristic, spec.heuristic_weight)
+        heuristic = compile_heuristic(heuristic)  # the same values in one compiled call, when the kernels allow
     analytic = None
     if spec.analytic_expansion:
         analytic = AnalyticExpander(goal, veh, rs_directions(spec), world.pose_checker,
