@@ -12,7 +12,7 @@ import numpy as np
 
 from .model import wrap_angle
 from .planner import World
-from .scenario import Rectangle
+from .scenario import Rectangle, num
 from .verify import body_clearance
 
 
@@ -52,7 +52,7 @@ class LotInfo:
         xmin, ymin, xmax, ymax = self.bounds
         return [
             f"name        {self.name}",
-            f"bounds      [{xmin:g}, {ymin:g}, {xmax:g}, {ymax:g}]: {xmax - xmin:g} x {ymax - ymin:g} m",
+            f"bounds      [{num(xmin)}, {num(ymin)}, {num(xmax)}, {num(ymax)}]: {xmax - xmin:g} x {ymax - ymin:g} m",
             f"grid        {self.nx} x {self.ny} = {self.cells} cells of {self.resolution:g} m",
             f"obstacles   {self.obstacles} ({_count(self.rectangles, 'rectangle')}, {_count(self.polygons, 'polygon')})",
             f"free area   {self.free_area:.1f} m^2 of {self.area:.1f} m^2 (original occupancy map)",

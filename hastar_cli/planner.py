@@ -19,7 +19,7 @@ from .heuristics import cost_model
 from .model import Vehicle, wrap_angle
 from .occupancy import GridSpec, OccupancyMap, build_occupancy
 from .primitives import CenterlineChecker, PrimitiveSet, SamplingPlan, build_primitives, sampling_plan
-from .scenario import Scenario
+from .scenario import Scenario, num
 from .search import SearchOutcome, SearchSettings, search
 from .search_fast import search_fast
 from .verify import VerificationReport, body_clearance, verify_path
@@ -203,7 +203,7 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
         raise PoseInCollision(
             source,
             which,
-            f"{which} pose ({pose.x:g}, {pose.y:g}, {pose.psi:g}) is in collision: {where} ({body_txt}); "
+            f"{which} pose ({num(pose.x)}, {num(pose.y)}, {num(pose.psi)}) is in collision: {where} ({body_txt}); "
             f"the planner's check frees every pose whose centerline clears {free_at:.3f} m (inflation "
             f"{R:.3f} m = half width {world.vehicle.half_width:.3f} m + sampling margin "
             f"{R - world.vehicle.half_width:.3f} m, plus {two_h:.3f} m for the "
@@ -222,7 +222,7 @@ def _footprint_collision(world: World, source: str, which: str, pose, local: np.
         body_txt = (f"the vehicle body is {body:.3f} m clear; the footprint check (resolution "
                     f"{world.occupancy.grid.resolution:g} m) needs up to {chk.margin:.3f} m")
     raise PoseInCollision(
-        source, which, f"{which} pose ({pose.x:g}, {pose.y:g}, {pose.psi:g}) is in collision: {body_txt}",
+        source, which, f"{which} pose ({num(pose.x)}, {num(pose.y)}, {num(pose.psi)}) is in collision: {body_txt}",
         clearance=body, required=chk.margin,
     )
 

@@ -67,6 +67,17 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+def num(v: float) -> str:
+    """A coordinate for a message: the shortest text that reads back as the same float (``22``, ``5401234.5``).
+
+    ``:g`` keeps six digits, which at UTM-sized coordinates hides the very difference a message is about.
+    """
+    v = float(v)
+    if v.is_integer() and abs(v) < 1e16:
+        return str(int(v))
+    return repr(v)
+
+
 def _check_coord(v: float) -> float:
     if abs(v) > MAX_COORD:
         raise ValueError(f"coordinate {v:g} is beyond ±{MAX_COORD:g} m")
@@ -130,7 +141,7 @@ def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
                     extent)
         arr = np.array(kept, dtype=float)
         if len(kept) > 3:  # a triangle of non-zero area is always simple
-            _check_simple(np.array(local_pts, dtype=float))
+            _check_simple(np.array(local_pts, dtype=float), (x0, y0))
         return arr
     else:
         arr = np.asarray(pts, dtype=float).reshape(-1, 2)
@@ -146,7 +157,8 @@ def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
         if len(np.unique(arr, axis=0)) < 3:
             raise ValueError("a polygon needs at least 3 distinct vertices")
     # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
-    local = arr - arr.min(axis=0)
+    lo = arr.min(axis=0)
+    local = arr - lo
     extent = float(np.max(np.ptp(local, axis=0)))
     # Collinear: every vertex on the line from the first vertex to the farthest one.  O(n): an
     # all-pairs cross-product matrix would need n^2 floats (80 GB for a 100 000-vertex polygon).
@@ -155,7 +167,7 @@ def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
     cross = far[0] * d[:, 1] - far[1] * d[:, 0]
     if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
         raise ValueError("polygon has zero area (all vertices collinear)")
-    _check_simple(local)
+    _check_simple(local, (float(lo[0]), float(lo[1])))
     return arr
 
 
@@ -167,14 +179,19 @@ def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
         raise ValueError("polygon has zero area (all vertices collinear)")
 
 
-def _check_simple(local: np.ndarray) -> None:
+def _check_simple(local: np.ndarray, offset: tuple[float, float] = (0.0, 0.0)) -> None:
+    """Refuse a self-intersecting ring; ``local`` = vertices - ``offset``, and the message names file coordinates."""
     import shapely  # local import: shapely is only needed here
 
     poly = shapely.polygons(local)
     if not shapely.is_valid(poly):
         from shapely.validation import explain_validity
 
-        raise ValueError(f"polygon is not simple (its edges cross): {explain_validity(poly)}")
+        def back(m: re.Match) -> str:  # shapely's "Self-intersection[x y]", located in the local frame
+            return f"[{float(m[1]) + offset[0]:.12g} {float(m[2]) + offset[1]:.12g}]"
+
+        why = re.sub(r"\[(\S+) (\S+)\]", back, explain_validity(poly), count=1)
+        raise ValueError(f"polygon is not simple (its edges cross): {why}")
 
 
 def _check_obstacle(ob):
@@ -633,7 +650,8 @@ class Scenario(_Model):
             if not (xmin <= p.x <= xmax and ymin <= p.y <= ymax):
                 raise FieldError(
                     label,
-                    f"{label} ({p.x:g}, {p.y:g}) is outside the map bounds [{xmin:g}, {ymin:g}, {xmax:g}, {ymax:g}]"
+                    f"{label} ({num(p.x)}, {num(p.y)}) is outside the map bounds "
+                    f"[{num(xmin)}, {num(ymin)}, {num(xmax)}, {num(ymax)}]"
                 )
         if self.sweep is not None:
             for axis in ("x", "y"):
@@ -650,7 +668,7 @@ def axis_outside_bounds(axis: str, rng: AxisRange | None, bounds: list[float]) -
         return None
     lo, hi = (bounds[0], bounds[2]) if axis == "x" else (bounds[1], bounds[3])
     if rng.start < lo or rng.stop > hi:
-        return f"{axis}: {rng.start:g}..{rng.stop:g} leaves the map bounds ({lo:g}..{hi:g})"
+        return f"{axis}: {num(rng.start)}..{num(rng.stop)} leaves the map bounds ({num(lo)}..{num(hi)})"
     return None
 
 
