@@ -86,6 +86,7 @@ class TpcapCase:
 
 def parse_tpcap(text: str, source: str = "case") -> TpcapCase:
     """Parse the flat number list; every inconsistency is a one-line ScenarioError."""
+    text = text.lstrip("\ufeff")  # a byte-order mark (spreadsheet exports), as hastar verify reads CSVs
     tokens = [t for t in re.split(r"[,\s;]+", text.strip()) if t]
     try:
         v = [float(t) for t in tokens]

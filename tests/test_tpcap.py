@@ -144,3 +144,15 @@ def test_orientation_and_overlap_are_kept():
     sc = scenario_from_data(tpcap_scenario(case, "overlap"))
     assert case.notes == [] and len(sc.map.polygons()) == 2
     assert math.isclose(sc.map.bounds[0], math.floor(-0.929 - 5.0))
+
+
+def test_a_byte_order_mark_is_not_part_of_the_first_number(tmp_path):
+    """Spreadsheet exports (Excel's "CSV UTF-8") start with a BOM; the case is the same case."""
+    sc = load_scenario(CASES[0])
+    src = tmp_path / "Case1.csv"
+    src.write_bytes(b"\xef\xbb\xbf" + case_text(sc).encode())
+    out = tmp_path / "c1.yaml"
+    res = runner.invoke(app, ["import-tpcap", str(src), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert load_scenario(out).model_dump() == {**sc.model_dump(), "name": "tpcap_case1"}
+    assert parse_tpcap("\ufeff" + case_text(sc)).start == parse_tpcap(case_text(sc)).start
