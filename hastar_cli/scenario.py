@@ -191,6 +191,15 @@ def _check_simple(local: np.ndarray, offset: tuple[float, float] = (0.0, 0.0)) -
             return f"[{float(m[1]) + offset[0]:.12g} {float(m[2]) + offset[1]:.12g}]"
 
         why = re.sub(r"\[(\S+) (\S+)\]", back, explain_validity(poly), count=1)
+        # A nearly repeated vertex (a closing vertex a rounding error off the first, say) makes a spike or a
+        # loop too small to see: say where, so the fix is obvious.
+        gap = np.hypot(*(np.roll(local, -1, axis=0) - local).T)
+        k = int(np.argmin(gap))
+        extent = max(1.0, float(np.max(np.ptp(local, axis=0))))
+        if gap[k] <= 1e-6 * extent:
+            x, y = local[k, 0] + offset[0], local[k, 1] + offset[1]
+            why += (f"; two consecutive vertices (near [{x:.12g} {y:.12g}]) are only {gap[k]:.2g} m apart: "
+                    "merge them")
         raise ValueError(f"polygon is not simple (its edges cross): {why}")
 
 

@@ -57,3 +57,18 @@ def test_validate_shows_far_bounds_in_full():
     sc = parse_scenario(FAR.format(y=5401237.5), "far.yaml")
     text = "\n".join(lot_info(build_world(sc)).lines())
     assert "bounds      [512345.6, 5401234.5, 512365.6, 5401244.5]: 20 x 10 m" in text
+
+
+def test_a_nearly_repeated_closing_vertex_is_named():
+    """A closing vertex a nanometre off the first one makes a spike; the message says so (and where)."""
+    text = FAR.format(y=5401237.5).replace(
+        "[[512353.6, 5401240.5], [512357.6, 5401240.5], [512357.6, 5401244.5], [512353.6, 5401244.5]]",
+        "[[512353.5, 5401240.5], [512357.5, 5401240.5], [512357.5, 5401244.5], [512353.5, 5401244.5], "
+        "[512353.5, 5401240.4999999995]]")
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, "far.yaml")
+    msg = str(info.value)
+    assert msg.startswith("far.yaml: map.obstacles[0]: polygon is not simple (its edges cross)")
+    # 5401240.4999999995 is stored as the nearest double, 9.3e-10 m below 5401240.5
+    assert "two consecutive vertices (near [512353.5 5401240.5]) are only 9.3e-10 m apart: merge them" in msg
+    assert "\n" not in msg
