@@ -473,8 +473,9 @@ def messy_docs(base: dict, tag: str) -> list[tuple[str, dict, str]]:
     out.append((f"{tag}_nested", d, "same"))
     # nearly-duplicate consecutive vertices (1e-12 m apart)
     d = copy.deepcopy(polys)
+    # (depending on the corner's orientation this is a genuine, if tiny, self-intersection: it may be refused)
     d["map"]["obstacles"] = [[o[0], [o[0][0] + 1e-12, o[0][1]], *o[1:]] for o in obs]
-    out.append((f"{tag}_near_dup", d, "same"))
+    out.append((f"{tag}_near_dup", d, "reject_or_same"))
     return out
 
 
