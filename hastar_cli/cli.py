@@ -39,6 +39,12 @@ def _fail(exc: HastarError) -> None:
     raise typer.Exit(exc.exit_code)
 
 
+def _warn_repairs(sc, scenario: Path) -> None:
+    """One stderr line per obstacle polygon the loader repaired (the exit code is unaffected)."""
+    for note in sc.map.repairs():
+        typer.echo(f"warning: {scenario}: {note}", err=True)
+
+
 def default_out_dir(name: str) -> Path:
     return Path("outputs") / name
 
@@ -48,7 +54,7 @@ def plan(
     scenario: Path = typer.Argument(..., help="Scenario YAML file (see README: 'Scenario file')."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>/)."),
     no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success (warnings about the input still go to stderr)."),
 ) -> None:
     """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures."""
     from .loader import load_scenario
@@ -58,6 +64,7 @@ def plan(
 
     try:
         sc = load_scenario(scenario)
+        _warn_repairs(sc, scenario)
         result = run_plan(sc, source=str(scenario))
         target = out if out is not None else default_out_dir(sc.name or scenario.stem)
         write_files(target, plan_files(result))
@@ -143,6 +150,7 @@ def verify(
 
     try:
         sc = load_scenario(scenario)
+        _warn_repairs(sc, scenario)
         text = read_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
         try:
             path = parse_csv_table(text, PATH_HEADER)
@@ -223,6 +231,7 @@ def sweep(
     target = out
     try:
         sc = load_scenario(scenario)
+        _warn_repairs(sc, scenario)
         definition = resolve_definition(sc, x=x, y=y, psi=psi, samples=samples, seed=seed)
         target = out if out is not None else default_out_dir(f"{sc.name}_sweep")
         with progress:
@@ -304,6 +313,7 @@ def validate(
 
     try:
         sc = load_scenario(scenario)
+        _warn_repairs(sc, scenario)
         world = build_world(sc)
         check_endpoints(world, str(scenario))
     except HastarError as exc:

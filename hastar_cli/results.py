@@ -45,6 +45,7 @@ def summary_dict(result: PlanResult) -> dict:
         "verification": None if rep is None else {c.name: {"passed": c.passed, "detail": c.detail} for c in rep.checks},
         "inflation_radius_m": _r(result.inflation_radius),
         "hastar_version": __version__,
+        "obstacle_repairs": sc.map.repairs(),
         "parameters": sc.model_dump(mode="json"),
     }
     d.update(result.extra)
@@ -52,7 +53,11 @@ def summary_dict(result: PlanResult) -> dict:
 
 
 def scenario_yaml(result: PlanResult) -> str:
-    return "# The scenario exactly as planned (defaults filled in), written by hastar.\n" + yaml.safe_dump(
+    """The scenario as planned.  Obstacles stay as the input wrote them: the repair of a polygon that is not
+    simple is a pure function of the polygon, so re-loading this file repairs it again, identically, and
+    the obstacle numbers in the notes keep naming the input's polygons."""
+    notes = "".join(f"# note: {n}\n" for n in result.scenario.map.repairs())
+    return "# The scenario exactly as planned (defaults filled in), written by hastar.\n" + notes + yaml.safe_dump(
         result.scenario.model_dump(mode="json"), sort_keys=False, default_flow_style=None
     )
 

@@ -122,8 +122,13 @@ class Rectangle(_Model):
         return local @ rot.T + np.array([cx, cy])
 
 
-def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
-    """Drop repeated (consecutive, and closing) vertices; validate the rest."""
+def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None]:
+    """Drop repeated (consecutive, and closing) vertices; validate the rest; repair a ring that is not simple.
+
+    Returns (simple polygons, None) -- for a simple ring, one array with the file's exact numbers -- or,
+    for a ring whose edges cross or touch, (the simple polygons covering all of its enclosed area, the
+    reason it is not simple); see :mod:`hastar_cli.polygons`.
+    """
     if len(pts) <= 32:  # the common case, in plain Python: numpy's per-call overhead dominates here
         flat = [float(c) for p in pts for c in p]
         for c in flat:
@@ -141,8 +146,8 @@ def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
                     extent)
         arr = np.array(kept, dtype=float)
         if len(kept) > 3:  # a triangle of non-zero area is always simple
-            _check_simple(np.array(local_pts, dtype=float), (x0, y0))
-        return arr
+            return _repair_if_needed(arr, np.array(local_pts, dtype=float), (x0, y0))
+        return [arr], None
     else:
         arr = np.asarray(pts, dtype=float).reshape(-1, 2)
         far = np.abs(arr) > MAX_COORD
@@ -167,8 +172,7 @@ def _clean_polygon(pts: list[list[float]]) -> np.ndarray:
     cross = far[0] * d[:, 1] - far[1] * d[:, 0]
     if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
         raise ValueError("polygon has zero area (all vertices collinear)")
-    _check_simple(local, (float(lo[0]), float(lo[1])))
-    return arr
+    return _repair_if_needed(arr, local, (float(lo[0]), float(lo[1])))
 
 
 def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
@@ -179,28 +183,15 @@ def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
         raise ValueError("polygon has zero area (all vertices collinear)")
 
 
-def _check_simple(local: np.ndarray, offset: tuple[float, float] = (0.0, 0.0)) -> None:
-    """Refuse a self-intersecting ring; ``local`` = vertices - ``offset``, and the message names file coordinates."""
-    import shapely  # local import: shapely is only needed here
+def _repair_if_needed(arr: np.ndarray, local: np.ndarray,
+                      offset: tuple[float, float]) -> tuple[list[np.ndarray], str | None]:
+    """``arr`` as it is when simple, else its conservative repair and why; ``local`` = ``arr`` - ``offset``."""
+    from .polygons import covering_polygons, simplicity_problem
 
-    poly = shapely.polygons(local)
-    if not shapely.is_valid(poly):
-        from shapely.validation import explain_validity
-
-        def back(m: re.Match) -> str:  # shapely's "Self-intersection[x y]", located in the local frame
-            return f"[{float(m[1]) + offset[0]:.12g} {float(m[2]) + offset[1]:.12g}]"
-
-        why = re.sub(r"\[(\S+) (\S+)\]", back, explain_validity(poly), count=1)
-        # A nearly repeated vertex (a closing vertex a rounding error off the first, say) makes a spike or a
-        # loop too small to see: say where, so the fix is obvious.
-        gap = np.hypot(*(np.roll(local, -1, axis=0) - local).T)
-        k = int(np.argmin(gap))
-        extent = max(1.0, float(np.max(np.ptp(local, axis=0))))
-        if gap[k] <= 1e-6 * extent:
-            x, y = local[k, 0] + offset[0], local[k, 1] + offset[1]
-            why += (f"; two consecutive vertices (near [{x:.12g} {y:.12g}]) are only {gap[k]:.2g} m apart: "
-                    "merge them")
-        raise ValueError(f"polygon is not simple (its edges cross): {why}")
+    why = simplicity_problem(local, offset)
+    if why is None:
+        return [arr], None
+    return covering_polygons(arr), why
 
 
 def _check_obstacle(ob):
@@ -267,13 +258,34 @@ class MapSpec(_Model):
         """The local frame's origin: the bounds' lower-left corner."""
         return (self.bounds[0], self.bounds[1])
 
-    def polygons(self) -> list[np.ndarray]:
-        """Every obstacle as an (n, 2) vertex array in scenario coordinates (computed once, then copied)."""
+    def _cleaned(self) -> tuple:
         # Keyed by the obstacle list itself: model_copy(update={"obstacles": ...}) copies private state.
         if self._polygons is None or self._polygons[0] is not self.obstacles:
-            self._polygons = (self.obstacles, [ob.vertices() if isinstance(ob, Rectangle) else _clean_polygon(ob)
-                                               for ob in self.obstacles])
-        return [p.copy() for p in self._polygons[1]]
+            from .polygons import repair_note
+
+            polys, notes = [], []
+            for i, ob in enumerate(self.obstacles):
+                if isinstance(ob, Rectangle):
+                    polys.append(ob.vertices())
+                    continue
+                parts, why = _clean_polygon(ob)
+                polys.extend(parts)
+                if why is not None:
+                    notes.append(repair_note(f"obstacle {i} (map.obstacles[{i}])", why, len(parts)))
+            self._polygons = (self.obstacles, polys, notes)
+        return self._polygons
+
+    def polygons(self) -> list[np.ndarray]:
+        """Every obstacle as simple (n, 2) vertex arrays in scenario coordinates (computed once, then copied).
+
+        A polygon that is not simple is replaced by the simple polygons covering all of its enclosed area
+        (:mod:`hastar_cli.polygons`; :meth:`repairs` says which), so the list may be longer than ``obstacles``.
+        """
+        return [p.copy() for p in self._cleaned()[1]]
+
+    def repairs(self) -> list[str]:
+        """One human-readable line per obstacle polygon that was not simple and was repaired (empty: none)."""
+        return list(self._cleaned()[2])
 
 
 class VehicleSpec(_Model):

@@ -11,9 +11,10 @@ What real map files contain, and what the importer does with it:
 * repeated vertices and zero-length edges: the repeats are dropped
   (consecutive and closing duplicates); collinear vertices are harmless and
   kept (a zero-width spike makes the polygon non-simple: see the next point);
-* a polygon that is not simple (self-intersecting): repaired with shapely's
-  ``make_valid`` and split into its polygonal parts, holes filled (filling
-  is conservative: the hole becomes obstacle); the import notes say so;
+* a polygon that is not simple (self-intersecting): replaced by simple
+  polygons covering all of its enclosed area, holes filled -- the same
+  conservative repair the scenario loader applies
+  (:func:`hastar_cli.polygons.covering_polygons`); the import notes say so;
 * a degenerate polygon (all vertices on one line, i.e. a wall drawn as a
   segment): kept as a 1 cm wide strip around the segment, never dropped;
 * coordinates far from the origin (surveyed or UTM maps at 10^6 m and
@@ -133,7 +134,8 @@ def clean_polygons(polys: list[np.ndarray], origin: np.ndarray, notes: list[str]
     repaired ones are computed relative to ``origin`` and shifted back.
     """
     import shapely
-    from shapely.validation import explain_validity, make_valid
+
+    from .polygons import covering_polygons, repair_note, simplicity_problem
 
     out = []
     for i, raw in enumerate(polys):
@@ -157,11 +159,17 @@ def clean_polygons(polys: list[np.ndarray], origin: np.ndarray, notes: list[str]
             notes.append(f"polygon {i}: zero area (a segment); kept as a {200 * SEGMENT_HALF_WIDTH:g} cm wide strip")
             parts = [shapely.LineString(local).buffer(SEGMENT_HALF_WIDTH, cap_style="square", join_style="mitre")]
         elif not poly.is_valid:
-            fixed = make_valid(poly)
-            parts = [p for g in getattr(fixed, "geoms", [fixed]) for p in getattr(g, "geoms", [g])
-                     if p.geom_type == "Polygon" and p.area > 0]
-            notes.append(f"polygon {i}: not simple ({explain_validity(poly)}); repaired with shapely make_valid "
-                         f"into {len(parts)} simple part(s), holes filled")
+            why = simplicity_problem(local, (float(origin[0]), float(origin[1])))
+            try:
+                fixed = covering_polygons(exact)
+            except ValueError:  # encloses no area (retraced edges): keep it as a strip, like a segment
+                notes.append(f"polygon {i}: encloses no area; kept as a {200 * SEGMENT_HALF_WIDTH:g} cm wide strip")
+                parts = [shapely.LineString(np.vstack([local, local[:1]])).buffer(
+                    SEGMENT_HALF_WIDTH, cap_style="square", join_style="mitre")]
+            else:
+                notes.append(repair_note(f"polygon {i}", why or "invalid", len(fixed)))
+                out.extend(fixed)
+                continue
         else:
             out.append(exact)
             continue

@@ -99,7 +99,7 @@ BAD = [
     ("map.resolution", 0.002, "map: grid would need"),
     ("map.obstacles.0", [[0, 0], [1, 1]], "map.obstacles[0]"),
     ("map.obstacles.0", [[0, 0], [1, 1], [2, 2]], "zero area"),
-    ("map.obstacles.0", [[0, 0], [2, 2], [2, 0], [0, 2]], "not simple"),
+    ("map.obstacles.0", [[0, 0], [2, 0], [2, 2], [2, 0]], "encloses no area"),
     ("planner.Q", [[1, 2, 0], [0, 5, 0], [0, 0, 1]], "planner.Q: Q must be symmetric"),
     ("planner.Q", [[1, 0, 0], [0, -5, 0], [0, 0, 1]], "positive definite"),
     ("planner.steering_angles", [0.0, 1.6], "planner.steering_angles: steering angle 1.6"),

@@ -44,11 +44,11 @@ def test_self_intersection_location_is_in_the_file_frame():
     text = FAR.format(y=5401237.5).replace(
         "[[512353.6, 5401240.5], [512357.6, 5401240.5], [512357.6, 5401244.5], [512353.6, 5401244.5]]",
         "[[512353.5, 5401240.5], [512357.5, 5401244.5], [512357.5, 5401240.5], [512353.5, 5401244.5]]")
-    with pytest.raises(ScenarioError) as info:
-        parse_scenario(text, "far.yaml")
-    msg = str(info.value)
-    assert msg.startswith("far.yaml: map.obstacles[0]: polygon is not simple (its edges cross)")
-    assert "[512355.5 5401242.5]" in msg  # where the two edges cross, as the file writes coordinates
+    sc = parse_scenario(text, "far.yaml")  # a bow-tie is repaired, not refused
+    (note,) = sc.map.repairs()
+    assert note.startswith("obstacle 0 (map.obstacles[0]): not simple (Self-intersection at ")
+    assert "[512355.5 5401242.5]" in note  # where the two edges cross, as the file writes coordinates
+    assert "covered by 2 simple polygons" in note
 
 
 def test_validate_shows_far_bounds_in_full():
@@ -60,15 +60,16 @@ def test_validate_shows_far_bounds_in_full():
 
 
 def test_a_nearly_repeated_closing_vertex_is_named():
-    """A closing vertex a nanometre off the first one makes a spike; the message says so (and where)."""
+    """A closing vertex a nanometre off the first one makes a spike; the repair note says so (and where)."""
     text = FAR.format(y=5401237.5).replace(
         "[[512353.6, 5401240.5], [512357.6, 5401240.5], [512357.6, 5401244.5], [512353.6, 5401244.5]]",
         "[[512353.5, 5401240.5], [512357.5, 5401240.5], [512357.5, 5401244.5], [512353.5, 5401244.5], "
         "[512353.5, 5401240.4999999995]]")
-    with pytest.raises(ScenarioError) as info:
-        parse_scenario(text, "far.yaml")
-    msg = str(info.value)
-    assert msg.startswith("far.yaml: map.obstacles[0]: polygon is not simple (its edges cross)")
+    sc = parse_scenario(text, "far.yaml")
+    (note,) = sc.map.repairs()
     # 5401240.4999999995 is stored as the nearest double, 9.3e-10 m below 5401240.5
-    assert "two consecutive vertices (near [512353.5 5401240.5]) are only 9.3e-10 m apart: merge them" in msg
-    assert "\n" not in msg
+    assert "two consecutive vertices (near [512353.5 5401240.5]) are only 9.3e-10 m apart" in note
+    assert "covered by 1 simple polygon " in note and "\n" not in note
+    (poly,) = sc.map.polygons()  # essentially the square itself
+    assert {tuple(v) for v in poly} == {(512353.5, 5401240.5), (512357.5, 5401240.5), (512357.5, 5401244.5),
+                                        (512353.5, 5401244.5)}

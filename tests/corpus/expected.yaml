@@ -124,9 +124,9 @@ rectangle_zero_size.yaml:
 repeated_vertex_polygon.yaml:
   field: map.obstacles[0]
   message: at least 3 distinct vertices
-self_intersecting_polygon.yaml:
+retraced_polygon.yaml:
   field: map.obstacles[0]
-  message: polygon is not simple (its edges cross)
+  message: polygon encloses no area (its edges only retrace each other)
 self_referencing_alias.yaml:
   field: map.obstacles[0]
   message: nested deeper than 64 levels (an alias that contains itself?)

@@ -49,7 +49,7 @@ add("bounds_billions_of_cells.yaml", sub("bounds: [0, 0, 20, 10]", "bounds: [0, 
 add("primitives_too_fine.yaml", sub("resolution: 0.1", "resolution: 0.01").replace("speed: 1.0,", "speed: 1.0, duration: 10.0,"), "planner", "motion primitives would need 4.88e+06 collision points")
 add("empty_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- []"), "map.obstacles[0]", "at least 3 items")
 add("two_point_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [12, 6]]"), "map.obstacles[0]", "at least 3 items")
-add("self_intersecting_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [12, 9], [12, 6], [8, 10]]"), "map.obstacles[0]", "polygon is not simple (its edges cross)")
+add("retraced_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [12, 6], [12, 10], [12, 6]]"), "map.obstacles[0]", "polygon encloses no area (its edges only retrace each other)")
 add("zero_area_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [10, 7], [12, 8]]"), "map.obstacles[0]", "polygon has zero area")
 add("repeated_vertex_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [8, 6], [8, 6]]"), "map.obstacles[0]", "at least 3 distinct vertices")
 add("polygon_point_three_numbers.yaml", sub("[12, 6], [12, 10]", "[12, 6, 1], [12, 10]"), "map.obstacles[0][1]", "at most 2 items")

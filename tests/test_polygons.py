@@ -1,0 +1,235 @@
+"""The conservative repair of non-simple polygons (hastar_cli.polygons) and its use by the loader and the CLI.
+
+The repair must cover the polygon's region under *either* fill rule (even-odd and nonzero winding): a
+reader of the file may fill it either way, and a path clear of the repair must be clear of the polygon.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import shapely
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hastar_cli.errors import ScenarioError
+from hastar_cli.loader import parse_scenario
+from hastar_cli.polygons import covering_polygons
+from hastar_cli.scenario import _clean_polygon
+
+from conftest import PAPER
+
+FAR = np.array([512345.0, 5401234.0])
+
+
+def winding(ring: np.ndarray, p: np.ndarray) -> int:
+    """Winding number of the closed ring around p (our own, independent of shapely)."""
+    w = 0
+    x, y = p
+    for (x0, y0), (x1, y1) in zip(ring, np.roll(ring, -1, axis=0)):
+        side = (x1 - x0) * (y - y0) - (x - x0) * (y1 - y0)
+        if y0 <= y < y1 and side > 0:
+            w += 1
+        elif y1 <= y < y0 and side < 0:
+            w -= 1
+    return w
+
+
+def crossings_odd(ring: np.ndarray, p: np.ndarray) -> bool:
+    """Even-odd rule: an odd number of edges crossed by the ray to +x."""
+    x, y = p
+    n = 0
+    for (x0, y0), (x1, y1) in zip(ring, np.roll(ring, -1, axis=0)):
+        if (y0 <= y) != (y1 <= y):
+            xi = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
+            if xi > x:
+                n += 1
+    return n % 2 == 1
+
+
+def near_edge(ring: np.ndarray, p: np.ndarray, tol: float) -> bool:
+    return shapely.distance(shapely.LinearRing(ring), shapely.Point(p)) <= tol
+
+
+def assert_covers(ring: np.ndarray, parts: list[np.ndarray], pts: np.ndarray, tol: float = 1e-9) -> None:
+    cover = shapely.union_all([shapely.Polygon(p) for p in parts])
+    for p in pts:
+        if winding(ring, p) != 0 or crossings_odd(ring, p):
+            assert cover.covers(shapely.Point(p)) or near_edge(ring, p, tol), (ring.tolist(), p)
+
+
+def simple_parts(parts):
+    for p in parts:
+        assert shapely.is_valid(shapely.Polygon(p)), p
+        assert shapely.Polygon(p).area > 0
+
+
+BOWTIE = np.array([[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]])
+PENTAGRAM = np.array([[10 * math.cos(math.pi / 2 + 4 * math.pi * k / 5), 10 * math.sin(math.pi / 2 + 4 * math.pi * k / 5)]
+                      for k in range(5)])
+TOUCHING = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [2.0, 0.0], [0.0, 4.0]])  # a vertex on an edge
+SQUARE = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]])
+SPIKE = np.vstack([SQUARE, [[0.0, -1e-9]]])  # closing vertex a nanometre off the first
+
+
+@pytest.mark.parametrize("shift", [np.zeros(2), FAR], ids=["origin", "far"])
+def test_bowtie_becomes_its_two_triangles(shift):
+    parts, why = _clean_polygon((BOWTIE + shift).tolist())
+    assert why.startswith("Self-intersection at [")
+    simple_parts(parts)
+    assert len(parts) == 2
+    area = sum(shapely.Polygon(p).area for p in parts)
+    assert area == pytest.approx(2.0, abs=1e-6)
+    grid = np.stack(np.meshgrid(np.linspace(0, 2, 21), np.linspace(0, 2, 21)), -1).reshape(-1, 2)
+    assert_covers(BOWTIE + shift, parts, grid + shift, tol=1e-8 if shift.any() else 1e-9)
+
+
+@pytest.mark.parametrize("shift", [np.zeros(2), FAR], ids=["origin", "far"])
+def test_pentagram_covers_the_centre(shift):
+    parts, why = _clean_polygon((PENTAGRAM + shift).tolist())
+    assert why is not None
+    simple_parts(parts)
+    (star,) = parts
+    poly = shapely.Polygon(star - shift)
+    assert poly.contains(shapely.Point(0, 0))  # nonzero winding fills the centre; even-odd does not
+    assert crossings_odd(PENTAGRAM, np.zeros(2)) is False and winding(PENTAGRAM, np.zeros(2)) != 0
+    assert len(star) == 10
+    rng = np.random.default_rng(1)
+    assert_covers(PENTAGRAM + shift, parts, rng.uniform(-10, 10, (500, 2)) + shift,
+                  tol=1e-8 if shift.any() else 1e-9)
+
+
+@pytest.mark.parametrize("shift", [np.zeros(2), FAR], ids=["origin", "far"])
+def test_self_touching_ring(shift):
+    parts, why = _clean_polygon((TOUCHING + shift).tolist())
+    assert "Self-intersection" in why
+    simple_parts(parts)
+    assert sum(shapely.Polygon(p).area for p in parts) == pytest.approx(8.0, abs=1e-6)
+    rng = np.random.default_rng(2)
+    assert_covers(TOUCHING + shift, parts, rng.uniform(0, 4, (400, 2)) + shift,
+                  tol=1e-8 if shift.any() else 1e-9)
+
+
+@pytest.mark.parametrize("shift", [np.zeros(2), FAR], ids=["origin", "far"])
+def test_nanometre_spike_is_essentially_the_polygon(shift):
+    ring = SPIKE + shift
+    parts, why = _clean_polygon(ring.tolist())
+    assert "apart" in why
+    simple_parts(parts)
+    cover = shapely.union_all([shapely.Polygon(p - shift) for p in parts])
+    square = shapely.Polygon(SQUARE)
+    assert cover.symmetric_difference(square).area < 1e-6
+    assert cover.buffer(1e-8).covers(shapely.Polygon(SQUARE))
+
+
+@pytest.mark.parametrize("ring", [SQUARE, SQUARE[::-1], PENTAGRAM[[0, 3, 1, 4, 2]], SQUARE + FAR + 0.1])
+def test_simple_polygons_are_kept_bit_identical(ring):
+    parts, why = _clean_polygon(ring.tolist())
+    assert why is None and len(parts) == 1 and np.array_equal(parts[0], ring)
+    assert parts[0].tobytes() == np.asarray(ring, dtype=float).tobytes()
+
+
+def test_retraced_ring_is_refused():
+    with pytest.raises(ValueError, match="encloses no area"):
+        covering_polygons(np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [2.0, 0.0]]))
+
+
+rings = st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=4, max_size=9)
+jitter = st.floats(0, 1e-6)
+
+
+@settings(derandomize=True, max_examples=300, deadline=None)
+@given(rings, st.booleans(), st.integers(0, 2**31 - 1))
+def test_repair_covers_every_fill_rule(pts, far, seed):
+    """Random rings on a small grid (mostly self-intersecting, often touching and overlapping)."""
+    ring = np.array(pts, dtype=float)
+    if far:
+        ring = ring * 1.37 + FAR
+    try:
+        parts, why = _clean_polygon(ring.tolist())
+    except ValueError as exc:  # too few vertices, collinear, or no area at all: nothing to cover
+        msg = str(exc)
+        assert "distinct" in msg or "zero area" in msg or "encloses no area" in msg
+        return
+    simple_parts(parts)
+    # the ring as the loader sees it (repeats dropped)
+    kept = [q for i, q in enumerate(ring.tolist()) if i == 0 or q != ring.tolist()[i - 1]]
+    if len(kept) > 1 and kept[0] == kept[-1]:
+        kept.pop()
+    kept = np.array(kept)
+    rng = np.random.default_rng(seed)
+    lo, hi = kept.min(axis=0), kept.max(axis=0)
+    sample = rng.uniform(lo, hi, (200, 2))
+    # also points just next to every vertex, where slivers hide
+    sample = np.vstack([sample, (kept[:, None, :] + rng.uniform(-1e-3, 1e-3, (len(kept), 4, 2))).reshape(-1, 2)])
+    assert_covers(kept, parts, sample, tol=1e-9 * (1e3 if far else 1))
+    if why is None:
+        assert len(parts) == 1 and np.array_equal(parts[0], kept)
+
+
+def test_scenario_records_repairs_and_refuses_empty_ones():
+    data = yaml.safe_load(PAPER.read_text())
+    data["map"]["obstacles"].append([[1, -2], [3, -1], [3, -2], [1, -1]])
+    sc = parse_scenario(yaml.safe_dump(data), "lot.yaml")
+    (note,) = sc.map.repairs()
+    n = len(data["map"]["obstacles"]) - 1
+    assert note == (f"obstacle {n} (map.obstacles[{n}]): not simple (Self-intersection at [2 -1.5]); covered by 2 "
+                    "simple polygons (all enclosed area, holes filled)")
+    assert len(sc.map.polygons()) == len(data["map"]["obstacles"]) + 1
+    data["map"]["obstacles"][-1] = [[1, -2], [3, -2], [3, -1], [3, -2]]
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(yaml.safe_dump(data), "lot.yaml")
+    assert str(info.value) == (f"lot.yaml: map.obstacles[{n}]: polygon encloses no area "
+                               "(its edges only retrace each other)")
+
+
+def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
+    """A parked car drawn as a bow-tie: plan warns, verifies, and the path clears both triangles."""
+    data = yaml.safe_load(PAPER.read_text())
+    obstacles = data["map"]["obstacles"]
+    k = next(i for i, ob in enumerate(obstacles) if isinstance(ob, dict) and ob["center"] == [16.35, 2.75])
+    bowtie = [[15.4, 0.35], [17.3, 5.15], [17.3, 0.35], [15.4, 5.15]]  # the car's box, corners crossed
+    obstacles[k] = bowtie
+    data["name"] = "bowtie_lot"
+    scen = tmp_path / "bowtie.yaml"
+    scen.write_text(yaml.safe_dump(data, default_flow_style=None))
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "plan", str(scen), "-o", str(out), "--no-render"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    want = f"warning: {scen}: obstacle {k} (map.obstacles[{k}]): not simple (Self-intersection at [16.35 2.75]); " \
+           "covered by 2 simple polygons (all enclosed area, holes filled)\n"
+    assert proc.stderr == want
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["verified"] is True and summary["obstacle_repairs"] == [want.split(": ", 2)[2].rstrip("\n")]
+    # the saved scenario keeps the bow-tie as written and repairs it again identically
+    saved = parse_scenario((out / "scenario.yaml").read_text(), "saved.yaml")
+    assert saved.map.obstacles[k] == bowtie
+    original = parse_scenario(scen.read_text(), "bowtie.yaml")
+    assert all(np.array_equal(a, b) for a, b in zip(saved.map.polygons(), original.map.polygons()))
+    ver = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "verify", str(out / "scenario.yaml"),
+                          str(out / "path.csv")], capture_output=True, text=True, timeout=300)
+    assert ver.returncode == 0 and ver.stdout.rstrip().endswith("verified"), ver.stdout + ver.stderr
+    assert ver.stderr.startswith("warning: ")
+    val = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "validate", str(scen)],
+                         capture_output=True, text=True, timeout=300)
+    assert val.returncode == 0 and val.stderr == want
+    # our own check: the vehicle body at every row clears both triangles of the original bow-tie
+    triangles = [shapely.Polygon([[15.4, 0.35], [16.35, 2.75], [15.4, 5.15]]),
+                 shapely.Polygon([[17.3, 0.35], [16.35, 2.75], [17.3, 5.15]])]
+    path = np.loadtxt(out / "path.csv", delimiter=",", skiprows=1)
+    v = data["vehicle"]
+    rear = (v["length"] - v["wheelbase"]) / 2.0
+    for t, x, y, psi, *_ in path:
+        c, s = math.cos(psi), math.sin(psi)
+        loc = np.array([[-rear, -v["width"] / 2], [v["length"] - rear, -v["width"] / 2],
+                        [v["length"] - rear, v["width"] / 2], [-rear, v["width"] / 2]])
+        body = shapely.Polygon(np.column_stack([x + c * loc[:, 0] - s * loc[:, 1], y + s * loc[:, 0] + c * loc[:, 1]]))
+        for tri in triangles:
+            assert not body.intersects(tri), (t, x, y, psi)
