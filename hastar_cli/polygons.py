@@ -21,6 +21,11 @@ import re
 
 import numpy as np
 
+#: Most pairs of crossing or touching non-adjacent edges a ring may have to be repaired: noding a ring
+#: whose every edge crosses every other would create n^2 / 2 vertices (10^9 for a 50 000-vertex file).
+#: Counted in bounded memory before any noding; a CAD ring with a few stray crossings needs a handful.
+MAX_REPAIR_CROSSINGS = 100_000
+
 
 def simplicity_problem(local: np.ndarray, offset: tuple[float, float] = (0.0, 0.0)) -> str | None:
     """None when the ring ``local`` (vertices - ``offset``, no closing repeat) is simple, else why not.
@@ -60,7 +65,34 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
     cover, only coarser.  Raises ValueError when the ring encloses no area (its edges only retrace
     each other).
     """
-    return _cover(np.asarray(ring, dtype=float), 0)
+    ring = np.asarray(ring, dtype=float)
+    crossings = count_crossings(ring - ring.min(axis=0), MAX_REPAIR_CROSSINGS)
+    if crossings > MAX_REPAIR_CROSSINGS:
+        raise ValueError(f"polygon is not simple and its edges cross or touch more than {MAX_REPAIR_CROSSINGS:,} "
+                         "times: too tangled to repair; redraw it")
+    return _cover(ring, 0)
+
+
+def count_crossings(local: np.ndarray, limit: int) -> int:
+    """Pairs of non-adjacent edges of the ring that intersect, counted up to just past ``limit``.
+
+    An STRtree query in chunks of 64 edges: memory stays bounded (64 x n pairs at worst) and the count
+    stops once it is past ``limit``.
+    """
+    import shapely
+
+    n = len(local)
+    segs = shapely.linestrings(np.stack([local, np.roll(local, -1, axis=0)], axis=1))
+    tree = shapely.STRtree(segs)
+    total = 0
+    for start in range(0, n, 64):
+        a, b = tree.query(segs[start:start + 64], predicate="intersects")
+        a = a + start
+        gap = np.abs(a - b)
+        total += int(np.count_nonzero((gap > 1) & (gap < n - 1)))  # each pair is seen from both sides
+        if total > 2 * limit:
+            break
+    return total // 2
 
 
 def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:

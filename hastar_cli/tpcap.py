@@ -162,7 +162,14 @@ def clean_polygons(polys: list[np.ndarray], origin: np.ndarray, notes: list[str]
             why = simplicity_problem(local, (float(origin[0]), float(origin[1])))
             try:
                 fixed = covering_polygons(exact)
-            except ValueError:  # encloses no area (retraced edges): keep it as a strip, like a segment
+            except ValueError as exc:
+                if "tangled" in str(exc):  # too many crossings to node: its convex hull covers it all
+                    notes.append(f"polygon {i}: not simple and too tangled to repair exactly; replaced by its "
+                                 "convex hull")
+                    out.append(np.asarray(shapely.convex_hull(shapely.multipoints(local)).exterior.coords)[:-1]
+                               + origin)
+                    continue
+                # encloses no area (retraced edges): keep it as a strip, like a segment
                 notes.append(f"polygon {i}: encloses no area; kept as a {200 * SEGMENT_HALF_WIDTH:g} cm wide strip")
                 parts = [shapely.LineString(np.vstack([local, local[:1]])).buffer(
                     SEGMENT_HALF_WIDTH, cap_style="square", join_style="mitre")]

@@ -233,3 +233,22 @@ def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
         body = shapely.Polygon(np.column_stack([x + c * loc[:, 0] - s * loc[:, 1], y + s * loc[:, 0] + c * loc[:, 1]]))
         for tri in triangles:
             assert not body.intersects(tri), (t, x, y, psi)
+
+
+def test_a_hopelessly_tangled_ring_is_refused_before_noding():
+    """Every edge crossing every other would make n^2 / 2 vertices: counted in bounded memory, then refused."""
+    rng = np.random.default_rng(3)
+    ring = rng.uniform(0, 100, (2000, 2))
+    with pytest.raises(ValueError, match="too tangled to repair"):
+        _clean_polygon(ring.tolist())
+
+
+def test_tpcap_import_uses_the_same_repair():
+    from hastar_cli.tpcap import clean_polygons
+
+    for shift in (np.zeros(2), FAR):
+        notes: list[str] = []
+        out = clean_polygons([PENTAGRAM + shift], np.floor(shift), notes)
+        parts, why = _clean_polygon((PENTAGRAM + shift).tolist())
+        assert len(out) == len(parts) and all(np.array_equal(a, b) for a, b in zip(out, parts))
+        assert notes and "covered by 1 simple polygon " in notes[0]
