@@ -60,9 +60,9 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
     each part's exterior (holes filled).  Every returned polygon is simple in the caller's frame as the
     loader checks it (relative to its own minimum corner): a part that rounding to that frame makes
     non-simple (a sliver face's vertex crossing an edge by 1e-10 m) is repaired again, and after a few
-    rounds replaced by its convex hull, whose vertices are the part's own.  Should GEOS fail or the
-    faces miss a vertex of the ring (never seen in testing), the ring's convex hull is returned: still a
-    cover, only coarser.  Raises ValueError when the ring encloses no area (its edges only retrace
+    rounds replaced by its convex hull, whose vertices are the part's own.  Should GEOS fail (never
+    seen in testing), the ring's convex hull is returned: still a cover, only coarser.  Zero-width
+    spikes and retraced edges enclose nothing and are dropped.  Raises ValueError when the ring encloses no area (its edges only retrace
     each other).
     """
     ring = np.asarray(ring, dtype=float)
@@ -100,7 +100,6 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
 
     lo = ring.min(axis=0)
     local = ring - lo
-    extent = max(1.0, float(np.max(np.ptp(local, axis=0))))
     closed = shapely.linestrings(np.vstack([local, local[:1]]))
     try:
         noded = shapely.node(closed)
@@ -111,9 +110,6 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
         if filled:  # filled parts may now nest, or (touching) enclose new holes: union and fill once more
             filled = [shapely.Polygon(p.exterior) for p in shapely.get_parts(shapely.unary_union(filled))
                       if p.geom_type == "Polygon" and p.area > 0]
-        cover = shapely.unary_union(filled) if filled else None
-        if cover is not None and float(shapely.distance(cover, shapely.multipoints(local))) > 1e-9 * extent:
-            raise shapely.errors.GEOSException("the faces do not reach every vertex")
         parts = [np.asarray(p.exterior.coords, dtype=float)[:-1] + lo for p in filled]
     except shapely.errors.GEOSException:
         parts = [h for h in [_hull(ring)] if h is not None]

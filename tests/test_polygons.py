@@ -252,3 +252,13 @@ def test_tpcap_import_uses_the_same_repair():
         parts, why = _clean_polygon((PENTAGRAM + shift).tolist())
         assert len(out) == len(parts) and all(np.array_equal(a, b) for a, b in zip(out, parts))
         assert notes and "covered by 1 simple polygon " in notes[0]
+
+
+def test_a_zero_width_spike_is_dropped_not_hulled():
+    """A 1 m spike of zero width encloses nothing: the repair is the square, not the convex hull."""
+    ring = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [5.0, 2.0], [4.0, 2.0], [4.0, 4.0], [0.0, 4.0]])
+    for shift in (np.zeros(2), FAR):
+        parts, why = _clean_polygon((ring + shift).tolist())
+        assert why is not None
+        cover = shapely.union_all([shapely.Polygon(p - shift) for p in parts])
+        assert cover.symmetric_difference(shapely.Polygon(SQUARE)).area < 1e-6
