@@ -26,6 +26,10 @@ import numpy as np
 #: Counted in bounded memory before any noding; a CAD ring with a few stray crossings needs a handful.
 MAX_REPAIR_CROSSINGS = 100_000
 
+#: Half-width (m) of the strip that stands in for a ring's zero-width parts (spikes, retraced edges), as
+#: ``hastar import-tpcap`` keeps a polygon drawn as a segment.
+STRIP_HALF_WIDTH = 0.005
+
 
 def simplicity_problem(local: np.ndarray, offset: tuple[float, float] = (0.0, 0.0)) -> str | None:
     """None when the ring ``local`` (vertices - ``offset``, no closing repeat) is simple, else why not.
@@ -62,8 +66,9 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
     non-simple (a sliver face's vertex crossing an edge by 1e-10 m) is repaired again, and after a few
     rounds replaced by its convex hull, whose vertices are the part's own.  Should GEOS fail (never
     seen in testing), the ring's convex hull is returned: still a cover, only coarser.  Zero-width
-    spikes and retraced edges enclose nothing and are dropped.  Raises ValueError when the ring encloses no area (its edges only retrace
-    each other).
+    spikes and retraced edges enclose nothing but are part of the ring as drawn: they are covered by a
+    1 cm strip.  Raises ValueError when the ring encloses no area at all (its edges only retrace each
+    other).
     """
     ring = np.asarray(ring, dtype=float)
     crossings = count_crossings(ring - ring.min(axis=0), MAX_REPAIR_CROSSINGS)
@@ -103,8 +108,18 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
     closed = shapely.linestrings(np.vstack([local, local[:1]]))
     try:
         noded = shapely.node(closed)
-        faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
+        faces, cuts, dangles, _ = shapely.polygonize_full(shapely.get_parts(noded))
+        faces = shapely.get_parts(faces)
         union = shapely.unary_union(faces) if len(faces) else shapely.Polygon()
+        # Linework that bounds no face (a zero-width spike, a retraced edge) is still part of the ring as
+        # drawn, and a reader testing the ring's edges would hit it: it is kept as a strip 2 x STRIP_HALF_WIDTH
+        # wide (square ends), joined to the faces -- only when there are faces (a ring of nothing but
+        # such lines is refused below).
+        lines = [g for g in shapely.get_parts([cuts, dangles]) if not g.is_empty and g.length > 0]
+        if len(faces) and lines:
+            strips = shapely.buffer(shapely.union_all(lines), STRIP_HALF_WIDTH, cap_style="square",
+                                    join_style="mitre")
+            union = shapely.union(union, strips)
         filled = [shapely.Polygon(p.exterior) for p in shapely.get_parts(union)
                   if p.geom_type == "Polygon" and p.area > 0]
         if filled:  # filled parts may now nest, or (touching) enclose new holes: union and fill once more

@@ -8,6 +8,8 @@ shapely reports must be shifted back to the file's frame.
 
 from __future__ import annotations
 
+import numpy as np
+
 import pytest
 
 from hastar_cli.errors import PoseInCollision, ScenarioError
@@ -70,6 +72,10 @@ def test_a_nearly_repeated_closing_vertex_is_named():
     # 5401240.4999999995 is stored as the nearest double, 9.3e-10 m below 5401240.5
     assert "two consecutive vertices (near [512353.5 5401240.5]) are only 9.3e-10 m apart" in note
     assert "covered by 1 simple polygon " in note and "\n" not in note
-    (poly,) = sc.map.polygons()  # essentially the square itself
-    assert {tuple(v) for v in poly} == {(512353.5, 5401240.5), (512357.5, 5401240.5), (512357.5, 5401244.5),
-                                        (512353.5, 5401244.5)}
+    (poly,) = sc.map.polygons()  # the square itself, and the nanometre spike kept as a 1 cm strip
+    import shapely
+
+    lo = np.array([512353.5, 5401240.5])
+    cover = shapely.Polygon(poly - lo)
+    assert cover.buffer(1e-8).covers(shapely.box(0.0, 0.0, 4.0, 4.0))
+    assert cover.area - 16.0 < 2e-4 and cover.bounds[0] > -0.0051 and cover.bounds[1] > -0.0051

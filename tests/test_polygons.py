@@ -124,8 +124,10 @@ def test_nanometre_spike_is_essentially_the_polygon(shift):
     simple_parts(parts)
     cover = shapely.union_all([shapely.Polygon(p - shift) for p in parts])
     square = shapely.Polygon(SQUARE)
-    assert cover.symmetric_difference(square).area < 1e-6
+    # The square, plus the spike's 1 nm of zero-width linework kept as a 1 cm strip (a blob at the corner).
+    assert cover.symmetric_difference(square).area < 2e-4
     assert cover.buffer(1e-8).covers(shapely.Polygon(SQUARE))
+    assert cover.buffer(1e-8).covers(shapely.Point(SPIKE[-1]))
 
 
 @pytest.mark.parametrize("ring", [SQUARE, SQUARE[::-1], PENTAGRAM[[0, 3, 1, 4, 2]], SQUARE + FAR + 0.1])
@@ -254,11 +256,17 @@ def test_tpcap_import_uses_the_same_repair():
         assert notes and "covered by 1 simple polygon " in notes[0]
 
 
-def test_a_zero_width_spike_is_dropped_not_hulled():
-    """A 1 m spike of zero width encloses nothing: the repair is the square, not the convex hull."""
+def test_a_zero_width_spike_is_kept_as_a_strip_not_hulled():
+    """A 1 m spike of zero width encloses nothing, but a reader testing the ring's edges hits it: the repair
+    is the square plus a 1 cm strip along the spike, not the convex hull."""
     ring = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [5.0, 2.0], [4.0, 2.0], [4.0, 4.0], [0.0, 4.0]])
+    spike = shapely.LineString([(4.0, 2.0), (5.0, 2.0)])
     for shift in (np.zeros(2), FAR):
         parts, why = _clean_polygon((ring + shift).tolist())
         assert why is not None
+        simple_parts(parts)
         cover = shapely.union_all([shapely.Polygon(p - shift) for p in parts])
-        assert cover.symmetric_difference(shapely.Polygon(SQUARE)).area < 1e-6
+        assert cover.buffer(1e-8).covers(shapely.Polygon(SQUARE))
+        assert cover.buffer(1e-8).covers(spike)
+        extra = cover.difference(shapely.Polygon(SQUARE)).area
+        assert 0.009 < extra < 0.0102  # the 1.005 m x 1 cm strip (square end), not the 4 m^2 hull growth
