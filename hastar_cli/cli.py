@@ -40,8 +40,9 @@ def _fail(exc: HastarError) -> None:
 
 
 def _warn_repairs(sc, scenario: Path) -> None:
-    """One stderr line per obstacle polygon the loader repaired (the exit code is unaffected)."""
-    for note in sc.map.repairs():
+    """One stderr line per :meth:`Scenario.warnings` note (repaired polygons, a heading in degrees?); the exit
+    code is unaffected."""
+    for note in sc.warnings():
         typer.echo(f"warning: {scenario}: {note}", err=True)
 
 

@@ -230,6 +230,12 @@ class MapSpec(_Model):
     obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
     _polygons: tuple | None = PrivateAttr(default=None)
 
+    @field_validator("obstacles", mode="before")
+    @classmethod
+    def _no_obstacles(cls, v):
+        # `obstacles:` with every item commented out reads as null in YAML: an empty lot, not an error.
+        return [] if v is None else v
+
     @field_validator("bounds")
     @classmethod
     def _bounds(cls, v: list[float]) -> list[float]:
@@ -663,6 +669,16 @@ class Scenario(_Model):
                 "(it names the output folder)"
             )
         return v
+
+    def warnings(self) -> list[str]:
+        """What the user should know but is not an error: repaired obstacle polygons, and a start or goal
+        heading larger than a full turn (headings are radians; 90 is far more likely meant as degrees)."""
+        notes = self.map.repairs()
+        for label, pose in (("start", self.start), ("goal", self.goal)):
+            if abs(pose.psi) > 2.0 * math.pi + 1e-9:
+                notes.append(f"{label}.psi = {pose.psi:.12g} is more than a full turn: headings are in radians "
+                             f"(if degrees were meant, write {math.radians(pose.psi):.6g})")
+        return notes
 
     @model_validator(mode="after")
     def _inside(self) -> "Scenario":

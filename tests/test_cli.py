@@ -148,3 +148,35 @@ def test_subprocess_bad_input_has_no_traceback(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"{scen}: vehicle.width: Input should be a valid number"
     assert "Traceback" not in proc.stderr
+
+
+def test_commented_out_obstacles_mean_an_empty_lot_and_degrees_are_flagged(tmp_path):
+    # `obstacles:` with every item commented out is YAML null: an empty lot. A heading past a full turn is
+    # almost surely degrees: planned as radians (it is valid), with a one-line warning saying so.
+    import yaml as _yaml
+
+    from hastar_cli.cli import app
+    from typer.testing import CliRunner
+
+    doc = _yaml.safe_load(PAPER.read_text())
+    doc.pop("sweep", None)
+    text = _yaml.safe_dump(doc, sort_keys=False)
+    text = text.replace("obstacles:", "obstacles:\n#", 1)
+    lines = text.splitlines()
+    i = lines.index("#")
+    j = i + 1
+    while j < len(lines) and lines[j].startswith(("  ", "- ")):
+        lines[j] = "#" + lines[j]
+        j += 1
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("\n".join(lines) + "\n")
+    from hastar_cli.loader import load_scenario
+
+    sc = load_scenario(empty)
+    assert sc.map.obstacles == [] and sc.warnings() == []
+    doc["goal"]["psi"] = 90.0
+    deg = tmp_path / "deg.yaml"
+    deg.write_text(_yaml.safe_dump(doc, sort_keys=False))
+    r = CliRunner().invoke(app, ["validate", str(deg)])
+    warn = [ln for ln in r.stderr.splitlines() if ln.startswith("warning:")] if hasattr(r, "stderr") else []
+    assert any("goal.psi = 90 is more than a full turn" in ln and "1.5708" in ln for ln in warn), r.output
