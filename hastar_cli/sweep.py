@@ -744,6 +744,7 @@ def summarise(run: SweepRun) -> dict:
             "scheduler": run.scheduler,
             "wall_time_s": round(run.wall_time_s, 3),
         },
+        "obstacle_repairs": run.scenario.map.repairs(),
         "hastar_version": __version__,
     }
 

@@ -240,6 +240,19 @@ def test_rows_match_direct_plans(small, tmp_path):
     assert s["planning_time_s"]["count"] == 4 and s["path_length_m"]["count"] == 1
 
 
+def test_summary_lists_obstacle_repairs(tmp_path):
+    """A repaired (bow-tie) obstacle is named in sweep_summary.json as in a plan's summary.json."""
+    data = small_data()
+    data["map"]["obstacles"].append([[1, 17], [3, 18.5], [3, 17], [1, 18.5]])  # crosses itself
+    sc = scenario_from_data(data, "bowtie")
+    assert len(sc.map.repairs()) == 1
+    run = run_sweep(sc, resolve_definition(sc, x="22", y="8.75", psi="0"), tmp_path)
+    s = summarise(run)
+    assert s["obstacle_repairs"] == sc.map.repairs()
+    assert "not simple" in s["obstacle_repairs"][0]
+    assert summarise(sweep(scenario_from_data(small_data(), "small"), tmp_path / "clean"))["obstacle_repairs"] == []
+
+
 def broken_world_at_index_1(world, index, pose, keep_path):
     """Pose 1 gets a World without a collision checker: planning it raises inside run_pose."""
     if index == 1:
