@@ -58,6 +58,24 @@ def _wrap(a: float) -> float:
     return math.pi if w == -math.pi else w
 
 
+def _loop_constants(prims: PrimitiveSet, settings: SearchSettings, goal):
+    """What both loops below read before their first expansion: table sizes, the primitives' sample
+    offsets in the vehicle frame (``local`` (P, S+1, 3) and its columns sx, sy, spsi), the fine index of each path sample,
+    ``reach`` (the longest sample offset), the revisit lattice, the goal tolerances, ``near`` (farther
+    than this from the goal no sample of any branch can pass the goal test), K_A and the goal."""
+    P = len(prims.primitives)
+    S = prims.n_samples
+    local = np.stack([p.samples for p in prims.primitives])  # (P, S+1, 3)
+    sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
+    reach = float(np.hypot(sx, sy).max())
+    n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
+    return (
+        P, S, prims.n_sub, prims.n_fine, local, sx, sy, spsi, np.arange(1, S + 1) * prims.n_sub, reach, n_heading,
+        settings.xy_cell, settings.heading_cell, settings.goal_position_tol**2, settings.goal_heading_tol,
+        reach + settings.goal_position_tol + 1e-6, settings.k_a, float(goal[0]), float(goal[1]), float(goal[2]),
+    )
+
+
 def search_fast(
     start: np.ndarray,
     goal: np.ndarray,
@@ -68,22 +86,9 @@ def search_fast(
 ) -> SearchOutcome:
     """:func:`hastar_cli.search.search` with the default heuristic (Eq. 10), faster; same outcome."""
     t0 = clock()
-    P = len(prims.primitives)
-    S = prims.n_samples
-    n_sub = prims.n_sub
-    n_fine = prims.n_fine
-    local = np.stack([p.samples for p in prims.primitives])  # (P, S+1, 3)
-    sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
+    (P, S, n_sub, n_fine, local, sx, sy, spsi, sample_fine, reach, n_heading, xy_cell, h_cell, tol_p2, tol_h, near,
+     k_a, gx, gy, gpsi) = _loop_constants(prims, settings, goal)
     ex_, ey_, ep_ = sx[:, -1].tolist(), sy[:, -1].tolist(), spsi[:, -1].tolist()
-    sample_fine = np.arange(1, S + 1) * n_sub
-    reach = float(np.hypot(sx, sy).max())
-    n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
-    xy_cell, h_cell = settings.xy_cell, settings.heading_cell
-    tol_p2 = settings.goal_position_tol**2
-    tol_h = settings.goal_heading_tol
-    near = reach + settings.goal_position_tol + 1e-6  # farther than this from the goal: no sample can pass
-    k_a = settings.k_a
-    gx, gy, gpsi = float(goal[0]), float(goal[1]), float(goal[2])
     terms = quadratic_terms(settings.Q)
     free_list = getattr(checker, "free_list", None)
 
@@ -345,23 +350,10 @@ def search_beyond_fast(
     t0 = clock()
     if heuristic is None:
         heuristic = QuadraticHeuristic(goal, settings.Q)
-    P = len(prims.primitives)
-    S = prims.n_samples
-    n_sub = prims.n_sub
-    n_fine = prims.n_fine
-    local = np.stack([p.samples for p in prims.primitives])  # (P, S+1, 3)
-    sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
+    (P, S, n_sub, n_fine, local, sx, sy, spsi, sample_fine, reach, n_heading, xy_cell, h_cell, tol_p2, tol_h, near,
+     k_a, gx, gy, gpsi) = _loop_constants(prims, settings, goal)
     sxl, syl, spl = sx.tolist(), sy.tolist(), spsi.tolist()
-    sample_fine = np.arange(1, S + 1) * n_sub
-    reach = float(np.hypot(sx, sy).max())
-    n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
-    xy_cell, h_cell = settings.xy_cell, settings.heading_cell
-    tol_p2 = settings.goal_position_tol**2
-    tol_h = settings.goal_heading_tol
-    near = reach + settings.goal_position_tol + 1e-6  # farther than this from the goal: no sample can pass
-    k_a = settings.k_a
     goal = np.asarray(goal, dtype=float)
-    gx, gy, gpsi = float(goal[0]), float(goal[1]), float(goal[2])
     costs = settings.costs
     partial = settings.partial_branches
     interval = settings.analytic_interval
