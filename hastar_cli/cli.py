@@ -17,7 +17,7 @@ from typing import Optional
 import typer
 
 from . import templates
-from .errors import HastarError, OutputError
+from .errors import HastarError
 
 EXIT = {"success": 0, "no_path": 1, "verification_failed": 1, "invalid": 2, "interrupted": 130}
 
@@ -186,7 +186,7 @@ def import_tpcap(
 ) -> None:
     """Convert a TPCAP benchmark case to a scenario file (benchmark vehicle, forward+reverse footprint search)."""
     from .loader import read_text, scenario_from_data
-    from .output import atomic_write, prepare_out_dir
+    from .output import write_text_file
     from .tpcap import parse_tpcap, scenario_yaml, tpcap_scenario
 
     try:
@@ -198,8 +198,7 @@ def import_tpcap(
         if out is None:
             typer.echo(text, nl=False)
             raise typer.Exit(0)
-        prepare_out_dir(out.parent if str(out.parent) else Path("."))
-        atomic_write(out, text)
+        write_text_file(out, text)
     except HastarError as exc:
         _fail(exc)
     typer.echo(f"wrote {out} ({len(doc['map']['obstacles'])} obstacles"
@@ -346,16 +345,13 @@ app.add_typer(new_app)
 def _emit_template(kind: str, out: Optional[Path], options: dict) -> None:
     """Generate, write (stdout or atomically to ``out``), then warn on stderr if it does not validate."""
     from .loader import parse_scenario
-    from .output import atomic_write
+    from .output import write_text_file
     from .planner import build_world, check_endpoints
 
     try:
         text = templates.generate(kind, **options)
         if out is not None:
-            try:
-                atomic_write(out, text)
-            except OSError as exc:
-                raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
+            write_text_file(out, text)
     except HastarError as exc:
         _fail(exc)
     if out is None:

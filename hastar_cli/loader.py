@@ -21,6 +21,8 @@ paper's 2 kB file takes milliseconds.
 
 from __future__ import annotations
 
+import difflib
+
 import os
 import re
 from pathlib import Path
@@ -165,13 +167,24 @@ def _one_line(text: str) -> str:
 def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
     """The first (most specific) pydantic error as ``file: field: message``."""
     errors = err.errors(include_url=False)
-    # Prefer errors that point at a concrete field rather than a union wrapper.
-    first = min(errors, key=lambda e: (e["type"] == "union_tag_invalid", -len(e["loc"])))
+    # Prefer errors that point at a concrete field rather than a union wrapper, and a misspelled key over
+    # the "Field required" it causes (``start: {X: 1}`` is about X, not about the missing x).
+    first = min(errors, key=lambda e: (e["type"] == "union_tag_invalid", e["type"] != "extra_forbidden",
+                                       -len(e["loc"])))
     msg = first["msg"]
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
     if first["type"] == "extra_forbidden":
-        msg = "unknown key (check the spelling; see the README for the fields)"
+        parent, key = tuple(first["loc"][:-1]), str(first["loc"][-1])
+        missing = [str(e["loc"][-1]) for e in errors if e["type"] == "missing" and tuple(e["loc"][:-1]) == parent]
+        close = difflib.get_close_matches(key.lower(), missing, n=1, cutoff=0.5) or (
+            [m for m in missing if m.lower() == key.lower()][:1])
+        if close:
+            msg = f"unknown key; did you mean '{close[0]}' (required)?"
+        else:
+            msg = "unknown key (check the spelling; see the README for the fields)"
+        errors = [e for e in errors if not (e["type"] == "missing" and close and str(e["loc"][-1]) == close[0]
+                                            and tuple(e["loc"][:-1]) == parent)]
     elif first["type"] == "float_type" and type(first.get("input")) is int:
         msg = "number too large"
     loc = tuple(first["loc"])

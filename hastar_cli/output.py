@@ -117,6 +117,20 @@ def prepare_out_dir(out: Path) -> Path:
     return out
 
 
+def write_text_file(path: Path, text: str) -> None:
+    """Write one file the user named (a scenario from ``new`` or ``import-tpcap``): its folder is created
+    if missing, the file is replaced whole or not at all; a folder in the way or an unwritable place is an
+    :class:`OutputError` naming the path."""
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"{path}: is a folder; give the file name to write (e.g. {path / 'scenario.yaml'})")
+    prepare_out_dir(path.parent if str(path.parent) else Path("."))
+    try:
+        atomic_write(path, text)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
+
+
 def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -> list[str]:
     """Write a consistent set of files into ``out``; returns the manifest's file list.
 
@@ -313,12 +327,16 @@ def parse_csv_table(text: str, header: list[str], allow_empty: bool = False) -> 
         parts = ln.split(",")
         if len(parts) != len(cols):
             raise ValueError(f"line {n}: expected {len(cols)} values, found {len(parts)}")
-        try:
-            vals = [float(parts[i]) for i in idx]
-        except ValueError:
-            raise ValueError(f"line {n}: not a number") from None
-        if not all(math.isfinite(v) for v in vals):
-            raise ValueError(f"line {n}: NaN or infinite value")
+        vals = []
+        for name, i in zip(header, idx):
+            cell = parts[i].strip()
+            try:
+                v = float(cell)
+            except ValueError:
+                raise ValueError(f"line {n}, column {name}: not a number ({cell[:30]!r})") from None
+            if not math.isfinite(v):
+                raise ValueError(f"line {n}, column {name}: {cell[:30]} is not a finite number")
+            vals.append(v)
         rows.append(vals)
     if not rows:
         if allow_empty:

@@ -185,7 +185,7 @@ CORRUPTIONS = {
     "summary not json": "summary.json: not valid JSON",
     "summary status": "summary.json: status must be one of",
     "no path": "path.csv: no such file (summary.json says status success)",
-    "path not numbers": "path.csv: line 4: not a number",
+    "path not numbers": "path.csv: line 4, column x: not a number ('oops')",
     "path wrong header": "path.csv: missing column(s)",
     "branches garbage": "branches.npz: not a readable .npz archive",
     "branches missing array": "branches.npz: missing array(s) samples, path",
