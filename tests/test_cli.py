@@ -180,3 +180,21 @@ def test_commented_out_obstacles_mean_an_empty_lot_and_degrees_are_flagged(tmp_p
     r = CliRunner().invoke(app, ["validate", str(deg)])
     warn = [ln for ln in r.stderr.splitlines() if ln.startswith("warning:")] if hasattr(r, "stderr") else []
     assert any("goal.psi = 90 is more than a full turn" in ln and "1.5708" in ln for ln in warn), r.output
+
+
+def test_rectangle_heading_in_degrees_is_flagged(tmp_path):
+    import yaml as _yaml
+
+    from hastar_cli.loader import load_scenario
+
+    doc = _yaml.safe_load(PAPER.read_text())
+    rect = next(i for i, ob in enumerate(doc["map"]["obstacles"]) if isinstance(ob, dict))
+    doc["map"]["obstacles"][rect]["heading"] = 90
+    p = tmp_path / "deg_rect.yaml"
+    p.write_text(_yaml.safe_dump(doc, sort_keys=False))
+    notes = load_scenario(p).warnings()
+    assert notes == [f"map.obstacles[{rect}].heading = 90 is more than a full turn: headings are in radians "
+                     "(if degrees were meant, write 1.5708)"]
+    doc["map"]["obstacles"][rect]["heading"] = -6.2
+    p.write_text(_yaml.safe_dump(doc, sort_keys=False))
+    assert load_scenario(p).warnings() == []
