@@ -326,7 +326,7 @@ class SweepLog:
         exists = self.path.exists() and self.path.stat().st_size > 0
         if exists and not (resume or overwrite):
             raise SweepError(
-                f"{self.path}: a sweep is already there; pass --resume to continue it or --overwrite to start again"
+                f"{self.path}: a sweep is already there; pass --resume to continue it, --overwrite to start again or --out for another folder"
             )
         try:
             self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o666)
