@@ -57,7 +57,11 @@ def plan(
     no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success (warnings about the input still go to stderr)."),
 ) -> None:
-    """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures."""
+    """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures.
+
+    Exit 0 success, 1 no path found (partial_path.csv is written), 2 invalid input or an output folder that
+    cannot be written (one line naming the file and field), 130 interrupted.
+    """
     from .loader import load_scenario
     from .output import write_files
     from .planner import plan as run_plan
@@ -71,6 +75,8 @@ def plan(
         write_files(target, plan_files(result))
     except HastarError as exc:
         _fail(exc)
+    except KeyboardInterrupt:
+        _interrupted("interrupted: nothing written (an output folder is left as it was)")
     if not quiet or not result.success:
         typer.echo(summary_line(result))
         if not quiet:
@@ -80,12 +86,21 @@ def plan(
     raise typer.Exit(EXIT[result.status])
 
 
+def _interrupted(message: str) -> None:
+    """Ctrl-C: one line on stderr, exit 130 (Typer alone would exit 130 silently)."""
+    typer.echo(message, err=True)
+    raise typer.Exit(EXIT["interrupted"])
+
+
 def _render_after_plan(target: Path, quiet: bool) -> None:
     """Pictures of the plan just written; a failure leaves the plan's files as they are (exit 2)."""
     try:
         _draw(target, None, quiet)
     except HastarError as exc:
         _fail(exc)
+    except KeyboardInterrupt:
+        _interrupted(f"interrupted while drawing: the plan's files are in {target}/; "
+                     f"`hastar render {target}` draws the pictures")
 
 
 def _draw(folder: Path, options, quiet: bool) -> list[str]:
@@ -120,13 +135,18 @@ def render(
     frames: int = typer.Option(80, "--frames", min=2, max=1000, help="GIF frames spanning the whole maneuver."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, print nothing on success."),
 ) -> None:
-    """Redraw maneuver.gif, map.png, primitives.png, path.png, steering.png from a saved plan."""
+    """Redraw maneuver.gif, map.png, primitives.png, path.png, steering.png from a saved plan.
+
+    Exit 0 drawn, 2 a missing or corrupt input file, 130 interrupted (the old pictures are kept).
+    """
     from .render import RenderOptions
 
     try:
         _draw(folder, RenderOptions(fps=fps, dpi=dpi, frames=frames), quiet)
     except HastarError as exc:
         _fail(exc)
+    except KeyboardInterrupt:
+        _interrupted(f"interrupted: the pictures in {folder}/ are left as they were")
 
 
 #: Largest path CSV ``hastar verify`` reads (a 10 km path at 0.1 s rows is about 10 MB).
@@ -140,7 +160,7 @@ def verify(
 ) -> None:
     """Check a path exactly against the scenario's polygons: collision, bounds, kinematics, start, goal.
 
-    Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid.
+    Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid, 130 interrupted.
     """
     from .errors import ScenarioError
     from .loader import load_scenario, read_text
@@ -223,7 +243,12 @@ def sweep(
     no_render: bool = typer.Option(False, "--no-render", help="Skip sweep.png."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no table."),
 ) -> None:
-    """Plan from many start poses (a grid or seeded random) and report where the planner succeeds."""
+    """Plan from many start poses (a grid or seeded random) and report where the planner succeeds.
+
+    Exit 0 when the sweep finished (success, no_path and invalid_start are all results), 1 when a pose ended
+    in error (an exception, its message in sweep.csv), 2 invalid input or an output folder
+    already holding another sweep, 130 interrupted (finished poses are kept; rerun with --resume).
+    """
     from .loader import load_scenario
     from .sweep import CSV_NAME, resolve_definition, run_sweep, summarise, summary_lines, write_summary
 

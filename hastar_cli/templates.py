@@ -111,7 +111,7 @@ class CommonOptions:
 
 @dataclass(frozen=True)
 class _RowLot(CommonOptions):
-    """Fields shared by the perpendicular and angled lots (defaults: the paper lot)."""
+    """Fields shared by the perpendicular and angled lots (defaults: the paper lot's layout)."""
 
     stall_width: float = option(2.7, "Stall width, measured square to the stall's axis, m.", min=1.0, max=10.0)
     stall_depth: float = option(5.5, "Stall depth (back line to aisle), m.", min=1.0, max=20.0)
@@ -135,7 +135,7 @@ class _RowLot(CommonOptions):
 
 @dataclass(frozen=True)
 class PerpendicularLot(_RowLot):
-    """Stalls square to the aisle; reverse-in (with the defaults: the paper's lot, Fig. 8)."""
+    """Stalls square to the aisle; reverse-in (the defaults follow the paper's lot, Fig. 8)."""
 
     kind: ClassVar[str] = "perpendicular"
 

@@ -198,3 +198,27 @@ def test_rectangle_heading_in_degrees_is_flagged(tmp_path):
     doc["map"]["obstacles"][rect]["heading"] = -6.2
     p.write_text(_yaml.safe_dump(doc, sort_keys=False))
     assert load_scenario(p).warnings() == []
+
+
+def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
+    # Typer alone turns Ctrl-C into a silent exit 130; hastar names what was kept.
+    import hastar_cli.planner
+    import hastar_cli.render
+    from hastar_cli.cli import app
+    from typer.testing import CliRunner
+
+    def interrupt(*a, **k):
+        raise KeyboardInterrupt
+
+    out = tmp_path / "o"
+    r = CliRunner().invoke(app, ["plan", str(PAPER), "-o", str(out), "--no-render", "-q"])
+    assert r.exit_code == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    monkeypatch.setattr(hastar_cli.planner, "plan", interrupt)
+    r = CliRunner().invoke(app, ["plan", str(PAPER), "-o", str(out)])
+    assert r.exit_code == 130 and r.stderr.strip() == "interrupted: nothing written (an output folder is left as it was)"
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    monkeypatch.setattr(hastar_cli.render, "render_folder", interrupt)
+    r = CliRunner().invoke(app, ["render", str(out), "-q"])
+    assert r.exit_code == 130 and r.stderr.strip() == f"interrupted: the pictures in {out}/ are left as they were"
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before

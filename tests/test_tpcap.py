@@ -87,6 +87,13 @@ def test_cli_import_writes_a_loadable_scenario(tmp_path):
     assert load_scenario(out).model_dump() == {**sc.model_dump(), "name": "tpcap_case1"}
     res = runner.invoke(app, ["import-tpcap", str(src)])
     assert res.exit_code == 0 and yaml.safe_load(res.stdout)["name"] == "tpcap_case1"
+    # -o: a missing folder is created; a folder in the way is one line and exit 2, never an internal error.
+    res = runner.invoke(app, ["import-tpcap", str(src), "-o", str(tmp_path / "new" / "c1.yaml")])
+    assert res.exit_code == 0 and load_scenario(tmp_path / "new" / "c1.yaml").name == "tpcap_case1"
+    res = runner.invoke(app, ["import-tpcap", str(src), "-o", str(tmp_path / "new")])
+    assert res.exit_code == 2 and len(res.stderr.strip().splitlines()) == 1
+    assert "is a folder; give the file name to write" in res.stderr
+    assert sorted(p.name for p in (tmp_path / "new").iterdir()) == ["c1.yaml"]
 
 
 # ------------------------------------------------------------------------------------------ messy files
