@@ -33,9 +33,11 @@ PosNum = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0)]
 #: Largest number of occupancy cells we agree to allocate (about 20 M cells,
 #: a few hundred MB of working arrays at most).
 MAX_CELLS = 20_000_000
-#: Coordinates beyond this magnitude are refused: even UTM-sized maps (1e7 m)
-#: fit well inside it, and float64 keeps sub-micrometre precision there.
-MAX_COORD = 1e8
+#: Coordinates beyond this magnitude are refused.  UTM-sized maps (1e7 m) are far inside it, and so are
+#: the TPCAP cases 13-15 (up to 8.7e9 m); planning runs in a local frame, and float64 still resolves
+#: 0.12 mm at 1e12 m, the grid the written rows are rounded to (verification allows for it, see
+#: ``verify.position_quantum``).
+MAX_COORD = 1e12
 #: Largest |entry| of Q and largest K_A: far above any sensible weight, and
 #: small enough that J (Eq. 10-12) can never overflow to inf or NaN.
 MAX_WEIGHT = 1e9

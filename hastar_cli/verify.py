@@ -69,6 +69,16 @@ LATERAL_TOL = 1e-6
 LATERAL_REL = 1e-3
 
 
+def position_quantum(path: np.ndarray) -> float:
+    """How far (m) a row's position, as written in the scenario's frame, can be from the position that was
+    computed: the float64 spacing at the path's largest coordinate (about 2e-9 m at 1e7 m, 1.9e-6 m at
+    1e10 m).  Rows far from the origin are rounded to that grid when the local frame's origin is added back,
+    so the kinematic checks allow for it; the collision check needs no allowance (it places the rectangle
+    exactly where the rows say)."""
+    xy = np.abs(np.asarray(path, dtype=float)[:, 1:3])
+    return float(np.spacing(xy.max())) if xy.size else 0.0
+
+
 def lateral_limit(chord: float, kappa_max: float) -> float:
     """Largest sideways offset (m) of a step of length ``chord`` a car can produce.
 
@@ -200,8 +210,11 @@ class _Motion:
         return self.t0[i] + tau * self.dt[i]
 
 
-def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
-    """Reconstruct the motion of every step (see the module docstring); vectorised over the steps."""
+def _motions(local: np.ndarray, vehicle: Vehicle, quantum: float = 0.0) -> _Motion:
+    """Reconstruct the motion of every step (see the module docstring); vectorised over the steps.
+
+    ``quantum``: how far two written rows can be from the computed ones by rounding alone
+    (:func:`position_quantum`); a row's own arc that misses the next row by no more is still that arc."""
     corners = vehicle.corners()
     a, b = corners[:, 0], corners[:, 1]
     rmax = float(np.hypot(a, b).max())
@@ -218,7 +231,7 @@ def _motions(local: np.ndarray, vehicle: Vehicle) -> _Motion:
         k1 = np.asarray(curvature(d0, vehicle.wheelbase), dtype=float)
         s1 = v0 * dt
         res1 = _residual(p0, p1, s1, k1)
-        exact = (np.hypot(res1[:, 0], res1[:, 1]) <= POSE_TOL) & (np.abs(res1[:, 2]) <= POSE_TOL)
+        exact = (np.hypot(res1[:, 0], res1[:, 1]) <= POSE_TOL + quantum) & (np.abs(res1[:, 2]) <= POSE_TOL)
         # 2. the circular arc tangent to the first row's heading, through the second row.
         mid = psi0 + dpsi / 2.0
         lat = -np.sin(mid) * dx + np.cos(mid) * dy
@@ -426,7 +439,8 @@ def _placement_clearances(
 
 
 def _sweep_check(
-    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin
+    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin,
+    quantum: float = 0.0,
 ) -> tuple[Check, Check]:
     """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring).
 
@@ -445,7 +459,7 @@ def _sweep_check(
         counts = np.zeros(0, dtype=np.int64)
         step = np.zeros(0)
     else:
-        mot = _motions(local, vehicle)
+        mot = _motions(local, vehicle, quantum)
         with np.errstate(over="ignore", invalid="ignore"):
             need = np.maximum(1.0, np.ceil(mot.disp / STEP))
             total_f = float(need.sum()) + len(need)
@@ -712,6 +726,10 @@ def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, direct
     lb = (0.0, 0.0, bounds[2] - bounds[0], bounds[3] - bounds[1])
     lpolys = [np.asarray(p, dtype=float) - origin for p in polygons]
     kmax = vehicle.max_curvature
+    # Rounding of the written rows: each coordinate of a row within q / 2 of the computed one, so a chord or a
+    # sideways offset between two rows within sqrt(2) q of the computed one.
+    q = position_quantum(path)
+    q_step = math.sqrt(2.0) * q
 
     # Time.
     dt = np.diff(local[:, 0])
@@ -724,12 +742,12 @@ def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, direct
     s_err = math.hypot(path[0, 1] - start[0], path[0, 2] - start[1])
     s_herr = abs(float(wrap_angle(path[0, 3] - start[2])))
     rep.checks.append(
-        Check("start", s_err <= POSE_TOL and s_herr <= POSE_TOL,
+        Check("start", s_err <= POSE_TOL + q and s_herr <= POSE_TOL,
               f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose")  # .3g: any magnitude
     )
     g_err = math.hypot(path[-1, 1] - goal[0], path[-1, 2] - goal[1])
     g_herr = abs(float(wrap_angle(path[-1, 3] - goal[2])))
-    tol_p, tol_h = (POSE_TOL, POSE_TOL) if exact_goal else goal_tolerance
+    tol_p, tol_h = (POSE_TOL + q, POSE_TOL) if exact_goal else goal_tolerance
     rep.checks.append(
         Check("goal", g_err <= tol_p + 1e-12 and g_herr <= tol_h + 1e-12,
               f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)"
@@ -755,12 +773,14 @@ def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, direct
         half = np.abs(dpsi) / 2.0
         arc = np.where(half > 1e-9, chord * half / np.sin(half), chord)
         kk = np.where(chord > 1e-12, np.abs(dpsi) / arc, np.where(np.abs(dpsi) > 1e-9, np.inf, 0.0))
+        # The least curvature the rows allow once their rounding (q_step on the chord) is undone.
+        kk_least = np.where(chord > 1e-12, np.abs(dpsi) / (arc + q_step), kk)
     moving = chord > 1e-12
     with np.errstate(over="ignore"):
-        bad_lat = np.nonzero(moving & (lat > lateral_limit(chord, kmax)))[0].tolist()
+        bad_lat = np.nonzero(moving & (lat > lateral_limit(chord, kmax) + q_step))[0].tolist()
     sign = np.where(lon > 0, 1, -1)
     bad_dir = np.nonzero(moving & ~np.isin(sign, list(directions)))[0].tolist()
-    bad_curv = np.nonzero(kk > kmax * (1 + 1e-6) + 1e-9)[0].tolist()
+    bad_curv = np.nonzero(kk_least > kmax * (1 + 1e-6) + 1e-9)[0].tolist()
     worst_curv = float(kk.max()) if len(kk) else 0.0
 
     def rows(b: list[int]) -> str:
@@ -778,5 +798,5 @@ def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, direct
                                  f"({names.get(tuple(sorted(directions)), 'forward and reverse')}) at rows {rows(bad_dir)}"))
 
     # Bounds and collision: exact rectangles along the continuous motion.
-    rep.checks.extend(_sweep_check(local, vehicle, lpolys, lb, rep, origin))
+    rep.checks.extend(_sweep_check(local, vehicle, lpolys, lb, rep, origin, q_step))
     return rep

@@ -89,9 +89,11 @@ from hastar_cli.model import Vehicle  # noqa: E402
 
 
 def reference_sweep_check(
-    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin
+    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin,
+    quantum: float = 0.0,
 ) -> tuple[Check, Check]:
-    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring)."""
+    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring);
+    ``quantum`` as in the fast form (the rounding allowance of far-away rows, passed on to ``_motions``)."""
     if len(local) == 1:
         idx, tau = np.zeros(1, dtype=np.int64), np.zeros(1)
         mot = None
@@ -99,7 +101,7 @@ def reference_sweep_check(
         counts = np.zeros(0, dtype=np.int64)
         step = np.zeros(0)
     else:
-        mot = _motions(local, vehicle)
+        mot = _motions(local, vehicle, quantum)
         with np.errstate(over="ignore", invalid="ignore"):
             need = np.maximum(1.0, np.ceil(mot.disp / STEP))
             total_f = float(need.sum()) + len(need)

@@ -41,6 +41,19 @@ def test_far_from_the_origin_plans_the_same_path(base_result, dx, dy):
     assert np.allclose(back, base_result.path, rtol=0, atol=1e-6)
 
 
+@pytest.mark.parametrize("dx, dy", [(4484378811.0, -354286007.0), (7008600719.25, -8722360256.5), (9.9e11, -9.9e11)])
+def test_tpcap_sized_and_larger_offsets_plan_and_verify(base_result, dx, dy):
+    # TPCAP cases 13-15 sit at 4.5e9 - 8.7e9 m; rows written there are rounded to the float64 grid (up to
+    # 1.2e-4 m at 1e12 m), and the verification allows for exactly that rounding and nothing more.
+    r = plan(scenario_from_data(translate(BASE, dx, dy), "farther"))
+    assert r.success and r.verification.passed, [(c.name, c.detail) for c in r.verification.failures()]
+    assert r.expansions == base_result.expansions
+    back = r.path.copy()
+    back[:, 1] -= dx
+    back[:, 2] -= dy
+    assert np.allclose(back, base_result.path, rtol=0, atol=1e-3)
+
+
 @pytest.mark.parametrize("k", [0.25, 2.0])
 def test_power_of_two_scaling_is_exact(base_result, k):
     r = plan(scenario_from_data(scale(BASE, k), "scaled"))

@@ -503,3 +503,41 @@ def test_any_finite_rows_give_a_report_and_never_a_false_pass(rows):
         for rect in verify_mod.rectangles(path[:, 1:4], vehicle):
             body = shapely.Polygon(rect)
             assert lot.contains(body) and body.distance(wall) > 0
+
+
+# ---------------------------------------------------------------- far from the origin
+
+def far_scenario(off: float, start, goal):
+    """The empty 30 x 12 m lot moved by (off, -off); start and goal given in the unmoved frame."""
+    start, goal = [float(v) for v in start], [float(v) for v in goal]
+    return parse_scenario(
+        f"""
+map: {{bounds: [{off!r}, {-off!r}, {off + 30!r}, {-off + 12!r}], resolution: 0.1, obstacles: []}}
+planner: {{speed: 1.0}}
+start: {{x: {start[0] + off!r}, y: {start[1] - off!r}, psi: {start[2]!r}}}
+goal: {{x: {goal[0] + off!r}, y: {goal[1] - off!r}, psi: {goal[2]!r}}}
+""",
+        "far.yaml",
+    )
+
+
+@pytest.mark.parametrize("off", [4.48e9, 8.72e9, 9.9e11])
+def test_rows_rounded_far_from_the_origin_pass_and_a_sharper_turn_still_fails(off):
+    # A path computed in a local frame and written far away is rounded to the float64 grid there (1.9e-6 m
+    # at 8.7e9 m, as in TPCAP cases 13-15; 1.2e-4 m at 1e12 m): a turn at exactly the steering limit must
+    # pass, one 1.3 % sharper (0.76 rad for 0.75) must still fail, and so must sideways drift.
+    for delta, expect in ((0.75, set()), (0.76, {"curvature", "steering"})):
+        local = drive((5.0, 3.0, 0.0), [(1.0, delta, 3.0)])
+        path = local.copy()
+        path[:, 1] += off
+        path[:, 2] -= off
+        sc = far_scenario(off, tuple(local[0, 1:4]), tuple(local[-1, 1:4]))
+        path[0, 1:4] = sc.start.as_array()  # the first row is the start as the file holds it
+        rep = check(sc, path)
+        assert failed(rep) == expect, (delta, [(c.name, c.detail) for c in rep.failures()])
+    drift = np.array([[0.1 * i, 5.0 + 0.1 * i, 5.0 + 0.002 * i, 0.0, 1.0, 0.0] for i in range(101)])
+    sc = far_scenario(off, tuple(drift[0, 1:4]), tuple(drift[-1, 1:4]))
+    drift[:, 1] += off
+    drift[:, 2] -= off
+    drift[0, 1:4] = sc.start.as_array()
+    assert "no_sideways" in failed(check(sc, drift))
