@@ -139,6 +139,9 @@ def check_path(doc: dict, path: np.ndarray, corner_step: float = 0.01) -> dict:
     cy = np.array([-width / 2, -width / 2, width / 2, width / 2])
     poses = [P[0, 1:4]]
     worst_land = 0.0
+    # Rows far from the origin are written rounded to the float64 grid there (1.9e-6 m at 8.7e9 m, TPCAP
+    # cases 13-15): a chord or sideways offset between two rows carries up to sqrt(2) grid steps of it.
+    q = math.sqrt(2.0) * float(np.spacing(np.abs(path[:, 1:3]).max()))
     for i in range(len(P) - 1):
         t, x, y, psi, v, d = P[i]
         dt = P[i + 1, 0] - t
@@ -154,9 +157,9 @@ def check_path(doc: dict, path: np.ndarray, corner_step: float = 0.01) -> dict:
             lon = math.cos(mid) * dx + math.sin(mid) * dy
             half = abs(dpsi) / 2
             arc = chord * half / math.sin(half) if half > 1e-9 else chord
-            if abs(dpsi) / arc > kmax * (1 + 1e-6) + 1e-9:
+            if abs(dpsi) / (arc + q) > kmax * (1 + 1e-6) + 1e-9:
                 problems.append(f"curvature {abs(dpsi) / arc:.4f} > {kmax:.4f} at row {i}")
-            if abs(lat) > 1e-6 + 1e-4 * chord:
+            if abs(lat) > 1e-6 + 1e-4 * chord + q:
                 problems.append(f"sideways motion {lat:.2e} m at row {i}")
             if int(math.copysign(1, lon)) not in allowed:
                 problems.append(f"direction {lon:+.3f} not allowed at row {i}")
@@ -176,7 +179,7 @@ def check_path(doc: dict, path: np.ndarray, corner_step: float = 0.01) -> dict:
             py = y - (np.cos(ang) - math.cos(psi)) / k
         land = math.hypot(px[-1] - P[i + 1, 1], py[-1] - P[i + 1, 2]) + abs(wrap(ang[-1] - P[i + 1, 3]))
         worst_land = max(worst_land, land)
-        if land > 1e-5:
+        if land > 1e-5 + q:
             problems.append(f"row {i}: its v, delta do not lead to row {i + 1} (off by {land:.2e})")
             # fall back to linear interpolation for the collision samples
             tau = np.arange(1, n + 1) / n
@@ -728,7 +731,7 @@ def tpcap_imports(out_dir: Path, shift: bool = True) -> list[tuple[str, str, dic
         return res
     src_dir = out_dir / "tpcap_csv"
     src_dir.mkdir(parents=True, exist_ok=True)
-    for n in range(1, 11):
+    for n in range(1, 21):  # the bundled 1-10; 11-20 when HASTAR_TPCAP_DIR holds them
         csv_path = TPCAP_DIR / f"Case{n}.csv"
         if not csv_path.exists():
             continue
