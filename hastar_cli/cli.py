@@ -271,10 +271,8 @@ def sweep(
         _fail(exc)
     except KeyboardInterrupt:
         if target is not None and (target / CSV_NAME).is_file():
-            typer.echo(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume", err=True)
-        else:
-            typer.echo("interrupted", err=True)
-        raise typer.Exit(EXIT["interrupted"])
+            _interrupted(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume")
+        _interrupted("interrupted")
     if not no_render:
         from .sweep_plot import render_sweep
 

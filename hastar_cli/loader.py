@@ -22,7 +22,6 @@ paper's 2 kB file takes milliseconds.
 from __future__ import annotations
 
 import difflib
-
 import os
 import re
 from pathlib import Path
@@ -176,15 +175,15 @@ def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
         msg = msg[len("Value error, "):]
     if first["type"] == "extra_forbidden":
         parent, key = tuple(first["loc"][:-1]), str(first["loc"][-1])
-        missing = [str(e["loc"][-1]) for e in errors if e["type"] == "missing" and tuple(e["loc"][:-1]) == parent]
-        close = difflib.get_close_matches(key.lower(), missing, n=1, cutoff=0.5) or (
+        # Required keys missing beside it, by name: the misspelling most likely meant one of them.
+        missing = {str(e["loc"][-1]): e for e in errors if e["type"] == "missing" and tuple(e["loc"][:-1]) == parent}
+        close = difflib.get_close_matches(key.lower(), list(missing), n=1, cutoff=0.5) or (
             [m for m in missing if m.lower() == key.lower()][:1])
         if close:
             msg = f"unknown key; did you mean '{close[0]}' (required)?"
+            errors = [e for e in errors if e is not missing[close[0]]]  # the same problem, named once
         else:
             msg = "unknown key (check the spelling; see the README for the fields)"
-        errors = [e for e in errors if not (e["type"] == "missing" and close and str(e["loc"][-1]) == close[0]
-                                            and tuple(e["loc"][:-1]) == parent)]
     elif first["type"] == "float_type" and type(first.get("input")) is int:
         msg = "number too large"
     loc = tuple(first["loc"])

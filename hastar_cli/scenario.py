@@ -676,16 +676,14 @@ class Scenario(_Model):
         """What the user should know but is not an error: repaired obstacle polygons, and a start or goal
         heading or a rectangle obstacle's heading larger than a full turn (headings are radians; 90 is far more
         likely meant as degrees)."""
-        notes = self.map.repairs()
-        for label, pose in (("start", self.start), ("goal", self.goal)):
-            if abs(pose.psi) > 2.0 * math.pi + 1e-9:
-                notes.append(f"{label}.psi = {pose.psi:.12g} is more than a full turn: headings are in radians "
-                             f"(if degrees were meant, write {math.radians(pose.psi):.6g})")
-        for i, ob in enumerate(self.map.obstacles):
-            if isinstance(ob, Rectangle) and abs(ob.heading) > 2.0 * math.pi + 1e-9:
-                notes.append(f"map.obstacles[{i}].heading = {ob.heading:.12g} is more than a full turn: headings "
-                             f"are in radians (if degrees were meant, write {math.radians(ob.heading):.6g})")
-        return notes
+        headings = [(f"{label}.psi", pose.psi) for label, pose in (("start", self.start), ("goal", self.goal))]
+        headings += [(f"map.obstacles[{i}].heading", ob.heading)
+                     for i, ob in enumerate(self.map.obstacles) if isinstance(ob, Rectangle)]
+        return self.map.repairs() + [
+            f"{field} = {v:.12g} is more than a full turn: headings are in radians "
+            f"(if degrees were meant, write {math.radians(v):.6g})"
+            for field, v in headings if abs(v) > 2.0 * math.pi + 1e-9
+        ]
 
     @model_validator(mode="after")
     def _inside(self) -> "Scenario":

@@ -222,3 +222,19 @@ def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
     r = CliRunner().invoke(app, ["render", str(out), "-q"])
     assert r.exit_code == 130 and r.stderr.strip() == f"interrupted: the pictures in {out}/ are left as they were"
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+@pytest.mark.parametrize("old, new, expect", [
+    ("start: {x: 22.0", "start: {X: 22.0", "start.X: unknown key; did you mean 'x' (required)?"),
+    ("{center: [2.85", "{centre: [2.85", "map.obstacles[1].centre: unknown key; did you mean 'center' (required)?"),
+    ("start: {x: 22.0", "start: {xx: 22.0, x: 22.0", "start.xx: unknown key (check the spelling"),
+])
+def test_a_misspelled_key_is_named_before_the_field_it_leaves_missing(tmp_path, old, new, expect):
+    from hastar_cli.errors import ScenarioError
+    from hastar_cli.loader import parse_scenario
+
+    text = PAPER.read_text()
+    assert old in text
+    with pytest.raises(ScenarioError) as err:
+        parse_scenario(text.replace(old, new, 1), "lot.yaml")
+    assert str(err.value).startswith("lot.yaml: " + expect)
