@@ -18,21 +18,21 @@ __all__ = ["load_scenario", "plan", "parse_scenario", "__version__"]
 
 
 def load_scenario(path):
-    """Read and validate a scenario file; see :func:`hastar_cli.loader.load_scenario`."""
-    from .loader import load_scenario as _load
+    """Read and validate a scenario file; see :func:`hastar_cli.scenario.loader.load_scenario`."""
+    from hastar_cli.scenario.loader import load_scenario as _load
 
     return _load(path)
 
 
 def parse_scenario(text, source="scenario"):
-    """Validate scenario YAML text; see :func:`hastar_cli.loader.parse_scenario`."""
-    from .loader import parse_scenario as _parse
+    """Validate scenario YAML text; see :func:`hastar_cli.scenario.loader.parse_scenario`."""
+    from hastar_cli.scenario.loader import parse_scenario as _parse
 
     return _parse(text, source)
 
 
 def plan(scenario, **kwargs):
-    """Plan a scenario; returns a :class:`hastar_cli.planner.PlanResult`."""
-    from .planner import plan as _plan
+    """Plan a scenario; returns a :class:`hastar_cli.planning.planner.PlanResult`."""
+    from hastar_cli.planning.planner import plan as _plan
 
     return _plan(scenario, **kwargs)

@@ -91,7 +91,7 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
                        y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_)
             assert math.hypot(nxt[0] - path[i + 1, 1], nxt[1] - path[i + 1, 2]) < 1e-6
             assert abs(nxt[2] - path[i + 1, 3]) < 1e-6
-            from hastar_cli.planner import directions_of
+            from hastar_cli.planning.planner import directions_of
 
             assert int(np.sign(speed)) in directions_of(scenario.planner)
         for (px, py, pp) in steps:

@@ -120,7 +120,7 @@ def cases() -> dict[str, dict]:
 
 def digest(result) -> dict:
     """Everything a user could observe of a plan, timings excepted."""
-    from hastar_cli.results import plan_files
+    from hastar_cli.io.plan_files import plan_files
 
     files = plan_files(result)
     h = hashlib.sha256()
@@ -141,8 +141,8 @@ def digest(result) -> dict:
 
 def run_case(data: dict) -> dict:
     from hastar_cli.errors import PoseInCollision
-    from hastar_cli.loader import scenario_from_data
-    from hastar_cli.planner import plan
+    from hastar_cli.scenario.loader import scenario_from_data
+    from hastar_cli.planning.planner import plan
 
     try:
         return digest(plan(scenario_from_data(copy.deepcopy(data))))
@@ -152,9 +152,9 @@ def run_case(data: dict) -> dict:
 
 def write_paper_golden() -> dict:
     """The paper scenario's golden files: path/steering bytes, counts, tree and map hashes."""
-    from hastar_cli.loader import load_scenario
-    from hastar_cli.planner import build_world, plan
-    from hastar_cli.results import plan_files
+    from hastar_cli.scenario.loader import load_scenario
+    from hastar_cli.planning.planner import build_world, plan
+    from hastar_cli.io.plan_files import plan_files
 
     sc = load_scenario(PAPER)
     r = plan(sc)

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from hastar_cli.geometry import point_polygon_distance
+from hastar_cli.geometry.distance import point_polygon_distance
 
 
 def reference_clearance(grid, polygons, inflation_radius):
@@ -67,25 +67,25 @@ def backend_params():
     """pytest params for the two implementations: numpy, and the compiled kernels when built."""
     import pytest
 
-    from hastar_cli.kernels import KERNELS
+    from hastar_cli.native.kernels import KERNELS
 
     return [pytest.param(None, id="numpy"),
             pytest.param(KERNELS, id="compiled",
-                         marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built"))]
+                         marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built"))]
 
 
 # ---------------------------------------------------------------- exact path verification
-# hastar_cli.verify._sweep_check as it was before the verification speed work
+# hastar_cli.verify.path._sweep_check as it was before the verification speed work
 # (every placement's distance computed with shapely, one golden-section
 # evaluation per call), copied verbatim but for the name.  It uses the
 # verify module's helpers (_motions, _clearances, _obstacle_union, ...),
 # which the speed work left unchanged.
 
-from hastar_cli.verify import (  # noqa: E402
+from hastar_cli.verify.path import (  # noqa: E402
     MAX_PLACEMENTS, MAX_REFINE, MIN_STEP, STEP, Check, VerificationReport, _clearances, _motions, _num,
     _obstacle_union,
 )
-from hastar_cli.model import Vehicle  # noqa: E402
+from hastar_cli.geometry.vehicle import Vehicle  # noqa: E402
 
 
 def reference_sweep_check(
@@ -239,8 +239,8 @@ def reference_sweep_check(
 
 
 def reference_verify_path(*args, **kwargs):
-    """:func:`hastar_cli.verify.verify_path` with the sweep check above (the slow oracle)."""
-    import hastar_cli.verify as verify_mod
+    """:func:`hastar_cli.verify.path.verify_path` with the sweep check above (the slow oracle)."""
+    import hastar_cli.verify.path as verify_mod
 
     saved = verify_mod._sweep_check
     verify_mod._sweep_check = reference_sweep_check

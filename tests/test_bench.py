@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from hastar_cli import bench
+from hastar_cli.tools import bench
 
 from conftest import PAPER
 

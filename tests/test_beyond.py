@@ -21,10 +21,10 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from hastar_cli.cli import app
+from hastar_cli.cli.app import app
 from hastar_cli.errors import PoseInCollision
-from hastar_cli.loader import load_scenario, scenario_from_data
-from hastar_cli.planner import build_world, check_endpoints, directions_of, plan
+from hastar_cli.scenario.loader import load_scenario, scenario_from_data
+from hastar_cli.planning.planner import build_world, check_endpoints, directions_of, plan
 
 from conftest import PAPER, SCENARIOS, exact_path_check
 
@@ -74,7 +74,7 @@ def parallel_lot(**planner) -> dict:
 # ------------------------------------------------------------------------------------------ the paper
 
 def test_paper_default_result_is_unchanged(paper_result):
-    from hastar_cli.output import PATH_HEADER, STEERING_HEADER, csv_text
+    from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, csv_text
 
     path = csv_text(PATH_HEADER, paper_result.path)
     steer = csv_text(STEERING_HEADER, paper_result.steering, int_cols=(0,))
@@ -123,7 +123,7 @@ def test_both_directions_parks_in_a_parallel_slot(parallel_result):
 
 
 def test_summary_reports_gear_changes_and_the_analytic_curve(parallel_result):
-    from hastar_cli.results import summary_dict
+    from hastar_cli.io.plan_files import summary_dict
 
     _, r = parallel_result
     s = summary_dict(r)
@@ -162,7 +162,7 @@ def test_forward_only_never_reverses():
 
 
 def test_reverse_cost_and_switch_cost_add_to_g():
-    from hastar_cli.heuristics import cost_model
+    from hastar_cli.planning.heuristics import cost_model
 
     sc = scenario_from_data(parallel_lot(reverse_cost=2.0, direction_switch_cost=3.0, heuristic="holonomic"))
     world = build_world(sc)
@@ -202,7 +202,7 @@ def test_search_from_goal_needs_both_directions_and_the_analytic_curve():
 
 
 def test_reverse_path_drives_the_same_arcs_backwards(parallel_result):
-    from hastar_cli.planner import reverse_path
+    from hastar_cli.planning.planner import reverse_path
 
     sc, r = parallel_result
     back, st = reverse_path(r.path, r.steering)
@@ -249,8 +249,8 @@ def test_paper_curb_centerline_cli_exits_2_with_a_collision_message(tmp_path):
 
 def test_holonomic_heuristic_by_hand():
     """Open 20 x 10 m lot: about the straight-line distance; a wall makes it go round; a sealed box is inf."""
-    from hastar_cli.heuristics import HolonomicHeuristic
-    from hastar_cli.occupancy import GridSpec, build_occupancy
+    from hastar_cli.planning.heuristics import HolonomicHeuristic
+    from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 
     grid = GridSpec(20.0, 10.0, 0.05)
     occ = build_occupancy(grid, [], 1.0)
@@ -270,8 +270,8 @@ def test_holonomic_heuristic_by_hand():
 
 
 def test_reeds_shepp_heuristic_is_the_rs_length():
-    from hastar_cli import reeds_shepp
-    from hastar_cli.heuristics import ReedsSheppHeuristic
+    from hastar_cli.planning import reeds_shepp
+    from hastar_cli.planning.heuristics import ReedsSheppHeuristic
 
     goal = np.array([3.0, 1.0, 0.5])
     poses = np.array([[0.0, 0.0, 0.0], [5.0, -2.0, 3.0]])
@@ -282,7 +282,7 @@ def test_reeds_shepp_heuristic_is_the_rs_length():
 
 def test_analytic_rows_end_exactly_on_a_known_curve():
     """A quarter circle at full lock, reverse: rows every 0.1 s and one at the end (pi R / 2 = 4.727 m)."""
-    from hastar_cli.analytic import Shot, shot_rows
+    from hastar_cli.planning.analytic import Shot, shot_rows
 
     R = 2.8 / math.tan(0.75)
     goal = np.array([R, R, math.pi / 2])  # a left quarter circle, forward, from the origin

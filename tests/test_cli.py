@@ -9,7 +9,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from hastar_cli.cli import app
+from hastar_cli.cli.app import app
 
 from conftest import PAPER
 
@@ -48,7 +48,7 @@ def test_plan_as_subprocess_default_out_dir(tmp_path):
     del data["name"]
     scen.write_text(yaml.safe_dump(data))
     proc = subprocess.run(
-        [sys.executable, "-m", "hastar_cli.cli", "plan", str(scen), "--no-render", "--quiet"],
+        [sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen), "--no-render", "--quiet"],
         cwd=tmp_path, capture_output=True, text=True, timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
@@ -143,7 +143,7 @@ def test_subprocess_bad_input_has_no_traceback(tmp_path):
     data = paper_data()
     data["vehicle"]["width"] = "wide"
     scen.write_text(yaml.safe_dump(data))
-    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "plan", str(scen)], capture_output=True,
+    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen)], capture_output=True,
                           text=True, timeout=60, cwd=tmp_path)
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"{scen}: vehicle.width: Input should be a valid number"
@@ -155,7 +155,7 @@ def test_commented_out_obstacles_mean_an_empty_lot_and_degrees_are_flagged(tmp_p
     # almost surely degrees: planned as radians (it is valid), with a one-line warning saying so.
     import yaml as _yaml
 
-    from hastar_cli.cli import app
+    from hastar_cli.cli.app import app
     from typer.testing import CliRunner
 
     doc = _yaml.safe_load(PAPER.read_text())
@@ -170,7 +170,7 @@ def test_commented_out_obstacles_mean_an_empty_lot_and_degrees_are_flagged(tmp_p
         j += 1
     empty = tmp_path / "empty.yaml"
     empty.write_text("\n".join(lines) + "\n")
-    from hastar_cli.loader import load_scenario
+    from hastar_cli.scenario.loader import load_scenario
 
     sc = load_scenario(empty)
     assert sc.map.obstacles == [] and sc.warnings() == []
@@ -185,7 +185,7 @@ def test_commented_out_obstacles_mean_an_empty_lot_and_degrees_are_flagged(tmp_p
 def test_rectangle_heading_in_degrees_is_flagged(tmp_path):
     import yaml as _yaml
 
-    from hastar_cli.loader import load_scenario
+    from hastar_cli.scenario.loader import load_scenario
 
     doc = _yaml.safe_load(PAPER.read_text())
     rect = next(i for i, ob in enumerate(doc["map"]["obstacles"]) if isinstance(ob, dict))
@@ -202,9 +202,9 @@ def test_rectangle_heading_in_degrees_is_flagged(tmp_path):
 
 def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
     # Typer alone turns Ctrl-C into a silent exit 130; hastar names what was kept.
-    import hastar_cli.planner
-    import hastar_cli.render
-    from hastar_cli.cli import app
+    import hastar_cli.planning.planner
+    import hastar_cli.render.figures
+    from hastar_cli.cli.app import app
     from typer.testing import CliRunner
 
     def interrupt(*a, **k):
@@ -214,11 +214,11 @@ def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
     r = CliRunner().invoke(app, ["plan", str(PAPER), "-o", str(out), "--no-render", "-q"])
     assert r.exit_code == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    monkeypatch.setattr(hastar_cli.planner, "plan", interrupt)
+    monkeypatch.setattr(hastar_cli.planning.planner, "plan", interrupt)
     r = CliRunner().invoke(app, ["plan", str(PAPER), "-o", str(out)])
     assert r.exit_code == 130 and r.stderr.strip() == "interrupted: nothing written (an output folder is left as it was)"
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
-    monkeypatch.setattr(hastar_cli.render, "render_folder", interrupt)
+    monkeypatch.setattr(hastar_cli.render.figures, "render_folder", interrupt)
     r = CliRunner().invoke(app, ["render", str(out), "-q"])
     assert r.exit_code == 130 and r.stderr.strip() == f"interrupted: the pictures in {out}/ are left as they were"
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
@@ -231,7 +231,7 @@ def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
 ])
 def test_a_misspelled_key_is_named_before_the_field_it_leaves_missing(tmp_path, old, new, expect):
     from hastar_cli.errors import ScenarioError
-    from hastar_cli.loader import parse_scenario
+    from hastar_cli.scenario.loader import parse_scenario
 
     text = PAPER.read_text()
     assert old in text

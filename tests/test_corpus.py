@@ -18,9 +18,9 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from hastar_cli.cli import app
+from hastar_cli.cli.app import app
 from hastar_cli.errors import ScenarioError
-from hastar_cli.loader import MAX_FILE_BYTES, parse_scenario
+from hastar_cli.scenario.loader import MAX_FILE_BYTES, parse_scenario
 
 CORPUS = Path(__file__).parent / "corpus"
 BAD = CORPUS / "bad"
@@ -102,14 +102,14 @@ def _limit_memory():  # runs in the child: 2 GB of address space, far below what
              "a_directory.yaml", "goal_in_collision.yaml"],
 )
 def test_bad_file_through_the_real_entry_point(name):
-    # A separate process: the console-script path (hastar_cli.cli:main), real stderr, memory capped,
+    # A separate process: the console-script path (hastar_cli.cli.app:main), real stderr, memory capped,
     # and a timeout as a hang guard (each of these finishes in well under a second).
     want = EXPECTED[name]
     path = BAD / name
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     env.pop("HASTAR_DEBUG", None)
     r = subprocess.run(
-        [sys.executable, "-c", "from hastar_cli.cli import main; main()", "plan", str(path), "--no-render",
+        [sys.executable, "-c", "from hastar_cli.cli.app import main; main()", "plan", str(path), "--no-render",
          "--out", os.devnull + "/never"],
         capture_output=True, text=True, timeout=60, env=env, preexec_fn=_limit_memory, cwd=REPO,
     )
@@ -176,10 +176,10 @@ def test_bad_file_in_verify_too(tmp_path):
 
 def test_the_size_limits_measure_the_real_work(monkeypatch):
     # estimate_work (behind the "would need" refusals) must count what build_world really does.
-    import hastar_cli.occupancy as occupancy
-    from hastar_cli.loader import load_scenario
-    from hastar_cli.planner import build_world
-    from hastar_cli.scenario import estimate_work
+    import hastar_cli.planning.occupancy as occupancy
+    from hastar_cli.scenario.loader import load_scenario
+    from hastar_cli.planning.planner import build_world
+    from hastar_cli.scenario.spec import estimate_work
 
     # The map build measures each polygon on the cells of its windows (each edge on at most those cells):
     # count cells x vertices over the windows build_occupancy really asks for.
@@ -203,7 +203,7 @@ def test_a_polygon_with_many_vertices_is_checked_in_bounded_memory():
     # 20 000 vertices (a 600 kB file): an all-pairs collinearity check would allocate 3.2 GB per temporary.
     import math
 
-    from hastar_cli.loader import scenario_from_data
+    from hastar_cli.scenario.loader import scenario_from_data
 
     n = 20_000
     ring = [[50 + 40 * math.cos(2 * math.pi * i / n), 50 + 40 * math.sin(2 * math.pi * i / n)] for i in range(n)]

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from hastar_cli.cost import action_cost, heuristic_cost, total_cost
+from hastar_cli.planning.cost import action_cost, heuristic_cost, total_cost
 
 Q = np.diag([1.0, 5.0, 1.0])
 

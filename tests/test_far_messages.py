@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from hastar_cli.errors import PoseInCollision, ScenarioError
-from hastar_cli.loader import parse_scenario
-from hastar_cli.planner import build_world, check_endpoints
+from hastar_cli.scenario.loader import parse_scenario
+from hastar_cli.planning.planner import build_world, check_endpoints
 
 FAR = """
 map:
@@ -54,7 +54,7 @@ def test_self_intersection_location_is_in_the_file_frame():
 
 
 def test_validate_shows_far_bounds_in_full():
-    from hastar_cli.lotinfo import lot_info
+    from hastar_cli.cli.lotinfo import lot_info
 
     sc = parse_scenario(FAR.format(y=5401237.5), "far.yaml")
     text = "\n".join(lot_info(build_world(sc)).lines())

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from hastar_cli.occupancy import GridSpec, build_occupancy
+from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 
 from reference_impl import backend_params, reference_clearance
 
@@ -20,9 +20,9 @@ from reference_impl import backend_params, reference_clearance
 @pytest.fixture(params=backend_params(), autouse=True)
 def backend(request, monkeypatch):
     """Every test here runs against both implementations (numpy, compiled)."""
-    import hastar_cli.kernels
+    import hastar_cli.native.kernels
 
-    monkeypatch.setattr(hastar_cli.kernels, "KERNELS", request.param)
+    monkeypatch.setattr(hastar_cli.native.kernels, "KERNELS", request.param)
     return request.param
 
 
@@ -75,7 +75,7 @@ def test_map_with_zero_length_edge_matches_reference():
 
 
 def test_map_large_window_is_split_and_still_matches(monkeypatch):
-    import hastar_cli.occupancy as occupancy
+    import hastar_cli.planning.occupancy as occupancy
 
     monkeypatch.setattr(occupancy, "_MAX_WINDOW", 500)  # force many row blocks per polygon
     polys = [_rect(5.0, 4.0, 7.0, 5.0, 0.3), _star(8.0, 6.0, 0.5, 2.5, 5, 0.2)]

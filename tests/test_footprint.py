@@ -17,10 +17,10 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hastar_cli.footprint import FootprintChecker, body_speed_factor, boundary_pieces, segment_distance
-from hastar_cli.model import Vehicle, arc_poses
-from hastar_cli.occupancy import GridSpec, build_occupancy
-from hastar_cli.verify import body_clearance
+from hastar_cli.planning.collision.footprint import FootprintChecker, body_speed_factor, boundary_pieces, segment_distance
+from hastar_cli.geometry.vehicle import Vehicle, arc_poses
+from hastar_cli.planning.occupancy import GridSpec, build_occupancy
+from hastar_cli.verify.path import body_clearance
 
 VEH = Vehicle(wheelbase=2.8, length=4.689, width=1.942, rear_overhang=0.929, max_steer=0.75)
 SIZE = 12.0  # m, square map

@@ -20,7 +20,7 @@ def test_case_list_matches_golden_file():
 @pytest.mark.parametrize("backend", backend_params())
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_case_unchanged(name, backend, monkeypatch):
-    import hastar_cli.kernels
+    import hastar_cli.native.kernels
 
-    monkeypatch.setattr(hastar_cli.kernels, "KERNELS", backend)
+    monkeypatch.setattr(hastar_cli.native.kernels, "KERNELS", backend)
     assert run_case(CASES[name]) == EXPECTED[name]

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hastar_cli.loader import load_scenario
-from hastar_cli.planner import build_world, plan
-from hastar_cli.results import plan_files
+from hastar_cli.scenario.loader import load_scenario
+from hastar_cli.planning.planner import build_world, plan
+from hastar_cli.io.plan_files import plan_files
 
 from reference_impl import backend_params
 
@@ -41,14 +41,14 @@ def backend(request):
 @pytest.fixture(scope="module")
 def result(backend):
     """The paper plan with the numpy code and (when built) with the compiled kernels."""
-    import hastar_cli.kernels
+    import hastar_cli.native.kernels
 
-    saved = hastar_cli.kernels.KERNELS
-    hastar_cli.kernels.KERNELS = backend
+    saved = hastar_cli.native.kernels.KERNELS
+    hastar_cli.native.kernels.KERNELS = backend
     try:
         return plan(load_scenario(PAPER))
     finally:
-        hastar_cli.kernels.KERNELS = saved
+        hastar_cli.native.kernels.KERNELS = saved
 
 
 def test_path_and_steering_bytes_unchanged(result):
@@ -77,9 +77,9 @@ def test_search_tree_unchanged(result, golden):
 
 
 def test_binary_maps_unchanged(golden, backend, monkeypatch):
-    import hastar_cli.kernels
+    import hastar_cli.native.kernels
 
-    monkeypatch.setattr(hastar_cli.kernels, "KERNELS", backend)
+    monkeypatch.setattr(hastar_cli.native.kernels, "KERNELS", backend)
     occ = build_world(load_scenario(PAPER)).occupancy
     assert list(occ.inflated.shape) == golden["grid_shape"]
     assert int(occ.inflated.sum()) == golden["inflated_cells"]

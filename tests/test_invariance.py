@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 import yaml
 
-from hastar_cli.loader import scenario_from_data
-from hastar_cli.planner import build_world, plan
+from hastar_cli.scenario.loader import scenario_from_data
+from hastar_cli.planning.planner import build_world, plan
 
 from conftest import PAPER
 from stress.stress import messy_docs, rotate, scale, translate

@@ -1,6 +1,6 @@
 """The compiled footprint check and Reeds-Shepp solver against their numpy code, answer for answer.
 
-``FootprintKernel`` (hastar_cli/_kernels.c) must decide every pose exactly as
+``FootprintKernel`` (hastar_cli/native/_kernels.c) must decide every pose exactly as
 ``FootprintChecker._hits`` does, and ``rs_solve`` / ``rs_lengths`` must give
 ``reeds_shepp._solve_numpy``'s bits; the planner then builds the same tree
 with and without the compiled kernels.
@@ -16,17 +16,17 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hastar_cli import reeds_shepp
-from hastar_cli.footprint import FootprintChecker
-from hastar_cli.kernels import KERNELS
-from hastar_cli.model import arc_poses
-from hastar_cli.occupancy import GridSpec, build_occupancy
-from hastar_cli.primitives import SamplingPlan, build_primitives
+from hastar_cli.planning import reeds_shepp
+from hastar_cli.planning.collision.footprint import FootprintChecker
+from hastar_cli.native.kernels import KERNELS
+from hastar_cli.geometry.vehicle import arc_poses
+from hastar_cli.planning.occupancy import GridSpec, build_occupancy
+from hastar_cli.planning.primitives import SamplingPlan, build_primitives
 
 from test_footprint import SIZE, VEH, near_poses, star_polygon
 
 pytestmark = pytest.mark.skipif(KERNELS is None or not hasattr(KERNELS, "FootprintKernel"),
-                                reason="hastar_cli._kernels not built")
+                                reason="hastar_cli.native._kernels not built")
 
 CASES = settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 
@@ -192,7 +192,7 @@ masks = st.builds(
 def test_distance_field_is_scipys(occupied):
     from scipy.ndimage import distance_transform_edt
 
-    from hastar_cli.footprint import distance_cells
+    from hastar_cli.planning.collision.footprint import distance_cells
 
     want = distance_transform_edt(~occupied)
     got = distance_cells(occupied, KERNELS)
@@ -208,7 +208,7 @@ def test_distance_field_on_a_large_grid():
     occupied = np.zeros((330, 460), dtype=bool)
     occupied[rng.integers(0, 330, 40), rng.integers(0, 460, 40)] = True
     occupied[100:140, 200:320] = True
-    from hastar_cli.footprint import distance_cells
+    from hastar_cli.planning.collision.footprint import distance_cells
 
     assert same(distance_cells(occupied, KERNELS), distance_transform_edt(~occupied))
 
@@ -232,7 +232,7 @@ def test_grid_dijkstra_is_scipys(blocked, seed, cell):
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import dijkstra
 
-    from hastar_cli.heuristics import _from, _grid_distances, _to
+    from hastar_cli.planning.heuristics import _from, _grid_distances, _to
 
     free = ~blocked
     cy, cx = free.shape
@@ -255,7 +255,7 @@ def test_grid_dijkstra_is_scipys(blocked, seed, cell):
 @settings(max_examples=30, deadline=None, derandomize=True)
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]))
 def test_holonomic_heuristic_alike(seed, res):
-    from hastar_cli.heuristics import HolonomicHeuristic
+    from hastar_cli.planning.heuristics import HolonomicHeuristic
 
     rng, polys, occ = lot(seed, res)
     goal = np.array([rng.uniform(1, SIZE - 1), rng.uniform(1, SIZE - 1), 0.0])
@@ -276,7 +276,7 @@ def test_holonomic_heuristic_alike(seed, res):
 @given(seed=st.integers(0, 2**31 - 1), kind=st.sampled_from(["reeds_shepp", "holonomic", "max"]),
        weight=st.sampled_from([None, 2.0, 1.7]), directions=st.sampled_from(["both", "forward", "reverse"]))
 def test_compiled_heuristic_alike(seed, kind, weight, directions):
-    from hastar_cli.heuristics import (CompiledHeuristic, HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic,
+    from hastar_cli.planning.heuristics import (CompiledHeuristic, HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic,
                                        WeightedHeuristic, compile_heuristic)
 
     rng, polys, occ = lot(seed, 0.1)
@@ -304,8 +304,8 @@ def test_compiled_heuristic_alike(seed, kind, weight, directions):
 
 
 def test_other_heuristics_are_left_alone():
-    from hastar_cli.heuristics import HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, compile_heuristic
-    from hastar_cli.search import QuadraticHeuristic
+    from hastar_cli.planning.heuristics import HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, compile_heuristic
+    from hastar_cli.planning.search import QuadraticHeuristic
 
     _, polys, occ = lot(1, 0.1)
     goal = np.array([5.0, 5.0, 0.0])

@@ -18,9 +18,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hastar_cli.errors import HastarError, ScenarioError
-from hastar_cli.loader import parse_scenario, scenario_from_data
-from hastar_cli.planner import build_world, plan
-from hastar_cli.scenario import Scenario
+from hastar_cli.scenario.loader import parse_scenario, scenario_from_data
+from hastar_cli.planning.planner import build_world, plan
+from hastar_cli.scenario.spec import Scenario
 
 PAPER_TEXT = open(os.path.join(os.path.dirname(__file__), "..", "scenarios", "paper_reverse_parking.yaml")).read()
 PAPER = yaml.safe_load(PAPER_TEXT)

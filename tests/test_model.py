@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from hastar_cli.model import Vehicle, arc_poses, curvature, wrap_angle
-from hastar_cli.primitives import build_primitives, sampling_plan
+from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature, wrap_angle
+from hastar_cli.planning.primitives import build_primitives, sampling_plan
 
 L = 2.896
 

@@ -6,7 +6,7 @@ import numpy as np
 import shapely
 from hypothesis import given, strategies as st
 
-from hastar_cli.occupancy import GridSpec, build_occupancy
+from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 
 
 def square(x0, y0, x1, y1):

@@ -10,11 +10,11 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-import hastar_cli.output as output
-from hastar_cli.cli import app, default_out_dir
+import hastar_cli.io.folders as output
+from hastar_cli.cli.app import app, default_out_dir
 from hastar_cli.errors import OutputError
-from hastar_cli.loader import parse_scenario
-from hastar_cli.results import TIMING_FIELDS
+from hastar_cli.scenario.loader import parse_scenario
+from hastar_cli.io.plan_files import TIMING_FIELDS
 
 SMALL = """
 name: small
@@ -235,7 +235,7 @@ def test_same_input_same_bytes(tmp_path):
 KILLED = r"""
 import os, sys
 from pathlib import Path
-import hastar_cli.output as output
+import hastar_cli.io.folders as output
 real = os.replace
 n = {"calls": 0}
 def dying(src, dst, *a, **k):
@@ -272,7 +272,7 @@ def test_a_run_killed_mid_write_is_cleaned_up_by_the_next(tmp_path, die_at):
 @pytest.mark.parametrize("stem, name", [("..", "_.."), (".hidden", "_.hidden"), ("é lot", "__lot"), ("lot 1", "lot_1")])
 def test_default_name_from_an_odd_file_name_is_a_safe_folder_name(tmp_path, stem, name):
     # Without a `name:` key the file's stem names the folder; it must pass the same rule, not fail it.
-    from hastar_cli.loader import load_scenario
+    from hastar_cli.scenario.loader import load_scenario
 
     p = tmp_path / f"{stem}.yaml"
     p.write_text("map: {bounds: [0, 0, 10, 10], resolution: 0.1}\nstart: {x: 1, y: 1, psi: 0}\n"

@@ -1,4 +1,4 @@
-"""The conservative repair of non-simple polygons (hastar_cli.polygons) and its use by the loader and the CLI.
+"""The conservative repair of non-simple polygons (hastar_cli.geometry.polygons) and its use by the loader and the CLI.
 
 The repair must cover the polygon's region under *either* fill rule (even-odd and nonzero winding): a
 reader of the file may fill it either way, and a path clear of the repair must be clear of the polygon.
@@ -19,9 +19,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hastar_cli.errors import ScenarioError
-from hastar_cli.loader import parse_scenario
-from hastar_cli.polygons import covering_polygons
-from hastar_cli.scenario import _clean_polygon
+from hastar_cli.scenario.loader import parse_scenario
+from hastar_cli.geometry.polygons import covering_polygons
+from hastar_cli.scenario.spec import _clean_polygon
 
 from conftest import PAPER
 
@@ -202,7 +202,7 @@ def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
     scen = tmp_path / "bowtie.yaml"
     scen.write_text(yaml.safe_dump(data, default_flow_style=None))
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "plan", str(scen), "-o", str(out), "--no-render"],
+    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen), "-o", str(out), "--no-render"],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     want = f"warning: {scen}: obstacle {k} (map.obstacles[{k}]): not simple (Self-intersection at [16.35 2.75]); " \
@@ -215,11 +215,11 @@ def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
     assert saved.map.obstacles[k] == bowtie
     original = parse_scenario(scen.read_text(), "bowtie.yaml")
     assert all(np.array_equal(a, b) for a, b in zip(saved.map.polygons(), original.map.polygons()))
-    ver = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "verify", str(out / "scenario.yaml"),
+    ver = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "verify", str(out / "scenario.yaml"),
                           str(out / "path.csv")], capture_output=True, text=True, timeout=300)
     assert ver.returncode == 0 and ver.stdout.rstrip().endswith("verified"), ver.stdout + ver.stderr
     assert ver.stderr.startswith("warning: ")
-    val = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "validate", str(scen)],
+    val = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "validate", str(scen)],
                          capture_output=True, text=True, timeout=300)
     assert val.returncode == 0 and val.stderr == want
     # our own check: the vehicle body at every row clears both triangles of the original bow-tie
@@ -246,7 +246,7 @@ def test_a_hopelessly_tangled_ring_is_refused_before_noding():
 
 
 def test_tpcap_import_uses_the_same_repair():
-    from hastar_cli.tpcap import clean_polygons
+    from hastar_cli.scenario.tpcap import clean_polygons
 
     for shift in (np.zeros(2), FAR):
         notes: list[str] = []

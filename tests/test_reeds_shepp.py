@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hastar_cli.model import wrap_angle
-from hastar_cli.reeds_shepp import (
+from hastar_cli.geometry.vehicle import wrap_angle
+from hastar_cli.planning.reeds_shepp import (
     DIRECTIONS,
     RSPath,
     Segment,

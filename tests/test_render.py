@@ -1,4 +1,4 @@
-"""Pictures of a saved plan (hastar_cli.render, `hastar render`): structure, not pixels.
+"""Pictures of a saved plan (hastar_cli.render.figures, `hastar render`): structure, not pixels.
 
 Renders use a small dpi and few frames so the whole file runs in seconds.
 """
@@ -19,12 +19,12 @@ import pytest
 from typer.testing import CliRunner
 
 import hastar_cli
-from hastar_cli import render
-from hastar_cli.cli import app
+from hastar_cli.render import figures as render
+from hastar_cli.cli.app import app
 from hastar_cli.errors import RenderError
-from hastar_cli.model import Vehicle
-from hastar_cli.output import MANIFEST, read_manifest, write_files
-from hastar_cli.results import plan_files
+from hastar_cli.geometry.vehicle import Vehicle
+from hastar_cli.io.folders import MANIFEST, read_manifest, write_files
+from hastar_cli.io.plan_files import plan_files
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
@@ -236,7 +236,7 @@ def test_bad_input_in_a_real_process(plan_only, tmp_path):
     folder = _copy(plan_only, tmp_path / "bad")
     _corrupt(folder, "branches garbage")
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "render", str(folder)],
+    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "render", str(folder)],
                           capture_output=True, text=True, env=env, timeout=60)
     assert proc.returncode == 2
     assert proc.stdout == ""

@@ -8,8 +8,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from hastar_cli import plan
 from hastar_cli.errors import PoseInCollision
-from hastar_cli.loader import scenario_from_data
-from hastar_cli.model import wrap_angle
+from hastar_cli.scenario.loader import scenario_from_data
+from hastar_cli.geometry.vehicle import wrap_angle
 
 from conftest import exact_path_check
 
@@ -94,7 +94,7 @@ def lot(start, goal, boxes, tl=2.0, me=3000):
 
 def rollout(start, actions, L=2.896):
     """The pose reached from ``start`` by reversing 1 m per action at the given steering angles."""
-    from hastar_cli.model import arc_poses
+    from hastar_cli.geometry.vehicle import arc_poses
 
     p = np.array(start, dtype=float)
     for d in actions:

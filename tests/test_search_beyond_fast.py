@@ -15,10 +15,10 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from hastar_cli.errors import PoseInCollision
-from hastar_cli.loader import scenario_from_data
-from hastar_cli.planner import build_world, check_endpoints, search_setup
-from hastar_cli.search import search
-from hastar_cli.search_fast import search_beyond_fast
+from hastar_cli.scenario.loader import scenario_from_data
+from hastar_cli.planning.planner import build_world, check_endpoints, search_setup
+from hastar_cli.planning.search import search
+from hastar_cli.planning.search_fast import search_beyond_fast
 
 from test_search_fast import _same_outcome
 

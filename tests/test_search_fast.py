@@ -14,14 +14,14 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from hastar_cli.cost import quadratic_rows, quadratic_terms
-from hastar_cli.model import Vehicle, wrap_angle
-from hastar_cli.occupancy import GridSpec, build_occupancy
-from hastar_cli.primitives import CenterlineChecker, DenseCenterlineChecker, build_primitives, sampling_plan
-from hastar_cli.search import SearchSettings, search
-from hastar_cli.search_fast import _wrap, search_fast
+from hastar_cli.planning.cost import quadratic_rows, quadratic_terms
+from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
+from hastar_cli.planning.occupancy import GridSpec, build_occupancy
+from hastar_cli.planning.primitives import CenterlineChecker, DenseCenterlineChecker, build_primitives, sampling_plan
+from hastar_cli.planning.search import SearchSettings, search
+from hastar_cli.planning.search_fast import _wrap, search_fast
 
-from hastar_cli.kernels import KERNELS
+from hastar_cli.native.kernels import KERNELS
 
 from reference_impl import backend_params, reference_free_prefix
 
@@ -171,7 +171,7 @@ def test_quadratic_order_is_einsums_and_the_scalar_terms(rows, Q):
         assert acc == got[k]
 
 
-@pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built")
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 @settings(max_examples=40)
 @given(st.integers(1, 17), st.integers(1, 23), st.floats(0.0, 0.6), st.integers(0, 2**31))
 def test_chebyshev_field_is_the_capped_chessboard_distance(ny, nx, density, seed):
@@ -196,7 +196,7 @@ def _rolled_goal(prims, start, seq):
     return goal
 
 
-@pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built")
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 @settings(max_examples=60, deadline=None, derandomize=True)
 @given(boxes, poses, st.lists(st.integers(0, 4), min_size=0, max_size=6), st.sampled_from([-1.0, 1.0]),
        st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[1.0, 0.3, 0.0], [0.3, 2.0, -0.2], [0.0, -0.2, 0.5]])]),
@@ -216,7 +216,7 @@ def test_compiled_search_loop_equals_python_loop(bx, start, seq, speed, Q, max_e
     _same_outcome(compiled, python_loop)
 
 
-@pytest.mark.skipif(KERNELS is None, reason="hastar_cli._kernels not built")
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 def test_compiled_search_stops_on_time_limit_and_budget():
     occ, prims = _world([(20.0, 3.0, 2.0, 2.0, 0.0)])
     start, goal = np.array([12.0, 8.0, 0.0]), np.array([3.0, 3.0, 2.0])

@@ -34,12 +34,12 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from conftest import PAPER
-from hastar_cli.cli import app
-from hastar_cli.loader import load_scenario, scenario_from_data
-from hastar_cli.output import fmt
-from hastar_cli.planner import plan
-from hastar_cli.scenario import AxisRange, parse_axis
-from hastar_cli.sweep import (
+from hastar_cli.cli.app import app
+from hastar_cli.scenario.loader import load_scenario, scenario_from_data
+from hastar_cli.io.folders import fmt
+from hastar_cli.planning.planner import plan
+from hastar_cli.scenario.spec import AxisRange, parse_axis
+from hastar_cli.sweep.runner import (
     CSV_NAME,
     HEADER,
     REQUIRED_HEADER,
@@ -327,7 +327,7 @@ def test_resume_refuses_a_foreign_csv(small, tmp_path):
 
 
 def test_two_sweeps_cannot_share_a_csv(tmp_path):
-    from hastar_cli.sweep import SweepLog
+    from hastar_cli.sweep.runner import SweepLog
 
     first = SweepLog(tmp_path / CSV_NAME)
     try:
@@ -395,7 +395,7 @@ def test_dask_local_cluster_same_statuses(small, tmp_path):
 
 def test_unreachable_scheduler_is_one_line(small, tmp_path, monkeypatch):
     pytest.importorskip("distributed")
-    monkeypatch.setattr("hastar_cli.sweep.SCHEDULER_TIMEOUT", 0.5)
+    monkeypatch.setattr("hastar_cli.sweep.runner.SCHEDULER_TIMEOUT", 0.5)
     with pytest.raises(SweepError, match="^--scheduler: tcp://127.0.0.1:9: cannot connect"):
         sweep(small, tmp_path, scheduler="tcp://127.0.0.1:9")
 
@@ -425,7 +425,7 @@ def test_cli_writes_csv_summary_and_picture(small_yaml, tmp_path):
 
 
 def test_cli_random_form_default_out_dir(small_yaml, tmp_path):
-    args = [sys.executable, "-m", "hastar_cli.cli", "sweep", str(small_yaml), "--x", "17:19", "--y", "8.5:9",
+    args = [sys.executable, "-m", "hastar_cli.cli.app", "sweep", str(small_yaml), "--x", "17:19", "--y", "8.5:9",
             "--samples", "3", "--seed", "1", "--workers", "1", "--no-render", "--quiet"]
     proc = subprocess.run(args, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
@@ -436,7 +436,7 @@ def test_cli_random_form_default_out_dir(small_yaml, tmp_path):
 
 
 def test_sweep_core_does_not_import_matplotlib():
-    code = ("import sys, hastar_cli.sweep, hastar_cli.cli; "
+    code = ("import sys, hastar_cli.sweep.runner, hastar_cli.cli.app; "
             "print(sorted(m for m in ('matplotlib', 'distributed', 'rich.progress') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "[]", out.stderr

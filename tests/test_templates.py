@@ -21,16 +21,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from hastar_cli import templates
-from hastar_cli.cli import app
+from hastar_cli.scenario import templates
+from hastar_cli.cli.app import app
 from hastar_cli.errors import PoseInCollision, ScenarioError
-from hastar_cli.loader import load_scenario, parse_scenario, scenario_from_data
-from hastar_cli.model import Vehicle
-from hastar_cli.planner import build_world, check_endpoints, plan
-from hastar_cli.scenario import PlannerSpec
-from hastar_cli.schema import scenario_json_schema
-from hastar_cli.templates import AngledLot, ParallelLot, TemplateError
-from hastar_cli.verify import body_clearance, rectangles
+from hastar_cli.scenario.loader import load_scenario, parse_scenario, scenario_from_data
+from hastar_cli.geometry.vehicle import Vehicle
+from hastar_cli.planning.planner import build_world, check_endpoints, plan
+from hastar_cli.scenario.spec import PlannerSpec
+from hastar_cli.scenario.json_schema import scenario_json_schema
+from hastar_cli.scenario.templates import AngledLot, ParallelLot, TemplateError
+from hastar_cli.verify.path import body_clearance, rectangles
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted((ROOT / "scenarios").rglob("*.yaml"))

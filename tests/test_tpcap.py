@@ -16,11 +16,11 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from hastar_cli.cli import app
+from hastar_cli.cli.app import app
 from hastar_cli.errors import ScenarioError
-from hastar_cli.loader import load_scenario, scenario_from_data
-from hastar_cli.planner import plan
-from hastar_cli.tpcap import parse_tpcap, tpcap_scenario
+from hastar_cli.scenario.loader import load_scenario, scenario_from_data
+from hastar_cli.planning.planner import plan
+from hastar_cli.scenario.tpcap import parse_tpcap, tpcap_scenario
 
 from conftest import SCENARIOS, exact_path_check
 

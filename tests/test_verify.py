@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hastar_cli import verify as verify_mod
-from hastar_cli.cli import app
-from hastar_cli.loader import parse_scenario
-from hastar_cli.model import Vehicle, arc_poses, curvature
-from hastar_cli.output import PATH_HEADER, csv_text
-from hastar_cli.planner import directions_of, plan
-from hastar_cli.verify import STEP, body_clearance, verify_path
+from hastar_cli.verify import path as verify_mod
+from hastar_cli.cli.app import app
+from hastar_cli.scenario.loader import parse_scenario
+from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
+from hastar_cli.io.folders import PATH_HEADER, csv_text
+from hastar_cli.planning.planner import directions_of, plan
+from hastar_cli.verify.path import STEP, body_clearance, verify_path
 
 HW = 1.935 / 2  # half width
 REAR, FRONT = 0.991, 2.896 + 0.991  # rear overhang; rear axle to front bumper
@@ -333,7 +333,7 @@ def test_non_arc_steps_are_interpolated_linearly_and_still_collision_checked():
 
 @pytest.fixture(scope="module")
 def paper_plan():
-    from hastar_cli.loader import load_scenario
+    from hastar_cli.scenario.loader import load_scenario
 
     sc = load_scenario("scenarios/paper_reverse_parking.yaml")
     return sc, plan(sc)
@@ -358,7 +358,7 @@ def test_planned_paper_path_is_verified_and_its_clearance_matches_a_dense_check(
 
 def test_plan_marks_a_path_that_fails_verification(paper_plan, monkeypatch):
     # If the planner ever returned a colliding path, status says so (exit 1), never success.
-    import hastar_cli.planner as planner_mod
+    import hastar_cli.planning.planner as planner_mod
 
     sc, _ = paper_plan
     real = planner_mod.verify_path
@@ -377,7 +377,7 @@ def test_plan_marks_a_path_that_fails_verification(paper_plan, monkeypatch):
 def test_cli_plan_exits_1_on_a_failed_verification(paper_plan, monkeypatch, tmp_path):
     import json
 
-    import hastar_cli.planner as planner_mod
+    import hastar_cli.planning.planner as planner_mod
 
     real = planner_mod.verify_path
 

@@ -1,6 +1,6 @@
 """The bounded verification gives exactly the answers of evaluating every placement.
 
-:func:`hastar_cli.verify.verify_path` computes the exact obstacle distance only
+:func:`hastar_cli.verify.path.verify_path` computes the exact obstacle distance only
 where a lower bound cannot rule a placement out, and runs its golden-section
 searches side by side.  ``reference_verify_path`` (tests/reference_impl.py) is
 the code as it was before: every placement's distance, one search at a time.
@@ -18,10 +18,10 @@ import pytest
 import shapely
 from hypothesis import HealthCheck, currently_in_test_context, event, given, settings, strategies as st
 
-import hastar_cli.verify as verify_mod
-from hastar_cli.model import Vehicle, arc_poses, curvature
-from hastar_cli.scenario import VehicleSpec
-from hastar_cli.verify import verify_path
+import hastar_cli.verify.path as verify_mod
+from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
+from hastar_cli.scenario.spec import VehicleSpec
+from hastar_cli.verify.path import verify_path
 
 from reference_impl import reference_verify_path
 

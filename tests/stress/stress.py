@@ -46,7 +46,7 @@ import shapely
 import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
-HASTAR = [sys.executable, "-m", "hastar_cli.cli"]
+HASTAR = [sys.executable, "-m", "hastar_cli.cli.app"]
 TPCAP_DIR = Path(os.environ.get("HASTAR_TPCAP_DIR", ROOT.parent / "shared" / "benchmarks" / "tpcap"))
 #: Far-from-origin offsets (UTM-like and larger).
 FAR = [(512345.6, 5401234.5), (-3210987.25, 987654.125), (1e6 + 0.1, -1e6 - 0.3)]

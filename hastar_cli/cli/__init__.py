@@ -1,0 +1,1 @@
+"""The ``hastar`` command line (Typer): thin commands over the library."""

@@ -1,0 +1,95 @@
+"""A plan result as the contents of its output files (pure: builds bytes, writes nothing)."""
+
+from __future__ import annotations
+
+import yaml
+
+from hastar_cli import __version__
+from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, csv_text, json_text, npz_bytes
+from hastar_cli.planning.planner import PlanResult
+
+#: summary.json fields that vary between identical runs.
+TIMING_FIELDS = ("planning_time_s", "map_time_s", "search_time_s")
+
+
+def _r(v: float, nd: int = 6) -> float:
+    return round(float(v), nd)
+
+
+def summary_dict(result: PlanResult) -> dict:
+    sc = result.scenario
+    fp = result.final_pose
+    rep = result.verification
+    d = {
+        "status": result.status,
+        "reason": result.reason,
+        "scenario": sc.name,
+        "planning_time_s": _r(result.planning_time_s),
+        "map_time_s": _r(result.map_time_s),
+        "search_time_s": _r(result.search_time_s),
+        "expansions": result.expansions,
+        "generated": result.generated,
+        "collision_free": result.collision_free,
+        "pruned": result.pruned,
+        "path_length_m": _r(result.path_length_m),
+        "actions": result.actions,
+        "gear_changes": result.gear_changes,
+        "duration_s": _r(result.path[-1, 0]),
+        "final_pose": {"x": float(fp[0]), "y": float(fp[1]), "psi": float(fp[2])},
+        "goal_position_error": _r(result.goal_position_error, 9),
+        "goal_heading_error": _r(result.goal_heading_error, 9),
+        "partial": not result.success,
+        "verified": bool(rep is not None and rep.passed),
+        "min_clearance_m": None if rep is None else _r(rep.min_clearance),
+        "min_clearance_t_s": None if rep is None else _r(rep.min_clearance_t),
+        "verification": None if rep is None else {c.name: {"passed": c.passed, "detail": c.detail} for c in rep.checks},
+        "inflation_radius_m": _r(result.inflation_radius),
+        "hastar_version": __version__,
+        "obstacle_repairs": sc.map.repairs(),
+        "parameters": sc.model_dump(mode="json"),
+    }
+    d.update(result.extra)
+    return d
+
+
+def scenario_yaml(result: PlanResult) -> str:
+    """The scenario as planned.  Obstacles stay as the input wrote them: the repair of a polygon that is not
+    simple is a pure function of the polygon, so re-loading this file repairs it again, identically, and
+    the obstacle numbers in the notes keep naming the input's polygons."""
+    notes = "".join(f"# note: {n}\n" for n in result.scenario.map.repairs())
+    return "# The scenario exactly as planned (defaults filled in), written by hastar.\n" + notes + yaml.safe_dump(
+        result.scenario.model_dump(mode="json"), sort_keys=False, default_flow_style=None
+    )
+
+
+def plan_files(result: PlanResult) -> dict[str, bytes | str]:
+    """File name -> contents for a plan's output folder (see :mod:`hastar_cli.io.folders`)."""
+    path_name = "path.csv" if result.success else "partial_path.csv"
+    files: dict[str, bytes | str] = {
+        path_name: csv_text(PATH_HEADER, result.path),
+        "steering.csv": csv_text(STEERING_HEADER, result.steering, int_cols=(0,)),
+        "summary.json": json_text(summary_dict(result)),
+        "branches.npz": npz_bytes(
+            samples=result.branches,
+            parent=result.branch_parent,
+            delta=result.branch_delta,
+            speed=result.branch_speed,
+            path=result.path_branches,
+        ),
+        "scenario.yaml": scenario_yaml(result),
+    }
+    return files
+
+
+def summary_line(result: PlanResult) -> str:
+    """One line for humans."""
+    rep = result.verification
+    clr = f", clearance {rep.min_clearance:.3f} m" if rep is not None else ""
+    base = (
+        f"{result.status}: {result.planning_time_s * 1000:.0f} ms, {result.expansions} expansions, "
+        f"path {result.path_length_m:.2f} m in {result.actions} actions, goal error "
+        f"{result.goal_position_error:.3f} m / {result.goal_heading_error:.4f} rad{clr}"
+    )
+    if not result.success:
+        base += f" ({result.reason})"
+    return base

@@ -1,0 +1,1 @@
+"""The optional compiled kernels (C) and their loader; everything works without them."""

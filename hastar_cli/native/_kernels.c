@@ -1,0 +1,1900 @@
+/*
+ * Optional compiled kernels for hastar (see hastar_cli/native/kernels.py, which falls back to numpy when this
+ * module is not built).  Every function reproduces the numpy code's floating-point arithmetic operation
+ * for operation: the build uses -ffp-contract=off (no fused multiply-add) and never -ffast-math (only
+ * -fno-trapping-math and -fno-math-errno, which let comparisons and sqrt vectorise without changing any
+ * value), and expressions keep numpy's grouping, so the answers are the same bits.
+ *
+ * Arrays come in through the buffer protocol (contiguous numpy arrays), so no numpy headers are needed.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, Py_ssize_t count, int writable,
+                      const char *name) {
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0)) < 0) return -1;
+    if (view->itemsize != itemsize || (count >= 0 && view->len < count * itemsize)) {
+        PyErr_Format(PyExc_ValueError, "%s: expected at least %zd items of %zd bytes", name, count, itemsize);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+/*
+ * chebyshev_field(occupied: uint8[H*W], H, W, out: uint8[H*W])
+ * out[i, j] = Chebyshev (chessboard) distance in cells from (i, j) to the nearest occupied cell, capped at 255;
+ * cells past the array count as occupied.  Two passes of the unit-weight 8-neighbour chamfer, which is exact
+ * for this metric.
+ */
+static PyObject *chebyshev_field(PyObject *self, PyObject *args) {
+    PyObject *o_occ, *o_out;
+    Py_ssize_t H, W;
+    if (!PyArg_ParseTuple(args, "OnnO", &o_occ, &H, &W, &o_out)) return NULL;
+    Py_buffer occ, out;
+    if (get_buffer(o_occ, &occ, 1, H * W, 0, "occupied") < 0) return NULL;
+    if (get_buffer(o_out, &out, 1, H * W, 1, "out") < 0) {
+        PyBuffer_Release(&occ);
+        return NULL;
+    }
+    const uint8_t *a = (const uint8_t *)occ.buf;
+    uint8_t *dst = (uint8_t *)out.buf;
+    const Py_ssize_t W2 = W + 2;
+    /* (H+2) x (W+2) work array whose border ring is 0: the outside counts as occupied. */
+    uint8_t *d = (uint8_t *)calloc((size_t)((H + 2) * W2), 1);
+    if (d == NULL) {
+        PyBuffer_Release(&occ);
+        PyBuffer_Release(&out);
+        return PyErr_NoMemory();
+    }
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t i = 1; i <= H; i++) {
+        uint8_t *row = d + i * W2, *up = row - W2;
+        const uint8_t *arow = a + (i - 1) * W;
+        for (Py_ssize_t j = 1; j <= W; j++) {
+            int m = up[j - 1] < up[j] ? up[j - 1] : up[j];
+            m = m < up[j + 1] ? m : up[j + 1];
+            m = m < row[j - 1] ? m : row[j - 1];
+            m = m < 254 ? m + 1 : 255;
+            row[j] = arow[j - 1] ? 0 : (uint8_t)m;
+        }
+    }
+    for (Py_ssize_t i = H; i >= 1; i--) {
+        uint8_t *row = d + i * W2, *dn = row + W2;
+        for (Py_ssize_t j = W; j >= 1; j--) {
+            int m = dn[j - 1] < dn[j] ? dn[j - 1] : dn[j];
+            m = m < dn[j + 1] ? m : dn[j + 1];
+            m = m < row[j + 1] ? m : row[j + 1];
+            m = m < 254 ? m + 1 : 255;
+            row[j] = row[j] < m ? row[j] : (uint8_t)m;
+        }
+        memcpy(dst + (i - 1) * W, row + 1, (size_t)W);
+    }
+    Py_END_ALLOW_THREADS
+    free(d);
+    PyBuffer_Release(&occ);
+    PyBuffer_Release(&out);
+    Py_RETURN_NONE;
+}
+
+/* floor() for finite |x| < 2^62, exact (the libm call is the slow part of a lookup otherwise). */
+static inline double exact_floor(double x) {
+    double t = (double)(int64_t)x; /* truncation towards zero, exact for such x */
+    return (t > x) ? t - 1.0 : t;
+}
+
+/*
+ * first_hits(field: uint8[ny*nx], nx, ny, lx: f64[P*K*C], ly: f64[P*K*C], P, K, C, inv_res, step_sample,
+ *            x0, y0, psi, c, s) -> tuple of P ints;  free_primitives(same) -> list
+ *
+ * For every primitive p: the index of its first checked pose k with a centerline sample in an occupied cell
+ * (K when none).  Sample (p, k, i) sits at lx/ly[(p*K + k)*C + i] in the vehicle frame; a world point
+ * (wx, wy) is in cell (ix, iy) = (floor(wx * inv_res), floor(wy * inv_res)), occupied when off the grid or
+ * when field[iy*nx + ix] = 0; otherwise field holds the Chebyshev distance d (cells) to the nearest occupied
+ * cell (chebyshev_field).  Every sample looked up uses exactly the numpy check's arithmetic
+ * (wx = x0 + c*lx - s*ly, wy = y0 + s*lx + c*ly, floor of the product with inv_res).
+ *
+ * Samples proven free are not looked up.  step_sample bounds (in cells) the distance between samples i and
+ * i+1 of one pose (rigid-motion invariant, computed in the vehicle frame), so sample j is within
+ * |j - i| step_sample cells of sample i.  When sample i has distance d >= 1 and that bound is <= d - 1 - 2e-6,
+ * the computed coordinates differ by less than d - 1 in each axis (their rounding errors are far below 1e-6
+ * cell); for reals |a - b| < n implies |floor(a) - floor(b)| <= n, so the cell of sample j is within
+ * Chebyshev distance d - 1 of the cell of sample i: on the grid and free, as the dense check would find it.
+ */
+typedef struct {
+    const uint8_t *f;
+    Py_ssize_t nx, ny;
+    const double *lx, *ly;
+    Py_ssize_t P, K, C;
+    double x0, y0, c, s, inv, sc;
+    /* Optional (NULL = none) covering discs, triples (ax, ay, need) in the vehicle frame: discs[3p..] covers
+     * every sample of primitive p (in open space one lookup then proves the whole branch free). */
+    const double *discs;
+} hits_args;
+
+/*
+ * Covering discs.  A disc of centre a and radius r (vehicle frame) holding a group of samples is stored with
+ * need = M + 1, M = floor(r / res + 1e-6) + 1 (or 256, never met, when that exceeds the field's cap).  When
+ * the field value d at a's cell (computed with the samples' arithmetic) is >= need, every cell within
+ * Chebyshev distance d - 1 >= M of a's cell is free and on the grid.  Every sample q of the group has
+ * computed cell coordinates u_q with |u_q - u_a| < r / res + 1e-6 < M in each axis (rigid transform; the
+ * rounding of a few-hundred-metre coordinates is far below 1e-6 cell), so |floor(u_q) - floor(u_a)| <= M:
+ * q's cell is free, as the dense check would find it, and the group needs no lookup.
+ */
+static inline int field_at(const hits_args *a, double px, double py) {
+    const double wx = a->x0 + a->c * px - a->s * py;
+    const double wy = a->y0 + a->s * px + a->c * py;
+    const double fx = exact_floor(wx * a->inv);
+    const double fy = exact_floor(wy * a->inv);
+    if (fx >= 0.0 && fx < (double)a->nx && fy >= 0.0 && fy < (double)a->ny)
+        return a->f[(Py_ssize_t)fy * a->nx + (Py_ssize_t)fx];
+    return 0;
+}
+
+static inline int disc_free(const hits_args *a, Py_ssize_t i) {
+    const double *d = a->discs + 3 * i;
+    return (double)field_at(a, d[0], d[1]) >= d[2];
+}
+
+#define LANES 8
+
+/* The loop described above; writes the first colliding pose of every primitive into first[P].
+ * Each lookup's result decides the next sample, so one walk is a chain of dependent latencies; up to LANES
+ * primitives are walked side by side (independent chains the CPU overlaps), each pose after pose, stopping
+ * at its first colliding pose exactly as a walk on its own would.
+ * any_order: only "is the whole branch free" is wanted (first[p] == K exactly when it is; otherwise first[p]
+ * is some colliding pose, not necessarily the first).  The last pose is then checked first: a branch that
+ * collides anywhere usually collides there, which ends its walk early. */
+static int first_hits_core(const hits_args *a, Py_ssize_t *first, int any_order) {
+    const Py_ssize_t K = a->K, C = a->C, nx = a->nx;
+    const double dnx = (double)a->nx, dny = (double)a->ny, inv = a->inv;
+    const double x0 = a->x0, y0 = a->y0, c = a->c, s = a->s, inv_sc = 1.0 / a->sc;
+    const double *lx = a->lx, *ly = a->ly;
+    const uint8_t *f = a->f;
+    Py_ssize_t skip[256]; /* samples proven free after one at distance d: n with n step_sample <= d - 1 - 2e-6 */
+    for (int d = 0; d < 256; d++) {
+        const double slack = (double)d - 1.0 - 2e-6;
+        skip[d] = slack > 0.0 ? (Py_ssize_t)(slack * inv_sc * (1.0 - 1e-12)) : 0;
+    }
+    for (Py_ssize_t p0 = 0; p0 < a->P; p0 += LANES) {
+        const int nl = (int)(a->P - p0 < LANES ? a->P - p0 : LANES);
+        Py_ssize_t q[LANES], end[LANES], k[LANES];
+        int active = nl;
+        for (int l = 0; l < nl; l++) {
+            k[l] = 0; /* poses done; the pose being walked is pose_at(k) */
+            q[l] = ((p0 + l) * K + (any_order ? K - 1 : 0)) * C; /* flat index of the lane's next sample */
+            end[l] = q[l] + C;                                  /* one past the last sample of its pose */
+            if (a->discs != NULL && disc_free(a, p0 + l)) { /* the whole branch is proven free */
+                first[p0 + l] = K;
+                k[l] = -1;
+                active--;
+            }
+        }
+        while (active > 0) {
+            for (int l = 0; l < nl; l++) {
+                if (k[l] < 0) continue; /* finished */
+                if (q[l] < end[l]) {
+                    const double px = lx[q[l]], py = ly[q[l]];
+                    const double wx = x0 + c * px - s * py;
+                    const double wy = y0 + s * px + c * py;
+                    const double fx = exact_floor(wx * inv);
+                    const double fy = exact_floor(wy * inv);
+                    /* off the grid = occupied, as in the dense check */
+                    int d = 0;
+                    if (fx >= 0.0 && fx < dnx && fy >= 0.0 && fy < dny) d = f[(Py_ssize_t)fy * nx + (Py_ssize_t)fx];
+                    if (d == 0) {
+                        first[p0 + l] = any_order ? (k[l] == 0 ? K - 1 : k[l] - 1) : k[l];
+                        k[l] = -1;
+                        active--;
+                        continue;
+                    }
+                    q[l] += skip[d] + 1;
+                }
+                while (q[l] >= end[l]) { /* pose free: on to the next (past those their disc proves free) */
+                    k[l]++;
+                    if (k[l] == K) break;
+                    /* natural order: pose k; any_order: K-1, then 0, 1, ..., K-2 */
+                    const Py_ssize_t pose = any_order ? k[l] - 1 : k[l];
+                    q[l] = ((p0 + l) * K + pose) * C;
+                    end[l] = q[l] + C;
+                }
+                if (k[l] == K) {
+                    first[p0 + l] = K;
+                    k[l] = -1;
+                    active--;
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+/* Parse (field, nx, ny, lx, ly, P, K, C, inv_res, step_sample, x0, y0, psi, c, s) into a; 0 on success.
+ * (psi is not used: c and s are its cosine and sine as the caller computed them.) */
+static int parse_hits(PyObject *args, hits_args *a, Py_buffer *bufs) {
+    PyObject *o_field, *o_lx, *o_ly;
+    double psi;
+    if (!PyArg_ParseTuple(args, "OnnOOnnnddddddd", &o_field, &a->nx, &a->ny, &o_lx, &o_ly, &a->P, &a->K, &a->C,
+                          &a->inv, &a->sc, &a->x0, &a->y0, &psi, &a->c, &a->s))
+        return -1;
+    if (!(a->sc > 0.0) || a->C <= 0 || a->K <= 0 || a->P < 0 || a->nx <= 0 || a->ny <= 0) {
+        PyErr_SetString(PyExc_ValueError, "first_hits: bad sizes or steps");
+        return -1;
+    }
+    if (get_buffer(o_field, &bufs[0], 1, a->nx * a->ny, 0, "field") < 0) return -1;
+    if (get_buffer(o_lx, &bufs[1], 8, a->P * a->K * a->C, 0, "lx") < 0) {
+        PyBuffer_Release(&bufs[0]);
+        return -1;
+    }
+    if (get_buffer(o_ly, &bufs[2], 8, a->P * a->K * a->C, 0, "ly") < 0) {
+        PyBuffer_Release(&bufs[1]);
+        PyBuffer_Release(&bufs[0]);
+        return -1;
+    }
+    a->f = (const uint8_t *)bufs[0].buf;
+    a->lx = (const double *)bufs[1].buf;
+    a->ly = (const double *)bufs[2].buf;
+    a->discs = NULL;
+    return 0;
+}
+
+/* first_hits(...) -> tuple of P ints: the first colliding checked pose of each primitive, K when none. */
+static PyObject *first_hits(PyObject *self, PyObject *args) {
+    hits_args a;
+    Py_buffer bufs[3];
+    if (parse_hits(args, &a, bufs) < 0) return NULL;
+    Py_ssize_t *first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a.P > 0 ? a.P : 1));
+    int rc = first == NULL ? -1 : first_hits_core(&a, first, 0);
+    for (int i = 2; i >= 0; i--) PyBuffer_Release(&bufs[i]);
+    if (rc < 0) {
+        PyMem_Free(first);
+        return PyErr_NoMemory();
+    }
+    PyObject *out = PyTuple_New(a.P);
+    for (Py_ssize_t p = 0; out != NULL && p < a.P; p++) PyTuple_SET_ITEM(out, p, PyLong_FromSsize_t(first[p]));
+    PyMem_Free(first);
+    return out;
+}
+
+/* free_primitives(...) -> list of the primitives whose whole branch is free (first hit == K), ascending. */
+static PyObject *free_primitives(PyObject *self, PyObject *args) {
+    hits_args a;
+    Py_buffer bufs[3];
+    if (parse_hits(args, &a, bufs) < 0) return NULL;
+    Py_ssize_t *first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a.P > 0 ? a.P : 1));
+    int rc = first == NULL ? -1 : first_hits_core(&a, first, 1);
+    for (int i = 2; i >= 0; i--) PyBuffer_Release(&bufs[i]);
+    if (rc < 0) {
+        PyMem_Free(first);
+        return PyErr_NoMemory();
+    }
+    PyObject *out = PyList_New(0);
+    for (Py_ssize_t p = 0; out != NULL && p < a.P; p++) {
+        if (first[p] == a.K) {
+            PyObject *v = PyLong_FromSsize_t(p);
+            if (v == NULL || PyList_Append(out, v) < 0) {
+                Py_XDECREF(v);
+                Py_CLEAR(out);
+                break;
+            }
+            Py_DECREF(v);
+        }
+    }
+    PyMem_Free(first);
+    return out;
+}
+
+/*
+ * polygon_clearance(clearance: f64[ny*nx] (updated), nx, ny, res, reach, vertices: f64[2*V], starts: int64[n+1],
+ *                   windows: int64[4*n])
+ *
+ * For polygon g (vertices[starts[g]:starts[g+1]], x y interleaved) and its window of cells
+ * windows[4g:4g+4] = (iy0, iy1, ix0, ix1): clearance[iy, ix] = min(clearance[iy, ix], distance from the cell
+ * centre ((ix + 0.5) res, (iy + 0.5) res) to the polygon, 0 inside).  The same numbers as
+ * occupancy.polygon_window_distances, hence as geometry.point_polygon_distance: per edge
+ * t = clip(((px - ax) ex + (py - ay) ey) / ee, 0, 1) (t = 0 for a zero-length edge), d2 = dx^2 + dy^2 with
+ * dx = px - (ax + t ex), dy = py - (ay + t ey), the minimum d2 over the edges evaluated, sqrt once; even-odd
+ * crossings of a ray towards +x with xint = ax + (py - ay) ex / ey.  An edge is evaluated on the cells of its
+ * bounding box grown by `reach` (rounded outwards by a cell); elsewhere it is farther than `reach`, and the
+ * caller passes reach > the clearance cap, so it could not lower a clearance value.
+ */
+static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
+    PyObject *o_cl, *o_v, *o_st, *o_w;
+    Py_ssize_t nx, ny;
+    double res, reach;
+    if (!PyArg_ParseTuple(args, "OnnddOOO", &o_cl, &nx, &ny, &res, &reach, &o_v, &o_st, &o_w)) return NULL;
+    Py_buffer cl, vb, sb, wb;
+    if (get_buffer(o_cl, &cl, 8, nx * ny, 1, "clearance") < 0) return NULL;
+    if (get_buffer(o_st, &sb, 8, 1, 0, "starts") < 0) { PyBuffer_Release(&cl); return NULL; }
+    const Py_ssize_t n = sb.len / 8 - 1;
+    const int64_t *st = (const int64_t *)sb.buf;
+    if (get_buffer(o_v, &vb, 8, 2 * (n >= 0 ? st[n] : 0), 0, "vertices") < 0) {
+        PyBuffer_Release(&sb); PyBuffer_Release(&cl); return NULL;
+    }
+    if (get_buffer(o_w, &wb, 8, 4 * n, 0, "windows") < 0) {
+        PyBuffer_Release(&vb); PyBuffer_Release(&sb); PyBuffer_Release(&cl); return NULL;
+    }
+    double *clr = (double *)cl.buf;
+    const double *v = (const double *)vb.buf;
+    const int64_t *win = (const int64_t *)wb.buf;
+    int nomem = 0;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t g = 0; g < n && !nomem; g++) {
+        const Py_ssize_t iy0 = win[4 * g], iy1 = win[4 * g + 1], ix0 = win[4 * g + 2], ix1 = win[4 * g + 3];
+        const Py_ssize_t H = iy1 - iy0, W = ix1 - ix0;
+        if (H <= 0 || W <= 0) continue;
+        double *best = (double *)malloc(sizeof(double) * (size_t)(H * W));
+        unsigned char *inside = (unsigned char *)calloc((size_t)(H * W), 1);
+        double *pxs = (double *)malloc(sizeof(double) * (size_t)W);
+        if (!best || !inside || !pxs) { free(best); free(inside); free(pxs); nomem = 1; break; }
+        for (Py_ssize_t k = 0; k < H * W; k++) best[k] = INFINITY;
+        for (Py_ssize_t j = 0; j < W; j++) pxs[j] = ((double)(ix0 + j) + 0.5) * res;
+        const Py_ssize_t m0 = st[g], m = st[g + 1] - st[g];
+        for (Py_ssize_t e = 0; e < m; e++) {
+            const double ax = v[2 * (m0 + e)], ay = v[2 * (m0 + e) + 1];
+            const Py_ssize_t e2 = m0 + (e + 1) % m;
+            const double bx = v[2 * e2], by = v[2 * e2 + 1];
+            const double ex = bx - ax, ey = by - ay;
+            const double ee = ex * ex + ey * ey;
+            /* the edge's bounding box grown by reach, in window cells (a superset) */
+            Py_ssize_t c0 = (Py_ssize_t)floor(((ax < bx ? ax : bx) - reach) / res) - 1 - ix0;
+            Py_ssize_t c1 = (Py_ssize_t)ceil(((ax > bx ? ax : bx) + reach) / res) + 1 - ix0;
+            Py_ssize_t r0 = (Py_ssize_t)floor(((ay < by ? ay : by) - reach) / res) - 1 - iy0;
+            Py_ssize_t r1 = (Py_ssize_t)ceil(((ay > by ? ay : by) + reach) / res) + 1 - iy0;
+            if (c0 < 0) c0 = 0;
+            if (r0 < 0) r0 = 0;
+            if (c1 > W) c1 = W;
+            if (r1 > H) r1 = H;
+            const double ee_div = ee > 0.0 ? ee : 1.0, t_on = ee > 0.0 ? 1.0 : 0.0; /* ee = 0: t = 0 */
+            for (Py_ssize_t r = r0; r < r1; r++) {
+                const double py = ((double)(iy0 + r) + 0.5) * res;
+                const double Y = (py - ay) * ey;
+                double *brow = best + r * W;
+                for (Py_ssize_t j = c0; j < c1; j++) { /* branch-free, so the compiler can vectorise it */
+                    const double px = pxs[j];
+                    double t = ((px - ax) * ex + Y) / ee_div;
+                    t = t < 0.0 ? 0.0 : t;
+                    t = t > 1.0 ? 1.0 : t;
+                    t = t * t_on;
+                    const double dx = px - (t * ex + ax);
+                    const double dy = py - (t * ey + ay);
+                    const double d2 = dx * dx + dy * dy;
+                    brow[j] = d2 < brow[j] ? d2 : brow[j];
+                }
+            }
+            /* even-odd crossings */
+            for (Py_ssize_t r = 0; r < H; r++) {
+                const double py = ((double)(iy0 + r) + 0.5) * res;
+                if ((ay > py) == (by > py)) continue;
+                const double xint = ax + (py - ay) * ex / ey;
+                unsigned char *irow = inside + r * W;
+                for (Py_ssize_t j = 0; j < W && pxs[j] < xint; j++) irow[j] ^= 1;
+            }
+        }
+        for (Py_ssize_t r = 0; r < H; r++) {
+            double *crow = clr + (iy0 + r) * nx + ix0;
+            const double *brow = best + r * W;
+            const unsigned char *irow = inside + r * W;
+            for (Py_ssize_t j = 0; j < W; j++) {
+                const double root = sqrt(brow[j]);
+                const double d = irow[j] ? 0.0 : root;
+                crow[j] = d < crow[j] ? d : crow[j];
+            }
+        }
+        free(best);
+        free(inside);
+        free(pxs);
+    }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&wb);
+    PyBuffer_Release(&vb);
+    PyBuffer_Release(&sb);
+    PyBuffer_Release(&cl);
+    if (nomem) return PyErr_NoMemory();
+    Py_RETURN_NONE;
+}
+
+/*
+ * CenterlineKernel(field, nx, ny, lx, ly, P, K, C, inv_res, step_sample[, discs]): the same two calls with the tables
+ * bound once (their buffers are held until the object goes away), taking only (x0, y0, psi, c, s) -- the
+ * search calls this once per expansion, where argument parsing would otherwise be a fair share of the cost.
+ */
+typedef struct {
+    PyObject_HEAD
+    Py_buffer bufs[4];
+    int held, nbufs;
+    hits_args a;
+    Py_ssize_t *first;
+} KernelObject;
+
+static void Kernel_dealloc(KernelObject *self) {
+    if (self->held)
+        for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+    PyMem_Free(self->first);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Kernel_init(KernelObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *o_field, *o_lx, *o_ly, *o_discs = Py_None;
+    hits_args *a = &self->a;
+    if (self->held) {
+        PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is already initialised");
+        return -1;
+    }
+    if (!PyArg_ParseTuple(args, "OnnOOnnndd|O", &o_field, &a->nx, &a->ny, &o_lx, &o_ly, &a->P, &a->K, &a->C, &a->inv,
+                          &a->sc, &o_discs))
+        return -1;
+    if (!(a->sc > 0.0) || a->C <= 0 || a->K <= 0 || a->P < 0 || a->nx <= 0 || a->ny <= 0) {
+        PyErr_SetString(PyExc_ValueError, "CenterlineKernel: bad sizes or step");
+        return -1;
+    }
+    if (get_buffer(o_field, &self->bufs[0], 1, a->nx * a->ny, 0, "field") < 0) return -1;
+    if (get_buffer(o_lx, &self->bufs[1], 8, a->P * a->K * a->C, 0, "lx") < 0) {
+        PyBuffer_Release(&self->bufs[0]);
+        return -1;
+    }
+    if (get_buffer(o_ly, &self->bufs[2], 8, a->P * a->K * a->C, 0, "ly") < 0) {
+        PyBuffer_Release(&self->bufs[1]);
+        PyBuffer_Release(&self->bufs[0]);
+        return -1;
+    }
+    int nbufs = 3;
+    a->discs = NULL;
+    if (o_discs != Py_None) {
+        if (get_buffer(o_discs, &self->bufs[3], 8, 3 * a->P, 0, "discs") < 0) {
+            for (int i = 2; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+            return -1;
+        }
+        a->discs = (const double *)self->bufs[3].buf;
+        nbufs = 4;
+    }
+    self->first = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(a->P > 0 ? a->P : 1));
+    if (self->first == NULL) {
+        for (int i = nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+        PyErr_NoMemory();
+        return -1;
+    }
+    a->f = (const uint8_t *)self->bufs[0].buf;
+    a->lx = (const double *)self->bufs[1].buf;
+    a->ly = (const double *)self->bufs[2].buf;
+    self->nbufs = nbufs;
+    self->held = 1;
+    return 0;
+}
+
+/* (x0, y0, psi, c, s) -> run the core on self->first; -1 on a bad call */
+static int Kernel_run(KernelObject *self, PyObject *const *args, Py_ssize_t nargs, int any_order) {
+    if (!self->held) {
+        PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is not initialised");
+        return -1;
+    }
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "expected (x0, y0, psi, c, s)");
+        return -1;
+    }
+    hits_args a = self->a;
+    a.x0 = PyFloat_AsDouble(args[0]);
+    a.y0 = PyFloat_AsDouble(args[1]);
+    a.c = PyFloat_AsDouble(args[3]);
+    a.s = PyFloat_AsDouble(args[4]);
+    if (PyErr_Occurred()) return -1;
+    return first_hits_core(&a, self->first, any_order);
+}
+
+static PyObject *Kernel_free_primitives(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (Kernel_run(self, args, nargs, 1) < 0) return NULL;
+    PyObject *out = PyList_New(0);
+    for (Py_ssize_t p = 0; out != NULL && p < self->a.P; p++) {
+        if (self->first[p] == self->a.K) {
+            PyObject *v = PyLong_FromSsize_t(p);
+            if (v == NULL || PyList_Append(out, v) < 0) {
+                Py_XDECREF(v);
+                Py_CLEAR(out);
+                break;
+            }
+            Py_DECREF(v);
+        }
+    }
+    return out;
+}
+
+static PyObject *Kernel_first_hits(KernelObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (Kernel_run(self, args, nargs, 0) < 0) return NULL;
+    PyObject *out = PyTuple_New(self->a.P);
+    for (Py_ssize_t p = 0; out != NULL && p < self->a.P; p++)
+        PyTuple_SET_ITEM(out, p, PyLong_FromSsize_t(self->first[p]));
+    return out;
+}
+
+
+/*
+ * CenterlineKernel.search(...): the loop of hastar_cli.planning.search_fast.search_fast (the paper's search) in C,
+ * for the compiled centerline check.  Same algorithm, same floating-point operations in the same order
+ * (no fused multiply-add in this build), so the same tree: search_fast.py documents the loop; this is its
+ * transcription, and tests/test_search_fast.py holds the two to identical outcomes.
+ *
+ * Python semantics reproduced exactly: float % (fmod, then the divisor's sign; +-0 as Python gives it),
+ * math.floor to an integer, integer % with a non-negative result, heapq's order on (J, counter) -- a strict
+ * total order, so any correct binary heap pops the same sequence -- and dict lookups on the cell key.  The
+ * best-partial error uses math.hypot, which CPython computes its own way: libm's hypot (within an ulp or two
+ * of it) decides only when the comparison is clear by a relative 1e-9; otherwise, and for every stored
+ * value, math.hypot itself is called back.  The "near the goal" test needs no such care: both sides of it
+ * lead to the same children (search_fast.py), it only decides whether the goal test runs.
+ */
+static double py_mod(double a, double b) { /* Python's float a % b for finite a, b > 0 */
+    double m = fmod(a, b);
+    if (m != 0.0) {
+        if ((b < 0.0) != (m < 0.0)) m += b;
+    } else {
+        m = copysign(0.0, b);
+    }
+    return m;
+}
+
+typedef struct { int64_t ix, iy, ih; double cost; int used; } cell_slot;
+typedef struct { cell_slot *s; size_t cap, n; } cell_map;
+
+static size_t cell_hash(int64_t ix, int64_t iy, int64_t ih) {
+    uint64_t h = (uint64_t)ix * 0x9E3779B97F4A7C15ull;
+    h ^= (uint64_t)iy * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+    h ^= (uint64_t)ih * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+    return (size_t)(h ^ (h >> 29));
+}
+
+static cell_slot *cell_find(cell_map *m, int64_t ix, int64_t iy, int64_t ih) { /* the slot, or the empty one */
+    size_t i = cell_hash(ix, iy, ih) & (m->cap - 1);
+    while (m->s[i].used && !(m->s[i].ix == ix && m->s[i].iy == iy && m->s[i].ih == ih)) i = (i + 1) & (m->cap - 1);
+    return &m->s[i];
+}
+
+static int cell_grow(cell_map *m) {
+    cell_map g = {(cell_slot *)calloc(m->cap * 2, sizeof(cell_slot)), m->cap * 2, m->n};
+    if (g.s == NULL) return -1;
+    for (size_t i = 0; i < m->cap; i++)
+        if (m->s[i].used) *cell_find(&g, m->s[i].ix, m->s[i].iy, m->s[i].ih) = m->s[i];
+    free(m->s);
+    *m = g;
+    return 0;
+}
+
+typedef struct { double cost; int64_t counter, node; } heap_item;
+
+static int heap_less(const heap_item *a, const heap_item *b) {
+    return a->cost < b->cost || (a->cost == b->cost && a->counter < b->counter);
+}
+
+static void heap_push(heap_item *h, size_t *n, heap_item it) {
+    size_t i = (*n)++;
+    while (i > 0) {
+        size_t up = (i - 1) / 2;
+        if (!heap_less(&it, &h[up])) break;
+        h[i] = h[up];
+        i = up;
+    }
+    h[i] = it;
+}
+
+static heap_item heap_pop(heap_item *h, size_t *n) {
+    heap_item top = h[0], last = h[--(*n)];
+    size_t i = 0;
+    for (;;) {
+        size_t l = 2 * i + 1;
+        if (l >= *n) break;
+        if (l + 1 < *n && heap_less(&h[l + 1], &h[l])) l++;
+        if (!heap_less(&h[l], &last)) break;
+        h[i] = h[l];
+        i = l;
+    }
+    if (*n > 0) h[i] = last;
+    return top;
+}
+
+/* Per node (Table 2): terminal pose, parent, primitive, N_A, J, J_H, cell key; cos/sin of expanded nodes. */
+typedef struct {
+    double *x, *y, *p, *cost, *heur, *c, *s;
+    int64_t *parent, *prim, *na, *kx, *ky, *kh;
+    size_t n, cap;
+} node_store;
+
+static int nodes_reserve(node_store *ns, size_t want) {
+    if (want <= ns->cap) return 0;
+    size_t cap = ns->cap ? ns->cap : 1024;
+    while (cap < want) cap *= 2;
+    double **d[] = {&ns->x, &ns->y, &ns->p, &ns->cost, &ns->heur, &ns->c, &ns->s};
+    int64_t **q[] = {&ns->parent, &ns->prim, &ns->na, &ns->kx, &ns->ky, &ns->kh};
+    for (int i = 0; i < 7; i++) {
+        double *r = (double *)realloc(*d[i], cap * sizeof(double));
+        if (r == NULL) return -1;
+        *d[i] = r;
+    }
+    for (int i = 0; i < 6; i++) {
+        int64_t *r = (int64_t *)realloc(*q[i], cap * sizeof(int64_t));
+        if (r == NULL) return -1;
+        *q[i] = r;
+    }
+    ns->cap = cap;
+    return 0;
+}
+
+static void nodes_free(node_store *ns) {
+    free(ns->x); free(ns->y); free(ns->p); free(ns->cost); free(ns->heur); free(ns->c); free(ns->s);
+    free(ns->parent); free(ns->prim); free(ns->na); free(ns->kx); free(ns->ky); free(ns->kh);
+}
+
+static double monotonic_s(void) { /* time.perf_counter's clock on Linux */
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* math.hypot(dx, dy) via the callback; NAN with an exception set on failure. */
+static double py_hypot(PyObject *fn, double dx, double dy) {
+    PyObject *r = PyObject_CallFunction(fn, "dd", dx, dy);
+    if (r == NULL) return NAN;
+    const double v = PyFloat_AsDouble(r);
+    Py_DECREF(r);
+    return v;
+}
+
+static PyObject *bytes_of(const void *p, size_t n, size_t item) {
+    return PyBytes_FromStringAndSize((const char *)p, (Py_ssize_t)(n * item));
+}
+
+/*
+ * search(start (x, y, psi), goal (x, y, psi), h0, key0 (ix, iy, ih), best_err0, ends (bytes: P x 3 doubles,
+ *        each primitive's terminal offset), samples (bytes: P x (S+1) x 3 doubles), terms (bytes: T x 3 doubles
+ *        (i, j, q)), S, n_sub, n_fine, k_a, tol_p2, tol_h, near, xy_cell, h_cell, n_heading, max_expansions,
+ *        time_limit, t0, hypot)
+ * -> (status, reason, goal_node, goal_prim, goal_sample, best_partial, expansions, generated, collision_free,
+ *     pruned, x, y, psi, parent, prim, n_actions, cost, heuristic, cos, sin) with the per-node columns as bytes.
+ * status: 0 no_path (reason 0 queue empty, 1 max_expansions, 2 time_limit), 1 goal reached by the branch of
+ * goal_node along goal_prim at goal_sample (the caller appends the goal node, as search_fast does).
+ */
+static PyObject *Kernel_search(KernelObject *self, PyObject *args) {
+    double xs, ys, ps, gx, gy, gp, h0, best_err, k_a, tol_p2, tol_h, near, xy_cell, h_cell, time_limit, t0;
+    long long k0x, k0y, k0h, max_exp;
+    Py_ssize_t S, n_sub, n_fine, n_heading;
+    Py_buffer ends_b, samp_b, terms_b;
+    PyObject *hypot_fn;
+    if (!self->held) {
+        PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is not initialised");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "(ddd)(ddd)d(LLL)dy*y*y*nnnddddddnLddO", &xs, &ys, &ps, &gx, &gy, &gp, &h0, &k0x, &k0y,
+                          &k0h, &best_err, &ends_b, &samp_b, &terms_b, &S, &n_sub, &n_fine, &k_a, &tol_p2, &tol_h,
+                          &near, &xy_cell, &h_cell, &n_heading, &max_exp, &time_limit, &t0, &hypot_fn))
+        return NULL;
+    const Py_ssize_t P = self->a.P;
+    PyObject *result = NULL;
+    const double *ends = (const double *)ends_b.buf, *samp = (const double *)samp_b.buf;
+    const double *terms = (const double *)terms_b.buf;
+    const Py_ssize_t T = terms_b.len / (Py_ssize_t)(3 * sizeof(double));
+    node_store ns = {0};
+    cell_map cells = {(cell_slot *)calloc(1024, sizeof(cell_slot)), 1024, 0};
+    size_t hcap = 1024, hn = 0;
+    heap_item *heap = (heap_item *)malloc(hcap * sizeof(heap_item));
+    Py_ssize_t *first = self->first;
+    int *tidx = (int *)malloc(sizeof(int) * 2 * (size_t)(T > 0 ? T : 1));
+    if (ends_b.len < (Py_ssize_t)(P * 3 * sizeof(double)) || samp_b.len < (Py_ssize_t)(P * (S + 1) * 3 * sizeof(double)) ||
+        n_heading < 1 || !(xy_cell > 0.0) || !(h_cell > 0.0) || S < 1) {
+        PyErr_SetString(PyExc_ValueError, "search: bad tables");
+        goto done;
+    }
+    if (cells.s == NULL || heap == NULL || tidx == NULL || nodes_reserve(&ns, 1) < 0) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (Py_ssize_t t = 0; t < T; t++) {
+        tidx[2 * t] = (int)terms[3 * t];
+        tidx[2 * t + 1] = (int)terms[3 * t + 1];
+        if (tidx[2 * t] < 0 || tidx[2 * t] > 2 || tidx[2 * t + 1] < 0 || tidx[2 * t + 1] > 2) {
+            PyErr_SetString(PyExc_ValueError, "search: bad heuristic terms");
+            goto done;
+        }
+    }
+    ns.x[0] = xs; ns.y[0] = ys; ns.p[0] = ps; ns.parent[0] = -1; ns.prim[0] = -1; ns.na[0] = 0;
+    ns.cost[0] = h0; ns.heur[0] = h0; ns.kx[0] = k0x; ns.ky[0] = k0y; ns.kh[0] = k0h; ns.c[0] = ns.s[0] = 0.0;
+    ns.n = 1;
+    {
+        cell_slot *sl = cell_find(&cells, k0x, k0y, k0h);
+        sl->ix = k0x; sl->iy = k0y; sl->ih = k0h; sl->cost = h0; sl->used = 1;
+        cells.n = 1;
+    }
+    heap_item start_item = {h0, 0, 0};
+    heap_push(heap, &hn, start_item);
+    int64_t counter = 1, expansions = 0, generated = 0, collision_free = 0, pruned = 0, best_partial = 0;
+    int status = 0, reason = 0;
+    int64_t goal_node = -1, goal_prim = -1, goal_sample = -1;
+    const double two_pi = 2.0 * M_PI, pi = M_PI;
+    hits_args a = self->a;
+    while (hn > 0) {
+        if (expansions >= max_exp) { reason = 1; break; }
+        if (monotonic_s() - t0 > time_limit) { reason = 2; break; }
+        if ((expansions & 1023) == 1023 && PyErr_CheckSignals() < 0) goto done; /* Ctrl-C */
+        const heap_item it = heap_pop(heap, &hn);
+        const int64_t node = it.node;
+        {
+            const cell_slot *sl = cell_find(&cells, ns.kx[node], ns.ky[node], ns.kh[node]);
+            if (sl->used && sl->cost < it.cost) continue; /* its cell was reached more cheaply since */
+        }
+        expansions++;
+        generated += P;
+        const double x0 = ns.x[node], y0 = ns.y[node], p0 = ns.p[node];
+        const double c = cos(p0), s = sin(p0);
+        ns.c[node] = c; ns.s[node] = s;
+        const int64_t n_a = ns.na[node] + 1;
+        a.x0 = x0; a.y0 = y0; a.c = c; a.s = s;
+        int near_goal = hypot(x0 - gx, y0 - gy) <= near;
+        first_hits_core(&a, first, near_goal ? 0 : 1);
+        if (near_goal) { /* the reference's goal test: first path sample at the goal, lowest primitive first */
+            Py_ssize_t best_j = S + 1, best_p = -1;
+            for (Py_ssize_t p = 0; p < P; p++) {
+                for (Py_ssize_t j = 0; j < S && j < best_j; j++) {
+                    if ((j + 1) * n_sub > first[p]) break;
+                    const double *q = samp + 3 * (p * (S + 1) + j + 1);
+                    const double bx = x0 + c * q[0] - s * q[1];
+                    const double by = y0 + s * q[0] + c * q[1];
+                    const double dx = bx - gx, dy = by - gy;
+                    const double w = py_mod(p0 + q[2] - gp + pi, two_pi) - pi;
+                    const double dpsi = fabs(w == -pi ? pi : w);
+                    if (dx * dx + dy * dy <= tol_p2 && dpsi <= tol_h) {
+                        best_j = j;
+                        best_p = p;
+                        break;
+                    }
+                }
+            }
+            if (best_p >= 0) {
+                status = 1;
+                goal_node = node;
+                goal_prim = best_p;
+                goal_sample = best_j + 1;
+                break;
+            }
+        }
+        if (nodes_reserve(&ns, ns.n + (size_t)P) < 0) { PyErr_NoMemory(); goto done; }
+        if (hn + (size_t)P > hcap) {
+            heap_item *r = (heap_item *)realloc(heap, 2 * (hcap + (size_t)P) * sizeof(heap_item));
+            if (r == NULL) { PyErr_NoMemory(); goto done; }
+            heap = r;
+            hcap = 2 * (hcap + (size_t)P);
+        }
+        for (Py_ssize_t p = 0; p < P; p++) {
+            if (near_goal ? first[p] < n_fine : first[p] != a.K) continue;
+            const double *e = ends + 3 * p;
+            const double ex = x0 + c * e[0] - s * e[1];
+            const double ey = y0 + s * e[0] + c * e[1];
+            const double ep = p0 + e[2];
+            const double dx = ex - gx, dy = ey - gy;
+            double w = py_mod(ep - gp + pi, two_pi) - pi;
+            if (w == -pi) w = pi;
+            const double ev[3] = {dx, dy, w};
+            double h = 0.0;
+            for (Py_ssize_t t = 0; t < T; t++) h += (ev[tidx[2 * t]] * terms[3 * t + 2]) * ev[tidx[2 * t + 1]];
+            const double j_cost = h + k_a * (double)n_a;
+            const int64_t kx = (int64_t)floor(ex / xy_cell), ky = (int64_t)floor(ey / xy_cell);
+            int64_t kh = (int64_t)floor(py_mod(ep, two_pi) / h_cell) % (int64_t)n_heading;
+            if (kh < 0) kh += (int64_t)n_heading;
+            cell_slot *sl = cell_find(&cells, kx, ky, kh);
+            if (sl->used && sl->cost <= j_cost) {
+                pruned++;
+                continue;
+            }
+            if (!sl->used) {
+                sl->ix = kx; sl->iy = ky; sl->ih = kh; sl->used = 1;
+                cells.n++;
+            }
+            sl->cost = j_cost;
+            if (2 * cells.n > cells.cap && cell_grow(&cells) < 0) { PyErr_NoMemory(); goto done; }
+            const size_t nw = ns.n++;
+            ns.x[nw] = ex; ns.y[nw] = ey; ns.p[nw] = ep; ns.parent[nw] = node; ns.prim[nw] = p; ns.na[nw] = n_a;
+            ns.cost[nw] = j_cost; ns.heur[nw] = h; ns.kx[nw] = kx; ns.ky[nw] = ky; ns.kh[nw] = kh;
+            ns.c[nw] = ns.s[nw] = 0.0;
+            collision_free++;
+            /* err = math.hypot(dx, dy) + abs(w), compared with the best so far */
+            const double approx = hypot(dx, dy) + fabs(w);
+            if (!(approx > best_err * (1.0 + 1e-9))) {
+                const double hy = py_hypot(hypot_fn, dx, dy);
+                if (PyErr_Occurred()) goto done;
+                const double err = hy + fabs(w);
+                if (err < best_err) {
+                    best_partial = (int64_t)nw;
+                    best_err = err;
+                }
+            }
+            heap_item child = {j_cost, counter++, (int64_t)nw};
+            heap_push(heap, &hn, child);
+        }
+    }
+    {
+        const size_t n = ns.n;
+        result = Py_BuildValue("iiLLLLLLLLNNNNNNNNNN", status, reason, (long long)goal_node, (long long)goal_prim,
+                               (long long)goal_sample, (long long)best_partial, (long long)expansions,
+                               (long long)generated, (long long)collision_free, (long long)pruned,
+                               bytes_of(ns.x, n, 8), bytes_of(ns.y, n, 8), bytes_of(ns.p, n, 8),
+                               bytes_of(ns.parent, n, 8), bytes_of(ns.prim, n, 8), bytes_of(ns.na, n, 8),
+                               bytes_of(ns.cost, n, 8), bytes_of(ns.heur, n, 8), bytes_of(ns.c, n, 8),
+                               bytes_of(ns.s, n, 8));
+    }
+done:
+    nodes_free(&ns);
+    free(cells.s);
+    free(heap);
+    free(tidx);
+    PyBuffer_Release(&ends_b);
+    PyBuffer_Release(&samp_b);
+    PyBuffer_Release(&terms_b);
+    return result;
+}
+
+static PyMethodDef Kernel_methods[] = {
+    {"free_primitives", (PyCFunction)(void (*)(void))Kernel_free_primitives, METH_FASTCALL,
+     "free_primitives(x0, y0, psi, c, s) -> list of the primitives whose whole branch is free"},
+    {"first_hits", (PyCFunction)(void (*)(void))Kernel_first_hits, METH_FASTCALL,
+     "first_hits(x0, y0, psi, c, s) -> tuple: first colliding checked pose per primitive (K when none)"},
+    {"search", (PyCFunction)Kernel_search, METH_VARARGS, "The paper's search loop (see hastar_cli/planning/search_fast.py)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject KernelType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "hastar_cli.native._kernels.CenterlineKernel",
+    .tp_basicsize = sizeof(KernelObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "The centerline check with its tables bound (see first_hits).",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Kernel_init,
+    .tp_dealloc = (destructor)Kernel_dealloc,
+    .tp_methods = Kernel_methods,
+};
+
+/*
+ * FootprintKernel(...): the footprint check's per-pose test (hastar_cli/planning/collision/footprint.py, FootprintChecker._hits,
+ * levels 1-3 of that module's docstring) in C, with the checker's tables bound once.
+ *
+ * Every number that decides a pose is computed with the numpy code's operations in the same order (no fused
+ * multiply-add in this build): world points x + c*u - s*v and y + s*u + c*v; the grid bounds
+ * fx = x*inv_res, ix = floor(fx), r = hypot((fx - ix) - 0.5, (fy - iy) - 0.5)*res (np.hypot is libm's hypot),
+ * lo = lb - r, hi = clr + r when clr < cap (else +inf), off the grid lo = -inf and hi = 0; the exact
+ * segment distances of footprint.segment_distance.  The cosines and sines of the headings are numpy's, passed
+ * in.  So every comparison has the numpy code's outcome, and a pose is a hit here exactly when it is there:
+ * the numpy code ORs the same per-pose conditions (a disc not clear, then a piece or sub-piece whose upper
+ * bound is <= threshold, or an exact distance that is not > threshold over the sub-pieces not proven clear),
+ * and an OR does not depend on the order it is evaluated in, so the walk below stops at the first true one.
+ * Some of those conditions are settled without computing their numbers, each on a proof that the outcome
+ * is the one the number would give: r's range and an estimate of r (fp_lo_above, fp_hi_within), and whole
+ * pieces a disc proves clear (fp_pose_hits).
+ * The padding edge of EdgeIndex's table (the last edge, 1e12 m away) is skipped: its distance to a
+ * sub-piece inside the bounds is above any threshold, so it never decides a minimum that is compared with
+ * one (a sub-piece not inside the bounds is a hit before any edge is looked at, as in the numpy code).
+ *
+ * first_hits(poses f64[3n], cos f64[n], sin f64[n], P, K, out int64[P]): poses are P runs of K; out[p] is
+ * the index within run p of its first hit, K when none (FootprintChecker.free_prefix / first_collision):
+ * the poses after a run's first hit are not tested, they cannot change that index.
+ */
+/* A point of the rectangle at one pose: its grid coordinates and its cell's values (see fp_gather). */
+typedef struct {
+    double fx, ix, fy, iy, lb, clr, r;
+    int off, have_r; /* off the grid: lo = -inf, hi = 0; have_r: 0 none, 1 r estimated, 2 r exact */
+} fp_point;
+
+typedef struct {
+    PyObject_HEAD
+    Py_buffer bufs[14];
+    int nbufs;
+    const double *lb, *clear;
+    Py_ssize_t nx, ny;
+    double res, inv_res, cap, thr, disc_thr, rmax;
+    const double *discs;
+    Py_ssize_t nd;
+    const double *piece_c, *piece_thr;
+    Py_ssize_t npc;
+    const double *sub_c, *sub_a, *sub_b, *sub_thr;
+    Py_ssize_t ns;
+    const double *ea, *eb;
+    Py_ssize_t ne;
+    const int64_t *table;
+    Py_ssize_t tw, nbx, nby;
+    double bucket, width, height;
+    Py_ssize_t *near, *near_sub, *active;
+    fp_point *pts; /* scratch: one per disc, piece or sub-piece */
+    /* piece q is proven clear when disc piece_disc[q]'s lb - rmax - piece_reach[q] > thr + skip_margin */
+    const int64_t *piece_disc;
+    const double *piece_reach;
+    double skip_margin;
+    double *disc_lb; /* scratch: lb - rmax of each disc's cell (-inf off the grid) */
+} FootprintObject;
+
+static void Footprint_dealloc(FootprintObject *self) {
+    for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+    PyMem_Free(self->near);
+    PyMem_Free(self->near_sub);
+    PyMem_Free(self->pts);
+    PyMem_Free(self->active);
+    PyMem_Free(self->disc_lb);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *o[14];
+    if (self->nbufs) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel is already initialised");
+        return -1;
+    }
+    /* lb, clear, nx, ny, res, inv_res, cap, threshold, disc_threshold, discs, nd, piece_c, piece_thr, npc,
+     * sub_c, sub_a, sub_b, sub_thr, ns, edge_a, edge_b, ne, table, tw, nbx, nby, bucket, width, height,
+     * piece_disc, piece_reach, skip_margin */
+    if (!PyArg_ParseTuple(args, "OOnnddddd" "On" "OOn" "OOOOn" "OOn" "Onnnddd" "OOd", &o[0], &o[1], &self->nx, &self->ny,
+                          &self->res, &self->inv_res, &self->cap, &self->thr, &self->disc_thr, &o[2], &self->nd, &o[3],
+                          &o[4], &self->npc, &o[5], &o[6], &o[7], &o[8], &self->ns, &o[9], &o[10], &self->ne, &o[11],
+                          &self->tw, &self->nbx, &self->nby, &self->bucket, &self->width, &self->height, &o[12],
+                          &o[13], &self->skip_margin))
+        return -1;
+    if (self->nx <= 0 || self->ny <= 0 || self->nd < 0 || self->npc <= 0 || self->ns <= 0 || self->ne <= 0 ||
+        self->tw <= 0 || self->nbx <= 0 || self->nby <= 0 || !(self->bucket > 0.0) || !(self->res > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "FootprintKernel: bad sizes");
+        return -1;
+    }
+    const Py_ssize_t cells = self->nx * self->ny, subs = self->npc * self->ns;
+    const Py_ssize_t items[14] = {cells, cells, 2 * self->nd, 2 * self->npc, self->npc, 2 * subs, 2 * subs,
+                                  2 * subs, self->npc, 2 * self->ne, 2 * self->ne, self->nbx * self->nby * self->tw,
+                                  self->npc, self->npc};
+    const char *names[14] = {"lb", "clear", "discs", "piece_c", "piece_thr", "sub_c", "sub_a", "sub_b", "sub_thr",
+                             "edge_a", "edge_b", "table", "piece_disc", "piece_reach"};
+    if (!(self->skip_margin > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "FootprintKernel: skip_margin must be > 0");
+        return -1;
+    }
+    for (int i = 0; i < 14; i++) {
+        if (get_buffer(o[i], &self->bufs[i], 8, items[i], 0, names[i]) < 0) return -1; /* dealloc releases */
+        self->nbufs = i + 1;
+    }
+    self->rmax = 0.71 * self->res;
+    self->lb = (const double *)self->bufs[0].buf;
+    self->clear = (const double *)self->bufs[1].buf;
+    self->discs = (const double *)self->bufs[2].buf;
+    self->piece_c = (const double *)self->bufs[3].buf;
+    self->piece_thr = (const double *)self->bufs[4].buf;
+    self->sub_c = (const double *)self->bufs[5].buf;
+    self->sub_a = (const double *)self->bufs[6].buf;
+    self->sub_b = (const double *)self->bufs[7].buf;
+    self->sub_thr = (const double *)self->bufs[8].buf;
+    self->ea = (const double *)self->bufs[9].buf;
+    self->eb = (const double *)self->bufs[10].buf;
+    self->table = (const int64_t *)self->bufs[11].buf;
+    self->piece_disc = (const int64_t *)self->bufs[12].buf;
+    self->piece_reach = (const double *)self->bufs[13].buf;
+    for (Py_ssize_t i = 0; i < self->npc; i++)
+        if (self->piece_disc[i] < 0 || self->piece_disc[i] >= self->nd) {
+            PyErr_SetString(PyExc_ValueError, "FootprintKernel: disc index out of range");
+            return -1;
+        }
+    for (Py_ssize_t i = 0; i < items[11]; i++)
+        if (self->table[i] < 0 || self->table[i] >= self->ne) {
+            PyErr_SetString(PyExc_ValueError, "FootprintKernel: edge index out of range");
+            return -1;
+        }
+    self->near = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)self->npc);
+    self->near_sub = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)subs);
+    Py_ssize_t npts = subs > self->nd ? subs : self->nd;
+    self->pts = (fp_point *)PyMem_Malloc(sizeof(fp_point) * (size_t)(npts > 0 ? npts : 1));
+    self->active = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)self->npc);
+    self->disc_lb = (double *)PyMem_Malloc(sizeof(double) * (size_t)(self->nd > 0 ? self->nd : 1));
+    if (self->near == NULL || self->near_sub == NULL || self->pts == NULL || self->active == NULL ||
+        self->disc_lb == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    return 0;
+}
+
+/*
+ * A point's cell for FootprintChecker.bounds.  The numpy code computes, for a point on the grid,
+ * r = hypot(...) * res, lo = lb - r and hi = clr + r (clr < cap); every use of lo and hi is a comparison
+ * with a threshold T.  Most comparisons are decided without r, by r's range: |(fx - ix) - 0.5| <= 0.5 and
+ * likewise for y (fx - ix is exact, and rounding cannot take v - 0.5 past -0.5 for v in [0, 1)), so the
+ * computed hypot is below 0.7072 (libm's hypot is within an ulp), and by the monotonicity of rounded
+ * arithmetic 0 <= r <= rmax = fl(0.71 * res), lb - rmax <= lo <= lb and clr <= hi <= clr + rmax (each
+ * side computed as the numpy code would with r replaced by the bound).  So lo > T is true when
+ * lb - rmax > T, false when lb <= T; hi <= T is false when clr > T, true when clr + rmax <= T; r itself is
+ * computed (exactly as numpy does) only in between.
+ */
+/* Locate n points u (vehicle frame, (n, 2)) of the pose (px, py, c, s) and load their cells' lb and clr.
+ * The points are independent, so this loop has no data-dependent branch and the loads overlap; the
+ * decisions come afterwards (a pose's tests are an OR, in any order). */
+static inline void fp_gather(const FootprintObject *k, double px, double py, double c, double s, const double *u,
+                             Py_ssize_t n, fp_point *out) {
+    const double inv = k->inv_res, dnx = (double)k->nx, dny = (double)k->ny;
+    for (Py_ssize_t j = 0; j < n; j++) {
+        const double ux = u[2 * j], uy = u[2 * j + 1];
+        fp_point *q = out + j;
+        q->fx = (px + c * ux - s * uy) * inv;
+        q->fy = (py + s * ux + c * uy) * inv;
+        q->have_r = 0;
+        /* floor: the integer conversion is exact below 2^62; a larger |f| (or NaN) is off the grid anyway */
+        const int finite = fabs(q->fx) < 1e18 && fabs(q->fy) < 1e18;
+        q->ix = exact_floor(finite ? q->fx : 0.0);
+        q->iy = exact_floor(finite ? q->fy : 0.0);
+        const int on = finite && q->ix >= 0.0 && q->ix < dnx && q->iy >= 0.0 && q->iy < dny;
+        const Py_ssize_t idx = on ? (Py_ssize_t)(q->iy * dnx + q->ix) : 0;
+        q->off = !on;
+        q->lb = k->lb[idx];
+        q->clr = k->clear[idx];
+    }
+}
+
+/* r exactly as the numpy code computes it (libm's hypot, as np.hypot) */
+static inline double fp_r(const FootprintObject *k, fp_point *q) {
+    if (q->have_r < 2) {
+        q->r = hypot((q->fx - q->ix) - 0.5, (q->fy - q->iy) - 0.5) * k->res;
+        q->have_r = 2;
+    }
+    return q->r;
+}
+
+/* Bounds rl <= r <= rh without hypot: sqrt(a*a + b*b) is within a few ulps of the true length and so is
+ * libm's hypot, so r = fl(hypot * res) lies within a relative 1e-9 of sqrt(a*a + b*b) * res (a margin
+ * millions of times wider than the rounding errors involved); rl and rh are that product scaled by
+ * 1 -+ 1e-9 (their own rounding is far inside the margin). */
+static inline void fp_r_bounds(const FootprintObject *k, fp_point *q, double *rl, double *rh) {
+    if (q->have_r == 0) {
+        const double a = (q->fx - q->ix) - 0.5, b = (q->fy - q->iy) - 0.5;
+        q->r = sqrt(a * a + b * b) * k->res; /* the estimate, until have_r == 2 */
+        q->have_r = 1;
+    }
+    if (q->have_r == 2) {
+        *rl = *rh = q->r;
+        return;
+    }
+    *rl = q->r * (1.0 - 1e-9);
+    *rh = q->r * (1.0 + 1e-9);
+}
+
+/* lo > T (for a point on the grid).  lo = fl(lb - r) is monotone in r: decided by a bound on r when both
+ * ends agree, by r itself otherwise. */
+static inline int fp_lo_above(const FootprintObject *k, fp_point *q, double T) {
+    if (q->lb - k->rmax > T) return 1;
+    if (!(q->lb > T)) return 0;
+    double rl, rh;
+    fp_r_bounds(k, q, &rl, &rh);
+    if (q->lb - rh > T) return 1;
+    if (!(q->lb - rl > T)) return 0;
+    return q->lb - fp_r(k, q) > T;
+}
+
+/* hi <= T (for a point on the grid); hi = fl(clr + r), monotone in r likewise */
+static inline int fp_hi_within(const FootprintObject *k, fp_point *q, double T) {
+    const double clr = q->clr;
+    if (!(clr < k->cap)) return 0; /* hi = +inf */
+    if (clr > T) return 0;
+    if (clr + k->rmax <= T) return 1;
+    double rl, rh;
+    fp_r_bounds(k, q, &rl, &rh);
+    if (clr + rh <= T) return 1;
+    if (!(clr + rl <= T)) return 0;
+    return clr + fp_r(k, q) <= T;
+}
+
+/* footprint.point_segment_distance for one point p and segment ab. */
+static inline double fp_point_segment(double px, double py, double ax, double ay, double bx, double by) {
+    const double abx = bx - ax, aby = by - ay, apx = px - ax, apy = py - ay;
+    const double den = abx * abx + aby * aby;
+    double t = den > 0.0 ? (apx * abx + apy * aby) / den : 0.0;
+    if (t < 0.0) t = 0.0; /* np.clip(t, 0, 1); NaN stays NaN */
+    else if (t > 1.0) t = 1.0;
+    const double dx = apx - t * abx, dy = apy - t * aby;
+    return sqrt(dx * dx + dy * dy);
+}
+
+static inline double fp_orient(double ax, double ay, double bx, double by, double cx, double cy) {
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+/* 1 when footprint.segment_distance(p1p2, q1q2) is not > thr (np.minimum propagates NaN: so does this). */
+static inline int fp_segments_within(double p1x, double p1y, double p2x, double p2y, double q1x, double q1y,
+                                     double q2x, double q2y, double thr) {
+    if (fp_orient(p1x, p1y, p2x, p2y, q1x, q1y) * fp_orient(p1x, p1y, p2x, p2y, q2x, q2y) < 0.0 &&
+        fp_orient(q1x, q1y, q2x, q2y, p1x, p1y) * fp_orient(q1x, q1y, q2x, q2y, p2x, p2y) < 0.0)
+        return 1; /* they cross: distance 0 */
+    return !(fp_point_segment(p1x, p1y, q1x, q1y, q2x, q2y) > thr) ||
+           !(fp_point_segment(p2x, p2y, q1x, q1y, q2x, q2y) > thr) ||
+           !(fp_point_segment(q1x, q1y, p1x, p1y, p2x, p2y) > thr) ||
+           !(fp_point_segment(q2x, q2y, p1x, p1y, p2x, p2y) > thr);
+}
+
+/* 1 when the pose (px, py) with heading cosine c and sine s fails the check (FootprintChecker._hits). */
+static int fp_pose_hits(FootprintObject *k, double px, double py, double c, double s) {
+    const double thr = k->thr;
+    fp_point *pt = k->pts;
+    /* level 1: discs */
+    fp_gather(k, px, py, c, s, k->discs, k->nd, pt);
+    int clear = 1;
+    for (Py_ssize_t j = 0; j < k->nd; j++)
+        if (pt[j].off || !fp_lo_above(k, &pt[j], k->disc_thr)) {
+            clear = 0;
+            break;
+        }
+    if (clear) return 0;
+    /* Pieces proven clear by a disc: nothing the numpy code computes for them can make a hit.  lb of the
+     * disc centre D's cell (centre C) is a lower bound on the distance from C to the obstacles or the outside
+     * of the bounds (footprint.py), so a point X is farther than lb - |X - C| >= lb - rmax - |X - D| from
+     * them; piece_reach[q] bounds |X - D| (vehicle frame, the transform is a rotation up to rounding) over
+     * every point of piece q the check uses (piece and sub-piece centres, sub-piece segments).  When
+     * lb - rmax - piece_reach > thr + skip_margin (skip_margin dwarfs every rounding error in these
+     * quantities, see FootprintChecker), each such point is farther than thr from the obstacles and the
+     * outside: on the grid, hi > thr at the centres (hi bounds the distance from above), every sub-piece
+     * strictly inside the bounds and farther than thr from every edge, so no hi test fails and every exact
+     * distance passes. */
+    for (Py_ssize_t j = 0; j < k->nd; j++) k->disc_lb[j] = pt[j].off ? -INFINITY : pt[j].lb - k->rmax;
+    Py_ssize_t na = 0;
+    const double need_skip = thr + k->skip_margin;
+    for (Py_ssize_t q = 0; q < k->npc; q++)
+        if (!(k->disc_lb[k->piece_disc[q]] - k->piece_reach[q] > need_skip)) k->active[na++] = q;
+    /* level 2: pieces */
+    for (Py_ssize_t i = 0; i < na; i++) fp_gather(k, px, py, c, s, k->piece_c + 2 * k->active[i], 1, pt + i);
+    Py_ssize_t nn = 0;
+    for (Py_ssize_t i = 0; i < na; i++) {
+        const Py_ssize_t q = k->active[i];
+        if (pt[i].off || fp_hi_within(k, &pt[i], thr)) return 1;
+        if (!fp_lo_above(k, &pt[i], k->piece_thr[q])) k->near[nn++] = q;
+    }
+    /* level 2b: sub-pieces of the near pieces */
+    Py_ssize_t nm = 0;
+    const Py_ssize_t ns = k->ns;
+    for (Py_ssize_t i = 0; i < nn; i++) fp_gather(k, px, py, c, s, k->sub_c + 2 * ns * k->near[i], ns, pt + ns * i);
+    for (Py_ssize_t i = 0; i < nn; i++) {
+        const Py_ssize_t q = k->near[i];
+        const double need = k->sub_thr[q];
+        for (Py_ssize_t j = 0; j < ns; j++) {
+            fp_point *e = pt + ns * i + j;
+            if (e->off || fp_hi_within(k, e, thr)) return 1;
+            if (!fp_lo_above(k, e, need)) k->near_sub[nm++] = q * ns + j;
+        }
+    }
+    /* level 3: exact distances to the edges near each remaining sub-piece */
+    const Py_ssize_t dummy = k->ne - 1;
+    for (Py_ssize_t i = 0; i < nm; i++) {
+        const Py_ssize_t m = k->near_sub[i];
+        const double ax = k->sub_a[2 * m], ay = k->sub_a[2 * m + 1], bx = k->sub_b[2 * m], by = k->sub_b[2 * m + 1];
+        const double pax = px + c * ax - s * ay, pay = py + s * ax + c * ay;
+        const double pbx = px + c * bx - s * by, pby = py + s * bx + c * by;
+        if (!(pax > 0.0 && pax < k->width && pay > 0.0 && pay < k->height && pbx > 0.0 && pbx < k->width &&
+              pby > 0.0 && pby < k->height))
+            return 1; /* not inside the bounds: distance 0 */
+        double fx = floor(((pax + pbx) / 2.0) / k->bucket), fy = floor(((pay + pby) / 2.0) / k->bucket);
+        /* np.clip(..., 0, n - 1) */
+        fx = fx < 0.0 ? 0.0 : (fx > (double)(k->nbx - 1) ? (double)(k->nbx - 1) : fx);
+        fy = fy < 0.0 ? 0.0 : (fy > (double)(k->nby - 1) ? (double)(k->nby - 1) : fy);
+        const int64_t *row = k->table + ((Py_ssize_t)fy * k->nbx + (Py_ssize_t)fx) * k->tw;
+        for (Py_ssize_t e = 0; e < k->tw; e++) {
+            const Py_ssize_t id = (Py_ssize_t)row[e];
+            if (id == dummy) break; /* the padding: the rest of the row */
+            if (fp_segments_within(pax, pay, pbx, pby, k->ea[2 * id], k->ea[2 * id + 1], k->eb[2 * id],
+                                   k->eb[2 * id + 1], thr))
+                return 1;
+        }
+    }
+    return 0;
+}
+
+static PyObject *Footprint_first_hits(FootprintObject *self, PyObject *args) {
+    PyObject *o_poses, *o_c, *o_s, *o_out;
+    Py_ssize_t P, K;
+    if (!self->nbufs) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel is not initialised");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "OOOnnO", &o_poses, &o_c, &o_s, &P, &K, &o_out)) return NULL;
+    if (P < 0 || K < 0) {
+        PyErr_SetString(PyExc_ValueError, "first_hits: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[4];
+    if (get_buffer(o_poses, &b[0], 8, 3 * P * K, 0, "poses") < 0) return NULL;
+    if (get_buffer(o_c, &b[1], 8, P * K, 0, "cos") < 0) goto fail0;
+    if (get_buffer(o_s, &b[2], 8, P * K, 0, "sin") < 0) goto fail1;
+    if (get_buffer(o_out, &b[3], 8, P, 1, "out") < 0) goto fail2;
+    const double *poses = (const double *)b[0].buf, *cs = (const double *)b[1].buf, *sn = (const double *)b[2].buf;
+    int64_t *out = (int64_t *)b[3].buf;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        Py_ssize_t k = 0;
+        for (; k < K; k++) {
+            const Py_ssize_t i = p * K + k;
+            if (fp_pose_hits(self, poses[3 * i], poses[3 * i + 1], cs[i], sn[i])) break;
+        }
+        out[p] = (int64_t)k;
+    }
+    PyBuffer_Release(&b[3]);
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+fail2:
+    PyBuffer_Release(&b[2]);
+fail1:
+    PyBuffer_Release(&b[1]);
+fail0:
+    PyBuffer_Release(&b[0]);
+    return NULL;
+}
+
+/* free_prefix(x0, y0, psi, local f64[3n], cos f64[n], sin f64[n], P, K, out int64[P]): first_hits of the poses
+ * model.transform(local, (x0, y0, psi)) gives, their positions computed here as transform computes them
+ * (x0 + c*u - s*v, y0 + s*u + c*v with c, s = cos, sin(psi): libm's, as math.cos and math.sin are), and
+ * cos / sin those of their headings as the caller computed them. */
+static PyObject *Footprint_free_prefix(FootprintObject *self, PyObject *args) {
+    PyObject *o_l, *o_c, *o_s, *o_out;
+    Py_ssize_t P, K;
+    double x0, y0, psi;
+    if (!self->nbufs) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel is not initialised");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "dddOOOnnO", &x0, &y0, &psi, &o_l, &o_c, &o_s, &P, &K, &o_out)) return NULL;
+    if (P < 0 || K < 0) {
+        PyErr_SetString(PyExc_ValueError, "free_prefix: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[4];
+    if (get_buffer(o_l, &b[0], 8, 3 * P * K, 0, "local") < 0) return NULL;
+    if (get_buffer(o_c, &b[1], 8, P * K, 0, "cos") < 0) goto fail0;
+    if (get_buffer(o_s, &b[2], 8, P * K, 0, "sin") < 0) goto fail1;
+    if (get_buffer(o_out, &b[3], 8, P, 1, "out") < 0) goto fail2;
+    const double *l = (const double *)b[0].buf, *cs = (const double *)b[1].buf, *sn = (const double *)b[2].buf;
+    int64_t *out = (int64_t *)b[3].buf;
+    const double c0 = cos(psi), s0 = sin(psi);
+    for (Py_ssize_t p = 0; p < P; p++) {
+        Py_ssize_t k = 0;
+        for (; k < K; k++) {
+            const Py_ssize_t i = p * K + k;
+            const double u = l[3 * i], v = l[3 * i + 1];
+            if (fp_pose_hits(self, x0 + c0 * u - s0 * v, y0 + s0 * u + c0 * v, cs[i], sn[i])) break;
+        }
+        out[p] = (int64_t)k;
+    }
+    PyBuffer_Release(&b[3]);
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+fail2:
+    PyBuffer_Release(&b[2]);
+fail1:
+    PyBuffer_Release(&b[1]);
+fail0:
+    PyBuffer_Release(&b[0]);
+    return NULL;
+}
+
+static PyMethodDef Footprint_methods[] = {
+    {"free_prefix", (PyCFunction)Footprint_free_prefix, METH_VARARGS,
+     "free_prefix(x0, y0, psi, local, cos, sin, P, K, out): first_hits of local's poses placed at (x0, y0, psi)"},
+    {"first_hits", (PyCFunction)Footprint_first_hits, METH_VARARGS,
+     "first_hits(poses, cos, sin, P, K, out): first failing pose of each of P runs of K poses (K when none)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject FootprintType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "hastar_cli.native._kernels.FootprintKernel",
+    .tp_basicsize = sizeof(FootprintObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "The footprint check's per-pose test with its tables bound (see first_hits).",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Footprint_init,
+    .tp_dealloc = (destructor)Footprint_dealloc,
+    .tp_methods = Footprint_methods,
+};
+
+/*
+ * Reeds-Shepp / Dubins candidate lengths (hastar_cli/planning/reeds_shepp.py, _solve and path_length) in C.
+ *
+ * The candidates of a set are passed as a program: RS_W doubles each, in _solve's order (see
+ * reeds_shepp._compiled_program): kind (0 a word with a straight, 1 LRL, 2 L R_u L_-u R, 3 L R_u L_u R),
+ * transform (0-3), and the block constants of that candidate.  For every goal the transformed goals, zm,
+ * zp, r2 and th are computed as _solve computes its (4, n) arrays, then every candidate's t, u, v and total
+ * with _solve's operations in the same order (no fused multiply-add in this build); np.remainder is
+ * reproduced exactly (fmod, then the divisor's sign, +0 for a zero result), np.clip and the NaN rules of
+ * _acos and of the tangency fixes likewise.  The transcendental functions are libm's (cos, sin, atan2,
+ * asin, acos; sqrt is exact everywhere): the same numbers as numpy's only where numpy calls libm for them,
+ * so reeds_shepp.py uses this code only after checking that it returns numpy's bits on a fixed set of
+ * goals (see reeds_shepp._compiled_solver).
+ *
+ * rs_solve(x, y, phi f64[n], n, program f64[RS_W*C], C, flip, rep, t, u, v, total f64[C*n] (written))
+ * rs_lengths(poses f64[3n], n, gx, gy, gpsi, radius, program, C, flip, rep, out f64[n] (written)):
+ *   path_length(poses, goal, radius): _relative of every pose to the goal, then
+ *   np.fmin.reduce(total, axis=0) * radius (fmin skips NaN; the minimum does not depend on the order).
+ * flip: the dubins set for reverse-only (goal (-x, y, -phi), every segment negated); rep: 0 both,
+ * 1 forward, 2 reverse (the restriction of _rep).
+ */
+#define RS_W 18
+#define RS_PI 3.141592653589793
+#define RS_TWO_PI (2.0 * RS_PI)
+#define RS_HALF_PI (0.5 * RS_PI)
+#define RS_DISC_EPS 1e-10
+#define RS_SIGN_EPS 1e-10
+
+/* fmod(x, y) for y > 0, exactly (fmod's result is exact; these are too): |x| < y gives x itself, and for
+ * y <= |x| < 2y the quotient is +-1 and x -+ y is exact by Sterbenz's lemma.  Otherwise libm's fmod. */
+static inline double exact_fmod(double x, double y) {
+    const double ax = fabs(x);
+    if (ax < y) return x;
+    if (ax < 2.0 * y) return x > 0.0 ? x - y : x + y;
+    return fmod(x, y);
+}
+
+static inline double np_remainder(double a, double b) { /* np.remainder for b > 0 (npy_divmod) */
+    double mod = exact_fmod(a, b);
+    if (mod != 0.0) {
+        if ((b < 0.0) != (mod < 0.0)) mod += b;
+    } else {
+        mod = copysign(0.0, b);
+    }
+    return mod;
+}
+
+static inline double rs_rep(double a, int rep) {
+    if (rep == 0) return np_remainder(a + RS_PI, RS_TWO_PI) - RS_PI;
+    double m = np_remainder(rep == 1 ? a : -a, RS_TWO_PI);
+    if (m > RS_TWO_PI - RS_SIGN_EPS) m = 0.0;
+    return rep == 1 ? m : -m;
+}
+
+static inline double rs_acos(double c) { /* reeds_shepp._acos */
+    double cl = c < -1.0 ? -1.0 : (c > 1.0 ? 1.0 : c); /* np.clip; NaN stays NaN */
+    double out = acos(cl);
+    if (fabs(c) > 1.0 + RS_DISC_EPS) out = NAN;
+    return out;
+}
+
+/* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores. */
+static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
+                    double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
+                    double *min_out) {
+    const double c = cos(phi), s = sin(phi);
+    double X[4], Y[4], P[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
+    X[0] = X[1] = x;
+    X[2] = X[3] = x * c + y * s;
+    Y[0] = y;
+    Y[1] = -y;
+    Y[2] = x * s - y * c;
+    Y[3] = -Y[2];
+    P[0] = P[2] = phi;
+    P[1] = P[3] = -phi;
+    for (int tr = 0; tr < 4; tr++) {
+        const double sp = sin(P[tr]), cp = cos(P[tr]);
+        zr[0][tr] = X[tr] - sp;
+        zr[1][tr] = X[tr] + sp;
+        zi[0][tr] = Y[tr] - 1.0 + cp;
+        zi[1][tr] = Y[tr] - 1.0 - cp;
+        for (int z = 0; z < 2; z++) {
+            r2[z][tr] = zr[z][tr] * zr[z][tr] + zi[z][tr] * zi[z][tr];
+            th[z][tr] = atan2(zi[z][tr], zr[z][tr]);
+        }
+    }
+    /* per transform, computed once when first needed (as _solve computes them once per block) */
+    double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
+    int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0};
+    double best = NAN;
+    for (Py_ssize_t k = 0; k < C; k++) {
+        const double *q = prog + RS_W * k;
+        const int kind = (int)q[0], tr = (int)q[1];
+        double t, u;
+        const double n_u = q[16], cst = q[17];
+        if (kind == 0) {
+            const int z = (int)q[2];
+            const double Ar = q[3], Ai = q[4], Br = q[5], Bi = q[6], beta = q[7], a2 = q[8], sign = q[9];
+            double disc = beta * beta - a2 + r2[z][tr];
+            if (disc < 0.0 && disc > -RS_DISC_EPS) disc = 0.0;
+            u = sign * sqrt(disc) - beta;
+            /* Only the minimum wanted: a candidate whose total cannot be below the best so far is skipped.
+             * total = ((|t| + |v|) + n_u |u|) + const >= n_u |u| + const computed alike (|t| + |v| >= 0 and
+             * rounding is monotone), so when that bound exceeds the best, so does the total (NaN: not
+             * skipped).  The minimum does not depend on which other candidates were computed. */
+            if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue;
+            t = th[z][tr] - atan2(Ai + u * Bi, Ar + u * Br);
+        } else if (kind == 1) {
+            if (!have_lrl[tr]) {
+                double qq = sqrt(r2[0][tr]) / 4.0;
+                if (qq > 1.0 && qq < 1.0 + RS_DISC_EPS) qq = 1.0;
+                lrl_a[tr] = 2.0 * asin(qq);
+                have_lrl[tr] = 1;
+            }
+            u = q[9] * lrl_a[tr] + q[10];
+            t = th[0][tr] + 0.5 * u + q[11];
+        } else {
+            if (!have_r[tr]) {
+                rr[tr] = sqrt(r2[1][tr]);
+                u1[tr] = rs_acos((2.0 + rr[tr]) / 4.0);
+                u2[tr] = rs_acos((2.0 - rr[tr]) / 4.0);
+                u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
+                have_r[tr] = 1;
+            }
+            const double arg_w = th[1][tr] - RS_HALF_PI;
+            const int j = (int)q[9];
+            if (kind == 2) {
+                u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
+                t = u + arg_w + (j < 2 ? RS_PI : 0.0);
+            } else {
+                u = j == 0 ? u0[tr] : -u0[tr];
+                if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue; /* as above */
+                t = arg_w + atan2(sin(u), cos(u) - 2.0);
+            }
+        }
+        const double alpha = q[12], beta = q[13], gamma = q[14], delta = q[15];
+        const double v = rs_rep(alpha * t + beta * u + gamma * phi + delta, rep);
+        const double tt = rs_rep(t, rep);
+        const double total = fabs(tt) + fabs(v) + n_u * fabs(u) + cst;
+        if (t_out != NULL) {
+            t_out[k * stride] = flip ? -tt : tt;
+            u_out[k * stride] = flip ? -u : u;
+            v_out[k * stride] = flip ? -v : v;
+            tot_out[k * stride] = total;
+        }
+        best = fmin(best, total);
+    }
+    if (min_out != NULL) *min_out = best;
+}
+
+static int rs_program(PyObject *o, Py_buffer *b, Py_ssize_t C) {
+    if (C <= 0) {
+        PyErr_SetString(PyExc_ValueError, "rs: no candidates");
+        return -1;
+    }
+    return get_buffer(o, b, 8, RS_W * C, 0, "program");
+}
+
+static PyObject *rs_solve(PyObject *self, PyObject *args) {
+    PyObject *o[8], *o_prog;
+    Py_ssize_t n, C;
+    int flip, rep;
+    if (!PyArg_ParseTuple(args, "OOOnOnpiOOOO", &o[0], &o[1], &o[2], &n, &o_prog, &C, &flip, &rep, &o[3], &o[4],
+                          &o[5], &o[6]))
+        return NULL;
+    Py_buffer b[8], pb;
+    if (n < 0 || rs_program(o_prog, &pb, C) < 0) {
+        if (n < 0) PyErr_SetString(PyExc_ValueError, "rs_solve: n < 0");
+        return NULL;
+    }
+    int nb = 0;
+    for (; nb < 7; nb++)
+        if (get_buffer(o[nb], &b[nb], 8, nb < 3 ? n : C * n, nb >= 3, "rs_solve array") < 0) break;
+    if (nb == 7) {
+        const double *x = (const double *)b[0].buf, *y = (const double *)b[1].buf, *ph = (const double *)b[2].buf;
+        for (Py_ssize_t i = 0; i < n; i++) {
+            const double xi = flip ? -x[i] : x[i], pi_ = flip ? -ph[i] : ph[i];
+            rs_goal(xi, y[i], pi_, (const double *)pb.buf, C, flip, rep, (double *)b[3].buf + i,
+                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL);
+        }
+    }
+    for (int i = nb - 1; i >= 0; i--) PyBuffer_Release(&b[i]);
+    PyBuffer_Release(&pb);
+    if (nb < 7) return NULL;
+    Py_RETURN_NONE;
+}
+
+/* path_length from pose p (x, y, psi) to the goal: reeds_shepp._relative, then the minimum total * radius */
+static double rs_length_one(const double *p, double gx, double gy, double gp, double radius, const double *prog,
+                            Py_ssize_t C, int flip, int rep) {
+    const double c = cos(p[2]), sn = sin(p[2]);
+    const double dx = gx - p[0], dy = gy - p[1];
+    double x = (c * dx + sn * dy) / radius;
+    const double y = (c * dy - sn * dx) / radius;
+    double phi = np_remainder(gp - p[2] + RS_PI, RS_TWO_PI) - RS_PI;
+    if (flip) {
+        x = -x;
+        phi = -phi;
+    }
+    double m;
+    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m);
+    return m * radius;
+}
+
+static PyObject *rs_lengths(PyObject *self, PyObject *args) {
+    PyObject *o_poses, *o_prog, *o_out;
+    Py_ssize_t n, C;
+    double gx, gy, gp, radius;
+    int flip, rep;
+    if (!PyArg_ParseTuple(args, "OnddddOnpiO", &o_poses, &n, &gx, &gy, &gp, &radius, &o_prog, &C, &flip, &rep,
+                          &o_out))
+        return NULL;
+    if (n < 0 || !(radius > 0.0) || rep < 0 || rep > 2) {
+        PyErr_SetString(PyExc_ValueError, "rs_lengths: bad arguments");
+        return NULL;
+    }
+    Py_buffer bp, bo, pb;
+    if (rs_program(o_prog, &pb, C) < 0) return NULL;
+    if (get_buffer(o_poses, &bp, 8, 3 * n, 0, "poses") < 0) {
+        PyBuffer_Release(&pb);
+        return NULL;
+    }
+    if (get_buffer(o_out, &bo, 8, n, 1, "out") < 0) {
+        PyBuffer_Release(&bp);
+        PyBuffer_Release(&pb);
+        return NULL;
+    }
+    const double *p = (const double *)bp.buf;
+    double *out = (double *)bo.buf;
+    for (Py_ssize_t i = 0; i < n; i++)
+        out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)pb.buf, C, flip, rep);
+    PyBuffer_Release(&bo);
+    PyBuffer_Release(&bp);
+    PyBuffer_Release(&pb);
+    Py_RETURN_NONE;
+}
+
+/*
+ * edt(feature: uint8[H*W], H, W, out: f64[H*W]) -> bool
+ * out[i] = the Euclidean distance (in cells) from cell i to the nearest cell with feature != 0, as
+ * scipy.ndimage.distance_transform_edt(feature == 0) computes it: that function finds an exact nearest
+ * feature (Maurer et al.'s algorithm) and returns sqrt(float(dy^2 + dx^2)) of its integer offsets, so
+ * its value is sqrt of the exact minimum squared integer distance, which this computes by Meijster et al.'s
+ * exact two-pass algorithm in integers (the nearest feature found may differ in a tie, the distance
+ * cannot) and rounds the same way (an integer below 2^53, one correctly rounded sqrt).  Returns False,
+ * writing nothing, when no cell is a feature (scipy then returns values of its own; the caller asks it).
+ */
+static PyObject *edt(PyObject *self, PyObject *args) {
+    PyObject *o_f, *o_out;
+    Py_ssize_t H, W;
+    if (!PyArg_ParseTuple(args, "OnnO", &o_f, &H, &W, &o_out)) return NULL;
+    if (H <= 0 || W <= 0 || H > (1 << 24) || W > (1 << 24)) {
+        PyErr_SetString(PyExc_ValueError, "edt: bad shape");
+        return NULL;
+    }
+    Py_buffer fb, ob;
+    if (get_buffer(o_f, &fb, 1, H * W, 0, "feature") < 0) return NULL;
+    if (get_buffer(o_out, &ob, 8, H * W, 1, "out") < 0) {
+        PyBuffer_Release(&fb);
+        return NULL;
+    }
+    const uint8_t *f = (const uint8_t *)fb.buf;
+    double *out = (double *)ob.buf;
+    int any = 0;
+    for (Py_ssize_t i = 0; i < H * W && !any; i++) any = f[i] != 0;
+    int ok = 1;
+    if (any) {
+        const int64_t inf = (int64_t)H + W; /* "no feature in this column": larger than any real offset */
+        int64_t *g = (int64_t *)malloc(sizeof(int64_t) * (size_t)(H * W));
+        int64_t *s = (int64_t *)malloc(sizeof(int64_t) * (size_t)W);
+        int64_t *t = (int64_t *)malloc(sizeof(int64_t) * (size_t)W);
+        if (g == NULL || s == NULL || t == NULL) {
+            ok = 0;
+        } else {
+            /* phase 1: per column, the distance to the nearest feature in that column */
+            for (Py_ssize_t x = 0; x < W; x++) g[x] = f[x] ? 0 : inf; /* row by row: every column at once */
+            for (Py_ssize_t y = 1; y < H; y++)
+                for (Py_ssize_t x = 0; x < W; x++) g[y * W + x] = f[y * W + x] ? 0 : g[(y - 1) * W + x] + 1;
+            for (Py_ssize_t y = H - 2; y >= 0; y--)
+                for (Py_ssize_t x = 0; x < W; x++)
+                    if (g[(y + 1) * W + x] < g[y * W + x]) g[y * W + x] = g[(y + 1) * W + x] + 1;
+            /* phase 2: per row, the lower envelope of the parabolas (x - i)^2 + g(i)^2 */
+            for (Py_ssize_t y = 0; y < H; y++) {
+                const int64_t *gy = g + y * W;
+                double *row = out + y * W;
+#define MJ_F(x, i) (((int64_t)(x) - (int64_t)(i)) * ((int64_t)(x) - (int64_t)(i)) + gy[i] * gy[i])
+                Py_ssize_t q = 0;
+                s[0] = 0;
+                t[0] = 0;
+                for (Py_ssize_t u = 1; u < W; u++) {
+                    while (q >= 0 && MJ_F(t[q], s[q]) > MJ_F(t[q], u)) q--;
+                    if (q < 0) {
+                        q = 0;
+                        s[0] = u;
+                    } else {
+                        /* Sep(i, u) = floor((u^2 - i^2 + g(u)^2 - g(i)^2) / (2 (u - i))), u > i */
+                        const int64_t i = s[q];
+                        const int64_t num = (int64_t)u * u - i * i + gy[u] * gy[u] - gy[i] * gy[i];
+                        const int64_t den = 2 * ((int64_t)u - i);
+                        int64_t sep = num / den;
+                        if ((num % den != 0) && (num < 0)) sep -= 1;
+                        const int64_t w = 1 + sep;
+                        if (w < W) {
+                            q++;
+                            s[q] = u;
+                            t[q] = w;
+                        }
+                    }
+                }
+                for (Py_ssize_t u = W - 1; u >= 0; u--) {
+                    row[u] = sqrt((double)MJ_F(u, s[q]));
+                    if (u == t[q]) q--;
+                }
+#undef MJ_F
+            }
+        }
+        free(g);
+        free(s);
+        free(t);
+    }
+    PyBuffer_Release(&fb);
+    PyBuffer_Release(&ob);
+    if (!ok) return PyErr_NoMemory();
+    return PyBool_FromLong(any);
+}
+
+/*
+ * near_edges(centres: f64[2*nc], nc, a: f64[2*ne], b: f64[2*ne], ne, radius, out: uint8[nc*ne])
+ * out[i*ne + e] = footprint.point_segment_distance(centre i, edge a_e b_e) <= radius, with that function's
+ * arithmetic (EdgeIndex's bucket lists).
+ */
+static PyObject *near_edges(PyObject *self, PyObject *args) {
+    PyObject *o_c, *o_a, *o_b, *o_out;
+    Py_ssize_t nc, ne;
+    double radius;
+    if (!PyArg_ParseTuple(args, "OnOOndO", &o_c, &nc, &o_a, &o_b, &ne, &radius, &o_out)) return NULL;
+    if (nc < 0 || ne < 0) {
+        PyErr_SetString(PyExc_ValueError, "near_edges: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[4];
+    if (get_buffer(o_c, &b[0], 8, 2 * nc, 0, "centres") < 0) return NULL;
+    if (get_buffer(o_a, &b[1], 8, 2 * ne, 0, "a") < 0) goto f0;
+    if (get_buffer(o_b, &b[2], 8, 2 * ne, 0, "b") < 0) goto f1;
+    if (get_buffer(o_out, &b[3], 1, nc * ne, 1, "out") < 0) goto f2;
+    const double *c = (const double *)b[0].buf, *a = (const double *)b[1].buf, *e = (const double *)b[2].buf;
+    uint8_t *out = (uint8_t *)b[3].buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t i = 0; i < nc; i++)
+        for (Py_ssize_t j = 0; j < ne; j++)
+            out[i * ne + j] =
+                fp_point_segment(c[2 * i], c[2 * i + 1], a[2 * j], a[2 * j + 1], e[2 * j], e[2 * j + 1]) <= radius;
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&b[3]);
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+f2:
+    PyBuffer_Release(&b[2]);
+f1:
+    PyBuffer_Release(&b[1]);
+f0:
+    PyBuffer_Release(&b[0]);
+    return NULL;
+}
+
+/*
+ * grid_dijkstra(free: uint8[ny*nx], ny, nx, source, w_axis, w_diag, out: f64[ny*nx])
+ * The distances scipy.sparse.csgraph.dijkstra(directed=False, indices=source) finds on the 8-connected
+ * graph of free cells (HolonomicHeuristic: an edge between neighbours that are both free, w_axis across a
+ * side, w_diag across a corner), inf where unreachable.  Both compute every distance as
+ * D(v) = min over neighbours u settled before v of fl(D(u) + w(u, v)), D(source) = 0.  A neighbour settled
+ * later has D(u) >= D(v), so the minimum may as well run over all neighbours; and since fl(d + w) > d for
+ * these weights (w >= 0.005 m against distances far below 10^10 m), that system has one solution: at a
+ * vertex v where two solutions differ, with the smaller of its two values least among such vertices,
+ * the neighbour u achieving D(v) = fl(D(u) + w) has D(u) < D(v), so both solutions agree at u, and then
+ * the other solution's D'(v) <= fl(D(u) + w) = D(v) < D'(v).  So any Dijkstra (here a binary heap with
+ * lazy deletion, scipy a Fibonacci heap) gives the same bits, whatever its order among ties.  Returns
+ * False when some fl(d + w) == d was met (the caller then asks scipy).
+ */
+typedef struct { double d; int64_t v; } dj_item;
+
+static void dj_push(dj_item *h, size_t *n, dj_item it) {
+    size_t i = (*n)++;
+    while (i > 0) {
+        size_t p = (i - 1) / 2;
+        if (h[p].d <= it.d) break;
+        h[i] = h[p];
+        i = p;
+    }
+    h[i] = it;
+}
+
+static dj_item dj_pop(dj_item *h, size_t *n) {
+    dj_item top = h[0], last = h[--(*n)];
+    size_t i = 0;
+    for (;;) {
+        size_t l = 2 * i + 1, r = l + 1, m = i;
+        double md = last.d;
+        if (l < *n && h[l].d < md) { m = l; md = h[l].d; }
+        if (r < *n && h[r].d < md) m = r;
+        if (m == i) break;
+        h[i] = h[m];
+        i = m;
+    }
+    if (*n > 0) h[i] = last;
+    return top;
+}
+
+static PyObject *grid_dijkstra(PyObject *self, PyObject *args) {
+    PyObject *o_free, *o_out;
+    Py_ssize_t ny, nx, src;
+    double wa, wd;
+    if (!PyArg_ParseTuple(args, "OnnnddO", &o_free, &ny, &nx, &src, &wa, &wd, &o_out)) return NULL;
+    if (ny <= 0 || nx <= 0 || src < 0 || src >= ny * nx || !(wa > 0.0) || !(wd > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "grid_dijkstra: bad arguments");
+        return NULL;
+    }
+    Py_buffer fb, ob;
+    if (get_buffer(o_free, &fb, 1, ny * nx, 0, "free") < 0) return NULL;
+    if (get_buffer(o_out, &ob, 8, ny * nx, 1, "out") < 0) {
+        PyBuffer_Release(&fb);
+        return NULL;
+    }
+    const uint8_t *fr = (const uint8_t *)fb.buf;
+    double *dist = (double *)ob.buf;
+    const size_t N = (size_t)(ny * nx);
+    /* every improvement pushes one item: at most 8 per vertex, plus the source */
+    dj_item *heap = (dj_item *)malloc(sizeof(dj_item) * (8 * N + 1));
+    uint8_t *done = (uint8_t *)calloc(N, 1);
+    int ok = heap != NULL && done != NULL, degenerate = 0;
+    if (ok) {
+        for (size_t i = 0; i < N; i++) dist[i] = INFINITY;
+        size_t n = 0;
+        dist[src] = 0.0;
+        dj_push(heap, &n, (dj_item){0.0, (int64_t)src});
+        static const int DY[8] = {-1, -1, -1, 0, 0, 1, 1, 1}, DX[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+        while (n > 0) {
+            dj_item it = dj_pop(heap, &n);
+            if (done[it.v]) continue;
+            done[it.v] = 1;
+            const Py_ssize_t y = it.v / nx, x = it.v % nx;
+            if (!fr[it.v]) continue; /* no edges leave a blocked cell (only the source can be one) */
+            for (int k = 0; k < 8; k++) {
+                const Py_ssize_t yy = y + DY[k], xx = x + DX[k];
+                if (yy < 0 || yy >= ny || xx < 0 || xx >= nx) continue;
+                const Py_ssize_t v = yy * nx + xx;
+                if (done[v] || !fr[v]) continue;
+                const double nd = it.d + ((DY[k] != 0 && DX[k] != 0) ? wd : wa);
+                if (!(nd > it.d)) degenerate = 1; /* the argument above needs fl(d + w) > d */
+                if (nd < dist[v]) {
+                    dist[v] = nd;
+                    dj_push(heap, &n, (dj_item){nd, (int64_t)v});
+                }
+            }
+        }
+    }
+    free(heap);
+    free(done);
+    PyBuffer_Release(&fb);
+    PyBuffer_Release(&ob);
+    if (!ok) return PyErr_NoMemory();
+    return PyBool_FromLong(!degenerate);
+}
+
+/*
+ * holonomic_lookup(poses f64[3n], n, cell, offset, distance f64[cy*cx], cy, cx, out f64[n]): HolonomicHeuristic's
+ * value at each pose: with ix = floor(x / cell), iy = floor(y / cell) (the array code's quotient and floor; a
+ * value off the grid, infinite or NaN gives +inf as its int64 cast does), max(distance[iy, ix] - offset, 0).
+ */
+static inline double holonomic_one(const double *p, double cell, double off, const double *d, Py_ssize_t cy,
+                                   Py_ssize_t cx) {
+    const double fx = floor(p[0] / cell), fy = floor(p[1] / cell);
+    if (fx >= 0.0 && fx < (double)cx && fy >= 0.0 && fy < (double)cy) {
+        const double v = d[(Py_ssize_t)fy * cx + (Py_ssize_t)fx] - off;
+        return v >= 0.0 ? v : 0.0; /* np.maximum(v, 0.0); v is never NaN (distances are >= 0 or inf) */
+    }
+    return INFINITY;
+}
+
+static PyObject *holonomic_lookup(PyObject *self, PyObject *args) {
+    PyObject *o_p, *o_d, *o_out;
+    Py_ssize_t n, cy, cx;
+    double cell, off;
+    if (!PyArg_ParseTuple(args, "OnddOnnO", &o_p, &n, &cell, &off, &o_d, &cy, &cx, &o_out)) return NULL;
+    if (n < 0 || cy <= 0 || cx <= 0) {
+        PyErr_SetString(PyExc_ValueError, "holonomic_lookup: bad sizes");
+        return NULL;
+    }
+    Py_buffer b[3];
+    if (get_buffer(o_p, &b[0], 8, 3 * n, 0, "poses") < 0) return NULL;
+    if (get_buffer(o_d, &b[1], 8, cy * cx, 0, "distance") < 0) {
+        PyBuffer_Release(&b[0]);
+        return NULL;
+    }
+    if (get_buffer(o_out, &b[2], 8, n, 1, "out") < 0) {
+        PyBuffer_Release(&b[1]);
+        PyBuffer_Release(&b[0]);
+        return NULL;
+    }
+    const double *p = (const double *)b[0].buf, *d = (const double *)b[1].buf;
+    double *out = (double *)b[2].buf;
+    for (Py_ssize_t i = 0; i < n; i++) out[i] = holonomic_one(p + 3 * i, cell, off, d, cy, cx);
+    PyBuffer_Release(&b[2]);
+    PyBuffer_Release(&b[1]);
+    PyBuffer_Release(&b[0]);
+    Py_RETURN_NONE;
+}
+
+/*
+ * heuristic_eval(poses f64[3n], n, rs (None or (gx, gy, gp, radius, program, C, flip, rep)),
+ *                hol (None or (cell, offset, distance f64[cy*cx], cy, cx)), weight (None or w), out f64[n])
+ * The planner's heuristics in one call, value for value: ReedsSheppHeuristic (rs_lengths), HolonomicHeuristic
+ * (holonomic_lookup), MaxHeuristic(ReedsShepp, Holonomic) = np.maximum(rs, hol) (the first argument when it
+ * is >= the second or NaN, else the second), each optionally WeightedHeuristic: w * value.
+ */
+static inline double np_maximum(double a, double b) { return (a >= b || a != a) ? a : b; }
+
+static PyObject *heuristic_eval(PyObject *self, PyObject *args) {
+    PyObject *o_p, *o_rs, *o_hol, *o_w, *o_out;
+    Py_ssize_t n;
+    if (!PyArg_ParseTuple(args, "OnOOOO", &o_p, &n, &o_rs, &o_hol, &o_w, &o_out)) return NULL;
+    int use_rs = o_rs != Py_None, use_hol = o_hol != Py_None, weighted = o_w != Py_None;
+    double gx = 0, gy = 0, gp = 0, radius = 1, cell = 1, off = 0, w = 1;
+    PyObject *o_prog = NULL, *o_d = NULL;
+    Py_ssize_t C = 0, cy = 0, cx = 0;
+    int flip = 0, rep = 0;
+    if (n < 0 || (!use_rs && !use_hol)) {
+        PyErr_SetString(PyExc_ValueError, "heuristic_eval: bad arguments");
+        return NULL;
+    }
+    if (use_rs && !PyArg_ParseTuple(o_rs, "ddddOnpi", &gx, &gy, &gp, &radius, &o_prog, &C, &flip, &rep)) return NULL;
+    if (use_hol && !PyArg_ParseTuple(o_hol, "ddOnn", &cell, &off, &o_d, &cy, &cx)) return NULL;
+    if (weighted && (w = PyFloat_AsDouble(o_w), PyErr_Occurred())) return NULL;
+    if ((use_rs && (!(radius > 0.0) || rep < 0 || rep > 2)) || (use_hol && (cy <= 0 || cx <= 0))) {
+        PyErr_SetString(PyExc_ValueError, "heuristic_eval: bad arguments");
+        return NULL;
+    }
+    Py_buffer bp, bo, bprog, bd;
+    int got = 0;
+    if (get_buffer(o_p, &bp, 8, 3 * n, 0, "poses") < 0) return NULL;
+    got = 1;
+    if (get_buffer(o_out, &bo, 8, n, 1, "out") < 0) goto done;
+    got = 2;
+    if (use_rs && rs_program(o_prog, &bprog, C) < 0) goto done;
+    got = 3;
+    if (use_hol && get_buffer(o_d, &bd, 8, cy * cx, 0, "distance") < 0) goto done;
+    got = 4;
+    {
+        const double *p = (const double *)bp.buf;
+        double *out = (double *)bo.buf;
+        for (Py_ssize_t i = 0; i < n; i++) {
+            double v;
+            if (use_rs) {
+                v = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)bprog.buf, C, flip, rep);
+                if (use_hol) v = np_maximum(v, holonomic_one(p + 3 * i, cell, off, (const double *)bd.buf, cy, cx));
+            } else {
+                v = holonomic_one(p + 3 * i, cell, off, (const double *)bd.buf, cy, cx);
+            }
+            out[i] = weighted ? w * v : v;
+        }
+    }
+done:
+    if (got >= 4 && use_hol) PyBuffer_Release(&bd);
+    if (got >= 3 && use_rs) PyBuffer_Release(&bprog);
+    if (got >= 2) PyBuffer_Release(&bo);
+    PyBuffer_Release(&bp);
+    if (got < 4) return NULL;
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"chebyshev_field", chebyshev_field, METH_VARARGS, "Capped chessboard distance to the nearest occupied cell."},
+    {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
+    {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
+    {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
+    {"edt", edt, METH_VARARGS, "Exact Euclidean distance (cells) to the nearest feature cell."},
+    {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
+    {"holonomic_lookup", holonomic_lookup, METH_VARARGS, "The holonomic heuristic's grid lookup."},
+    {"heuristic_eval", heuristic_eval, METH_VARARGS, "The planner's length heuristics in one call."},
+    {"grid_dijkstra", grid_dijkstra, METH_VARARGS, "Dijkstra distances on an 8-connected grid of free cells."},
+    {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
+    {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_kernels", "hastar compiled kernels", -1, methods};
+
+PyMODINIT_FUNC PyInit__kernels(void) {
+    if (PyType_Ready(&KernelType) < 0 || PyType_Ready(&FootprintType) < 0) return NULL;
+    PyObject *m = PyModule_Create(&module);
+    if (m == NULL) return NULL;
+    Py_INCREF(&KernelType);
+    if (PyModule_AddObject(m, "CenterlineKernel", (PyObject *)&KernelType) < 0) {
+        Py_DECREF(&KernelType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    Py_INCREF(&FootprintType);
+    if (PyModule_AddObject(m, "FootprintKernel", (PyObject *)&FootprintType) < 0) {
+        Py_DECREF(&FootprintType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

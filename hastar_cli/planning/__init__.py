@@ -1,0 +1,1 @@
+"""The planning core: occupancy map, primitives, collision checks, cost and heuristics, search, plan()."""

@@ -1,0 +1,1 @@
+"""Collision checks: the paper's centerline check lives with the primitives; the footprint check here."""

@@ -1,0 +1,459 @@
+"""``plan(scenario)``: build the map, search, assemble and verify the path.
+
+Pure: takes a validated :class:`~hastar_cli.scenario.spec.Scenario`, returns a
+:class:`PlanResult`; never touches files, never imports plotting code.
+Internally everything runs in a local frame whose origin is the bounds'
+lower-left corner; results are reported in the scenario's own frame.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from hastar_cli.errors import PoseInCollision
+from hastar_cli.planning.heuristics import cost_model
+from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
+from hastar_cli.planning.occupancy import GridSpec, OccupancyMap, build_occupancy
+from hastar_cli.planning.primitives import CenterlineChecker, PrimitiveSet, SamplingPlan, build_primitives, sampling_plan
+from hastar_cli.scenario.spec import Scenario, num
+from hastar_cli.planning.search import SearchOutcome, SearchSettings
+from hastar_cli.planning.search_fast import search_beyond_fast, search_fast
+from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
+
+
+@dataclass
+class World:
+    """The scenario made ready for planning: vehicle, local-frame geometry, map and primitives."""
+
+    scenario: Scenario
+    vehicle: Vehicle
+    origin: np.ndarray  # scenario-frame coordinates of the local origin
+    polygons: list[np.ndarray]  # local frame
+    occupancy: OccupancyMap
+    primitives: PrimitiveSet
+    checker: CenterlineChecker
+    build_time_s: float  # s, everything below (map + primitives + checkers)
+    #: Checks arbitrary pose sequences with the search's semantics (``first_collision``), for analytic curves.
+    pose_checker: object = None
+    occupancy_time_s: float = 0.0  # s, of which rasterizing and inflating the map
+
+    def to_local(self, pose: np.ndarray) -> np.ndarray:
+        p = np.array(pose, dtype=float)
+        p[..., 0:2] -= self.origin
+        return p
+
+    def to_scenario(self, pose: np.ndarray) -> np.ndarray:
+        p = np.array(pose, dtype=float)
+        p[..., 0:2] += self.origin
+        return p
+
+    @property
+    def local_bounds(self) -> tuple[float, float, float, float]:
+        g = self.occupancy.grid
+        return (0.0, 0.0, g.width, g.height)
+
+
+@dataclass
+class PlanResult:
+    """What a plan produced.  ``path`` rows are t, x, y, psi, v, delta in the scenario frame."""
+
+    scenario: Scenario
+    status: str  # success | no_path | verification_failed
+    reason: str
+    path: np.ndarray  # (n, 6); the best partial path when status is no_path
+    steering: np.ndarray  # (m, 5): index, t_start, t_end, delta, v
+    expansions: int
+    generated: int
+    collision_free: int
+    pruned: int
+    map_time_s: float
+    search_time_s: float
+    verification: VerificationReport | None
+    branches: np.ndarray  # (B, S+1, 3) every collision-free branch, scenario frame
+    branch_parent: np.ndarray  # (B,) index of the parent branch, -1 when it leaves the start
+    branch_delta: np.ndarray  # (B,)
+    branch_speed: np.ndarray  # (B,)
+    path_branches: np.ndarray  # indices of the branches the path follows, in order
+    inflation_radius: float
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        return self.status == "success"
+
+    @property
+    def planning_time_s(self) -> float:
+        return self.map_time_s + self.search_time_s
+
+    @property
+    def final_pose(self) -> np.ndarray:
+        return self.path[-1, 1:4]
+
+    @property
+    def path_length_m(self) -> float:
+        return float(np.hypot(np.diff(self.path[:, 1]), np.diff(self.path[:, 2])).sum()) if len(self.path) > 1 else 0.0
+
+    @property
+    def actions(self) -> int:
+        return len(self.steering)
+
+    @property
+    def gear_changes(self) -> int:
+        """Number of direction reversals (sign changes of v between consecutive actions)."""
+        v = np.sign(self.steering[:, 4]) if len(self.steering) else np.zeros(0)
+        return int(np.count_nonzero(v[1:] != v[:-1]))
+
+    @property
+    def goal_position_error(self) -> float:
+        g = self.scenario.goal
+        return float(math.hypot(self.path[-1, 1] - g.x, self.path[-1, 2] - g.y))
+
+    @property
+    def goal_heading_error(self) -> float:
+        return abs(float(wrap_angle(self.path[-1, 3] - self.scenario.goal.psi)))
+
+
+def build_world(scenario: Scenario) -> World:
+    """Rasterize and inflate the map and precompute the primitives (the part a sweep shares)."""
+    t0 = time.perf_counter()
+    spec = scenario.planner
+    vehicle = Vehicle.from_spec(scenario.vehicle, spec.max_steer)
+    xmin, ymin, xmax, ymax = scenario.map.bounds
+    origin = np.array([xmin, ymin], dtype=float)
+    polygons = [p - origin for p in scenario.map.polygons()]
+    res = scenario.map.resolution
+    sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
+    grid = GridSpec(xmax - xmin, ymax - ymin, res)
+    t_occ = time.perf_counter()
+    occ = build_occupancy(grid, polygons, vehicle.half_width + sampling.margin)
+    t_occ = time.perf_counter() - t_occ
+    if spec.collision == "footprint":
+        # >>> beyond the paper: the rectangle against the original map (hastar_cli.planning.collision.footprint)
+        from hastar_cli.planning.collision.footprint import FootprintChecker
+
+        sampling = footprint_sampling(sampling, res)
+        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+        checker = FootprintChecker(occ, prims, vehicle, sampling.pose_step, vehicle.max_curvature, polygons)
+        pose_checker = checker
+    else:
+        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+        checker = CenterlineChecker(occ, prims)
+        from hastar_cli.planning.analytic import CenterlinePoses
+
+        pose_checker = CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
+    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0,
+                 pose_checker=pose_checker, occupancy_time_s=t_occ)
+
+
+def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:
+    """Footprint mode checks poses every res/2 of arc (the motion margin is about 0.9 * pose_step)."""
+    return SamplingPlan(centerline.centerline_spacing, resolution / 2.0, centerline.margin)
+
+
+def pose_collides(world: World, local_pose: np.ndarray) -> bool:
+    """The planner's own check of one pose: any centerline sample in an inflated cell (footprint: see below)."""
+    if world.scenario.planner.collision == "footprint":
+        return not world.checker.pose_free(local_pose)
+    offs = world.vehicle.centerline_offsets(world.primitives.sampling.centerline_spacing)
+    x, y, p = local_pose
+    pts = np.column_stack([x + offs * math.cos(p), y + offs * math.sin(p)])
+    return bool(world.occupancy.occupied_at(pts).any())
+
+
+def check_endpoints(world: World, source: str = "scenario") -> None:
+    """Raise :class:`PoseInCollision` when the start or goal fails the planner's collision check.
+
+    The message says how far the pose is from being free.  The check is the
+    paper's (centerline samples against the inflated grid, inflation radius R),
+    so it is conservative: a pose whose centerline clears R may still land a
+    sample in an inflated cell, but one whose centerline clears R + 2h (h the
+    cell half-diagonal) never does -- a sample p lies within h of its cell's
+    centre, which is then farther than R + h from every obstacle.  The
+    shortfall reported is (R + 2h) - clearance: moving the pose that much
+    farther away always frees it.
+    """
+    sc = world.scenario
+    for which, pose in (("start", sc.start), ("goal", sc.goal)):
+        local = world.to_local(pose.as_array())
+        if not pose_collides(world, local):
+            continue
+        if sc.planner.collision == "footprint":
+            _footprint_collision(world, source, which, pose, local)
+        R = world.occupancy.inflation_radius
+        two_h = 2.0 * world.occupancy.grid.half_diagonal
+        offs = np.array([world.vehicle.rear_extent, world.vehicle.front_extent])
+        seg = np.column_stack([local[0] + offs * math.cos(local[2]), local[1] + offs * math.sin(local[2])])
+        clear_line = _segment_clearance(seg, world)
+        body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
+        if body <= 0:
+            body_txt = "the vehicle body itself overlaps an obstacle or leaves the map"
+        else:
+            body_txt = f"the vehicle body itself is {body:.3f} m clear"
+        free_at = R + two_h
+        if clear_line > 0:
+            where = f"its centerline is {clear_line:.3f} m from the nearest obstacle or map edge"
+            fix = f"move it {free_at - clear_line:.3f} m farther away"
+        else:
+            where = "its centerline crosses an obstacle or leaves the map"
+            fix = f"it must be moved until its centerline is {free_at:.3f} m clear"
+        raise PoseInCollision(
+            source,
+            which,
+            f"{which} pose ({num(pose.x)}, {num(pose.y)}, {num(pose.psi)}) is in collision: {where} ({body_txt}); "
+            f"the planner's check frees every pose whose centerline clears {free_at:.3f} m (inflation "
+            f"{R:.3f} m = half width {world.vehicle.half_width:.3f} m + sampling margin "
+            f"{R - world.vehicle.half_width:.3f} m, plus {two_h:.3f} m for the "
+            f"{world.occupancy.grid.resolution:g} m grid): {fix}",
+            clearance=clear_line,
+            required=free_at,
+        )
+
+
+def _footprint_collision(world: World, source: str, which: str, pose, local: np.ndarray) -> None:
+    chk = world.checker
+    body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
+    if body <= 0:
+        body_txt = "the vehicle body overlaps an obstacle or the map edge"
+    else:
+        body_txt = (f"the vehicle body is {body:.3f} m clear; the footprint check (resolution "
+                    f"{world.occupancy.grid.resolution:g} m) needs up to {chk.margin:.3f} m")
+    raise PoseInCollision(
+        source, which, f"{which} pose ({num(pose.x)}, {num(pose.y)}, {num(pose.psi)}) is in collision: {body_txt}",
+        clearance=body, required=chk.margin,
+    )
+
+
+def _segment_clearance(seg: np.ndarray, world: World) -> float:
+    import shapely
+
+    line = shapely.LineString(seg)
+    gx, gy = world.occupancy.grid.width, world.occupancy.grid.height
+    to_bounds = float(np.minimum.reduce([seg[:, 0], gx - seg[:, 0], seg[:, 1], gy - seg[:, 1]]).min())
+    if not world.polygons:
+        return to_bounds
+    obst = shapely.union_all([shapely.Polygon(p) for p in world.polygons])
+    return min(float(shapely.distance(line, obst)), to_bounds)
+
+
+def plan(scenario: Scenario, world: World | None = None, source: str = "scenario") -> PlanResult:
+    """Plan ``scenario`` with the paper's modified Hybrid A*.
+
+    Raises :class:`~hastar_cli.errors.PoseInCollision` for an invalid start or
+    goal; otherwise returns a result whose ``status`` says what happened.
+    ``world`` may be passed in to share one map across many plans (sweeps).
+    """
+    if world is None:
+        world = build_world(scenario)
+        map_time = world.build_time_s
+    else:
+        map_time = 0.0
+    check_endpoints(world, source)
+    start, goal, settings, heuristic, analytic, prep_time = search_setup(world, scenario)
+    backwards = scenario.planner.search_from == "goal"
+    if heuristic is None and analytic is None and settings.costs is None and not settings.partial_branches:
+        # The paper's method: the same search, bit for bit, with the per-expansion overhead taken out.
+        out = search_fast(start, goal, world.primitives, world.checker, settings)
+    else:
+        # The same search as hastar_cli.planning.search.search (the definition), its bookkeeping on Python floats.
+        out = search_beyond_fast(start, goal, world.primitives, world.checker, settings, heuristic=heuristic,
+                                 analytic=analytic)
+    out.search_time_s += prep_time
+    result = assemble(world, out, map_time, backwards=backwards)
+    if analytic is not None:
+        result.extra["analytic_expansion"] = {
+            "attempts": analytic.attempts,
+            "collided": analytic.collided,
+            "used": out.analytic is not None,
+            "curve": None if out.analytic is None else out.analytic.word,
+            "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
+        }
+    return result
+
+
+def search_setup(world: World, scenario: Scenario):
+    """What :func:`plan` hands the search for ``scenario`` on ``world``: local start and goal (swapped for
+    ``search_from: goal``), the settings, the heuristic and analytic expander (None = the paper's), and the
+    seconds spent making the latter two."""
+    spec = scenario.planner
+    settings = SearchSettings(
+        Q=np.asarray(spec.Q, dtype=float),
+        k_a=spec.K_A,
+        goal_position_tol=spec.goal_tolerance.position,
+        goal_heading_tol=spec.goal_tolerance.heading,
+        xy_cell=spec.xy_cell,
+        heading_cell=spec.heading_cell,
+        max_expansions=spec.max_expansions,
+        time_limit=spec.time_limit,
+    )
+    start = world.to_local(scenario.start.as_array())
+    goal = world.to_local(scenario.goal.as_array())
+    if spec.search_from == "goal":
+        # >>> beyond the paper: grow the tree from the goal; only an analytic curve may end it, exactly
+        # at the start; the path is then driven in reverse order (see reverse_path)
+        start, goal = goal, start
+        settings = replace(settings, goal_position_tol=0.0, goal_heading_tol=0.0)
+    t_prep = time.perf_counter()
+    heuristic, analytic = beyond_the_paper(world, goal)
+    settings = replace(settings, costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
+                       analytic_interval=spec.analytic_interval, partial_branches=spec.partial_branches)
+    return start, goal, settings, heuristic, analytic, time.perf_counter() - t_prep
+
+
+def beyond_the_paper(world: World, goal: np.ndarray):
+    """The heuristic (None = Eq. 10) and the analytic expander (None = off) a planner spec asks for."""
+    from hastar_cli.planning.analytic import AnalyticExpander, rs_directions
+    from hastar_cli.planning.heuristics import (HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic,
+                             compile_heuristic)
+
+    spec = world.scenario.planner
+    veh = world.vehicle
+    heuristic = None
+    if spec.heuristic != "quadratic":
+        parts = []
+        if spec.heuristic in ("reeds_shepp", "max"):
+            parts.append(ReedsSheppHeuristic(goal, veh.min_turning_radius, rs_directions(spec)))
+        if spec.heuristic in ("holonomic", "max"):
+            parts.append(HolonomicHeuristic(world.occupancy, goal, rear_axle_clearance(world)))
+        heuristic = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
+        if spec.heuristic_weight != 1.0:
+            heuristic = WeightedHeuristic(heuristic, spec.heuristic_weight)
+        heuristic = compile_heuristic(heuristic)  # the same values in one compiled call, when the kernels allow
+    analytic = None
+    if spec.analytic_expansion:
+        analytic = AnalyticExpander(goal, veh, rs_directions(spec), world.pose_checker,
+                                    world.primitives.sampling.pose_step)
+    return heuristic, analytic
+
+
+def rear_axle_clearance(world: World) -> float:
+    """A distance (m) from the rear axle to every obstacle that any pose passing the check guarantees."""
+    veh = world.vehicle
+    if world.scenario.planner.collision == "footprint":
+        return min(veh.rear_overhang, veh.half_width)
+    # every centerline sample is farther than R; the rear axle is within half a spacing of one
+    return world.occupancy.inflation_radius - world.primitives.sampling.centerline_spacing / 2.0
+
+
+def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool = False) -> PlanResult:
+    """Turn the search tree into path rows, the input history, the branch table, and verify.
+
+    ``backwards``: the tree was grown from the goal (``search_from: goal``); the
+    path found runs goal -> start and is reversed (:func:`reverse_path`).
+    """
+    sc = world.scenario
+    spec = sc.planner
+    tree = out.tree
+    prims = world.primitives.primitives
+    dt = spec.time_step
+    nodes = tree.path_nodes(out.goal_node)
+    rows = [tree.pose[0][None, :]]
+    steer_rows = []
+    t = 0.0
+    deltas: list[float] = []
+    speeds: list[float] = []
+    for k, n in enumerate(nodes[1:]):
+        last = k == len(nodes) - 2
+        m = out.goal_sample if last else out.branch_samples.get(n, world.primitives.n_samples)
+        br = tree.branch[n][1 : m + 1]
+        prim = prims[tree.prim[n]]
+        rows.append(br)
+        deltas.extend([prim.delta] * m)
+        speeds.extend([prim.speed] * m)
+        steer_rows.append([k, t, t + m * dt, prim.delta, prim.speed])
+        t += m * dt
+    poses = np.concatenate(rows)
+    times = np.arange(len(poses)) * dt
+    if out.analytic is not None:
+        # >>> beyond the paper: the analytic curve to the goal, rows every time_step and at each piece's end
+        from hastar_cli.planning.analytic import shot_rows
+
+        ts, sp, sv, sd, srows = shot_rows(out.analytic, float(times[-1]), spec.speed, dt)
+        times = np.concatenate([times, ts])
+        poses = np.concatenate([poses, sp])
+        speeds.extend(sv.tolist())
+        deltas.extend(sd.tolist())
+        for r in srows:
+            steer_rows.append([len(steer_rows), *r])
+    n = len(poses)
+    path = np.zeros((n, 6))
+    path[:, 0] = times
+    path[:, 1:4] = world.to_scenario(poses)
+    if out.analytic is not None:
+        g = sc.start if backwards else sc.goal
+        path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
+    if deltas:
+        path[:-1, 4] = speeds
+        path[:-1, 5] = deltas
+        path[-1, 4:6] = path[-2, 4:6]
+    else:
+        path[:, 4] = spec.speed
+    steering = np.array(steer_rows, dtype=float).reshape(-1, 5)
+    if backwards:
+        path, steering = reverse_path(path, steering)
+        g = sc.goal
+        path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
+    # Branch b ends at node b + 1 (node 0, the start, has no branch).
+    if len(tree.pose) > 1:
+        branches = world.to_scenario(np.stack(tree.branch[1:]))
+        parent = np.array(tree.parent[1:], dtype=np.int64) - 1
+        bdelta = np.array([prims[p].delta for p in tree.prim[1:]])
+        bspeed = np.array([prims[p].speed for p in tree.prim[1:]])
+    else:
+        s1 = world.primitives.n_samples + 1
+        branches = np.zeros((0, s1, 3))
+        parent = np.zeros(0, dtype=np.int64)
+        bdelta = bspeed = np.zeros(0)
+    path_branches = np.array(nodes[1:], dtype=np.int64) - 1
+    if backwards:
+        path_branches = path_branches[::-1].copy()  # in driving order (each branch drawn as the tree grew it)
+
+    status, reason, report = out.status, out.reason, None
+    if status == "success":
+        report = verify_path(
+            path, world.vehicle, [p + world.origin for p in world.polygons], tuple(sc.map.bounds),
+            sc.start.as_array(), sc.goal.as_array(),
+            (spec.goal_tolerance.position, spec.goal_tolerance.heading), directions_of(spec),
+            exact_goal=out.analytic is not None,
+        )
+        if not report.passed:
+            status = "verification_failed"
+            reason = "; ".join(f"{c.name}: {c.detail}" for c in report.failures())
+    return PlanResult(
+        scenario=sc, status=status, reason=reason, path=path, steering=steering,
+        expansions=out.expansions, generated=out.generated, collision_free=out.collision_free,
+        pruned=out.pruned, map_time_s=map_time, search_time_s=out.search_time_s, verification=report,
+        branches=branches, branch_parent=parent, branch_delta=bdelta, branch_speed=bspeed,
+        path_branches=path_branches, inflation_radius=world.occupancy.inflation_radius,
+    )
+
+
+def reverse_path(path: np.ndarray, steering: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same motion driven the other way round: rows in reverse order, each step backwards in time.
+
+    Row i of ``path`` holds the inputs (v, delta) from row i to row i + 1; the
+    step from row i + 1 back to row i follows the same arc at -v with the same
+    delta.  Times become T - t.  Steering rows likewise, re-indexed.
+    """
+    T = float(path[-1, 0])
+    out = path[::-1].copy()
+    out[:, 0] = T - out[:, 0]
+    out[0, 0] = 0.0
+    if len(path) > 1:
+        out[:-1, 4] = -path[::-1][1:, 4]
+        out[:-1, 5] = path[::-1][1:, 5]
+        out[-1, 4:6] = out[-2, 4:6]
+    st = steering[::-1].copy()
+    if len(st):
+        st[:, 0] = np.arange(len(st))
+        st[:, 1], st[:, 2] = T - steering[::-1, 2], T - steering[::-1, 1]
+        st[:, 4] = -st[:, 4]
+    return out, st
+
+
+def directions_of(spec) -> tuple[int, ...]:
+    """Allowed signs of motion for a planner spec (-1 reverse, +1 forward), following ``directions``."""
+    return tuple(sorted({1 if v > 0 else -1 for v in spec.speeds}))

@@ -1,0 +1,288 @@
+"""Reading scenario files: bytes -> YAML -> :class:`Scenario`, every failure a one-line ScenarioError.
+
+Defences against hostile files, in the order they run:
+
+1. a size cap before reading further (:data:`MAX_FILE_BYTES`) and strict UTF-8;
+2. one streaming pass over the YAML *events* (no objects built yet) that
+   refuses nesting deeper than :data:`MAX_DEPTH` (libyaml's composer recurses
+   in C and would crash the process on a document 100 000 brackets deep) and
+   documents whose aliases would expand to more than :data:`MAX_NODES` nodes
+   (the "billion laughs" anchor bomb: aliases share one object, but every
+   consumer that walks the data pays for the expansion);
+3. the YAML *safe* loader (no ``!!python/...`` tags), libyaml's fast C parser
+   when available, refusing duplicate keys (YAML forbids them; PyYAML would
+   silently keep the last one);
+4. keys must be strings; then the pydantic schema.
+
+Worst case measured (libyaml, this project's 2-core machine): a 1 MB file of
+27 000 small obstacles takes about 10 s and 210 MB to read and validate; the
+paper's 2 kB file takes milliseconds.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import ValidationError
+
+from hastar_cli.errors import ScenarioError
+from hastar_cli.scenario.spec import FieldError, Scenario
+
+#: Scenario files are a few kilobytes; the paper's lot is 2 kB.  A 1 MB cap
+#: bounds the (pure-Python) YAML construction and validation to about 10 s.
+MAX_FILE_BYTES = 1024 * 1024
+#: Deepest nesting of sequences/mappings accepted (a scenario needs 5).
+MAX_DEPTH = 64
+#: Most YAML nodes the document may hold once aliases are expanded.
+MAX_NODES = 2_000_000
+
+_Base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+#: YAML 1.1 reads ``6:11`` as the base-60 integer 371; a scenario never means that
+#: (``sweep: {y: 6:11}`` is a range), so such scalars stay strings.
+_BASE60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
+
+
+class _Loader(_Base):  # type: ignore[misc, valid-type]
+    """The safe loader, refusing duplicate mapping keys and keeping ``6:11`` a string."""
+
+    def resolve(self, kind, value, implicit):  # type: ignore[override]
+        if kind is yaml.ScalarNode and implicit[0] and _BASE60.match(value):
+            return "tag:yaml.org,2002:str"
+        return super().resolve(kind, value, implicit)
+
+    def construct_mapping(self, node, deep=False):  # type: ignore[override]
+        if isinstance(node, yaml.MappingNode):
+            seen: set = set()
+            for key_node, _ in node.value:
+                if key_node.tag == _MERGE_TAG:
+                    continue
+                key = self.construct_object(key_node, deep=False)
+                try:
+                    dup = key in seen
+                    seen.add(key)
+                except TypeError:  # unhashable: the base class reports it
+                    continue
+                if dup:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"duplicate key {key!r} (YAML keys must be unique)", key_node.start_mark
+                    )
+        return super().construct_mapping(node, deep=deep)
+
+
+def _prescan(text: str) -> None:
+    """Refuse too-deep nesting and alias bombs from the event stream (raises yaml.YAMLError)."""
+    depth = 0
+    total = 0
+    sizes: dict[str, int] = {}  # anchor -> expanded node count
+    stack: list[tuple[str | None, int]] = []
+    for ev in yaml.parse(text, Loader=_Base):
+        if isinstance(ev, yaml.AliasEvent):
+            total += sizes.get(ev.anchor, 1)
+        elif isinstance(ev, yaml.ScalarEvent):
+            total += 1
+            if ev.anchor:
+                sizes[ev.anchor] = 1
+        elif isinstance(ev, yaml.CollectionStartEvent):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise _Refused(f"nesting deeper than {MAX_DEPTH} levels", ev.start_mark)
+            total += 1
+            stack.append((ev.anchor, total))
+        elif isinstance(ev, yaml.CollectionEndEvent):
+            depth -= 1
+            anchor, start = stack.pop()
+            if anchor:
+                sizes[anchor] = total - start + 1
+        else:
+            continue
+        if total > MAX_NODES:
+            raise _Refused(
+                f"the document expands to more than {MAX_NODES:,} nodes "
+                "(YAML aliases repeating an anchor?); refusing to load it",
+                ev.start_mark,
+            )
+
+
+class _Refused(yaml.YAMLError):
+    def __init__(self, message: str, mark):
+        super().__init__(message)
+        self.message = message
+        self.mark = mark
+
+
+def _check_keys(data: Any, source: str, path: str = "", depth: int = 0) -> None:
+    """Every mapping key must be a string (YAML allows 1.5:, ~: or dates as keys); bounded depth."""
+    if depth > MAX_DEPTH:
+        # Name where the runaway nesting starts, not all 64 levels of it.
+        head = path.replace("[", ".[").split(".")
+        field = ".".join(head[:3]).replace(".[", "[")
+        raise ScenarioError(source, field, f"nested deeper than {MAX_DEPTH} levels (an alias that contains itself?)")
+    if isinstance(data, dict):
+        for k, v in data.items():
+            if not isinstance(k, str):
+                raise ScenarioError(source, path or "(top level)", f"key {_show(k)} is not a name (keys must be text)")
+            _check_keys(v, source, f"{path}.{k}" if path else k, depth + 1)
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            _check_keys(v, source, f"{path}[{i}]", depth + 1)
+
+
+def _show(key: Any) -> str:
+    """A key as YAML would spell it (``1.5``, ``null``, ``true``, ``2020-01-01``)."""
+    try:
+        text = yaml.safe_dump(key, default_flow_style=True)
+    except yaml.YAMLError:
+        return repr(key)[:60]
+    text = text.strip()
+    if text.endswith("..."):
+        text = text[:-3].strip()
+    return text[:60]
+
+
+def _fmt_loc(loc: tuple) -> str:
+    parts: list[str] = []
+    for item in loc:
+        if isinstance(item, int):
+            parts.append(f"[{item}]")
+        else:
+            item = str(item)
+            # pydantic names union branches by type; they only add noise.
+            if item in ("polygon", "rectangle", "list[list[float]]", "Rectangle") or item.startswith(("list[", "function-")):
+                continue
+            parts.append(("." if parts else "") + item)
+    return "".join(parts) or "(top level)"
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
+    """The first (most specific) pydantic error as ``file: field: message``."""
+    errors = err.errors(include_url=False)
+    # Prefer errors that point at a concrete field rather than a union wrapper, and a misspelled key over
+    # the "Field required" it causes (``start: {X: 1}`` is about X, not about the missing x).
+    first = min(errors, key=lambda e: (e["type"] == "union_tag_invalid", e["type"] != "extra_forbidden",
+                                       -len(e["loc"])))
+    msg = first["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    if first["type"] == "extra_forbidden":
+        parent, key = tuple(first["loc"][:-1]), str(first["loc"][-1])
+        # Required keys missing beside it, by name: the misspelling most likely meant one of them.
+        missing = {str(e["loc"][-1]): e for e in errors if e["type"] == "missing" and tuple(e["loc"][:-1]) == parent}
+        close = difflib.get_close_matches(key.lower(), list(missing), n=1, cutoff=0.5) or (
+            [m for m in missing if m.lower() == key.lower()][:1])
+        if close:
+            msg = f"unknown key; did you mean '{close[0]}' (required)?"
+            errors = [e for e in errors if e is not missing[close[0]]]  # the same problem, named once
+        else:
+            msg = "unknown key (check the spelling; see the README for the fields)"
+    elif first["type"] == "float_type" and type(first.get("input")) is int:
+        msg = "number too large"
+    loc = tuple(first["loc"])
+    cause = (first.get("ctx") or {}).get("error")
+    if isinstance(cause, FieldError):
+        loc = loc + tuple(cause.field.split("."))
+    extra = f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
+    return ScenarioError(source, _fmt_loc(loc), _one_line(msg + extra))
+
+
+def parse_scenario(text: str, source: str = "scenario", default_name: str | None = None) -> Scenario:
+    """Parse YAML text into a validated Scenario (raises ScenarioError)."""
+    try:
+        _prescan(text)
+        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+    except _Refused as exc:
+        where = f"line {exc.mark.line + 1}" if exc.mark is not None else "YAML"
+        raise ScenarioError(source, where, exc.message) from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        where = f"line {mark.line + 1}" if mark is not None else "YAML"
+        what = exc.problem or str(exc)
+        if "maximum nesting depth" in what:
+            # libyaml >= 0.2.5 (PyYAML >= 6.0.4) has its own, larger nesting cap, which its
+            # scanner can hit while looking ahead, before _prescan sees level MAX_DEPTH + 1.
+            raise ScenarioError(source, where, f"nesting deeper than {MAX_DEPTH} levels") from None
+        if exc.context:
+            ctx = exc.context
+            if exc.context_mark is not None and (mark is None or exc.context_mark.line != mark.line):
+                ctx += f" (from line {exc.context_mark.line + 1})"
+            what = f"{ctx}: {what}"
+        raise ScenarioError(source, where, _one_line(f"YAML syntax error: {what}")) from None
+    except yaml.reader.ReaderError as exc:
+        ch = exc.character if isinstance(exc.character, int) else ord(exc.character)
+        line = text.count("\n", 0, max(exc.position, 0)) + 1
+        raise ScenarioError(source, f"line {line}", f"character U+{ch:04X} is not allowed in YAML") from None
+    except (yaml.YAMLError, RecursionError, ValueError, TypeError, OverflowError) as exc:
+        # ValueError & co.: a well-formed scalar the safe constructor cannot build (e.g. a bad !!timestamp).
+        raise ScenarioError(source, "YAML", _one_line(f"unreadable YAML: {exc}" if str(exc) else "unreadable YAML")) from None
+    return scenario_from_data(data, source, default_name)
+
+
+def scenario_from_data(data: Any, source: str = "scenario", default_name: str | None = None) -> Scenario:
+    """Validate an already-parsed document (mappings with text keys, lists, numbers, strings)."""
+    if data is None:
+        raise ScenarioError(source, "", "the file is empty")
+    if not isinstance(data, dict):
+        raise ScenarioError(source, "(top level)", f"expected a mapping of sections, got {_kind(data)}")
+    _check_keys(data, source)
+    if "name" not in data and default_name is not None:
+        data = {"name": default_name, **data}
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise format_validation_error(source, exc) from None
+    except RecursionError:
+        raise ScenarioError(source, "(top level)", "document nested too deeply") from None
+
+
+def _kind(data: Any) -> str:
+    return {list: "a list", str: "text", int: "a number", float: "a number", bool: "a boolean"}.get(
+        type(data), type(data).__name__
+    )
+
+
+def read_text(path: str | os.PathLike, what: str = "file", max_bytes: int = MAX_FILE_BYTES) -> str:
+    """Read a small UTF-8 text file; every failure becomes a ScenarioError naming the file."""
+    p = Path(path)
+    src = str(path)
+    try:
+        if p.is_dir():
+            raise ScenarioError(src, "", f"is a directory, not a {what}")
+        with open(p, "rb") as fh:
+            raw = fh.read(max_bytes + 1)
+    except ScenarioError:
+        raise
+    except FileNotFoundError:
+        raise ScenarioError(src, "", "no such file") from None
+    except PermissionError:
+        raise ScenarioError(src, "", "permission denied") from None
+    except OSError as exc:
+        raise ScenarioError(src, "", f"cannot read: {exc.strerror or exc}") from None
+    if len(raw) > max_bytes:
+        raise ScenarioError(src, "", f"larger than {_size(max_bytes)}; refusing to parse")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(src, "", f"not valid UTF-8 (byte {exc.start})") from None
+
+
+def _size(n: int) -> str:
+    return f"{n / (1024 * 1024):g} MB" if n >= 1024 * 1024 else f"{n // 1024} kB"
+
+
+def load_scenario(path: str | os.PathLike) -> Scenario:
+    """Read and validate a scenario YAML file (raises :class:`ScenarioError`)."""
+    text = read_text(path, "scenario file")
+    stem = Path(path).stem
+    safe = "".join(ch if (ch.isascii() and ch.isalnum()) or ch in "_.-" else "_" for ch in stem) or "scenario"
+    if safe.startswith("."):  # a name may not start with '.' (outputs/.. would leave outputs/)
+        safe = "_" + safe
+    return parse_scenario(text, str(path), default_name=safe)

@@ -1,0 +1,767 @@
+"""The scenario file's schema: pydantic models, validated at the boundary.
+
+Everything a user can get wrong is rejected here with the field's path, so the
+core receives frozen, typed, finite values.  Units: metres, seconds, radians;
+headings counter-clockwise from +x; poses are the rear-axle centre.
+
+This module never touches the file system (see :mod:`hastar_cli.scenario.loader`).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Annotated, Literal, Union
+
+import numpy as np
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    PrivateAttr,
+    Tag,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
+
+#: A finite float; ints are accepted, strings and booleans are not.
+Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+PosNum = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0)]
+#: Largest number of occupancy cells we agree to allocate (about 20 M cells,
+#: a few hundred MB of working arrays at most).
+MAX_CELLS = 20_000_000
+#: Coordinates beyond this magnitude are refused.  UTM-sized maps (1e7 m) are far inside it, and so are
+#: the TPCAP cases 13-15 (up to 8.7e9 m); planning runs in a local frame, and float64 still resolves
+#: 0.12 mm at 1e12 m, the grid the written rows are rounded to (verification allows for it, see
+#: ``verify.position_quantum``).
+MAX_COORD = 1e12
+#: Largest |entry| of Q and largest K_A: far above any sensible weight, and
+#: small enough that J (Eq. 10-12) can never overflow to inf or NaN.
+MAX_WEIGHT = 1e9
+#: Most centerline points in the primitive table (steering angles x checked
+#: poses x points per pose); every expansion transforms all of them once.
+#: The paper's scenario needs 19 700.
+MAX_PRIMITIVE_POINTS = 2_000_000
+#: Most (cell centre, polygon edge) distance evaluations building the map may
+#: cost (each obstacle's window of cells times its edges); about 10-50 s at
+#: the limit.  The paper's lot needs 1.0 M.
+MAX_MAP_WORK = 200_000_000
+#: Smallest vehicle dimension accepted, metres.
+MIN_VEHICLE_DIM = 0.1
+#: Finest map resolution accepted, metres (below it cell and sample counts overflow).
+MIN_RESOLUTION = 1e-3
+#: Finest revisit lattice accepted (metres, radians): cell indices stay exact integers.
+MIN_LATTICE = 1e-4
+
+
+class FieldError(ValueError):
+    """A cross-field problem attributed to one field (pydantic puts model-level errors at the top level)."""
+
+    def __init__(self, field: str, message: str):
+        super().__init__(message)
+        self.field = field
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def num(v: float) -> str:
+    """A coordinate for a message: the shortest text that reads back as the same float (``22``, ``5401234.5``).
+
+    ``:g`` keeps six digits, which at UTM-sized coordinates hides the very difference a message is about.
+    """
+    v = float(v)
+    if v.is_integer() and abs(v) < 1e16:
+        return str(int(v))
+    return repr(v)
+
+
+def _check_coord(v: float) -> float:
+    if abs(v) > MAX_COORD:
+        raise ValueError(f"coordinate {v:g} is beyond ±{MAX_COORD:g} m")
+    return v
+
+
+def _check_heading(v: float) -> float:
+    if abs(v) > 1000:
+        raise ValueError("heading magnitude above 1000 rad is not plausible")
+    return v
+
+
+Point = Annotated[list[Num], Field(min_length=2, max_length=2)]
+
+
+class Rectangle(_Model):
+    """An oriented rectangle: ``size`` = [length along heading, width]."""
+
+    center: Point
+    size: Annotated[list[Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)]],
+                    Field(min_length=2, max_length=2)]
+    heading: Num = 0.0
+
+    @field_validator("center")
+    @classmethod
+    def _center(cls, v: list[float]) -> list[float]:
+        for c in v:
+            _check_coord(c)
+        return v
+
+    @field_validator("heading")
+    @classmethod
+    def _heading(cls, v: float) -> float:
+        return _check_heading(v)
+
+    def vertices(self) -> np.ndarray:
+        """Corners (4, 2), counter-clockwise."""
+        (cx, cy), (ln, wd) = self.center, self.size
+        c, s = math.cos(self.heading), math.sin(self.heading)
+        local = np.array([[-ln, -wd], [ln, -wd], [ln, wd], [-ln, wd]]) / 2.0
+        rot = np.array([[c, -s], [s, c]])
+        return local @ rot.T + np.array([cx, cy])
+
+
+def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None]:
+    """Drop repeated (consecutive, and closing) vertices; validate the rest; repair a ring that is not simple.
+
+    Returns (simple polygons, None) -- for a simple ring, one array with the file's exact numbers -- or,
+    for a ring whose edges cross or touch, (the simple polygons covering all of its enclosed area, the
+    reason it is not simple); see :mod:`hastar_cli.geometry.polygons`.
+    """
+    if len(pts) <= 32:  # the common case, in plain Python: numpy's per-call overhead dominates here
+        flat = [float(c) for p in pts for c in p]
+        for c in flat:
+            _check_coord(c)
+        pairs = list(zip(flat[0::2], flat[1::2]))
+        kept = [q for i, q in enumerate(pairs) if i == 0 or q != pairs[i - 1]]
+        if len(kept) > 1 and kept[0] == kept[-1]:
+            kept.pop()
+        if len(set(kept)) < 3:
+            raise ValueError("a polygon needs at least 3 distinct vertices")
+        x0, y0 = min(q[0] for q in kept), min(q[1] for q in kept)
+        local_pts = [(qx - x0, qy - y0) for qx, qy in kept]
+        extent = max(max(q[0] for q in local_pts), max(q[1] for q in local_pts))
+        _check_area([q[0] - local_pts[0][0] for q in local_pts], [q[1] - local_pts[0][1] for q in local_pts],
+                    extent)
+        arr = np.array(kept, dtype=float)
+        if len(kept) > 3:  # a triangle of non-zero area is always simple
+            return _repair_if_needed(arr, np.array(local_pts, dtype=float), (x0, y0))
+        return [arr], None
+    else:
+        arr = np.asarray(pts, dtype=float).reshape(-1, 2)
+        far = np.abs(arr) > MAX_COORD
+        if far.any():
+            _check_coord(float(arr.ravel()[np.argmax(far.ravel())]))
+        # Drop consecutive repeats, then a closing one.
+        keep = np.ones(len(arr), dtype=bool)
+        keep[1:] = (arr[1:] != arr[:-1]).any(axis=1)
+        arr = arr[keep]
+        if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
+            arr = arr[:-1]
+        if len(np.unique(arr, axis=0)) < 3:
+            raise ValueError("a polygon needs at least 3 distinct vertices")
+    # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
+    lo = arr.min(axis=0)
+    local = arr - lo
+    extent = float(np.max(np.ptp(local, axis=0)))
+    # Collinear: every vertex on the line from the first vertex to the farthest one.  O(n): an
+    # all-pairs cross-product matrix would need n^2 floats (80 GB for a 100 000-vertex polygon).
+    d = local - local[0]
+    far = d[int(np.argmax(np.hypot(d[:, 0], d[:, 1])))]
+    cross = far[0] * d[:, 1] - far[1] * d[:, 0]
+    if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
+        raise ValueError("polygon has zero area (all vertices collinear)")
+    return _repair_if_needed(arr, local, (float(lo[0]), float(lo[1])))
+
+
+def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
+    """Collinear: every vertex on the line from the first vertex to the farthest one (O(n))."""
+    k = max(range(len(dx)), key=lambda i: dx[i] * dx[i] + dy[i] * dy[i])
+    fx, fy = dx[k], dy[k]
+    if max(abs(fx * y - fy * x) for x, y in zip(dx, dy)) <= 1e-12 * max(extent, 1.0) ** 2:
+        raise ValueError("polygon has zero area (all vertices collinear)")
+
+
+def _repair_if_needed(arr: np.ndarray, local: np.ndarray,
+                      offset: tuple[float, float]) -> tuple[list[np.ndarray], str | None]:
+    """``arr`` as it is when simple, else its conservative repair and why; ``local`` = ``arr`` - ``offset``."""
+    from hastar_cli.geometry.polygons import covering_polygons, simplicity_problem
+
+    why = simplicity_problem(local, offset)
+    if why is None:
+        return [arr], None
+    return covering_polygons(arr), why
+
+
+def _check_obstacle(ob):
+    if not isinstance(ob, Rectangle):
+        _clean_polygon(ob)
+    return ob
+
+
+Polygon = Annotated[list[Point], Field(min_length=3, max_length=100_000)]
+
+
+def _obstacle_kind(v: object) -> str | None:
+    if isinstance(v, (list, tuple)):
+        return "polygon"
+    if isinstance(v, (dict, Rectangle)):
+        return "rectangle"
+    return None
+
+
+Obstacle = Annotated[
+    Union[Annotated[Polygon, Tag("polygon")], Annotated[Rectangle, Tag("rectangle")]],
+    Discriminator(
+        _obstacle_kind,
+        custom_error_type="obstacle_kind",
+        custom_error_message="an obstacle is a polygon (list of [x, y]) or a rectangle {center, size, heading}",
+    ),
+    AfterValidator(_check_obstacle),
+]
+
+
+class MapSpec(_Model):
+    """The lot: bounds (outside is occupied), grid resolution, obstacles."""
+
+    bounds: Annotated[list[Num], Field(min_length=4, max_length=4)]
+    resolution: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_RESOLUTION)]
+    obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
+    _polygons: tuple | None = PrivateAttr(default=None)
+
+    @field_validator("obstacles", mode="before")
+    @classmethod
+    def _no_obstacles(cls, v):
+        # `obstacles:` with every item commented out reads as null in YAML: an empty lot, not an error.
+        return [] if v is None else v
+
+    @field_validator("bounds")
+    @classmethod
+    def _bounds(cls, v: list[float]) -> list[float]:
+        for c in v:
+            _check_coord(c)
+        if not (v[0] < v[2] and v[1] < v[3]):
+            raise ValueError("bounds must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax")
+        return v
+
+    @model_validator(mode="after")
+    def _grid_size(self) -> "MapSpec":
+        xmin, ymin, xmax, ymax = self.bounds
+        nx = (xmax - xmin) / self.resolution
+        ny = (ymax - ymin) / self.resolution
+        if nx * ny > MAX_CELLS:
+            raise ValueError(
+                f"grid would need {nx * ny:.3g} cells ({nx:.0f} x {ny:.0f}); the limit is "
+                f"{MAX_CELLS:.0e}: shrink the bounds or coarsen the resolution"
+            )
+        if nx < 2 or ny < 2:
+            raise ValueError("grid must be at least 2 x 2 cells: the resolution is coarser than the bounds")
+        return self
+
+    @property
+    def origin(self) -> tuple[float, float]:
+        """The local frame's origin: the bounds' lower-left corner."""
+        return (self.bounds[0], self.bounds[1])
+
+    def _cleaned(self) -> tuple:
+        # Keyed by the obstacle list itself: model_copy(update={"obstacles": ...}) copies private state.
+        if self._polygons is None or self._polygons[0] is not self.obstacles:
+            from hastar_cli.geometry.polygons import repair_note
+
+            polys, notes = [], []
+            for i, ob in enumerate(self.obstacles):
+                if isinstance(ob, Rectangle):
+                    polys.append(ob.vertices())
+                    continue
+                parts, why = _clean_polygon(ob)
+                polys.extend(parts)
+                if why is not None:
+                    notes.append(repair_note(f"obstacle {i} (map.obstacles[{i}])", why, len(parts)))
+            self._polygons = (self.obstacles, polys, notes)
+        return self._polygons
+
+    def polygons(self) -> list[np.ndarray]:
+        """Every obstacle as simple (n, 2) vertex arrays in scenario coordinates (computed once, then copied).
+
+        A polygon that is not simple is replaced by the simple polygons covering all of its enclosed area
+        (:mod:`hastar_cli.geometry.polygons`; :meth:`repairs` says which), so the list may be longer than ``obstacles``.
+        """
+        return [p.copy() for p in self._cleaned()[1]]
+
+    def repairs(self) -> list[str]:
+        """One human-readable line per obstacle polygon that was not simple and was repaired (empty: none)."""
+        return list(self._cleaned()[2])
+
+
+class VehicleSpec(_Model):
+    """Vehicle geometry (Table 3).  ``rear_overhang``: rear axle to rear bumper."""
+
+    wheelbase: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 2.896
+    length: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 4.878
+    width: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 1.935
+    rear_overhang: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] | None = None
+
+    @model_validator(mode="after")
+    def _fits(self) -> "VehicleSpec":
+        if self.length <= self.wheelbase:
+            raise ValueError("length must exceed wheelbase")
+        if self.rear_overhang is not None and self.rear_overhang > self.length - self.wheelbase:
+            raise ValueError("rear_overhang must be at most length - wheelbase")
+        if self.length > 1000 or self.width > 1000:
+            raise ValueError("vehicle dimensions above 1000 m are not plausible")
+        return self
+
+
+class GoalTolerance(_Model):
+    """How close the path's last pose must come to the goal: metres and radians (|wrapped error|)."""
+
+    position: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)] = 0.3
+    heading: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=math.pi)] = 0.05
+
+
+def _q_matrix(v: object) -> list[list[float]]:
+    if isinstance(v, list) and len(v) == 3 and all(not isinstance(e, list) for e in v):
+        return [[v[0], 0, 0], [0, v[1], 0], [0, 0, v[2]]]  # a 3-list is the diagonal
+    return v  # type: ignore[return-value]
+
+
+_ROW3 = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
+#: Q's JSON Schema: the validator also accepts a 3-list as the diagonal (:func:`_q_matrix`).
+_Q_SCHEMA = {
+    "anyOf": [
+        {"type": "array", "items": _ROW3, "minItems": 3, "maxItems": 3},
+        {**_ROW3, "description": "the diagonal [q_x, q_y, q_psi]"},
+    ]
+}
+
+
+class PlannerSpec(_Model):
+    """Search settings; every default is the paper's (Table 3) or documented in the README."""
+
+    Q: Annotated[
+        list[Annotated[list[Num], Field(min_length=3, max_length=3)]],
+        Field(min_length=3, max_length=3),
+        WithJsonSchema(_Q_SCHEMA),
+    ] = [
+        [1.0, 0.0, 0.0],
+        [0.0, 5.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ]
+    K_A: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=MAX_WEIGHT)] = 0.1
+    speed: Num = -1.0
+    duration: PosNum = 1.0
+    steering_angles: Annotated[list[Num], Field(min_length=1, max_length=64)] = [-0.75, -0.35, 0.0, 0.35, 0.75]
+    time_step: PosNum = 0.1
+    goal_tolerance: GoalTolerance = GoalTolerance()
+    max_expansions: Annotated[int, Field(strict=True, ge=1, le=100_000_000)] = 200_000
+    time_limit: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=86_400.0)] = 30.0
+    #: Revisit pruning: cell size of the (x, y) lattice, metres.
+    xy_cell: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_LATTICE)] = 0.5
+    #: Revisit pruning: cell size of the heading lattice, radians.
+    heading_cell: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_LATTICE)] = math.radians(5.0)
+
+    # --- Beyond the paper (README "Planner options beyond the paper"); the defaults are the paper's method.
+    #: centerline: the paper's centerline samples on the inflated map (Fig. 6-7); footprint: the vehicle
+    #: rectangle against the uninflated map (:mod:`hastar_cli.planning.collision.footprint`).
+    collision: Literal["centerline", "footprint"] = "centerline"
+    #: reverse: one speed, exactly ``speed`` (the paper; reverse when it is negative); forward: +|speed|;
+    #: both: -|speed| and +|speed| (gear changes allowed).
+    directions: Literal["reverse", "forward", "both"] = "reverse"
+    #: Multiplier on the cost of reverse motion when ``directions`` is both (>= 1 keeps the
+    #: length heuristics optimistic).
+    reverse_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 1.0
+    #: Added to J at every gear change (cost units: metres for the length heuristics).
+    direction_switch_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1e6)] = 0.0
+    #: quadratic: Eq. 10 (the paper); reeds_shepp / holonomic / max: lengths in metres, combined with the
+    #: travelled length as an A* cost (:mod:`hastar_cli.planning.heuristics`).
+    heuristic: Literal["quadratic", "reeds_shepp", "holonomic", "max"] = "quadratic"
+    #: Scales the length heuristics (1 = plain A*; above 1 trades optimality for speed).
+    heuristic_weight: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 1.0
+    #: Try a Reeds-Shepp curve from expanded nodes straight to the goal (the path then ends exactly there).
+    analytic_expansion: Annotated[bool, Field(strict=True)] = False
+    #: Try it at every N-th expansion (1 = every expansion).
+    analytic_interval: Annotated[int, Field(strict=True, ge=1, le=1_000_000)] = 1
+    #: Keep a branch that collides up to its last free path sample, as a shorter branch (the
+    #: multi-point turns of tight slots: drive up to the obstacle, then change gear).
+    partial_branches: Annotated[bool, Field(strict=True)] = False
+    #: start (the paper): grow the tree from the start; goal: grow it from the goal and connect to the
+    #: start with an analytic curve (a tight goal is easier to leave than to find), then drive it in
+    #: reverse order.  Needs ``directions: both`` and ``analytic_expansion: true``.
+    search_from: Literal["start", "goal"] = "start"
+
+    @field_validator("Q", mode="before")
+    @classmethod
+    def _q_diag(cls, v: object) -> object:
+        return _q_matrix(v)
+
+    @field_validator("Q")
+    @classmethod
+    def _q_spd(cls, v: list[list[float]]) -> list[list[float]]:
+        q = np.asarray(v, dtype=float)
+        if float(np.abs(q).max()) > MAX_WEIGHT:
+            raise ValueError(f"Q entries must be at most {MAX_WEIGHT:g} in magnitude")
+        if not np.allclose(q, q.T, rtol=0, atol=1e-12 * max(1.0, float(np.abs(q).max()))):
+            raise ValueError("Q must be symmetric")
+        if float(np.linalg.eigvalsh(q).min()) <= 0.0:
+            raise ValueError("Q must be positive definite (all eigenvalues > 0)")
+        return v
+
+    @field_validator("speed")
+    @classmethod
+    def _speed(cls, v: float) -> float:
+        if v == 0.0:
+            raise ValueError("speed must be non-zero (negative = reverse)")
+        if abs(v) > 100:
+            raise ValueError("speed above 100 m/s is not a parking speed")
+        return v
+
+    @field_validator("steering_angles")
+    @classmethod
+    def _steer(cls, v: list[float]) -> list[float]:
+        for d in v:
+            if not abs(d) < math.pi / 2:
+                raise ValueError(f"steering angle {d:g} rad is not within (-pi/2, pi/2)")
+        if len(set(v)) != len(v):
+            raise ValueError("steering angles must be distinct")
+        return v
+
+    @model_validator(mode="after")
+    def _from_goal(self) -> "PlannerSpec":
+        if self.search_from == "goal" and not (self.directions == "both" and self.analytic_expansion):
+            raise ValueError("search_from: goal needs directions: both and analytic_expansion: true "
+                             "(the path must start exactly at the start and may be driven either way)")
+        return self
+
+    @model_validator(mode="after")
+    def _steps(self) -> "PlannerSpec":
+        if self.time_step > self.duration:
+            raise ValueError("time_step must not exceed duration")
+        n = self.duration / self.time_step
+        if not n <= 10_000.5:  # also catches inf from a denormal time_step
+            raise ValueError("duration / time_step is above 10000 samples per primitive")
+        if abs(n - round(n)) > 1e-6:
+            raise ValueError("duration must be a whole number of time_steps")
+        return self
+
+    @property
+    def samples_per_primitive(self) -> int:
+        return int(round(self.duration / self.time_step))
+
+    @property
+    def max_steer(self) -> float:
+        return max(abs(d) for d in self.steering_angles)
+
+    @property
+    def speeds(self) -> list[float]:
+        """Signed primitive speeds (m/s), in primitive order, for ``directions``."""
+        v = abs(self.speed)
+        return {"reverse": [self.speed], "forward": [v], "both": [-v, v]}[self.directions]
+
+
+class Pose(_Model):
+    """A rear-axle pose: position in metres, heading ``psi`` in radians CCW from +x."""
+
+    x: Num
+    y: Num
+    psi: Num
+
+    @field_validator("x", "y")
+    @classmethod
+    def _coord(cls, v: float) -> float:
+        return _check_coord(v)
+
+    @field_validator("psi")
+    @classmethod
+    def _psi(cls, v: float) -> float:
+        return _check_heading(v)
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.x, self.y, self.psi], dtype=float)
+
+
+#: Largest number of start poses one sweep may define.
+MAX_SWEEP_POSES = 1_000_000
+
+
+def parse_axis(value: object) -> "AxisRange":
+    """One sweep coordinate from the file's or the command line's forms.
+
+    ``"START:STOP:COUNT"`` or ``[START, STOP, COUNT]`` (a grid of COUNT evenly
+    spaced values, ends included), ``"START:STOP"`` or ``[START, STOP]`` (a
+    range for random sampling), or a single number (the coordinate is fixed).
+    Raises ValueError with a one-line message.
+    """
+    if isinstance(value, AxisRange):
+        return value
+    if isinstance(value, dict):
+        return AxisRange.model_validate(value)
+    if isinstance(value, bool):
+        raise ValueError("expected START:STOP:COUNT, START:STOP or a number, got a boolean")
+    if isinstance(value, (int, float)):
+        parts: list = [value]
+    elif isinstance(value, str):
+        text = value.strip()
+        parts = [p.strip() for p in text.split(":")]
+        if not text or len(parts) > 3:
+            raise ValueError("expected START:STOP:COUNT, START:STOP or a number")
+        try:
+            nums = [float(p) for p in parts[:2]]
+        except ValueError:
+            raise ValueError("START and STOP must be numbers (expected START:STOP:COUNT)") from None
+        if len(parts) == 3:
+            try:
+                count = int(parts[2])
+            except ValueError:
+                raise ValueError("COUNT must be a whole number (expected START:STOP:COUNT)") from None
+            parts = [*nums, count]
+        else:
+            parts = nums
+    elif isinstance(value, list):
+        parts = value
+        if not 1 <= len(parts) <= 3 or any(isinstance(p, bool) or not isinstance(p, (int, float)) for p in parts):
+            raise ValueError("expected [START, STOP, COUNT], [START, STOP] or a number")
+        if len(parts) == 3 and parts[2] != int(parts[2]):
+            raise ValueError("COUNT must be a whole number")
+        if len(parts) == 3:
+            parts = [parts[0], parts[1], int(parts[2])]
+    else:
+        raise ValueError(f"expected START:STOP:COUNT, START:STOP or a number, got {type(value).__name__}")
+    for v in parts[:2]:
+        if not math.isfinite(float(v)):
+            raise ValueError("START and STOP must be finite")
+    if len(parts) == 1:
+        return AxisRange(start=float(parts[0]), stop=float(parts[0]), count=1)
+    if float(parts[1]) <= float(parts[0]):
+        raise ValueError(f"STOP ({float(parts[1]):g}) must be greater than START ({float(parts[0]):g})")
+    if len(parts) == 2:
+        return AxisRange(start=float(parts[0]), stop=float(parts[1]), count=None)
+    if parts[2] < 2:
+        raise ValueError("COUNT must be at least 2 (give a single number to fix the coordinate)")
+    if parts[2] > MAX_SWEEP_POSES:
+        raise ValueError(f"COUNT above {MAX_SWEEP_POSES} is not supported")
+    return AxisRange(start=float(parts[0]), stop=float(parts[1]), count=int(parts[2]))
+
+
+class AxisRange(_Model):
+    """One swept coordinate: ``count`` values from ``start`` to ``stop`` (both included).
+
+    ``count == 1`` (with ``start == stop``) fixes the coordinate; ``count``
+    None is a range usable only for random sampling.
+    """
+
+    start: Num
+    stop: Num
+    count: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "AxisRange":
+        if self.count == 1 and self.start != self.stop:
+            raise ValueError("count 1 needs start == stop (a fixed coordinate)")
+        if self.count != 1 and not self.stop > self.start:
+            raise ValueError("stop must be greater than start")
+        return self
+
+    @property
+    def fixed(self) -> bool:
+        return self.start == self.stop
+
+    def text(self) -> str:
+        """The command-line form."""
+        if self.fixed:
+            return repr(self.start)
+        base = f"{self.start!r}:{self.stop!r}"
+        return base if self.count is None else f"{base}:{self.count}"
+
+
+def _axis(v: object) -> object:
+    return None if v is None else parse_axis(v)
+
+
+_NUMBER_TEXT = r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*"
+#: What a file may write for one swept coordinate (the JSON Schema editors see).
+AXIS_JSON_SCHEMA = {
+    "anyOf": [
+        {"type": "string", "pattern": f"^{_NUMBER_TEXT}(:{_NUMBER_TEXT}){{0,2}}$"},
+        {"type": "array", "items": {"type": "number"}, "minItems": 1, "maxItems": 3},
+        {"type": "number"},
+        {
+            "type": "object",
+            "properties": {"start": {"type": "number"}, "stop": {"type": "number"},
+                           "count": {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "null"}]}},
+            "required": ["start", "stop"],
+            "additionalProperties": False,
+        },
+        {"type": "null"},
+    ],
+    "default": None,
+}
+
+
+def _axis_field(name: str, unit: str):
+    return Field(
+        default=None,
+        description=f"Swept {name} ({unit}): 'START:STOP:COUNT' (a grid, ends included), 'START:STOP' "
+        "(random form), [START, STOP, COUNT], or one number (fixed); omitted: the start's value.",
+    )
+
+
+SweptAxis = Annotated[AxisRange | None, WithJsonSchema(AXIS_JSON_SCHEMA)]
+
+
+class SweepSpec(_Model):
+    """A scenario's own sweep of start poses (``hastar sweep``; command-line values override it).
+
+    Each of ``x``, ``y`` (metres, scenario frame) and ``psi`` (radians) is
+    ``START:STOP:COUNT``, ``START:STOP``, a list of those numbers, or one
+    number; an omitted one keeps the scenario's start value.  ``samples``
+    switches to random poses drawn uniformly in the ranges with ``seed``.
+    """
+
+    x: SweptAxis = _axis_field("x", "metres, scenario frame")
+    y: SweptAxis = _axis_field("y", "metres, scenario frame")
+    psi: SweptAxis = _axis_field("heading psi", "radians")
+    samples: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = Field(
+        default=None, description="Random form: this many start poses drawn uniformly in the ranges."
+    )
+    seed: Annotated[int, Field(strict=True, ge=0)] | None = Field(
+        default=None, description="Random form: numpy default_rng seed (default 0); needs samples."
+    )
+
+    @field_validator("x", "y", "psi", mode="before")
+    @classmethod
+    def _parse(cls, v: object) -> object:
+        return _axis(v)
+
+    @model_validator(mode="after")
+    def _seed_needs_samples(self) -> "SweepSpec":
+        if self.seed is not None and self.samples is None:
+            raise ValueError("seed is used only with samples (random poses)")
+        return self
+
+
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")
+
+
+class Scenario(_Model):
+    """One parking problem: the lot, the vehicle, the planner settings, start and goal."""
+
+    #: Names the default output folder ``outputs/<name>/``, so it may hold no
+    #: path separators and cannot be ``.`` or ``..``.
+    name: Annotated[str, Field(strict=True, max_length=200,
+                               json_schema_extra={"pattern": "^[A-Za-z0-9_][A-Za-z0-9_.\\-]*$"})] | None = None
+    map: MapSpec
+    vehicle: VehicleSpec = VehicleSpec()
+    planner: PlannerSpec = PlannerSpec()
+    start: Pose
+    goal: Pose
+    #: Optional: the start poses ``hastar sweep`` plans from (see :class:`SweepSpec`).
+    sweep: SweepSpec | None = Field(
+        default=None, description="Optional: the start poses `hastar sweep` plans from (x, y, psi, samples, seed)."
+    )
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v: str | None) -> str | None:
+        if v is not None and not _NAME.fullmatch(v):
+            raise ValueError(
+                "name may hold only letters, digits, '_', '.' and '-', and must not start with '.' "
+                "(it names the output folder)"
+            )
+        return v
+
+    def warnings(self) -> list[str]:
+        """What the user should know but is not an error: repaired obstacle polygons, and a start or goal
+        heading or a rectangle obstacle's heading larger than a full turn (headings are radians; 90 is far more
+        likely meant as degrees)."""
+        headings = [(f"{label}.psi", pose.psi) for label, pose in (("start", self.start), ("goal", self.goal))]
+        headings += [(f"map.obstacles[{i}].heading", ob.heading)
+                     for i, ob in enumerate(self.map.obstacles) if isinstance(ob, Rectangle)]
+        return self.map.repairs() + [
+            f"{field} = {v:.12g} is more than a full turn: headings are in radians "
+            f"(if degrees were meant, write {math.radians(v):.6g})"
+            for field, v in headings if abs(v) > 2.0 * math.pi + 1e-9
+        ]
+
+    @model_validator(mode="after")
+    def _inside(self) -> "Scenario":
+        xmin, ymin, xmax, ymax = self.map.bounds
+        for label, p in (("start", self.start), ("goal", self.goal)):
+            if not (xmin <= p.x <= xmax and ymin <= p.y <= ymax):
+                raise FieldError(
+                    label,
+                    f"{label} ({num(p.x)}, {num(p.y)}) is outside the map bounds "
+                    f"[{num(xmin)}, {num(ymin)}, {num(xmax)}, {num(ymax)}]"
+                )
+        if self.sweep is not None:
+            for axis in ("x", "y"):
+                msg = axis_outside_bounds(axis, getattr(self.sweep, axis), self.map.bounds)
+                if msg:
+                    raise ValueError(f"sweep.{msg}")
+        _check_work(self)
+        return self
+
+
+def axis_outside_bounds(axis: str, rng: AxisRange | None, bounds: list[float]) -> str | None:
+    """A message when a swept x or y range leaves the map bounds, else None."""
+    if rng is None:
+        return None
+    lo, hi = (bounds[0], bounds[2]) if axis == "x" else (bounds[1], bounds[3])
+    if rng.start < lo or rng.stop > hi:
+        return f"{axis}: {num(rng.start)}..{num(rng.stop)} leaves the map bounds ({num(lo)}..{num(hi)})"
+    return None
+
+
+def estimate_work(sc: "Scenario") -> tuple[int, float]:
+    """(collision points in the primitive table, distance evaluations to rasterize the map).
+
+    Uses the planner's own formulas (:func:`~hastar_cli.planning.primitives.sampling_plan`,
+    :meth:`~hastar_cli.geometry.vehicle.Vehicle.centerline_offsets`, the windows of
+    :func:`~hastar_cli.planning.occupancy.build_occupancy`), so the first number is the
+    real table size, not a guess.
+    """
+    from hastar_cli.geometry.vehicle import Vehicle
+    from hastar_cli.planning.primitives import sampling_plan
+
+    spec, res = sc.planner, sc.map.resolution
+    vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
+    sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
+    per_pose = max(2, math.ceil(vehicle.length / sampling.centerline_spacing) + 1)
+    # footprint mode checks poses twice as densely (planner.footprint_sampling); both directions double P
+    pose_step = sampling.pose_step / 2.0 if spec.collision == "footprint" else sampling.pose_step
+    n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / pose_step - 1e-9))
+    points = len(spec.speeds) * len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
+    # Every obstacle is measured from the cell centres within its bounding box
+    # grown by the inflation radius plus a cell.
+    xmin, ymin, xmax, ymax = sc.map.bounds
+    h = res / math.sqrt(2.0)
+    cap = vehicle.half_width + sampling.margin + h + res
+    nx, ny = math.ceil((xmax - xmin) / res), math.ceil((ymax - ymin) / res)
+    work = 0.0
+    for poly in sc.map.polygons():
+        lo = poly.min(axis=0) - (xmin, ymin) - cap
+        hi = poly.max(axis=0) - (xmin, ymin) + cap
+        wx = min(nx, math.ceil(hi[0] / res) + 1) - max(0, math.floor(lo[0] / res))
+        wy = min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res))
+        if wx > 0 and wy > 0:
+            work += float(wx) * float(wy) * len(poly)
+    return points, work
+
+
+def _check_work(sc: "Scenario") -> None:
+    """Refuse scenarios whose primitive table or map rasterization would be unreasonably large."""
+    points, work = estimate_work(sc)
+    if points > MAX_PRIMITIVE_POINTS:
+        raise FieldError(
+            "planner",
+            f"the motion primitives would need {points:.3g} collision points (limit {MAX_PRIMITIVE_POINTS:.0e}): "
+            "coarsen map.resolution, shorten planner.duration or lower |planner.speed|",
+        )
+    if work > MAX_MAP_WORK:
+        raise FieldError(
+            "map.obstacles",
+            f"rasterizing the obstacles would take {work:.3g} distance evaluations (limit {MAX_MAP_WORK:.0e}): "
+            "coarsen map.resolution or simplify the obstacle polygons",
+        )

@@ -1,0 +1,1 @@
+"""``hastar sweep``: one scenario planned from many start poses."""

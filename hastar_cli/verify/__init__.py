@@ -1,0 +1,1 @@
+"""Exact, grid-independent verification of a path against the obstacles as drawn."""
