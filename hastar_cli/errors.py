@@ -42,3 +42,14 @@ class RenderError(HastarError):
 
     def __init__(self, message: str):
         super().__init__(message)
+
+
+def num(v: float) -> str:
+    """A coordinate for a message: the shortest text that reads back as the same float (``22``, ``5401234.5``).
+
+    ``:g`` keeps six digits, which at UTM-sized coordinates hides the very difference a message is about.
+    """
+    v = float(v)
+    if v.is_integer() and abs(v) < 1e16:
+        return str(int(v))
+    return repr(v)

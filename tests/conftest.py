@@ -15,8 +15,11 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
 PAPER = SCENARIOS / "paper_reverse_parking.yaml"
 
+# CI (CI=true, as .ci/run runs) replays a fixed seed so a run is deterministic; locally hypothesis
+# explores new examples every run, so property tests keep finding things.  HYPOTHESIS_PROFILE overrides.
 settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
-settings.load_profile("ci")
+settings.register_profile("dev", deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "dev"))
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 

@@ -118,11 +118,11 @@ def cases() -> dict[str, dict]:
     return out
 
 
-def digest(result) -> dict:
+def digest(result, scenario) -> dict:
     """Everything a user could observe of a plan, timings excepted."""
     from hastar_cli.io.plan_files import plan_files
 
-    files = plan_files(result)
+    files = plan_files(result, scenario)
     h = hashlib.sha256()
     for name in ("path.csv", "partial_path.csv", "steering.csv"):
         if name in files:
@@ -145,7 +145,8 @@ def run_case(data: dict) -> dict:
     from hastar_cli.planning.planner import plan
 
     try:
-        return digest(plan(scenario_from_data(copy.deepcopy(data))))
+        sc = scenario_from_data(copy.deepcopy(data))
+        return digest(plan(sc), sc)
     except PoseInCollision as exc:
         return {"status": "pose_in_collision", "detail": str(exc)}
 
@@ -158,7 +159,7 @@ def write_paper_golden() -> dict:
 
     sc = load_scenario(PAPER)
     r = plan(sc)
-    files = plan_files(r)
+    files = plan_files(r, sc)
     (GOLDEN.parent / "paper_path.csv").write_text(files["path.csv"])
     (GOLDEN.parent / "paper_steering.csv").write_text(files["steering.csv"])
     h = hashlib.sha256()

@@ -72,7 +72,7 @@ def plan(
         _warn_repairs(sc, scenario)
         result = run_plan(sc, source=str(scenario))
         target = out if out is not None else default_out_dir(sc.name or scenario.stem)
-        write_files(target, plan_files(result))
+        write_files(target, plan_files(result, sc))
     except HastarError as exc:
         _fail(exc)
     except KeyboardInterrupt:
@@ -342,7 +342,7 @@ def validate(
     except HastarError as exc:
         _fail(exc)
     typer.echo(f"{scenario}: valid")
-    for line in lot_info(world).lines():
+    for line in lot_info(world, sc).lines():
         typer.echo(f"  {line}")
 
 

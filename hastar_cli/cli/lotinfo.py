@@ -12,7 +12,7 @@ import numpy as np
 
 from hastar_cli.geometry.vehicle import wrap_angle
 from hastar_cli.planning.planner import World
-from hastar_cli.scenario.spec import Rectangle, num
+from hastar_cli.scenario.spec import Rectangle, Scenario, num
 from hastar_cli.verify.path import body_clearance
 
 
@@ -67,9 +67,8 @@ def _count(n: int, word: str) -> str:
     return f"{n} {word}{'' if n == 1 else 's'}"
 
 
-def lot_info(world: World) -> LotInfo:
-    """Describe ``world``'s scenario (call after the checks: it assumes nothing failed)."""
-    sc = world.scenario
+def lot_info(world: World, sc: Scenario) -> LotInfo:
+    """Describe ``sc`` made ready as ``world`` (call after the checks: it assumes nothing failed)."""
     occ = world.occupancy
     n_rect = sum(isinstance(o, Rectangle) for o in sc.map.obstacles)
     start, goal = sc.start.as_array(), sc.goal.as_array()

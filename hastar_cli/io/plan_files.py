@@ -7,6 +7,7 @@ import yaml
 from hastar_cli import __version__
 from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, csv_text, json_text, npz_bytes
 from hastar_cli.planning.planner import PlanResult
+from hastar_cli.scenario.spec import Scenario
 
 #: summary.json fields that vary between identical runs.
 TIMING_FIELDS = ("planning_time_s", "map_time_s", "search_time_s")
@@ -16,8 +17,8 @@ def _r(v: float, nd: int = 6) -> float:
     return round(float(v), nd)
 
 
-def summary_dict(result: PlanResult) -> dict:
-    sc = result.scenario
+def summary_dict(result: PlanResult, scenario: Scenario) -> dict:
+    sc = scenario
     fp = result.final_pose
     rep = result.verification
     d = {
@@ -52,23 +53,23 @@ def summary_dict(result: PlanResult) -> dict:
     return d
 
 
-def scenario_yaml(result: PlanResult) -> str:
+def scenario_yaml(scenario: Scenario) -> str:
     """The scenario as planned.  Obstacles stay as the input wrote them: the repair of a polygon that is not
     simple is a pure function of the polygon, so re-loading this file repairs it again, identically, and
     the obstacle numbers in the notes keep naming the input's polygons."""
-    notes = "".join(f"# note: {n}\n" for n in result.scenario.map.repairs())
+    notes = "".join(f"# note: {n}\n" for n in scenario.map.repairs())
     return "# The scenario exactly as planned (defaults filled in), written by hastar.\n" + notes + yaml.safe_dump(
-        result.scenario.model_dump(mode="json"), sort_keys=False, default_flow_style=None
+        scenario.model_dump(mode="json"), sort_keys=False, default_flow_style=None
     )
 
 
-def plan_files(result: PlanResult) -> dict[str, bytes | str]:
-    """File name -> contents for a plan's output folder (see :mod:`hastar_cli.io.folders`)."""
+def plan_files(result: PlanResult, scenario: Scenario) -> dict[str, bytes | str]:
+    """File name -> contents for a plan of ``scenario``'s output folder (see :mod:`hastar_cli.io.folders`)."""
     path_name = "path.csv" if result.success else "partial_path.csv"
     files: dict[str, bytes | str] = {
         path_name: csv_text(PATH_HEADER, result.path),
         "steering.csv": csv_text(STEERING_HEADER, result.steering, int_cols=(0,)),
-        "summary.json": json_text(summary_dict(result)),
+        "summary.json": json_text(summary_dict(result, scenario)),
         "branches.npz": npz_bytes(
             samples=result.branches,
             parent=result.branch_parent,
@@ -76,7 +77,7 @@ def plan_files(result: PlanResult) -> dict[str, bytes | str]:
             speed=result.branch_speed,
             path=result.path_branches,
         ),
-        "scenario.yaml": scenario_yaml(result),
+        "scenario.yaml": scenario_yaml(scenario),
     }
     return files
 

@@ -1,6 +1,6 @@
-"""``plan(scenario)``: build the map, search, assemble and verify the path.
+"""``plan(problem)``: build the map, search, assemble and verify the path.
 
-Pure: takes a validated :class:`~hastar_cli.scenario.spec.Scenario`, returns a
+Pure: takes a :class:`~hastar_cli.planning.problem.Problem` (or a validated scenario, which states one), returns a
 :class:`PlanResult`; never touches files, never imports plotting code.
 Internally everything runs in a local frame whose origin is the bounds'
 lower-left corner; results are reported in the scenario's own frame.
@@ -19,7 +19,8 @@ from hastar_cli.planning.heuristics import cost_model
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
 from hastar_cli.planning.occupancy import GridSpec, OccupancyMap, build_occupancy
 from hastar_cli.planning.primitives import CenterlineChecker, PrimitiveSet, SamplingPlan, build_primitives, sampling_plan
-from hastar_cli.scenario.spec import Scenario, num
+from hastar_cli.errors import num
+from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem
 from hastar_cli.planning.search import SearchOutcome, SearchSettings
 from hastar_cli.planning.search_fast import search_beyond_fast, search_fast
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
@@ -29,7 +30,7 @@ from hastar_cli.verify.path import VerificationReport, body_clearance, verify_pa
 class World:
     """The scenario made ready for planning: vehicle, local-frame geometry, map and primitives."""
 
-    scenario: Scenario
+    problem: Problem
     vehicle: Vehicle
     origin: np.ndarray  # scenario-frame coordinates of the local origin
     polygons: list[np.ndarray]  # local frame
@@ -61,8 +62,8 @@ class World:
 class PlanResult:
     """What a plan produced.  ``path`` rows are t, x, y, psi, v, delta in the scenario frame."""
 
-    scenario: Scenario
-    status: str  # success | no_path | verification_failed
+    problem: Problem
+    status: Status
     reason: str
     path: np.ndarray  # (n, 6); the best partial path when status is no_path
     steering: np.ndarray  # (m, 5): index, t_start, t_end, delta, v
@@ -83,7 +84,7 @@ class PlanResult:
 
     @property
     def success(self) -> bool:
-        return self.status == "success"
+        return self.status == Status.SUCCESS
 
     @property
     def planning_time_s(self) -> float:
@@ -109,23 +110,24 @@ class PlanResult:
 
     @property
     def goal_position_error(self) -> float:
-        g = self.scenario.goal
+        g = self.problem.goal
         return float(math.hypot(self.path[-1, 1] - g.x, self.path[-1, 2] - g.y))
 
     @property
     def goal_heading_error(self) -> float:
-        return abs(float(wrap_angle(self.path[-1, 3] - self.scenario.goal.psi)))
+        return abs(float(wrap_angle(self.path[-1, 3] - self.problem.goal.psi)))
 
 
-def build_world(scenario: Scenario) -> World:
+def build_world(source: Problem | ProblemSource) -> World:
     """Rasterize and inflate the map and precompute the primitives (the part a sweep shares)."""
     t0 = time.perf_counter()
-    spec = scenario.planner
-    vehicle = Vehicle.from_spec(scenario.vehicle, spec.max_steer)
-    xmin, ymin, xmax, ymax = scenario.map.bounds
+    problem = as_problem(source)
+    spec = problem.planner
+    vehicle = problem.vehicle
+    xmin, ymin, xmax, ymax = problem.bounds
     origin = np.array([xmin, ymin], dtype=float)
-    polygons = [p - origin for p in scenario.map.polygons()]
-    res = scenario.map.resolution
+    polygons = [p - origin for p in problem.polygons]
+    res = problem.resolution
     sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
     grid = GridSpec(xmax - xmin, ymax - ymin, res)
     t_occ = time.perf_counter()
@@ -145,7 +147,7 @@ def build_world(scenario: Scenario) -> World:
         from hastar_cli.planning.analytic import CenterlinePoses
 
         pose_checker = CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
-    return World(scenario, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0,
+    return World(problem, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0,
                  pose_checker=pose_checker, occupancy_time_s=t_occ)
 
 
@@ -156,7 +158,7 @@ def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingP
 
 def pose_collides(world: World, local_pose: np.ndarray) -> bool:
     """The planner's own check of one pose: any centerline sample in an inflated cell (footprint: see below)."""
-    if world.scenario.planner.collision == "footprint":
+    if world.problem.planner.collision == "footprint":
         return not world.checker.pose_free(local_pose)
     offs = world.vehicle.centerline_offsets(world.primitives.sampling.centerline_spacing)
     x, y, p = local_pose
@@ -176,7 +178,7 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
     shortfall reported is (R + 2h) - clearance: moving the pose that much
     farther away always frees it.
     """
-    sc = world.scenario
+    sc = world.problem
     for which, pose in (("start", sc.start), ("goal", sc.goal)):
         local = world.to_local(pose.as_array())
         if not pose_collides(world, local):
@@ -239,21 +241,22 @@ def _segment_clearance(seg: np.ndarray, world: World) -> float:
     return min(float(shapely.distance(line, obst)), to_bounds)
 
 
-def plan(scenario: Scenario, world: World | None = None, source: str = "scenario") -> PlanResult:
-    """Plan ``scenario`` with the paper's modified Hybrid A*.
+def plan(problem: Problem | ProblemSource, world: World | None = None, source: str = "scenario") -> PlanResult:
+    """Plan ``problem`` (or the problem a scenario states) with the paper's modified Hybrid A*.
 
     Raises :class:`~hastar_cli.errors.PoseInCollision` for an invalid start or
     goal; otherwise returns a result whose ``status`` says what happened.
     ``world`` may be passed in to share one map across many plans (sweeps).
     """
+    problem = as_problem(problem) if world is None else world.problem
     if world is None:
-        world = build_world(scenario)
+        world = build_world(problem)
         map_time = world.build_time_s
     else:
         map_time = 0.0
     check_endpoints(world, source)
-    start, goal, settings, heuristic, analytic, prep_time = search_setup(world, scenario)
-    backwards = scenario.planner.search_from == "goal"
+    start, goal, settings, heuristic, analytic, prep_time = search_setup(world, problem)
+    backwards = problem.planner.search_from == "goal"
     if heuristic is None and analytic is None and settings.costs is None and not settings.partial_branches:
         # The paper's method: the same search, bit for bit, with the per-expansion overhead taken out.
         out = search_fast(start, goal, world.primitives, world.checker, settings)
@@ -274,11 +277,11 @@ def plan(scenario: Scenario, world: World | None = None, source: str = "scenario
     return result
 
 
-def search_setup(world: World, scenario: Scenario):
-    """What :func:`plan` hands the search for ``scenario`` on ``world``: local start and goal (swapped for
+def search_setup(world: World, problem: Problem):
+    """What :func:`plan` hands the search for ``problem`` on ``world``: local start and goal (swapped for
     ``search_from: goal``), the settings, the heuristic and analytic expander (None = the paper's), and the
     seconds spent making the latter two."""
-    spec = scenario.planner
+    spec = problem.planner
     settings = SearchSettings(
         Q=np.asarray(spec.Q, dtype=float),
         k_a=spec.K_A,
@@ -289,8 +292,8 @@ def search_setup(world: World, scenario: Scenario):
         max_expansions=spec.max_expansions,
         time_limit=spec.time_limit,
     )
-    start = world.to_local(scenario.start.as_array())
-    goal = world.to_local(scenario.goal.as_array())
+    start = world.to_local(problem.start.as_array())
+    goal = world.to_local(problem.goal.as_array())
     if spec.search_from == "goal":
         # >>> beyond the paper: grow the tree from the goal; only an analytic curve may end it, exactly
         # at the start; the path is then driven in reverse order (see reverse_path)
@@ -309,7 +312,7 @@ def beyond_the_paper(world: World, goal: np.ndarray):
     from hastar_cli.planning.heuristics import (HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic,
                              compile_heuristic)
 
-    spec = world.scenario.planner
+    spec = world.problem.planner
     veh = world.vehicle
     heuristic = None
     if spec.heuristic != "quadratic":
@@ -332,7 +335,7 @@ def beyond_the_paper(world: World, goal: np.ndarray):
 def rear_axle_clearance(world: World) -> float:
     """A distance (m) from the rear axle to every obstacle that any pose passing the check guarantees."""
     veh = world.vehicle
-    if world.scenario.planner.collision == "footprint":
+    if world.problem.planner.collision == "footprint":
         return min(veh.rear_overhang, veh.half_width)
     # every centerline sample is farther than R; the rear axle is within half a spacing of one
     return world.occupancy.inflation_radius - world.primitives.sampling.centerline_spacing / 2.0
@@ -344,7 +347,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
     ``backwards``: the tree was grown from the goal (``search_from: goal``); the
     path found runs goal -> start and is reversed (:func:`reverse_path`).
     """
-    sc = world.scenario
+    sc = world.problem
     spec = sc.planner
     tree = out.tree
     prims = world.primitives.primitives
@@ -411,19 +414,19 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
     if backwards:
         path_branches = path_branches[::-1].copy()  # in driving order (each branch drawn as the tree grew it)
 
-    status, reason, report = out.status, out.reason, None
-    if status == "success":
+    status, reason, report = Status(out.status), out.reason, None
+    if status == Status.SUCCESS:
         report = verify_path(
-            path, world.vehicle, [p + world.origin for p in world.polygons], tuple(sc.map.bounds),
+            path, world.vehicle, [p + world.origin for p in world.polygons], tuple(sc.bounds),
             sc.start.as_array(), sc.goal.as_array(),
             (spec.goal_tolerance.position, spec.goal_tolerance.heading), directions_of(spec),
             exact_goal=out.analytic is not None,
         )
         if not report.passed:
-            status = "verification_failed"
+            status = Status.VERIFICATION_FAILED
             reason = "; ".join(f"{c.name}: {c.detail}" for c in report.failures())
     return PlanResult(
-        scenario=sc, status=status, reason=reason, path=path, steering=steering,
+        problem=sc, status=status, reason=reason, path=path, steering=steering,
         expansions=out.expansions, generated=out.generated, collision_free=out.collision_free,
         pruned=out.pruned, map_time_s=map_time, search_time_s=out.search_time_s, verification=report,
         branches=branches, branch_parent=parent, branch_delta=bdelta, branch_speed=bspeed,
@@ -454,6 +457,7 @@ def reverse_path(path: np.ndarray, steering: np.ndarray) -> tuple[np.ndarray, np
     return out, st
 
 
-def directions_of(spec) -> tuple[int, ...]:
-    """Allowed signs of motion for a planner spec (-1 reverse, +1 forward), following ``directions``."""
+def directions_of(spec: PlannerSettings) -> tuple[int, ...]:
+    """Allowed signs of motion for planner settings (-1 reverse, +1 forward), following ``directions``
+    (``reverse`` drives at ``speed`` as given, so a positive speed there means forward)."""
     return tuple(sorted({1 if v > 0 else -1 for v in spec.speeds}))

@@ -11,9 +11,14 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Annotated, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Literal, Union
 
 import numpy as np
+from hastar_cli.errors import num  # noqa: F401  (re-exported: messages format coordinates with it)
+
+if TYPE_CHECKING:
+    from hastar_cli.planning.problem import Problem
+
 from pydantic import (
     AfterValidator,
     BaseModel,
@@ -67,17 +72,6 @@ class FieldError(ValueError):
 
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-def num(v: float) -> str:
-    """A coordinate for a message: the shortest text that reads back as the same float (``22``, ``5401234.5``).
-
-    ``:g`` keeps six digits, which at UTM-sized coordinates hides the very difference a message is about.
-    """
-    v = float(v)
-    if v.is_integer() and abs(v) < 1e16:
-        return str(int(v))
-    return repr(v)
 
 
 def _check_coord(v: float) -> float:
@@ -684,6 +678,34 @@ class Scenario(_Model):
             f"(if degrees were meant, write {math.radians(v):.6g})"
             for field, v in headings if abs(v) > 2.0 * math.pi + 1e-9
         ]
+
+    def to_problem(self) -> Problem:
+        """The problem this scenario states, as the planning core takes it (frozen, no pydantic)."""
+        from hastar_cli.geometry.vehicle import Vehicle
+        from hastar_cli.planning.problem import Directions, GoalTolerance, PlannerSettings, Pose, Problem
+
+        p = self.planner
+        settings = PlannerSettings(
+            Q=tuple((float(a), float(b), float(c)) for a, b, c in p.Q),
+            K_A=p.K_A, speed=p.speed, duration=p.duration, steering_angles=tuple(p.steering_angles),
+            time_step=p.time_step,
+            goal_tolerance=GoalTolerance(p.goal_tolerance.position, p.goal_tolerance.heading),
+            max_expansions=p.max_expansions, time_limit=p.time_limit, xy_cell=p.xy_cell, heading_cell=p.heading_cell,
+            collision=p.collision, directions=Directions(p.directions), reverse_cost=p.reverse_cost,
+            direction_switch_cost=p.direction_switch_cost, heuristic=p.heuristic, heuristic_weight=p.heuristic_weight,
+            analytic_expansion=p.analytic_expansion, analytic_interval=p.analytic_interval,
+            partial_branches=p.partial_branches, search_from=p.search_from,
+        )
+        return Problem(
+            name=self.name or "scenario",
+            bounds=tuple(float(b) for b in self.map.bounds),  # type: ignore[arg-type]
+            resolution=self.map.resolution,
+            polygons=tuple(self.map.polygons()),
+            vehicle=Vehicle.from_spec(self.vehicle, p.max_steer),
+            start=Pose(self.start.x, self.start.y, self.start.psi),
+            goal=Pose(self.goal.x, self.goal.y, self.goal.psi),
+            planner=settings,
+        )
 
     @model_validator(mode="after")
     def _inside(self) -> "Scenario":

@@ -270,8 +270,8 @@ def run_pose(world: World, index: int, pose: Iterable[float], keep_path: bool = 
     """
     x, y, psi = (float(v) for v in pose)
     try:
-        sc = pose_scenario(world.scenario, x, y, psi)
-        res = plan(sc, world=dataclasses.replace(world, scenario=sc))
+        problem = world.problem.with_start(x, y, psi)
+        res = plan(problem, world=dataclasses.replace(world, problem=problem))
     except PoseInCollision as exc:
         if exc.which != "start":
             return error_result(index, (x, y, psi), f"{exc.which}: {exc.message}")

@@ -22,7 +22,7 @@ from hastar_cli.scenario.loader import parse_scenario, scenario_from_data
 from hastar_cli.planning.planner import build_world, plan
 from hastar_cli.scenario.spec import Scenario
 
-PAPER_TEXT = open(os.path.join(os.path.dirname(__file__), "..", "scenarios", "paper_reverse_parking.yaml")).read()
+PAPER_TEXT = open(os.path.join(os.path.dirname(__file__), "..", "..", "scenarios", "paper_reverse_parking.yaml")).read()
 PAPER = yaml.safe_load(PAPER_TEXT)
 EXAMPLES = int(os.environ.get("HASTAR_FUZZ_EXAMPLES", "100"))  # raise it to hunt: HASTAR_FUZZ_EXAMPLES=5000
 FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None,

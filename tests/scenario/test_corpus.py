@@ -22,10 +22,10 @@ from hastar_cli.cli.app import app
 from hastar_cli.errors import ScenarioError
 from hastar_cli.scenario.loader import MAX_FILE_BYTES, parse_scenario
 
-CORPUS = Path(__file__).parent / "corpus"
+CORPUS = Path(__file__).resolve().parents[1] / "corpus"
 BAD = CORPUS / "bad"
 EXPECTED = yaml.safe_load((CORPUS / "expected.yaml").read_text())
-REPO = Path(__file__).parent.parent
+REPO = Path(__file__).resolve().parents[2]
 
 
 def test_corpus_is_complete():

@@ -256,7 +256,7 @@ def test_a_run_killed_mid_write_is_cleaned_up_by_the_next(tmp_path, die_at):
     out = tmp_path / "out"
     output.write_files(out, {"path.csv": "old", "steering.csv": "old", "summary.json": "old"})
     (out / "mine.txt").write_text("mine")
-    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parent.parent)}
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
     r = subprocess.run([sys.executable, "-c", KILLED, str(out), str(die_at)], env=env, timeout=60)
     assert r.returncode == 9
     man = json.loads((out / "manifest.json").read_text())

@@ -32,7 +32,7 @@ from hastar_cli.scenario.json_schema import scenario_json_schema
 from hastar_cli.scenario.templates import AngledLot, ParallelLot, TemplateError
 from hastar_cli.verify.path import body_clearance, rectangles
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = sorted((ROOT / "scenarios").rglob("*.yaml"))
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
 #: The planner extensions the parallel template relies on (issue 8).
@@ -173,7 +173,7 @@ def test_impossible_options_are_typed_errors(kind, options, message):
 @pytest.mark.parametrize("kind, options", ROW_LOTS)
 def test_row_templates_validate(kind, options):
     world = _world(templates.generate(kind, **options))
-    assert world.scenario.planner.speed < 0  # the paper's reverse-only method
+    assert world.problem.planner.speed < 0  # the paper's reverse-only method
 
 
 @pytest.mark.parametrize("options", PARALLEL_LOTS)

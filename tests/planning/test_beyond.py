@@ -125,8 +125,8 @@ def test_both_directions_parks_in_a_parallel_slot(parallel_result):
 def test_summary_reports_gear_changes_and_the_analytic_curve(parallel_result):
     from hastar_cli.io.plan_files import summary_dict
 
-    _, r = parallel_result
-    s = summary_dict(r)
+    sc, r = parallel_result
+    s = summary_dict(r, sc)
     assert s["gear_changes"] == r.gear_changes
     assert s["analytic_expansion"]["used"] is True and s["analytic_expansion"]["curve_length_m"] > 0
     assert s["verification"]["goal"]["passed"] and "tolerance 1e-06 m" in s["verification"]["goal"]["detail"]

@@ -23,8 +23,8 @@ from hastar_cli.io.plan_files import plan_files
 
 from reference_impl import backend_params
 
-ROOT = Path(__file__).resolve().parents[1]
-GOLDEN = Path(__file__).resolve().parent / "golden"
+ROOT = Path(__file__).resolve().parents[2]
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
 
 
@@ -52,7 +52,7 @@ def result(backend):
 
 
 def test_path_and_steering_bytes_unchanged(result):
-    files = plan_files(result)
+    files = plan_files(result, load_scenario(PAPER))
     assert result.status == "success"
     assert files["path.csv"].encode() == (GOLDEN / "paper_path.csv").read_bytes()
     assert files["steering.csv"].encode() == (GOLDEN / "paper_steering.csv").read_bytes()

@@ -26,7 +26,7 @@ from hastar_cli.geometry.vehicle import Vehicle
 from hastar_cli.io.folders import MANIFEST, read_manifest, write_files
 from hastar_cli.io.plan_files import plan_files
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
 SMALL = render.RenderOptions(fps=10, dpi=30, frames=6, pause_s=1.0)
 SMALL_ARGS = ["--fps", "10", "--dpi", "30", "--frames", "6"]
@@ -34,7 +34,7 @@ DATA_FILES = {"scenario.yaml", "summary.json", "steering.csv", "branches.npz"}
 
 
 def _saved_plan(folder: Path, scenario) -> Path:
-    write_files(folder, plan_files(hastar_cli.plan(scenario)))
+    write_files(folder, plan_files(hastar_cli.plan(scenario), scenario))
     return folder
 
 

@@ -57,7 +57,7 @@ def test_validate_shows_far_bounds_in_full():
     from hastar_cli.cli.lotinfo import lot_info
 
     sc = parse_scenario(FAR.format(y=5401237.5), "far.yaml")
-    text = "\n".join(lot_info(build_world(sc)).lines())
+    text = "\n".join(lot_info(build_world(sc), sc).lines())
     assert "bounds      [512345.6, 5401234.5, 512365.6, 5401244.5]: 20 x 10 m" in text
 
 

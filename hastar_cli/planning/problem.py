@@ -1,0 +1,141 @@
+"""The planning problem as the core receives it: frozen, typed values, no pydantic, no files.
+
+The scenario layer (:mod:`hastar_cli.scenario`) validates a YAML file and turns it into a
+:class:`Problem` (:meth:`hastar_cli.scenario.spec.Scenario.to_problem`); everything below that line
+(planning, verification) reads only these objects.  Units: metres, seconds, radians; poses are
+rear-axle poses in the scenario frame, heading ``psi`` counter-clockwise from +x.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from hastar_cli.geometry.vehicle import Vehicle
+
+
+class Status(str, enum.Enum):
+    """How a plan ended.  A ``str`` enum: ``Status.SUCCESS == "success"``, and it is written as its value."""
+
+    SUCCESS = "success"
+    NO_PATH = "no_path"
+    VERIFICATION_FAILED = "verification_failed"
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __format__(self, spec: str) -> str:
+        return format(self.value, spec)
+
+
+class Directions(str, enum.Enum):
+    """Which speeds the primitives use (``planner.directions``): ``speed`` as given (the paper's reverse), |speed| forward, or both."""
+
+    REVERSE = "reverse"
+    FORWARD = "forward"
+    BOTH = "both"
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __format__(self, spec: str) -> str:
+        return format(self.value, spec)
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A rear-axle pose: x, y in metres, psi in radians CCW from +x."""
+
+    x: float
+    y: float
+    psi: float
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.x, self.y, self.psi], dtype=float)
+
+
+@dataclass(frozen=True)
+class GoalTolerance:
+    """How close the path's last pose must come to the goal: metres and radians (|wrapped error|)."""
+
+    position: float
+    heading: float
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """Search settings (``planner:`` in a scenario; Table 3's values are the scenario layer's defaults)."""
+
+    Q: tuple[tuple[float, float, float], ...]  # Eq. 10's weight matrix, 3 x 3
+    K_A: float  # Eq. 11's weight on the number of actions
+    speed: float  # m/s, signed: negative = reverse (the paper's -1)
+    duration: float  # s, one primitive
+    steering_angles: tuple[float, ...]  # rad
+    time_step: float  # s, between samples of a primitive
+    goal_tolerance: GoalTolerance
+    max_expansions: int
+    time_limit: float  # s
+    xy_cell: float  # m, revisit lattice
+    heading_cell: float  # rad, revisit lattice
+    collision: str = "centerline"  # centerline | footprint
+    directions: Directions = Directions.REVERSE
+    reverse_cost: float = 1.0
+    direction_switch_cost: float = 0.0
+    heuristic: str = "quadratic"  # quadratic | reeds_shepp | holonomic | max
+    heuristic_weight: float = 1.0
+    analytic_expansion: bool = False
+    analytic_interval: int = 1
+    partial_branches: bool = False
+    search_from: str = "start"  # start | goal
+
+    @property
+    def samples_per_primitive(self) -> int:
+        return int(round(self.duration / self.time_step))
+
+    @property
+    def max_steer(self) -> float:
+        """rad: the largest steering magnitude among the primitives (full lock)."""
+        return max(abs(d) for d in self.steering_angles)
+
+    @property
+    def speeds(self) -> list[float]:
+        """Signed primitive speeds (m/s), in primitive order, for ``directions``."""
+        v = abs(self.speed)
+        return {Directions.REVERSE: [self.speed], Directions.FORWARD: [v], Directions.BOTH: [-v, v]}[
+            Directions(self.directions)
+        ]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One planning problem: the lot, the vehicle, the two poses and the search settings."""
+
+    name: str
+    bounds: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax (m); outside is occupied
+    resolution: float  # m per occupancy cell
+    polygons: tuple[np.ndarray, ...]  # simple (n, 2) obstacle rings, scenario frame (repaired where needed)
+    vehicle: Vehicle
+    start: Pose
+    goal: Pose
+    planner: PlannerSettings
+
+    def with_start(self, x: float, y: float, psi: float) -> Problem:
+        """The same problem from another start pose (sweeps)."""
+        from dataclasses import replace
+
+        return replace(self, start=Pose(float(x), float(y), float(psi)))
+
+
+@runtime_checkable
+class ProblemSource(Protocol):
+    """Anything that can state a :class:`Problem` (a validated scenario does)."""
+
+    def to_problem(self) -> Problem: ...
+
+
+def as_problem(source: Problem | ProblemSource) -> Problem:
+    """The problem itself, or the one a scenario states."""
+    return source if isinstance(source, Problem) else source.to_problem()
