@@ -64,8 +64,10 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
         else:
             c, s = math.cos(ob.heading), math.sin(ob.heading)
             ln, wd = ob.size
-            pts = [(ob.center[0] + c * a - s * b, ob.center[1] + s * a + c * b)
-                   for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))]
+            pts = [
+                (ob.center[0] + c * a - s * b, ob.center[1] + s * a + c * b)
+                for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))
+            ]
             obstacles.append(shapely.Polygon(pts))
     world = shapely.union_all(obstacles) if obstacles else None
     xmin, ymin, xmax, ymax = scenario.map.bounds
@@ -83,21 +85,29 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
                 if k == 0:
                     steps.append((x + s_ * math.cos(psi), y + s_ * math.sin(psi), psi))
                 else:
-                    steps.append((x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
-                                  y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_))
+                    steps.append(
+                        (
+                            x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
+                            y - (math.cos(psi + k * s_) - math.cos(psi)) / k,
+                            psi + k * s_,
+                        )
+                    )
             # The arc from this row must reach the next row (kinematics held, no sideways motion).
             s_ = speed * dt
             if k == 0:
                 nxt = (x + s_ * math.cos(psi), y + s_ * math.sin(psi), psi)
             else:
-                nxt = (x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
-                       y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_)
+                nxt = (
+                    x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
+                    y - (math.cos(psi + k * s_) - math.cos(psi)) / k,
+                    psi + k * s_,
+                )
             assert math.hypot(nxt[0] - path[i + 1, 1], nxt[1] - path[i + 1, 2]) < 1e-6
             assert abs(nxt[2] - path[i + 1, 3]) < 1e-6
             from hastar_cli.planning.planner import directions_of
 
             assert int(np.sign(speed)) in directions_of(scenario.planner)
-        for (px, py, pp) in steps:
+        for px, py, pp in steps:
             body = body_polygon(px, py, pp, v)
             assert box.contains(body), f"vehicle leaves the map at row {i}"
             if world is not None:

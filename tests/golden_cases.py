@@ -141,8 +141,8 @@ def digest(result, scenario) -> dict:
 
 def run_case(data: dict) -> dict:
     from hastar_cli.errors import PoseInCollision
-    from hastar_cli.scenario.loader import scenario_from_data
     from hastar_cli.planning.planner import plan
+    from hastar_cli.scenario.loader import scenario_from_data
 
     try:
         sc = scenario_from_data(copy.deepcopy(data))
@@ -153,9 +153,9 @@ def run_case(data: dict) -> dict:
 
 def write_paper_golden() -> dict:
     """The paper scenario's golden files: path/steering bytes, counts, tree and map hashes."""
-    from hastar_cli.scenario.loader import load_scenario
-    from hastar_cli.planning.planner import build_world, plan
     from hastar_cli.io.plan_files import plan_files
+    from hastar_cli.planning.planner import build_world, plan
+    from hastar_cli.scenario.loader import load_scenario
 
     sc = load_scenario(PAPER)
     r = plan(sc)
@@ -167,11 +167,16 @@ def write_paper_golden() -> dict:
         h.update(np.ascontiguousarray(a).tobytes())
     occ = build_world(sc).occupancy
     d = {
-        "expansions": r.expansions, "generated": r.generated, "collision_free": r.collision_free,
-        "pruned": r.pruned, "branches_sha256": h.hexdigest(), "n_branches": len(r.branches),
+        "expansions": r.expansions,
+        "generated": r.generated,
+        "collision_free": r.collision_free,
+        "pruned": r.pruned,
+        "branches_sha256": h.hexdigest(),
+        "n_branches": len(r.branches),
         "inflated_sha256": hashlib.sha256(np.packbits(occ.inflated).tobytes()).hexdigest(),
         "original_sha256": hashlib.sha256(np.packbits(occ.original).tobytes()).hexdigest(),
-        "grid_shape": list(occ.inflated.shape), "inflated_cells": int(occ.inflated.sum()),
+        "grid_shape": list(occ.inflated.shape),
+        "inflated_cells": int(occ.inflated.sum()),
     }
     (GOLDEN.parent / "paper_counts.json").write_text(json.dumps(d, indent=2) + "\n")
     return d

@@ -40,8 +40,11 @@ def reference_clearance(grid, polygons, inflation_radius):
         window = clearance[iy0:iy1, ix0:ix1]
         np.minimum(window, d, out=window)
     eps = 1e-9  # the thresholds as build_occupancy defines them (widened by a few ulps)
-    return (clearance, clearance <= h * (1 + eps) + eps * res,
-            clearance <= (inflation_radius + h) * (1 + eps) + eps * res)
+    return (
+        clearance,
+        clearance <= h * (1 + eps) + eps * res,
+        clearance <= (inflation_radius + h) * (1 + eps) + eps * res,
+    )
 
 
 def reference_free_prefix(inflated, resolution, all_points, shape, pose):
@@ -69,9 +72,14 @@ def backend_params():
 
     from hastar_cli.native.kernels import KERNELS
 
-    return [pytest.param(None, id="numpy"),
-            pytest.param(KERNELS, id="compiled",
-                         marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built"))]
+    return [
+        pytest.param(None, id="numpy"),
+        pytest.param(
+            KERNELS,
+            id="compiled",
+            marks=pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built"),
+        ),
+    ]
 
 
 # ---------------------------------------------------------------- exact path verification
@@ -81,15 +89,28 @@ def backend_params():
 # verify module's helpers (_motions, _clearances, _obstacle_union, ...),
 # which the speed work left unchanged.
 
+from hastar_cli.geometry.vehicle import Vehicle  # noqa: E402
 from hastar_cli.verify.path import (  # noqa: E402
-    MAX_PLACEMENTS, MAX_REFINE, MIN_STEP, STEP, Check, VerificationReport, _clearances, _motions, _num,
+    MAX_PLACEMENTS,
+    MAX_REFINE,
+    MIN_STEP,
+    STEP,
+    Check,
+    VerificationReport,
+    _clearances,
+    _motions,
+    _num,
     _obstacle_union,
 )
-from hastar_cli.geometry.vehicle import Vehicle  # noqa: E402
 
 
 def reference_sweep_check(
-    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin,
+    local: np.ndarray,
+    vehicle: Vehicle,
+    polygons: list[np.ndarray],
+    bounds,
+    rep: VerificationReport,
+    origin,
     quantum: float = 0.0,
 ) -> tuple[Check, Check]:
     """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring);
@@ -107,14 +128,22 @@ def reference_sweep_check(
             total_f = float(need.sum()) + len(need)
         if not math.isfinite(total_f) or total_f > MAX_PLACEMENTS:
             shown = f"{total_f:.3g}" if math.isfinite(total_f) else "unboundedly many"
-            msg = f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            msg = (
+                f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            )
             x, y = local[:, 1], local[:, 2]
             out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
             if len(out):  # the rear axle itself is off the map: no need to look between rows
                 j = int(out[0])
-                return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
-                              f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
-                        Check("collision", False, msg))
+                return (
+                    Check(
+                        "bounds",
+                        False,
+                        f"the vehicle leaves the map: row {j} (rear axle x = "
+                        f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it",
+                    ),
+                    Check("collision", False, msg),
+                )
             return Check("bounds", False, msg), Check("collision", False, msg)
         counts = need.astype(np.int64)
         # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
@@ -143,7 +172,7 @@ def reference_sweep_check(
             a_, b_ = float(tau[lo]), float(tau[hi])
 
             def f(t: float) -> tuple[float, np.ndarray]:
-                pm = mot.poses(i, np.array([t]))
+                pm = mot.poses(i, np.array([t]))  # noqa: B023 (called at once, inside the loop)
                 o, bd = _clearances(pm, vehicle, obstacles, bounds)
                 return float(o[0] if what == "obstacle" else bd[0]), pm[0]
 
@@ -170,8 +199,11 @@ def reference_sweep_check(
         touch = "leaves the map" if what == "map edge" else "touches an obstacle"
         if np.isnan(clear).any():
             k = int(np.argmax(np.isnan(clear)))
-            return False, f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}", \
-                (math.nan, float(times[k]), tuple(poses[k]))
+            return (
+                False,
+                f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}",
+                (math.nan, float(times[k]), tuple(poses[k])),
+            )
         j = int(np.argmin(clear))
         best = (float(clear[j]), float(times[j]), tuple(poses[j]))
         if clear[j] <= 0:
@@ -192,8 +224,14 @@ def reference_sweep_check(
             if float(d.max()) < MIN_STEP or len(si) > budget:
                 w = int(np.argmin(np.minimum(ca, cb)))
                 tq = float(mot.times(si[w : w + 1], ta[w : w + 1])[0])
-                return False, (f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
-                               f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"), best
+                return (
+                    False,
+                    (
+                        f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
+                        f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"
+                    ),
+                    best,
+                )
             budget -= len(si)
             tm = 0.5 * (ta + tb)
             pm = mot.poses(si, tm)
@@ -223,19 +261,21 @@ def reference_sweep_check(
     if obstacles is None:
         co = Check("collision", True, "no obstacles")
     elif ok_o:
-        co = Check("collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s "
-                   f"({rep.placements} placements)")
+        co = Check(
+            "collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s ({rep.placements} placements)"
+        )
     else:
         co = Check("collision", False, why_o)
     if mot is not None:
         approx = np.isfinite(mot.resid) & (mot.resid > 0)
         if approx.any():
-            note = (f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
-                    f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm")
+            note = (
+                f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
+                f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm"
+            )
             cb.detail += note
             co.detail += note
     return cb, co
-
 
 
 def reference_verify_path(*args, **kwargs):

@@ -12,12 +12,11 @@ from __future__ import annotations
 import os
 import sys
 from pathlib import Path
-from typing import Optional
 
 import typer
 
-from hastar_cli.scenario import templates
 from hastar_cli.errors import HastarError
+from hastar_cli.scenario import templates
 
 EXIT = {"success": 0, "no_path": 1, "verification_failed": 1, "invalid": 2, "interrupted": 130}
 
@@ -32,6 +31,24 @@ app = typer.Typer(
     rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
+
+
+def _version(value: bool) -> None:
+    if value:
+        from hastar_cli import __version__
+        from hastar_cli.native.kernels import backend_name
+
+        typer.echo(f"hastar {__version__} ({backend_name()})")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and the backend, then exit."
+    ),
+) -> None:
+    """Collision-free automated parking maneuvers with the modified Hybrid A* of Cao et al."""
 
 
 def _fail(exc: HastarError) -> None:
@@ -53,19 +70,21 @@ def default_out_dir(name: str) -> Path:
 @app.command()
 def plan(
     scenario: Path = typer.Argument(..., help="Scenario YAML file (see README: 'Scenario file')."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>/)."),
+    out: Path | None = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>/)."),
     no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing on success (warnings about the input still go to stderr)."),
+    quiet: bool = typer.Option(
+        False, "--quiet", "-q", help="Print nothing on success (warnings about the input still go to stderr)."
+    ),
 ) -> None:
     """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures.
 
     Exit 0 success, 1 no path found (partial_path.csv is written), 2 invalid input or an output folder that
     cannot be written (one line naming the file and field), 130 interrupted.
     """
-    from hastar_cli.scenario.loader import load_scenario
     from hastar_cli.io.folders import write_files
-    from hastar_cli.planning.planner import plan as run_plan
     from hastar_cli.io.plan_files import plan_files, summary_line
+    from hastar_cli.planning.planner import plan as run_plan
+    from hastar_cli.scenario.loader import load_scenario
 
     try:
         sc = load_scenario(scenario)
@@ -99,8 +118,9 @@ def _render_after_plan(target: Path, quiet: bool) -> None:
     except HastarError as exc:
         _fail(exc)
     except KeyboardInterrupt:
-        _interrupted(f"interrupted while drawing: the plan's files are in {target}/; "
-                     f"`hastar render {target}` draws the pictures")
+        _interrupted(
+            f"interrupted while drawing: the plan's files are in {target}/; `hastar render {target}` draws the pictures"
+        )
 
 
 def _draw(folder: Path, options, quiet: bool) -> list[str]:
@@ -163,10 +183,10 @@ def verify(
     Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid, 130 interrupted.
     """
     from hastar_cli.errors import ScenarioError
-    from hastar_cli.scenario.loader import load_scenario, read_text
     from hastar_cli.geometry.vehicle import Vehicle
     from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
     from hastar_cli.planning.planner import directions_of
+    from hastar_cli.scenario.loader import load_scenario, read_text
     from hastar_cli.verify.path import verify_path
 
     try:
@@ -182,8 +202,14 @@ def verify(
     spec = sc.planner
     vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
     rep = verify_path(
-        path, vehicle, sc.map.polygons(), tuple(sc.map.bounds), sc.start.as_array(), sc.goal.as_array(),
-        (spec.goal_tolerance.position, spec.goal_tolerance.heading), directions_of(spec),
+        path,
+        vehicle,
+        sc.map.polygons(),
+        tuple(sc.map.bounds),
+        sc.start.as_array(),
+        sc.goal.as_array(),
+        (spec.goal_tolerance.position, spec.goal_tolerance.heading),
+        directions_of(spec),
     )
     for c in rep.checks:
         typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<12} {c.detail}")
@@ -199,14 +225,14 @@ def verify(
 @app.command("import-tpcap")
 def import_tpcap(
     case: Path = typer.Argument(..., help="A TPCAP case file (CaseN.csv: start, goal, polygons as one number list)."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Scenario YAML to write (default: print it)."),
+    out: Path | None = typer.Option(None, "--out", "-o", help="Scenario YAML to write (default: print it)."),
     margin: float = typer.Option(5.0, "--margin", min=0.0, help="Metres added around start, goal and obstacles."),
     resolution: float = typer.Option(0.05, "--resolution", min=0.001, help="Occupancy grid resolution, metres."),
     tight: bool = typer.Option(False, "--tight", help="Short primitives, fine lattice: for very narrow slots."),
 ) -> None:
     """Convert a TPCAP benchmark case to a scenario file (benchmark vehicle, forward+reverse footprint search)."""
-    from hastar_cli.scenario.loader import read_text, scenario_from_data
     from hastar_cli.io.folders import write_text_file
+    from hastar_cli.scenario.loader import read_text, scenario_from_data
     from hastar_cli.scenario.tpcap import parse_tpcap, scenario_yaml, tpcap_scenario
 
     try:
@@ -221,24 +247,27 @@ def import_tpcap(
         write_text_file(out, text)
     except HastarError as exc:
         _fail(exc)
-    typer.echo(f"wrote {out} ({len(doc['map']['obstacles'])} obstacles"
-               + (f"; {len(case_obj.notes)} repair note(s) in the file" if case_obj.notes else "") + ")")
+    typer.echo(
+        f"wrote {out} ({len(doc['map']['obstacles'])} obstacles"
+        + (f"; {len(case_obj.notes)} repair note(s) in the file" if case_obj.notes else "")
+        + ")"
+    )
 
 
 @app.command()
 def sweep(
     scenario: Path = typer.Argument(..., help="Scenario YAML file; its 'sweep:' section, if any, is the default."),
-    x: Optional[str] = typer.Option(None, "--x", help="START:STOP:COUNT, START:STOP (random form) or a number, metres."),
-    y: Optional[str] = typer.Option(None, "--y", help="Same for y, metres; omitted: the scenario's start (or sweep: y)."),
-    psi: Optional[str] = typer.Option(None, "--psi", help="Same for the heading, radians."),
-    samples: Optional[int] = typer.Option(None, "--samples", help="Random form: this many poses, uniform in the ranges."),
-    seed: Optional[int] = typer.Option(None, "--seed", help="Random form: generator seed (default 0)."),
-    workers: Optional[int] = typer.Option(None, "--workers", "-j", help="Local processes (default: all cores)."),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler (tcp://HOST:PORT) to run on."),
-    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>_sweep/)."),
+    x: str | None = typer.Option(None, "--x", help="START:STOP:COUNT, START:STOP (random form) or a number, metres."),
+    y: str | None = typer.Option(None, "--y", help="Same for y, metres; omitted: the scenario's start (or sweep: y)."),
+    psi: str | None = typer.Option(None, "--psi", help="Same for the heading, radians."),
+    samples: int | None = typer.Option(None, "--samples", help="Random form: this many poses, uniform in the ranges."),
+    seed: int | None = typer.Option(None, "--seed", help="Random form: generator seed (default 0)."),
+    workers: int | None = typer.Option(None, "--workers", "-j", help="Local processes (default: all cores)."),
+    scheduler: str | None = typer.Option(None, "--scheduler", help="Dask scheduler (tcp://HOST:PORT) to run on."),
+    out: Path | None = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>_sweep/)."),
     resume: bool = typer.Option(False, "--resume", help="Continue the sweep.csv in the folder: skip finished poses."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Discard an existing sweep.csv in the folder."),
-    limit: Optional[int] = typer.Option(None, "--limit", help="Plan at most this many new poses, then stop."),
+    limit: int | None = typer.Option(None, "--limit", help="Plan at most this many new poses, then stop."),
     save_paths: bool = typer.Option(False, "--save-paths", help="Also write each success's path to paths/."),
     no_render: bool = typer.Option(False, "--no-render", help="Skip sweep.png."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no table."),
@@ -261,9 +290,18 @@ def sweep(
         target = out if out is not None else default_out_dir(f"{sc.name}_sweep")
         with progress:
             run = run_sweep(
-                sc, definition, target, workers=workers if workers is not None else (os.cpu_count() or 1), scheduler=scheduler,
-                resume=resume, overwrite=overwrite, limit=limit, save_paths=save_paths, source=str(scenario),
-                on_start=progress.start, on_result=progress.advance,
+                sc,
+                definition,
+                target,
+                workers=workers if workers is not None else (os.cpu_count() or 1),
+                scheduler=scheduler,
+                resume=resume,
+                overwrite=overwrite,
+                limit=limit,
+                save_paths=save_paths,
+                source=str(scenario),
+                on_start=progress.start,
+                on_result=progress.advance,
             )
         summary = summarise(run)
         write_summary(run, summary)
@@ -299,12 +337,24 @@ class _SweepProgress:
     def __enter__(self):
         if not self.quiet:
             from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-            from rich.progress import TimeRemainingColumn
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
 
             self.bar = Progress(
-                TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
-                TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(), console=Console(stderr=True),
+                TextColumn("sweep"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.fields[rate]}"),
+                TimeElapsedColumn(),
+                TextColumn("ETA"),
+                TimeRemainingColumn(),
+                console=Console(stderr=True),
             )
             self.bar.__enter__()
         return self
@@ -330,9 +380,9 @@ def validate(
     scenario: Path = typer.Argument(..., help="Scenario YAML file."),
 ) -> None:
     """Check a scenario as `plan` does before searching, and describe the lot (exit 0 valid, 2 invalid)."""
-    from hastar_cli.scenario.loader import load_scenario
     from hastar_cli.cli.lotinfo import lot_info
     from hastar_cli.planning.planner import build_world, check_endpoints
+    from hastar_cli.scenario.loader import load_scenario
 
     try:
         sc = load_scenario(scenario)
@@ -365,11 +415,11 @@ new_app = typer.Typer(
 app.add_typer(new_app)
 
 
-def _emit_template(kind: str, out: Optional[Path], options: dict) -> None:
+def _emit_template(kind: str, out: Path | None, options: dict) -> None:
     """Generate, write (stdout or atomically to ``out``), then warn on stderr if it does not validate."""
-    from hastar_cli.scenario.loader import parse_scenario
     from hastar_cli.io.folders import write_text_file
     from hastar_cli.planning.planner import build_world, check_endpoints
+    from hastar_cli.scenario.loader import parse_scenario
 
     try:
         text = templates.generate(kind, **options)
@@ -398,7 +448,9 @@ def _template_command(kind: str):
     hints = typing.get_type_hints(templates.LOTS[kind])
     params = [
         inspect.Parameter(
-            "out", inspect.Parameter.KEYWORD_ONLY, annotation=Optional[Path],
+            "out",
+            inspect.Parameter.KEYWORD_ONLY,
+            annotation=Path | None,
             default=typer.Option(None, "--out", "-o", help="Write to this file (atomically) instead of stdout."),
         )
     ]
@@ -406,10 +458,14 @@ def _template_command(kind: str):
         meta = f.metadata
         decl = meta["flag"] or f"--{f.name.replace('_', '-')}"
         limits = {k: meta[k] for k in ("min", "max") if meta[k] is not None}
-        params.append(inspect.Parameter(
-            f.name, inspect.Parameter.KEYWORD_ONLY, annotation=hints[f.name],
-            default=typer.Option(f.default, decl, help=meta["help"], **limits),
-        ))
+        params.append(
+            inspect.Parameter(
+                f.name,
+                inspect.Parameter.KEYWORD_ONLY,
+                annotation=hints[f.name],
+                default=typer.Option(f.default, decl, help=meta["help"], **limits),
+            )
+        )
 
     def command(**kwargs) -> None:
         out = kwargs.pop("out")

@@ -73,8 +73,10 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
     ring = np.asarray(ring, dtype=float)
     crossings = count_crossings(ring - ring.min(axis=0), MAX_REPAIR_CROSSINGS)
     if crossings > MAX_REPAIR_CROSSINGS:
-        raise ValueError(f"polygon is not simple and its edges cross or touch more than {MAX_REPAIR_CROSSINGS:,} "
-                         "times: too tangled to repair; redraw it")
+        raise ValueError(
+            f"polygon is not simple and its edges cross or touch more than {MAX_REPAIR_CROSSINGS:,} "
+            "times: too tangled to repair; redraw it"
+        )
     return _cover(ring, 0)
 
 
@@ -91,7 +93,7 @@ def count_crossings(local: np.ndarray, limit: int) -> int:
     tree = shapely.STRtree(segs)
     total = 0
     for start in range(0, n, 64):
-        a, b = tree.query(segs[start:start + 64], predicate="intersects")
+        a, b = tree.query(segs[start : start + 64], predicate="intersects")
         a = a + start
         gap = np.abs(a - b)
         total += int(np.count_nonzero((gap > 1) & (gap < n - 1)))  # each pair is seen from both sides
@@ -117,14 +119,17 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
         # such lines is refused below).
         lines = [g for g in shapely.get_parts([cuts, dangles]) if not g.is_empty and g.length > 0]
         if len(faces) and lines:
-            strips = shapely.buffer(shapely.union_all(lines), STRIP_HALF_WIDTH, cap_style="square",
-                                    join_style="mitre")
+            strips = shapely.buffer(shapely.union_all(lines), STRIP_HALF_WIDTH, cap_style="square", join_style="mitre")
             union = shapely.union(union, strips)
-        filled = [shapely.Polygon(p.exterior) for p in shapely.get_parts(union)
-                  if p.geom_type == "Polygon" and p.area > 0]
+        filled = [
+            shapely.Polygon(p.exterior) for p in shapely.get_parts(union) if p.geom_type == "Polygon" and p.area > 0
+        ]
         if filled:  # filled parts may now nest, or (touching) enclose new holes: union and fill once more
-            filled = [shapely.Polygon(p.exterior) for p in shapely.get_parts(shapely.unary_union(filled))
-                      if p.geom_type == "Polygon" and p.area > 0]
+            filled = [
+                shapely.Polygon(p.exterior)
+                for p in shapely.get_parts(shapely.unary_union(filled))
+                if p.geom_type == "Polygon" and p.area > 0
+            ]
         parts = [np.asarray(p.exterior.coords, dtype=float)[:-1] + lo for p in filled]
     except shapely.errors.GEOSException:
         parts = [h for h in [_hull(ring)] if h is not None]
@@ -132,7 +137,9 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
         raise ValueError("polygon encloses no area (its edges only retrace each other)")
     out = []
     for xy in parts:
-        if _flat(xy):  # a sliver thinner than 1e-12 of the extent (the loader would call it zero area): nothing to cover
+        if _flat(
+            xy
+        ):  # a sliver thinner than 1e-12 of the extent (the loader would call it zero area): nothing to cover
             continue
         if is_simple(xy):
             out.append(xy)
@@ -179,5 +186,7 @@ def is_simple(xy: np.ndarray) -> bool:
 
 def repair_note(label: str, why: str, parts: int) -> str:
     """The human-readable line recorded for one repaired polygon."""
-    return (f"{label}: not simple ({why}); covered by {parts} simple polygon{'s' if parts != 1 else ''} "
-            "(all enclosed area, holes filled)")
+    return (
+        f"{label}: not simple ({why}); covered by {parts} simple polygon{'s' if parts != 1 else ''} "
+        "(all enclosed area, holes filled)"
+    )

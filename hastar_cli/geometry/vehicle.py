@@ -35,7 +35,7 @@ class Vehicle:
     max_steer: float  # rad, largest |delta| the planner may command
 
     @classmethod
-    def from_spec(cls, spec, max_steer: float) -> "Vehicle":  # spec: scenario.VehicleSpec
+    def from_spec(cls, spec, max_steer: float) -> Vehicle:  # spec: scenario.VehicleSpec
         rear = (spec.length - spec.wheelbase) / 2.0 if spec.rear_overhang is None else spec.rear_overhang
         return cls(spec.wheelbase, spec.length, spec.width, float(rear), float(max_steer))
 

@@ -34,8 +34,8 @@ import secrets
 import shutil
 import tempfile
 import zipfile
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 
@@ -237,7 +237,7 @@ def _remove_leftovers(out: Path, names: set[str]) -> None:
     """Delete hidden temporaries and backups a killed hastar run left for these names."""
     for p in out.iterdir():
         n = p.name
-        if n.startswith(".") and (n.endswith(".tmp") or n.endswith(".bak")) and p.is_file() and not p.is_symlink():
+        if n.startswith(".") and n.endswith((".tmp", ".bak")) and p.is_file() and not p.is_symlink():
             stem = n[1:].rsplit(".", 2)[0]
             token = n[1:].rsplit(".", 2)[1] if n.count(".") >= 3 else ""
             if stem in names and token and all(c.isalnum() or c == "_" for c in token):
@@ -259,8 +259,12 @@ def _set_aside(out: Path, name: str, move: bool) -> Path:
 
 def _manifest(names: list[str], hashes: dict[str, str], complete: bool) -> str:
     return json_text(
-        {"written_by": "hastar", "complete": complete, "files": names,
-         "sha256": {n: hashes[n] for n in names if n in hashes}}
+        {
+            "written_by": "hastar",
+            "complete": complete,
+            "files": names,
+            "sha256": {n: hashes[n] for n in names if n in hashes},
+        }
     )
 
 

@@ -58,8 +58,10 @@ def scenario_yaml(scenario: Scenario) -> str:
     simple is a pure function of the polygon, so re-loading this file repairs it again, identically, and
     the obstacle numbers in the notes keep naming the input's polygons."""
     notes = "".join(f"# note: {n}\n" for n in scenario.map.repairs())
-    return "# The scenario exactly as planned (defaults filled in), written by hastar.\n" + notes + yaml.safe_dump(
-        scenario.model_dump(mode="json"), sort_keys=False, default_flow_style=None
+    return (
+        "# The scenario exactly as planned (defaults filled in), written by hastar.\n"
+        + notes
+        + yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False, default_flow_style=None)
     )
 
 

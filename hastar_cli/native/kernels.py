@@ -26,3 +26,12 @@ def load():
 
 
 KERNELS = load()
+
+
+def backend_name() -> str:
+    """One line naming the backend in use (``hastar --version`` prints it)."""
+    if KERNELS is not None:
+        return "compiled kernels (hastar_cli.native._kernels)"
+    if os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0"):
+        return "interpreted numpy code (HASTAR_PURE_NUMPY is set)"
+    return "interpreted numpy code (the compiled kernels are not built: no C compiler at install?)"

@@ -124,8 +124,11 @@ def shot_rows(shot: Shot, t0: float, speed: float, time_step: float):
         v = v_abs if s_len >= 0 else -v_abs
         dur = abs(s_len) / v_abs
         k0 = math.floor(t / time_step + 1e-9) + 1
-        ts = [k * time_step for k in range(k0, int(math.ceil((t + dur) / time_step)) + 1)
-              if t + 1e-9 < k * time_step < t + dur - 1e-9]
+        ts = [
+            k * time_step
+            for k in range(k0, int(math.ceil((t + dur) / time_step)) + 1)
+            if t + 1e-9 < k * time_step < t + dur - 1e-9
+        ]
         ts.append(t + dur)
         ts = np.array(ts)
         piece = arc_poses(pose, (ts - t) * v, kappa)

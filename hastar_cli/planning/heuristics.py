@@ -121,8 +121,7 @@ class HolonomicHeuristic:
         gi = (min(int(goal[1] // self.cell), cy - 1), min(int(goal[0] // self.cell), cx - 1))
         free[gi] = True
         idx = np.arange(cy * cx).reshape(cy, cx)
-        dist = _grid_distances(free, int(idx[gi]), self.cell * math.hypot(0, 1), self.cell * math.hypot(1, 1),
-                               kernels)
+        dist = _grid_distances(free, int(idx[gi]), self.cell * math.hypot(0, 1), self.cell * math.hypot(1, 1), kernels)
         if dist is None:
             from scipy.sparse import coo_matrix
             from scipy.sparse.csgraph import dijkstra
@@ -152,8 +151,9 @@ class HolonomicHeuristic:
         poses = np.atleast_2d(poses)
         if self._lookup is not None and poses.dtype == np.float64 and poses.shape[1:] == (3,):
             out = np.empty(len(poses))  # compiled: the same quotient, floor, lookup, difference and clamp
-            self._lookup(np.ascontiguousarray(poses), len(poses), self.cell, self._offset, self._flat,
-                         *self._shape, out)
+            self._lookup(
+                np.ascontiguousarray(poses), len(poses), self.cell, self._offset, self._flat, *self._shape, out
+            )
             return out
         if len(poses) <= 32:
             # The search's batches (one expansion's children), per pose on Python floats: the same

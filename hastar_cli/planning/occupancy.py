@@ -35,7 +35,6 @@ except ImportError:  # numpy < 2
     from numpy.core.umath import clip as _clip
 
 
-
 @dataclass(frozen=True)
 class GridSpec:
     """Grid geometry in the local frame: ``nx`` x ``ny`` cells of ``resolution`` metres."""
@@ -160,7 +159,9 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
     return OccupancyMap(grid, original, inflated, clearance, cap, inflation_radius)
 
 
-def polygon_windows(grid: GridSpec, polygons: list[np.ndarray], cap: float) -> list[tuple[np.ndarray, int, int, int, int]]:
+def polygon_windows(
+    grid: GridSpec, polygons: list[np.ndarray], cap: float
+) -> list[tuple[np.ndarray, int, int, int, int]]:
     """(polygon, iy0, iy1, ix0, ix1): the cells each polygon is measured on -- its bounding box grown by ``cap``.
 
     Row blocks of at most ``_MAX_WINDOW`` cells bound the working memory (a polygon covering a 20 M-cell map

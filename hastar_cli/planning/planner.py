@@ -14,12 +14,17 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from hastar_cli.errors import PoseInCollision
-from hastar_cli.planning.heuristics import cost_model
+from hastar_cli.errors import PoseInCollision, num
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
+from hastar_cli.planning.heuristics import cost_model
 from hastar_cli.planning.occupancy import GridSpec, OccupancyMap, build_occupancy
-from hastar_cli.planning.primitives import CenterlineChecker, PrimitiveSet, SamplingPlan, build_primitives, sampling_plan
-from hastar_cli.errors import num
+from hastar_cli.planning.primitives import (
+    CenterlineChecker,
+    PrimitiveSet,
+    SamplingPlan,
+    build_primitives,
+    sampling_plan,
+)
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem
 from hastar_cli.planning.search import SearchOutcome, SearchSettings
 from hastar_cli.planning.search_fast import search_beyond_fast, search_fast
@@ -147,8 +152,18 @@ def build_world(source: Problem | ProblemSource) -> World:
         from hastar_cli.planning.analytic import CenterlinePoses
 
         pose_checker = CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
-    return World(problem, vehicle, origin, polygons, occ, prims, checker, time.perf_counter() - t0,
-                 pose_checker=pose_checker, occupancy_time_s=t_occ)
+    return World(
+        problem,
+        vehicle,
+        origin,
+        polygons,
+        occ,
+        prims,
+        checker,
+        time.perf_counter() - t0,
+        pose_checker=pose_checker,
+        occupancy_time_s=t_occ,
+    )
 
 
 def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:
@@ -221,11 +236,16 @@ def _footprint_collision(world: World, source: str, which: str, pose, local: np.
     if body <= 0:
         body_txt = "the vehicle body overlaps an obstacle or the map edge"
     else:
-        body_txt = (f"the vehicle body is {body:.3f} m clear; the footprint check (resolution "
-                    f"{world.occupancy.grid.resolution:g} m) needs up to {chk.margin:.3f} m")
+        body_txt = (
+            f"the vehicle body is {body:.3f} m clear; the footprint check (resolution "
+            f"{world.occupancy.grid.resolution:g} m) needs up to {chk.margin:.3f} m"
+        )
     raise PoseInCollision(
-        source, which, f"{which} pose ({num(pose.x)}, {num(pose.y)}, {num(pose.psi)}) is in collision: {body_txt}",
-        clearance=body, required=chk.margin,
+        source,
+        which,
+        f"{which} pose ({num(pose.x)}, {num(pose.y)}, {num(pose.psi)}) is in collision: {body_txt}",
+        clearance=body,
+        required=chk.margin,
     )
 
 
@@ -262,8 +282,9 @@ def plan(problem: Problem | ProblemSource, world: World | None = None, source: s
         out = search_fast(start, goal, world.primitives, world.checker, settings)
     else:
         # The same search as hastar_cli.planning.search.search (the definition), its bookkeeping on Python floats.
-        out = search_beyond_fast(start, goal, world.primitives, world.checker, settings, heuristic=heuristic,
-                                 analytic=analytic)
+        out = search_beyond_fast(
+            start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic
+        )
     out.search_time_s += prep_time
     result = assemble(world, out, map_time, backwards=backwards)
     if analytic is not None:
@@ -301,16 +322,25 @@ def search_setup(world: World, problem: Problem):
         settings = replace(settings, goal_position_tol=0.0, goal_heading_tol=0.0)
     t_prep = time.perf_counter()
     heuristic, analytic = beyond_the_paper(world, goal)
-    settings = replace(settings, costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
-                       analytic_interval=spec.analytic_interval, partial_branches=spec.partial_branches)
+    settings = replace(
+        settings,
+        costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
+        analytic_interval=spec.analytic_interval,
+        partial_branches=spec.partial_branches,
+    )
     return start, goal, settings, heuristic, analytic, time.perf_counter() - t_prep
 
 
 def beyond_the_paper(world: World, goal: np.ndarray):
     """The heuristic (None = Eq. 10) and the analytic expander (None = off) a planner spec asks for."""
     from hastar_cli.planning.analytic import AnalyticExpander, rs_directions
-    from hastar_cli.planning.heuristics import (HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, WeightedHeuristic,
-                             compile_heuristic)
+    from hastar_cli.planning.heuristics import (
+        HolonomicHeuristic,
+        MaxHeuristic,
+        ReedsSheppHeuristic,
+        WeightedHeuristic,
+        compile_heuristic,
+    )
 
     spec = world.problem.planner
     veh = world.vehicle
@@ -327,8 +357,9 @@ def beyond_the_paper(world: World, goal: np.ndarray):
         heuristic = compile_heuristic(heuristic)  # the same values in one compiled call, when the kernels allow
     analytic = None
     if spec.analytic_expansion:
-        analytic = AnalyticExpander(goal, veh, rs_directions(spec), world.pose_checker,
-                                    world.primitives.sampling.pose_step)
+        analytic = AnalyticExpander(
+            goal, veh, rs_directions(spec), world.pose_checker, world.primitives.sampling.pose_step
+        )
     return heuristic, analytic
 
 
@@ -417,20 +448,38 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
     status, reason, report = Status(out.status), out.reason, None
     if status == Status.SUCCESS:
         report = verify_path(
-            path, world.vehicle, [p + world.origin for p in world.polygons], tuple(sc.bounds),
-            sc.start.as_array(), sc.goal.as_array(),
-            (spec.goal_tolerance.position, spec.goal_tolerance.heading), directions_of(spec),
+            path,
+            world.vehicle,
+            [p + world.origin for p in world.polygons],
+            tuple(sc.bounds),
+            sc.start.as_array(),
+            sc.goal.as_array(),
+            (spec.goal_tolerance.position, spec.goal_tolerance.heading),
+            directions_of(spec),
             exact_goal=out.analytic is not None,
         )
         if not report.passed:
             status = Status.VERIFICATION_FAILED
             reason = "; ".join(f"{c.name}: {c.detail}" for c in report.failures())
     return PlanResult(
-        problem=sc, status=status, reason=reason, path=path, steering=steering,
-        expansions=out.expansions, generated=out.generated, collision_free=out.collision_free,
-        pruned=out.pruned, map_time_s=map_time, search_time_s=out.search_time_s, verification=report,
-        branches=branches, branch_parent=parent, branch_delta=bdelta, branch_speed=bspeed,
-        path_branches=path_branches, inflation_radius=world.occupancy.inflation_radius,
+        problem=sc,
+        status=status,
+        reason=reason,
+        path=path,
+        steering=steering,
+        expansions=out.expansions,
+        generated=out.generated,
+        collision_free=out.collision_free,
+        pruned=out.pruned,
+        map_time_s=map_time,
+        search_time_s=out.search_time_s,
+        verification=report,
+        branches=branches,
+        branch_parent=parent,
+        branch_delta=bdelta,
+        branch_speed=bspeed,
+        path_branches=path_branches,
+        inflation_radius=world.occupancy.inflation_radius,
     )
 
 

@@ -246,8 +246,9 @@ class CenterlineChecker(DenseCenterlineChecker):
             along = float(np.hypot(*np.moveaxis(np.diff(pts, axis=2), -1, 0)).max()) if C > 1 else 0.0
             self._step_sample = max(along, 1e-9) * inv * (1 + 1e-9) + 1e-12
             self._discs = _covering_discs(pts, inv)
-            kernel = self._c.CenterlineKernel(self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample,
-                                              self._discs)
+            kernel = self._c.CenterlineKernel(
+                self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample, self._discs
+            )
             self.kernel = kernel  # search_fast runs the whole paper search in it (CenterlineKernel.search)
             self._first_hits = kernel.first_hits  # (x0, y0, psi, c, s) -> tuple
             self.free_list = kernel.free_primitives  # same signature and answer as the free_list method
@@ -334,8 +335,9 @@ class CenterlineChecker(DenseCenterlineChecker):
     def free_prefix(self, pose) -> np.ndarray:
         if self._c is not None:
             p0 = float(pose[2])
-            return np.array(self._first_hits(float(pose[0]), float(pose[1]), p0, math.cos(p0), math.sin(p0)),
-                            dtype=np.int64)
+            return np.array(
+                self._first_hits(float(pose[0]), float(pose[1]), p0, math.cos(p0), math.sin(p0)), dtype=np.int64
+            )
         if not self._inside(pose):
             return super().free_prefix(pose)
         P, K, _ = self._shape

@@ -604,20 +604,38 @@ def _program(cs: _CandidateSet) -> np.ndarray:
             for k in range(Ar.shape[0]):
                 for ri in range(len(blk.roots)):
                     for tr in blk.transforms:
-                        rows.append([0, tr, 0 if k < n_l else 1, Ar[k, 0, 0, 0], Ai[k, 0, 0, 0], Br[k, 0, 0, 0],
-                                     Bi[k, 0, 0, 0], beta[k, 0, 0, 0], a2[k, 0, 0, 0], signs[0, ri, 0, 0], 0, 0])
+                        rows.append(
+                            [
+                                0,
+                                tr,
+                                0 if k < n_l else 1,
+                                Ar[k, 0, 0, 0],
+                                Ai[k, 0, 0, 0],
+                                Br[k, 0, 0, 0],
+                                Bi[k, 0, 0, 0],
+                                beta[k, 0, 0, 0],
+                                a2[k, 0, 0, 0],
+                                signs[0, ri, 0, 0],
+                                0,
+                                0,
+                            ]
+                        )
         elif blk.kind == "LRL":
             (roots,) = blk.consts
             for ri in range(len(blk.roots)):
                 for tr in blk.transforms:
-                    rows.append([1, tr, 0, 0, 0, 0, 0, 0, 0, roots[ri, 0, 0, 0], roots[ri, 1, 0, 0], roots[ri, 2, 0, 0]])
+                    rows.append(
+                        [1, tr, 0, 0, 0, 0, 0, 0, 0, roots[ri, 0, 0, 0], roots[ri, 1, 0, 0], roots[ri, 2, 0, 0]]
+                    )
         else:
             for j in blk.roots:
                 for tr in blk.transforms:
                     rows.append([2 if blk.kind == "LRLR_A" else 3, tr, 0, 0, 0, 0, 0, 0, 0, j, 0, 0])
     prog = np.array(rows, dtype=np.float64)
     assert len(prog) == len(cs.table)
-    tail = np.column_stack([cs.alpha[:, 0], cs.beta[:, 0], cs.gamma[:, 0], cs.delta[:, 0], cs.n_u[:, 0], cs.const[:, 0]])
+    tail = np.column_stack(
+        [cs.alpha[:, 0], cs.beta[:, 0], cs.gamma[:, 0], cs.delta[:, 0], cs.n_u[:, 0], cs.const[:, 0]]
+    )
     return np.ascontiguousarray(np.column_stack([prog, tail.astype(np.float64)]))
 
 
@@ -642,8 +660,20 @@ class _CompiledSolver:
         C = len(prog)
         t, u, v, total = (np.empty((C, n)) for _ in range(4))
         f64 = np.ascontiguousarray
-        self.lib.rs_solve(f64(x, dtype=np.float64), f64(y, dtype=np.float64), f64(phi, dtype=np.float64), n, prog, C,
-                          flip, rep, t, u, v, total)
+        self.lib.rs_solve(
+            f64(x, dtype=np.float64),
+            f64(y, dtype=np.float64),
+            f64(phi, dtype=np.float64),
+            n,
+            prog,
+            C,
+            flip,
+            rep,
+            t,
+            u,
+            v,
+            total,
+        )
         return t, u, v, total, _CANDIDATE_SETS[which]
 
     def lengths(self, start, goal, radius, directions):
@@ -656,8 +686,19 @@ class _CompiledSolver:
         prog = self.programs[which]
         flip, rep = self._mode(directions, which)
         out = np.empty(len(s))
-        self.lib.rs_lengths(np.ascontiguousarray(s), len(s), float(g[0]), float(g[1]), float(g[2]), float(radius),
-                            prog, len(prog), flip, rep, out)
+        self.lib.rs_lengths(
+            np.ascontiguousarray(s),
+            len(s),
+            float(g[0]),
+            float(g[1]),
+            float(g[2]),
+            float(radius),
+            prog,
+            len(prog),
+            flip,
+            rep,
+            out,
+        )
         return out
 
 
@@ -701,9 +742,20 @@ def _probe_goals() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     x = (2.0 * np.modf(k * 0.7548776662466927)[0] - 1.0) * scale  # additive recurrences (no RNG to import)
     y = (2.0 * np.modf(k * 0.5698402909980532)[0] - 1.0) * scale
     phi = (2.0 * np.modf(k * 0.6180339887498949)[0] - 1.0) * math.pi
-    special = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, math.pi / 2], [0.0, 0.0, -math.pi], [2.0, 0.0, 0.0],
-                        [0.0, 2.0, math.pi], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0], [1.0, 1.0, math.pi / 2],
-                        [-1.0, 1.0, -math.pi / 2], [2.0, 2.0, 0.0]])
+    special = np.array(
+        [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, math.pi / 2],
+            [0.0, 0.0, -math.pi],
+            [2.0, 0.0, 0.0],
+            [0.0, 2.0, math.pi],
+            [4.0, 0.0, 0.0],
+            [0.0, 4.0, 0.0],
+            [1.0, 1.0, math.pi / 2],
+            [-1.0, 1.0, -math.pi / 2],
+            [2.0, 2.0, 0.0],
+        ]
+    )
     return np.concatenate([x, special[:, 0]]), np.concatenate([y, special[:, 1]]), np.concatenate([phi, special[:, 2]])
 
 

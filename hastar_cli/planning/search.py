@@ -36,8 +36,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hastar_cli.planning.cost import heuristic_cost
 from hastar_cli.geometry.vehicle import wrap_angle
+from hastar_cli.planning.cost import heuristic_cost
 from hastar_cli.planning.primitives import PrimitiveSet
 
 
@@ -197,8 +197,17 @@ def search(
             shot = analytic(pose)
             if shot is not None:
                 return SearchOutcome(
-                    "success", "analytic curve reached the goal", tree, node, branch_samples.get(node, S),
-                    expansions, generated, collision_free, pruned, clock() - t0, analytic=shot,
+                    "success",
+                    "analytic curve reached the goal",
+                    tree,
+                    node,
+                    branch_samples.get(node, S),
+                    expansions,
+                    generated,
+                    collision_free,
+                    pruned,
+                    clock() - t0,
+                    analytic=shot,
                     branch_samples=branch_samples,
                 )
         # <<<
@@ -227,8 +236,17 @@ def search(
             goal_node = tree.add(branch[j].copy(), node, p, n_a, h + settings.k_a * n_a + g, h, branch)
             collision_free += 1
             return SearchOutcome(
-                "success", "goal reached", tree, goal_node, j, expansions, generated, collision_free, pruned,
-                clock() - t0, branch_samples=branch_samples,
+                "success",
+                "goal reached",
+                tree,
+                goal_node,
+                j,
+                expansions,
+                generated,
+                collision_free,
+                pruned,
+                clock() - t0,
+                branch_samples=branch_samples,
             )
         free = np.nonzero(first_hit >= prims.n_fine)[0]
         # >>> beyond the paper: a colliding branch kept up to its last free sample (partial_branches)
@@ -264,7 +282,7 @@ def search(
             best_cost[key] = j_cost
             branch = np.column_stack([bx[p], by[p], bpsi[p]])
             if m < S:
-                branch[m + 1:] = branch[m]  # a partial branch stands still after its last free sample
+                branch[m + 1 :] = branch[m]  # a partial branch stands still after its last free sample
             new = tree.add(end.copy(), node, int(p), n_a, j_cost, h, branch)
             if m < S:
                 branch_samples[new] = m
@@ -277,8 +295,17 @@ def search(
             heapq.heappush(heap, (j_cost, counter, new))
             counter += 1
     return SearchOutcome(
-        "no_path", reason, tree, best_partial, branch_samples.get(best_partial, S) if best_partial else 0, expansions,
-        generated, collision_free, pruned, clock() - t0, branch_samples=branch_samples,
+        "no_path",
+        reason,
+        tree,
+        best_partial,
+        branch_samples.get(best_partial, S) if best_partial else 0,
+        expansions,
+        generated,
+        collision_free,
+        pruned,
+        clock() - t0,
+        branch_samples=branch_samples,
     )
 
 

@@ -70,9 +70,26 @@ def _loop_constants(prims: PrimitiveSet, settings: SearchSettings, goal):
     reach = float(np.hypot(sx, sy).max())
     n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
     return (
-        P, S, prims.n_sub, prims.n_fine, local, sx, sy, spsi, np.arange(1, S + 1) * prims.n_sub, reach, n_heading,
-        settings.xy_cell, settings.heading_cell, settings.goal_position_tol**2, settings.goal_heading_tol,
-        reach + settings.goal_position_tol + 1e-6, settings.k_a, float(goal[0]), float(goal[1]), float(goal[2]),
+        P,
+        S,
+        prims.n_sub,
+        prims.n_fine,
+        local,
+        sx,
+        sy,
+        spsi,
+        np.arange(1, S + 1) * prims.n_sub,
+        reach,
+        n_heading,
+        settings.xy_cell,
+        settings.heading_cell,
+        settings.goal_position_tol**2,
+        settings.goal_heading_tol,
+        reach + settings.goal_position_tol + 1e-6,
+        settings.k_a,
+        float(goal[0]),
+        float(goal[1]),
+        float(goal[2]),
     )
 
 
@@ -86,8 +103,28 @@ def search_fast(
 ) -> SearchOutcome:
     """:func:`hastar_cli.planning.search.search` with the default heuristic (Eq. 10), faster; same outcome."""
     t0 = clock()
-    (P, S, n_sub, n_fine, local, sx, sy, spsi, sample_fine, reach, n_heading, xy_cell, h_cell, tol_p2, tol_h, near,
-     k_a, gx, gy, gpsi) = _loop_constants(prims, settings, goal)
+    (
+        P,
+        S,
+        n_sub,
+        n_fine,
+        local,
+        sx,
+        sy,
+        spsi,
+        sample_fine,
+        reach,
+        n_heading,
+        xy_cell,
+        h_cell,
+        tol_p2,
+        tol_h,
+        near,
+        k_a,
+        gx,
+        gy,
+        gpsi,
+    ) = _loop_constants(prims, settings, goal)
     ex_, ey_, ep_ = sx[:, -1].tolist(), sy[:, -1].tolist(), spsi[:, -1].tolist()
     terms = quadratic_terms(settings.Q)
     free_list = getattr(checker, "free_list", None)
@@ -126,8 +163,9 @@ def search_fast(
         tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cos_, sin_)
         if goal_branch is not None:
             tree.branch[goal_node] = goal_branch
-        return SearchOutcome(status, why, tree, goal_node, goal_sample, expansions, generated, collision_free,
-                             pruned, clock() - t0)
+        return SearchOutcome(
+            status, why, tree, goal_node, goal_sample, expansions, generated, collision_free, pruned, clock() - t0
+        )
 
     e0 = start - goal
     if e0[0] ** 2 + e0[1] ** 2 <= tol_p2 and abs(_wrap(float(e0[2]))) <= tol_h:
@@ -136,8 +174,23 @@ def search_fast(
     kernel = getattr(checker, "kernel", None)
     if kernel is not None and clock is time.perf_counter:
         # The same loop in C (hastar_cli/native/_kernels.c, CenterlineKernel.search): same operations, same tree.
-        return _search_compiled(kernel, start, (gx, gy, gpsi), h0, key_[0], best_partial_err, local, terms, n_sub,
-                                n_fine, n_heading, near, settings, j_h, t0)
+        return _search_compiled(
+            kernel,
+            start,
+            (gx, gy, gpsi),
+            h0,
+            key_[0],
+            best_partial_err,
+            local,
+            terms,
+            n_sub,
+            n_fine,
+            n_heading,
+            near,
+            settings,
+            j_h,
+            t0,
+        )
 
     pop, push = heapq.heappop, heapq.heappush
     inf, pi, two_pi, floor, hypot = math.inf, math.pi, _TWO_PI, math.floor, math.hypot
@@ -224,8 +277,23 @@ def search_fast(
 _QUEUE_EMPTY = "the search queue ran empty: every branch collides or revisits a cell"
 
 
-def _search_compiled(kernel, start, goal, h0, key0, best_err0, local, terms, n_sub, n_fine, n_heading, near,
-                     settings: SearchSettings, j_h, t0) -> SearchOutcome:
+def _search_compiled(
+    kernel,
+    start,
+    goal,
+    h0,
+    key0,
+    best_err0,
+    local,
+    terms,
+    n_sub,
+    n_fine,
+    n_heading,
+    near,
+    settings: SearchSettings,
+    j_h,
+    t0,
+) -> SearchOutcome:
     """The loop of :func:`search_fast` run by the compiled kernel (``CenterlineKernel.search``), same outcome.
 
     The arguments are the values search_fast has set up; the kernel returns the node columns, and the goal
@@ -235,13 +303,42 @@ def _search_compiled(kernel, start, goal, h0, key0, best_err0, local, terms, n_s
     ends = np.ascontiguousarray(local[:, -1, :], dtype=np.float64)
     term_table = np.array(terms, dtype=np.float64).reshape(-1, 3)
     r = kernel.search(
-        tuple(float(v) for v in start), goal, h0, key0, best_err0, ends.tobytes(),
-        np.ascontiguousarray(local, dtype=np.float64).tobytes(), term_table.tobytes(), S, n_sub, n_fine,
-        settings.k_a, settings.goal_position_tol**2, settings.goal_heading_tol, near, settings.xy_cell,
-        settings.heading_cell, n_heading, int(settings.max_expansions), float(settings.time_limit), t0, math.hypot,
+        tuple(float(v) for v in start),
+        goal,
+        h0,
+        key0,
+        best_err0,
+        ends.tobytes(),
+        np.ascontiguousarray(local, dtype=np.float64).tobytes(),
+        term_table.tobytes(),
+        S,
+        n_sub,
+        n_fine,
+        settings.k_a,
+        settings.goal_position_tol**2,
+        settings.goal_heading_tol,
+        near,
+        settings.xy_cell,
+        settings.heading_cell,
+        n_heading,
+        int(settings.max_expansions),
+        float(settings.time_limit),
+        t0,
+        math.hypot,
     )
-    (status, why, goal_node, goal_prim, goal_sample, best_partial, expansions, generated, collision_free, pruned,
-     *cols) = r
+    (
+        status,
+        why,
+        goal_node,
+        goal_prim,
+        goal_sample,
+        best_partial,
+        expansions,
+        generated,
+        collision_free,
+        pruned,
+        *cols,
+    ) = r
     f64 = [np.frombuffer(b, dtype=np.float64) for b in cols]
     i64 = [np.frombuffer(b, dtype=np.int64) for b in cols[3:6]]
     nx_, ny_, np_ = f64[0].tolist(), f64[1].tolist(), f64[2].tolist()
@@ -268,8 +365,18 @@ def _search_compiled(kernel, start, goal, h0, key0, best_err0, local, terms, n_s
         collision_free += 1
         tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cosv, sinv)
         tree.branch[-1] = branch
-        return SearchOutcome("success", "goal reached", tree, len(nx_) - 1, j, expansions, generated, collision_free,
-                             pruned, clock() - t0)
+        return SearchOutcome(
+            "success",
+            "goal reached",
+            tree,
+            len(nx_) - 1,
+            j,
+            expansions,
+            generated,
+            collision_free,
+            pruned,
+            clock() - t0,
+        )
     if why == 1:
         reason = f"max_expansions ({settings.max_expansions}) reached"
     elif why == 2:
@@ -277,8 +384,18 @@ def _search_compiled(kernel, start, goal, h0, key0, best_err0, local, terms, n_s
     else:
         reason = _QUEUE_EMPTY
     tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cosv, sinv)
-    return SearchOutcome("no_path", reason, tree, best_partial, S if best_partial else 0, expansions, generated,
-                         collision_free, pruned, clock() - t0)
+    return SearchOutcome(
+        "no_path",
+        reason,
+        tree,
+        best_partial,
+        S if best_partial else 0,
+        expansions,
+        generated,
+        collision_free,
+        pruned,
+        clock() - t0,
+    )
 
 
 def _wrap_array(a: np.ndarray) -> np.ndarray:
@@ -350,8 +467,28 @@ def search_beyond_fast(
     t0 = clock()
     if heuristic is None:
         heuristic = QuadraticHeuristic(goal, settings.Q)
-    (P, S, n_sub, n_fine, local, sx, sy, spsi, sample_fine, reach, n_heading, xy_cell, h_cell, tol_p2, tol_h, near,
-     k_a, gx, gy, gpsi) = _loop_constants(prims, settings, goal)
+    (
+        P,
+        S,
+        n_sub,
+        n_fine,
+        local,
+        sx,
+        sy,
+        spsi,
+        sample_fine,
+        reach,
+        n_heading,
+        xy_cell,
+        h_cell,
+        tol_p2,
+        tol_h,
+        near,
+        k_a,
+        gx,
+        gy,
+        gpsi,
+    ) = _loop_constants(prims, settings, goal)
     sxl, syl, spl = sx.tolist(), sy.tolist(), spsi.tolist()
     goal = np.asarray(goal, dtype=float)
     costs = settings.costs
@@ -383,11 +520,23 @@ def search_beyond_fast(
     def finish(status, why, goal_node, goal_sample, goal_branch=None, shot=None):
         tree = _build_tree(start, nx_, ny_, np_, parent_, prim_, na_, cost_, heur_, sx, sy, spsi, cos_, sin_)
         for n, m in branch_samples.items():
-            tree.branch[n][m + 1:] = tree.branch[n][m]  # a partial branch stands still after its last sample
+            tree.branch[n][m + 1 :] = tree.branch[n][m]  # a partial branch stands still after its last sample
         if goal_branch is not None:
             tree.branch[goal_node] = goal_branch
-        return SearchOutcome(status, why, tree, goal_node, goal_sample, expansions, generated, collision_free,
-                             pruned, clock() - t0, analytic=shot, branch_samples=branch_samples)
+        return SearchOutcome(
+            status,
+            why,
+            tree,
+            goal_node,
+            goal_sample,
+            expansions,
+            generated,
+            collision_free,
+            pruned,
+            clock() - t0,
+            analytic=shot,
+            branch_samples=branch_samples,
+        )
 
     e0 = start - goal
     if e0[0] ** 2 + e0[1] ** 2 <= tol_p2 and abs(_wrap(float(e0[2]))) <= tol_h:
@@ -410,8 +559,9 @@ def search_beyond_fast(
         if analytic is not None and (expansions - 1) % interval == 0:
             shot = analytic(pose)
             if shot is not None:
-                return finish("success", "analytic curve reached the goal", node, branch_samples.get(node, S),
-                              shot=shot)
+                return finish(
+                    "success", "analytic curve reached the goal", node, branch_samples.get(node, S), shot=shot
+                )
         first_hit = checker.free_prefix(pose)
         generated += P
         c, s = math.cos(p0), math.sin(p0)

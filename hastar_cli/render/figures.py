@@ -37,14 +37,14 @@ import io
 import json
 import math
 import zipfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.colors import to_rgba
 from matplotlib.collections import LineCollection, PolyCollection
+from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon as PolygonPatch
@@ -52,9 +52,9 @@ from matplotlib.patches import Rectangle as RectanglePatch
 from matplotlib.transforms import Bbox
 
 from hastar_cli.errors import RenderError
-from hastar_cli.scenario.loader import load_scenario
 from hastar_cli.geometry.vehicle import Vehicle
 from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, read_csv_table, write_files
+from hastar_cli.scenario.loader import load_scenario
 from hastar_cli.scenario.spec import Scenario
 
 #: The files :func:`render_folder` writes, in drawing order.
@@ -398,8 +398,16 @@ def _map_figure(view, dpi: int, width_in: float = 8.0) -> tuple[Figure, object]:
 
 def _legend_below(fig: Figure, ax, ncol: int = 3) -> None:
     handles, labels = ax.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncol=ncol, fontsize=8,
-               frameon=False, borderaxespad=0.3)
+    fig.legend(
+        handles,
+        labels,
+        loc="lower center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=ncol,
+        fontsize=8,
+        frameon=False,
+        borderaxespad=0.3,
+    )
 
 
 def _title(scene: Scene, what: str) -> str:
@@ -422,10 +430,16 @@ def figure_map(scene: Scene, dpi: int) -> Figure:
     band = occ.inflated & ~occ.original
     panels = [
         ("(a) original occupancy map", [(occ.original, OBSTACLE)], "white"),
-        (f"(b) inflated regions (R = {occ.inflation_radius:.3f} m)", [(band, INFLATED), (occ.original, OBSTACLE)],
-         "white"),
-        ("(c) map used by the search" + (" (footprint check: original map)" if scene.footprint else ""),
-         [(scene.search_map, "#000000")], FREE_SEARCH),
+        (
+            f"(b) inflated regions (R = {occ.inflation_radius:.3f} m)",
+            [(band, INFLATED), (occ.original, OBSTACLE)],
+            "white",
+        ),
+        (
+            "(c) map used by the search" + (" (footprint check: original map)" if scene.footprint else ""),
+            [(scene.search_map, "#000000")],
+            FREE_SEARCH,
+        ),
     ]
     axes = []
     for k, (title, layers, free) in enumerate(panels):
@@ -443,8 +457,12 @@ def figure_map(scene: Scene, dpi: int) -> Figure:
         axes.append(ax)
     scene.start_goal_markers(axes[2])
     axes[2].legend(loc="upper right", fontsize=7, framealpha=0.9)
-    fig.suptitle(_title(scene, f"binary occupancy map, {occ.grid.resolution:g} m cells (Fig. 8)"), fontsize=11,
-                 y=1.0 - 0.12 / h, va="top")
+    fig.suptitle(
+        _title(scene, f"binary occupancy map, {occ.grid.resolution:g} m cells (Fig. 8)"),
+        fontsize=11,
+        y=1.0 - 0.12 / h,
+        va="top",
+    )
     return fig
 
 
@@ -456,12 +474,27 @@ def figure_primitives(scene: Scene, dpi: int) -> Figure:
     scene.lot(ax, view)
     b = saved.branches
     if len(b):
-        ax.add_collection(LineCollection(b[:, :, :2], colors=BRANCH, linewidths=0.6, alpha=0.75, zorder=2,
-                                         label=f"collision-free branches ({len(b)})"))
+        ax.add_collection(
+            LineCollection(
+                b[:, :, :2],
+                colors=BRANCH,
+                linewidths=0.6,
+                alpha=0.75,
+                zorder=2,
+                label=f"collision-free branches ({len(b)})",
+            )
+        )
         ax.plot(b[:, -1, 0], b[:, -1, 1], ".", color=BRANCH, ms=2.0, zorder=2)
     p = saved.path
-    ax.plot(p[:, 1], p[:, 2], color=PATH, lw=2.2, zorder=4,
-            ls="--" if saved.partial else "-", label=f"{saved.path_label}, {len(saved.steering)} actions")
+    ax.plot(
+        p[:, 1],
+        p[:, 2],
+        color=PATH,
+        lw=2.2,
+        zorder=4,
+        ls="--" if saved.partial else "-",
+        label=f"{saved.path_label}, {len(saved.steering)} actions",
+    )
     scene.goal_outline(ax, label="goal pose")
     scene.start_goal_markers(ax)
     exp = saved.summary.get("expansions")
@@ -495,16 +528,32 @@ def figure_path(scene: Scene, dpi: int) -> Figure:
     poses = np.array([_interpolate(p, p[0, 0] + t)[0] for t in ts])
     fps = _footprints(scene.vehicle, poses)
     every = ts[1] - ts[0] if len(ts) > 1 else 0.0
-    ax.add_collection(PolyCollection(fps, facecolors=(0.12, 0.37, 0.66, 0.07), edgecolors=VEHICLE, linewidths=0.8,
-                                     zorder=3, label=f"vehicle every {every:.2g} s" if len(ts) > 1 else "vehicle"))
+    ax.add_collection(
+        PolyCollection(
+            fps,
+            facecolors=(0.12, 0.37, 0.66, 0.07),
+            edgecolors=VEHICLE,
+            linewidths=0.8,
+            zorder=3,
+            label=f"vehicle every {every:.2g} s" if len(ts) > 1 else "vehicle",
+        )
+    )
     ax.add_patch(PolygonPatch(fps[-1], closed=True, fc=(0.12, 0.37, 0.66, 0.25), ec=VEHICLE, lw=1.4, zorder=3))
-    ax.plot(p[:, 1], p[:, 2], color=PATH, lw=2.0, zorder=4, ls="--" if saved.partial else "-",
-            label=f"rear-axle trajectory ({saved.path_label})" if saved.partial else "rear-axle trajectory")
+    ax.plot(
+        p[:, 1],
+        p[:, 2],
+        color=PATH,
+        lw=2.0,
+        zorder=4,
+        ls="--" if saved.partial else "-",
+        label=f"rear-axle trajectory ({saved.path_label})" if saved.partial else "rear-axle trajectory",
+    )
     scene.goal_outline(ax, label="goal pose")
     scene.start_goal_markers(ax)
     length = float(np.hypot(np.diff(p[:, 1]), np.diff(p[:, 2])).sum())
-    ax.set_title(_title(scene, f"rear-axle trajectory, {length:.2f} m in {scene.duration():.1f} s (Fig. 10b)"),
-                 fontsize=11)
+    ax.set_title(
+        _title(scene, f"rear-axle trajectory, {length:.2f} m in {scene.duration():.1f} s (Fig. 10b)"), fontsize=11
+    )
     _legend_below(fig, ax, ncol=5)
     return fig
 
@@ -536,17 +585,37 @@ def figure_steering(scene: Scene, dpi: int) -> Figure:
         if sign < 0:
             ax.axvspan(t0, t1, color=REVERSE_SHADE, lw=0, zorder=0, label=None if shaded else "reverse (v < 0)")
             shaded = True
-        ax.text((t0 + t1) / 2, 1.27 * lim, "reverse" if sign < 0 else "forward", ha="center", va="top",
-                fontsize=8, color="#8a5a00" if sign < 0 else "#2b5f2b")
+        ax.text(
+            (t0 + t1) / 2,
+            1.27 * lim,
+            "reverse" if sign < 0 else "forward",
+            ha="center",
+            va="top",
+            fontsize=8,
+            color="#8a5a00" if sign < 0 else "#2b5f2b",
+        )
     if len(st):
         edges = np.append(st[:, 1], st[-1, 2])
         ax.stairs(st[:, 3], edges, baseline=None, color=VEHICLE, lw=2.0, zorder=3, label="steering angle δ")
     else:
-        ax.text(0.5, 0.5, "no steering inputs: the search never left the start", transform=ax.transAxes,
-                ha="center", va="center", fontsize=9)
+        ax.text(
+            0.5,
+            0.5,
+            "no steering inputs: the search never left the start",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            fontsize=9,
+        )
     for sgn in (1, -1):
-        ax.axhline(sgn * lim, color="#555555", ls="--", lw=1.0, zorder=2,
-                   label=f"steering limits ±{lim:g} rad" if sgn > 0 else None)
+        ax.axhline(
+            sgn * lim,
+            color="#555555",
+            ls="--",
+            lw=1.0,
+            zorder=2,
+            label=f"steering limits ±{lim:g} rad" if sgn > 0 else None,
+        )
     ax.axhline(0.0, color="#999999", lw=0.5, zorder=1)
     ax.set_xlim(0.0, t_end)
     ax.set_ylim(-1.3 * lim, 1.3 * lim)
@@ -664,13 +733,25 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
     scene.goal_outline(ax)
     ax.plot(p[:, 1], p[:, 2], color=PATH, lw=0.8, alpha=0.25, ls=":", zorder=2)  # where it will go
     if saved.partial:
-        ax.text(0.015, 0.985, saved.path_label, transform=ax.transAxes, ha="left", va="top", fontsize=8,
-                color=PATH, bbox={"fc": "white", "ec": PATH, "lw": 0.6, "pad": 2.0}, zorder=7)
+        ax.text(
+            0.015,
+            0.985,
+            saved.path_label,
+            transform=ax.transAxes,
+            ha="left",
+            va="top",
+            fontsize=8,
+            color=PATH,
+            bbox={"fc": "white", "ec": PATH, "lw": 0.6, "pad": 2.0},
+            zorder=7,
+        )
 
     trace = Line2D([], [], color=PATH, lw=1.8, zorder=4)
     body = PolygonPatch(np.zeros((4, 2)), closed=True, fc=(0.12, 0.37, 0.66, 0.35), ec=VEHICLE, lw=1.3, zorder=5)
-    wheels = {k: PolygonPatch(np.zeros((4, 2)), closed=True, fc=WHEEL, ec=WHEEL, lw=0.5, zorder=6)
-              for k in ("wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr")}
+    wheels = {
+        k: PolygonPatch(np.zeros((4, 2)), closed=True, fc=WHEEL, ec=WHEEL, lw=0.5, zorder=6)
+        for k in ("wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr")
+    }
     axles = {k: Line2D([], [], color=WHEEL, lw=1.2, zorder=6) for k in ("rear_axle", "front_axle")}
     axle_dot = Line2D([], [], marker="o", ms=3.5, color=PATH, mec="black", mew=0.5, zorder=7)
     # Monospace, left-aligned, fixed-width numbers: the caption does not jitter from frame to frame.
@@ -687,8 +768,10 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
     times = gif_times(scene.duration(), options.frames)
     if len(times) * w_px * h_px > MAX_GIF_PIXELS:
         mb = len(times) * w_px * h_px * GifEncoder.BYTES_PER_PIXEL / 1e6
-        raise RenderError(f"{saved.folder / 'maneuver.gif'}: {len(times)} frames of {w_px}x{h_px} px would need "
-                          f"about {mb:.0f} MB; lower --dpi or --frames")
+        raise RenderError(
+            f"{saved.folder / 'maneuver.gif'}: {len(times)} frames of {w_px}x{h_px} px would need "
+            f"about {mb:.0f} MB; lower --dpi or --frames"
+        )
     canvas.draw()
     # Only the map and the numbers change: restore just those parts of the background per frame.
     background = canvas.copy_from_bbox(Bbox.from_extents(*ax.bbox.padded(2).extents))
@@ -751,8 +834,11 @@ class GifEncoder:
         b, shift = cls.BITS, 8 - cls.BITS
         mask = (1 << b) - 1
         px = px.astype(np.uint32, copy=False)
-        return (((px >> shift) & mask) | ((px >> (8 + shift - b)) & (mask << b))
-                | ((px >> (16 + shift - 2 * b)) & (mask << 2 * b))).astype(np.uint16)
+        return (
+            ((px >> shift) & mask)
+            | ((px >> (8 + shift - b)) & (mask << b))
+            | ((px >> (16 + shift - 2 * b)) & (mask << 2 * b))
+        ).astype(np.uint16)
 
     def add(self, frame: np.ndarray) -> None:
         if len(self.codes) in self.sample_at:
@@ -770,7 +856,7 @@ class GifEncoder:
         for c in self.codes:
             seen += np.bincount(c.ravel(), minlength=1 << 3 * b)
         cells = np.flatnonzero(seen)
-        centres = (np.stack([cells & mask, (cells >> b) & mask, (cells >> 2 * b) & mask], axis=1) << shift)
+        centres = np.stack([cells & mask, (cells >> b) & mask, (cells >> 2 * b) & mask], axis=1) << shift
         centres += (1 << shift) // 2
         lut = np.zeros(1 << 3 * b, dtype=np.uint8)
         for i in range(0, len(cells), 2048):  # bounded memory: 2048 x 256 distances at a time
@@ -791,8 +877,9 @@ class GifEncoder:
             im.putpalette(palette.tobytes())
             images.append(im)
         buf = io.BytesIO()
-        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=durations_ms,
-                       loop=0, disposal=1)
+        images[0].save(
+            buf, format="GIF", save_all=True, append_images=images[1:], duration=durations_ms, loop=0, disposal=1
+        )
         return buf.getvalue()
 
 
@@ -803,16 +890,21 @@ MAX_GIF_PIXELS = 500_000_000
 # --------------------------------------------------------------------------- entry points
 
 
-def render_files(saved: SavedPlan, options: RenderOptions = RenderOptions(),
-                 progress: Callable[[int, int], None] | None = None) -> dict[str, bytes]:
+def render_files(
+    saved: SavedPlan, options: RenderOptions = RenderOptions(), progress: Callable[[int, int], None] | None = None
+) -> dict[str, bytes]:
     """File name -> bytes for every picture of ``saved`` (see :data:`PICTURES`).  Writes nothing.
 
     ``progress(done, total)`` is called after each GIF frame and each PNG.
     """
     scene = Scene(saved)
     dpi = options.dpi
-    pngs = (("map.png", figure_map), ("primitives.png", figure_primitives), ("path.png", figure_path),
-            ("steering.png", figure_steering))
+    pngs = (
+        ("map.png", figure_map),
+        ("primitives.png", figure_primitives),
+        ("path.png", figure_path),
+        ("steering.png", figure_steering),
+    )
     report = progress or (lambda done, total: None)
     total = len(gif_times(scene.duration(), options.frames)) + len(pngs)
     files = {"maneuver.gif": render_gif(scene, options, lambda k, n: report(k, total))}
@@ -822,8 +914,9 @@ def render_files(saved: SavedPlan, options: RenderOptions = RenderOptions(),
     return files
 
 
-def render_folder(folder: str | Path, options: RenderOptions = RenderOptions(),
-                  progress: Callable[[int, int], None] | None = None) -> list[str]:
+def render_folder(
+    folder: str | Path, options: RenderOptions = RenderOptions(), progress: Callable[[int, int], None] | None = None
+) -> list[str]:
     """Draw every picture of the plan saved in ``folder`` into it (whole files or none); the
     pictures join the folder's manifest.  Returns the names written."""
     saved = load_plan(folder)

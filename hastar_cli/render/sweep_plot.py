@@ -53,8 +53,19 @@ def render_sweep(scenario: Scenario, rows: list[dict[str, str]], path: Path, dpi
         if not m.any():
             continue
         ax.quiver(
-            xs[m], ys[m], np.cos(ps[m]) * length, np.sin(ps[m]) * length, color=col, angles="xy",
-            scale_units="xy", scale=1.0, width=0.0035, headwidth=4, headlength=5, headaxislength=4.5, zorder=4,
+            xs[m],
+            ys[m],
+            np.cos(ps[m]) * length,
+            np.sin(ps[m]) * length,
+            color=col,
+            angles="xy",
+            scale_units="xy",
+            scale=1.0,
+            width=0.0035,
+            headwidth=4,
+            headlength=5,
+            headaxislength=4.5,
+            zorder=4,
             label=f"{s} ({int(m.sum())})",
         )
     ax.set_xlim(xmin, xmax)
@@ -67,15 +78,22 @@ def render_sweep(scenario: Scenario, rows: list[dict[str, str]], path: Path, dpi
     ax.set_title(f"{scenario.name}: start poses by outcome (success {ok}/{len(rows)} = {rate})")
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
 
-    times = {s: [float(r["planning_time_s"]) for r in rows if r["status"] == s] for s in ("success", "no_path",
-                                                                                        "verification_failed")}
+    times = {
+        s: [float(r["planning_time_s"]) for r in rows if r["status"] == s]
+        for s in ("success", "no_path", "verification_failed")
+    }
     present = [(s, t) for s, t in times.items() if t]
     if present:
         allt = np.concatenate([t for _, t in present])
         hi = float(allt.max()) if allt.max() > 0 else 1.0
         bins = np.linspace(0.0, hi * 1.0001, 30)
-        hx.hist([t for _, t in present], bins=bins, stacked=True, color=[COLORS[s] for s, _ in present],
-                label=[s for s, _ in present])
+        hx.hist(
+            [t for _, t in present],
+            bins=bins,
+            stacked=True,
+            color=[COLORS[s] for s, _ in present],
+            label=[s for s, _ in present],
+        )
         hx.legend(fontsize=8)
     else:
         hx.text(0.5, 0.5, "no pose was searched", ha="center", va="center", transform=hx.transAxes)

@@ -153,7 +153,9 @@ def _fmt_loc(loc: tuple) -> str:
         else:
             item = str(item)
             # pydantic names union branches by type; they only add noise.
-            if item in ("polygon", "rectangle", "list[list[float]]", "Rectangle") or item.startswith(("list[", "function-")):
+            if item in ("polygon", "rectangle", "list[list[float]]", "Rectangle") or item.startswith(
+                ("list[", "function-")
+            ):
                 continue
             parts.append(("." if parts else "") + item)
     return "".join(parts) or "(top level)"
@@ -168,17 +170,20 @@ def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
     errors = err.errors(include_url=False)
     # Prefer errors that point at a concrete field rather than a union wrapper, and a misspelled key over
     # the "Field required" it causes (``start: {X: 1}`` is about X, not about the missing x).
-    first = min(errors, key=lambda e: (e["type"] == "union_tag_invalid", e["type"] != "extra_forbidden",
-                                       -len(e["loc"])))
+    first = min(
+        errors, key=lambda e: (e["type"] == "union_tag_invalid", e["type"] != "extra_forbidden", -len(e["loc"]))
+    )
     msg = first["msg"]
     if msg.startswith("Value error, "):
-        msg = msg[len("Value error, "):]
+        msg = msg[len("Value error, ") :]
     if first["type"] == "extra_forbidden":
         parent, key = tuple(first["loc"][:-1]), str(first["loc"][-1])
         # Required keys missing beside it, by name: the misspelling most likely meant one of them.
         missing = {str(e["loc"][-1]): e for e in errors if e["type"] == "missing" and tuple(e["loc"][:-1]) == parent}
-        close = difflib.get_close_matches(key.lower(), list(missing), n=1, cutoff=0.5) or (
-            [m for m in missing if m.lower() == key.lower()][:1])
+        close = (
+            difflib.get_close_matches(key.lower(), list(missing), n=1, cutoff=0.5)
+            or ([m for m in missing if m.lower() == key.lower()][:1])
+        )
         if close:
             msg = f"unknown key; did you mean '{close[0]}' (required)?"
             errors = [e for e in errors if e is not missing[close[0]]]  # the same problem, named once
@@ -198,7 +203,7 @@ def parse_scenario(text: str, source: str = "scenario", default_name: str | None
     """Parse YAML text into a validated Scenario (raises ScenarioError)."""
     try:
         _prescan(text)
-        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+        data = yaml.load(text, Loader=_Loader)
     except _Refused as exc:
         where = f"line {exc.mark.line + 1}" if exc.mark is not None else "YAML"
         raise ScenarioError(source, where, exc.message) from None
@@ -222,7 +227,9 @@ def parse_scenario(text: str, source: str = "scenario", default_name: str | None
         raise ScenarioError(source, f"line {line}", f"character U+{ch:04X} is not allowed in YAML") from None
     except (yaml.YAMLError, RecursionError, ValueError, TypeError, OverflowError) as exc:
         # ValueError & co.: a well-formed scalar the safe constructor cannot build (e.g. a bad !!timestamp).
-        raise ScenarioError(source, "YAML", _one_line(f"unreadable YAML: {exc}" if str(exc) else "unreadable YAML")) from None
+        raise ScenarioError(
+            source, "YAML", _one_line(f"unreadable YAML: {exc}" if str(exc) else "unreadable YAML")
+        ) from None
     return scenario_from_data(data, source, default_name)
 
 

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import math
 import re
-from typing import TYPE_CHECKING, Annotated, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import numpy as np
-from hastar_cli.errors import num  # noqa: F401  (re-exported: messages format coordinates with it)
+
+from hastar_cli.errors import num
 
 if TYPE_CHECKING:
     from hastar_cli.planning.problem import Problem
@@ -93,8 +94,10 @@ class Rectangle(_Model):
     """An oriented rectangle: ``size`` = [length along heading, width]."""
 
     center: Point
-    size: Annotated[list[Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)]],
-                    Field(min_length=2, max_length=2)]
+    size: Annotated[
+        list[Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=MAX_COORD)]],
+        Field(min_length=2, max_length=2),
+    ]
     heading: Num = 0.0
 
     @field_validator("center")
@@ -138,8 +141,7 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
         x0, y0 = min(q[0] for q in kept), min(q[1] for q in kept)
         local_pts = [(qx - x0, qy - y0) for qx, qy in kept]
         extent = max(max(q[0] for q in local_pts), max(q[1] for q in local_pts))
-        _check_area([q[0] - local_pts[0][0] for q in local_pts], [q[1] - local_pts[0][1] for q in local_pts],
-                    extent)
+        _check_area([q[0] - local_pts[0][0] for q in local_pts], [q[1] - local_pts[0][1] for q in local_pts], extent)
         arr = np.array(kept, dtype=float)
         if len(kept) > 3:  # a triangle of non-zero area is always simple
             return _repair_if_needed(arr, np.array(local_pts, dtype=float), (x0, y0))
@@ -179,8 +181,9 @@ def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
         raise ValueError("polygon has zero area (all vertices collinear)")
 
 
-def _repair_if_needed(arr: np.ndarray, local: np.ndarray,
-                      offset: tuple[float, float]) -> tuple[list[np.ndarray], str | None]:
+def _repair_if_needed(
+    arr: np.ndarray, local: np.ndarray, offset: tuple[float, float]
+) -> tuple[list[np.ndarray], str | None]:
     """``arr`` as it is when simple, else its conservative repair and why; ``local`` = ``arr`` - ``offset``."""
     from hastar_cli.geometry.polygons import covering_polygons, simplicity_problem
 
@@ -208,7 +211,7 @@ def _obstacle_kind(v: object) -> str | None:
 
 
 Obstacle = Annotated[
-    Union[Annotated[Polygon, Tag("polygon")], Annotated[Rectangle, Tag("rectangle")]],
+    Annotated[Polygon, Tag("polygon")] | Annotated[Rectangle, Tag("rectangle")],
     Discriminator(
         _obstacle_kind,
         custom_error_type="obstacle_kind",
@@ -242,7 +245,7 @@ class MapSpec(_Model):
         return v
 
     @model_validator(mode="after")
-    def _grid_size(self) -> "MapSpec":
+    def _grid_size(self) -> MapSpec:
         xmin, ymin, xmax, ymax = self.bounds
         nx = (xmax - xmin) / self.resolution
         ny = (ymax - ymin) / self.resolution
@@ -299,7 +302,7 @@ class VehicleSpec(_Model):
     rear_overhang: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] | None = None
 
     @model_validator(mode="after")
-    def _fits(self) -> "VehicleSpec":
+    def _fits(self) -> VehicleSpec:
         if self.length <= self.wheelbase:
             raise ValueError("length must exceed wheelbase")
         if self.rear_overhang is not None and self.rear_overhang > self.length - self.wheelbase:
@@ -423,14 +426,16 @@ class PlannerSpec(_Model):
         return v
 
     @model_validator(mode="after")
-    def _from_goal(self) -> "PlannerSpec":
+    def _from_goal(self) -> PlannerSpec:
         if self.search_from == "goal" and not (self.directions == "both" and self.analytic_expansion):
-            raise ValueError("search_from: goal needs directions: both and analytic_expansion: true "
-                             "(the path must start exactly at the start and may be driven either way)")
+            raise ValueError(
+                "search_from: goal needs directions: both and analytic_expansion: true "
+                "(the path must start exactly at the start and may be driven either way)"
+            )
         return self
 
     @model_validator(mode="after")
-    def _steps(self) -> "PlannerSpec":
+    def _steps(self) -> PlannerSpec:
         if self.time_step > self.duration:
             raise ValueError("time_step must not exceed duration")
         n = self.duration / self.time_step
@@ -480,7 +485,7 @@ class Pose(_Model):
 MAX_SWEEP_POSES = 1_000_000
 
 
-def parse_axis(value: object) -> "AxisRange":
+def parse_axis(value: object) -> AxisRange:
     """One sweep coordinate from the file's or the command line's forms.
 
     ``"START:STOP:COUNT"`` or ``[START, STOP, COUNT]`` (a grid of COUNT evenly
@@ -551,7 +556,7 @@ class AxisRange(_Model):
     count: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = None
 
     @model_validator(mode="after")
-    def _consistent(self) -> "AxisRange":
+    def _consistent(self) -> AxisRange:
         if self.count == 1 and self.start != self.stop:
             raise ValueError("count 1 needs start == stop (a fixed coordinate)")
         if self.count != 1 and not self.stop > self.start:
@@ -583,8 +588,11 @@ AXIS_JSON_SCHEMA = {
         {"type": "number"},
         {
             "type": "object",
-            "properties": {"start": {"type": "number"}, "stop": {"type": "number"},
-                           "count": {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "null"}]}},
+            "properties": {
+                "start": {"type": "number"},
+                "stop": {"type": "number"},
+                "count": {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "null"}]},
+            },
             "required": ["start", "stop"],
             "additionalProperties": False,
         },
@@ -630,7 +638,7 @@ class SweepSpec(_Model):
         return _axis(v)
 
     @model_validator(mode="after")
-    def _seed_needs_samples(self) -> "SweepSpec":
+    def _seed_needs_samples(self) -> SweepSpec:
         if self.seed is not None and self.samples is None:
             raise ValueError("seed is used only with samples (random poses)")
         return self
@@ -644,8 +652,12 @@ class Scenario(_Model):
 
     #: Names the default output folder ``outputs/<name>/``, so it may hold no
     #: path separators and cannot be ``.`` or ``..``.
-    name: Annotated[str, Field(strict=True, max_length=200,
-                               json_schema_extra={"pattern": "^[A-Za-z0-9_][A-Za-z0-9_.\\-]*$"})] | None = None
+    name: (
+        Annotated[
+            str, Field(strict=True, max_length=200, json_schema_extra={"pattern": "^[A-Za-z0-9_][A-Za-z0-9_.\\-]*$"})
+        ]
+        | None
+    ) = None
     map: MapSpec
     vehicle: VehicleSpec = VehicleSpec()
     planner: PlannerSpec = PlannerSpec()
@@ -671,12 +683,16 @@ class Scenario(_Model):
         heading or a rectangle obstacle's heading larger than a full turn (headings are radians; 90 is far more
         likely meant as degrees)."""
         headings = [(f"{label}.psi", pose.psi) for label, pose in (("start", self.start), ("goal", self.goal))]
-        headings += [(f"map.obstacles[{i}].heading", ob.heading)
-                     for i, ob in enumerate(self.map.obstacles) if isinstance(ob, Rectangle)]
+        headings += [
+            (f"map.obstacles[{i}].heading", ob.heading)
+            for i, ob in enumerate(self.map.obstacles)
+            if isinstance(ob, Rectangle)
+        ]
         return self.map.repairs() + [
             f"{field} = {v:.12g} is more than a full turn: headings are in radians "
             f"(if degrees were meant, write {math.radians(v):.6g})"
-            for field, v in headings if abs(v) > 2.0 * math.pi + 1e-9
+            for field, v in headings
+            if abs(v) > 2.0 * math.pi + 1e-9
         ]
 
     def to_problem(self) -> Problem:
@@ -687,14 +703,26 @@ class Scenario(_Model):
         p = self.planner
         settings = PlannerSettings(
             Q=tuple((float(a), float(b), float(c)) for a, b, c in p.Q),
-            K_A=p.K_A, speed=p.speed, duration=p.duration, steering_angles=tuple(p.steering_angles),
+            K_A=p.K_A,
+            speed=p.speed,
+            duration=p.duration,
+            steering_angles=tuple(p.steering_angles),
             time_step=p.time_step,
             goal_tolerance=GoalTolerance(p.goal_tolerance.position, p.goal_tolerance.heading),
-            max_expansions=p.max_expansions, time_limit=p.time_limit, xy_cell=p.xy_cell, heading_cell=p.heading_cell,
-            collision=p.collision, directions=Directions(p.directions), reverse_cost=p.reverse_cost,
-            direction_switch_cost=p.direction_switch_cost, heuristic=p.heuristic, heuristic_weight=p.heuristic_weight,
-            analytic_expansion=p.analytic_expansion, analytic_interval=p.analytic_interval,
-            partial_branches=p.partial_branches, search_from=p.search_from,
+            max_expansions=p.max_expansions,
+            time_limit=p.time_limit,
+            xy_cell=p.xy_cell,
+            heading_cell=p.heading_cell,
+            collision=p.collision,
+            directions=Directions(p.directions),
+            reverse_cost=p.reverse_cost,
+            direction_switch_cost=p.direction_switch_cost,
+            heuristic=p.heuristic,
+            heuristic_weight=p.heuristic_weight,
+            analytic_expansion=p.analytic_expansion,
+            analytic_interval=p.analytic_interval,
+            partial_branches=p.partial_branches,
+            search_from=p.search_from,
         )
         return Problem(
             name=self.name or "scenario",
@@ -708,14 +736,14 @@ class Scenario(_Model):
         )
 
     @model_validator(mode="after")
-    def _inside(self) -> "Scenario":
+    def _inside(self) -> Scenario:
         xmin, ymin, xmax, ymax = self.map.bounds
         for label, p in (("start", self.start), ("goal", self.goal)):
             if not (xmin <= p.x <= xmax and ymin <= p.y <= ymax):
                 raise FieldError(
                     label,
                     f"{label} ({num(p.x)}, {num(p.y)}) is outside the map bounds "
-                    f"[{num(xmin)}, {num(ymin)}, {num(xmax)}, {num(ymax)}]"
+                    f"[{num(xmin)}, {num(ymin)}, {num(xmax)}, {num(ymax)}]",
                 )
         if self.sweep is not None:
             for axis in ("x", "y"):
@@ -736,7 +764,7 @@ def axis_outside_bounds(axis: str, rng: AxisRange | None, bounds: list[float]) -
     return None
 
 
-def estimate_work(sc: "Scenario") -> tuple[int, float]:
+def estimate_work(sc: Scenario) -> tuple[int, float]:
     """(collision points in the primitive table, distance evaluations to rasterize the map).
 
     Uses the planner's own formulas (:func:`~hastar_cli.planning.primitives.sampling_plan`,
@@ -772,7 +800,7 @@ def estimate_work(sc: "Scenario") -> tuple[int, float]:
     return points, work
 
 
-def _check_work(sc: "Scenario") -> None:
+def _check_work(sc: Scenario) -> None:
     """Refuse scenarios whose primitive table or map rasterization would be unreasonably large."""
     points, work = estimate_work(sc)
     if points > MAX_PRIMITIVE_POINTS:

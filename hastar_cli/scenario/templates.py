@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
-from typing import Any, ClassVar, Optional
+from typing import Any, ClassVar
 
 from hastar_cli.errors import HastarError
 
@@ -74,12 +74,12 @@ class CommonOptions:
     """Options every lot has: the name, the grid, the vehicle to park and the parked cars."""
 
     kind: ClassVar[str] = ""  # the lot type, as in ``hastar new KIND``
-    name: Optional[str] = option(None, "Scenario name (default: the lot type, e.g. perpendicular_lot).")
+    name: str | None = option(None, "Scenario name (default: the lot type, e.g. perpendicular_lot).")
     resolution: float = option(0.05, "Occupancy grid cell size, m.", min=0.005, max=1.0)
     wheelbase: float = option(2.896, "Vehicle wheelbase L, m (Table 3).", min=0.5, max=20.0)
     length: float = option(4.878, "Vehicle length, bumper to bumper, m (Table 3).", min=1.0, max=30.0)
     width: float = option(1.935, "Vehicle width, m (Table 3).", min=0.5, max=5.0)
-    rear_overhang: Optional[float] = option(
+    rear_overhang: float | None = option(
         None, "Rear axle to rear bumper, m (default: (length - wheelbase) / 2).", min=0.0, max=10.0
     )
     parked_length: float = option(4.8, "Length of the parked cars, m.", min=1.0, max=30.0)
@@ -119,16 +119,22 @@ class _RowLot(CommonOptions):
     stalls: int = option(10, "Number of stalls in the row.", min=1, max=200)
     empty: int = option(4, "Index of the free stall, 0 = leftmost (smallest x).", min=0, max=199)
     opposite: bool = option(
-        True, "A full row of parked cars across the aisle (else the aisle's far side is the map edge).",
+        True,
+        "A full row of parked cars across the aisle (else the aisle's far side is the map edge).",
         flag="--opposite/--no-opposite",
     )
     start_offset: float = option(
-        8.35, "Start: distance along the aisle from the free stall's axis to the rear axle, m; "
-        "negative = start on the other side, facing -x.", min=-100.0, max=100.0,
+        8.35,
+        "Start: distance along the aisle from the free stall's axis to the rear axle, m; "
+        "negative = start on the other side, facing -x.",
+        min=-100.0,
+        max=100.0,
     )
     behind: float = option(
-        3.0, "Open ground behind the stalls, m (the centerline check needs more than half a width + margin).",
-        min=0.0, max=50.0,
+        3.0,
+        "Open ground behind the stalls, m (the centerline check needs more than half a width + margin).",
+        min=0.0,
+        max=50.0,
     )
     end_margin: float = option(1.5, "Free space at each end of the row, m.", min=0.0, max=50.0)
 
@@ -204,7 +210,9 @@ class _Doc:
 
     def add(self, text: str, comment: str = "") -> None:
         if comment:
-            text = f"{text:<{_COMMENT_COL - 1}} # {comment}" if len(text) < _COMMENT_COL - 1 else f"{text}   # {comment}"
+            text = (
+                f"{text:<{_COMMENT_COL - 1}} # {comment}" if len(text) < _COMMENT_COL - 1 else f"{text}   # {comment}"
+            )
         self.lines.append(text)
 
     def note(self, comment: str, indent: int = 0) -> None:
@@ -323,15 +331,19 @@ def _row_lot_text(o: _RowLot, angle_deg: float, title: str) -> str:
     sx, sy, spsi = g["start"]
     slant = f" at {num(angle_deg)} degrees to the aisle" if angle_deg != 90 else ""
     doc = _Doc()
-    _header(doc, o, [
-        f"{title}: {o.stalls} stalls {num(o.stall_width)} m wide, {num(depth)} m deep{slant}; "
-        f"stall {o.empty} (0 = leftmost) is free.",
-        f"Stall back line y = 0; aisle y in [{num(depth)}, {num(depth + o.aisle)}]"
-        + ("; a full row of parked cars across it." if o.opposite else "; its far side is the map edge (a wall)."),
-        f"The ground behind the stalls is open ({num(o.behind)} m): the paper's centerline check needs half a",
-        "vehicle width of free space beyond both bumpers, so with a wall right behind the stall",
-        "the goal itself would fail the check.",
-    ])
+    _header(
+        doc,
+        o,
+        [
+            f"{title}: {o.stalls} stalls {num(o.stall_width)} m wide, {num(depth)} m deep{slant}; "
+            f"stall {o.empty} (0 = leftmost) is free.",
+            f"Stall back line y = 0; aisle y in [{num(depth)}, {num(depth + o.aisle)}]"
+            + ("; a full row of parked cars across it." if o.opposite else "; its far side is the map edge (a wall)."),
+            f"The ground behind the stalls is open ({num(o.behind)} m): the paper's centerline check needs half a",
+            "vehicle width of free space beyond both bumpers, so with a wall right behind the stall",
+            "the goal itself would fail the check.",
+        ],
+    )
     _map_head(doc, o, g["bounds"])
     doc.note(f"the stall row (stall {o.empty} is the free one)", 4)
     for i, x, y in g["parked"]:
@@ -390,8 +402,10 @@ def _parallel_geometry(o: ParallelLot) -> dict:
     room = o.inflation_radius() + _EDGE_ROOM
     end = slot1 + max(o.cars_after * step - o.car_gap, 0.0) + o.end_margin
     bounds = (
-        min(0.0, sx - o.rear - room), -0.5 if o.curb else -o.behind,
-        max(end, sx + o.front_extent + room), o.street_width,
+        min(0.0, sx - o.rear - room),
+        -0.5 if o.curb else -o.behind,
+        max(end, sx + o.front_extent + room),
+        o.street_width,
     )
     return dict(slot=(slot0, slot1), parked=before + after, goal=(gx, gy, 0.0), start=(sx, sy, 0.0), bounds=bounds)
 
@@ -412,15 +426,23 @@ def parallel(opts: ParallelLot | None = None, **kwargs: Any) -> str:
     gx, gy, _ = g["goal"]
     sx, sy, _ = g["start"]
     doc = _Doc()
-    _header(doc, o, [
-        f"Parallel parking: a free slot x in [{num(slot0)}, {num(slot1)}] ({num(o.slot_length)} m) between parked "
-        f"cars, {o.cars_before} behind it and {o.cars_after} ahead;",
-        f"curb line y = 0, street up to y = {num(o.street_width)}; "
-        + ("a curb (y < 0) beside the slot." if o.curb else f"open ground beyond the curb line ({num(o.behind)} m)."),
-        "The car starts beside the car ahead of the slot; backing in and straightening up takes",
-        "forward and reverse moves, which the paper's reverse-only search does not make, so this",
-        "scenario uses hastar's planner extensions (directions, collision, heuristic, analytic_expansion).",
-    ])
+    _header(
+        doc,
+        o,
+        [
+            f"Parallel parking: a free slot x in [{num(slot0)}, {num(slot1)}] ({num(o.slot_length)} m) between parked "
+            f"cars, {o.cars_before} behind it and {o.cars_after} ahead;",
+            f"curb line y = 0, street up to y = {num(o.street_width)}; "
+            + (
+                "a curb (y < 0) beside the slot."
+                if o.curb
+                else f"open ground beyond the curb line ({num(o.behind)} m)."
+            ),
+            "The car starts beside the car ahead of the slot; backing in and straightening up takes",
+            "forward and reverse moves, which the paper's reverse-only search does not make, so this",
+            "scenario uses hastar's planner extensions (directions, collision, heuristic, analytic_expansion).",
+        ],
+    )
     _map_head(doc, o, g["bounds"])
     if o.curb:
         curb = [[xmin, ymin], [xmax, ymin], [xmax, 0.0], [xmin, 0.0]]

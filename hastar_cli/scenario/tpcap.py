@@ -104,17 +104,17 @@ def parse_tpcap(text: str, source: str = "case") -> TpcapCase:
     m = int(m)
     if len(v) < 7 + m:
         raise ScenarioError(source, "", f"{m} polygons announced but only {len(v) - 7} numbers follow")
-    counts = v[7:7 + m]
+    counts = v[7 : 7 + m]
     if any(c != int(c) or c < 1 for c in counts):
         raise ScenarioError(source, "vertex counts", "every vertex count must be a positive integer")
     counts = [int(c) for c in counts]
     need = 7 + m + 2 * sum(counts)
     if len(v) != need:
         raise ScenarioError(source, "", f"{len(v)} numbers, expected 7 + m + 2 * sum(n_i) = {need}")
-    pts = np.array(v[7 + m:], dtype=float).reshape(-1, 2)
+    pts = np.array(v[7 + m :], dtype=float).reshape(-1, 2)
     polys, k = [], 0
     for n in counts:
-        polys.append(pts[k:k + n])
+        polys.append(pts[k : k + n])
         k += n
     return TpcapCase(tuple(v[0:3]), tuple(v[3:6]), polys)
 
@@ -164,15 +164,20 @@ def clean_polygons(polys: list[np.ndarray], origin: np.ndarray, notes: list[str]
                 fixed = covering_polygons(exact)
             except ValueError as exc:
                 if "tangled" in str(exc):  # too many crossings to node: its convex hull covers it all
-                    notes.append(f"polygon {i}: not simple and too tangled to repair exactly; replaced by its "
-                                 "convex hull")
-                    out.append(np.asarray(shapely.convex_hull(shapely.multipoints(local)).exterior.coords)[:-1]
-                               + origin)
+                    notes.append(
+                        f"polygon {i}: not simple and too tangled to repair exactly; replaced by its convex hull"
+                    )
+                    out.append(
+                        np.asarray(shapely.convex_hull(shapely.multipoints(local)).exterior.coords)[:-1] + origin
+                    )
                     continue
                 # encloses no area (retraced edges): keep it as a strip, like a segment
                 notes.append(f"polygon {i}: encloses no area; kept as a {200 * SEGMENT_HALF_WIDTH:g} cm wide strip")
-                parts = [shapely.LineString(np.vstack([local, local[:1]])).buffer(
-                    SEGMENT_HALF_WIDTH, cap_style="square", join_style="mitre")]
+                parts = [
+                    shapely.LineString(np.vstack([local, local[:1]])).buffer(
+                        SEGMENT_HALF_WIDTH, cap_style="square", join_style="mitre"
+                    )
+                ]
             else:
                 notes.append(repair_note(f"polygon {i}", why or "invalid", len(fixed)))
                 out.extend(fixed)
@@ -195,16 +200,20 @@ def _collinear(pts: np.ndarray, extent: float) -> bool:
 
 
 def _body_corners(pose: tuple[float, float, float]) -> np.ndarray:
-    r, f, h = -TPCAP_VEHICLE["rear_overhang"], TPCAP_VEHICLE["length"] - TPCAP_VEHICLE["rear_overhang"], \
-        TPCAP_VEHICLE["width"] / 2.0
+    r, f, h = (
+        -TPCAP_VEHICLE["rear_overhang"],
+        TPCAP_VEHICLE["length"] - TPCAP_VEHICLE["rear_overhang"],
+        TPCAP_VEHICLE["width"] / 2.0,
+    )
     x, y, p = pose
     c, s = math.cos(p), math.sin(p)
     loc = np.array([[r, -h], [f, -h], [f, h], [r, h]])
     return np.column_stack([x + c * loc[:, 0] - s * loc[:, 1], y + s * loc[:, 0] + c * loc[:, 1]])
 
 
-def tpcap_scenario(case: TpcapCase, name: str, margin: float = 5.0, resolution: float = 0.05,
-                   reach: float = 40.0, tight: bool = False) -> dict:
+def tpcap_scenario(
+    case: TpcapCase, name: str, margin: float = 5.0, resolution: float = 0.05, reach: float = 40.0, tight: bool = False
+) -> dict:
     """The scenario document (dict, file frame) for a parsed case.
 
     Bounds: the bounding box of the start and goal bodies and the obstacles,
@@ -239,9 +248,11 @@ def scenario_yaml(doc: dict, source: str, notes: list[str], tight: bool = False)
     import yaml
 
     how = "hastar import-tpcap --tight" if tight else "hastar import-tpcap"
-    head = [f"# Imported from the TPCAP case {source} by `{how}`.",
-            "# Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,",
-            "# steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin."]
+    head = [
+        f"# Imported from the TPCAP case {source} by `{how}`.",
+        "# Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,",
+        "# steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.",
+    ]
     if tight:
         head.append("# --tight: short primitives and a fine revisit lattice for a very narrow slot.")
     head += [f"# note: {n}" for n in notes] or ["# The polygons needed no repair."]

@@ -31,9 +31,9 @@ import signal
 import threading
 import time
 from collections import deque
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterable
 
 import numpy as np
 
@@ -48,8 +48,16 @@ STATUSES = ("success", "no_path", "verification_failed", "invalid_start", "error
 #: Statuses of poses that were actually searched (their planning time means something).
 PLANNED = ("success", "no_path", "verification_failed")
 REQUIRED_HEADER = [
-    "x0", "y0", "psi0", "status", "planning_time_s", "expansions", "path_length_m", "actions",
-    "goal_position_error", "goal_heading_error",
+    "x0",
+    "y0",
+    "psi0",
+    "status",
+    "planning_time_s",
+    "expansions",
+    "path_length_m",
+    "actions",
+    "goal_position_error",
+    "goal_heading_error",
 ]
 #: ``sweep.csv`` columns: the required ones, then the pose's index in the sweep, the
 #: verified body clearance of a found path, and why a pose did not succeed.
@@ -236,9 +244,17 @@ class PoseResult:
 
         timing = None if self.planning_time_s is None else round(self.planning_time_s, 6)
         values = [
-            *self.key, self.status, num(timing), whole(self.expansions), num(self.path_length_m),
-            whole(self.actions), num(self.goal_position_error), num(self.goal_heading_error),
-            str(self.index), num(self.min_clearance_m), _one_line(self.reason),
+            *self.key,
+            self.status,
+            num(timing),
+            whole(self.expansions),
+            num(self.path_length_m),
+            whole(self.actions),
+            num(self.goal_position_error),
+            num(self.goal_heading_error),
+            str(self.index),
+            num(self.min_clearance_m),
+            _one_line(self.reason),
         ]
         buf = io.StringIO()
         csv.writer(buf, lineterminator="\n").writerow(values)
@@ -276,12 +292,16 @@ def run_pose(world: World, index: int, pose: Iterable[float], keep_path: bool = 
         if exc.which != "start":
             return error_result(index, (x, y, psi), f"{exc.which}: {exc.message}")
         return PoseResult(index, x, y, psi, "invalid_start", reason=exc.message)
-    except Exception as exc:  # noqa: BLE001 - one pose's failure must not end the sweep
+    except Exception as exc:
         return error_result(index, (x, y, psi), f"{type(exc).__name__}: {exc}")
     has_path = res.status in ("success", "verification_failed")
     rep = res.verification
     return PoseResult(
-        index, x, y, psi, res.status,
+        index,
+        x,
+        y,
+        psi,
+        res.status,
         planning_time_s=res.planning_time_s,
         expansions=res.expansions,
         path_length_m=res.path_length_m if has_path else None,
@@ -370,9 +390,7 @@ class SweepLog:
             self._write(",".join(HEADER) + "\n")
             return
         if lines[0] != HEADER:
-            raise SweepError(
-                f"{self.path}: not a hastar sweep.csv (header differs); use --overwrite or another --out"
-            )
+            raise SweepError(f"{self.path}: not a hastar sweep.csv (header differs); use --overwrite or another --out")
         for n, row in enumerate(lines[1:], start=2):
             if len(row) != len(HEADER):
                 raise SweepError(f"{self.path}: line {n}: expected {len(HEADER)} fields, found {len(row)}")
@@ -519,9 +537,18 @@ def run_sweep(
         log.rewrite_sorted(keys)
     rows = [log.rows[k] for k in keys if k in log.rows]
     return SweepRun(
-        scenario, definition, out, poses, rows, already, planned_now,
-        sum(1 for k in log.rows if k not in key_set), log.repaired,
-        n_workers, scheduler, time.perf_counter() - t0,
+        scenario,
+        definition,
+        out,
+        poses,
+        rows,
+        already,
+        planned_now,
+        sum(1 for k in log.rows if k not in key_set),
+        log.repaired,
+        n_workers,
+        scheduler,
+        time.perf_counter() - t0,
     )
 
 
@@ -593,7 +620,7 @@ def _run_local(scenario, todo, workers, keep_path, emit, task) -> None:
                             emit(error_result(i, pose, "the worker process died while planning this pose"))
                         else:
                             suspects.append((i, pose))
-                    except Exception as exc:  # noqa: BLE001 - e.g. a result that cannot be unpickled
+                    except Exception as exc:
                         emit(error_result(i, pose, f"worker: {type(exc).__name__}: {exc}"))
             if broken:
                 for i, pose in sorted(inflight.values()):  # their futures fail with the pool
@@ -654,7 +681,7 @@ def _run_dask(address, scenario, todo, keep_path, emit, task) -> None:
         ) from None
     try:
         client = Client(address, timeout=SCHEDULER_TIMEOUT, set_as_default=False)
-    except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, ValueError for a bad address ...
+    except Exception as exc:
         raise SweepError(f"--scheduler: {address}: cannot connect: {type(exc).__name__}: {exc}") from None
     futures: dict = {}
     try:
@@ -677,7 +704,7 @@ def _run_dask(address, scenario, todo, keep_path, emit, task) -> None:
             i, pose = futures.pop(fut)
             try:
                 res = fut.result()
-            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after repeated worker deaths
+            except Exception as exc:
                 res = error_result(i, pose, f"dask: {type(exc).__name__}: {exc}")
             emit(res)
             if queue:
@@ -712,7 +739,7 @@ def summarise(run: SweepRun) -> dict:
     over the poses that were searched; path lengths over the successes.
     """
     rows = run.rows
-    counts = {s: 0 for s in STATUSES}
+    counts = dict.fromkeys(STATUSES, 0)
     for r in rows:
         counts[r["status"]] += 1
     done = len(rows)
@@ -769,8 +796,10 @@ def summary_lines(s: dict) -> list[str]:
     def pct(v):
         return "n/a" if v is None else f"{100 * v:.1f}%"
 
-    lines.append(f"success rate        {pct(s['success_rate'])} of finished poses, "
-                 f"{pct(s['success_rate_valid_starts'])} of valid starts")
+    lines.append(
+        f"success rate        {pct(s['success_rate'])} of finished poses, "
+        f"{pct(s['success_rate_valid_starts'])} of valid starts"
+    )
 
     def trio(st):
         if not st["count"]:

@@ -54,12 +54,11 @@ def _stats(values_s: list[float]) -> dict:
     return {"median": statistics.median(ms), "min": min(ms), "max": max(ms)}
 
 
-
 def bench_scenario(path: Path, runs: int, warmup: int = 1) -> dict:
     """Plan ``path`` ``warmup + runs`` times; timings (ms) of the last ``runs``."""
     from hastar_cli.errors import HastarError
-    from hastar_cli.scenario.loader import load_scenario
     from hastar_cli.planning.planner import build_world, plan
+    from hastar_cli.scenario.loader import load_scenario
 
     row: dict = {"scenario": str(path)}
     try:
@@ -121,8 +120,15 @@ def _wall(cmd: list[str], runs: int) -> dict:
         times.append(time.perf_counter() - t0)
         cpus.append(_child_cpu() - c0)
         code = proc.returncode
-    return {"command": " ".join(cmd), "runs": runs, "exit_code": code, "median_s": statistics.median(times),
-            "min_s": min(times), "max_s": max(times), "cpu_median_s": statistics.median(cpus)}
+    return {
+        "command": " ".join(cmd),
+        "runs": runs,
+        "exit_code": code,
+        "median_s": statistics.median(times),
+        "min_s": min(times),
+        "max_s": max(times),
+        "cpu_median_s": statistics.median(cpus),
+    }
 
 
 def environment() -> dict:
@@ -179,8 +185,10 @@ def format_table(rows: list[dict], cli: list[dict] | None, env: dict | None = No
                 f"{_fmt(r['search_ms']):>20} {_fmt(r['total_ms']):>20} {r['plan_ms']['median']:8.1f} "
                 f"{r['expansions']:>6} {(f'{eps:,.0f}' if eps else '-'):>8} {r['path_length_m']:7.2f}"
             )
-        lines.append("ms: median (min-max); grid = rasterize + inflate; total = map + search; "
-                     "plan = endpoint check + search + assembly + verification")
+        lines.append(
+            "ms: median (min-max); grid = rasterize + inflate; total = map + search; "
+            "plan = endpoint check + search + assembly + verification"
+        )
     if cli:
         if lines:
             lines.append("")

@@ -88,6 +88,8 @@ def lateral_limit(chord: float, kappa_max: float) -> float:
     Anything more is sideways motion.
     """
     return LATERAL_TOL + LATERAL_REL * chord + kappa_max * chord * chord / 4.0
+
+
 _CHUNK = 65_536
 #: The obstacle distance is computed exactly at every this many placements first; a
 #: lower bound then decides where else it is needed (:func:`_bounded_obstacle_clearance`).
@@ -96,7 +98,16 @@ ANCHOR_EVERY = 64
 _BOUND_SCALE_LIMIT = 1e9
 
 CHECK_NAMES = (
-    "format", "time", "start", "goal", "steering", "no_sideways", "curvature", "direction", "bounds", "collision",
+    "format",
+    "time",
+    "start",
+    "goal",
+    "steering",
+    "no_sideways",
+    "curvature",
+    "direction",
+    "bounds",
+    "collision",
 )
 
 
@@ -383,8 +394,16 @@ def _bounded_obstacle_clearance(
 
 
 def _placement_clearances(
-    poses: np.ndarray, idx: np.ndarray, counts: np.ndarray, step: np.ndarray, mot: "_Motion | None",
-    vehicle: Vehicle, obstacles, polygons: list[np.ndarray], bounds, rep: VerificationReport,
+    poses: np.ndarray,
+    idx: np.ndarray,
+    counts: np.ndarray,
+    step: np.ndarray,
+    mot: _Motion | None,
+    vehicle: Vehicle,
+    obstacles,
+    polygons: list[np.ndarray],
+    bounds,
+    rep: VerificationReport,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(obstacle clearance, signed map-edge clearance) per placement, chunked.
 
@@ -439,7 +458,12 @@ def _placement_clearances(
 
 
 def _sweep_check(
-    local: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds, rep: VerificationReport, origin,
+    local: np.ndarray,
+    vehicle: Vehicle,
+    polygons: list[np.ndarray],
+    bounds,
+    rep: VerificationReport,
+    origin,
     quantum: float = 0.0,
 ) -> tuple[Check, Check]:
     """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring).
@@ -465,14 +489,22 @@ def _sweep_check(
             total_f = float(need.sum()) + len(need)
         if not math.isfinite(total_f) or total_f > MAX_PLACEMENTS:
             shown = f"{total_f:.3g}" if math.isfinite(total_f) else "unboundedly many"
-            msg = f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            msg = (
+                f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            )
             x, y = local[:, 1], local[:, 2]
             out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
             if len(out):  # the rear axle itself is off the map: no need to look between rows
                 j = int(out[0])
-                return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
-                              f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
-                        Check("collision", False, msg))
+                return (
+                    Check(
+                        "bounds",
+                        False,
+                        f"the vehicle leaves the map: row {j} (rear axle x = "
+                        f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it",
+                    ),
+                    Check("collision", False, msg),
+                )
             return Check("bounds", False, msg), Check("collision", False, msg)
         counts = need.astype(np.int64)
         # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
@@ -532,7 +564,7 @@ def _sweep_check(
             return (a, b, c, d), d
 
         def reach(state, left, depth: int, out: list) -> None:
-            for lf in ((True, False) if left is None else (left,)):
+            for lf in (True, False) if left is None else (left,):
                 nxt, t = after(*state, lf)
                 out.append(t)
                 if depth > 1:
@@ -592,8 +624,11 @@ def _sweep_check(
         touch = "leaves the map" if what == "map edge" else "touches an obstacle"
         if np.isnan(clear).any():
             k = int(np.argmax(np.isnan(clear)))
-            return (False, f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}",
-                    (math.nan, float(times[k]), tuple(poses[k]))), None
+            return (
+                False,
+                f"the clearance to the {what} cannot be computed {at(float(times[k]), poses[k])}",
+                (math.nan, float(times[k]), tuple(poses[k])),
+            ), None
         j = int(np.argmin(clear))
         best = (float(clear[j]), float(times[j]), tuple(poses[j]))
         if clear[j] <= 0:
@@ -617,8 +652,14 @@ def _sweep_check(
             if float(d.max()) < MIN_STEP or len(si) > budget:
                 w = int(np.argmin(np.minimum(ca, cb)))
                 tq = float(mot.times(si[w : w + 1], ta[w : w + 1])[0])
-                return False, (f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
-                               f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"), best
+                return (
+                    False,
+                    (
+                        f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
+                        f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"
+                    ),
+                    best,
+                )
             budget -= len(si)
             tm = 0.5 * (ta + tb)
             pm = mot.poses(si, tm)
@@ -644,7 +685,7 @@ def _sweep_check(
     for clear, what in whats:
         done[what], pending[what] = open_(clear, what)
     searches, owner = [], []
-    for clear, what in whats:
+    for _clear, what in whats:
         if pending[what] is None:
             continue
         j = pending[what][0]
@@ -675,15 +716,18 @@ def _sweep_check(
     if obstacles is None:
         co = Check("collision", True, "no obstacles")
     elif ok_o:
-        co = Check("collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s "
-                   f"({rep.placements} placements)")
+        co = Check(
+            "collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s ({rep.placements} placements)"
+        )
     else:
         co = Check("collision", False, why_o)
     if mot is not None:
         approx = np.isfinite(mot.resid) & (mot.resid > 0)
         if approx.any():
-            note = (f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
-                    f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm")
+            note = (
+                f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
+                f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm"
+            )
             cb.detail += note
             co.detail += note
     return cb, co
@@ -735,30 +779,40 @@ def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, direct
     dt = np.diff(local[:, 0])
     t_ok = bool((dt > 0).all())
     rep.checks.append(
-        Check("time", t_ok, "t strictly increasing" if t_ok else f"t not increasing at row {int(np.argmin(dt > 0)) + 1}")
+        Check(
+            "time", t_ok, "t strictly increasing" if t_ok else f"t not increasing at row {int(np.argmin(dt > 0)) + 1}"
+        )
     )
 
     # Start and goal.
     s_err = math.hypot(path[0, 1] - start[0], path[0, 2] - start[1])
     s_herr = abs(float(wrap_angle(path[0, 3] - start[2])))
     rep.checks.append(
-        Check("start", s_err <= POSE_TOL + q and s_herr <= POSE_TOL,
-              f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose")  # .3g: any magnitude
+        Check(
+            "start",
+            s_err <= POSE_TOL + q and s_herr <= POSE_TOL,
+            f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose",
+        )  # .3g: any magnitude
     )
     g_err = math.hypot(path[-1, 1] - goal[0], path[-1, 2] - goal[1])
     g_herr = abs(float(wrap_angle(path[-1, 3] - goal[2])))
     tol_p, tol_h = (POSE_TOL + q, POSE_TOL) if exact_goal else goal_tolerance
     rep.checks.append(
-        Check("goal", g_err <= tol_p + 1e-12 and g_herr <= tol_h + 1e-12,
-              f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)"
-              if g_err < 1e6 else f"last row is {g_err:.4g} m from the goal (tolerance {tol_p:g} m)")
+        Check(
+            "goal",
+            g_err <= tol_p + 1e-12 and g_herr <= tol_h + 1e-12,
+            f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)"
+            if g_err < 1e6
+            else f"last row is {g_err:.4g} m from the goal (tolerance {tol_p:g} m)",
+        )
     )
 
     # Steering column within the limit.
     dmax = float(np.abs(path[:, 5]).max())
     rep.checks.append(
-        Check("steering", dmax <= vehicle.max_steer + 1e-9,
-              f"max |delta| {dmax:.4f} rad (limit {vehicle.max_steer:.4f})")
+        Check(
+            "steering", dmax <= vehicle.max_steer + 1e-9, f"max |delta| {dmax:.4f} rad (limit {vehicle.max_steer:.4f})"
+        )
     )
 
     # Row-to-row kinematics, vectorised over the steps.
@@ -786,16 +840,35 @@ def _verify(path, vehicle, polygons, bounds, start, goal, goal_tolerance, direct
     def rows(b: list[int]) -> str:
         return ", ".join(str(i) for i in b[:5]) + (" ..." if len(b) > 5 else "")
 
-    rep.checks.append(Check("no_sideways", not bad_lat, "every step is one a car can make (along its heading)" if not bad_lat
-                            else f"sideways motion at rows {rows(bad_lat)}"))
-    rep.checks.append(Check("curvature", not bad_curv,
-                            f"max curvature {worst_curv:.4f} 1/m (limit {kmax:.4f})" if not bad_curv
-                            else f"curvature above {kmax:.4f} 1/m at rows {rows(bad_curv)}"))
+    rep.checks.append(
+        Check(
+            "no_sideways",
+            not bad_lat,
+            "every step is one a car can make (along its heading)"
+            if not bad_lat
+            else f"sideways motion at rows {rows(bad_lat)}",
+        )
+    )
+    rep.checks.append(
+        Check(
+            "curvature",
+            not bad_curv,
+            f"max curvature {worst_curv:.4f} 1/m (limit {kmax:.4f})"
+            if not bad_curv
+            else f"curvature above {kmax:.4f} 1/m at rows {rows(bad_curv)}",
+        )
+    )
     names = {(-1,): "reverse only", (1,): "forward only"}
-    rep.checks.append(Check("direction", not bad_dir,
-                            names.get(tuple(sorted(directions)), "forward and reverse") if not bad_dir
-                            else f"motion against the allowed direction "
-                                 f"({names.get(tuple(sorted(directions)), 'forward and reverse')}) at rows {rows(bad_dir)}"))
+    rep.checks.append(
+        Check(
+            "direction",
+            not bad_dir,
+            names.get(tuple(sorted(directions)), "forward and reverse")
+            if not bad_dir
+            else f"motion against the allowed direction "
+            f"({names.get(tuple(sorted(directions)), 'forward and reverse')}) at rows {rows(bad_dir)}",
+        )
+    )
 
     # Bounds and collision: exact rectangles along the continuous motion.
     rep.checks.extend(_sweep_check(local, vehicle, lpolys, lb, rep, origin, q_step))

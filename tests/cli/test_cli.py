@@ -3,15 +3,13 @@
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
+from conftest import PAPER
 from typer.testing import CliRunner
 
 from hastar_cli.cli.app import app
-
-from conftest import PAPER
 
 runner = CliRunner()
 
@@ -31,8 +29,20 @@ def test_plan_via_runner_writes_outputs(tmp_path):
     assert header == "t,x,y,psi,v,delta"
     assert (out / "steering.csv").read_text().splitlines()[0] == "index,t_start,t_end,delta,v"
     s = json.loads((out / "summary.json").read_text())
-    for key in ("status", "planning_time_s", "expansions", "generated", "path_length_m", "actions", "final_pose",
-                "goal_position_error", "goal_heading_error", "verified", "min_clearance_m", "parameters"):
+    for key in (
+        "status",
+        "planning_time_s",
+        "expansions",
+        "generated",
+        "path_length_m",
+        "actions",
+        "final_pose",
+        "goal_position_error",
+        "goal_heading_error",
+        "verified",
+        "min_clearance_m",
+        "parameters",
+    ):
         assert key in s
     assert s["status"] == "success" and s["verified"] is True
     assert s["goal_position_error"] <= 0.3
@@ -49,7 +59,10 @@ def test_plan_as_subprocess_default_out_dir(tmp_path):
     scen.write_text(yaml.safe_dump(data))
     proc = subprocess.run(
         [sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen), "--no-render", "--quiet"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == ""
@@ -143,8 +156,13 @@ def test_subprocess_bad_input_has_no_traceback(tmp_path):
     data = paper_data()
     data["vehicle"]["width"] = "wide"
     scen.write_text(yaml.safe_dump(data))
-    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen)], capture_output=True,
-                          text=True, timeout=60, cwd=tmp_path)
+    proc = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=tmp_path,
+    )
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"{scen}: vehicle.width: Input should be a valid number"
     assert "Traceback" not in proc.stderr
@@ -154,9 +172,9 @@ def test_commented_out_obstacles_mean_an_empty_lot_and_degrees_are_flagged(tmp_p
     # `obstacles:` with every item commented out is YAML null: an empty lot. A heading past a full turn is
     # almost surely degrees: planned as radians (it is valid), with a one-line warning saying so.
     import yaml as _yaml
+    from typer.testing import CliRunner
 
     from hastar_cli.cli.app import app
-    from typer.testing import CliRunner
 
     doc = _yaml.safe_load(PAPER.read_text())
     doc.pop("sweep", None)
@@ -193,8 +211,10 @@ def test_rectangle_heading_in_degrees_is_flagged(tmp_path):
     p = tmp_path / "deg_rect.yaml"
     p.write_text(_yaml.safe_dump(doc, sort_keys=False))
     notes = load_scenario(p).warnings()
-    assert notes == [f"map.obstacles[{rect}].heading = 90 is more than a full turn: headings are in radians "
-                     "(if degrees were meant, write 1.5708)"]
+    assert notes == [
+        f"map.obstacles[{rect}].heading = 90 is more than a full turn: headings are in radians "
+        "(if degrees were meant, write 1.5708)"
+    ]
     doc["map"]["obstacles"][rect]["heading"] = -6.2
     p.write_text(_yaml.safe_dump(doc, sort_keys=False))
     assert load_scenario(p).warnings() == []
@@ -202,10 +222,11 @@ def test_rectangle_heading_in_degrees_is_flagged(tmp_path):
 
 def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
     # Typer alone turns Ctrl-C into a silent exit 130; hastar names what was kept.
+    from typer.testing import CliRunner
+
     import hastar_cli.planning.planner
     import hastar_cli.render.figures
     from hastar_cli.cli.app import app
-    from typer.testing import CliRunner
 
     def interrupt(*a, **k):
         raise KeyboardInterrupt
@@ -216,7 +237,9 @@ def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     monkeypatch.setattr(hastar_cli.planning.planner, "plan", interrupt)
     r = CliRunner().invoke(app, ["plan", str(PAPER), "-o", str(out)])
-    assert r.exit_code == 130 and r.stderr.strip() == "interrupted: nothing written (an output folder is left as it was)"
+    assert (
+        r.exit_code == 130 and r.stderr.strip() == "interrupted: nothing written (an output folder is left as it was)"
+    )
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     monkeypatch.setattr(hastar_cli.render.figures, "render_folder", interrupt)
     r = CliRunner().invoke(app, ["render", str(out), "-q"])
@@ -224,11 +247,14 @@ def test_ctrl_c_in_plan_and_render_says_so_and_exits_130(tmp_path, monkeypatch):
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
-@pytest.mark.parametrize("old, new, expect", [
-    ("start: {x: 22.0", "start: {X: 22.0", "start.X: unknown key; did you mean 'x' (required)?"),
-    ("{center: [2.85", "{centre: [2.85", "map.obstacles[1].centre: unknown key; did you mean 'center' (required)?"),
-    ("start: {x: 22.0", "start: {xx: 22.0, x: 22.0", "start.xx: unknown key (check the spelling"),
-])
+@pytest.mark.parametrize(
+    "old, new, expect",
+    [
+        ("start: {x: 22.0", "start: {X: 22.0", "start.X: unknown key; did you mean 'x' (required)?"),
+        ("{center: [2.85", "{centre: [2.85", "map.obstacles[1].centre: unknown key; did you mean 'center' (required)?"),
+        ("start: {x: 22.0", "start: {xx: 22.0, x: 22.0", "start.xx: unknown key (check the spelling"),
+    ],
+)
 def test_a_misspelled_key_is_named_before_the_field_it_leaves_missing(tmp_path, old, new, expect):
     from hastar_cli.errors import ScenarioError
     from hastar_cli.scenario.loader import parse_scenario

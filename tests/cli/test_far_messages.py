@@ -9,12 +9,11 @@ shapely reports must be shifted back to the file's frame.
 from __future__ import annotations
 
 import numpy as np
-
 import pytest
 
 from hastar_cli.errors import PoseInCollision, ScenarioError
-from hastar_cli.scenario.loader import parse_scenario
 from hastar_cli.planning.planner import build_world, check_endpoints
+from hastar_cli.scenario.loader import parse_scenario
 
 FAR = """
 map:
@@ -31,8 +30,10 @@ goal: {{x: 512359.6, y: 5401237.5, psi: 0}}
 def test_start_outside_far_bounds_names_the_file_numbers():
     with pytest.raises(ScenarioError) as info:
         parse_scenario(FAR.format(y=5401234.1), "far.yaml")
-    assert str(info.value) == ("far.yaml: start: start (512350.6, 5401234.1) is outside the map bounds "
-                               "[512345.6, 5401234.5, 512365.6, 5401244.5]")
+    assert str(info.value) == (
+        "far.yaml: start: start (512350.6, 5401234.1) is outside the map bounds "
+        "[512345.6, 5401234.5, 512365.6, 5401244.5]"
+    )
 
 
 def test_pose_in_collision_far_names_the_file_numbers():
@@ -45,7 +46,8 @@ def test_pose_in_collision_far_names_the_file_numbers():
 def test_self_intersection_location_is_in_the_file_frame():
     text = FAR.format(y=5401237.5).replace(
         "[[512353.6, 5401240.5], [512357.6, 5401240.5], [512357.6, 5401244.5], [512353.6, 5401244.5]]",
-        "[[512353.5, 5401240.5], [512357.5, 5401244.5], [512357.5, 5401240.5], [512353.5, 5401244.5]]")
+        "[[512353.5, 5401240.5], [512357.5, 5401244.5], [512357.5, 5401240.5], [512353.5, 5401244.5]]",
+    )
     sc = parse_scenario(text, "far.yaml")  # a bow-tie is repaired, not refused
     (note,) = sc.map.repairs()
     assert note.startswith("obstacle 0 (map.obstacles[0]): not simple (Self-intersection at ")
@@ -66,7 +68,8 @@ def test_a_nearly_repeated_closing_vertex_is_named():
     text = FAR.format(y=5401237.5).replace(
         "[[512353.6, 5401240.5], [512357.6, 5401240.5], [512357.6, 5401244.5], [512353.6, 5401244.5]]",
         "[[512353.5, 5401240.5], [512357.5, 5401240.5], [512357.5, 5401244.5], [512353.5, 5401244.5], "
-        "[512353.5, 5401240.4999999995]]")
+        "[512353.5, 5401240.4999999995]]",
+    )
     sc = parse_scenario(text, "far.yaml")
     (note,) = sc.map.repairs()
     # 5401240.4999999995 is stored as the nearest double, 9.3e-10 m below 5401240.5

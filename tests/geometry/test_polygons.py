@@ -15,15 +15,14 @@ import numpy as np
 import pytest
 import shapely
 import yaml
+from conftest import PAPER
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hastar_cli.errors import ScenarioError
-from hastar_cli.scenario.loader import parse_scenario
 from hastar_cli.geometry.polygons import covering_polygons
+from hastar_cli.scenario.loader import parse_scenario
 from hastar_cli.scenario.spec import _clean_polygon
-
-from conftest import PAPER
 
 FAR = np.array([512345.0, 5401234.0])
 
@@ -71,8 +70,12 @@ def simple_parts(parts):
 
 
 BOWTIE = np.array([[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]])
-PENTAGRAM = np.array([[10 * math.cos(math.pi / 2 + 4 * math.pi * k / 5), 10 * math.sin(math.pi / 2 + 4 * math.pi * k / 5)]
-                      for k in range(5)])
+PENTAGRAM = np.array(
+    [
+        [10 * math.cos(math.pi / 2 + 4 * math.pi * k / 5), 10 * math.sin(math.pi / 2 + 4 * math.pi * k / 5)]
+        for k in range(5)
+    ]
+)
 TOUCHING = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [2.0, 0.0], [0.0, 4.0]])  # a vertex on an edge
 SQUARE = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]])
 SPIKE = np.vstack([SQUARE, [[0.0, -1e-9]]])  # closing vertex a nanometre off the first
@@ -101,8 +104,7 @@ def test_pentagram_covers_the_centre(shift):
     assert crossings_odd(PENTAGRAM, np.zeros(2)) is False and winding(PENTAGRAM, np.zeros(2)) != 0
     assert len(star) == 10
     rng = np.random.default_rng(1)
-    assert_covers(PENTAGRAM + shift, parts, rng.uniform(-10, 10, (500, 2)) + shift,
-                  tol=1e-8 if shift.any() else 1e-9)
+    assert_covers(PENTAGRAM + shift, parts, rng.uniform(-10, 10, (500, 2)) + shift, tol=1e-8 if shift.any() else 1e-9)
 
 
 @pytest.mark.parametrize("shift", [np.zeros(2), FAR], ids=["origin", "far"])
@@ -112,8 +114,7 @@ def test_self_touching_ring(shift):
     simple_parts(parts)
     assert sum(shapely.Polygon(p).area for p in parts) == pytest.approx(8.0, abs=1e-6)
     rng = np.random.default_rng(2)
-    assert_covers(TOUCHING + shift, parts, rng.uniform(0, 4, (400, 2)) + shift,
-                  tol=1e-8 if shift.any() else 1e-9)
+    assert_covers(TOUCHING + shift, parts, rng.uniform(0, 4, (400, 2)) + shift, tol=1e-8 if shift.any() else 1e-9)
 
 
 @pytest.mark.parametrize("shift", [np.zeros(2), FAR], ids=["origin", "far"])
@@ -181,14 +182,17 @@ def test_scenario_records_repairs_and_refuses_empty_ones():
     sc = parse_scenario(yaml.safe_dump(data), "lot.yaml")
     (note,) = sc.map.repairs()
     n = len(data["map"]["obstacles"]) - 1
-    assert note == (f"obstacle {n} (map.obstacles[{n}]): not simple (Self-intersection at [2 -1.5]); covered by 2 "
-                    "simple polygons (all enclosed area, holes filled)")
+    assert note == (
+        f"obstacle {n} (map.obstacles[{n}]): not simple (Self-intersection at [2 -1.5]); covered by 2 "
+        "simple polygons (all enclosed area, holes filled)"
+    )
     assert len(sc.map.polygons()) == len(data["map"]["obstacles"]) + 1
     data["map"]["obstacles"][-1] = [[1, -2], [3, -2], [3, -1], [3, -2]]
     with pytest.raises(ScenarioError) as info:
         parse_scenario(yaml.safe_dump(data), "lot.yaml")
-    assert str(info.value) == (f"lot.yaml: map.obstacles[{n}]: polygon encloses no area "
-                               "(its edges only retrace each other)")
+    assert str(info.value) == (
+        f"lot.yaml: map.obstacles[{n}]: polygon encloses no area (its edges only retrace each other)"
+    )
 
 
 def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
@@ -202,11 +206,17 @@ def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
     scen = tmp_path / "bowtie.yaml"
     scen.write_text(yaml.safe_dump(data, default_flow_style=None))
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen), "-o", str(out), "--no-render"],
-                          capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli.app", "plan", str(scen), "-o", str(out), "--no-render"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    want = f"warning: {scen}: obstacle {k} (map.obstacles[{k}]): not simple (Self-intersection at [16.35 2.75]); " \
-           "covered by 2 simple polygons (all enclosed area, holes filled)\n"
+    want = (
+        f"warning: {scen}: obstacle {k} (map.obstacles[{k}]): not simple (Self-intersection at [16.35 2.75]); "
+        "covered by 2 simple polygons (all enclosed area, holes filled)\n"
+    )
     assert proc.stderr == want
     summary = json.loads((out / "summary.json").read_text())
     assert summary["verified"] is True and summary["obstacle_repairs"] == [want.split(": ", 2)[2].rstrip("\n")]
@@ -215,23 +225,36 @@ def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
     assert saved.map.obstacles[k] == bowtie
     original = parse_scenario(scen.read_text(), "bowtie.yaml")
     assert all(np.array_equal(a, b) for a, b in zip(saved.map.polygons(), original.map.polygons()))
-    ver = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "verify", str(out / "scenario.yaml"),
-                          str(out / "path.csv")], capture_output=True, text=True, timeout=300)
+    ver = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli.app", "verify", str(out / "scenario.yaml"), str(out / "path.csv")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert ver.returncode == 0 and ver.stdout.rstrip().endswith("verified"), ver.stdout + ver.stderr
     assert ver.stderr.startswith("warning: ")
-    val = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "validate", str(scen)],
-                         capture_output=True, text=True, timeout=300)
+    val = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli.app", "validate", str(scen)], capture_output=True, text=True, timeout=300
+    )
     assert val.returncode == 0 and val.stderr == want
     # our own check: the vehicle body at every row clears both triangles of the original bow-tie
-    triangles = [shapely.Polygon([[15.4, 0.35], [16.35, 2.75], [15.4, 5.15]]),
-                 shapely.Polygon([[17.3, 0.35], [16.35, 2.75], [17.3, 5.15]])]
+    triangles = [
+        shapely.Polygon([[15.4, 0.35], [16.35, 2.75], [15.4, 5.15]]),
+        shapely.Polygon([[17.3, 0.35], [16.35, 2.75], [17.3, 5.15]]),
+    ]
     path = np.loadtxt(out / "path.csv", delimiter=",", skiprows=1)
     v = data["vehicle"]
     rear = (v["length"] - v["wheelbase"]) / 2.0
     for t, x, y, psi, *_ in path:
         c, s = math.cos(psi), math.sin(psi)
-        loc = np.array([[-rear, -v["width"] / 2], [v["length"] - rear, -v["width"] / 2],
-                        [v["length"] - rear, v["width"] / 2], [-rear, v["width"] / 2]])
+        loc = np.array(
+            [
+                [-rear, -v["width"] / 2],
+                [v["length"] - rear, -v["width"] / 2],
+                [v["length"] - rear, v["width"] / 2],
+                [-rear, v["width"] / 2],
+            ]
+        )
         body = shapely.Polygon(np.column_stack([x + c * loc[:, 0] - s * loc[:, 1], y + s * loc[:, 0] + c * loc[:, 1]]))
         for tri in triangles:
             assert not body.intersects(tri), (t, x, y, psi)

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature, wrap_angle
 from hastar_cli.planning.primitives import build_primitives, sampling_plan
@@ -30,8 +31,12 @@ def rk4(pose, v, delta, T, n=4000):
 
 
 @given(
-    x=st.floats(-50, 50), y=st.floats(-50, 50), psi=st.floats(-math.pi, math.pi),
-    v=st.sampled_from([-1.0, -0.5, 1.0, 2.0]), delta=st.floats(-0.75, 0.75), T=st.floats(0.1, 3.0),
+    x=st.floats(-50, 50),
+    y=st.floats(-50, 50),
+    psi=st.floats(-math.pi, math.pi),
+    v=st.sampled_from([-1.0, -0.5, 1.0, 2.0]),
+    delta=st.floats(-0.75, 0.75),
+    T=st.floats(0.1, 3.0),
 )
 def test_closed_form_arc_matches_numerical_integration(x, y, psi, v, delta, T):
     exact = arc_poses(np.array([x, y, psi]), np.array([v * T]), curvature(delta, L))[0]

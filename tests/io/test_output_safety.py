@@ -13,8 +13,8 @@ from typer.testing import CliRunner
 import hastar_cli.io.folders as output
 from hastar_cli.cli.app import app, default_out_dir
 from hastar_cli.errors import OutputError
-from hastar_cli.scenario.loader import parse_scenario
 from hastar_cli.io.plan_files import TIMING_FIELDS
+from hastar_cli.scenario.loader import parse_scenario
 
 SMALL = """
 name: small
@@ -63,7 +63,8 @@ def test_success_then_no_path_leaves_no_stale_path(tmp_path):
     assert not (out / "path.csv").exists()  # removed through the manifest
     assert (out / "partial_path.csv").is_file()
     assert sorted(man["files"]) == sorted(
-        ["partial_path.csv", "steering.csv", "summary.json", "branches.npz", "scenario.yaml", "manifest.json"])
+        ["partial_path.csv", "steering.csv", "summary.json", "branches.npz", "scenario.yaml", "manifest.json"]
+    )
     assert json.loads((out / "summary.json").read_text())["status"] == "no_path"
     assert (out / "my_notes.txt").read_text() == "mine"  # never touched
     # And back: the partial path goes, the user's file stays.
@@ -142,8 +143,9 @@ def test_a_directory_in_the_way_is_refused_before_anything_changes(tmp_path):
     before = snapshot(out)
     r = run(tmp_path, SUCCESS, out)
     assert r.exit_code == 2
-    assert r.stderr == (f"{out / 'steering.csv'}: is in the way (not a regular file); "
-                        "move it or choose another --out\n")
+    assert r.stderr == (
+        f"{out / 'steering.csv'}: is in the way (not a regular file); move it or choose another --out\n"
+    )
     assert snapshot(out) == before
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
 
@@ -213,8 +215,10 @@ def test_write_files_refuses_names_outside_the_folder(tmp_path):
 def test_default_folder_stays_under_outputs():
     # The schema only lets names of letters, digits, _ . - (not starting with '.') through.
     for name in ["paper", "a..b", "v1.2-final", "_x"]:
-        parse_scenario(f"name: {name}\nmap: {{bounds: [0, 0, 10, 10], resolution: 0.1}}\n"
-                       "start: {x: 1, y: 1, psi: 0}\ngoal: {x: 2, y: 2, psi: 0}\n")
+        parse_scenario(
+            f"name: {name}\nmap: {{bounds: [0, 0, 10, 10], resolution: 0.1}}\n"
+            "start: {x: 1, y: 1, psi: 0}\ngoal: {x: 2, y: 2, psi: 0}\n"
+        )
         target = default_out_dir(name).resolve()
         assert target.parent == Path("outputs").resolve()
 
@@ -265,7 +269,12 @@ def test_a_run_killed_mid_write_is_cleaned_up_by_the_next(tmp_path, die_at):
     output.write_files(out, {"partial_path.csv": "3", "steering.csv": "3", "summary.json": "3"})
     assert_consistent(out)
     assert sorted(p.name for p in out.iterdir()) == [
-        "manifest.json", "mine.txt", "partial_path.csv", "steering.csv", "summary.json"]
+        "manifest.json",
+        "mine.txt",
+        "partial_path.csv",
+        "steering.csv",
+        "summary.json",
+    ]
     assert (out / "summary.json").read_text() == "3"
 
 
@@ -275,7 +284,8 @@ def test_default_name_from_an_odd_file_name_is_a_safe_folder_name(tmp_path, stem
     from hastar_cli.scenario.loader import load_scenario
 
     p = tmp_path / f"{stem}.yaml"
-    p.write_text("map: {bounds: [0, 0, 10, 10], resolution: 0.1}\nstart: {x: 1, y: 1, psi: 0}\n"
-                 "goal: {x: 2, y: 2, psi: 0}\n")
+    p.write_text(
+        "map: {bounds: [0, 0, 10, 10], resolution: 0.1}\nstart: {x: 1, y: 1, psi: 0}\ngoal: {x: 2, y: 2, psi: 0}\n"
+    )
     assert load_scenario(p).name == name
     assert default_out_dir(name).resolve().parent == Path("outputs").resolve()

@@ -19,14 +19,13 @@ import math
 import numpy as np
 import pytest
 import yaml
+from conftest import PAPER, SCENARIOS, exact_path_check
 from typer.testing import CliRunner
 
 from hastar_cli.cli.app import app
 from hastar_cli.errors import PoseInCollision
-from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 from hastar_cli.planning.planner import build_world, check_endpoints, directions_of, plan
-
-from conftest import PAPER, SCENARIOS, exact_path_check
+from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 
 runner = CliRunner()
 TPCAP_CAR = {"wheelbase": 2.8, "length": 4.689, "width": 1.942, "rear_overhang": 0.929}
@@ -73,6 +72,7 @@ def parallel_lot(**planner) -> dict:
 
 # ------------------------------------------------------------------------------------------ the paper
 
+
 def test_paper_default_result_is_unchanged(paper_result):
     from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, csv_text
 
@@ -84,9 +84,17 @@ def test_paper_default_result_is_unchanged(paper_result):
 
 
 def test_paper_defaults_spelled_out_give_the_same_path(paper_scenario, paper_result):
-    spec = paper_scenario.planner.model_copy(update={
-        "collision": "centerline", "directions": "reverse", "reverse_cost": 1.0, "direction_switch_cost": 0.0,
-        "heuristic": "quadratic", "analytic_expansion": False, "partial_branches": False})
+    spec = paper_scenario.planner.model_copy(
+        update={
+            "collision": "centerline",
+            "directions": "reverse",
+            "reverse_cost": 1.0,
+            "direction_switch_cost": 0.0,
+            "heuristic": "quadratic",
+            "analytic_expansion": False,
+            "partial_branches": False,
+        }
+    )
     r = plan(paper_scenario.model_copy(update={"planner": spec}))
     assert np.array_equal(r.path, paper_result.path) and r.expansions == paper_result.expansions
 
@@ -101,6 +109,7 @@ def test_directions_of_follows_the_option(paper_scenario):
 
 
 # ------------------------------------------------------------------------------------------ both directions
+
 
 @pytest.fixture(scope="module")
 def parallel_result():
@@ -217,6 +226,7 @@ def test_reverse_path_drives_the_same_arcs_backwards(parallel_result):
 
 # ------------------------------------------------------------------------------------------ the curb lot
 
+
 def test_paper_curb_plans_with_the_footprint_check():
     sc = load_scenario(SCENARIOS / "paper_curb.yaml")
     assert sc.planner.collision == "footprint"
@@ -247,6 +257,7 @@ def test_paper_curb_centerline_cli_exits_2_with_a_collision_message(tmp_path):
 
 # ------------------------------------------------------------------------------------------ heuristics
 
+
 def test_holonomic_heuristic_by_hand():
     """Open 20 x 10 m lot: about the straight-line distance; a wall makes it go round; a sealed box is inf."""
     from hastar_cli.planning.heuristics import HolonomicHeuristic
@@ -263,8 +274,9 @@ def test_holonomic_heuristic_by_hand():
     h = HolonomicHeuristic(build_occupancy(grid, wall, 1.0), np.array([15.0, 2.0, 0.0]), need=0.9)
     around = math.hypot(5, 7.0) * 2  # up to the gap above the wall and down again
     assert h(np.array([[5.0, 2.0, 0.0]]))[0] >= around - 1.0
-    box = [np.array([[12.0, 1.0], [18.0, 1.0], [18.0, 9.0], [12.0, 9.0]]),
-           ]
+    box = [
+        np.array([[12.0, 1.0], [18.0, 1.0], [18.0, 9.0], [12.0, 9.0]]),
+    ]
     h = HolonomicHeuristic(build_occupancy(grid, box, 1.0), np.array([15.0, 5.0, 0.0]), need=0.9)
     assert h(np.array([[5.0, 5.0, 0.0]]))[0] == math.inf
 

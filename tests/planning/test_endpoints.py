@@ -8,16 +8,14 @@ segment from rear to front bumper) exactly 6 - y from the wall, and its body
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
 from hastar_cli.cli.app import app
 from hastar_cli.errors import PoseInCollision, ScenarioError
-from hastar_cli.scenario.loader import parse_scenario
 from hastar_cli.planning.planner import build_world, check_endpoints, plan
+from hastar_cli.scenario.loader import parse_scenario
 
 WALL = """
 map: {{bounds: [0, 0, 20, 10], resolution: 0.1, obstacles: [[[0, 6], [20, 6], [20, 7], [0, 7]]]}}

@@ -10,11 +10,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from reference_impl import backend_params, reference_clearance
 
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
-
-from reference_impl import backend_params, reference_clearance
 
 
 @pytest.fixture(params=backend_params(), autouse=True)
@@ -38,12 +38,24 @@ def _star(cx, cy, r_in, r_out, n, rot):
     return np.column_stack([cx + rad * np.cos(ang), cy + rad * np.sin(ang)])
 
 
-rects = st.builds(_rect, st.floats(-2, 14), st.floats(-2, 11), st.floats(0.05, 6), st.floats(0.05, 3),
-                  st.floats(-math.pi, math.pi))
-stars = st.builds(_star, st.floats(0, 12), st.floats(0, 9), st.floats(0.1, 0.8), st.floats(0.9, 3.0),
-                  st.integers(3, 7), st.floats(0, 3))
-grids = st.builds(lambda w, h, r: GridSpec(w, h, r), st.floats(2.0, 12.0), st.floats(2.0, 9.0),
-                  st.sampled_from([0.05, 0.1, 0.137, 0.2, 0.25]))
+rects = st.builds(
+    _rect, st.floats(-2, 14), st.floats(-2, 11), st.floats(0.05, 6), st.floats(0.05, 3), st.floats(-math.pi, math.pi)
+)
+stars = st.builds(
+    _star,
+    st.floats(0, 12),
+    st.floats(0, 9),
+    st.floats(0.1, 0.8),
+    st.floats(0.9, 3.0),
+    st.integers(3, 7),
+    st.floats(0, 3),
+)
+grids = st.builds(
+    lambda w, h, r: GridSpec(w, h, r),
+    st.floats(2.0, 12.0),
+    st.floats(2.0, 9.0),
+    st.sampled_from([0.05, 0.1, 0.137, 0.2, 0.25]),
+)
 
 
 def assert_same_map(grid, polys, radius):

@@ -17,8 +17,13 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hastar_cli.planning.collision.footprint import FootprintChecker, body_speed_factor, boundary_pieces, segment_distance
 from hastar_cli.geometry.vehicle import Vehicle, arc_poses
+from hastar_cli.planning.collision.footprint import (
+    FootprintChecker,
+    body_speed_factor,
+    boundary_pieces,
+    segment_distance,
+)
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 from hastar_cli.verify.path import body_clearance
 
@@ -68,8 +73,7 @@ CASES = settings(max_examples=30, deadline=None, derandomize=True, suppress_heal
 
 
 @CASES
-@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1, 0.2]),
-       piece=st.sampled_from([0.5, 5.0]))
+@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1, 0.2]), piece=st.sampled_from([0.5, 5.0]))
 def test_single_pose_passes_only_when_exactly_free(seed, res, piece):
     rng, polys, occ = world(seed, res)
     chk = FootprintChecker(occ, None, VEH, pose_step=res, kappa_max=VEH.max_curvature, polygons=polys, piece=piece)
@@ -82,8 +86,12 @@ def test_single_pose_passes_only_when_exactly_free(seed, res, piece):
 
 
 @CASES
-@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]), ds=st.sampled_from([0.05, 0.1, 0.6]),
-       piece=st.sampled_from([0.5, 5.0]))
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    res=st.sampled_from([0.05, 0.1]),
+    ds=st.sampled_from([0.05, 0.1, 0.6]),
+    piece=st.sampled_from([0.5, 5.0]),
+)
 def test_checked_motion_is_exactly_free_throughout(seed, res, ds, piece):
     rng, polys, occ = world(seed, res)
     chk = FootprintChecker(occ, None, VEH, pose_step=ds, kappa_max=VEH.max_curvature, polygons=polys, piece=piece)

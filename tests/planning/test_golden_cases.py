@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 
 import pytest
-
 from golden_cases import GOLDEN, cases, run_case
 from reference_impl import backend_params
 

@@ -16,12 +16,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from hastar_cli.scenario.loader import load_scenario
-from hastar_cli.planning.planner import build_world, plan
-from hastar_cli.io.plan_files import plan_files
-
 from reference_impl import backend_params
+
+from hastar_cli.io.plan_files import plan_files
+from hastar_cli.planning.planner import build_world, plan
+from hastar_cli.scenario.loader import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).resolve().parents[1] / "golden"

@@ -14,12 +14,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import yaml
-
-from hastar_cli.scenario.loader import scenario_from_data
-from hastar_cli.planning.planner import build_world, plan
-
 from conftest import PAPER
 from stress.stress import messy_docs, rotate, scale, translate
+
+from hastar_cli.planning.planner import build_world, plan
+from hastar_cli.scenario.loader import scenario_from_data
 
 BASE = yaml.safe_load(PAPER.read_text())
 BASE.pop("sweep")

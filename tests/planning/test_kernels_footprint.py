@@ -15,18 +15,18 @@ import pytest
 import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from test_footprint import SIZE, VEH, near_poses, star_polygon
 
+from hastar_cli.geometry.vehicle import arc_poses
+from hastar_cli.native.kernels import KERNELS
 from hastar_cli.planning import reeds_shepp
 from hastar_cli.planning.collision.footprint import FootprintChecker
-from hastar_cli.native.kernels import KERNELS
-from hastar_cli.geometry.vehicle import arc_poses
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 from hastar_cli.planning.primitives import SamplingPlan, build_primitives
 
-from test_footprint import SIZE, VEH, near_poses, star_polygon
-
-pytestmark = pytest.mark.skipif(KERNELS is None or not hasattr(KERNELS, "FootprintKernel"),
-                                reason="hastar_cli.native._kernels not built")
+pytestmark = pytest.mark.skipif(
+    KERNELS is None or not hasattr(KERNELS, "FootprintKernel"), reason="hastar_cli.native._kernels not built"
+)
 
 CASES = settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 
@@ -59,13 +59,19 @@ def random_poses(rng, polys, n: int) -> np.ndarray:
 
 
 @CASES
-@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1, 0.137, 0.2]),
-       ds=st.sampled_from([0.025, 0.1, 0.5]), piece=st.sampled_from([0.3, 0.5, 5.0]),
-       n_split=st.sampled_from([1, 3, 5]), n_discs=st.sampled_from([1, 6]))
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    res=st.sampled_from([0.05, 0.1, 0.137, 0.2]),
+    ds=st.sampled_from([0.025, 0.1, 0.5]),
+    piece=st.sampled_from([0.3, 0.5, 5.0]),
+    n_split=st.sampled_from([1, 3, 5]),
+    n_discs=st.sampled_from([1, 6]),
+)
 def test_every_pose_decided_alike(seed, res, ds, piece, n_split, n_discs):
     rng, polys, occ = lot(seed, res)
-    a, b = checkers(occ, polys, pose_step=ds, kappa_max=VEH.max_curvature, piece=piece, n_split=n_split,
-                    n_discs=n_discs)
+    a, b = checkers(
+        occ, polys, pose_step=ds, kappa_max=VEH.max_curvature, piece=piece, n_split=n_split, n_discs=n_discs
+    )
     poses = random_poses(rng, polys, 120)
     hit = a._hits(poses)
     assert np.array_equal(b._first_hits(poses, len(poses), 1) == 0, hit)  # each pose on its own
@@ -79,8 +85,12 @@ def test_every_pose_decided_alike(seed, res, ds, piece, n_split, n_discs):
 
 
 @CASES
-@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]),
-       speeds=st.sampled_from([(-1.0,), (-1.0, 1.0)]), duration=st.sampled_from([0.24, 1.0]))
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    res=st.sampled_from([0.05, 0.1]),
+    speeds=st.sampled_from([(-1.0,), (-1.0, 1.0)]),
+    duration=st.sampled_from([0.24, 1.0]),
+)
 def test_free_prefix_alike(seed, res, speeds, duration):
     rng, polys, occ = lot(seed, res)
     sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
@@ -96,8 +106,9 @@ def test_kernel_walk_stops_at_the_first_hit():
     rng, polys, occ = lot(3, 0.05)
     a, b = checkers(occ, polys, pose_step=0.025, kappa_max=VEH.max_curvature)
     starts = [p for p in near_poses(rng, polys, 200, band=1.0) if a.pose_free(p)][:40]
-    poses = np.concatenate([arc_poses(p, np.arange(1, 11) * 0.2, VEH.max_curvature * float(rng.uniform(-1, 1)))
-                            for p in starts])
+    poses = np.concatenate(
+        [arc_poses(p, np.arange(1, 11) * 0.2, VEH.max_curvature * float(rng.uniform(-1, 1))) for p in starts]
+    )
     hit = a._hits(poses).reshape(len(starts), 10)
     want = np.where(hit.any(axis=1), hit.argmax(axis=1), 10)
     assert np.array_equal(b._first_hits(poses, len(starts), 10), want)
@@ -118,8 +129,9 @@ def same(a, b) -> bool:
     return reeds_shepp._same(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
-goals = st.lists(st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-math.pi, math.pi)), min_size=1,
-                 max_size=30)
+goals = st.lists(
+    st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-math.pi, math.pi)), min_size=1, max_size=30
+)
 
 
 @settings(max_examples=200, deadline=None, derandomize=True)
@@ -136,8 +148,12 @@ def test_rs_solve_alike(gs, mode):
 
 
 @settings(max_examples=200, deadline=None, derandomize=True)
-@given(goals, st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-7, 7)),
-       st.sampled_from([0.5, 3.0, 5.2]), st.sampled_from(["both", "forward", "reverse"]))
+@given(
+    goals,
+    st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-7, 7)),
+    st.sampled_from([0.5, 3.0, 5.2]),
+    st.sampled_from(["both", "forward", "reverse"]),
+)
 def test_rs_lengths_alike(gs, goal, radius, directions):
     poses = np.array(gs, dtype=float)
     goal = np.array(goal, dtype=float)
@@ -151,8 +167,12 @@ def test_rs_lengths_alike(gs, goal, radius, directions):
 def test_tangencies_alike():
     """Goals on the boundaries of the words' solvability (|z| = 2, 4, discriminant 0)."""
     ang = np.linspace(-math.pi, math.pi, 61)
-    pts = [(r * math.cos(a), r * math.sin(a), p) for r in (0.0, 1.0, 2.0, 4.0, 2.0 + 1e-12, 4.0 - 1e-11)
-           for a in ang[::6] for p in ang[::10]]
+    pts = [
+        (r * math.cos(a), r * math.sin(a), p)
+        for r in (0.0, 1.0, 2.0, 4.0, 2.0 + 1e-12, 4.0 - 1e-11)
+        for a in ang[::6]
+        for p in ang[::10]
+    ]
     g = np.array(pts)
     for directions, which in (("both", "rs"), ("forward", "dubins"), ("reverse", "dubins")):
         with np.errstate(all="ignore"):
@@ -183,8 +203,11 @@ def test_solver_not_used_when_it_disagrees(monkeypatch):
 
 masks = st.builds(
     lambda h, w, p, seed: np.random.default_rng(seed).random((h, w)) < p,
-    st.integers(1, 40), st.integers(1, 40), st.sampled_from([0.0005, 0.01, 0.1, 0.5, 0.95, 1.0]),
-    st.integers(0, 2**31 - 1))
+    st.integers(1, 40),
+    st.integers(1, 40),
+    st.sampled_from([0.0005, 0.01, 0.1, 0.5, 0.95, 1.0]),
+    st.integers(0, 2**31 - 1),
+)
 
 
 @settings(max_examples=150, deadline=None, derandomize=True)
@@ -268,16 +291,26 @@ def test_holonomic_heuristic_alike(seed, res):
         want = a(poses)  # the numpy array code (more than 32 poses)
     assert same(b(poses), want)  # compiled lookup
     for lo in range(0, 300, 10):  # the search's small batches: numpy's per-pose loop, and compiled
-        assert same(a(poses[lo:lo + 10]), want[lo:lo + 10])
-        assert same(b(poses[lo:lo + 10]), want[lo:lo + 10])
+        assert same(a(poses[lo : lo + 10]), want[lo : lo + 10])
+        assert same(b(poses[lo : lo + 10]), want[lo : lo + 10])
 
 
 @settings(max_examples=40, deadline=None, derandomize=True)
-@given(seed=st.integers(0, 2**31 - 1), kind=st.sampled_from(["reeds_shepp", "holonomic", "max"]),
-       weight=st.sampled_from([None, 2.0, 1.7]), directions=st.sampled_from(["both", "forward", "reverse"]))
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    kind=st.sampled_from(["reeds_shepp", "holonomic", "max"]),
+    weight=st.sampled_from([None, 2.0, 1.7]),
+    directions=st.sampled_from(["both", "forward", "reverse"]),
+)
 def test_compiled_heuristic_alike(seed, kind, weight, directions):
-    from hastar_cli.planning.heuristics import (CompiledHeuristic, HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic,
-                                       WeightedHeuristic, compile_heuristic)
+    from hastar_cli.planning.heuristics import (
+        CompiledHeuristic,
+        HolonomicHeuristic,
+        MaxHeuristic,
+        ReedsSheppHeuristic,
+        WeightedHeuristic,
+        compile_heuristic,
+    )
 
     rng, polys, occ = lot(seed, 0.1)
     goal = np.array([rng.uniform(1, SIZE - 1), rng.uniform(1, SIZE - 1), rng.uniform(-4, 4)])
@@ -300,7 +333,7 @@ def test_compiled_heuristic_alike(seed, kind, weight, directions):
         want = h(poses)
     assert same(c(poses), want)
     for lo in range(0, 60, 7):
-        assert same(c(poses[lo:lo + 7]), h(poses[lo:lo + 7]))
+        assert same(c(poses[lo : lo + 7]), h(poses[lo : lo + 7]))
 
 
 def test_other_heuristics_are_left_alone():

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import shapely
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 
@@ -41,11 +42,20 @@ def test_inflation_grows_by_radius():
 
 polys = st.builds(
     lambda cx, cy, ln, wd, hd: (cx, cy, ln, wd, hd),
-    st.floats(2, 18), st.floats(2, 18), st.floats(0.05, 6), st.floats(0.05, 3), st.floats(-math.pi, math.pi),
+    st.floats(2, 18),
+    st.floats(2, 18),
+    st.floats(0.05, 6),
+    st.floats(0.05, 3),
+    st.floats(-math.pi, math.pi),
 )
 
 
-@given(polys, st.floats(0.02, 0.5), st.floats(0.0, 1.2), st.lists(st.tuples(st.floats(0, 20), st.floats(0, 20)), min_size=1, max_size=30))
+@given(
+    polys,
+    st.floats(0.02, 0.5),
+    st.floats(0.0, 1.2),
+    st.lists(st.tuples(st.floats(0, 20), st.floats(0, 20)), min_size=1, max_size=30),
+)
 def test_inflation_is_conservative(rect, res, radius, points):
     """Any point within R of a polygon (or outside the bounds) falls in an inflated-occupied cell."""
     cx, cy, ln, wd, hd = rect

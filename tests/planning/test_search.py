@@ -4,14 +4,14 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from conftest import exact_path_check
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from hastar_cli import plan
 from hastar_cli.errors import PoseInCollision
-from hastar_cli.scenario.loader import scenario_from_data
 from hastar_cli.geometry.vehicle import wrap_angle
-
-from conftest import exact_path_check
+from hastar_cli.scenario.loader import scenario_from_data
 
 
 def test_paper_scenario_succeeds_and_is_exactly_collision_free(paper_result, paper_scenario):
@@ -53,7 +53,7 @@ def test_steering_history_matches_path(paper_result):
     st_ = r.steering
     assert st_[0, 1] == 0.0 and st_[-1, 2] == pytest.approx(r.path[-1, 0])
     assert np.allclose(st_[1:, 1], st_[:-1, 2])
-    for idx, t0, t1, delta, v in st_:
+    for _idx, t0, t1, delta, v in st_:
         rows = (r.path[:, 0] >= t0 - 1e-9) & (r.path[:, 0] < t1 - 1e-9)
         assert (r.path[rows, 5] == delta).all() and (r.path[rows, 4] == v).all()
 
@@ -84,8 +84,11 @@ def test_expansion_budget_ends_cleanly(paper_scenario):
 
 def lot(start, goal, boxes, tl=2.0, me=3000):
     return {
-        "map": {"bounds": [0, 0, 24, 16], "resolution": 0.1,
-                "obstacles": [{"center": [bx, by], "size": [bl, bw], "heading": bh} for bx, by, bl, bw, bh in boxes]},
+        "map": {
+            "bounds": [0, 0, 24, 16],
+            "resolution": 0.1,
+            "obstacles": [{"center": [bx, by], "size": [bl, bw], "heading": bh} for bx, by, bl, bw, bh in boxes],
+        },
         "planner": {"time_limit": tl, "max_expansions": me},
         "start": dict(zip("x y psi".split(), start)),
         "goal": dict(zip("x y psi".split(), goal)),

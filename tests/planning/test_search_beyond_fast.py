@@ -13,49 +13,64 @@ import math
 import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from test_search_fast import _same_outcome
 
 from hastar_cli.errors import PoseInCollision
-from hastar_cli.scenario.loader import scenario_from_data
 from hastar_cli.planning.planner import build_world, check_endpoints, search_setup
 from hastar_cli.planning.search import search
 from hastar_cli.planning.search_fast import search_beyond_fast
-
-from test_search_fast import _same_outcome
+from hastar_cli.scenario.loader import scenario_from_data
 
 CAR = {"wheelbase": 2.8, "length": 4.689, "width": 1.942, "rear_overhang": 0.929}
 
 
 def scenario(boxes, start, goal, opts):
-    planner = {"speed": -1.0, "steering_angles": [-0.75, -0.3, 0.0, 0.3, 0.75], "max_expansions": 120,
-               "time_limit": 86400.0, "goal_tolerance": {"position": 0.3, "heading": 0.1}, **opts}
-    return scenario_from_data({
-        "name": "random_lot",
-        "map": {"bounds": [0.0, 0.0, 24.0, 14.0], "resolution": 0.1,
-                "obstacles": [{"center": [x, y], "size": [ln, wd], "heading": hd} for x, y, ln, wd, hd in boxes]},
-        "vehicle": CAR,
-        "planner": planner,
-        "start": dict(zip("x y psi".split(), start)),
-        "goal": dict(zip("x y psi".split(), goal)),
-    })
+    planner = {
+        "speed": -1.0,
+        "steering_angles": [-0.75, -0.3, 0.0, 0.3, 0.75],
+        "max_expansions": 120,
+        "time_limit": 86400.0,
+        "goal_tolerance": {"position": 0.3, "heading": 0.1},
+        **opts,
+    }
+    return scenario_from_data(
+        {
+            "name": "random_lot",
+            "map": {
+                "bounds": [0.0, 0.0, 24.0, 14.0],
+                "resolution": 0.1,
+                "obstacles": [{"center": [x, y], "size": [ln, wd], "heading": hd} for x, y, ln, wd, hd in boxes],
+            },
+            "vehicle": CAR,
+            "planner": planner,
+            "start": dict(zip("x y psi".split(), start)),
+            "goal": dict(zip("x y psi".split(), goal)),
+        }
+    )
 
 
-boxes = st.lists(st.tuples(st.floats(2, 22), st.floats(2, 12), st.floats(0.5, 5), st.floats(0.5, 3),
-                           st.floats(-math.pi, math.pi)), min_size=1, max_size=5)
+boxes = st.lists(
+    st.tuples(st.floats(2, 22), st.floats(2, 12), st.floats(0.5, 5), st.floats(0.5, 3), st.floats(-math.pi, math.pi)),
+    min_size=1,
+    max_size=5,
+)
 starts = st.tuples(st.floats(4, 10), st.floats(3, 11), st.floats(-math.pi, math.pi))
 goals = st.tuples(st.floats(13, 20), st.floats(3, 11), st.floats(-math.pi, math.pi))
-options = st.fixed_dictionaries({
-    "collision": st.sampled_from(["footprint", "centerline"]),
-    "directions": st.sampled_from(["both", "reverse", "forward"]),
-    "heuristic": st.sampled_from(["quadratic", "reeds_shepp", "holonomic", "max"]),
-    "heuristic_weight": st.sampled_from([1.0, 2.0]),
-    "analytic_expansion": st.booleans(),
-    "analytic_interval": st.sampled_from([1, 3]),
-    "partial_branches": st.booleans(),
-    "search_from": st.sampled_from(["start", "goal"]),
-    "reverse_cost": st.sampled_from([1.0, 1.5]),
-    "direction_switch_cost": st.sampled_from([0.0, 2.0]),
-    "duration": st.sampled_from([0.5, 1.0]),
-})
+options = st.fixed_dictionaries(
+    {
+        "collision": st.sampled_from(["footprint", "centerline"]),
+        "directions": st.sampled_from(["both", "reverse", "forward"]),
+        "heuristic": st.sampled_from(["quadratic", "reeds_shepp", "holonomic", "max"]),
+        "heuristic_weight": st.sampled_from([1.0, 2.0]),
+        "analytic_expansion": st.booleans(),
+        "analytic_interval": st.sampled_from([1, 3]),
+        "partial_branches": st.booleans(),
+        "search_from": st.sampled_from(["start", "goal"]),
+        "reverse_cost": st.sampled_from([1.0, 1.5]),
+        "direction_switch_cost": st.sampled_from([0.0, 2.0]),
+        "duration": st.sampled_from([0.5, 1.0]),
+    }
+)
 #: A wall across the lot between start and goal, with a gap at the top: the search must go round.
 WALL = (12.0, 4.0, 0.6, 8.0, 0.0)
 
@@ -105,12 +120,28 @@ def test_the_options_are_exercised():
     seen = set()
     bx = [(12.0, 3.0, 4.7, 1.9, 0.0), (6.0, 10.0, 3.0, 2.0, 0.5)]
     for opts, s, g in [
-        ({"collision": "footprint", "directions": "both", "heuristic": "max", "analytic_expansion": True,
-          "partial_branches": True, "search_from": "goal"}, (6.0, 6.0, 0.0), (17.0, 7.0, 0.3)),
-        ({"collision": "footprint", "directions": "both", "heuristic": "reeds_shepp", "partial_branches": True},
-         (6.0, 6.0, 0.0), (8.0, 6.5, 0.1)),
-        ({"collision": "centerline", "directions": "reverse", "heuristic": "holonomic"}, (18.0, 7.0, 0.0),
-         (14.0, 7.0, 0.0)),
+        (
+            {
+                "collision": "footprint",
+                "directions": "both",
+                "heuristic": "max",
+                "analytic_expansion": True,
+                "partial_branches": True,
+                "search_from": "goal",
+            },
+            (6.0, 6.0, 0.0),
+            (17.0, 7.0, 0.3),
+        ),
+        (
+            {"collision": "footprint", "directions": "both", "heuristic": "reeds_shepp", "partial_branches": True},
+            (6.0, 6.0, 0.0),
+            (8.0, 6.5, 0.1),
+        ),
+        (
+            {"collision": "centerline", "directions": "reverse", "heuristic": "holonomic"},
+            (18.0, 7.0, 0.0),
+            (14.0, 7.0, 0.0),
+        ),
     ]:
         (ref, _), (fast, _) = outcomes(scenario(bx, s, g, opts))
         _same_outcome(fast, ref)

@@ -12,18 +12,17 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from reference_impl import backend_params, reference_free_prefix
 
-from hastar_cli.planning.cost import quadratic_rows, quadratic_terms
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
+from hastar_cli.native.kernels import KERNELS
+from hastar_cli.planning.cost import quadratic_rows, quadratic_terms
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 from hastar_cli.planning.primitives import CenterlineChecker, DenseCenterlineChecker, build_primitives, sampling_plan
 from hastar_cli.planning.search import SearchSettings, search
 from hastar_cli.planning.search_fast import _wrap, search_fast
-
-from hastar_cli.native.kernels import KERNELS
-
-from reference_impl import backend_params, reference_free_prefix
 
 #: The checker's two implementations: numpy, and the compiled kernel when it is built (pip install).
 BACKENDS = backend_params()
@@ -46,15 +45,26 @@ def _world(boxes, res=0.1, steering=(-0.75, -0.35, 0.0, 0.35, 0.75), speed=-1.0,
 
 
 def _settings(max_expansions=400):
-    return SearchSettings(Q=np.diag([1.0, 5.0, 1.0]), k_a=0.1, goal_position_tol=0.3, goal_heading_tol=0.05,
-                          xy_cell=0.5, heading_cell=math.radians(5.0), max_expansions=max_expansions,
-                          time_limit=1e9)
+    return SearchSettings(
+        Q=np.diag([1.0, 5.0, 1.0]),
+        k_a=0.1,
+        goal_position_tol=0.3,
+        goal_heading_tol=0.05,
+        xy_cell=0.5,
+        heading_cell=math.radians(5.0),
+        max_expansions=max_expansions,
+        time_limit=1e9,
+    )
 
 
 def _same_outcome(a, b):
     assert (a.status, a.reason, a.goal_node, a.goal_sample) == (b.status, b.reason, b.goal_node, b.goal_sample)
     assert (a.expansions, a.generated, a.collision_free, a.pruned) == (
-        b.expansions, b.generated, b.collision_free, b.pruned)
+        b.expansions,
+        b.generated,
+        b.collision_free,
+        b.pruned,
+    )
     ta, tb = a.tree, b.tree
     assert ta.parent == tb.parent and ta.prim == tb.prim and ta.n_actions == tb.n_actions
     assert ta.cost == tb.cost and ta.heuristic == tb.heuristic  # exact float equality
@@ -63,8 +73,10 @@ def _same_outcome(a, b):
     assert all(np.array_equal(p, q) for p, q in zip(ta.branch[1:], tb.branch[1:]))
 
 
-boxes = st.lists(st.tuples(st.floats(2, 22), st.floats(2, 14), st.floats(0.5, 5), st.floats(0.5, 3),
-                           st.floats(-math.pi, math.pi)), max_size=5)
+boxes = st.lists(
+    st.tuples(st.floats(2, 22), st.floats(2, 14), st.floats(0.5, 5), st.floats(0.5, 3), st.floats(-math.pi, math.pi)),
+    max_size=5,
+)
 poses = st.tuples(st.floats(3, 21), st.floats(3, 13), st.floats(-math.pi, math.pi))
 
 
@@ -105,16 +117,20 @@ def test_fast_search_with_a_checker_without_free_branches():
             return self.inner.free_prefix(pose)
 
     start, goal = np.array([6.0, 8.0, 0.0]), np.array([18.0, 6.0, 1.0])
-    _same_outcome(search_fast(start, goal, prims, PrefixOnly(), _settings(150)),
-                  search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(150)))
+    _same_outcome(
+        search_fast(start, goal, prims, PrefixOnly(), _settings(150)),
+        search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(150)),
+    )
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("res", [0.05, 0.1, 0.137])
 def test_fast_checker_equals_dense_check_on_random_poses(res, backend):
     rng = np.random.default_rng(int(res * 1000))
-    bx = [(rng.uniform(2, 22), rng.uniform(2, 14), rng.uniform(0.3, 5), rng.uniform(0.3, 3), rng.uniform(-3, 3))
-          for _ in range(8)]
+    bx = [
+        (rng.uniform(2, 22), rng.uniform(2, 14), rng.uniform(0.3, 5), rng.uniform(0.3, 3), rng.uniform(-3, 3))
+        for _ in range(8)
+    ]
     occ, prims = _world(bx, res=res, speed=float(rng.choice([-1.0, 1.5])))
     fast = CenterlineChecker(occ, prims, kernels=backend)
     shape = (len(prims.primitives), prims.n_fine, prims.n_points)
@@ -158,8 +174,10 @@ def test_scalar_wrap_edge_values():
 
 
 @settings(max_examples=200)
-@given(st.lists(st.tuples(st.floats(-50, 50), st.floats(-50, 50), st.floats(-7, 7)), min_size=1, max_size=9),
-       st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[2.0, 0.3, 0.0], [0.3, 1.0, -0.2], [0.0, -0.2, 0.5]])]))
+@given(
+    st.lists(st.tuples(st.floats(-50, 50), st.floats(-50, 50), st.floats(-7, 7)), min_size=1, max_size=9),
+    st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[2.0, 0.3, 0.0], [0.3, 1.0, -0.2], [0.0, -0.2, 0.5]])]),
+)
 def test_quadratic_order_is_einsums_and_the_scalar_terms(rows, Q):
     e = np.array(rows)
     got = quadratic_rows(e, Q)
@@ -198,17 +216,31 @@ def _rolled_goal(prims, start, seq):
 
 @pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 @settings(max_examples=60, deadline=None, derandomize=True)
-@given(boxes, poses, st.lists(st.integers(0, 4), min_size=0, max_size=6), st.sampled_from([-1.0, 1.0]),
-       st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[1.0, 0.3, 0.0], [0.3, 2.0, -0.2], [0.0, -0.2, 0.5]])]),
-       st.integers(1, 600), st.sampled_from([0.5, 0.37]))
+@given(
+    boxes,
+    poses,
+    st.lists(st.integers(0, 4), min_size=0, max_size=6),
+    st.sampled_from([-1.0, 1.0]),
+    st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[1.0, 0.3, 0.0], [0.3, 2.0, -0.2], [0.0, -0.2, 0.5]])]),
+    st.integers(1, 600),
+    st.sampled_from([0.5, 0.37]),
+)
 def test_compiled_search_loop_equals_python_loop(bx, start, seq, speed, Q, max_exp, xy_cell):
     # CenterlineKernel.search (C) against search_fast's Python loop on the same compiled checker: goals made
     # by rolling out primitives (so the goal test fires), random goals (no_path, best partial), budgets.
     occ, prims = _world(bx, speed=speed)
     start = np.array(start)
     goal = _rolled_goal(prims, start, seq)
-    st_ = SearchSettings(Q=Q, k_a=0.1, goal_position_tol=0.3, goal_heading_tol=0.05, xy_cell=xy_cell,
-                         heading_cell=math.radians(5.0), max_expansions=max_exp, time_limit=1e9)
+    st_ = SearchSettings(
+        Q=Q,
+        k_a=0.1,
+        goal_position_tol=0.3,
+        goal_heading_tol=0.05,
+        xy_cell=xy_cell,
+        heading_cell=math.radians(5.0),
+        max_expansions=max_exp,
+        time_limit=1e9,
+    )
     checker = CenterlineChecker(occ, prims)
     assert checker.kernel is not None
     compiled = search_fast(start, goal, prims, checker, st_)
@@ -224,5 +256,6 @@ def test_compiled_search_stops_on_time_limit_and_budget():
     out = search_fast(start, goal, prims, CenterlineChecker(occ, prims), s0)
     assert out.status == "no_path" and out.reason == "max_expansions (50) reached" and out.expansions == 50
     from dataclasses import replace
+
     out = search_fast(start, goal, prims, CenterlineChecker(occ, prims), replace(s0, time_limit=0.0))
     assert out.status == "no_path" and out.reason == "time_limit (0 s) reached" and out.expansions == 0

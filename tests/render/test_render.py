@@ -19,12 +19,12 @@ import pytest
 from typer.testing import CliRunner
 
 import hastar_cli
-from hastar_cli.render import figures as render
 from hastar_cli.cli.app import app
 from hastar_cli.errors import RenderError
 from hastar_cli.geometry.vehicle import Vehicle
 from hastar_cli.io.folders import MANIFEST, read_manifest, write_files
 from hastar_cli.io.plan_files import plan_files
+from hastar_cli.render import figures as render
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
@@ -100,8 +100,9 @@ def test_default_gif_frame_count_does_not_follow_path_length(rendered):
     assert len(render.gif_times(0.0, 80)) == 1
 
 
-@pytest.mark.parametrize("name, width_in", [("map.png", 13.0), ("primitives.png", 8.0), ("path.png", 8.0),
-                                            ("steering.png", 8.0)])
+@pytest.mark.parametrize(
+    "name, width_in", [("map.png", 13.0), ("primitives.png", 8.0), ("path.png", 8.0), ("steering.png", 8.0)]
+)
 def test_pngs_read_back_with_the_configured_size(rendered, name, width_in):
     img = iio.imread(rendered / name)
     assert img.ndim == 3 and img.shape[2] in (3, 4)
@@ -138,8 +139,9 @@ def test_cli_render_reproduces_the_files(rendered, tmp_path):
     res = CliRunner().invoke(app, ["render", str(folder), *SMALL_ARGS])
     assert res.exit_code == 0, res.output
     lines = res.stdout.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"drew maneuver.gif, map.png, primitives.png, path.png, "
-                                                   f"steering.png in {folder}/ (")
+    assert len(lines) == 1 and lines[0].startswith(
+        f"drew maneuver.gif, map.png, primitives.png, path.png, steering.png in {folder}/ ("
+    )
     for name in ("map.png", "primitives.png", "path.png", "steering.png"):
         assert (folder / name).read_bytes() == (rendered / name).read_bytes(), name
     # Same frames as the library call; only the final pause differs (the CLI's is 2 s).
@@ -216,8 +218,9 @@ def test_cli_render_not_a_plan_folder(tmp_path, target):
         path.write_text("hello")
     res = CliRunner().invoke(app, ["render", str(path)])
     assert res.exit_code == 2
-    assert res.stderr.strip() == f"{path}: " + ("no such folder" if target == "missing"
-                                                else "not a folder (expected a folder written by `hastar plan`)")
+    assert res.stderr.strip() == f"{path}: " + (
+        "no such folder" if target == "missing" else "not a folder (expected a folder written by `hastar plan`)"
+    )
 
 
 def test_render_options_are_checked(plan_only):
@@ -236,8 +239,13 @@ def test_bad_input_in_a_real_process(plan_only, tmp_path):
     folder = _copy(plan_only, tmp_path / "bad")
     _corrupt(folder, "branches garbage")
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli.app", "render", str(folder)],
-                          capture_output=True, text=True, env=env, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli.app", "render", str(folder)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+    )
     assert proc.returncode == 2
     assert proc.stdout == ""
     assert proc.stderr.count("\n") == 1 and "branches.npz: not a readable .npz archive" in proc.stderr

@@ -98,8 +98,15 @@ def _limit_memory():  # runs in the child: 2 GB of address space, far below what
 
 
 @pytest.mark.parametrize(
-    "name", ["billion_laughs.yaml", "deeply_nested_100000.yaml", "python_object_tag.yaml", "non_utf8.yaml",
-             "a_directory.yaml", "goal_in_collision.yaml"],
+    "name",
+    [
+        "billion_laughs.yaml",
+        "deeply_nested_100000.yaml",
+        "python_object_tag.yaml",
+        "non_utf8.yaml",
+        "a_directory.yaml",
+        "goal_in_collision.yaml",
+    ],
 )
 def test_bad_file_through_the_real_entry_point(name):
     # A separate process: the console-script path (hastar_cli.cli.app:main), real stderr, memory capped,
@@ -109,9 +116,22 @@ def test_bad_file_through_the_real_entry_point(name):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     env.pop("HASTAR_DEBUG", None)
     r = subprocess.run(
-        [sys.executable, "-c", "from hastar_cli.cli.app import main; main()", "plan", str(path), "--no-render",
-         "--out", os.devnull + "/never"],
-        capture_output=True, text=True, timeout=60, env=env, preexec_fn=_limit_memory, cwd=REPO,
+        [
+            sys.executable,
+            "-c",
+            "from hastar_cli.cli.app import main; main()",
+            "plan",
+            str(path),
+            "--no-render",
+            "--out",
+            os.devnull + "/never",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=env,
+        preexec_fn=_limit_memory,
+        cwd=REPO,
     )
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert r.stdout == ""
@@ -177,8 +197,8 @@ def test_bad_file_in_verify_too(tmp_path):
 def test_the_size_limits_measure_the_real_work(monkeypatch):
     # estimate_work (behind the "would need" refusals) must count what build_world really does.
     import hastar_cli.planning.occupancy as occupancy
-    from hastar_cli.scenario.loader import load_scenario
     from hastar_cli.planning.planner import build_world
+    from hastar_cli.scenario.loader import load_scenario
     from hastar_cli.scenario.spec import estimate_work
 
     # The map build measures each polygon on the cells of its windows (each edge on at most those cells):
@@ -208,8 +228,11 @@ def test_a_polygon_with_many_vertices_is_checked_in_bounded_memory():
     n = 20_000
     ring = [[50 + 40 * math.cos(2 * math.pi * i / n), 50 + 40 * math.sin(2 * math.pi * i / n)] for i in range(n)]
     assert len(str(ring)) < MAX_FILE_BYTES
-    data = {"map": {"bounds": [0, 0, 100, 100], "resolution": 1.0, "obstacles": [ring]},
-            "start": {"x": 3, "y": 3, "psi": 0}, "goal": {"x": 95, "y": 5, "psi": 0}}
+    data = {
+        "map": {"bounds": [0, 0, 100, 100], "resolution": 1.0, "obstacles": [ring]},
+        "start": {"x": 3, "y": 3, "psi": 0},
+        "goal": {"x": 95, "y": 5, "psi": 0},
+    }
     tracemalloc.start()
     try:
         sc = scenario_from_data(data, "ring.yaml")

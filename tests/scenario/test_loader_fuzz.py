@@ -18,21 +18,55 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hastar_cli.errors import HastarError, ScenarioError
-from hastar_cli.scenario.loader import parse_scenario, scenario_from_data
 from hastar_cli.planning.planner import build_world, plan
+from hastar_cli.scenario.loader import parse_scenario, scenario_from_data
 from hastar_cli.scenario.spec import Scenario
 
 PAPER_TEXT = open(os.path.join(os.path.dirname(__file__), "..", "..", "scenarios", "paper_reverse_parking.yaml")).read()
 PAPER = yaml.safe_load(PAPER_TEXT)
 EXAMPLES = int(os.environ.get("HASTAR_FUZZ_EXAMPLES", "100"))  # raise it to hunt: HASTAR_FUZZ_EXAMPLES=5000
-FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+FUZZ = settings(
+    max_examples=EXAMPLES,
+    derandomize=True,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 
-special_numbers = st.sampled_from([
-    0, -0.0, 1, -1, 2, 1e-300, -1e-300, 5e-324, 1e300, -1e300, 1e8, 1e9, 2**53 + 1, 2**63, -(2**63), 10**400,
-    math.pi / 2, math.pi / 2 - 1e-12, -math.pi / 2, math.pi, 1e-9, 0.1, 0.05, 0.3, 1000.0, 1000.1,
-    float("nan"), float("inf"), float("-inf"), True, False,
-])
+special_numbers = st.sampled_from(
+    [
+        0,
+        -0.0,
+        1,
+        -1,
+        2,
+        1e-300,
+        -1e-300,
+        5e-324,
+        1e300,
+        -1e300,
+        1e8,
+        1e9,
+        2**53 + 1,
+        2**63,
+        -(2**63),
+        10**400,
+        math.pi / 2,
+        math.pi / 2 - 1e-12,
+        -math.pi / 2,
+        math.pi,
+        1e-9,
+        0.1,
+        0.05,
+        0.3,
+        1000.0,
+        1000.1,
+        float("nan"),
+        float("inf"),
+        float("-inf"),
+        True,
+        False,
+    ]
+)
 numbers = st.one_of(
     special_numbers,
     st.floats(allow_nan=True, allow_infinity=True),
@@ -41,8 +75,29 @@ numbers = st.one_of(
 )
 scalars = st.one_of(numbers, st.none(), st.text(max_size=12), st.sampled_from(["", "0.1", "1e3", "nan", "~", "-"]))
 keys = st.one_of(
-    st.sampled_from(["name", "map", "bounds", "resolution", "obstacles", "vehicle", "planner", "start", "goal",
-                     "x", "y", "psi", "center", "size", "heading", "Q", "K_A", "speed", "wheelbse"]),
+    st.sampled_from(
+        [
+            "name",
+            "map",
+            "bounds",
+            "resolution",
+            "obstacles",
+            "vehicle",
+            "planner",
+            "start",
+            "goal",
+            "x",
+            "y",
+            "psi",
+            "center",
+            "size",
+            "heading",
+            "Q",
+            "K_A",
+            "speed",
+            "wheelbse",
+        ]
+    ),
     st.text(max_size=8),
 )
 documents = st.recursive(
@@ -50,10 +105,12 @@ documents = st.recursive(
     lambda inner: st.one_of(st.lists(inner, max_size=6), st.dictionaries(keys, inner, max_size=6)),
     max_leaves=40,
 )
-odd_keys = st.dictionaries(st.one_of(st.integers(), st.floats(allow_nan=False), st.booleans(), st.none()),
-                           scalars, min_size=1, max_size=3)
-values = st.one_of(documents, numbers, st.lists(numbers, max_size=5), st.lists(st.lists(numbers, max_size=4),
-                   max_size=5), odd_keys)
+odd_keys = st.dictionaries(
+    st.one_of(st.integers(), st.floats(allow_nan=False), st.booleans(), st.none()), scalars, min_size=1, max_size=3
+)
+values = st.one_of(
+    documents, numbers, st.lists(numbers, max_size=5), st.lists(st.lists(numbers, max_size=4), max_size=5), odd_keys
+)
 
 
 def outcome(fn, *args):
@@ -63,7 +120,7 @@ def outcome(fn, *args):
     except ScenarioError as exc:
         text = str(exc)
         assert "\n" not in text and "\r" not in text, text
-        assert text.startswith("fuzz.yaml: ") or text.startswith("fuzz: "), text
+        assert text.startswith(("fuzz.yaml: ", "fuzz: ")), text
         return None
     assert isinstance(sc, Scenario)
     return sc
@@ -99,9 +156,30 @@ def test_edited_paper_text(data):
     for _ in range(data.draw(st.integers(1, 3))):
         i = data.draw(st.integers(0, len(text)))
         j = data.draw(st.integers(i, min(len(text), i + 20)))
-        repl = data.draw(st.one_of(st.just(""), st.just(text[i:j] * 2), st.text(max_size=8),
-                                   st.sampled_from(["&a", "*a", "!!python/object:os.system", "{", "]", ": ", "\t",
-                                                    "- ", "'", "\\x00", ".nan", "1e999", "-"])))
+        repl = data.draw(
+            st.one_of(
+                st.just(""),
+                st.just(text[i:j] * 2),
+                st.text(max_size=8),
+                st.sampled_from(
+                    [
+                        "&a",
+                        "*a",
+                        "!!python/object:os.system",
+                        "{",
+                        "]",
+                        ": ",
+                        "\t",
+                        "- ",
+                        "'",
+                        "\\x00",
+                        ".nan",
+                        "1e999",
+                        "-",
+                    ]
+                ),
+            )
+        )
         text = text[:i] + repl + text[j:]
     outcome(parse_scenario, text, "fuzz.yaml")
 
@@ -122,9 +200,16 @@ ALL_PATHS = [p for p in paths(PAPER) if p]
 OBSTACLE_PATHS = [p for p in ALL_PATHS if p[:2] == ("map", "obstacles") and len(p) > 2]
 OTHER_PATHS = [p for p in ALL_PATHS if p not in OBSTACLE_PATHS]
 # Optional fields the paper file leaves at their defaults.
-OPTIONAL = [("vehicle", "rear_overhang"), ("planner", "time_step"), ("planner", "max_expansions"),
-            ("planner", "time_limit"), ("planner", "xy_cell"), ("planner", "heading_cell"),
-            ("planner", "goal_tolerance", "position"), ("planner", "goal_tolerance", "heading")]
+OPTIONAL = [
+    ("vehicle", "rear_overhang"),
+    ("planner", "time_step"),
+    ("planner", "max_expansions"),
+    ("planner", "time_limit"),
+    ("planner", "xy_cell"),
+    ("planner", "heading_cell"),
+    ("planner", "goal_tolerance", "position"),
+    ("planner", "goal_tolerance", "heading"),
+]
 
 
 def mutate(data, doc):
@@ -166,8 +251,12 @@ def test_mutated_paper_scenario_loads_or_fails_cleanly(data):
 
 
 # Fewer examples: each valid mutant builds the paper's map (about 0.1 s).
-@settings(max_examples=max(10, EXAMPLES // 5), derandomize=True, deadline=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(
+    max_examples=max(10, EXAMPLES // 5),
+    derandomize=True,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 @given(st.data())
 def test_valid_mutants_of_the_paper_scenario_plan_without_crashing(data):
     doc = mutate(data, PAPER)
@@ -175,8 +264,9 @@ def test_valid_mutants_of_the_paper_scenario_plan_without_crashing(data):
     if sc is None:
         return
     # A short search: the point is that a valid scenario never crashes the core.
-    planner = sc.planner.model_copy(update={"max_expansions": min(sc.planner.max_expansions, 20),
-                                            "time_limit": min(sc.planner.time_limit, 2.0)})
+    planner = sc.planner.model_copy(
+        update={"max_expansions": min(sc.planner.max_expansions, 20), "time_limit": min(sc.planner.time_limit, 2.0)}
+    )
     sc = sc.model_copy(update={"planner": planner})
     world = build_world(sc)
     try:

@@ -21,14 +21,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from hastar_cli.scenario import templates
 from hastar_cli.cli.app import app
 from hastar_cli.errors import PoseInCollision, ScenarioError
-from hastar_cli.scenario.loader import load_scenario, parse_scenario, scenario_from_data
 from hastar_cli.geometry.vehicle import Vehicle
 from hastar_cli.planning.planner import build_world, check_endpoints, plan
-from hastar_cli.scenario.spec import PlannerSpec
+from hastar_cli.scenario import templates
 from hastar_cli.scenario.json_schema import scenario_json_schema
+from hastar_cli.scenario.loader import load_scenario, parse_scenario, scenario_from_data
+from hastar_cli.scenario.spec import PlannerSpec
 from hastar_cli.scenario.templates import AngledLot, ParallelLot, TemplateError
 from hastar_cli.verify.path import body_clearance, rectangles
 
@@ -108,7 +108,7 @@ def test_angled_stall_geometry(angle):
     for c in row:
         ymin, ymax = c.bounds[1], c.bounds[3]
         assert 0.0 <= ymin and ymax <= o.stall_depth + 1e-9
-    assert all(not c.intersects(d) for i, c in enumerate(cars) for d in cars[i + 1:])
+    assert all(not c.intersects(d) for i, c in enumerate(cars) for d in cars[i + 1 :])
     # The goal body is clear of the neighbours, with the room a 2.6 m stall leaves a 1.935 m car.
     assert body_clearance(sc.goal.as_array()[None, :], vehicle, sc.map.polygons(), tuple(sc.map.bounds))[0] > 0.2
 
@@ -232,6 +232,7 @@ def test_generated_text_loads_and_its_header_reproduces_it(angle, stall_width, a
 
 # ------------------------------------------------------------------------------------------ CLI
 
+
 def test_new_writes_stdout_or_a_file(tmp_path):
     args = ["new", "perpendicular", "--stall-width", "2.5", "--aisle", "6.0", "--stalls", "8", "--empty", "3"]
     res = RUNNER.invoke(app, args)
@@ -257,8 +258,9 @@ def test_new_flags_and_errors(tmp_path):
     res = RUNNER.invoke(app, ["new", "angled", "-o", str(tmp_path / "missing" / "a.yaml")])
     assert res.exit_code == 0 and (tmp_path / "missing" / "a.yaml").read_text() == templates.angled()
     res = RUNNER.invoke(app, ["new", "angled", "-o", str(tmp_path / "missing")])
-    assert res.exit_code == 2 and res.stderr.strip().endswith("is a folder; give the file name to write "
-                                                              f"(e.g. {tmp_path / 'missing' / 'scenario.yaml'})")
+    assert res.exit_code == 2 and res.stderr.strip().endswith(
+        f"is a folder; give the file name to write (e.g. {tmp_path / 'missing' / 'scenario.yaml'})"
+    )
     (tmp_path / "afile").write_text("x")
     res = RUNNER.invoke(app, ["new", "angled", "-o", str(tmp_path / "afile" / "a.yaml")])
     assert res.exit_code == 2 and len(res.stderr.strip().splitlines()) == 1 and "not a folder" in res.stderr
@@ -317,6 +319,7 @@ def test_validate_missing_file():
 
 # ------------------------------------------------------------------------------------------ schema
 
+
 def test_schema_command_prints_a_valid_draft_2020_12_schema():
     res = RUNNER.invoke(app, ["schema"])
     assert res.exit_code == 0
@@ -330,7 +333,9 @@ def test_schema_command_prints_a_valid_draft_2020_12_schema():
 
 def test_every_schema_property_has_a_description():
     models = {"Scenario": SCHEMA, **SCHEMA["$defs"]}
-    missing = [f"{m}.{p}" for m, d in models.items() for p, s in d.get("properties", {}).items() if not s.get("description")]
+    missing = [
+        f"{m}.{p}" for m, d in models.items() for p, s in d.get("properties", {}).items() if not s.get("description")
+    ]
     assert missing == []
 
 

@@ -14,15 +14,14 @@ import os
 import numpy as np
 import pytest
 import yaml
+from conftest import SCENARIOS, exact_path_check
 from typer.testing import CliRunner
 
 from hastar_cli.cli.app import app
 from hastar_cli.errors import ScenarioError
-from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 from hastar_cli.planning.planner import plan
+from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 from hastar_cli.scenario.tpcap import parse_tpcap, tpcap_scenario
-
-from conftest import SCENARIOS, exact_path_check
 
 runner = CliRunner()
 CASES = [SCENARIOS / "tpcap" / f"case{i}.yaml" for i in range(1, 11)]
@@ -98,6 +97,7 @@ def test_cli_import_writes_a_loadable_scenario(tmp_path):
 
 # ------------------------------------------------------------------------------------------ messy files
 
+
 def messy(polys) -> str:
     start, goal = (0.0, 0.0, 0.0), (8.0, 0.0, 0.0)
     vals = [*start, *goal, len(polys), *[len(p) for p in polys]]
@@ -131,13 +131,16 @@ def test_repairs_are_deliberate_and_noted():
     assert any(np.array_equal(p, np.array(clockwise, dtype=float)) for p in polys)
 
 
-@pytest.mark.parametrize("text, msg", [
-    ("1,2,3", "a TPCAP case needs at least 7"),
-    ("0,0,0,1,1,0,1,3,0,0,1,0", "expected 7 + m + 2 * sum(n_i) = 14"),
-    ("0,0,0,1,1,0,1.5,3,0,0,1,0,1,1", "polygon count must be a non-negative integer"),
-    ("0,0,0,1,1,0,x", "not a number"),
-    ("0,0,0,1,1,0,nan", "NaN or infinite"),
-])
+@pytest.mark.parametrize(
+    "text, msg",
+    [
+        ("1,2,3", "a TPCAP case needs at least 7"),
+        ("0,0,0,1,1,0,1,3,0,0,1,0", "expected 7 + m + 2 * sum(n_i) = 14"),
+        ("0,0,0,1,1,0,1.5,3,0,0,1,0,1,1", "polygon count must be a non-negative integer"),
+        ("0,0,0,1,1,0,x", "not a number"),
+        ("0,0,0,1,1,0,nan", "NaN or infinite"),
+    ],
+)
 def test_bad_files_are_one_line_errors(text, msg):
     with pytest.raises(ScenarioError) as err:
         parse_tpcap(text, "bad.csv")

@@ -61,8 +61,10 @@ DEFAULT_STEER = [-0.75, -0.35, 0.0, 0.35, 0.75]
 def rect_corners(center, size, heading):
     c, s = math.cos(heading), math.sin(heading)
     ln, wd = size
-    return [(center[0] + c * a - s * b, center[1] + s * a + c * b)
-            for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))]
+    return [
+        (center[0] + c * a - s * b, center[1] + s * a + c * b)
+        for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))
+    ]
 
 
 def raw_obstacles(doc: dict, origin) -> list:
@@ -168,8 +170,12 @@ def check_path(doc: dict, path: np.ndarray, corner_step: float = 0.01) -> dict:
         elif abs(dpsi) > 1e-9:
             problems.append(f"turn on the spot at row {i}")
         # the row's own input must land on the next row (constant-steer arc)
-        n = max(1, math.ceil(abs(s_tot) * math.sqrt(((1 + abs(k) * width / 2) ** 2 + (k * max(rear, front)) ** 2))
-                             / corner_step))
+        n = max(
+            1,
+            math.ceil(
+                abs(s_tot) * math.sqrt((1 + abs(k) * width / 2) ** 2 + (k * max(rear, front)) ** 2) / corner_step
+            ),
+        )
         ss = s_tot * np.arange(1, n + 1) / n
         ang = psi + k * ss
         if k == 0:
@@ -202,7 +208,9 @@ def check_path(doc: dict, path: np.ndarray, corner_step: float = 0.01) -> dict:
         out["min_clearance"] = float(dist.min())
         if dist.min() <= 0:
             j = int(np.argmax(dist <= 0))
-            problems.append(f"collides (placement {j} of {len(poses)}, rear axle local {poses[j, :2].round(3).tolist()})")
+            problems.append(
+                f"collides (placement {j} of {len(poses)}, rear axle local {poses[j, :2].round(3).tolist()})"
+            )
     out["problems"] = problems
     return out
 
@@ -373,8 +381,9 @@ def ring_variants(pts: list) -> dict[str, list]:
         "cw_closed": p[::-1] + [p[-1]],
         "dup_vertex": [q for i, q in enumerate(p) for _ in range(2 if i == 1 else 1)],
         "dup_all": [q for q in p for _ in range(2)] + [p[0]],
-        "collinear_mid": [r for i in range(n) for r in (p[i], [(p[i][0] + p[(i + 1) % n][0]) / 2,
-                                                                (p[i][1] + p[(i + 1) % n][1]) / 2])],
+        "collinear_mid": [
+            r for i in range(n) for r in (p[i], [(p[i][0] + p[(i + 1) % n][0]) / 2, (p[i][1] + p[(i + 1) % n][1]) / 2])
+        ],
         "rotated_start": p[2:] + p[:2],
     }
     many = []
@@ -428,8 +437,9 @@ def messy_docs(base: dict, tag: str) -> list[tuple[str, dict, str]]:
         thick = float(np.linalg.norm(e - a))
         u, w = (b - a), (e - a) / thick
         dep = min(0.2, 0.4 * thick)
-        notch = shapely.Polygon([a + 0.4 * u - 0.1 * w, a + 0.6 * u - 0.1 * w, a + 0.6 * u + dep * w,
-                                 a + 0.4 * u + dep * w])
+        notch = shapely.Polygon(
+            [a + 0.4 * u - 0.1 * w, a + 0.6 * u - 0.1 * w, a + 0.6 * u + dep * w, a + 0.4 * u + dep * w]
+        )
         g = shapely.Polygon(o).difference(notch)
         new.append([list(q) for q in list(g.exterior.coords)[:-1]])
     d["map"]["obstacles"] = new
@@ -444,13 +454,15 @@ def messy_docs(base: dict, tag: str) -> list[tuple[str, dict, str]]:
     # obstacles partly outside the bounds: the top wall extended 5 m beyond the map on three sides
     d = copy.deepcopy(polys)
     xmin, ymin, xmax, ymax = d["map"]["bounds"]
-    d["map"]["obstacles"] = d["map"]["obstacles"] + [[[xmin - 5, ymax - 0.1], [xmax + 5, ymax - 0.1],
-                                                      [xmax + 5, ymax + 5], [xmin - 5, ymax + 5]]]
+    d["map"]["obstacles"] = d["map"]["obstacles"] + [
+        [[xmin - 5, ymax - 0.1], [xmax + 5, ymax - 0.1], [xmax + 5, ymax + 5], [xmin - 5, ymax + 5]]
+    ]
     out.append((f"{tag}_outside_wall", d, "any"))
     # an obstacle entirely outside the bounds (must change nothing)
     d = copy.deepcopy(polys)
-    d["map"]["obstacles"] = d["map"]["obstacles"] + [[[xmax + 10, ymax + 10], [xmax + 12, ymax + 10],
-                                                      [xmax + 12, ymax + 12]]]
+    d["map"]["obstacles"] = d["map"]["obstacles"] + [
+        [[xmax + 10, ymax + 10], [xmax + 12, ymax + 10], [xmax + 12, ymax + 12]]
+    ]
     out.append((f"{tag}_outside_entirely", d, "same"))
     # a bow-tie (self-intersecting) in an open corner: a clear rejection, or a conservative acceptance
     d = copy.deepcopy(polys)
@@ -459,9 +471,18 @@ def messy_docs(base: dict, tag: str) -> list[tuple[str, dict, str]]:
     out.append((f"{tag}_bowtie", d, "reject_or_same"))
     # a polygon that touches itself at a vertex (two squares sharing a corner, one ring)
     d = copy.deepcopy(polys)
-    d["map"]["obstacles"] = d["map"]["obstacles"] + [[[x0, y0], [x0 + 1, y0], [x0 + 1, y0 + 1], [x0 + 2, y0 + 1],
-                                                      [x0 + 2, y0 + 2], [x0 + 1, y0 + 2], [x0 + 1, y0 + 1],
-                                                      [x0, y0 + 1]]]
+    d["map"]["obstacles"] = d["map"]["obstacles"] + [
+        [
+            [x0, y0],
+            [x0 + 1, y0],
+            [x0 + 1, y0 + 1],
+            [x0 + 2, y0 + 1],
+            [x0 + 2, y0 + 2],
+            [x0 + 1, y0 + 2],
+            [x0 + 1, y0 + 1],
+            [x0, y0 + 1],
+        ]
+    ]
     out.append((f"{tag}_touching_self", d, "reject_or_same"))
     # every obstacle listed twice, and a smaller copy nested inside each (overlap, containment)
     d = copy.deepcopy(polys)
@@ -594,8 +615,15 @@ def hand_written() -> list[tuple[str, dict, str]]:
     d["planner"].update({"directions": "both", "heuristic": "holonomic", "partial_branches": True})
     out.append(("hw_both_holonomic_partial", d, "any"))
     d = copy.deepcopy(base)
-    d["planner"].update({"directions": "both", "analytic_expansion": True, "search_from": "goal",
-                         "collision": "footprint", "heuristic": "max"})
+    d["planner"].update(
+        {
+            "directions": "both",
+            "analytic_expansion": True,
+            "search_from": "goal",
+            "collision": "footprint",
+            "heuristic": "max",
+        }
+    )
     out.append(("hw_from_goal_footprint", d, "any"))
     d = copy.deepcopy(base)
     d["planner"]["speed"] = 1.0  # forward-only into the stall (front first)
@@ -644,11 +672,27 @@ def _shape(kind: str, x: float, y: float, ang: float) -> list:
     if kind == "circle_cw":
         return [R(0.25 * math.cos(-t), 0.25 * math.sin(-t)) for t in np.linspace(0, 2 * math.pi, 300, endpoint=False)]
     if kind == "star_concave":
-        return [R((0.6 if i % 2 == 0 else 0.15) * math.cos(i * math.pi / 7), (0.6 if i % 2 == 0 else 0.15)
-                  * math.sin(i * math.pi / 7)) for i in range(14)] + [R(0.6, 0.0)]
+        return [
+            R(
+                (0.6 if i % 2 == 0 else 0.15) * math.cos(i * math.pi / 7),
+                (0.6 if i % 2 == 0 else 0.15) * math.sin(i * math.pi / 7),
+            )
+            for i in range(14)
+        ] + [R(0.6, 0.0)]
     if kind == "c_shape":  # concave, duplicate vertices, collinear points
-        pts = [(-0.8, -0.8), (0.8, -0.8), (0.8, -0.6), (-0.6, -0.6), (-0.6, 0.0), (-0.6, 0.0), (-0.6, 0.6),
-               (0.8, 0.6), (0.8, 0.8), (0.0, 0.8), (-0.8, 0.8)]
+        pts = [
+            (-0.8, -0.8),
+            (0.8, -0.8),
+            (0.8, -0.6),
+            (-0.6, -0.6),
+            (-0.6, 0.0),
+            (-0.6, 0.0),
+            (-0.6, 0.6),
+            (0.8, 0.6),
+            (0.8, 0.8),
+            (0.0, 0.8),
+            (-0.8, 0.8),
+        ]
         return [R(u, v) for u, v in pts]
     # TPCAP-only (the importer repairs these)
     if kind == "bowtie":
@@ -660,8 +704,20 @@ def _shape(kind: str, x: float, y: float, ang: float) -> list:
     if kind == "point":
         return [R(0.0, 0.0)]
     if kind == "keyhole":  # outer square with a slit to an inner square hole (touches itself)
-        return [R(-0.7, -0.7), R(0.7, -0.7), R(0.7, 0.7), R(0.0, 0.7), R(0.0, 0.3), R(0.3, 0.3), R(0.3, -0.3),
-                R(-0.3, -0.3), R(-0.3, 0.3), R(0.0, 0.3), R(0.0, 0.7), R(-0.7, 0.7)]
+        return [
+            R(-0.7, -0.7),
+            R(0.7, -0.7),
+            R(0.7, 0.7),
+            R(0.0, 0.7),
+            R(0.0, 0.3),
+            R(0.3, 0.3),
+            R(0.3, -0.3),
+            R(-0.3, -0.3),
+            R(-0.3, 0.3),
+            R(0.0, 0.3),
+            R(0.0, 0.7),
+            R(-0.7, 0.7),
+        ]
     raise KeyError(kind)
 
 
@@ -669,8 +725,9 @@ YAML_SHAPES = ["sliver_2mm", "sliver_1um", "spike", "circle_cw", "star_concave",
 CSV_SHAPES = ["bowtie", "segment", "collinear3", "point", "keyhole", "sliver_1um", "spike"]
 
 
-def injected(base_doc: dict, base_path: np.ndarray, tag: str, shapes: list[str], rows: list[int],
-             planners: dict[str, dict]) -> list[tuple[str, dict]]:
+def injected(
+    base_doc: dict, base_path: np.ndarray, tag: str, shapes: list[str], rows: list[int], planners: dict[str, dict]
+) -> list[tuple[str, dict]]:
     """The base lot with one messy obstacle dropped on the base path (at the rear axle of row k)."""
     out = []
     for k in rows:
@@ -694,11 +751,11 @@ def tpcap_injected(out_dir: Path, base_path: np.ndarray, rows: list[int]) -> lis
         return res
     vals = [float(t) for t in csv_path.read_text().replace("\n", ",").split(",") if t.strip()]
     m = int(vals[6])
-    counts = [int(c) for c in vals[7:7 + m]]
-    pts = np.array(vals[7 + m:]).reshape(-1, 2)
+    counts = [int(c) for c in vals[7 : 7 + m]]
+    pts = np.array(vals[7 + m :]).reshape(-1, 2)
     polys, k0 = [], 0
     for c in counts:
-        polys.append(pts[k0:k0 + c].tolist())
+        polys.append(pts[k0 : k0 + c].tolist())
         k0 += c
     src_dir = out_dir / "tpcap_csv"
     src_dir.mkdir(parents=True, exist_ok=True)
@@ -711,8 +768,13 @@ def tpcap_injected(out_dir: Path, base_path: np.ndarray, rows: list[int]) -> lis
             flat = vals[:6] + [len(pl)] + [len(p) for p in pl] + [c for p in pl for q in p for c in q]
             f = src_dir / f"Case2_{shp}_row{k}.csv"
             f.write_text(",".join(repr(float(v)) for v in flat) + "\r\n")
-            r = subprocess.run(HASTAR + ["import-tpcap", str(f)], capture_output=True, text=True, cwd=ROOT,
-                               env={**os.environ, "HASTAR_DEBUG": "1"})
+            r = subprocess.run(
+                HASTAR + ["import-tpcap", str(f)],
+                capture_output=True,
+                text=True,
+                cwd=ROOT,
+                env={**os.environ, "HASTAR_DEBUG": "1"},
+            )
             name = f"inj_tpcap2_{shp}_row{k}"
             if r.returncode != 0:
                 res.append((name, {"__error__": (r.returncode, r.stderr.strip())}))
@@ -737,11 +799,11 @@ def tpcap_imports(out_dir: Path, shift: bool = True) -> list[tuple[str, str, dic
             continue
         vals = [float(t) for t in csv_path.read_text().replace("\n", ",").split(",") if t.strip()]
         m = int(vals[6])
-        counts = [int(c) for c in vals[7:7 + m]]
-        pts = np.array(vals[7 + m:]).reshape(-1, 2)
+        counts = [int(c) for c in vals[7 : 7 + m]]
+        pts = np.array(vals[7 + m :]).reshape(-1, 2)
         polys, k = [], 0
         for c in counts:
-            polys.append(pts[k:k + c])
+            polys.append(pts[k : k + c])
             k += c
         variants = {"plain": (0.0, 0.0, polys)}
         if shift:
@@ -755,13 +817,25 @@ def tpcap_imports(out_dir: Path, shift: bool = True) -> list[tuple[str, str, dic
         for vname, (dx, dy, pl) in variants.items():
             start = [vals[0] + dx, vals[1] + dy, vals[2]]
             goal = [vals[3] + dx, vals[4] + dy, vals[5]]
-            flat = start + goal + [len(pl)] + [len(p) for p in pl] + [c for p in pl for q in p for c in (q[0] + dx, q[1] + dy)]
+            flat = (
+                start
+                + goal
+                + [len(pl)]
+                + [len(p) for p in pl]
+                + [c for p in pl for q in p for c in (q[0] + dx, q[1] + dy)]
+            )
             f = src_dir / f"Case{n}_{vname}.csv"
-            f.write_text(",".join(repr(float(v)) if not float(v).is_integer() or i > 6 + len(pl) else str(int(v))
-                                  for i, v in enumerate(flat)) + "\r\n")
+            f.write_text(
+                ",".join(
+                    repr(float(v)) if not float(v).is_integer() or i > 6 + len(pl) else str(int(v))
+                    for i, v in enumerate(flat)
+                )
+                + "\r\n"
+            )
             args = ["import-tpcap", str(f)] + (["--tight"] if n == 7 else [])
-            r = subprocess.run(HASTAR + args, capture_output=True, text=True, cwd=ROOT,
-                               env={**os.environ, "HASTAR_DEBUG": "1"})
+            r = subprocess.run(
+                HASTAR + args, capture_output=True, text=True, cwd=ROOT, env={**os.environ, "HASTAR_DEBUG": "1"}
+            )
             if r.returncode != 0:
                 res.append((f"tpcap{n}_{vname}", "tpcap", {"__error__": (r.returncode, r.stderr.strip())}, vname))
                 continue
@@ -796,8 +870,13 @@ def run_one(name: str, category: str, doc: dict, out_dir: Path, expect: str, bas
     t0 = time.perf_counter()
     v = subprocess.run(HASTAR + ["validate", str(scen)], capture_output=True, text=True, cwd=ROOT, env=env)
     pdir = out_dir / "plans" / name
-    p = subprocess.run(HASTAR + ["plan", str(scen), "--no-render", "--out", str(pdir)], capture_output=True,
-                       text=True, cwd=ROOT, env=env)
+    p = subprocess.run(
+        HASTAR + ["plan", str(scen), "--no-render", "--out", str(pdir)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+    )
     rec["wall_s"] = round(time.perf_counter() - t0, 2)
     rec["validate_exit"], rec["plan_exit"] = v.returncode, p.returncode
     for label, r in (("validate", v), ("plan", p)):
@@ -806,10 +885,14 @@ def run_one(name: str, category: str, doc: dict, out_dir: Path, expect: str, bas
         elif r.returncode == 2:
             lines = r.stderr.strip().splitlines()
             if len(lines) != 1 or not lines[0].startswith(str(scen)):
-                rec["issues"].append(f"{label}: exit 2 message is not one line naming the file: {r.stderr.strip()[:400]}")
+                rec["issues"].append(
+                    f"{label}: exit 2 message is not one line naming the file: {r.stderr.strip()[:400]}"
+                )
     if (v.returncode == 2) != (p.returncode == 2) and "cannot be written" not in p.stderr:
-        rec["issues"].append(f"validate exit {v.returncode} but plan exit {p.returncode}: {v.stderr.strip()[:200]} | "
-                             f"{p.stderr.strip()[:200]}")
+        rec["issues"].append(
+            f"validate exit {v.returncode} but plan exit {p.returncode}: {v.stderr.strip()[:200]} | "
+            f"{p.stderr.strip()[:200]}"
+        )
     if p.returncode == 2:
         rec["status"] = "invalid"
         rec["message"] = p.stderr.strip()
@@ -837,13 +920,17 @@ def run_one(name: str, category: str, doc: dict, out_dir: Path, expect: str, bas
         mc = chk.get("min_clearance")
         if mc is not None and summ.get("min_clearance_m") is not None and summ["min_clearance_m"] > mc + 0.006:
             # hastar's continuous minimum can never exceed a sampled one (by more than sampling slack)
-            rec["issues"].append(f"hastar reports clearance {summ['min_clearance_m']:.4f} m but a placement here "
-                                 f"has {mc:.4f} m")
-        ver = subprocess.run(HASTAR + ["verify", str(scen), str(pdir / "path.csv")], capture_output=True, text=True,
-                             cwd=ROOT, env=env)
+            rec["issues"].append(
+                f"hastar reports clearance {summ['min_clearance_m']:.4f} m but a placement here has {mc:.4f} m"
+            )
+        ver = subprocess.run(
+            HASTAR + ["verify", str(scen), str(pdir / "path.csv")], capture_output=True, text=True, cwd=ROOT, env=env
+        )
         rec["verify_exit"] = ver.returncode
         if ver.returncode != 0:
-            rec["issues"].append(f"hastar verify exit {ver.returncode}: {ver.stdout.strip()[-300:]} {ver.stderr.strip()[-300:]}")
+            rec["issues"].append(
+                f"hastar verify exit {ver.returncode}: {ver.stdout.strip()[-300:]} {ver.stderr.strip()[-300:]}"
+            )
         rec["path_rows"] = path.tolist() if len(path) <= 400 else None
     return rec
 
@@ -903,7 +990,7 @@ def build_cases(seed: int, out_dir: Path, only: set[str] | None, n_templates: in
     if want("translated"):
         for nm, doc in bases.items():
             for j, (dx, dy) in enumerate(FAR if nm == "base_paper_reverse_parking" else FAR[:1]):
-                inv = (lambda dx, dy: lambda p: p - np.array([0, dx, dy, 0, 0, 0]))(dx, dy)
+                inv = (lambda dx, dy: lambda p: p - np.array([0, dx, dy, 0, 0, 0]))(dx, dy)  # noqa: B023 (bound by the outer lambda)
                 cases.append((f"{nm}_far{j}", "translated", translate(doc, dx, dy), "same", nm, inv))
             # small shifts that are not multiples of the resolution or the lattice: a genuinely different grid
             cases.append((f"{nm}_shift_0.013", "translated_offgrid", translate(doc, 0.013, -0.027), "any", nm, None))
@@ -911,17 +998,18 @@ def build_cases(seed: int, out_dir: Path, only: set[str] | None, n_templates: in
         for nm in ("base_paper_reverse_parking", "base_paper_curb", "base_tpcap_case2", "base_tpcap_case10"):
             doc = bases[nm]
             for q in (1, 2, 3):
+
                 def inv(p, q=q):
                     c, s = QUARTER[(-q) % 4]
                     out = p.copy()
                     out[:, 1], out[:, 2] = c * p[:, 1] - s * p[:, 2], s * p[:, 1] + c * p[:, 2]
                     out[:, 3] = p[:, 3] - q * math.pi / 2
                     return out
+
                 cases.append((f"{nm}_rot{q * 90}", "rotated90", rotate(doc, quarter=q), "same", nm, inv))
             for ang in (0.3, -1.1, 2.5):
                 cases.append((f"{nm}_rot{ang}", "rotated_any", rotate(doc, angle=ang), "any", nm, None))
-            cases.append((f"{nm}_rot90_far", "rotated90", translate(rotate(doc, quarter=1), *FAR[0]), "same", nm,
-                          None))
+            cases.append((f"{nm}_rot90_far", "rotated90", translate(rotate(doc, quarter=1), *FAR[0]), "same", nm, None))
     if want("messy"):
         for nm in ("base_paper_reverse_parking", "base_tpcap_case2"):
             for vname, d, exp in messy_docs(bases[nm], nm.replace("base_", "m_")):
@@ -929,16 +1017,26 @@ def build_cases(seed: int, out_dir: Path, only: set[str] | None, n_templates: in
         # messy and far away at once
         for vname, d, exp in messy_docs(translate(bases["base_paper_reverse_parking"], *FAR[0]), "mfar_paper"):
             if exp == "same":
-                cases.append((vname, "messy_far", d, exp, "base_paper_reverse_parking",
-                              lambda p: p - np.array([0, FAR[0][0], FAR[0][1], 0, 0, 0])))
+                cases.append(
+                    (
+                        vname,
+                        "messy_far",
+                        d,
+                        exp,
+                        "base_paper_reverse_parking",
+                        lambda p: p - np.array([0, FAR[0][0], FAR[0][1], 0, 0, 0]),
+                    )
+                )
     if want("scaled"):
         for nm in ("base_paper_reverse_parking", "base_paper_curb"):
             for k in (0.25, 0.5, 2.0, 4.0):
+
                 def inv(p, k=k):
                     out = p.copy()
                     out[:, 1:3] /= k
                     out[:, 4] /= k
                     return out
+
                 cases.append((f"{nm}_scale{k:g}", "scaled_pow2", scale(bases[nm], k), "same", nm, inv))
             for k in (0.3, 3.0):
                 cases.append((f"{nm}_scale{k:g}", "scaled_other", scale(bases[nm], k), "same", nm, None))
@@ -947,23 +1045,47 @@ def build_cases(seed: int, out_dir: Path, only: set[str] | None, n_templates: in
             cases.append((vname, "messy_footprint", d, exp, "base_paper_curb", (lambda p: p)))
     if want("hand"):
         for nm, d, exp in hand_written():
-            cases.append((nm, "hand", d, exp, "base_paper_reverse_parking" if exp == "same" else None,
-                          (lambda p: p) if exp == "same" else None))
+            cases.append(
+                (
+                    nm,
+                    "hand",
+                    d,
+                    exp,
+                    "base_paper_reverse_parking" if exp == "same" else None,
+                    (lambda p: p) if exp == "same" else None,
+                )
+            )
         if "base_paper_reverse_parking" not in {c[0] for c in cases}:
-            cases.insert(0, ("base_paper_reverse_parking", "base", bases["base_paper_reverse_parking"], "any", None, None))
+            cases.insert(
+                0, ("base_paper_reverse_parking", "base", bases["base_paper_reverse_parking"], "any", None, None)
+            )
     if want("templates"):
-        for nm, cat, d, opts in gen_templates(rng, n_templates):
+        for nm, cat, d, _opts in gen_templates(rng, n_templates):
             cases.append((nm, cat, d if "__error__" in d else cap(d), "any", None, None))
             if "__error__" not in d and rng.random() < 0.5:
-                cases.append((nm + "_far", cat + "_far", cap(translate(d, *FAR[0])), "same", nm,
-                              lambda p: p - np.array([0, FAR[0][0], FAR[0][1], 0, 0, 0])))
+                cases.append(
+                    (
+                        nm + "_far",
+                        cat + "_far",
+                        cap(translate(d, *FAR[0])),
+                        "same",
+                        nm,
+                        lambda p: p - np.array([0, FAR[0][0], FAR[0][1], 0, 0, 0]),
+                    )
+                )
     if want("inject"):
         paper = bases["base_paper_reverse_parking"]
         ppath = base_path_of(paper, out_dir, "paper")
-        planners = {"paper": {"max_expansions": 30000},
-                    "both": {"directions": "both", "max_expansions": 30000},
-                    "footprint_both": {"collision": "footprint", "directions": "both", "max_expansions": 30000,
-                                       "time_limit": 20.0}}
+        planners = {
+            "paper": {"max_expansions": 30000},
+            "both": {"directions": "both", "max_expansions": 30000},
+            "footprint_both": {
+                "collision": "footprint",
+                "directions": "both",
+                "max_expansions": 30000,
+                "time_limit": 20.0,
+            },
+        }
         for nm, d in injected(paper, ppath, "inj_paper", YAML_SHAPES, [30, 60, 90], planners):
             cases.append((nm, "inject_yaml", d, "any", None, None))
         far = translate(paper, *FAR[0])
@@ -978,7 +1100,7 @@ def build_cases(seed: int, out_dir: Path, only: set[str] | None, n_templates: in
             cases.append((nm, "inject_tpcap", d, "any", None, None))
     if want("tpcap"):
         imp = tpcap_imports(out_dir)
-        for nm, cat, d, vname in imp:
+        for nm, _cat, d, vname in imp:
             if "__error__" not in d:
                 d["planner"]["time_limit"] = 60.0
             base = None if vname == "plain" else nm.rsplit("_", 1)[0] + "_plain"
@@ -996,8 +1118,11 @@ def main() -> int:
     ap.add_argument("--out", type=Path, default=Path("/tmp/hastar-stress"))
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--templates", type=int, default=60, help="number of `hastar new` lots")
-    ap.add_argument("--only", default=None,
-                    help="comma list of: base, translated, rotated, messy, messy_fp, scaled, hand, templates, tpcap, inject")
+    ap.add_argument(
+        "--only",
+        default=None,
+        help="comma list of: base, translated, rotated, messy, messy_fp, scaled, hand, templates, tpcap, inject",
+    )
     ap.add_argument("--list", action="store_true")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -1021,8 +1146,11 @@ def main() -> int:
             rec["notes"] += notes
         results[nm] = rec
         flag = "  ISSUE" if rec["issues"] else ""
-        print(f"[{k + 1}/{len(cases)}] {cat:22s} {nm:45s} {rec.get('status', '?'):20s} "
-              f"{rec.get('expansions', '')!s:>7s} {rec.get('wall_s', '')!s:>6s}s{flag}", flush=True)
+        print(
+            f"[{k + 1}/{len(cases)}] {cat:22s} {nm:45s} {rec.get('status', '?'):20s} "
+            f"{rec.get('expansions', '')!s:>7s} {rec.get('wall_s', '')!s:>6s}s{flag}",
+            flush=True,
+        )
         for i in rec["issues"]:
             print("      ISSUE:", i[:600], flush=True)
     for r in results.values():

@@ -19,7 +19,6 @@ import csv
 import dataclasses
 import io
 import json
-import math
 import multiprocessing
 import os
 import re
@@ -29,15 +28,15 @@ import sys
 import numpy as np
 import pytest
 import yaml
+from conftest import PAPER
 from hypothesis import given
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from conftest import PAPER
 from hastar_cli.cli.app import app
-from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 from hastar_cli.io.folders import fmt
 from hastar_cli.planning.planner import plan
+from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 from hastar_cli.scenario.spec import AxisRange, parse_axis
 from hastar_cli.sweep.runner import (
     CSV_NAME,
@@ -86,7 +85,7 @@ def read_rows(path):
 def without_timing(text: str) -> list[list[str]]:
     rows = list(csv.reader(io.StringIO(text)))
     i = rows[0].index("planning_time_s")
-    return [r[:i] + r[i + 1:] for r in rows]
+    return [r[:i] + r[i + 1 :] for r in rows]
 
 
 def sweep(small, out, **kw):
@@ -228,8 +227,7 @@ def test_rows_match_direct_plans(small, tmp_path):
             assert r["goal_position_error"] == fmt(direct.goal_position_error)
             assert r["goal_heading_error"] == fmt(direct.goal_heading_error)
             assert float(r["goal_position_error"]) <= small.planner.goal_tolerance.position
-            saved = np.loadtxt(tmp_path / "paths" / f"pose_{int(r['pose_index']):06d}.csv", delimiter=",",
-                               skiprows=1)
+            saved = np.loadtxt(tmp_path / "paths" / f"pose_{int(r['pose_index']):06d}.csv", delimiter=",", skiprows=1)
             np.testing.assert_array_equal(saved, direct.path)
         else:
             assert r["path_length_m"] == "" and r["reason"]
@@ -405,15 +403,34 @@ def test_unreachable_scheduler_is_one_line(small, tmp_path, monkeypatch):
 
 def test_cli_writes_csv_summary_and_picture(small_yaml, tmp_path):
     out = tmp_path / "o"
-    args = ["sweep", str(small_yaml), "--x", "14:22:3", "--y", "6:8.75:2", "--psi", "0.4", "--workers", "1",
-            "--out", str(out)]
+    args = [
+        "sweep",
+        str(small_yaml),
+        "--x",
+        "14:22:3",
+        "--y",
+        "6:8.75:2",
+        "--psi",
+        "0.4",
+        "--workers",
+        "1",
+        "--out",
+        str(out),
+    ]
     res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output
     assert "success rate" in res.stdout and "16.7% of finished poses, 25.0% of valid starts" in res.stdout
     s = json.loads((out / "sweep_summary.json").read_text())
     assert s["counts"]["success"] == 1 and s["poses"] == 6 and s["complete"] is True
-    assert s["definition"] == {"mode": "grid", "x": "14.0:22.0:3", "y": "6.0:8.75:2", "psi": "0.4",
-                               "samples": None, "seed": None, "poses": 6}
+    assert s["definition"] == {
+        "mode": "grid",
+        "x": "14.0:22.0:3",
+        "y": "6.0:8.75:2",
+        "psi": "0.4",
+        "samples": None,
+        "seed": None,
+        "poses": 6,
+    }
     import imageio.v3 as iio
 
     img = iio.imread(out / "sweep.png")
@@ -425,8 +442,25 @@ def test_cli_writes_csv_summary_and_picture(small_yaml, tmp_path):
 
 
 def test_cli_random_form_default_out_dir(small_yaml, tmp_path):
-    args = [sys.executable, "-m", "hastar_cli.cli.app", "sweep", str(small_yaml), "--x", "17:19", "--y", "8.5:9",
-            "--samples", "3", "--seed", "1", "--workers", "1", "--no-render", "--quiet"]
+    args = [
+        sys.executable,
+        "-m",
+        "hastar_cli.cli.app",
+        "sweep",
+        str(small_yaml),
+        "--x",
+        "17:19",
+        "--y",
+        "8.5:9",
+        "--samples",
+        "3",
+        "--seed",
+        "1",
+        "--workers",
+        "1",
+        "--no-render",
+        "--quiet",
+    ]
     proc = subprocess.run(args, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     rows = read_rows(tmp_path / "outputs" / "paper_reverse_parking_sweep" / CSV_NAME)
@@ -436,7 +470,9 @@ def test_cli_random_form_default_out_dir(small_yaml, tmp_path):
 
 
 def test_sweep_core_does_not_import_matplotlib():
-    code = ("import sys, hastar_cli.sweep.runner, hastar_cli.cli.app; "
-            "print(sorted(m for m in ('matplotlib', 'distributed', 'rich.progress') if m in sys.modules))")
+    code = (
+        "import sys, hastar_cli.sweep.runner, hastar_cli.cli.app; "
+        "print(sorted(m for m in ('matplotlib', 'distributed', 'rich.progress') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "[]", out.stderr

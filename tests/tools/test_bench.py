@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import json
 
-from hastar_cli.tools import bench
-
 from conftest import PAPER
+
+from hastar_cli.tools import bench
 
 
 def test_bench_json_once_on_paper(capsys):

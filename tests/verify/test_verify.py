@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hastar_cli.verify import path as verify_mod
 from hastar_cli.cli.app import app
-from hastar_cli.scenario.loader import parse_scenario
 from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
 from hastar_cli.io.folders import PATH_HEADER, csv_text
 from hastar_cli.planning.planner import directions_of, plan
+from hastar_cli.scenario.loader import parse_scenario
+from hastar_cli.verify import path as verify_mod
 from hastar_cli.verify.path import STEP, body_clearance, verify_path
 
 HW = 1.935 / 2  # half width
@@ -59,8 +59,14 @@ def check(sc, path):
     spec = sc.planner
     vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
     return verify_path(
-        path, vehicle, sc.map.polygons(), tuple(sc.map.bounds), sc.start.as_array(), sc.goal.as_array(),
-        (spec.goal_tolerance.position, spec.goal_tolerance.heading), directions_of(spec),
+        path,
+        vehicle,
+        sc.map.polygons(),
+        tuple(sc.map.bounds),
+        sc.start.as_array(),
+        sc.goal.as_array(),
+        (spec.goal_tolerance.position, spec.goal_tolerance.heading),
+        directions_of(spec),
     )
 
 
@@ -137,10 +143,12 @@ def _corner_bulge_obstacle(inward: float):
     centre = np.array([start[0], start[1] + 1 / k])
     corner = np.array([FRONT, -HW])
     radius = float(np.hypot(1 / k + HW, FRONT))
+
     # Angle of the corner (about the centre) at row 1 and row 2 -> tip half way, slightly inside.
     def corner_at(p):
         c, s = math.cos(p[2]), math.sin(p[2])
         return np.array([p[0] + c * corner[0] - s * corner[1], p[1] + s * corner[0] + c * corner[1]])
+
     a1 = math.atan2(*(corner_at(path[1, 1:4]) - centre)[::-1])
     a2 = math.atan2(*(corner_at(path[2, 1:4]) - centre)[::-1])
     am = 0.5 * (a1 + a2)
@@ -407,12 +415,16 @@ def _write(tmp_path, name, text):
 
 @pytest.fixture()
 def verify_files(tmp_path):
-    scen = _write(tmp_path, "s.yaml", f"""
+    scen = _write(
+        tmp_path,
+        "s.yaml",
+        f"""
 map: {{bounds: [0, 0, 30, 12], resolution: 0.1, obstacles: [{box(12, 4, 13, 6)}]}}
 planner: {{speed: 1.0}}
 start: {{x: 5.0, y: 5.0, psi: 0.0}}
 goal: {{x: 7.0, y: 5.0, psi: 0.0}}
-""")
+""",
+    )
     good = _write(tmp_path, "good.csv", csv_text(PATH_HEADER, drive((5.0, 5.0, 0.0), [(1.0, 0.0, 2.0)])))
     bad = drive((5.0, 5.0, 0.0), [(1.0, 0.0, 10.0)])
     bad_csv = _write(tmp_path, "bad.csv", csv_text(PATH_HEADER, bad))
@@ -477,16 +489,28 @@ def test_a_path_far_off_the_map_is_refused_quickly():
     assert "more than 2,000,000" in rep.check("collision").detail
 
 
-from hypothesis import given, settings, strategies as st  # noqa: E402
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
 
 finite = st.floats(allow_nan=False, allow_infinity=False)
 near = st.floats(min_value=-40, max_value=40)
 
 
 @settings(max_examples=150, derandomize=True, deadline=None)
-@given(st.lists(st.tuples(st.one_of(near, finite), st.one_of(near, finite), st.one_of(near, finite),
-                          st.one_of(near, finite), st.one_of(near, finite), st.one_of(near, finite)),
-                min_size=1, max_size=8))
+@given(
+    st.lists(
+        st.tuples(
+            st.one_of(near, finite),
+            st.one_of(near, finite),
+            st.one_of(near, finite),
+            st.one_of(near, finite),
+            st.one_of(near, finite),
+            st.one_of(near, finite),
+        ),
+        min_size=1,
+        max_size=8,
+    )
+)
 def test_any_finite_rows_give_a_report_and_never_a_false_pass(rows):
     sc = scenario(f"[{box(8, 7, 12, 9)}]")
     path = np.array(rows, dtype=float)
@@ -506,6 +530,7 @@ def test_any_finite_rows_give_a_report_and_never_a_false_pass(rows):
 
 
 # ---------------------------------------------------------------- far from the origin
+
 
 def far_scenario(off: float, start, goal):
     """The empty 30 x 12 m lot moved by (off, -off); start and goal given in the unmoved frame."""

@@ -16,14 +16,14 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import HealthCheck, currently_in_test_context, event, given, settings, strategies as st
+from hypothesis import HealthCheck, currently_in_test_context, event, given, settings
+from hypothesis import strategies as st
+from reference_impl import reference_verify_path
 
 import hastar_cli.verify.path as verify_mod
 from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
 from hastar_cli.scenario.spec import VehicleSpec
 from hastar_cli.verify.path import verify_path
-
-from reference_impl import reference_verify_path
 
 VEHICLE = Vehicle.from_spec(VehicleSpec(), 0.75)
 WB = VEHICLE.wheelbase
@@ -57,13 +57,18 @@ def observable(rep) -> tuple:
     """Everything verification reports, floats by their exact repr (NaN equal to NaN)."""
     return (
         [(c.name, c.passed, c.detail) for c in rep.checks],
-        repr(rep.min_clearance), repr(rep.min_clearance_t), repr(tuple(rep.min_clearance_xy)),
-        rep.min_clearance_to, rep.placements, rep.passed,
+        repr(rep.min_clearance),
+        repr(rep.min_clearance_t),
+        repr(tuple(rep.min_clearance_xy)),
+        rep.min_clearance_to,
+        rep.placements,
+        rep.passed,
     )
 
 
 def outcome(rep) -> str:
     """A label for hypothesis' statistics: which way the collision and bounds checks went."""
+
     def one(c):
         if c.passed:
             return "pass"
@@ -71,6 +76,7 @@ def outcome(rep) -> str:
             if word in c.detail:
                 return word
         return "fail"
+
     return f"collision {one(rep.check('collision'))}, bounds {one(rep.check('bounds'))}"
 
 
@@ -118,8 +124,9 @@ def path_and_obstacles(draw):
     start = (draw(st.floats(6.0, 24.0)), draw(st.floats(5.0, 15.0)), draw(st.floats(-math.pi, math.pi)))
     dt = draw(st.sampled_from([0.05, 0.1, 0.25, 0.5, 1.0]))
     steer = st.one_of(st.sampled_from([0.0, 0.75, -0.75, 0.35]), st.floats(-0.75, 0.75))
-    segs = draw(st.lists(st.tuples(st.sampled_from([1.0, -1.0, 0.5, -2.0]), steer, st.floats(0.5, 5.0)),
-                         min_size=1, max_size=3))
+    segs = draw(
+        st.lists(st.tuples(st.sampled_from([1.0, -1.0, 0.5, -2.0]), steer, st.floats(0.5, 5.0)), min_size=1, max_size=3)
+    )
     path = drive(start, segs, dt)
     if draw(st.integers(0, 3)) == 0:  # another planner's rows: no inputs, the arc through the rows
         path[:, 4:6] = 0.0
@@ -176,8 +183,9 @@ def corner_cuts(draw):
     a2 = math.atan2(*(rects[row + 1, corner] - centre)[::-1])
     am = a1 + 0.5 * math.remainder(a2 - a1, 2 * math.pi)
     am += draw(st.floats(-0.1, 0.1))
-    inward = draw(st.one_of(st.sampled_from([0.0, 1e-12, -1e-12, 1e-6, -1e-6, 1e-4, -1e-4, 0.01, -0.01]),
-                            st.floats(-0.05, 0.05)))
+    inward = draw(
+        st.one_of(st.sampled_from([0.0, 1e-12, -1e-12, 1e-6, -1e-6, 1e-4, -1e-4, 0.01, -0.01]), st.floats(-0.05, 0.05))
+    )
     u = np.array([math.cos(am), math.sin(am)])
     n = np.array([-u[1], u[0]])
     tip = centre + (radius - inward) * u
@@ -195,8 +203,12 @@ def test_fast_verification_matches_the_reference_on_corner_cuts(case):
 
 
 @settings(max_examples=40, **SETTINGS)
-@given(st.floats(0.2, 8.0), st.sampled_from(GAPS + [-1e-9, -1e-3]), st.sampled_from(["ymax", "ymin", "xmax"]),
-       st.floats(-0.75, 0.75))
+@given(
+    st.floats(0.2, 8.0),
+    st.sampled_from(GAPS + [-1e-9, -1e-3]),
+    st.sampled_from(["ymax", "ymin", "xmax"]),
+    st.floats(-0.75, 0.75),
+)
 def test_fast_verification_matches_the_reference_along_the_map_edge(length, gap, side, delta):
     path = drive((8.0, 6.0, 0.0), [(1.0, delta, length)], dt=0.1)
     rects = verify_mod.rectangles(path[:, 1:4], VEHICLE)
@@ -236,9 +248,16 @@ def test_the_bound_leaves_most_placements_to_the_bound(paper_result, paper_scena
 
 def test_paper_path_matches_the_reference(paper_result, paper_scenario):
     sc = paper_scenario
-    args = (paper_result.path, Vehicle.from_spec(sc.vehicle, sc.planner.max_steer), sc.map.polygons(),
-            tuple(sc.map.bounds), sc.start.as_array(), sc.goal.as_array(),
-            (sc.planner.goal_tolerance.position, sc.planner.goal_tolerance.heading), (-1,))
+    args = (
+        paper_result.path,
+        Vehicle.from_spec(sc.vehicle, sc.planner.max_steer),
+        sc.map.polygons(),
+        tuple(sc.map.bounds),
+        sc.start.as_array(),
+        sc.goal.as_array(),
+        (sc.planner.goal_tolerance.position, sc.planner.goal_tolerance.heading),
+        (-1,),
+    )
     assert observable(verify_path(*args)) == observable(reference_verify_path(*args))
 
 

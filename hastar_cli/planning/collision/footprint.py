@@ -186,8 +186,9 @@ class EdgeIndex:
 
     FAR = 1e12
 
-    def __init__(self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0,
-                 lib="auto"):
+    def __init__(
+        self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0, lib="auto"
+    ):
         a, b = [], []
         for poly in polygons:
             p = np.asarray(poly, dtype=float)
@@ -214,7 +215,7 @@ class EdgeIndex:
             step = max(1, 4_000_000 // max(1, dummy))  # buckets per call: a mask of at most 4 MB
             found = []
             for lo in range(0, len(centres), step):
-                c = np.ascontiguousarray(centres[lo:lo + step])
+                c = np.ascontiguousarray(centres[lo : lo + step])
                 mask = np.empty((len(c), dummy), dtype=np.uint8)
                 lib.near_edges(c, len(c), a, b, dummy, float(radius), mask)
                 r, e = np.nonzero(mask)  # row by row, edges ascending: the lists below
@@ -229,13 +230,13 @@ class EdgeIndex:
         lists = []
         step = max(1, 2_000_000 // max(1, dummy))
         for lo in range(0, len(centres), step):
-            c = centres[lo:lo + step, None, :]
+            c = centres[lo : lo + step, None, :]
             d = point_segment_distance(c, self.a[None, :dummy], self.b[None, :dummy])
             lists.extend(np.nonzero(row <= radius)[0] for row in d)
         width_ = max(1, max(len(x) for x in lists))
         self.table = np.full((len(lists), width_), dummy, dtype=np.int64)
         for i, x in enumerate(lists):
-            self.table[i, :len(x)] = x
+            self.table[i, : len(x)] = x
 
     def near(self, points: np.ndarray) -> np.ndarray:
         ix = np.clip(np.floor(points[:, 0] / self.bucket), 0, self.nbx - 1).astype(np.int64)
@@ -254,9 +255,19 @@ class FootprintChecker:
     ``polygons`` are the obstacles in the local frame (the map's).
     """
 
-    def __init__(self, occ: OccupancyMap, prims, vehicle: Vehicle, pose_step: float, kappa_max: float,
-                 polygons: list[np.ndarray], n_discs: int = 6, piece: float = 0.5, n_split: int = 5,
-                 kernels="auto"):
+    def __init__(
+        self,
+        occ: OccupancyMap,
+        prims,
+        vehicle: Vehicle,
+        pose_step: float,
+        kappa_max: float,
+        polygons: list[np.ndarray],
+        n_discs: int = 6,
+        piece: float = 0.5,
+        n_split: int = 5,
+        kernels="auto",
+    ):
         res = occ.grid.resolution
         self.prims = prims
         self.vehicle = vehicle
@@ -288,17 +299,27 @@ class FootprintChecker:
         g = occ.grid
         self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold, lib=lib)
         if prims is not None:
-            self._fine = np.ascontiguousarray(np.concatenate([p.fine for p in prims.primitives]),
-                                              dtype=np.float64)  # (P*K, 3) vehicle frame
+            self._fine = np.ascontiguousarray(
+                np.concatenate([p.fine for p in prims.primitives]), dtype=np.float64
+            )  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
         # The compiled per-pose test (FootprintKernel).
         self._fk = None
         if lib is not None and hasattr(lib, "FootprintKernel"):
             f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
             self._kernel_tables = tables = (  # kept alive with the kernel, which holds their buffers
-                f64(self._lb), f64(self._clear), f64(self.discs), f64(self.piece_c), f64(self._piece_threshold),
-                f64(self.sub_c), f64(self.sub_a), f64(self.sub_b), f64(self._sub_threshold.ravel()),
-                f64(self.edges.a), f64(self.edges.b), np.ascontiguousarray(self.edges.table, dtype=np.int64),
+                f64(self._lb),
+                f64(self._clear),
+                f64(self.discs),
+                f64(self.piece_c),
+                f64(self._piece_threshold),
+                f64(self.sub_c),
+                f64(self.sub_a),
+                f64(self.sub_b),
+                f64(self._sub_threshold.ravel()),
+                f64(self.edges.a),
+                f64(self.edges.b),
+                np.ascontiguousarray(self.edges.table, dtype=np.int64),
             )
             # For each piece, the disc whose centre is nearest to all of it and that distance (vehicle frame), over
             # every point of the piece the check uses, rounded up: the kernel skips a piece that disc proves clear.
@@ -311,10 +332,38 @@ class FootprintChecker:
             self._kernel_tables += (piece_disc, piece_reach)
             lb, clr, discs, pc, pt, sc, sa, sb, st, ea, eb, table = tables
             self._fk = lib.FootprintKernel(
-                lb, clr, self._nx, self._ny, float(res), float(self._inv_res), float(self._cap), float(self.threshold),
-                float(self._disc_threshold), discs, len(discs), pc, pt, len(pc), sc, sa, sb, st, int(n_split), ea, eb,
-                len(ea), table, table.shape[1], self.edges.nbx, self.edges.nby, self.edges.bucket, float(g.width),
-                float(g.height), piece_disc, piece_reach, skip_margin,
+                lb,
+                clr,
+                self._nx,
+                self._ny,
+                float(res),
+                float(self._inv_res),
+                float(self._cap),
+                float(self.threshold),
+                float(self._disc_threshold),
+                discs,
+                len(discs),
+                pc,
+                pt,
+                len(pc),
+                sc,
+                sa,
+                sb,
+                st,
+                int(n_split),
+                ea,
+                eb,
+                len(ea),
+                table,
+                table.shape[1],
+                self.edges.nbx,
+                self.edges.nby,
+                self.edges.bucket,
+                float(g.width),
+                float(g.height),
+                piece_disc,
+                piece_reach,
+                skip_margin,
             )
 
     @property
@@ -345,6 +394,7 @@ class FootprintChecker:
     def _exact(self, cx, cy, cc, ss, a, b) -> np.ndarray:
         """Exact distance from segments ab (vehicle frame, (Q, 2)) of the given poses to the edges near them;
         0 for a segment not inside the bounds (one wholly outside is far from every edge)."""
+
         def world(u):
             return np.column_stack([cx + cc * u[:, 0] - ss * u[:, 1], cy + ss * u[:, 0] + cc * u[:, 1]])
 
@@ -362,8 +412,9 @@ class FootprintChecker:
         s = np.sin(poses[:, 2])
         px, py = poses[:, 0], poses[:, 1]
         dx, dy = self.discs[:, 0], self.discs[:, 1]
-        lo, _ = self.bounds(px[:, None] + c[:, None] * dx - s[:, None] * dy,
-                            py[:, None] + s[:, None] * dx + c[:, None] * dy)
+        lo, _ = self.bounds(
+            px[:, None] + c[:, None] * dx - s[:, None] * dy, py[:, None] + s[:, None] * dx + c[:, None] * dy
+        )
         hit = np.zeros(len(poses), dtype=bool)
         cand = np.nonzero(~(lo > self._disc_threshold).all(axis=1))[0]
         if cand.size == 0:
@@ -457,5 +508,6 @@ class FootprintChecker:
         """Exact distance (m) from the rectangle's boundary to the nearest obstacle edge or map edge."""
         r = self.rectangle(pose)
         a, b = r, np.roll(r, -1, axis=0)
-        return float(segment_distance(a[:, None, :], b[:, None, :], self.edges.a[None, :-1],
-                                      self.edges.b[None, :-1]).min())
+        return float(
+            segment_distance(a[:, None, :], b[:, None, :], self.edges.a[None, :-1], self.edges.b[None, :-1]).min()
+        )
