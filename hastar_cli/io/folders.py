@@ -1,4 +1,4 @@
-"""Writing and reading a plan's output folder.  Files are written whole or not at all.
+"""Writing and reading a plan's output folder: one whole run at any moment, crash or not.
 
 Folder layout (``outputs/<name>/`` by default):
 
@@ -14,10 +14,30 @@ Folder layout (``outputs/<name>/`` by default):
 * ``maneuver.gif``, ``map.png``, ``primitives.png``, ``path.png``,
   ``steering.png`` -- pictures drawn from the files above by ``hastar render``
   (:mod:`hastar_cli.render.figures`); absent after ``hastar plan --no-render``.
-* ``manifest.json`` -- the files hastar wrote here and their SHA-256; a
-  re-run removes only those of them it does not write again; without one,
-  hastar overwrites nothing in the folder (see :func:`write_files`);
-  ``hastar render`` adds its pictures to it.
+* ``manifest.json`` -- the files hastar wrote here and their SHA-256.
+
+How a run replaces another (:func:`write_files`), so that a ``kill -9`` or a power cut at any
+moment leaves the old run or the new one, never a mix:
+
+1. every new file, and the new manifest, is written in full and fsync'd under a hidden
+   temporary name (``.path.csv.<token>.tmp``); the files it replaces or removes get a
+   second, hidden name (a hard link, ``.path.csv.<token>.bak``).  Until step 2 the folder
+   is the old run, untouched;
+2. a journal (``.hastar-journal.json``) naming all of them is written atomically: from
+   this moment the new run is committed;
+3. the old run's files the new one does not have are removed, the new files renamed into
+   place, the manifest last; then the backups and the journal are removed.
+
+The next hastar command on the folder (plan, render, verify of a file in it) first
+finishes a journal it finds (:func:`recover`): forward when every new file is there, else
+back from the backups; a write that fails in-process (disk full, Ctrl-C) is rolled back on
+the spot.  Readers accept a folder only when :func:`open_run` proves it whole: no journal,
+a complete manifest, and every file read back with the SHA-256 the manifest recorded.
+
+hastar replaces or removes only files its manifest lists *with the content it recorded*:
+a file hastar did not write, or one edited since, is never overwritten or deleted (the
+write is refused before anything changes).  One hastar command writes a folder at a
+time (an exclusive ``flock`` on the folder).
 
 Numbers are written with Python's shortest round-trip repr, so the same
 input gives byte-identical CSV files.
@@ -25,16 +45,17 @@ input gives byte-identical CSV files.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import io
 import json
 import math
 import os
+import re
 import secrets
-import shutil
-import tempfile
+import stat
 import zipfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -44,15 +65,20 @@ from hastar_cli.errors import OutputError
 PATH_HEADER = ["t", "x", "y", "psi", "v", "delta"]
 STEERING_HEADER = ["index", "t_start", "t_end", "delta", "v"]
 MANIFEST = "manifest.json"
+#: Present only while a run is being replaced (see the module docstring).
+JOURNAL = ".hastar-journal.json"
+#: Largest file of a saved run a reader takes into memory (a 10 km path at 0.1 s rows is about 10 MB;
+#: branches.npz of a 10^6-expansion search about 300 MB).
+MAX_RUN_FILE_BYTES = 1024 * 1024 * 1024
+
+_FILE_MODE = 0o666  # os.open applies the umask
+_TOKEN = re.compile(r"^[0-9a-f]{12}$")
+#: The random part of the temporary names hastar 0.1 wrote (``tempfile.mkstemp``).
+_OLD_TOKEN = re.compile(r"^[a-z0-9_]{8}$")
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-_FILE_MODE = 0o666 & ~_umask()
+class FolderNotWhole(OutputError):
+    """A saved run that cannot be proven whole (unfinished replacement, missing or changed file)."""
 
 
 def fmt(v: float) -> str:
@@ -83,24 +109,60 @@ def _json_default(o):
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
-def atomic_write(path: Path, data: bytes | str) -> None:
-    """Write to a temporary file beside ``path``, fsync, then rename over it."""
-    path = Path(path)
-    raw = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+# --------------------------------------------------------------------------- low-level file operations
+
+
+def _raw(data: bytes | str) -> bytes:
+    return data.encode("utf-8") if isinstance(data, str) else data
+
+
+def _sha(raw: bytes) -> str:
+    return hashlib.sha256(raw).hexdigest()
+
+
+def _write_new(path: Path, raw: bytes) -> None:
+    """Create ``path`` (which must not exist), write ``raw`` and fsync it."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, _FILE_MODE)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(raw)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, _FILE_MODE)
+        view = memoryview(raw)
+        while view:
+            n = os.write(fd, view)
+            view = view[n:]
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync_dir(folder: Path) -> None:
+    """Make renames and removals in ``folder`` durable (a no-op where directories cannot be opened)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _hidden(name: str, kind: str) -> str:
+    return f".{name}.{secrets.token_hex(6)}.{kind}"
+
+
+def atomic_write(path: Path, data: bytes | str) -> None:
+    """Write to a temporary file beside ``path``, fsync, rename over it, fsync the folder."""
+    path = Path(path)
+    tmp = path.parent / _hidden(path.name, "tmp")
+    try:
+        _write_new(tmp, _raw(data))
         os.replace(tmp, path)
     except BaseException:
-        try:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
-        except FileNotFoundError:
-            pass
         raise
+    _fsync_dir(path.parent)
 
 
 def prepare_out_dir(out: Path) -> Path:
@@ -124,6 +186,8 @@ def write_text_file(path: Path, text: str) -> None:
     path = Path(path)
     if path.is_dir():
         raise OutputError(f"{path}: is a folder; give the file name to write (e.g. {path / 'scenario.yaml'})")
+    if os.path.lexists(path) and not path.is_symlink() and not path.is_file():
+        raise OutputError(f"{path}: is in the way (not a regular file); give another file name")
     prepare_out_dir(path.parent if str(path.parent) else Path("."))
     try:
         atomic_write(path, text)
@@ -131,162 +195,572 @@ def write_text_file(path: Path, text: str) -> None:
         raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
 
 
-def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -> list[str]:
-    """Write a consistent set of files into ``out``; returns the manifest's file list.
-
-    Nothing is lost and nothing is half-written:
-
-    * a folder without a hastar manifest is the user's: no existing file in
-      it is overwritten (a user's own ``summary.json`` is refused, before
-      anything is touched); a folder with one is hastar's, and the names
-      hastar writes may be replaced.  A directory or link where a file should
-      go is always refused;
-    * every file is first written in full (and fsync'd) to a hidden temporary
-      name; a failure there leaves the folder exactly as it was;
-    * the manifest is then rewritten to list the old and new files (so a run
-      killed from here on leaves a folder the next run can still clean up),
-      files of the previous run that this one does not produce are removed
-      (unless ``merge``: adding pictures to a plan), the new files are renamed
-      into place with ``summary.json`` last, and the final manifest records
-      each file's SHA-256.
-
-    Only files listed in the manifest are ever deleted.
-    """
-    out = prepare_out_dir(out)
-    for name in files:
-        if not name or Path(name).name != name or name.startswith(".") or name == MANIFEST:
-            raise OutputError(f"{name}: refusing to write outside {out}")
-    old_data = read_manifest_data(out)
-    owned = set(old_data["files"]) if old_data is not None else set()
-    for name in [*files, MANIFEST]:
-        target = out / name
-        if not os.path.lexists(target):
-            continue
-        if target.is_symlink() or not target.is_file():
-            raise OutputError(f"{target}: is in the way (not a regular file); move it or choose another --out")
-        if old_data is None:
-            raise OutputError(
-                f"{target}: exists and was not written by hastar (the folder has no hastar {MANIFEST}); "
-                "refusing to overwrite it: move it or choose another --out"
-            )
-    _remove_leftovers(out, owned | set(files) | {MANIFEST})
-    staged: dict[str, Path] = {}
-    hashes: dict[str, str] = {}
-    backups: dict[str, Path] = {}  # old files set aside until the new set is complete
-    created: list[str] = []  # names that did not exist before this call
+def _read_regular(path: Path, max_bytes: int = MAX_RUN_FILE_BYTES) -> bytes:
+    """The bytes of a regular file, without ever blocking on a FIFO or device (raises OSError / _NotRegular)."""
+    st = os.lstat(path)
+    if not stat.S_ISREG(st.st_mode):
+        raise _NotRegular(path, st.st_mode)
+    fd = os.open(
+        path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NOCTTY", 0)
+    )
     try:
-        for name, data in files.items():
-            raw = data.encode("utf-8") if isinstance(data, str) else data
-            hashes[name] = hashlib.sha256(raw).hexdigest()
-            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=out)
-            staged[name] = Path(tmp)
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(raw)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.chmod(tmp, _FILE_MODE)
-        if merge:
-            keep = {n for n in owned if n != MANIFEST and n not in files and (out / n).is_file()}
-            stale: set[str] = set()
-        else:
-            keep = set()
-            stale = {n for n in owned - set(files) - {MANIFEST} if Path(n).name == n and not n.startswith(".")}
-            stale = {n for n in stale if (out / n).is_file() and not (out / n).is_symlink()}
-        names = sorted(set(files) | keep) + [MANIFEST]
-        # Keep the old versions (hard links) so any failure below can put the folder back as it was.
-        for name in sorted(set(files) | {MANIFEST}):
-            if (out / name).is_file():
-                backups[name] = _set_aside(out, name, move=False)
-        if MANIFEST not in backups:
-            created.append(MANIFEST)
-        atomic_write(out / MANIFEST, _manifest(sorted((owned | set(files)) - {MANIFEST}) + [MANIFEST], {}, False))
-        for name in sorted(stale):  # removed first: never an old path.csv beside a new summary.json
-            backups[name] = _set_aside(out, name, move=True)
-        for name in sorted(staged, key=lambda n: (n == "summary.json", n)):
-            if name not in backups:
-                created.append(name)
-            os.replace(staged[name], out / name)
-            del staged[name]
-        old_hashes = old_data.get("sha256", {}) if old_data is not None else {}
-        for name in keep:
-            if isinstance(old_hashes.get(name), str):
-                hashes[name] = old_hashes[name]
-        atomic_write(out / MANIFEST, _manifest(names, hashes, True))
-    except BaseException as exc:
-        for tmp in staged.values():
-            tmp.unlink(missing_ok=True)
-        for name in created:
-            (out / name).unlink(missing_ok=True)
-        for name, bak in backups.items():
-            try:
-                if (out / name).exists() and os.path.samefile(bak, out / name):
-                    bak.unlink()  # never replaced: rename() between two links of one file does nothing
-                else:
-                    os.replace(bak, out / name)
-            except OSError:
-                pass
-        if isinstance(exc, OSError):
-            raise OutputError(f"{out}: cannot write outputs: {exc.strerror or exc}") from None
-        raise
-    for bak in backups.values():
-        bak.unlink(missing_ok=True)
-    return names
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise _NotRegular(path, st.st_mode)
+        if st.st_size > max_bytes:
+            raise _TooLarge(path, max_bytes)
+        chunks = []
+        total = 0
+        while True:
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                break
+            total += len(chunk)
+            if total > max_bytes:
+                raise _TooLarge(path, max_bytes)
+            chunks.append(chunk)
+        return b"".join(chunks)
+    finally:
+        os.close(fd)
 
 
-def _remove_leftovers(out: Path, names: set[str]) -> None:
-    """Delete hidden temporaries and backups a killed hastar run left for these names."""
-    for p in out.iterdir():
-        n = p.name
-        if n.startswith(".") and n.endswith((".tmp", ".bak")) and p.is_file() and not p.is_symlink():
-            stem = n[1:].rsplit(".", 2)[0]
-            token = n[1:].rsplit(".", 2)[1] if n.count(".") >= 3 else ""
-            if stem in names and token and all(c.isalnum() or c == "_" for c in token):
-                p.unlink(missing_ok=True)
+class _NotRegular(OSError):
+    def __init__(self, path: Path, mode: int):
+        kind = (
+            "a folder"
+            if stat.S_ISDIR(mode)
+            else "a FIFO (named pipe)"
+            if stat.S_ISFIFO(mode)
+            else "a symbolic link"
+            if stat.S_ISLNK(mode)
+            else "a device"
+            if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+            else "a socket"
+            if stat.S_ISSOCK(mode)
+            else "not a regular file"
+        )
+        super().__init__(f"is {kind}, not a regular file")
+        self.kind = kind
 
 
-def _set_aside(out: Path, name: str, move: bool) -> Path:
-    """A hidden second name for ``out/name``: moved there (``move``) or hard-linked (copied if links fail)."""
-    bak = out / f".{name}.{secrets.token_hex(6)}.bak"
-    if move:
-        os.replace(out / name, bak)
-    else:
+class _TooLarge(OSError):
+    def __init__(self, path: Path, limit: int):
+        super().__init__(f"larger than {limit // (1024 * 1024)} MB")
+
+
+def _file_sha(path: Path) -> str | None:
+    """SHA-256 of a regular file (not following links), or None when it is missing or not one."""
+    try:
+        return _sha(_read_regular(path))
+    except OSError:
+        return None
+
+
+@contextlib.contextmanager
+def _locked(out: Path) -> Iterator[None]:
+    """An exclusive lock on the folder for one hastar command's write (none where flock is missing)."""
+    try:
+        import fcntl
+    except ImportError:  # not POSIX
+        yield
+        return
+    try:
+        fd = os.open(out, os.O_RDONLY)
+    except OSError:
+        yield
+        return
+    try:
         try:
-            os.link(out / name, bak)
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
-            shutil.copy2(out / name, bak)
-    return bak
+            raise OutputError(
+                f"{out}: another hastar command is writing this folder; try again when it has finished"
+            ) from None
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            os.close(fd)  # releases the lock
 
 
-def _manifest(names: list[str], hashes: dict[str, str], complete: bool) -> str:
+# --------------------------------------------------------------------------- the manifest
+
+
+def _manifest(names: list[str], hashes: dict[str, str]) -> str:
     return json_text(
         {
             "written_by": "hastar",
-            "complete": complete,
+            "complete": True,
             "files": names,
             "sha256": {n: hashes[n] for n in names if n in hashes},
         }
     )
 
 
-def read_manifest_data(out: Path) -> dict | None:
-    """The folder's manifest when hastar wrote it (``files`` a list of names), else None."""
+def _parse_manifest(raw: bytes) -> dict | None:
     try:
-        data = json.loads((Path(out) / MANIFEST).read_text("utf-8"))
-    except (OSError, ValueError):
+        data = json.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError, RecursionError):
         return None
     if not isinstance(data, dict) or data.get("written_by") != "hastar":
         return None
     files = data.get("files")
     data["files"] = [f for f in files if isinstance(f, str)] if isinstance(files, list) else []
-    if not isinstance(data.get("sha256"), dict):
-        data["sha256"] = {}
+    hashes = data.get("sha256")
+    data["sha256"] = {k: v for k, v in hashes.items() if isinstance(v, str)} if isinstance(hashes, dict) else {}
     return data
+
+
+def read_manifest_data(out: Path) -> dict | None:
+    """The folder's manifest when hastar wrote it (``files`` a list of names, ``sha256`` a dict), else None."""
+    try:
+        return _parse_manifest(_read_regular(Path(out) / MANIFEST, 64 * 1024 * 1024))
+    except OSError:
+        return None
 
 
 def read_manifest(out: Path) -> set[str]:
     """Names hastar recorded as written in ``out`` (empty when there is no hastar manifest)."""
     data = read_manifest_data(out)
     return set(data["files"]) if data is not None else set()
+
+
+def _plain(name: str) -> bool:
+    return bool(name) and Path(name).name == name and not name.startswith(".") and name not in (".", "..")
+
+
+# --------------------------------------------------------------------------- the journal
+
+
+def _journal_path(out: Path) -> Path:
+    return out / JOURNAL
+
+
+def _valid_hidden(name: str, hidden: object, kind: str) -> bool:
+    if not isinstance(hidden, str) or not hidden.startswith(f".{name}.") or not hidden.endswith(f".{kind}"):
+        return False
+    return bool(_TOKEN.match(hidden[len(name) + 2 : -len(kind) - 1]))
+
+
+def _read_journal(out: Path) -> dict | None:
+    """The pending journal, checked entry by entry; None when there is none.  Raises OutputError when
+    one is there but cannot be trusted (then nothing is touched)."""
+    p = _journal_path(out)
+    if not os.path.lexists(p):
+        return None
+    bad = OutputError(
+        f"{p}: an unfinished hastar write left a journal that cannot be read; "
+        "nothing was changed: move the folder aside and plan again"
+    )
+    try:
+        j = json.loads(_read_regular(p, 16 * 1024 * 1024).decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError):
+        raise bad from None
+    try:
+        assert isinstance(j, dict) and j.get("written_by") == "hastar" and j.get("state") in ("forward", "back")
+        install, remove, backups = j["install"], j["remove"], j["backups"]
+        assert isinstance(install, list) and isinstance(remove, list) and isinstance(backups, dict)
+        for item in install:
+            name, tmp, sha = item
+            assert (_plain(name) or name == MANIFEST) and _valid_hidden(name, tmp, "tmp") and isinstance(sha, str)
+        for name in remove:
+            assert _plain(name) and name != MANIFEST
+        for name, entry in backups.items():
+            bak, sha = entry
+            assert (_plain(name) or name == MANIFEST) and _valid_hidden(name, bak, "bak") and isinstance(sha, str)
+    except (AssertionError, KeyError, TypeError, ValueError):
+        raise bad from None
+    return j
+
+
+def _forward_ready(out: Path, j: dict) -> bool:
+    """Every new file is still under its temporary name or already in place."""
+    return all((out / tmp).is_file() or _file_sha(out / name) == sha for name, tmp, sha in j["install"])
+
+
+def _roll_forward(out: Path, j: dict) -> None:
+    """Finish a committed replacement (idempotent: a kill anywhere in here is finished by the next call)."""
+    _install(out, j)
+    _clean_up(out, j)
+
+
+def _install(out: Path, j: dict) -> None:
+    """Remove the old run's files the new one lacks, rename the new ones into place (the manifest last)."""
+    for name in j["remove"]:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(out / name)
+    for name, tmp, _ in j["install"]:  # summary.json after the other files, the manifest last
+        if os.path.lexists(out / tmp):
+            os.replace(out / tmp, out / name)
+    _fsync_dir(out)
+
+
+def _clean_up(out: Path, j: dict) -> None:
+    """After :func:`_install`: drop the backups, then the journal (the new run stands either way)."""
+    for bak, _ in j["backups"].values():
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(out / bak)
+    os.unlink(_journal_path(out))
+    _fsync_dir(out)
+
+
+def _roll_back(out: Path, j: dict) -> None:
+    """Put the old run back from the backups (idempotent like :func:`_roll_forward`)."""
+    if j["state"] != "back":
+        j = {**j, "state": "back"}
+        atomic_write(_journal_path(out), json_text(j))  # from here on a crash finishes the way back
+    for _, tmp, _ in j["install"]:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(out / tmp)
+    names = [n for n, _, _ in j["install"]] + list(j["remove"])
+    for name in names:
+        entry = j["backups"].get(name)
+        if entry is None:  # it did not exist before: remove what this write put there
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(out / name)
+            continue
+        bak = out / entry[0]
+        if not os.path.lexists(bak):
+            continue  # already restored
+        if os.path.lexists(out / name) and os.path.samefile(bak, out / name):
+            os.unlink(bak)  # never replaced (renaming between two links of one file does nothing)
+        else:
+            os.replace(bak, out / name)
+    _fsync_dir(out)
+    os.unlink(_journal_path(out))
+    _fsync_dir(out)
+
+
+def _finish(out: Path, j: dict, back: bool = False) -> None:
+    """Complete a journal: forward when it is committed and every new file is there (unless ``back``),
+    else back to the old run."""
+    if not back and j["state"] == "forward" and _forward_ready(out, j):
+        _roll_forward(out, j)
+        return
+    missing = [
+        entry[0]
+        for name, entry in j["backups"].items()
+        if not os.path.lexists(out / entry[0]) and _file_sha(out / name) != entry[1]
+    ]
+    if missing:
+        raise OutputError(
+            f"{out}: an unfinished hastar write cannot be finished or undone "
+            f"({missing[0]} is gone); nothing was changed: move the folder aside and plan again"
+        )
+    _roll_back(out, j)
+
+
+def _recover_locked(out: Path, names: Iterable[str] = ()) -> bool:
+    """Finish a pending journal and delete temporaries a killed run left (``names``: besides the
+    manifest's, whose old-style temporaries go too); True when a journal was found."""
+    j = _read_journal(out)
+    if j is not None:
+        try:
+            _finish(out, j)
+        except OSError as exc:
+            raise OutputError(f"{out}: cannot finish an interrupted hastar write: {exc.strerror or exc}") from None
+    data = read_manifest_data(out)
+    _remove_leftovers(out, (set(data["files"]) if data is not None else set()) | set(names) | {MANIFEST})
+    return j is not None
+
+
+def recover(out: Path) -> bool:
+    """Bring ``out`` back to one whole run after a crash: finish (or undo) an interrupted write and delete
+    its temporaries.  True when an interrupted write was found.  A folder hastar never wrote is untouched."""
+    out = Path(out)
+    if not out.is_dir():
+        return False
+    if not os.path.lexists(_journal_path(out)) and not _has_leftovers(out):
+        return False
+    with _locked(out):
+        return _recover_locked(out)
+
+
+def _leftover(n: str, names: set[str] | None) -> bool:
+    """``n`` is a hidden ``.name.<token>.tmp`` / ``.bak`` a hastar write creates: any name with this
+    version's 12-hex token; with hastar 0.1's ``mkstemp`` token only for ``names`` (None: any)."""
+    if not n.startswith(".") or not (n.endswith((".tmp", ".bak"))):
+        return False
+    stem, _, token = n[1:-4].rpartition(".")
+    if not stem:
+        return False
+    if _TOKEN.match(token):
+        return True
+    return bool(_OLD_TOKEN.match(token)) and n.endswith(".tmp") and (names is None or stem in names)
+
+
+def _has_leftovers(out: Path) -> bool:
+    try:
+        return any(_leftover(p.name, None) for p in out.iterdir())
+    except OSError:
+        return False
+
+
+def _remove_leftovers(out: Path, names: set[str]) -> None:
+    """Delete hidden temporaries and backups a killed hastar write left (never while a journal needs them)."""
+    for p in out.iterdir():
+        if _leftover(p.name, names) and p.is_file() and not p.is_symlink():
+            p.unlink(missing_ok=True)
+
+
+# --------------------------------------------------------------------------- writing a run
+
+
+def write_files(
+    out: Path, files: dict[str, bytes | str], merge: bool = False, expect: dict[str, str] | None = None
+) -> list[str]:
+    """Replace the run in ``out`` by ``files`` (name -> contents) as one step; returns the manifest's list.
+
+    ``merge``: keep the run's other files (``hastar render`` adding pictures to a plan).  ``expect``: the
+    ``sha256`` of the manifest the caller read the run from; the write is refused when the folder has
+    changed since (another command replaced the plan meanwhile).  See the module docstring for the
+    guarantees.  Raises :class:`OutputError` (one line) before changing anything when a file in the way
+    is not hastar's, and after putting the folder back as it was when writing fails.
+    """
+    out = Path(out)
+    for name in files:
+        if not _plain(name) or name == MANIFEST:
+            raise OutputError(f"{name}: refusing to write outside {out}")
+    out = prepare_out_dir(out)
+    with _locked(out):
+        _recover_locked(out, files)
+        return _write_locked(out, {n: _raw(d) for n, d in files.items()}, merge, expect)
+
+
+def _write_locked(out: Path, files: dict[str, bytes], merge: bool, expect: dict[str, str] | None) -> list[str]:
+    old = read_manifest_data(out)
+    if os.path.lexists(out / MANIFEST) and old is None:
+        _refuse_in_the_way(out / MANIFEST)
+        raise OutputError(
+            f"{out / MANIFEST}: exists and was not written by hastar; "
+            "refusing to overwrite it: move it or choose another --out"
+        )
+    owned = set(old["files"]) if old is not None else set()
+    old_hashes: dict[str, str] = old["sha256"] if old is not None else {}
+    if expect is not None and old_hashes != expect:
+        raise FolderNotWhole(
+            f"{out}: the saved plan changed while this command ran (another hastar command "
+            "wrote the folder); nothing was written: run it again"
+        )
+    if merge:
+        stale: list[str] = []
+        keep = sorted(n for n in owned if _plain(n) and n not in files and n in old_hashes and os.path.lexists(out / n))
+    else:
+        # A listed name that is now a folder or a link is not hastar's file: left alone, dropped from the list.
+        stale = sorted(
+            n
+            for n in owned
+            if _plain(n) and n not in files and n != MANIFEST and (out / n).is_file() and not (out / n).is_symlink()
+        )
+        keep = []
+    for name in sorted(files) + stale:
+        _check_replaceable(out, name, old is not None, owned, old_hashes)
+    hashes = {n: _sha(raw) for n, raw in files.items()}
+    hashes.update({n: old_hashes[n] for n in keep})
+    names = sorted(set(files) | set(keep)) + [MANIFEST]
+    manifest_raw = _manifest(names, hashes).encode("utf-8")
+
+    created: list[Path] = []  # hidden files of this write; deleted if it fails before the commit
+    journal: dict | None = None
+    try:
+        install: list[list[str]] = []
+        for name in sorted(files, key=lambda n: (n == "summary.json", n)) + [MANIFEST]:
+            raw = manifest_raw if name == MANIFEST else files[name]
+            tmp = _hidden(name, "tmp")
+            created.append(out / tmp)
+            _write_new(out / tmp, raw)
+            install.append([name, tmp, _sha(raw)])
+        backups: dict[str, list[str]] = {}
+        for name in sorted(set(files) | set(stale) | {MANIFEST}):
+            if os.path.lexists(out / name):
+                bak = _hidden(name, "bak")
+                created.append(out / bak)
+                sha = _set_aside(out / name, out / bak)
+                backups[name] = [bak, sha]
+        _fsync_dir(out)
+        journal = {"written_by": "hastar", "state": "forward", "install": install, "remove": stale, "backups": backups}
+        atomic_write(_journal_path(out), json_text(journal))  # the commit point
+    except BaseException as exc:
+        if os.path.lexists(_journal_path(out)) and journal is not None:
+            _undo_quietly(out, journal)
+        else:
+            for p in created:
+                with contextlib.suppress(OSError):
+                    os.unlink(p)
+        _reraise(out, exc)
+    try:
+        _install(out, journal)
+    except BaseException as exc:
+        _undo_quietly(out, journal)
+        _reraise(out, exc)
+    try:
+        _clean_up(out, journal)
+    except OSError:
+        pass  # the new run is in place; the next command deletes what is left (see recover)
+    return names
+
+
+def _undo_quietly(out: Path, journal: dict) -> None:
+    """After an in-process failure: put the old run back; if even that fails the journal stays for the
+    next command to finish."""
+    try:
+        if os.path.lexists(_journal_path(out)):
+            _finish(out, journal, back=True)
+    except (OSError, OutputError):
+        pass
+
+
+def _reraise(out: Path, exc: BaseException) -> None:
+    if isinstance(exc, OSError):
+        raise OutputError(f"{out}: cannot write outputs: {exc.strerror or exc}") from None
+    raise exc
+
+
+def _refuse_in_the_way(target: Path) -> None:
+    if target.is_symlink() or not target.is_file():
+        raise OutputError(f"{target}: is in the way (not a regular file); move it or choose another --out")
+
+
+def _check_replaceable(out: Path, name: str, hastar_folder: bool, owned: set[str], hashes: dict[str, str]) -> None:
+    """Refuse (before anything changes) to replace or delete a file hastar did not write as it is now."""
+    target = out / name
+    if not os.path.lexists(target):
+        return
+    _refuse_in_the_way(target)
+    if not hastar_folder:
+        raise OutputError(
+            f"{target}: exists and was not written by hastar (the folder has no hastar {MANIFEST}); "
+            "refusing to overwrite it: move it or choose another --out"
+        )
+    if name not in owned:
+        raise OutputError(
+            f"{target}: exists and is not one of hastar's files here (not in {MANIFEST}); "
+            "refusing to overwrite it: move it or choose another --out"
+        )
+    if name in hashes and _file_sha(target) != hashes[name]:
+        raise OutputError(
+            f"{target}: changed since hastar wrote it (its SHA-256 is not the one in {MANIFEST}); "
+            "refusing to replace it: move it or choose another --out"
+        )
+
+
+def _set_aside(src: Path, bak: Path) -> str:
+    """A hidden second name for ``src`` (a hard link, or an fsync'd copy where links fail); its SHA-256."""
+    try:
+        os.link(src, bak, follow_symlinks=False)
+        return _file_sha(bak) or ""
+    except OSError:
+        raw = _read_regular(src)
+        _write_new(bak, raw)
+        return _sha(raw)
+
+
+# --------------------------------------------------------------------------- reading a run
+
+
+class SavedRun:
+    """A folder proven to hold one whole run: read files through :meth:`read` (each checked again)."""
+
+    def __init__(self, folder: Path, manifest: dict):
+        self.folder = folder
+        self.manifest = manifest
+        self.hashes: dict[str, str] = dict(manifest["sha256"])
+
+    @property
+    def files(self) -> list[str]:
+        return [n for n in self.manifest["files"] if n != MANIFEST]
+
+    def has(self, name: str) -> bool:
+        return name in self.hashes
+
+    def read(self, name: str) -> bytes:
+        """The bytes of ``name`` exactly as the manifest recorded them (else FolderNotWhole)."""
+        p = self.folder / name
+        if name not in self.hashes:
+            raise FolderNotWhole(f"{p}: no such file in this run (not in {MANIFEST})")
+        try:
+            raw = _read_regular(p)
+        except FileNotFoundError:
+            raise FolderNotWhole(
+                f"{p}: no such file, but {MANIFEST} lists it: the folder is not one whole run (plan again)"
+            ) from None
+        except OSError as exc:
+            raise FolderNotWhole(f"{p}: cannot read: {exc.strerror or exc}") from None
+        if _sha(raw) != self.hashes[name]:
+            raise FolderNotWhole(
+                f"{p}: not the file hastar wrote (its SHA-256 differs from {MANIFEST}): "
+                "the folder is not one whole run; plan again"
+            )
+        return raw
+
+
+def open_run(folder: Path, needed: Iterable[str] = ()) -> SavedRun:
+    """Finish an interrupted write in ``folder`` (:func:`recover`), then prove it holds one whole run: a
+    complete hastar manifest, every file it lists present with its recorded SHA-256 (``needed``: names that
+    must be among them).  Raises :class:`FolderNotWhole` (one line) otherwise."""
+    folder = Path(folder)
+    try:
+        recover(folder)
+    except OutputError as exc:
+        raise FolderNotWhole(str(exc)) from None
+    p = folder / MANIFEST
+    try:
+        data = _parse_manifest(_read_regular(p, 64 * 1024 * 1024))
+    except FileNotFoundError:
+        raise FolderNotWhole(
+            f"{p}: no such file: cannot prove {folder} holds one whole run (is it a folder written by `hastar plan`?)"
+        ) from None
+    except OSError as exc:
+        raise FolderNotWhole(f"{p}: cannot read: {exc.strerror or exc}") from None
+    if data is None:
+        raise FolderNotWhole(f"{p}: not a hastar manifest: cannot prove {folder} holds one whole run")
+    if data.get("complete") is not True:
+        raise FolderNotWhole(
+            f"{folder}: an earlier hastar write to this folder never finished (manifest.json "
+            "says complete: false): the folder may mix two runs; plan again"
+        )
+    run = SavedRun(folder, data)
+    for name in run.files:
+        if not _plain(name) or name not in run.hashes:
+            raise FolderNotWhole(f"{p}: lists {name!r} without a SHA-256: cannot prove the folder whole")
+    for name in needed:
+        if name not in run.hashes:
+            raise FolderNotWhole(f"{folder / name}: no such file in this run (not in {MANIFEST})")
+    for name in run.files:
+        p = folder / name
+        try:
+            sha = _sha(_read_regular(p))
+        except FileNotFoundError:
+            raise FolderNotWhole(
+                f"{p}: no such file, but {MANIFEST} lists it: the folder is not one whole run (plan again)"
+            ) from None
+        except OSError as exc:
+            raise FolderNotWhole(f"{p}: cannot read: {exc.strerror or exc}") from None
+        if sha != run.hashes[name]:
+            raise FolderNotWhole(
+                f"{p}: not the file hastar wrote (its SHA-256 differs from {MANIFEST}): the "
+                "folder is not one whole run; plan again"
+            )
+    return run
+
+
+def run_file(path: Path) -> bytes | None:
+    """``path``'s bytes when it is one of the files of a hastar run (its folder has a hastar manifest
+    listing it, or an interrupted write), checked like :func:`open_run`; None for any other file."""
+    path = Path(path)
+    folder = path.parent
+    if not os.path.lexists(folder / MANIFEST) and not os.path.lexists(folder / JOURNAL):
+        return None
+    if not os.path.lexists(folder / JOURNAL):
+        data = read_manifest_data(folder)
+        if data is None or path.name not in data["files"]:
+            return None
+    run = open_run(folder)
+    if not run.has(path.name):
+        return None
+    return run.read(path.name)
+
+
+# --------------------------------------------------------------------------- formats
 
 
 def npz_bytes(**arrays: np.ndarray) -> bytes:
@@ -309,7 +783,7 @@ def npz_bytes(**arrays: np.ndarray) -> bytes:
 
 def read_csv_table(path: Path, header: list[str], allow_empty: bool = False) -> np.ndarray:
     """Read a numeric CSV with exactly ``header``; raise ValueError with a clear message otherwise."""
-    return parse_csv_table(Path(path).read_text("utf-8"), header, allow_empty)
+    return parse_csv_table(_read_regular(Path(path)).decode("utf-8"), header, allow_empty)
 
 
 def parse_csv_table(text: str, header: list[str], allow_empty: bool = False) -> np.ndarray:

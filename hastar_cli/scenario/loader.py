@@ -24,6 +24,7 @@ from __future__ import annotations
 import difflib
 import os
 import re
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -31,15 +32,17 @@ import yaml
 from pydantic import ValidationError
 
 from hastar_cli.errors import ScenarioError
-from hastar_cli.scenario.spec import FieldError, Scenario
+from hastar_cli.scenario.spec import FieldError, MapSpec, Scenario
 
 #: Scenario files are a few kilobytes; the paper's lot is 2 kB.  A 1 MB cap
 #: bounds the (pure-Python) YAML construction and validation to about 10 s.
 MAX_FILE_BYTES = 1024 * 1024
 #: Deepest nesting of sequences/mappings accepted (a scenario needs 5).
 MAX_DEPTH = 64
-#: Most YAML nodes the document may hold once aliases are expanded.
-MAX_NODES = 2_000_000
+#: Most YAML nodes the document may hold once aliases are expanded: what a file of
+#: :data:`MAX_FILE_BYTES` can spell out without aliases (a node takes at least 2 bytes,
+#: ``1,``), so anchors and aliases never multiply the work the size cap allows.
+MAX_NODES = MAX_FILE_BYTES // 2 + 1024
 
 _Base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 _MERGE_TAG = "tag:yaml.org,2002:merge"
@@ -240,6 +243,7 @@ def scenario_from_data(data: Any, source: str = "scenario", default_name: str | 
     if not isinstance(data, dict):
         raise ScenarioError(source, "(top level)", f"expected a mapping of sections, got {_kind(data)}")
     _check_keys(data, source)
+    _check_counts(data, source)
     if "name" not in data and default_name is not None:
         data = {"name": default_name, **data}
     try:
@@ -250,21 +254,76 @@ def scenario_from_data(data: Any, source: str = "scenario", default_name: str | 
         raise ScenarioError(source, "(top level)", "document nested too deeply") from None
 
 
+def _max_length(model, field: str) -> int | None:
+    """The ``max_length`` the schema declares for ``model.field`` (one home for the limit: the spec)."""
+    for meta in model.model_fields[field].metadata:
+        limit = getattr(meta, "max_length", None)
+        if limit is not None:
+            return int(limit)
+    return None
+
+
+#: The obstacle-count limit of the schema (``map.obstacles``), checked before any item is validated.
+MAX_OBSTACLES = _max_length(MapSpec, "obstacles")
+
+
+def _check_counts(data: dict, source: str) -> None:
+    """Refuse a list longer than the schema allows by its length alone, before validating its items
+    (100 001 obstacles written with YAML aliases would otherwise be validated one by one first)."""
+    m = data.get("map")
+    obstacles = m.get("obstacles") if isinstance(m, dict) else None
+    if MAX_OBSTACLES is not None and isinstance(obstacles, list) and len(obstacles) > MAX_OBSTACLES:
+        raise ScenarioError(
+            source, "map.obstacles", f"{len(obstacles):,} obstacles; at most {MAX_OBSTACLES:,} are allowed"
+        )
+
+
 def _kind(data: Any) -> str:
     return {list: "a list", str: "text", int: "a number", float: "a number", bool: "a boolean"}.get(
         type(data), type(data).__name__
     )
 
 
-def read_text(path: str | os.PathLike, what: str = "file", max_bytes: int = MAX_FILE_BYTES) -> str:
-    """Read a small UTF-8 text file; every failure becomes a ScenarioError naming the file."""
+def _refuse_kind(src: str, mode: int, what: str) -> None:
+    if stat.S_ISREG(mode):
+        return
+    if stat.S_ISDIR(mode):
+        raise ScenarioError(src, "", f"is a directory, not a {what}")
+    kind = (
+        "a FIFO (named pipe)"
+        if stat.S_ISFIFO(mode)
+        else "a device"
+        if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+        else "a socket"
+        if stat.S_ISSOCK(mode)
+        else "not a regular file"
+    )
+    raise ScenarioError(src, "", f"is {kind}, not a regular file; refusing to read it (give the {what} itself)")
+
+
+def read_bytes(path: str | os.PathLike, what: str = "file", max_bytes: int = MAX_FILE_BYTES) -> bytes:
+    """Read a small regular file; every failure (missing, a FIFO, a device, a folder, too large) becomes a
+    ScenarioError naming the file.  Never blocks: the kind is checked before opening (a FIFO's open waits
+    for a writer), the open is non-blocking, and the kind is checked again on what was opened."""
     p = Path(path)
     src = str(path)
     try:
-        if p.is_dir():
-            raise ScenarioError(src, "", f"is a directory, not a {what}")
-        with open(p, "rb") as fh:
-            raw = fh.read(max_bytes + 1)
+        _refuse_kind(src, os.stat(p).st_mode, what)
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+        try:
+            _refuse_kind(src, os.fstat(fd).st_mode, what)
+            if os.fstat(fd).st_size > max_bytes:
+                raise ScenarioError(src, "", f"larger than {_size(max_bytes)}; refusing to parse")
+            chunks: list[bytes] = []
+            total = 0
+            while total <= max_bytes:
+                chunk = os.read(fd, min(1 << 20, max_bytes + 1 - total))
+                if not chunk:
+                    break
+                chunks.append(chunk)
+                total += len(chunk)
+        finally:
+            os.close(fd)
     except ScenarioError:
         raise
     except FileNotFoundError:
@@ -273,12 +332,22 @@ def read_text(path: str | os.PathLike, what: str = "file", max_bytes: int = MAX_
         raise ScenarioError(src, "", "permission denied") from None
     except OSError as exc:
         raise ScenarioError(src, "", f"cannot read: {exc.strerror or exc}") from None
-    if len(raw) > max_bytes:
+    if total > max_bytes:
         raise ScenarioError(src, "", f"larger than {_size(max_bytes)}; refusing to parse")
+    return b"".join(chunks)
+
+
+def read_text(path: str | os.PathLike, what: str = "file", max_bytes: int = MAX_FILE_BYTES) -> str:
+    """Read a small UTF-8 text file (:func:`read_bytes`); every failure becomes a ScenarioError naming the file."""
+    return decode_text(read_bytes(path, what, max_bytes), str(path))
+
+
+def decode_text(raw: bytes, source: str) -> str:
+    """``raw`` as UTF-8 text, else a ScenarioError naming ``source``."""
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ScenarioError(src, "", f"not valid UTF-8 (byte {exc.start})") from None
+        raise ScenarioError(source, "", f"not valid UTF-8 (byte {exc.start})") from None
 
 
 def _size(n: int) -> str:

@@ -5,8 +5,8 @@ a_directory.yaml:
   field: ''
   message: is a directory, not a scenario file
 billion_laughs.yaml:
-  field: line 7
-  message: expands to more than 2,000,000 nodes
+  field: line 6
+  message: expands to more than 525,312 nodes
 binary_tag.yaml:
   field: planner.speed
   message: valid number

@@ -235,8 +235,8 @@ add(
     start: {x: 3, y: 3, psi: 0}
     goal: {x: 14, y: 4.5, psi: 0}
     """),
-    "line 7",
-    "expands to more than 2,000,000 nodes",
+    "line 6",
+    "expands to more than 525,312 nodes",
 )
 add(
     "self_referencing_alias.yaml",

@@ -78,17 +78,16 @@ def test_failure_while_staging_leaves_the_old_run_intact(tmp_path, monkeypatch):
     out = tmp_path / "out"
     assert run(tmp_path, SUCCESS, out).exit_code == 0
     before = snapshot(out)
-    real = os.fdopen
+    real = os.write
     calls = {"n": 0}
 
-    def flaky(fd, *a, **k):
+    def flaky(fd, data):
         calls["n"] += 1
         if calls["n"] == 3:  # the third file hits a full disk
-            os.close(fd)
             raise OSError(28, "No space left on device")
-        return real(fd, *a, **k)
+        return real(fd, data)
 
-    monkeypatch.setattr(output.os, "fdopen", flaky)
+    monkeypatch.setattr(output.os, "write", flaky)
     r = run(tmp_path, NO_PATH, out)
     assert r.exit_code == 2
     assert r.stderr == f"{out}: cannot write outputs: No space left on device\n"
@@ -161,16 +160,21 @@ def test_a_file_hastar_did_not_write_is_never_overwritten(tmp_path):
     assert (out / "summary.json").read_text() == "the user's own summary"
 
 
-def test_in_a_hastar_folder_its_own_unlisted_names_are_replaced(tmp_path):
-    # e.g. a path.csv left by a run whose manifest was since replaced: hastar's folder, hastar's name.
+def test_in_a_hastar_folder_a_file_its_manifest_does_not_list_is_the_users(tmp_path):
+    # A replacement is one journaled step, so hastar never leaves its own files unlisted: a path.csv the
+    # manifest does not name was put there by someone else, and is never overwritten.
     out = tmp_path / "out"
     output.write_files(out, {"steering.csv": "old"})
     (out / "path.csv").write_text("stray")
     (out / "notes.txt").write_text("mine")
-    assert run(tmp_path, SUCCESS, out).exit_code == 0
-    assert_consistent(out)
-    assert (out / "path.csv").read_text().startswith("t,x,y,psi,v,delta")
-    assert (out / "notes.txt").read_text() == "mine"
+    before = snapshot(out)
+    r = run(tmp_path, SUCCESS, out)
+    assert r.exit_code == 2
+    assert r.stderr == (
+        f"{out / 'path.csv'}: exists and is not one of hastar's files here (not in manifest.json); "
+        "refusing to overwrite it: move it or choose another --out\n"
+    )
+    assert snapshot(out) == before
 
 
 def test_a_foreign_manifest_is_not_trusted(tmp_path):

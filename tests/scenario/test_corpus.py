@@ -151,9 +151,9 @@ def test_file_too_large(tmp_path):
     assert_one_line(r, path, "", "larger than 1 MB; refusing to parse", out)
 
 
-def test_endless_device_is_capped(tmp_path):
+def test_endless_device_is_refused_unread(tmp_path):
     r, out = run_plan(Path("/dev/zero"), tmp_path)
-    assert_one_line(r, Path("/dev/zero"), "", "larger than 1 MB", out)
+    assert_one_line(r, Path("/dev/zero"), "", "is a device, not a regular file", out)
 
 
 def test_missing_file(tmp_path):
