@@ -184,15 +184,16 @@ def verify(
     """
     from hastar_cli.errors import ScenarioError
     from hastar_cli.geometry.vehicle import Vehicle
-    from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
+    from hastar_cli.io.folders import PATH_HEADER, parse_csv_table, read_input_text
     from hastar_cli.planning.planner import directions_of
-    from hastar_cli.scenario.loader import load_scenario, read_text
+    from hastar_cli.scenario.loader import load_scenario
     from hastar_cli.verify.path import verify_path
 
     try:
-        sc = load_scenario(scenario)
+        # A file of a plan's output folder is read only from a provably whole run (manifest hashes).
+        sc = load_scenario(scenario, read_input_text(scenario, "scenario file"))
         _warn_repairs(sc, scenario)
-        text = read_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
+        text = read_input_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
         try:
             path = parse_csv_table(text, PATH_HEADER)
         except ValueError as exc:

@@ -61,6 +61,7 @@ from pathlib import Path
 import numpy as np
 
 from hastar_cli.errors import OutputError
+from hastar_cli.scenario.loader import MAX_FILE_BYTES, decode_text, read_text
 
 PATH_HEADER = ["t", "x", "y", "psi", "v", "delta"]
 STEERING_HEADER = ["index", "t_start", "t_end", "delta", "v"]
@@ -693,10 +694,11 @@ class SavedRun:
         return raw
 
 
-def open_run(folder: Path, needed: Iterable[str] = ()) -> SavedRun:
+def open_run(folder: Path, needed: Iterable[str] = (), optional: Iterable[str] = ()) -> SavedRun:
     """Finish an interrupted write in ``folder`` (:func:`recover`), then prove it holds one whole run: a
     complete hastar manifest, every file it lists present with its recorded SHA-256 (``needed``: names that
-    must be among them).  Raises :class:`FolderNotWhole` (one line) otherwise."""
+    must be among them; ``optional``: listed names that may be missing, e.g. pictures the caller is about
+    to redraw).  Raises :class:`FolderNotWhole` (one line) otherwise."""
     folder = Path(folder)
     try:
         recover(folder)
@@ -725,11 +727,14 @@ def open_run(folder: Path, needed: Iterable[str] = ()) -> SavedRun:
     for name in needed:
         if name not in run.hashes:
             raise FolderNotWhole(f"{folder / name}: no such file in this run (not in {MANIFEST})")
+    skip = set(optional)
     for name in run.files:
         p = folder / name
         try:
             sha = _sha(_read_regular(p))
         except FileNotFoundError:
+            if name in skip:
+                continue
             raise FolderNotWhole(
                 f"{p}: no such file, but {MANIFEST} lists it: the folder is not one whole run (plan again)"
             ) from None
@@ -758,6 +763,19 @@ def run_file(path: Path) -> bytes | None:
     if not run.has(path.name):
         return None
     return run.read(path.name)
+
+
+def read_input_text(path: Path, what: str = "file", max_bytes: int = MAX_FILE_BYTES) -> str:
+    """A file a command was given to read (``hastar verify``'s scenario and CSV).  When it is one of the
+    files of a hastar run (:func:`run_file`), the folder must be provably whole and the text is the bytes
+    checked against the manifest; any other file is read as :func:`~hastar_cli.scenario.loader.read_text`
+    does (regular files only, size-capped).  Failures are one-line errors naming the file."""
+    raw = run_file(Path(path))
+    if raw is None:
+        return read_text(path, what, max_bytes)
+    if len(raw) > max_bytes:
+        return read_text(path, what, max_bytes)  # the same "larger than" refusal
+    return decode_text(raw, str(path))
 
 
 # --------------------------------------------------------------------------- formats

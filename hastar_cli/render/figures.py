@@ -53,8 +53,8 @@ from matplotlib.transforms import Bbox
 
 from hastar_cli.errors import RenderError
 from hastar_cli.geometry.vehicle import Vehicle
-from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, read_csv_table, write_files
-from hastar_cli.scenario.loader import load_scenario
+from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, open_run, parse_csv_table, write_files
+from hastar_cli.scenario.loader import decode_text, parse_scenario
 from hastar_cli.scenario.spec import Scenario
 
 #: The files :func:`render_folder` writes, in drawing order.
@@ -125,6 +125,7 @@ class SavedPlan:
     steering: np.ndarray  # (m, 5): index, t_start, t_end, delta, v
     branches: np.ndarray  # (B, S+1, 3): x, y, psi
     path_branches: np.ndarray  # (k,) indices into branches
+    hashes: dict[str, str] | None = None  # the manifest's SHA-256s the files were read against
 
     @property
     def status(self) -> str:
@@ -145,22 +146,32 @@ class SavedPlan:
 
 def load_plan(folder: str | Path) -> SavedPlan:
     """Read and check a folder written by ``hastar plan``; every problem is a one-line RenderError
-    (or the loader's ScenarioError for ``scenario.yaml``)."""
+    (or the loader's ScenarioError for ``scenario.yaml``).  The folder must be provably one whole run
+    (:func:`hastar_cli.io.folders.open_run`: an interrupted write is finished first, then every file must
+    have the SHA-256 its manifest recorded), else :class:`~hastar_cli.io.folders.FolderNotWhole`."""
     folder = Path(folder)
     if not folder.exists():
         raise RenderError(f"{folder}: no such folder")
     if not folder.is_dir():
         raise RenderError(f"{folder}: not a folder (expected a folder written by `hastar plan`)")
-    summary = _read_summary(folder)
-    scenario = load_scenario(folder / "scenario.yaml")
+    run = open_run(folder, optional=PICTURES)  # the pictures are what render draws anew
+
+    def raw(name: str, why: str = "") -> bytes:
+        if not run.has(name):
+            raise _missing(folder / name, why)
+        return run.read(name)
+
+    summary = _read_summary(folder / "summary.json", raw("summary.json"))
+    scenario_src = str(folder / "scenario.yaml")
+    scenario = parse_scenario(decode_text(raw("scenario.yaml"), scenario_src), scenario_src)
     status = summary["status"]
     path_file = "path.csv" if status == "success" else "partial_path.csv"
-    path = _read_table(folder / path_file, PATH_HEADER, f"summary.json says status {status}")
+    path = _read_table(folder / path_file, raw(path_file, f"summary.json says status {status}"), PATH_HEADER)
     if len(path) > 1 and not np.all(np.diff(path[:, 0]) > 0):
         raise RenderError(f"{folder / path_file}: column t must increase strictly")
-    steering = _read_table(folder / "steering.csv", STEERING_HEADER, "", allow_empty=True)
-    branches, path_branches = _read_branches(folder / "branches.npz")
-    return SavedPlan(folder, scenario, summary, path_file, path, steering, branches, path_branches)
+    steering = _read_table(folder / "steering.csv", raw("steering.csv"), STEERING_HEADER, allow_empty=True)
+    branches, path_branches = _read_branches(folder / "branches.npz", raw("branches.npz"))
+    return SavedPlan(folder, scenario, summary, path_file, path, steering, branches, path_branches, run.hashes)
 
 
 def _missing(p: Path, why: str) -> RenderError:
@@ -168,15 +179,12 @@ def _missing(p: Path, why: str) -> RenderError:
     return RenderError(f"{p}: no such file{hint}")
 
 
-def _read_summary(folder: Path) -> dict:
-    p = folder / "summary.json"
+def _read_summary(p: Path, raw: bytes) -> dict:
     try:
-        data = json.loads(p.read_text("utf-8"))
-    except FileNotFoundError:
-        raise _missing(p, "") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RenderError(f"{p}: cannot read: {getattr(exc, 'strerror', None) or exc}") from None
-    except ValueError as exc:
+        data = json.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise RenderError(f"{p}: cannot read: {exc}") from None
+    except (ValueError, RecursionError) as exc:
         raise RenderError(f"{p}: not valid JSON: {exc}") from None
     if not isinstance(data, dict):
         raise RenderError(f"{p}: expected a JSON object")
@@ -185,22 +193,18 @@ def _read_summary(folder: Path) -> dict:
     return data
 
 
-def _read_table(p: Path, header: list[str], why: str, allow_empty: bool = False) -> np.ndarray:
+def _read_table(p: Path, raw: bytes, header: list[str], allow_empty: bool = False) -> np.ndarray:
     try:
-        return read_csv_table(p, header, allow_empty=allow_empty)
-    except FileNotFoundError:
-        raise _missing(p, why) from None
-    except IsADirectoryError:
-        raise RenderError(f"{p}: is a directory, not a CSV file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RenderError(f"{p}: cannot read: {getattr(exc, 'strerror', None) or exc}") from None
+        return parse_csv_table(raw.decode("utf-8"), header, allow_empty=allow_empty)
+    except UnicodeDecodeError as exc:
+        raise RenderError(f"{p}: cannot read: {exc}") from None
     except ValueError as exc:
         raise RenderError(f"{p}: {exc}") from None
 
 
-def _read_branches(p: Path) -> tuple[np.ndarray, np.ndarray]:
+def _read_branches(p: Path, raw: bytes) -> tuple[np.ndarray, np.ndarray]:
     try:
-        with np.load(p, allow_pickle=False) as npz:
+        with np.load(io.BytesIO(raw), allow_pickle=False) as npz:
             missing = [k for k in ("samples", "path") if k not in npz.files]
             if missing:
                 raise RenderError(f"{p}: missing array(s) {', '.join(missing)}")
@@ -208,8 +212,6 @@ def _read_branches(p: Path) -> tuple[np.ndarray, np.ndarray]:
             on_path = np.asarray(npz["path"])
     except RenderError:
         raise
-    except FileNotFoundError:
-        raise _missing(p, "") from None
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError, TypeError) as exc:
         raise RenderError(f"{p}: not a readable .npz archive: {exc}") from None
     if samples.ndim != 3 or samples.shape[2] != 3 or samples.shape[1] < 2:
@@ -921,5 +923,6 @@ def render_folder(
     pictures join the folder's manifest.  Returns the names written."""
     saved = load_plan(folder)
     files = render_files(saved, options, progress)
-    write_files(Path(folder), files, merge=True)
+    # Refused if another command replaced the plan while these were drawn: never pictures of another run.
+    write_files(Path(folder), files, merge=True, expect=saved.hashes)
     return list(files)

@@ -354,9 +354,11 @@ def _size(n: int) -> str:
     return f"{n / (1024 * 1024):g} MB" if n >= 1024 * 1024 else f"{n // 1024} kB"
 
 
-def load_scenario(path: str | os.PathLike) -> Scenario:
-    """Read and validate a scenario YAML file (raises :class:`ScenarioError`)."""
-    text = read_text(path, "scenario file")
+def load_scenario(path: str | os.PathLike, text: str | None = None) -> Scenario:
+    """Read and validate a scenario YAML file (raises :class:`ScenarioError`); ``text``: its contents,
+    already read (checked) by the caller."""
+    if text is None:
+        text = read_text(path, "scenario file")
     stem = Path(path).stem
     safe = "".join(ch if (ch.isascii() and ch.isalnum()) or ch in "_.-" else "_" for ch in stem) or "scenario"
     if safe.startswith("."):  # a name may not start with '.' (outputs/.. would leave outputs/)

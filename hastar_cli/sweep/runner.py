@@ -25,9 +25,11 @@ import csv
 import dataclasses
 import hashlib
 import io
+import json
 import math
 import os
 import signal
+import stat
 import threading
 import time
 from collections import deque
@@ -38,10 +40,12 @@ from pathlib import Path
 import numpy as np
 
 from hastar_cli import __version__
-from hastar_cli.errors import HastarError, PoseInCollision
+from hastar_cli.errors import HastarError, PoseInCollision, ScenarioError
 from hastar_cli.io.folders import PATH_HEADER, atomic_write, csv_text, fmt, json_text, prepare_out_dir
 from hastar_cli.planning.planner import World, build_world, check_endpoints, plan
+from hastar_cli.scenario.loader import read_bytes
 from hastar_cli.scenario.spec import MAX_SWEEP_POSES, AxisRange, Scenario, SweepSpec, axis_outside_bounds, parse_axis
+from hastar_cli.sweep.identity import RECORD_NAME, sweep_identity, what_changed
 
 #: Every status a sweep row can have.  The first three come from :func:`~hastar_cli.planning.planner.plan`.
 STATUSES = ("success", "no_path", "verification_failed", "invalid_start", "error")
@@ -339,11 +343,20 @@ class SweepLog:
     cuts off.  An exclusive ``flock`` keeps two sweeps out of one file.
     """
 
-    def __init__(self, path: Path, resume: bool = False, overwrite: bool = False):
+    def __init__(self, path: Path, resume: bool = False, overwrite: bool = False, identity: dict | None = None):
         self.path = Path(path)
         self.rows: dict[tuple[str, str, str], dict[str, str]] = {}
         self.repaired = False
-        exists = self.path.exists() and self.path.stat().st_size > 0
+        self.record = self.path.parent / RECORD_NAME
+        try:
+            st = os.stat(self.path)
+        except FileNotFoundError:
+            st = None
+        except OSError as exc:
+            raise SweepError(f"{self.path}: cannot open: {exc.strerror or exc}") from None
+        if st is not None and not stat.S_ISREG(st.st_mode):  # a FIFO would block every read below
+            raise SweepError(f"{self.path}: is not a regular file; move it or choose another --out")
+        exists = st is not None and st.st_size > 0
         if exists and not (resume or overwrite):
             raise SweepError(
                 f"{self.path}: a sweep is already there; pass --resume to continue it, --overwrite to start again or --out for another folder"
@@ -353,15 +366,48 @@ class SweepLog:
         except OSError as exc:
             raise SweepError(f"{self.path}: cannot open: {exc.strerror or exc}") from None
         try:
+            if not stat.S_ISREG(os.fstat(self.fd).st_mode):
+                raise SweepError(f"{self.path}: is not a regular file; move it or choose another --out")
             self._lock()
             if exists and resume:
                 self._load()
+                if identity is not None:
+                    self._check_identity(identity)
             else:
+                # The old record goes first: a crash from here to the new record leaves rows (if any) that
+                # no record vouches for, which --resume refuses; never old rows under a new record.
+                if identity is not None:
+                    self.record.unlink(missing_ok=True)
                 os.ftruncate(self.fd, 0)
                 self._write(",".join(HEADER) + "\n")
+                if identity is not None:
+                    atomic_write(self.record, json_text(identity))
         except BaseException:
             os.close(self.fd)
             raise
+
+    def _check_identity(self, identity: dict) -> None:
+        """Refuse to resume rows planned for another scenario or other poses (one line saying what changed)."""
+        start_over = "rerun with --overwrite to start over (or --out for another folder)"
+        try:
+            old = json.loads(read_bytes(self.record, "sweep record", 64 * 1024 * 1024).decode("utf-8"))
+        except ScenarioError as exc:
+            if exc.message != "no such file":
+                raise SweepError(f"{exc}; {start_over}") from None
+            if self.rows:
+                raise SweepError(
+                    f"{self.path}: cannot resume: no {RECORD_NAME} says what scenario and poses these rows were "
+                    f"planned for (an older hastar, or a crash as the sweep started); {start_over}"
+                ) from None
+            atomic_write(self.record, json_text(identity))  # no rows yet: this sweep starts here
+            return
+        except (UnicodeDecodeError, ValueError, RecursionError):
+            raise SweepError(f"{self.record}: unreadable (not hastar's JSON); {start_over}") from None
+        if not isinstance(old, dict) or old.get("written_by") != "hastar":
+            raise SweepError(f"{self.record}: not written by hastar; {start_over}")
+        change = what_changed(old, identity)
+        if change is not None:
+            raise SweepError(f"{self.path}: cannot resume: {change} since this sweep started; {start_over}")
 
     def _lock(self) -> None:
         try:
@@ -374,7 +420,12 @@ class SweepLog:
             raise SweepError(f"{self.path}: another hastar sweep is writing this file") from None
 
     def _load(self) -> None:
-        raw = self.path.read_bytes()
+        chunks = []
+        offset = 0
+        while chunk := os.pread(self.fd, 1 << 20, offset):  # the file locked above, not whatever the name is now
+            chunks.append(chunk)
+            offset += len(chunk)
+        raw = b"".join(chunks)
         cut = raw.rfind(b"\n") + 1
         if cut < len(raw):  # a row cut off mid-write: drop it (that pose runs again)
             os.ftruncate(self.fd, cut)
@@ -496,7 +547,8 @@ def run_sweep(
         raise SweepError("the sweep definition gives the same pose twice")
     out = prepare_out_dir(Path(out_dir))
     paths_dir = out / PATHS_DIR
-    log = SweepLog(out / CSV_NAME, resume=resume, overwrite=overwrite)
+    identity = sweep_identity(scenario, definition.as_dict(), keys)
+    log = SweepLog(out / CSV_NAME, resume=resume, overwrite=overwrite, identity=identity)
     interrupted = True
     planned_now = 0
     n_workers = 1

@@ -5,6 +5,7 @@ Renders use a small dpi and few frames so the whole file runs in seconds.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -150,7 +151,21 @@ def test_cli_render_reproduces_the_files(rendered, tmp_path):
     assert np.array_equal(a, b)
 
 
+def _rehash(folder: Path) -> None:
+    """Re-record the manifest after a test edited the folder by hand, as a forger would: the folder is
+    then 'whole' again and what is left to catch is the damage inside the files."""
+    man = json.loads((folder / MANIFEST).read_text())
+    man["files"] = [n for n in man["files"] if (folder / n).exists()]
+    man["sha256"] = {n: hashlib.sha256((folder / n).read_bytes()).hexdigest() for n in man["files"] if n != MANIFEST}
+    (folder / MANIFEST).write_text(json.dumps(man))
+
+
 def _corrupt(folder: Path, how: str) -> None:
+    _damage(folder, how)
+    _rehash(folder)
+
+
+def _damage(folder: Path, how: str) -> None:
     if how == "no summary":
         (folder / "summary.json").unlink()
     elif how == "summary not json":
@@ -209,6 +224,18 @@ def test_cli_render_bad_input_is_one_line_exit_2(plan_only, tmp_path, how):
     assert CORRUPTIONS[how] in lines[0]
     assert "Traceback" not in res.output
     assert not any((folder / n).exists() for n in render.PICTURES)
+
+
+@pytest.mark.parametrize("how", ["path not numbers", "no scenario", "summary status"])
+def test_cli_render_refuses_a_folder_it_cannot_prove_whole(plan_only, tmp_path, how):
+    # The same damage without the manifest re-recorded: caught before any file is parsed, one line.
+    folder = _copy(plan_only, tmp_path / "bad")
+    _damage(folder, how)
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
+    res = CliRunner().invoke(app, ["render", str(folder), *SMALL_ARGS])
+    assert res.exit_code == 2 and res.stdout == ""
+    assert res.stderr.count("\n") == 1 and "the folder is not one whole run" in res.stderr, res.stderr
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before  # and nothing was written
 
 
 @pytest.mark.parametrize("target", ["missing", "file"])
@@ -298,6 +325,7 @@ def test_a_partial_path_that_never_left_the_start(no_path, tmp_path):
     (folder / "partial_path.csv").write_text("\n".join(rows[:2]) + "\n")
     (folder / "steering.csv").write_text("index,t_start,t_end,delta,v\n")
     np.savez(folder / "branches.npz", samples=np.zeros((0, 11, 3)), path=np.zeros(0, dtype=np.int64))
+    _rehash(folder)
     assert render.render_folder(folder, SMALL) == list(render.PICTURES)
     assert len(iio.imread(folder / "maneuver.gif", index=None)) == 1
 
