@@ -25,6 +25,7 @@ import difflib
 import os
 import re
 import stat
+import typing
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +33,7 @@ import yaml
 from pydantic import ValidationError
 
 from hastar_cli.errors import ScenarioError
-from hastar_cli.scenario.spec import FieldError, MapSpec, Scenario
+from hastar_cli.scenario.spec import FieldError, MapSpec, Polygon, Scenario
 
 #: Scenario files are a few kilobytes; the paper's lot is 2 kB.  A 1 MB cap
 #: bounds the (pure-Python) YAML construction and validation to about 10 s.
@@ -254,17 +255,19 @@ def scenario_from_data(data: Any, source: str = "scenario", default_name: str | 
         raise ScenarioError(source, "(top level)", "document nested too deeply") from None
 
 
-def _max_length(model, field: str) -> int | None:
-    """The ``max_length`` the schema declares for ``model.field`` (one home for the limit: the spec)."""
-    for meta in model.model_fields[field].metadata:
+def _max_length(metadata) -> int | None:
+    """The ``max_length`` among pydantic field metadata (the limit's one home stays the spec)."""
+    for meta in metadata:
         limit = getattr(meta, "max_length", None)
         if limit is not None:
             return int(limit)
     return None
 
 
-#: The obstacle-count limit of the schema (``map.obstacles``), checked before any item is validated.
-MAX_OBSTACLES = _max_length(MapSpec, "obstacles")
+#: The schema's limits on list lengths (``map.obstacles``, vertices of one polygon), checked on the raw
+#: document before any item is validated.
+MAX_OBSTACLES = _max_length(MapSpec.model_fields["obstacles"].metadata)
+MAX_VERTICES = _max_length(getattr(typing.get_args(Polygon)[1], "metadata", ()))
 
 
 def _check_counts(data: dict, source: str) -> None:
@@ -272,10 +275,18 @@ def _check_counts(data: dict, source: str) -> None:
     (100 001 obstacles written with YAML aliases would otherwise be validated one by one first)."""
     m = data.get("map")
     obstacles = m.get("obstacles") if isinstance(m, dict) else None
-    if MAX_OBSTACLES is not None and isinstance(obstacles, list) and len(obstacles) > MAX_OBSTACLES:
+    if not isinstance(obstacles, list):
+        return
+    if MAX_OBSTACLES is not None and len(obstacles) > MAX_OBSTACLES:
         raise ScenarioError(
             source, "map.obstacles", f"{len(obstacles):,} obstacles; at most {MAX_OBSTACLES:,} are allowed"
         )
+    if MAX_VERTICES is not None:
+        for i, ob in enumerate(obstacles):
+            if isinstance(ob, list) and len(ob) > MAX_VERTICES:
+                raise ScenarioError(
+                    source, f"map.obstacles[{i}]", f"{len(ob):,} vertices; a polygon may have at most {MAX_VERTICES:,}"
+                )
 
 
 def _kind(data: Any) -> str:
