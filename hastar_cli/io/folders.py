@@ -55,8 +55,9 @@ import re
 import secrets
 import stat
 import zipfile
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
@@ -507,7 +508,7 @@ def _remove_leftovers(out: Path, names: set[str]) -> None:
 
 
 def write_files(
-    out: Path, files: dict[str, bytes | str], merge: bool = False, expect: dict[str, str] | None = None
+    out: Path, files: Mapping[str, bytes | str], merge: bool = False, expect: dict[str, str] | None = None
 ) -> list[str]:
     """Replace the run in ``out`` by ``files`` (name -> contents) as one step; returns the manifest's list.
 
@@ -610,7 +611,7 @@ def _undo_quietly(out: Path, journal: dict) -> None:
         pass
 
 
-def _reraise(out: Path, exc: BaseException) -> None:
+def _reraise(out: Path, exc: BaseException) -> NoReturn:
     if isinstance(exc, OSError):
         raise OutputError(f"{out}: cannot write outputs: {exc.strerror or exc}") from None
     raise exc

@@ -2,7 +2,8 @@
 
 Defences against hostile files, in the order they run:
 
-1. a size cap before reading further (:data:`MAX_FILE_BYTES`) and strict UTF-8;
+1. regular files only (a FIFO, device or folder is refused before it is opened for reading, so
+   nothing blocks), a size cap before reading further (:data:`MAX_FILE_BYTES`) and strict UTF-8;
 2. one streaming pass over the YAML *events* (no objects built yet) that
    refuses nesting deeper than :data:`MAX_DEPTH` (libyaml's composer recurses
    in C and would crash the process on a document 100 000 brackets deep) and
@@ -12,7 +13,8 @@ Defences against hostile files, in the order they run:
 3. the YAML *safe* loader (no ``!!python/...`` tags), libyaml's fast C parser
    when available, refusing duplicate keys (YAML forbids them; PyYAML would
    silently keep the last one);
-4. keys must be strings; then the pydantic schema.
+4. keys must be strings; list lengths the schema caps (obstacles, vertices of a polygon) are counted
+   on the raw document before any item is validated; then the pydantic schema.
 
 Worst case measured (libyaml, this project's 2-core machine): a 1 MB file of
 27 000 small obstacles takes about 10 s and 210 MB to read and validate; the
