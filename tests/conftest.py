@@ -115,3 +115,14 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
                 worst = min(worst, body.distance(world))
             worst = min(worst, body.exterior.distance(box.exterior))
     return worst
+
+
+def assert_same_text(got: str, want: str, name: str) -> None:
+    """Fail with the first differing line (number, got, wanted), not only "not equal"."""
+    if got == want:
+        return
+    g, w = got.splitlines(), want.splitlines()
+    for i, (a, b) in enumerate(zip(g, w), start=1):
+        if a != b:
+            raise AssertionError(f"{name} differs first at line {i}:\n  got    {a!r}\n  wanted {b!r}")
+    raise AssertionError(f"{name}: {len(g)} lines, wanted {len(w)} (the first {min(len(g), len(w))} agree)")

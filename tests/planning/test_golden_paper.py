@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import assert_same_text
 from reference_impl import backend_params
 
 from hastar_cli.io.plan_files import plan_files
@@ -53,8 +54,8 @@ def result(backend):
 def test_path_and_steering_bytes_unchanged(result):
     files = plan_files(result, load_scenario(PAPER))
     assert result.status == "success"
-    assert files["path.csv"].encode() == (GOLDEN / "paper_path.csv").read_bytes()
-    assert files["steering.csv"].encode() == (GOLDEN / "paper_steering.csv").read_bytes()
+    assert_same_text(files["path.csv"], (GOLDEN / "paper_path.csv").read_text(), "path.csv")
+    assert_same_text(files["steering.csv"], (GOLDEN / "paper_steering.csv").read_text(), "steering.csv")
 
 
 def test_search_counts_unchanged(result, golden):
