@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -183,7 +184,6 @@ def verify(
     Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid, 130 interrupted.
     """
     from hastar_cli.errors import ScenarioError
-    from hastar_cli.geometry.vehicle import Vehicle
     from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
     from hastar_cli.planning.planner import directions_of
     from hastar_cli.scenario.loader import load_scenario, read_text
@@ -199,15 +199,15 @@ def verify(
             raise ScenarioError(str(path_csv), "", str(exc)) from None
     except HastarError as exc:
         _fail(exc)
-    spec = sc.planner
-    vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
+    problem = sc.to_problem()
+    spec = problem.planner
     rep = verify_path(
         path,
-        vehicle,
-        sc.map.polygons(),
-        tuple(sc.map.bounds),
-        sc.start.as_array(),
-        sc.goal.as_array(),
+        problem.vehicle,
+        list(problem.polygons),
+        problem.bounds,
+        problem.start.as_array(),
+        problem.goal.as_array(),
         (spec.goal_tolerance.position, spec.goal_tolerance.heading),
         directions_of(spec),
     )
@@ -331,7 +331,7 @@ class _SweepProgress:
 
     def __init__(self, quiet: bool):
         self.quiet = quiet
-        self.bar = None
+        self.bar: Any = None
         self.ok = self.n = 0
 
     def __enter__(self):
@@ -471,7 +471,7 @@ def _template_command(kind: str):
         out = kwargs.pop("out")
         _emit_template(kind, out, kwargs)
 
-    command.__signature__ = inspect.Signature(params)
+    command.__signature__ = inspect.Signature(params)  # type: ignore[attr-defined]
     command.__annotations__ = {p.name: p.annotation for p in params}
     command.__doc__ = (templates.LOTS[kind].__doc__ or "").strip()
     command.__name__ = kind

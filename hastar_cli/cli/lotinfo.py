@@ -76,7 +76,7 @@ def lot_info(world: World, sc: Scenario) -> LotInfo:
     clear = body_clearance(local, world.vehicle, world.polygons, world.local_bounds)
     return LotInfo(
         name=sc.name or "",
-        bounds=tuple(sc.map.bounds),
+        bounds=(sc.map.bounds[0], sc.map.bounds[1], sc.map.bounds[2], sc.map.bounds[3]),
         resolution=sc.map.resolution,
         nx=occ.grid.nx,
         ny=occ.grid.ny,

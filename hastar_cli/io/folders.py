@@ -213,8 +213,8 @@ def write_files(out: Path, files: dict[str, bytes | str], merge: bool = False) -
                 hashes[name] = old_hashes[name]
         atomic_write(out / MANIFEST, _manifest(names, hashes, True))
     except BaseException as exc:
-        for tmp in staged.values():
-            tmp.unlink(missing_ok=True)
+        for staged_tmp in staged.values():
+            staged_tmp.unlink(missing_ok=True)
         for name in created:
             (out / name).unlink(missing_ok=True)
         for name, bak in backups.items():

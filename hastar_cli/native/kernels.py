@@ -19,7 +19,7 @@ def load():
     if os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0"):
         return None
     try:
-        from hastar_cli.native import _kernels
+        from hastar_cli.native import _kernels  # type: ignore[attr-defined]  # compiled, optional
     except ImportError:
         return None
     return _kernels

@@ -83,7 +83,7 @@ class AnalyticExpander:
 
     def __call__(self, pose: np.ndarray) -> Shot | None:
         self.attempts += 1
-        path = self._rs.shortest_path(pose, self.goal, self.radius, self.directions)
+        path = self._rs.shortest_path(pose, self.goal, self.radius, self.directions)  # type: ignore[arg-type]
         segs = [s for s in path.segments if abs(s.length) > 0.0]
         if not segs:
             return Shot(np.array(pose, dtype=float), self.goal.copy(), (), (), 0.0, "")
@@ -124,13 +124,13 @@ def shot_rows(shot: Shot, t0: float, speed: float, time_step: float):
         v = v_abs if s_len >= 0 else -v_abs
         dur = abs(s_len) / v_abs
         k0 = math.floor(t / time_step + 1e-9) + 1
-        ts = [
+        steps = [
             k * time_step
             for k in range(k0, int(math.ceil((t + dur) / time_step)) + 1)
             if t + 1e-9 < k * time_step < t + dur - 1e-9
         ]
-        ts.append(t + dur)
-        ts = np.array(ts)
+        steps.append(t + dur)
+        ts = np.array(steps)
         piece = arc_poses(pose, (ts - t) * v, kappa)
         times.append(ts)
         poses.append(piece)

@@ -30,9 +30,9 @@ from dataclasses import dataclass
 import numpy as np
 
 try:  # the clip ufunc itself: np.clip's Python wrapper costs more than clipping a small window
-    from numpy._core.umath import clip as _clip
+    from numpy._core.umath import clip as _clip  # type: ignore[attr-defined]
 except ImportError:  # numpy < 2
-    from numpy.core.umath import clip as _clip
+    from numpy.core.umath import clip as _clip  # type: ignore[no-redef]
 
 
 @dataclass(frozen=True)

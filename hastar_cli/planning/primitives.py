@@ -251,7 +251,7 @@ class CenterlineChecker(DenseCenterlineChecker):
             )
             self.kernel = kernel  # search_fast runs the whole paper search in it (CenterlineKernel.search)
             self._first_hits = kernel.first_hits  # (x0, y0, psi, c, s) -> tuple
-            self.free_list = kernel.free_primitives  # same signature and answer as the free_list method
+            self.free_list = kernel.free_primitives  # type: ignore[method-assign]  # same signature and answer as the free_list method
             return
         # numpy: groups of kb poses x cb points; a short last block repeats a sample of its own (harmless).
         pts = prims.all_points.reshape(P, K, C, 2)

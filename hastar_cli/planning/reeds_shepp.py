@@ -214,7 +214,7 @@ def _shortest_path(start, goal, radius, directions, which=None) -> RSPath:
             best = (key, segs)
     assert best is not None  # the LSL word always has a solution
     segments = tuple(Segment(kind, s * radius) for kind, s in best[1])
-    return RSPath(start_t, goal_t, float(radius), segments, directions)
+    return RSPath(start_t, goal_t, float(radius), segments, directions)  # type: ignore[arg-type]  # 3-tuples
 
 
 # --------------------------------------------------------------------- internals
@@ -435,7 +435,7 @@ def _build_set(spec) -> _CandidateSet:
             B = np.array([c[1] for c in consts])[:, None, None, None]
             n_l = sum(1 for name, _ in words if name[-1] == "L")
             signs = np.array([1.0 if j == 0 else -1.0 for j in roots])[None, :, None, None]
-            block_consts = (n_l, A.real, A.imag, B.real, B.imag, (A * np.conj(B)).real, np.abs(A) ** 2, signs)
+            block_consts: tuple = (n_l, A.real, A.imag, B.real, B.imag, (A * np.conj(B)).real, np.abs(A) ** 2, signs)
         else:
             name, middle, (a, b, g) = words
             for _ in roots:

@@ -51,12 +51,12 @@ _BASE60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
 class _Loader(_Base):  # type: ignore[misc, valid-type]
     """The safe loader, refusing duplicate mapping keys and keeping ``6:11`` a string."""
 
-    def resolve(self, kind, value, implicit):  # type: ignore[override]
+    def resolve(self, kind, value, implicit):
         if kind is yaml.ScalarNode and implicit[0] and _BASE60.match(value):
             return "tag:yaml.org,2002:str"
         return super().resolve(kind, value, implicit)
 
-    def construct_mapping(self, node, deep=False):  # type: ignore[override]
+    def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
             seen: set = set()
             for key_node, _ in node.value:
@@ -83,7 +83,7 @@ def _prescan(text: str) -> None:
     stack: list[tuple[str | None, int]] = []
     for ev in yaml.parse(text, Loader=_Base):
         if isinstance(ev, yaml.AliasEvent):
-            total += sizes.get(ev.anchor, 1)
+            total += sizes.get(ev.anchor or "", 1)
         elif isinstance(ev, yaml.ScalarEvent):
             total += 1
             if ev.anchor:
@@ -157,6 +157,8 @@ def _fmt_loc(loc: tuple) -> str:
                 ("list[", "function-")
             ):
                 continue
+            if not item.isprintable() or item != item.strip() or not item:
+                item = repr(item)  # a key with a newline, a tab or blanks: shown quoted, on one line
             parts.append(("." if parts else "") + item)
     return "".join(parts) or "(top level)"
 

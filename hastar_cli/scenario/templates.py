@@ -31,6 +31,7 @@ Pure: the generators return text and never touch files.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
@@ -462,7 +463,7 @@ def parallel(opts: ParallelLot | None = None, **kwargs: Any) -> str:
     return doc.text()
 
 
-GENERATORS = {"perpendicular": perpendicular, "parallel": parallel, "angled": angled}
+GENERATORS: dict[str, Callable[[Any], str]] = {"perpendicular": perpendicular, "parallel": parallel, "angled": angled}
 
 
 def generate(kind: str, **kwargs: Any) -> str:

@@ -107,16 +107,16 @@ def parse_tpcap(text: str, source: str = "case") -> TpcapCase:
     counts = v[7 : 7 + m]
     if any(c != int(c) or c < 1 for c in counts):
         raise ScenarioError(source, "vertex counts", "every vertex count must be a positive integer")
-    counts = [int(c) for c in counts]
-    need = 7 + m + 2 * sum(counts)
+    sizes = [int(c) for c in counts]
+    need = 7 + m + 2 * sum(sizes)
     if len(v) != need:
         raise ScenarioError(source, "", f"{len(v)} numbers, expected 7 + m + 2 * sum(n_i) = {need}")
     pts = np.array(v[7 + m :], dtype=float).reshape(-1, 2)
     polys, k = [], 0
-    for n in counts:
+    for n in sizes:
         polys.append(pts[k : k + n])
         k += n
-    return TpcapCase(tuple(v[0:3]), tuple(v[3:6]), polys)
+    return TpcapCase((v[0], v[1], v[2]), (v[3], v[4], v[5]), polys)
 
 
 def _is_number(t: str) -> bool:

@@ -116,7 +116,7 @@ class SweepDefinition:
     def poses(self) -> np.ndarray:
         """(n, 3) start poses x, y, psi, in sweep order (the row's ``pose_index``)."""
         if self.samples is None:
-            vals = [np.array([a.start]) if a.fixed else np.linspace(a.start, a.stop, a.count) for a in self.axes]
+            vals = [np.array([a.start]) if a.fixed else np.linspace(a.start, a.stop, a.count or 1) for a in self.axes]
             mesh = np.meshgrid(*vals, indexing="ij")
             return np.column_stack([m.ravel() for m in mesh])
         rng = np.random.default_rng(self.seed)

@@ -77,12 +77,14 @@ def bench_scenario(path: Path, runs: int, warmup: int = 1) -> dict:
             return row | {"status": "invalid", "error": str(exc)}
         if i < warmup:
             continue
+        assert result is not None
         maps.append(world.build_time_s)
         grids.append(getattr(world, "occupancy_time_s", float("nan")))  # (absent before the speed work)
         searches.append(result.search_time_s)
         totals.append(world.build_time_s + result.search_time_s)
         plans.append(t_plan)
     med_search = statistics.median(searches)
+    assert result is not None  # runs >= 1
     return row | {
         "status": result.status,
         "runs": runs,
