@@ -800,6 +800,23 @@ def npz_bytes(**arrays: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
+def npz_array_bytes(raw: bytes) -> int:
+    """The memory the arrays of ``.npz`` bytes would take once loaded, from their ``.npy`` headers alone
+    (nothing is decompressed past a header): a small archive may declare gigabytes of zeros.  Raises
+    ValueError / zipfile.BadZipFile for what is not an ``.npz``."""
+    total = 0
+    with zipfile.ZipFile(io.BytesIO(raw)) as zf:
+        for info in zf.infolist():
+            with zf.open(info) as fh:
+                version = np.lib.format.read_magic(fh)
+                read_header = (
+                    np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
+                )
+                shape, _, dtype = read_header(fh)
+            total += math.prod(shape) * dtype.itemsize
+    return total
+
+
 def read_csv_table(path: Path, header: list[str], allow_empty: bool = False) -> np.ndarray:
     """Read a numeric CSV with exactly ``header``; raise ValueError with a clear message otherwise."""
     return parse_csv_table(_read_regular(Path(path)).decode("utf-8"), header, allow_empty)

@@ -53,7 +53,15 @@ from matplotlib.transforms import Bbox
 
 from hastar_cli.errors import RenderError
 from hastar_cli.geometry.vehicle import Vehicle
-from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, open_run, parse_csv_table, write_files
+from hastar_cli.io.folders import (
+    MAX_RUN_FILE_BYTES,
+    PATH_HEADER,
+    STEERING_HEADER,
+    npz_array_bytes,
+    open_run,
+    parse_csv_table,
+    write_files,
+)
 from hastar_cli.scenario.loader import decode_text, parse_scenario
 from hastar_cli.scenario.spec import Scenario
 
@@ -204,6 +212,9 @@ def _read_table(p: Path, raw: bytes, header: list[str], allow_empty: bool = Fals
 
 def _read_branches(p: Path, raw: bytes) -> tuple[np.ndarray, np.ndarray]:
     try:
+        declared = npz_array_bytes(raw)
+        if declared > MAX_RUN_FILE_BYTES:  # checked from the headers: never allocated
+            raise RenderError(f"{p}: its arrays would take {declared / 2**30:.3g} GiB in memory; refusing to load it")
         with np.load(io.BytesIO(raw), allow_pickle=False) as npz:
             missing = [k for k in ("samples", "path") if k not in npz.files]
             if missing:
