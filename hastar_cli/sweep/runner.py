@@ -553,6 +553,10 @@ def run_sweep(
     planned_now = 0
     n_workers = 1
     try:
+        if overwrite:  # the discarded sweep's summary and plot go too: never beside another sweep's rows
+            for name in (SUMMARY_NAME, PLOT_NAME):
+                if (out / name).is_file() and not (out / name).is_symlink():
+                    (out / name).unlink()
         if overwrite and paths_dir.is_dir():
             for old in paths_dir.glob("pose_*.csv"):
                 old.unlink()

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -84,9 +85,17 @@ def test_the_goal_moved_a_quarter_metre(started):
     r = sweep(scen, out, "--resume")
     old_x = small_data()["goal"]["x"]
     refused(r, out, before, "the goal moved 0.25 m", f"x {old_x:g} -> {old_x + 0.25:g}", "since this sweep started")
-    # Starting over as the message says works, and then resuming the new sweep is accepted.
-    assert sweep(scen, out, "--overwrite", "--limit", "1").exit_code == 0
+    # Starting over as the message says works (the old sweep's summary goes with its rows), and then
+    # resuming the new sweep is accepted.
+    (out / "sweep_summary.json").write_text("{}")  # as an interrupted run would have left it
+    r = runner.invoke(
+        app,
+        ["sweep", str(scen), *GRID, "--out", str(out), "-j", "1", "-q", "--overwrite", "--limit", "1"],
+        catch_exceptions=False,
+    )
+    assert r.exit_code == 0, r.output
     assert len(rows(out)) == 1
+    assert json.loads((out / "sweep_summary.json").read_text())["finished"] == 1
     r = sweep(scen, out, "--resume")
     assert r.exit_code == 0, r.output
     assert len(rows(out)) == 6
