@@ -498,10 +498,14 @@ def _has_leftovers(out: Path) -> bool:
 
 
 def _remove_leftovers(out: Path, names: set[str]) -> None:
-    """Delete hidden temporaries and backups a killed hastar write left (never while a journal needs them)."""
-    for p in out.iterdir():
-        if _leftover(p.name, names) and p.is_file() and not p.is_symlink():
-            p.unlink(missing_ok=True)
+    """Delete hidden temporaries and backups a killed hastar write left (never while a journal needs them);
+    harmless if they stay (a read-only folder), so failing to delete them is not an error."""
+    try:
+        for p in out.iterdir():
+            if _leftover(p.name, names) and p.is_file() and not p.is_symlink():
+                p.unlink(missing_ok=True)
+    except OSError:
+        pass
 
 
 # --------------------------------------------------------------------------- writing a run
