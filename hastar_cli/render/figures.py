@@ -167,7 +167,11 @@ def load_plan(folder: str | Path) -> SavedPlan:
     def raw(name: str, why: str = "") -> bytes:
         if not run.has(name):
             raise _missing(folder / name, why)
-        return run.read(name)
+        data = run.read(name)
+        limit = _TEXT_LIMITS.get(name)
+        if limit is not None and len(data) > limit:  # bounds the parsing of a forged (re-hashed) folder
+            raise RenderError(f"{folder / name}: larger than {limit // 2**20} MB; refusing to parse it")
+        return data
 
     summary = _read_summary(folder / "summary.json", raw("summary.json"))
     scenario_src = str(folder / "scenario.yaml")
@@ -180,6 +184,10 @@ def load_plan(folder: str | Path) -> SavedPlan:
     steering = _read_table(folder / "steering.csv", raw("steering.csv"), STEERING_HEADER, allow_empty=True)
     branches, path_branches = _read_branches(folder / "branches.npz", raw("branches.npz"))
     return SavedPlan(folder, scenario, summary, path_file, path, steering, branches, path_branches, run.hashes)
+
+
+#: Largest text files of a saved plan parsed (hastar writes a few kB to a few MB for a 1 MB scenario).
+_TEXT_LIMITS = {"summary.json": 64 * 2**20, "scenario.yaml": 16 * 2**20}
 
 
 def _missing(p: Path, why: str) -> RenderError:
