@@ -553,13 +553,8 @@ def run_sweep(
     planned_now = 0
     n_workers = 1
     try:
-        if overwrite:  # the discarded sweep's summary and plot go too: never beside another sweep's rows
-            for name in (SUMMARY_NAME, PLOT_NAME):
-                if (out / name).is_file() and not (out / name).is_symlink():
-                    (out / name).unlink()
-        if overwrite and paths_dir.is_dir():
-            for old in paths_dir.glob("pose_*.csv"):
-                old.unlink()
+        if overwrite:
+            _discard_outputs(out, paths_dir)
         key_set = set(keys)
         already = sum(1 for k in log.rows if k in key_set)
         todo = [(i, tuple(float(v) for v in poses[i])) for i, k in enumerate(keys) if k not in log.rows]
@@ -606,6 +601,17 @@ def run_sweep(
         scheduler,
         time.perf_counter() - t0,
     )
+
+
+def _discard_outputs(out: Path, paths_dir: Path) -> None:
+    """``--overwrite``: the discarded sweep's summary, plot and saved paths go with its rows, so an
+    interrupted new sweep never sits beside the old one's results."""
+    for name in (SUMMARY_NAME, PLOT_NAME):
+        if (out / name).is_file() and not (out / name).is_symlink():
+            (out / name).unlink()
+    if paths_dir.is_dir():
+        for old in paths_dir.glob("pose_*.csv"):
+            old.unlink()
 
 
 # Local processes ------------------------------------------------------------
