@@ -61,6 +61,11 @@ from typing import NoReturn
 
 import numpy as np
 
+try:
+    import fcntl
+except ImportError:  # not POSIX: no folder lock
+    fcntl = None  # type: ignore[assignment]
+
 from hastar_cli.errors import OutputError
 from hastar_cli.scenario.loader import MAX_FILE_BYTES, decode_text, read_text
 
@@ -261,9 +266,7 @@ def _file_sha(path: Path) -> str | None:
 @contextlib.contextmanager
 def _locked(out: Path) -> Iterator[None]:
     """An exclusive lock on the folder for one hastar command's write (none where flock is missing)."""
-    try:
-        import fcntl
-    except ImportError:  # not POSIX
+    if fcntl is None:  # not POSIX
         yield
         return
     try:
