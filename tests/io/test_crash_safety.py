@@ -17,6 +17,8 @@ import signal
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import hastar_cli.io.folders as folders
 from hastar_cli.errors import OutputError
@@ -382,3 +384,27 @@ def test_the_manifest_records_every_file(runs):
     for name in man["files"]:
         if name != MANIFEST:
             assert hashlib.sha256((runs[0] / name).read_bytes()).hexdigest() == man["sha256"][name]
+
+
+NAMES = ["path.csv", "partial_path.csv", "steering.csv", "summary.json", "branches.npz", "scenario.yaml", "map.png"]
+runs_of_files = st.dictionaries(st.sampled_from(NAMES), st.binary(max_size=40), min_size=1, max_size=len(NAMES))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(old_files=runs_of_files, new_files=runs_of_files, merge=st.booleans(), data=st.data())
+def test_any_two_runs_killed_anywhere(tmp_path_factory, old_files, new_files, merge, data):
+    """Property: for any old and new file sets (overlapping or not, replacing or merging), a kill before any
+    call of the write leaves, once recovered, exactly the old folder or exactly the new one."""
+    base = tmp_path_factory.mktemp("prop")
+    old_dir = base / "old"
+    old = make_run(old_dir, old_files)
+    expected_new = base / "expected"
+    shutil.copytree(old_dir, expected_new)
+    calls = len(_call_log(lambda: write_files(expected_new, new_files, merge=merge)))
+    new = snapshot(expected_new)
+    k = data.draw(st.integers(1, calls), label="kill before call")
+    folder = _fresh_copy(old_dir, base / "killed")
+    assert _killed_at(k, lambda: write_files(folder, new_files, merge=merge))
+    recover(folder)
+    assert snapshot(folder) in (old, new)
+    assert open_run(folder).hashes
