@@ -1,0 +1,298 @@
+"""hastar and OMPL's RRTConnect side by side on a list of scenarios (issue 13's yardstick).
+
+    python benchmarks/compare.py [SCENARIO ...] [--stress] [--tpcap [CASES]] [--seeds 1,2,3]
+                                 [--ompl-time-limit 30] [--no-ompl] [--runs 1] [--json]
+
+Scenarios: the files given, plus ``--stress`` (``scenarios/stress/*.yaml``, made by
+``benchmarks/make_stress.py``) and ``--tpcap`` (TPCAP cases, default 1-20, imported into a temporary
+folder with plain ``hastar import-tpcap CaseN.csv -o caseN.yaml`` -- no ``--tight`` -- from
+``$HASTAR_TPCAP_DIR`` or ``../shared/benchmarks/tpcap``). With none of these: the stress set.
+
+For each scenario, one after the other in this one process (so both see the same machine load):
+
+* hastar, in-process: ``hastar_cli.load_scenario`` then ``hastar_cli.plan`` (``--runs`` times,
+  median; the first scenario is also planned once untimed so imports and lazy set-up are not
+  counted).  ``plan s`` = ``result.planning_time_s`` (map build + search, what ``summary.json``
+  reports); ``cpu s`` = ``time.process_time()`` around the whole ``plan()`` call (endpoint checks,
+  map, search, path assembly, exact verification). ``verified`` = the exact verification hastar runs
+  on its own result.
+* OMPL: ``benchmarks/ompl_runner.py`` in a subprocess per seed (OMPL's seed is per process);
+  RRTConnect in the Reeds-Shepp space, exact rectangle check, first solution; ``cpu s`` =
+  ``time.process_time()`` around ``solve()``, median over the seeds (a seed that does not solve
+  counts with the CPU it spent until the time limit, and ``solved`` says k/n); length = median over
+  the solved seeds; ``verified`` = k/n solutions whose dense exact check passed.
+
+``x`` = OMPL cpu / hastar plan s (> 1: hastar faster). The summary gives the medians over the set
+and the ratio of the medians. No timing is asserted anywhere: this is a measuring tool.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
+
+
+def hastar_command(*args: str) -> list[str]:
+    """The `hastar` console script (entry point ``hastar_cli.cli:main``) run by this interpreter."""
+    return [sys.executable, "-c", "import sys; from hastar_cli.cli import main; sys.argv[0] = 'hastar'; main()", *args]
+
+
+def tpcap_dir() -> Path:
+    env = os.environ.get("HASTAR_TPCAP_DIR")
+    if env:
+        return Path(env)
+    for base in (REPO.parent / "shared" / "benchmarks" / "tpcap", Path("/work/shared/benchmarks/tpcap")):
+        if base.is_dir():
+            return base
+    raise SystemExit("TPCAP cases not found: set HASTAR_TPCAP_DIR to the folder holding Case1.csv ...")
+
+
+def parse_cases(text: str) -> list[int]:
+    out: list[int] = []
+    for part in text.split(","):
+        if "-" in part:
+            a, b = part.split("-")
+            out += list(range(int(a), int(b) + 1))
+        elif part:
+            out.append(int(part))
+    return out
+
+
+def import_tpcap(cases: list[int], folder: Path) -> list[Path]:
+    """Plain ``hastar import-tpcap CaseN.csv -o folder/tpcap_caseN.yaml`` for each case."""
+    src = tpcap_dir()
+    out = []
+    for n in cases:
+        dst = folder / f"tpcap_case{n}.yaml"
+        r = subprocess.run(hastar_command("import-tpcap", str(src / f"Case{n}.csv"), "-o", str(dst)),
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            raise SystemExit(f"import-tpcap Case{n}.csv failed: {r.stderr.strip()}")
+        out.append(dst)
+    return out
+
+
+def load_avg() -> str:
+    try:
+        return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+    except OSError:
+        return "?"
+
+
+# ----------------------------------------------------------------------------- hastar
+
+
+def run_hastar(path: Path, runs: int) -> dict:
+    import hastar_cli
+    from hastar_cli.errors import HastarError
+
+    row: dict = {}
+    try:
+        sc = hastar_cli.load_scenario(path)
+    except HastarError as exc:
+        return {"status": "invalid", "error": str(exc)}
+    plans, cpus, result = [], [], None
+    for _ in range(max(1, runs)):
+        c0 = time.process_time()
+        try:
+            result = hastar_cli.plan(sc)
+        except HastarError as exc:
+            return {"status": "invalid", "error": str(exc)}
+        cpus.append(time.process_time() - c0)
+        plans.append(result.planning_time_s)
+    ver = result.verification
+    row.update(
+        status=result.status,
+        verified=None if ver is None else bool(ver.passed),
+        plan_s=statistics.median(plans),
+        cpu_s=statistics.median(cpus),
+        expansions=int(result.expansions),
+        path_length_m=float(result.path_length_m) if result.success else None,
+        gear_changes=int(result.gear_changes) if result.success else None,
+        min_clearance_m=(float(ver.min_clearance) if ver is not None and result.success else None),
+        stages=result.extra.get("stages") if isinstance(getattr(result, "extra", None), dict) else None,
+    )
+    return row
+
+
+# ----------------------------------------------------------------------------- OMPL
+
+
+def ompl_available() -> bool:
+    try:
+        import ompl  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def run_ompl(path: Path, seeds: list[int], time_limit: float) -> dict:
+    runs = []
+    for seed in seeds:
+        cmd = [sys.executable, str(HERE / "ompl_runner.py"), str(path), "--seed", str(seed),
+               "--time-limit", str(time_limit), "--json"]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            return {"error": (r.stderr.strip().splitlines() or ["ompl_runner failed"])[-1]}
+        runs.append(json.loads(r.stdout.strip().splitlines()[-1]))
+    solved = [r for r in runs if r["solved"]]
+    return {
+        "seeds": seeds,
+        "solved": len(solved),
+        "verified": sum(1 for r in solved if r["verified"]),
+        "cpu_s": statistics.median(r["cpu_s"] for r in runs),
+        "path_length_m": statistics.median(r["path_length_m"] for r in solved) if solved else None,
+        "cusps": statistics.median(r["cusps"] for r in solved) if solved else None,
+        "validity_checks": statistics.median(r["validity_checks"] for r in runs),
+        "runs": runs,
+    }
+
+
+# ----------------------------------------------------------------------------- table
+
+
+def _f(v, fmt: str) -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def table(rows: list[dict], with_ompl: bool) -> str:
+    head = ["scenario", "hastar", "verified", "plan s", "cpu s", "expansions", "length m"]
+    if with_ompl:
+        head += ["OMPL solved", "verified", "cpu s", "length m", "checks", "x"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        h, o = r["hastar"], r.get("ompl") or {}
+        cells = [r["name"], h.get("status", "?"), _f(h.get("verified"), ""), _f(h.get("plan_s"), ".3f"),
+                 _f(h.get("cpu_s"), ".3f"), _f(h.get("expansions"), "d"), _f(h.get("path_length_m"), ".2f")]
+        if with_ompl:
+            if "error" in o:
+                cells += ["error: " + o["error"], "", "", "", "", ""]
+            else:
+                n = len(o["seeds"])
+                ratio = o["cpu_s"] / h["plan_s"] if h.get("plan_s") else None
+                cells += [f"{o['solved']}/{n}", f"{o['verified']}/{o['solved']}", _f(o["cpu_s"], ".3f"),
+                          _f(o["path_length_m"], ".2f"), _f(int(o["validity_checks"]), "d"), _f(ratio, ".2f")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def summarize(rows: list[dict], with_ompl: bool) -> dict:
+    hs = [r["hastar"] for r in rows if "plan_s" in r["hastar"]]
+    s: dict = {
+        "scenarios": len(rows),
+        "hastar_solved": sum(1 for h in hs if h["status"] == "success"),
+        "hastar_verified": sum(1 for h in hs if h["verified"]),
+        "hastar_plan_s_median": statistics.median(h["plan_s"] for h in hs) if hs else None,
+        "hastar_plan_s_max": max(h["plan_s"] for h in hs) if hs else None,
+        "hastar_cpu_s_median": statistics.median(h["cpu_s"] for h in hs) if hs else None,
+    }
+    lengths = [h["path_length_m"] for h in hs if h["path_length_m"] is not None]
+    s["hastar_length_m_median"] = statistics.median(lengths) if lengths else None
+    if with_ompl:
+        os_ = [r for r in rows if r.get("ompl") and "cpu_s" in r["ompl"]]
+        s["ompl_solved_all_seeds"] = sum(1 for r in os_ if r["ompl"]["solved"] == len(r["ompl"]["seeds"]))
+        s["ompl_solved_any_seed"] = sum(1 for r in os_ if r["ompl"]["solved"] > 0)
+        s["ompl_cpu_s_median"] = statistics.median(r["ompl"]["cpu_s"] for r in os_) if os_ else None
+        ol = [r["ompl"]["path_length_m"] for r in os_ if r["ompl"]["path_length_m"] is not None]
+        s["ompl_length_m_median"] = statistics.median(ol) if ol else None
+        if s["ompl_cpu_s_median"] and s["hastar_plan_s_median"]:
+            s["speedup_ratio_of_medians"] = s["ompl_cpu_s_median"] / s["hastar_plan_s_median"]
+        ratios = [r["ompl"]["cpu_s"] / r["hastar"]["plan_s"] for r in os_ if r["hastar"].get("plan_s")]
+        s["speedup_median_of_ratios"] = statistics.median(ratios) if ratios else None
+        both = [(r["hastar"]["path_length_m"], r["ompl"]["path_length_m"]) for r in os_
+                if r["hastar"].get("path_length_m") and r["ompl"]["path_length_m"]]
+        s["length_ratio_median_ompl_over_hastar"] = statistics.median(o / h for h, o in both) if both else None
+    return s
+
+
+def summary_text(s: dict, with_ompl: bool) -> str:
+    out = [f"hastar: {s['hastar_solved']}/{s['scenarios']} solved, {s['hastar_verified']} verified; "
+           f"plan median {_f(s['hastar_plan_s_median'], '.3f')} s, max {_f(s['hastar_plan_s_max'], '.3f')} s; "
+           f"cpu median {_f(s['hastar_cpu_s_median'], '.3f')} s; length median {_f(s['hastar_length_m_median'], '.2f')} m"]
+    if with_ompl:
+        out.append(f"OMPL RRTConnect: solved by every seed on {s['ompl_solved_all_seeds']}/{s['scenarios']}, by some seed on "
+                   f"{s['ompl_solved_any_seed']}; cpu median {_f(s['ompl_cpu_s_median'], '.3f')} s; "
+                   f"length median {_f(s['ompl_length_m_median'], '.2f')} m")
+        out.append(f"OMPL cpu / hastar plan: ratio of medians {_f(s.get('speedup_ratio_of_medians'), '.2f')}, "
+                   f"median of per-lot ratios {_f(s.get('speedup_median_of_ratios'), '.2f')} (> 1: hastar faster); "
+                   f"path length OMPL / hastar median {_f(s.get('length_ratio_median_ompl_over_hastar'), '.2f')}")
+    return "\n".join(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("scenarios", nargs="*", type=Path)
+    ap.add_argument("--stress", action="store_true", help="add scenarios/stress/*.yaml")
+    ap.add_argument("--tpcap", nargs="?", const="1-20", default=None, metavar="CASES",
+                    help="add TPCAP cases (default 1-20), imported with plain `hastar import-tpcap`")
+    ap.add_argument("--seeds", default="1,2,3", help="OMPL seeds, comma-separated (one subprocess each)")
+    ap.add_argument("--ompl-time-limit", type=float, default=30.0, help="seconds per OMPL solve")
+    ap.add_argument("--no-ompl", action="store_true", help="hastar only")
+    ap.add_argument("--runs", type=int, default=1, help="hastar plans per scenario (median)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    ap.add_argument("--save", type=Path, default=None, help="also write the JSON object to this file")
+    a = ap.parse_args(argv)
+
+    with_ompl = not a.no_ompl and ompl_available()
+    note = None if with_ompl or a.no_ompl else "ompl is not installed (pip install -e '.[bench]'): hastar only"
+    seeds = [int(s) for s in a.seeds.split(",") if s]
+    with tempfile.TemporaryDirectory(prefix="hastar-compare-") as tmp:
+        paths = list(a.scenarios)
+        if a.stress:
+            paths += sorted((REPO / "scenarios" / "stress").glob("*.yaml"))
+        if a.tpcap:
+            paths += import_tpcap(parse_cases(a.tpcap), Path(tmp))
+        if not paths:
+            paths = sorted((REPO / "scenarios" / "stress").glob("*.yaml"))
+        import hastar_cli
+
+        load0 = load_avg()
+        # warm-up: imports and lazy set-up (compiled kernels, pydantic) are not part of any row
+        try:
+            hastar_cli.plan(hastar_cli.load_scenario(paths[0]))
+        except Exception:  # noqa: BLE001 - the row itself reports the problem
+            pass
+        rows = []
+        for p in paths:
+            row = {"name": p.stem, "scenario": str(p), "hastar": run_hastar(p, a.runs)}
+            if with_ompl:
+                row["ompl"] = run_ompl(p, seeds, a.ompl_time_limit)
+            rows.append(row)
+            if not a.json:
+                print(f"  done {p.stem}", file=sys.stderr, flush=True)
+        load1 = load_avg()
+    s = summarize(rows, with_ompl)
+    meta = {"load_before": load0, "load_after": load1, "python": platform.python_version(),
+            "hastar": getattr(hastar_cli, "__version__", "?"), "ompl": with_ompl, "seeds": seeds if with_ompl else [],
+            "ompl_time_limit_s": a.ompl_time_limit, "hastar_runs": a.runs, "cpus": os.cpu_count()}
+    if note:
+        meta["note"] = note
+    doc = {"meta": meta, "rows": rows, "summary": s}
+    if a.save:
+        a.save.write_text(json.dumps(doc, indent=1) + "\n")
+    if a.json:
+        print(json.dumps(doc, indent=1))
+    else:
+        if note:
+            print(note)
+        print(f"load average {load0} before, {load1} after; {os.cpu_count()} CPUs; python {meta['python']}; "
+              f"OMPL seeds {meta['seeds']}, time limit {a.ompl_time_limit:g} s")
+        print(table(rows, with_ompl))
+        print()
+        print(summary_text(s, with_ompl))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
