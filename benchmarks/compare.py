@@ -208,6 +208,8 @@ def summarize(rows: list[dict], with_ompl: bool) -> dict:
         s["ompl_length_m_median"] = statistics.median(ol) if ol else None
         if s["ompl_cpu_s_median"] and s["hastar_plan_s_median"]:
             s["speedup_ratio_of_medians"] = s["ompl_cpu_s_median"] / s["hastar_plan_s_median"]
+        if s["ompl_cpu_s_median"] and s["hastar_cpu_s_median"]:
+            s["speedup_cpu_ratio_of_medians"] = s["ompl_cpu_s_median"] / s["hastar_cpu_s_median"]
         ratios = [r["ompl"]["cpu_s"] / r["hastar"]["plan_s"] for r in os_ if r["hastar"].get("plan_s")]
         s["speedup_median_of_ratios"] = statistics.median(ratios) if ratios else None
         both = [(r["hastar"]["path_length_m"], r["ompl"]["path_length_m"]) for r in os_
@@ -226,6 +228,7 @@ def summary_text(s: dict, with_ompl: bool) -> str:
                    f"length median {_f(s['ompl_length_m_median'], '.2f')} m")
         out.append(f"OMPL cpu / hastar plan: ratio of medians {_f(s.get('speedup_ratio_of_medians'), '.2f')}, "
                    f"median of per-lot ratios {_f(s.get('speedup_median_of_ratios'), '.2f')} (> 1: hastar faster); "
+                   f"OMPL cpu / hastar cpu (whole plan()): ratio of medians {_f(s.get('speedup_cpu_ratio_of_medians'), '.2f')}; "
                    f"path length OMPL / hastar median {_f(s.get('length_ratio_median_ompl_over_hastar'), '.2f')}")
     return "\n".join(out)
 

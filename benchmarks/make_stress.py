@@ -5,17 +5,18 @@
 Four kinds, each at several sizes and seeds (nothing is tuned to one file; the numbers below are
 the only knobs and apply to the whole kind):
 
-* ``maze_*`` -- 60 x 60 m perfect mazes (randomised depth-first search over square cells of 10,
-  12 or 15 m; 0.3 m walls) with a few walls knocked out on some, so there are loops as well as dead
-  ends; start in a corner cell, goal in the cell whose route from it is closest to 100 m.
+* ``maze_*`` -- 60 x 60 m perfect mazes (randomised depth-first search over square cells of 6,
+  7.5, 10, 12 or 15 m; 0.3 m walls) with a few walls knocked out on some, so there are loops as
+  well as dead ends; start in a corner cell (``_turn``: facing away from the route), goal in the
+  cell whose route from it is closest to 100 m.
 * ``costmap_*`` -- 24, 30 and 36 m square lots drawn like an occupancy-grid costmap: obstacles are
   unions of 0.5 m cells (random blobs, one wall across the middle); the goal is behind that wall,
-  reached through a gap at one end.
+  reached through a gap at one end (6.5 m, or 4 m with denser clutter).
 * ``parallel_*`` -- a 6 m parallel slot between parked cars along a curb (1.31 m longer than the
   car), entered from the far side of the road: the car starts in the opposite lane, ahead of or
-  behind the slot; road 6-8 m between the parked rows.
-* ``perp_*`` -- Apollo-style perpendicular slots (2.6-2.9 m wide, 5.3-5.5 m deep) off a narrow
-  driveway (5.5-6.5 m, wall on the far side); neighbouring slots hold parked cars, the goal is
+  behind the slot; road 5-8 m between the parked rows.
+* ``perp_*`` -- Apollo-style perpendicular slots (2.5-2.9 m wide, 5.3-5.5 m deep) off a narrow
+  driveway (5.0-6.5 m, wall on the far side); neighbouring slots hold parked cars, the goal is
   reversed into the empty one.
 
 The vehicle is TPCAP's car (what ``hastar import-tpcap`` writes: wheelbase 2.8 m, length 4.689 m,
@@ -23,7 +24,7 @@ width 1.942 m, rear overhang 0.929 m, steering up to 0.75 rad), and the planner 
 forward-and-reverse, footprint-checked configuration that ``hastar import-tpcap`` writes (the README's
 "Beyond the paper" keys: ``collision: footprint``, ``directions: both``, ``heuristic: max``,
 ``analytic_expansion``), with a 60 s time limit. Every lot is solvable: OMPL's RRTConnect solves
-each (``benchmarks/compare.py``, see ``/work/coord/bench.md`` or ``benchmarks/README.md``), and the
+each (``benchmarks/compare.py``; ``benchmarks/README.md``), and the
 start and goal pass ``hastar validate`` (``--check`` runs it on every file written).
 
 Pure function of the constants and seeds below: running it again rewrites identical files.
@@ -132,8 +133,12 @@ def write_scenario(path: Path, name: str, comment: str, bounds, resolution: floa
 # ----------------------------------------------------------------------------- mazes
 
 
-def maze(seed: int, cell: float, size: float = 60.0, wall: float = 0.3, knock: int = 0):
-    """A perfect maze of ``size / cell`` square cells (DFS), minus ``knock`` extra walls."""
+def maze(seed: int, cell: float, size: float = 60.0, wall: float = 0.3, knock: int = 0, turn_around: bool = False):
+    """A perfect maze of ``size / cell`` square cells (DFS), minus ``knock`` extra walls.
+
+    ``turn_around``: the start faces away from the route (into a wall or a dead end), so the car
+    must turn in a corridor first.
+    """
     rng = np.random.default_rng(seed)
     n = int(round(size / cell))
     # walls: east[i][j] between (i, j) and (i+1, j); north[i][j] between (i, j) and (i, j+1)
@@ -215,7 +220,7 @@ def maze(seed: int, cell: float, size: float = 60.0, wall: float = 0.3, knock: i
     # start: centre of cell (0, 0), facing the first cell of the route; rear axle set back so the
     # body is centred in the cell.  goal: centre of the goal cell, facing the way the route arrives.
     mid = (LENGTH / 2 - REAR)
-    h0 = heading(route[0], route[1])
+    h0 = heading(route[0], route[1]) + (math.pi if turn_around else 0.0)
     h1 = heading(route[-2], route[-1])
     sx = (route[0][0] + 0.5) * cell - mid * math.cos(h0)
     sy = (route[0][1] + 0.5) * cell - mid * math.sin(h0)
@@ -239,7 +244,7 @@ def _cells_polygon(cells: set[tuple[int, int]], res: float) -> list[list[tuple[f
     return [[(float(x), float(y)) for x, y in g.exterior.coords[:-1]] for g in geoms]
 
 
-def costmap(seed: int, size: float, density: float = 0.12, cell: float = 0.5):
+def costmap(seed: int, size: float, density: float = 0.12, cell: float = 0.5, gap: float = 6.5):
     """A square costmap-like lot: random 0.5 m-cell blobs and a wall across the middle with a gap.
 
     The start faces along the wall in the lower half; the goal is right behind the wall (upper half).
@@ -248,7 +253,7 @@ def costmap(seed: int, size: float, density: float = 0.12, cell: float = 0.5):
     rng = np.random.default_rng(seed)
     n = int(round(size / cell))
     wall_j = n // 2
-    gap_cells = int(round(6.5 / cell))
+    gap_cells = int(round(gap / cell))
     gap_left = bool(rng.integers(2))
     occupied: set[tuple[int, int]] = set()
     wall = set()
@@ -294,7 +299,7 @@ def costmap(seed: int, size: float, density: float = 0.12, cell: float = 0.5):
     obstacles = [("poly", ring) for ring in _cells_polygon(wall, cell)]
     for blob in blobs:
         obstacles += [("poly", ring) for ring in _cells_polygon(blob, cell)]
-    info = f"{size:g} m square, {len(blobs)} blobs of 0.5 m cells, wall at y = {wall_y:g} m with a 6.5 m gap on the {'left' if gap_left else 'right'}"
+    info = f"{size:g} m square, {len(blobs)} blobs of 0.5 m cells, wall at y = {wall_y:g} m with a {gap:g} m gap on the {'left' if gap_left else 'right'}"
     return [0.0, 0.0, size, size], obstacles, (sx, sy, heading), (gx, gy, gpsi), info
 
 
@@ -387,18 +392,26 @@ SET = [
     ("maze_c12_s2", maze, {"seed": 2, "cell": 12.0}, 0.1),
     ("maze_c15_s3", maze, {"seed": 3, "cell": 15.0}, 0.1),
     ("maze_c12_s4_loops", maze, {"seed": 4, "cell": 12.0, "knock": 4}, 0.1),
+    ("maze_c6_s5_turn", maze, {"seed": 5, "cell": 6.0, "turn_around": True}, 0.1),
+    ("maze_c7p5_s6_turn", maze, {"seed": 6, "cell": 7.5, "knock": 6, "turn_around": True}, 0.1),
     ("costmap_24_s1", costmap, {"seed": 1, "size": 24.0}, 0.05),
     ("costmap_30_s2", costmap, {"seed": 2, "size": 30.0}, 0.05),
     ("costmap_30_s3", costmap, {"seed": 3, "size": 30.0}, 0.05),
     ("costmap_36_s4", costmap, {"seed": 4, "size": 36.0}, 0.05),
+    ("costmap_30_s5_gap4", costmap, {"seed": 5, "size": 30.0, "gap": 4.0}, 0.05),
+    ("costmap_36_s6_gap4", costmap, {"seed": 6, "size": 36.0, "gap": 4.0, "density": 0.2}, 0.05),
     ("parallel_r6_s1", parallel, {"seed": 1, "road": 6.0, "before": True}, 0.05),
     ("parallel_r7_s2", parallel, {"seed": 2, "road": 7.0, "before": False}, 0.05),
     ("parallel_r8_s3", parallel, {"seed": 3, "road": 8.0, "before": True}, 0.05),
     ("parallel_r6_s4", parallel, {"seed": 4, "road": 6.5, "before": False}, 0.05),
+    ("parallel_r5_s5", parallel, {"seed": 5, "road": 5.0, "before": False}, 0.05),
+    ("parallel_r5_s6", parallel, {"seed": 6, "road": 5.0, "before": True}, 0.05),
     ("perp_d55_s1", perpendicular, {"seed": 1, "driveway": 5.5, "slot_w": 2.9, "depth": 5.5}, 0.05),
     ("perp_d60_s2", perpendicular, {"seed": 2, "driveway": 6.0, "slot_w": 2.7, "depth": 5.3}, 0.05),
     ("perp_d65_s3", perpendicular, {"seed": 3, "driveway": 6.5, "slot_w": 2.6, "depth": 5.4}, 0.05),
     ("perp_d60_s4", perpendicular, {"seed": 4, "driveway": 6.0, "slot_w": 2.8, "depth": 5.5}, 0.05),
+    ("perp_d50_s5", perpendicular, {"seed": 5, "driveway": 5.0, "slot_w": 2.6, "depth": 5.3}, 0.05),
+    ("perp_d50_s6", perpendicular, {"seed": 6, "driveway": 5.0, "slot_w": 2.5, "depth": 5.5}, 0.05),
 ]
 
 
