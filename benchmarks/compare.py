@@ -102,7 +102,7 @@ def run_hastar(path: Path, runs: int) -> dict:
         sc = hastar_cli.load_scenario(path)
     except HastarError as exc:
         return {"status": "invalid", "error": str(exc)}
-    plans, cpus, result = [], [], None
+    plans, cpus, maps, searches, result = [], [], [], [], None
     for _ in range(max(1, runs)):
         c0 = time.process_time()
         try:
@@ -111,13 +111,18 @@ def run_hastar(path: Path, runs: int) -> dict:
             return {"status": "invalid", "error": str(exc)}
         cpus.append(time.process_time() - c0)
         plans.append(result.planning_time_s)
+        maps.append(result.map_time_s)
+        searches.append(result.search_time_s)
     ver = result.verification
     row.update(
         status=result.status,
         verified=None if ver is None else bool(ver.passed),
         plan_s=statistics.median(plans),
         cpu_s=statistics.median(cpus),
+        map_s=statistics.median(maps),
+        search_s=statistics.median(searches),
         expansions=int(result.expansions),
+        expansions_per_s=(result.expansions / statistics.median(searches)) if statistics.median(searches) > 0 else None,
         path_length_m=float(result.path_length_m) if result.success else None,
         gear_changes=int(result.gear_changes) if result.success else None,
         min_clearance_m=(float(ver.min_clearance) if ver is not None and result.success else None),
@@ -167,14 +172,15 @@ def _f(v, fmt: str) -> str:
 
 
 def table(rows: list[dict], with_ompl: bool) -> str:
-    head = ["scenario", "hastar", "verified", "plan s", "cpu s", "expansions", "length m"]
+    head = ["scenario", "hastar", "verified", "plan s", "cpu s", "expansions", "exp/s", "length m"]
     if with_ompl:
         head += ["OMPL solved", "verified", "cpu s", "length m", "checks", "x"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         h, o = r["hastar"], r.get("ompl") or {}
         cells = [r["name"], h.get("status", "?"), _f(h.get("verified"), ""), _f(h.get("plan_s"), ".3f"),
-                 _f(h.get("cpu_s"), ".3f"), _f(h.get("expansions"), "d"), _f(h.get("path_length_m"), ".2f")]
+                 _f(h.get("cpu_s"), ".3f"), _f(h.get("expansions"), "d"), _f(h.get("expansions_per_s"), ".0f"),
+                 _f(h.get("path_length_m"), ".2f")]
         if with_ompl:
             if "error" in o:
                 cells += ["error: " + o["error"], "", "", "", "", ""]
