@@ -251,7 +251,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--runs", type=int, default=1, help="hastar plans per scenario (median)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     ap.add_argument("--save", type=Path, default=None, help="also write the JSON object to this file")
+    ap.add_argument("--from-json", type=Path, default=None, metavar="FILE",
+                    help="print the table and summaries of a --save'd run (runs nothing)")
     a = ap.parse_args(argv)
+    if a.from_json:
+        print(report(json.loads(a.from_json.read_text())))
+        return 0
 
     with_ompl = not a.no_ompl and ompl_available()
     note = None if with_ompl or a.no_ompl else "ompl is not installed (pip install -e '.[bench]'): hastar only"
@@ -275,32 +280,60 @@ def main(argv: list[str] | None = None) -> int:
         rows = []
         for p in paths:
             row = {"name": p.stem, "scenario": str(p), "hastar": run_hastar(p, a.runs)}
+            row["group"] = group_of(row)
             if with_ompl:
                 row["ompl"] = run_ompl(p, seeds, a.ompl_time_limit)
             rows.append(row)
             if not a.json:
                 print(f"  done {p.stem}", file=sys.stderr, flush=True)
         load1 = load_avg()
-    s = summarize(rows, with_ompl)
     meta = {"load_before": load0, "load_after": load1, "python": platform.python_version(),
             "hastar": getattr(hastar_cli, "__version__", "?"), "ompl": with_ompl, "seeds": seeds if with_ompl else [],
             "ompl_time_limit_s": a.ompl_time_limit, "hastar_runs": a.runs, "cpus": os.cpu_count()}
     if note:
         meta["note"] = note
-    doc = {"meta": meta, "rows": rows, "summary": s}
+    doc = {"meta": meta, "rows": rows, "summary": summarize(rows, with_ompl),
+           "groups": {g: summarize(rs, with_ompl) for g, rs in groups(rows).items()}}
     if a.save:
         a.save.write_text(json.dumps(doc, indent=1) + "\n")
     if a.json:
         print(json.dumps(doc, indent=1))
     else:
-        if note:
-            print(note)
-        print(f"load average {load0} before, {load1} after; {os.cpu_count()} CPUs; python {meta['python']}; "
-              f"OMPL seeds {meta['seeds']}, time limit {a.ompl_time_limit:g} s")
-        print(table(rows, with_ompl))
-        print()
-        print(summary_text(s, with_ompl))
+        print(report(doc))
     return 0
+
+
+def group_of(row: dict) -> str:
+    """stress (scenarios/stress/), tpcap (imported TPCAP cases) or other."""
+    p = Path(row["scenario"])
+    if p.parent.name == "stress":
+        return "stress"
+    if p.stem.startswith("tpcap_case") and p.parent.name.startswith("hastar-compare-"):
+        return "tpcap"
+    return "other"
+
+
+def groups(rows: list[dict]) -> dict[str, list[dict]]:
+    out: dict[str, list[dict]] = {}
+    for r in rows:
+        out.setdefault(r.get("group") or group_of(r), []).append(r)
+    return out
+
+
+def report(doc: dict) -> str:
+    meta, rows = doc["meta"], doc["rows"]
+    with_ompl = bool(meta["ompl"])
+    out = [meta["note"]] if meta.get("note") else []
+    out.append(f"load average {meta['load_before']} before, {meta['load_after']} after; {meta['cpus']} CPUs; "
+               f"python {meta['python']}; OMPL seeds {meta['seeds']}, time limit {meta['ompl_time_limit_s']:g} s")
+    out += [table(rows, with_ompl), ""]
+    gs = groups(rows)
+    if len(gs) > 1:
+        for g, rs in gs.items():
+            out += [f"{g} ({len(rs)}):", summary_text(summarize(rs, with_ompl), with_ompl), ""]
+        out.append(f"all ({len(rows)}):")
+    out.append(summary_text(summarize(rows, with_ompl), with_ompl))
+    return "\n".join(out)
 
 
 if __name__ == "__main__":
