@@ -15,8 +15,11 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
 PAPER = SCENARIOS / "paper_reverse_parking.yaml"
 
+# CI (CI=true, as .ci/run runs) replays a fixed seed so a run is deterministic; locally hypothesis
+# explores new examples every run, so property tests keep finding things.  HYPOTHESIS_PROFILE overrides.
 settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
-settings.load_profile("ci")
+settings.register_profile("dev", deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "dev"))
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 
@@ -61,8 +64,10 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
         else:
             c, s = math.cos(ob.heading), math.sin(ob.heading)
             ln, wd = ob.size
-            pts = [(ob.center[0] + c * a - s * b, ob.center[1] + s * a + c * b)
-                   for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))]
+            pts = [
+                (ob.center[0] + c * a - s * b, ob.center[1] + s * a + c * b)
+                for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))
+            ]
             obstacles.append(shapely.Polygon(pts))
     world = shapely.union_all(obstacles) if obstacles else None
     xmin, ymin, xmax, ymax = scenario.map.bounds
@@ -80,21 +85,29 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
                 if k == 0:
                     steps.append((x + s_ * math.cos(psi), y + s_ * math.sin(psi), psi))
                 else:
-                    steps.append((x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
-                                  y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_))
+                    steps.append(
+                        (
+                            x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
+                            y - (math.cos(psi + k * s_) - math.cos(psi)) / k,
+                            psi + k * s_,
+                        )
+                    )
             # The arc from this row must reach the next row (kinematics held, no sideways motion).
             s_ = speed * dt
             if k == 0:
                 nxt = (x + s_ * math.cos(psi), y + s_ * math.sin(psi), psi)
             else:
-                nxt = (x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
-                       y - (math.cos(psi + k * s_) - math.cos(psi)) / k, psi + k * s_)
+                nxt = (
+                    x + (math.sin(psi + k * s_) - math.sin(psi)) / k,
+                    y - (math.cos(psi + k * s_) - math.cos(psi)) / k,
+                    psi + k * s_,
+                )
             assert math.hypot(nxt[0] - path[i + 1, 1], nxt[1] - path[i + 1, 2]) < 1e-6
             assert abs(nxt[2] - path[i + 1, 3]) < 1e-6
-            from hastar_cli.planner import directions_of
+            from hastar_cli.planning.planner import directions_of
 
             assert int(np.sign(speed)) in directions_of(scenario.planner)
-        for (px, py, pp) in steps:
+        for px, py, pp in steps:
             body = body_polygon(px, py, pp, v)
             assert box.contains(body), f"vehicle leaves the map at row {i}"
             if world is not None:
@@ -102,3 +115,14 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
                 worst = min(worst, body.distance(world))
             worst = min(worst, body.exterior.distance(box.exterior))
     return worst
+
+
+def assert_same_text(got: str, want: str, name: str) -> None:
+    """Fail with the first differing line (number, got, wanted), not only "not equal"."""
+    if got == want:
+        return
+    g, w = got.splitlines(), want.splitlines()
+    for i, (a, b) in enumerate(zip(g, w), start=1):
+        if a != b:
+            raise AssertionError(f"{name} differs first at line {i}:\n  got    {a!r}\n  wanted {b!r}")
+    raise AssertionError(f"{name}: {len(g)} lines, wanted {len(w)} (the first {min(len(g), len(w))} agree)")

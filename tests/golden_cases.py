@@ -118,11 +118,11 @@ def cases() -> dict[str, dict]:
     return out
 
 
-def digest(result) -> dict:
+def digest(result, scenario) -> dict:
     """Everything a user could observe of a plan, timings excepted."""
-    from hastar_cli.results import plan_files
+    from hastar_cli.io.plan_files import plan_files
 
-    files = plan_files(result)
+    files = plan_files(result, scenario)
     h = hashlib.sha256()
     for name in ("path.csv", "partial_path.csv", "steering.csv"):
         if name in files:
@@ -141,24 +141,25 @@ def digest(result) -> dict:
 
 def run_case(data: dict) -> dict:
     from hastar_cli.errors import PoseInCollision
-    from hastar_cli.loader import scenario_from_data
-    from hastar_cli.planner import plan
+    from hastar_cli.planning.planner import plan
+    from hastar_cli.scenario.loader import scenario_from_data
 
     try:
-        return digest(plan(scenario_from_data(copy.deepcopy(data))))
+        sc = scenario_from_data(copy.deepcopy(data))
+        return digest(plan(sc), sc)
     except PoseInCollision as exc:
         return {"status": "pose_in_collision", "detail": str(exc)}
 
 
 def write_paper_golden() -> dict:
     """The paper scenario's golden files: path/steering bytes, counts, tree and map hashes."""
-    from hastar_cli.loader import load_scenario
-    from hastar_cli.planner import build_world, plan
-    from hastar_cli.results import plan_files
+    from hastar_cli.io.plan_files import plan_files
+    from hastar_cli.planning.planner import build_world, plan
+    from hastar_cli.scenario.loader import load_scenario
 
     sc = load_scenario(PAPER)
     r = plan(sc)
-    files = plan_files(r)
+    files = plan_files(r, sc)
     (GOLDEN.parent / "paper_path.csv").write_text(files["path.csv"])
     (GOLDEN.parent / "paper_steering.csv").write_text(files["steering.csv"])
     h = hashlib.sha256()
@@ -166,11 +167,16 @@ def write_paper_golden() -> dict:
         h.update(np.ascontiguousarray(a).tobytes())
     occ = build_world(sc).occupancy
     d = {
-        "expansions": r.expansions, "generated": r.generated, "collision_free": r.collision_free,
-        "pruned": r.pruned, "branches_sha256": h.hexdigest(), "n_branches": len(r.branches),
+        "expansions": r.expansions,
+        "generated": r.generated,
+        "collision_free": r.collision_free,
+        "pruned": r.pruned,
+        "branches_sha256": h.hexdigest(),
+        "n_branches": len(r.branches),
         "inflated_sha256": hashlib.sha256(np.packbits(occ.inflated).tobytes()).hexdigest(),
         "original_sha256": hashlib.sha256(np.packbits(occ.original).tobytes()).hexdigest(),
-        "grid_shape": list(occ.inflated.shape), "inflated_cells": int(occ.inflated.sum()),
+        "grid_shape": list(occ.inflated.shape),
+        "inflated_cells": int(occ.inflated.sum()),
     }
     (GOLDEN.parent / "paper_counts.json").write_text(json.dumps(d, indent=2) + "\n")
     return d

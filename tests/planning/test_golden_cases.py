@@ -1,0 +1,25 @@
+"""Every frozen scenario variant plans to the same result as before the speed work."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from golden_cases import GOLDEN, cases, run_case
+from reference_impl import backend_params
+
+EXPECTED = json.loads(GOLDEN.read_text())
+CASES = cases()
+
+
+def test_case_list_matches_golden_file():
+    assert sorted(CASES) == sorted(EXPECTED)
+
+
+@pytest.mark.parametrize("backend", backend_params())
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_case_unchanged(name, backend, monkeypatch):
+    import hastar_cli.native.kernels
+
+    monkeypatch.setattr(hastar_cli.native.kernels, "KERNELS", backend)
+    assert run_case(CASES[name]) == EXPECTED[name]
