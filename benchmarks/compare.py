@@ -40,12 +40,10 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from hastar_entry import hastar_command  # noqa: E402
+
 REPO = HERE.parent
-
-
-def hastar_command(*args: str) -> list[str]:
-    """The `hastar` console script (entry point ``hastar_cli.cli:main``) run by this interpreter."""
-    return [sys.executable, "-c", "import sys; from hastar_cli.cli import main; sys.argv[0] = 'hastar'; main()", *args]
 
 
 def tpcap_dir() -> Path:
@@ -75,8 +73,9 @@ def import_tpcap(cases: list[int], folder: Path) -> list[Path]:
     out = []
     for n in cases:
         dst = folder / f"tpcap_case{n}.yaml"
-        r = subprocess.run(hastar_command("import-tpcap", str(src / f"Case{n}.csv"), "-o", str(dst)),
-                           capture_output=True, text=True)
+        r = subprocess.run(
+            hastar_command("import-tpcap", str(src / f"Case{n}.csv"), "-o", str(dst)), capture_output=True, text=True
+        )
         if r.returncode != 0:
             raise SystemExit(f"import-tpcap Case{n}.csv failed: {r.stderr.strip()}")
         out.append(dst)
@@ -145,8 +144,16 @@ def ompl_available() -> bool:
 def run_ompl(path: Path, seeds: list[int], time_limit: float) -> dict:
     runs = []
     for seed in seeds:
-        cmd = [sys.executable, str(HERE / "ompl_runner.py"), str(path), "--seed", str(seed),
-               "--time-limit", str(time_limit), "--json"]
+        cmd = [
+            sys.executable,
+            str(HERE / "ompl_runner.py"),
+            str(path),
+            "--seed",
+            str(seed),
+            "--time-limit",
+            str(time_limit),
+            "--json",
+        ]
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             return {"error": (r.stderr.strip().splitlines() or ["ompl_runner failed"])[-1]}
@@ -178,17 +185,30 @@ def table(rows: list[dict], with_ompl: bool) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         h, o = r["hastar"], r.get("ompl") or {}
-        cells = [r["name"], h.get("status", "?"), _f(h.get("verified"), ""), _f(h.get("plan_s"), ".3f"),
-                 _f(h.get("cpu_s"), ".3f"), _f(h.get("expansions"), "d"), _f(h.get("expansions_per_s"), ".0f"),
-                 _f(h.get("path_length_m"), ".2f")]
+        cells = [
+            r["name"],
+            h.get("status", "?"),
+            _f(h.get("verified"), ""),
+            _f(h.get("plan_s"), ".3f"),
+            _f(h.get("cpu_s"), ".3f"),
+            _f(h.get("expansions"), "d"),
+            _f(h.get("expansions_per_s"), ".0f"),
+            _f(h.get("path_length_m"), ".2f"),
+        ]
         if with_ompl:
             if "error" in o:
                 cells += ["error: " + o["error"], "", "", "", "", ""]
             else:
                 n = len(o["seeds"])
                 ratio = o["cpu_s"] / h["plan_s"] if h.get("plan_s") else None
-                cells += [f"{o['solved']}/{n}", f"{o['verified']}/{o['solved']}", _f(o["cpu_s"], ".3f"),
-                          _f(o["path_length_m"], ".2f"), _f(int(o["validity_checks"]), "d"), _f(ratio, ".2f")]
+                cells += [
+                    f"{o['solved']}/{n}",
+                    f"{o['verified']}/{o['solved']}",
+                    _f(o["cpu_s"], ".3f"),
+                    _f(o["path_length_m"], ".2f"),
+                    _f(int(o["validity_checks"]), "d"),
+                    _f(ratio, ".2f"),
+                ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -218,24 +238,33 @@ def summarize(rows: list[dict], with_ompl: bool) -> dict:
             s["speedup_cpu_ratio_of_medians"] = s["ompl_cpu_s_median"] / s["hastar_cpu_s_median"]
         ratios = [r["ompl"]["cpu_s"] / r["hastar"]["plan_s"] for r in os_ if r["hastar"].get("plan_s")]
         s["speedup_median_of_ratios"] = statistics.median(ratios) if ratios else None
-        both = [(r["hastar"]["path_length_m"], r["ompl"]["path_length_m"]) for r in os_
-                if r["hastar"].get("path_length_m") and r["ompl"]["path_length_m"]]
+        both = [
+            (r["hastar"]["path_length_m"], r["ompl"]["path_length_m"])
+            for r in os_
+            if r["hastar"].get("path_length_m") and r["ompl"]["path_length_m"]
+        ]
         s["length_ratio_median_ompl_over_hastar"] = statistics.median(o / h for h, o in both) if both else None
     return s
 
 
 def summary_text(s: dict, with_ompl: bool) -> str:
-    out = [f"hastar: {s['hastar_solved']}/{s['scenarios']} solved, {s['hastar_verified']} verified; "
-           f"plan median {_f(s['hastar_plan_s_median'], '.3f')} s, max {_f(s['hastar_plan_s_max'], '.3f')} s; "
-           f"cpu median {_f(s['hastar_cpu_s_median'], '.3f')} s; length median {_f(s['hastar_length_m_median'], '.2f')} m"]
+    out = [
+        f"hastar: {s['hastar_solved']}/{s['scenarios']} solved, {s['hastar_verified']} verified; "
+        f"plan median {_f(s['hastar_plan_s_median'], '.3f')} s, max {_f(s['hastar_plan_s_max'], '.3f')} s; "
+        f"cpu median {_f(s['hastar_cpu_s_median'], '.3f')} s; length median {_f(s['hastar_length_m_median'], '.2f')} m"
+    ]
     if with_ompl:
-        out.append(f"OMPL RRTConnect: solved by every seed on {s['ompl_solved_all_seeds']}/{s['scenarios']}, by some seed on "
-                   f"{s['ompl_solved_any_seed']}; cpu median {_f(s['ompl_cpu_s_median'], '.3f')} s; "
-                   f"length median {_f(s['ompl_length_m_median'], '.2f')} m")
-        out.append(f"OMPL cpu / hastar plan: ratio of medians {_f(s.get('speedup_ratio_of_medians'), '.2f')}, "
-                   f"median of per-lot ratios {_f(s.get('speedup_median_of_ratios'), '.2f')} (> 1: hastar faster); "
-                   f"OMPL cpu / hastar cpu (whole plan()): ratio of medians {_f(s.get('speedup_cpu_ratio_of_medians'), '.2f')}; "
-                   f"path length OMPL / hastar median {_f(s.get('length_ratio_median_ompl_over_hastar'), '.2f')}")
+        out.append(
+            f"OMPL RRTConnect: solved by every seed on {s['ompl_solved_all_seeds']}/{s['scenarios']}, by some seed on "
+            f"{s['ompl_solved_any_seed']}; cpu median {_f(s['ompl_cpu_s_median'], '.3f')} s; "
+            f"length median {_f(s['ompl_length_m_median'], '.2f')} m"
+        )
+        out.append(
+            f"OMPL cpu / hastar plan: ratio of medians {_f(s.get('speedup_ratio_of_medians'), '.2f')}, "
+            f"median of per-lot ratios {_f(s.get('speedup_median_of_ratios'), '.2f')} (> 1: hastar faster); "
+            f"OMPL cpu / hastar cpu (whole plan()): ratio of medians {_f(s.get('speedup_cpu_ratio_of_medians'), '.2f')}; "
+            f"path length OMPL / hastar median {_f(s.get('length_ratio_median_ompl_over_hastar'), '.2f')}"
+        )
     return "\n".join(out)
 
 
@@ -243,16 +272,27 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("scenarios", nargs="*", type=Path)
     ap.add_argument("--stress", action="store_true", help="add scenarios/stress/*.yaml")
-    ap.add_argument("--tpcap", nargs="?", const="1-20", default=None, metavar="CASES",
-                    help="add TPCAP cases (default 1-20), imported with plain `hastar import-tpcap`")
+    ap.add_argument(
+        "--tpcap",
+        nargs="?",
+        const="1-20",
+        default=None,
+        metavar="CASES",
+        help="add TPCAP cases (default 1-20), imported with plain `hastar import-tpcap`",
+    )
     ap.add_argument("--seeds", default="1,2,3", help="OMPL seeds, comma-separated (one subprocess each)")
     ap.add_argument("--ompl-time-limit", type=float, default=30.0, help="seconds per OMPL solve")
     ap.add_argument("--no-ompl", action="store_true", help="hastar only")
     ap.add_argument("--runs", type=int, default=1, help="hastar plans per scenario (median)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     ap.add_argument("--save", type=Path, default=None, help="also write the JSON object to this file")
-    ap.add_argument("--from-json", type=Path, default=None, metavar="FILE",
-                    help="print the table and summaries of a --save'd run (runs nothing)")
+    ap.add_argument(
+        "--from-json",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="print the table and summaries of a --save'd run (runs nothing)",
+    )
     a = ap.parse_args(argv)
     if a.from_json:
         print(report(json.loads(a.from_json.read_text())))
@@ -275,7 +315,7 @@ def main(argv: list[str] | None = None) -> int:
         # warm-up: imports and lazy set-up (compiled kernels, pydantic) are not part of any row
         try:
             hastar_cli.plan(hastar_cli.load_scenario(paths[0]))
-        except Exception:  # noqa: BLE001 - the row itself reports the problem
+        except Exception:
             pass
         rows = []
         for p in paths:
@@ -287,13 +327,25 @@ def main(argv: list[str] | None = None) -> int:
             if not a.json:
                 print(f"  done {p.stem}", file=sys.stderr, flush=True)
         load1 = load_avg()
-    meta = {"load_before": load0, "load_after": load1, "python": platform.python_version(),
-            "hastar": getattr(hastar_cli, "__version__", "?"), "ompl": with_ompl, "seeds": seeds if with_ompl else [],
-            "ompl_time_limit_s": a.ompl_time_limit, "hastar_runs": a.runs, "cpus": os.cpu_count()}
+    meta = {
+        "load_before": load0,
+        "load_after": load1,
+        "python": platform.python_version(),
+        "hastar": getattr(hastar_cli, "__version__", "?"),
+        "ompl": with_ompl,
+        "seeds": seeds if with_ompl else [],
+        "ompl_time_limit_s": a.ompl_time_limit,
+        "hastar_runs": a.runs,
+        "cpus": os.cpu_count(),
+    }
     if note:
         meta["note"] = note
-    doc = {"meta": meta, "rows": rows, "summary": summarize(rows, with_ompl),
-           "groups": {g: summarize(rs, with_ompl) for g, rs in groups(rows).items()}}
+    doc = {
+        "meta": meta,
+        "rows": rows,
+        "summary": summarize(rows, with_ompl),
+        "groups": {g: summarize(rs, with_ompl) for g, rs in groups(rows).items()},
+    }
     if a.save:
         a.save.write_text(json.dumps(doc, indent=1) + "\n")
     if a.json:
@@ -324,8 +376,10 @@ def report(doc: dict) -> str:
     meta, rows = doc["meta"], doc["rows"]
     with_ompl = bool(meta["ompl"])
     out = [meta["note"]] if meta.get("note") else []
-    out.append(f"load average {meta['load_before']} before, {meta['load_after']} after; {meta['cpus']} CPUs; "
-               f"python {meta['python']}; OMPL seeds {meta['seeds']}, time limit {meta['ompl_time_limit_s']:g} s")
+    out.append(
+        f"load average {meta['load_before']} before, {meta['load_after']} after; {meta['cpus']} CPUs; "
+        f"python {meta['python']}; OMPL seeds {meta['seeds']}, time limit {meta['ompl_time_limit_s']:g} s"
+    )
     out += [table(rows, with_ompl), ""]
     gs = groups(rows)
     if len(gs) > 1:

@@ -39,6 +39,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from hastar_entry import hastar_command
 
 #: TPCAP's car, as ``hastar import-tpcap`` writes it.
 VEHICLE = {"wheelbase": 2.8, "length": 4.689, "width": 1.942, "rear_overhang": 0.929}
@@ -99,8 +100,9 @@ def _wrap(a: float) -> float:
     return a
 
 
-def write_scenario(path: Path, name: str, comment: str, bounds, resolution: float, obstacles: list,
-                   start, goal) -> None:
+def write_scenario(
+    path: Path, name: str, comment: str, bounds, resolution: float, obstacles: list, start, goal
+) -> None:
     """obstacles: list of ("rect", (cx, cy), (length, width), heading) or ("poly", [(x, y), ...])."""
     lines = [f"# {line}".rstrip() for line in comment.strip().splitlines()]
     lines.append("# Written by benchmarks/make_stress.py; regenerate rather than edit.")
@@ -112,8 +114,10 @@ def write_scenario(path: Path, name: str, comment: str, bounds, resolution: floa
     for ob in obstacles:
         if ob[0] == "rect":
             _, c, size, heading = ob
-            lines.append(f"  - {{center: [{_num(c[0])}, {_num(c[1])}], size: [{_num(size[0])}, {_num(size[1])}], "
-                         f"heading: {_num(heading)}}}")
+            lines.append(
+                f"  - {{center: [{_num(c[0])}, {_num(c[1])}], size: [{_num(size[0])}, {_num(size[1])}], "
+                f"heading: {_num(heading)}}}"
+            )
         else:
             pts = ", ".join(f"[{_num(x)}, {_num(y)}]" for x, y in ob[1])
             lines.append(f"  - [{pts}]")
@@ -149,8 +153,11 @@ def maze(seed: int, cell: float, size: float = 60.0, wall: float = 0.3, knock: i
     seen[0, 0] = True
     while stack:
         i, j = stack[-1]
-        nbrs = [(a, b) for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1))
-                if 0 <= a < n and 0 <= b < n and not seen[a, b]]
+        nbrs = [
+            (a, b)
+            for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1))
+            if 0 <= a < n and 0 <= b < n and not seen[a, b]
+        ]
         if not nbrs:
             stack.pop()
             continue
@@ -202,9 +209,12 @@ def maze(seed: int, cell: float, size: float = 60.0, wall: float = 0.3, knock: i
     obstacles = []
     t = wall
     # outer walls drawn inside the bounds
-    obstacles += [("rect", (size / 2, t / 2), (size, t), 0.0), ("rect", (size / 2, size - t / 2), (size, t), 0.0),
-                  ("rect", (t / 2, size / 2), (size - 2 * t, t), math.pi / 2),
-                  ("rect", (size - t / 2, size / 2), (size - 2 * t, t), math.pi / 2)]
+    obstacles += [
+        ("rect", (size / 2, t / 2), (size, t), 0.0),
+        ("rect", (size / 2, size - t / 2), (size, t), 0.0),
+        ("rect", (t / 2, size / 2), (size - 2 * t, t), math.pi / 2),
+        ("rect", (size - t / 2, size / 2), (size - 2 * t, t), math.pi / 2),
+    ]
     for i in range(n - 1):
         for j in range(n):
             if east[i, j]:
@@ -219,7 +229,7 @@ def maze(seed: int, cell: float, size: float = 60.0, wall: float = 0.3, knock: i
 
     # start: centre of cell (0, 0), facing the first cell of the route; rear axle set back so the
     # body is centred in the cell.  goal: centre of the goal cell, facing the way the route arrives.
-    mid = (LENGTH / 2 - REAR)
+    mid = LENGTH / 2 - REAR
     h0 = heading(route[0], route[1]) + (math.pi if turn_around else 0.0)
     h1 = heading(route[-2], route[-1])
     sx = (route[0][0] + 0.5) * cell - mid * math.cos(h0)
@@ -421,18 +431,14 @@ def generate(out: Path) -> list[Path]:
     for stem, fn, kw, res in SET:
         bounds, obstacles, start, goal, info = fn(**kw)
         args = ", ".join(f"{k}={v}" for k, v in kw.items())
-        comment = (f"Stress lot (issue 13): {fn.__name__}({args}).\n{info}.\n"
-                   "Vehicle: TPCAP's car; planner: what `hastar import-tpcap` writes (time limit 60 s).")
+        comment = (
+            f"Stress lot (issue 13): {fn.__name__}({args}).\n{info}.\n"
+            "Vehicle: TPCAP's car; planner: what `hastar import-tpcap` writes (time limit 60 s)."
+        )
         path = out / f"{stem}.yaml"
         write_scenario(path, f"stress_{stem}", comment, bounds, res, obstacles, start, goal)
         written.append(path)
     return written
-
-
-def hastar_command(*args: str) -> list[str]:
-    """The `hastar` console script run by this interpreter (works in any venv, before and after the
-    package's restructuring: the entry point is ``hastar_cli.cli:main`` either way)."""
-    return [sys.executable, "-c", "import sys; from hastar_cli.cli import main; sys.argv[0] = 'hastar'; main()", *args]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -78,8 +78,9 @@ class RectangleChecker:
         veh = scenario.vehicle
         rear = (veh.length - veh.wheelbase) / 2.0 if veh.rear_overhang is None else float(veh.rear_overhang)
         self.rear, self.front, self.half = -rear, veh.length - rear, veh.width / 2.0
-        self.corners = np.array([[self.rear, -self.half], [self.front, -self.half],
-                                 [self.front, self.half], [self.rear, self.half]])
+        self.corners = np.array(
+            [[self.rear, -self.half], [self.front, -self.half], [self.front, self.half], [self.rear, self.half]]
+        )
         self.bounds = tuple(float(b) for b in scenario.map.bounds)
         polys = [shapely.Polygon(np.asarray(p, dtype=float)) for p in scenario.map.polygons()]
         self.polys = polys
@@ -97,8 +98,12 @@ class RectangleChecker:
         self.calls += 1
         c, s = math.cos(psi), math.sin(psi)
         r, f, h = self.rear, self.front, self.half
-        k = [(x + c * r + s * h, y + s * r - c * h), (x + c * f + s * h, y + s * f - c * h),
-             (x + c * f - s * h, y + s * f + c * h), (x + c * r - s * h, y + s * r + c * h)]
+        k = [
+            (x + c * r + s * h, y + s * r - c * h),
+            (x + c * f + s * h, y + s * f - c * h),
+            (x + c * f - s * h, y + s * f + c * h),
+            (x + c * r - s * h, y + s * r + c * h),
+        ]
         xmin, ymin, xmax, ymax = self.bounds
         for px, py in k:
             if not (xmin < px < xmax and ymin < py < ymax):
@@ -137,14 +142,22 @@ def turning_radius(scenario) -> float:
 
 def _import_ompl():
     try:
-        from ompl import base as ob, geometric as og, util as ou
+        from ompl import base as ob
+        from ompl import geometric as og
+        from ompl import util as ou
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise SystemExit(f"ompl is not installed ({exc}); pip install -e '.[bench]'") from None
     return ob, og, ou
 
 
-def solve(scenario, source: str = "scenario", seed: int | None = None, time_limit: float = 30.0,
-          segment: float = 0.02, verify_step: float = 0.005) -> OmplResult:
+def solve(
+    scenario,
+    source: str = "scenario",
+    seed: int | None = None,
+    time_limit: float = 30.0,
+    segment: float = 0.02,
+    verify_step: float = 0.005,
+) -> OmplResult:
     """Plan ``scenario`` (a loaded hastar Scenario) with RRTConnect to its first solution."""
     ob, og, ou = _import_ompl()
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
@@ -195,11 +208,28 @@ def solve(scenario, source: str = "scenario", seed: int | None = None, time_limi
         n_verify = len(poses)
         clear = checker.clearances(poses)
         min_clear = float(clear.min())
-        ends_ok = (np.allclose(poses[0], [scenario.start.x, scenario.start.y, _wrap(scenario.start.psi)], atol=1e-6)
-                   and _pose_close(poses[-1], scenario.goal))
+        ends_ok = np.allclose(
+            poses[0], [scenario.start.x, scenario.start.y, _wrap(scenario.start.psi)], atol=1e-6
+        ) and _pose_close(poses[-1], scenario.goal)
         verified = bool(min_clear > 0.0 and ends_ok)
-    return OmplResult(source, "RRTConnect", seed, solved, status.asString(), cpu, wall, length, n_states,
-                      cusps, verified, n_verify, min_clear, calls, radius, segment)
+    return OmplResult(
+        source,
+        "RRTConnect",
+        seed,
+        solved,
+        status.asString(),
+        cpu,
+        wall,
+        length,
+        n_states,
+        cusps,
+        verified,
+        n_verify,
+        min_clear,
+        calls,
+        radius,
+        segment,
+    )
 
 
 def _wrap(a: float) -> float:
@@ -208,8 +238,7 @@ def _wrap(a: float) -> float:
 
 
 def _pose_close(p: np.ndarray, pose) -> bool:
-    return (math.hypot(p[0] - pose.x, p[1] - pose.y) <= 1e-6
-            and abs(_wrap(p[2] - pose.psi)) <= 1e-6)
+    return math.hypot(p[0] - pose.x, p[1] - pose.y) <= 1e-6 and abs(_wrap(p[2] - pose.psi)) <= 1e-6
 
 
 def _dense_poses(space, path, step: float) -> np.ndarray:
@@ -259,10 +288,12 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(asdict(r)))
     else:
         ln = "-" if r.path_length_m is None else f"{r.path_length_m:.2f} m"
-        print(f"{r.scenario}: {'solved' if r.solved else 'not solved'} ({r.status}), cpu {r.cpu_s:.3f} s, "
-              f"wall {r.wall_s:.3f} s, length {ln}, cusps {r.cusps}, verified {r.verified} "
-              f"({r.verify_samples} poses, min clearance {r.min_clearance_m}), {r.validity_checks} checks, "
-              f"turning radius {r.turning_radius_m:.3f} m, seed {r.seed}")
+        print(
+            f"{r.scenario}: {'solved' if r.solved else 'not solved'} ({r.status}), cpu {r.cpu_s:.3f} s, "
+            f"wall {r.wall_s:.3f} s, length {ln}, cusps {r.cusps}, verified {r.verified} "
+            f"({r.verify_samples} poses, min clearance {r.min_clearance_m}), {r.validity_checks} checks, "
+            f"turning radius {r.turning_radius_m:.3f} m, seed {r.seed}"
+        )
     return 0
 
 

@@ -12,13 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 REPO = Path(__file__).resolve().parents[2]
 STRESS = REPO / "scenarios" / "stress"
 sys.path.insert(0, str(REPO / "benchmarks"))
 
 import compare  # noqa: E402
+import hastar_entry  # noqa: E402
 import make_stress  # noqa: E402
 import ompl_runner  # noqa: E402
 
@@ -49,8 +51,7 @@ def test_stress_set_covers_the_four_kinds_at_several_sizes():
 @pytest.mark.parametrize("path", STRESS_FILES, ids=lambda p: p.stem)
 def test_stress_lot_validates(path, monkeypatch, capsys):
     """`hastar validate` exits 0, and the lot leaves the paper's configuration with TPCAP's car."""
-    from hastar_cli.cli import main
-
+    main = hastar_entry.hastar_main()
     monkeypatch.setattr(sys, "argv", ["hastar", "validate", str(path)])
     with pytest.raises(SystemExit) as exc:
         main()
