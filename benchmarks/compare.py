@@ -1,7 +1,7 @@
 """hastar and OMPL's RRTConnect side by side on a list of scenarios (issue 13's yardstick).
 
     python benchmarks/compare.py [SCENARIO ...] [--stress] [--tpcap [CASES]] [--seeds 1,2,3]
-                                 [--ompl-time-limit 30] [--no-ompl] [--runs 1] [--json]
+                                 [--ompl-time-limit 10] [--no-ompl] [--runs 1] [--json]
 
 Scenarios: the files given, plus ``--stress`` (``scenarios/stress/*.yaml``, made by
 ``benchmarks/make_stress.py``) and ``--tpcap`` (TPCAP cases, default 1-20, imported into a temporary
@@ -281,7 +281,7 @@ def main(argv: list[str] | None = None) -> int:
         help="add TPCAP cases (default 1-20), imported with plain `hastar import-tpcap`",
     )
     ap.add_argument("--seeds", default="1,2,3", help="OMPL seeds, comma-separated (one subprocess each)")
-    ap.add_argument("--ompl-time-limit", type=float, default=30.0, help="seconds per OMPL solve")
+    ap.add_argument("--ompl-time-limit", type=float, default=10.0, help="CPU seconds per OMPL solve")
     ap.add_argument("--no-ompl", action="store_true", help="hastar only")
     ap.add_argument("--runs", type=int, default=1, help="hastar plans per scenario (median)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
@@ -378,7 +378,7 @@ def report(doc: dict) -> str:
     out = [meta["note"]] if meta.get("note") else []
     out.append(
         f"load average {meta['load_before']} before, {meta['load_after']} after; {meta['cpus']} CPUs; "
-        f"python {meta['python']}; OMPL seeds {meta['seeds']}, time limit {meta['ompl_time_limit_s']:g} s"
+        f"python {meta['python']}; OMPL seeds {meta['seeds']}, time limit {meta['ompl_time_limit_s']:g} s CPU"
     )
     out += [table(rows, with_ompl), ""]
     gs = groups(rows)

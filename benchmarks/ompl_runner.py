@@ -18,7 +18,8 @@ What it sets up, from the scenario as ``hastar_cli.load_scenario`` reads it:
   ``--segment`` metres of rear-axle arc (default 0.02 m, about hastar's footprint pose step of
   half a 0.05 m cell; the longest-valid-segment fraction is set
   from the space's maximum extent so that this holds on every map size).
-* planner: RRTConnect (OMPL defaults), stopped at its first exact solution or at ``--time-limit``.
+* planner: RRTConnect (OMPL defaults), stopped at its first exact solution or after ``--time-limit``
+  seconds of CPU time (default 30; CPU, not wall, so the limit does not depend on the load).
   No simplification (the first solution is what is timed and measured).
 * time: ``time.process_time()`` of this process around ``SimpleSetup.solve`` (setup included; the
   validity checker runs in Python, so it is counted) and the wall time.
@@ -193,7 +194,10 @@ def solve(
 
     checker.calls = 0
     c0, w0 = time.process_time(), time.perf_counter()
-    status = ss.solve(float(time_limit))
+    # the limit is CPU time of this process, so an unsolved run costs the same on a busy machine;
+    # the condition is evaluated by the planner between iterations (no watcher thread)
+    limit = float(time_limit)
+    status = ss.solve(ob.PlannerTerminationCondition(lambda: time.process_time() - c0 >= limit))
     cpu, wall = time.process_time() - c0, time.perf_counter() - w0
     calls = checker.calls
     solved = bool(status) and ss.haveExactSolutionPath()
@@ -270,7 +274,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario", type=Path)
     ap.add_argument("--seed", type=int, default=None, help="OMPL RNG seed (deterministic); default: OMPL's own")
-    ap.add_argument("--time-limit", type=float, default=30.0, help="seconds of solve() (wall, OMPL's clock)")
+    ap.add_argument("--time-limit", type=float, default=30.0, help="CPU seconds of solve() before giving up")
     ap.add_argument("--segment", type=float, default=0.02, help="motion check: metres of rear-axle arc per state")
     ap.add_argument("--verify-step", type=float, default=0.005, help="metres between verified poses")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
