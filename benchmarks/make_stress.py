@@ -265,12 +265,18 @@ def costmap(seed: int, size: float, density: float = 0.12, cell: float = 0.5, ga
     wall_j = n // 2
     gap_cells = int(round(gap / cell))
     gap_left = bool(rng.integers(2))
-    occupied: set[tuple[int, int]] = set()
+    near = np.zeros((n, n), bool)  # cells within 6 cells (Chebyshev) of the wall or a blob
     wall = set()
     for i in range(n):
         inside_gap = i < gap_cells if gap_left else i >= n - gap_cells
         if not inside_gap:
             wall.add((i, wall_j))
+
+    def mark(cells):
+        for a, b in cells:
+            near[max(a - 6, 0) : a + 7, max(b - 6, 0) : b + 7] = True
+
+    mark(wall)
     # start and goal: on opposite sides of the wall, away from the gap
     far = size * (0.72 if gap_left else 0.28)
     wall_y = (wall_j + 0.5) * cell
@@ -301,10 +307,9 @@ def costmap(seed: int, size: float, density: float = 0.12, cell: float = 0.5, ga
         if not all(clear(x, y) for x, y in pts):
             continue
         # no blob within 3 m of the wall or another blob: corridors wide enough for the car
-        grown = {(a + da, b + db) for a, b in blob for da in range(-6, 7) for db in range(-6, 7)}
-        if grown & (occupied | wall):
+        if any(near[a, b] for a, b in blob):
             continue
-        occupied |= blob
+        mark(blob)
         blobs.append(blob)
     obstacles = [("poly", ring) for ring in _cells_polygon(wall, cell)]
     for blob in blobs:
