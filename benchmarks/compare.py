@@ -82,6 +82,12 @@ def import_tpcap(cases: list[int], folder: Path) -> list[Path]:
     return out
 
 
+def hastar_version() -> str:
+    """`hastar --version` (names the backend: compiled or interpreted core)."""
+    r = subprocess.run(hastar_command("--version"), capture_output=True, text=True)
+    return (r.stdout or r.stderr).strip().splitlines()[0] if (r.stdout or r.stderr).strip() else "?"
+
+
 def load_avg() -> str:
     try:
         return " ".join(Path("/proc/loadavg").read_text().split()[:3])
@@ -331,7 +337,7 @@ def main(argv: list[str] | None = None) -> int:
         "load_before": load0,
         "load_after": load1,
         "python": platform.python_version(),
-        "hastar": getattr(hastar_cli, "__version__", "?"),
+        "hastar": hastar_version(),
         "ompl": with_ompl,
         "seeds": seeds if with_ompl else [],
         "ompl_time_limit_s": a.ompl_time_limit,
@@ -376,6 +382,7 @@ def report(doc: dict) -> str:
     meta, rows = doc["meta"], doc["rows"]
     with_ompl = bool(meta["ompl"])
     out = [meta["note"]] if meta.get("note") else []
+    out.append(f"{meta['hastar']}; OMPL RRTConnect (ompl_runner.py)" if with_ompl else meta["hastar"])
     out.append(
         f"load average {meta['load_before']} before, {meta['load_after']} after; {meta['cpus']} CPUs; "
         f"python {meta['python']}; OMPL seeds {meta['seeds']}, time limit {meta['ompl_time_limit_s']:g} s CPU"
