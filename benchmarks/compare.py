@@ -131,9 +131,33 @@ def run_hastar(path: Path, runs: int) -> dict:
         path_length_m=float(result.path_length_m) if result.success else None,
         gear_changes=int(result.gear_changes) if result.success else None,
         min_clearance_m=(float(ver.min_clearance) if ver is not None and result.success else None),
-        stages=result.extra.get("stages") if isinstance(getattr(result, "extra", None), dict) else None,
+        stages=_jsonable(_stages(result)),
     )
     return row
+
+
+def _stages(result):
+    """The retry stages issue 13 asks the planner to report (attribute or ``extra``), if any."""
+    st = getattr(result, "stages", None)
+    if st is None and isinstance(getattr(result, "extra", None), dict):
+        st = result.extra.get("stages")
+    return st
+
+
+def _jsonable(v):
+    import dataclasses
+
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return v
+    if dataclasses.is_dataclass(v) and not isinstance(v, type):
+        return _jsonable(dataclasses.asdict(v))
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if hasattr(v, "item"):  # numpy scalar
+        return v.item()
+    return str(v)
 
 
 # ----------------------------------------------------------------------------- OMPL
