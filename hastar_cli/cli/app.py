@@ -78,11 +78,13 @@ def plan(
 ) -> None:
     """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures.
 
-    Exit 0 success, 1 no path found (partial_path.csv is written), 2 invalid input or an output folder that
+    With a `trajectory:` section in the scenario also trajectory.csv (the path smoothed and timed within its
+    limits).  Exit 0 success, 1 no path found (partial_path.csv is written) or a trajectory that fails its
+    check, 2 invalid input or an output folder that
     cannot be written (one line naming the file and field), 130 interrupted.
     """
     from hastar_cli.io.folders import write_files
-    from hastar_cli.io.plan_files import plan_files, summary_line
+    from hastar_cli.io.plan_files import plan_files, plan_trajectory, summary_line, trajectory_line
     from hastar_cli.planning.planner import plan as run_plan
     from hastar_cli.scenario.loader import load_scenario
 
@@ -91,18 +93,22 @@ def plan(
         _warn_repairs(sc, scenario)
         result = run_plan(sc, source=str(scenario))
         target = out if out is not None else default_out_dir(sc.name or scenario.stem)
-        write_files(target, plan_files(result, sc))
+        traj = plan_trajectory(result, sc)
+        write_files(target, plan_files(result, sc, traj))
     except HastarError as exc:
         _fail(exc)
     except KeyboardInterrupt:
         _interrupted("interrupted: nothing written (an output folder is left as it was)")
-    if not quiet or not result.success:
+    traj_ok = traj is None or traj[1].passed
+    if not quiet or not result.success or not traj_ok:
         typer.echo(summary_line(result))
+        if traj is not None:
+            typer.echo(trajectory_line(*traj))
         if not quiet:
             typer.echo(f"wrote {target}/")
     if not no_render:
         _render_after_plan(target, quiet)
-    raise typer.Exit(EXIT[result.status])
+    raise typer.Exit(EXIT[result.status] if traj_ok else 1)
 
 
 def _interrupted(message: str) -> None:

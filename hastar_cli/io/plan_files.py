@@ -8,6 +8,9 @@ from hastar_cli import __version__
 from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, csv_text, json_text, npz_bytes
 from hastar_cli.planning.planner import PlanResult
 from hastar_cli.scenario.spec import Scenario
+from hastar_cli.trajectory import TRAJECTORY_HEADER, Trajectory, build_trajectory, verify_trajectory
+from hastar_cli.trajectory import summary as trajectory_summary
+from hastar_cli.verify.path import VerificationReport
 
 #: summary.json fields that vary between identical runs.
 TIMING_FIELDS = ("planning_time_s", "map_time_s", "search_time_s")
@@ -17,7 +20,9 @@ def _r(v: float, nd: int = 6) -> float:
     return round(float(v), nd)
 
 
-def summary_dict(result: PlanResult, scenario: Scenario) -> dict:
+def summary_dict(
+    result: PlanResult, scenario: Scenario, trajectory: tuple[Trajectory, VerificationReport] | None = None
+) -> dict:
     sc = scenario
     fp = result.final_pose
     rep = result.verification
@@ -50,6 +55,8 @@ def summary_dict(result: PlanResult, scenario: Scenario) -> dict:
         "parameters": sc.model_dump(mode="json"),
     }
     d.update(result.extra)
+    if trajectory is not None:
+        d["trajectory"] = trajectory_summary(*trajectory)
     return d
 
 
@@ -65,13 +72,42 @@ def scenario_yaml(scenario: Scenario) -> str:
     )
 
 
-def plan_files(result: PlanResult, scenario: Scenario) -> dict[str, bytes | str]:
-    """File name -> contents for a plan of ``scenario``'s output folder (see :mod:`hastar_cli.io.folders`)."""
+def plan_trajectory(result: PlanResult, scenario: Scenario) -> tuple[Trajectory, VerificationReport] | None:
+    """The drivable trajectory along a successful plan and its exact check, when the scenario has a
+    ``trajectory:`` section (else None)."""
+    if scenario.trajectory is None or not result.success:
+        return None
+    from hastar_cli.planning.planner import directions_of
+
+    problem = scenario.to_problem()
+    limits = scenario.trajectory.limits()
+    polygons = list(problem.polygons)
+    traj = build_trajectory(result.path, problem.vehicle, polygons, problem.bounds, limits)
+    tol = problem.planner.goal_tolerance
+    report = verify_trajectory(
+        traj.rows,
+        problem.vehicle,
+        polygons,
+        problem.bounds,
+        problem.start.as_array(),
+        problem.goal.as_array(),
+        (tol.position, tol.heading),
+        directions_of(problem.planner),
+        limits,
+    )
+    return traj, report
+
+
+def plan_files(
+    result: PlanResult, scenario: Scenario, trajectory: tuple[Trajectory, VerificationReport] | None = None
+) -> dict[str, bytes | str]:
+    """File name -> contents for a plan of ``scenario``'s output folder (see :mod:`hastar_cli.io.folders`);
+    with ``trajectory`` (:func:`plan_trajectory`) also ``trajectory.csv`` and summary.json's ``trajectory``."""
     path_name = "path.csv" if result.success else "partial_path.csv"
     files: dict[str, bytes | str] = {
         path_name: csv_text(PATH_HEADER, result.path),
         "steering.csv": csv_text(STEERING_HEADER, result.steering, int_cols=(0,)),
-        "summary.json": json_text(summary_dict(result, scenario)),
+        "summary.json": json_text(summary_dict(result, scenario, trajectory)),
         "branches.npz": npz_bytes(
             samples=result.branches,
             parent=result.branch_parent,
@@ -81,6 +117,8 @@ def plan_files(result: PlanResult, scenario: Scenario) -> dict[str, bytes | str]
         ),
         "scenario.yaml": scenario_yaml(scenario),
     }
+    if trajectory is not None:
+        files["trajectory.csv"] = csv_text(TRAJECTORY_HEADER, trajectory[0].rows, int_cols=(8,))
     return files
 
 
@@ -96,3 +134,15 @@ def summary_line(result: PlanResult) -> str:
     if not result.success:
         base += f" ({result.reason})"
     return base
+
+
+def trajectory_line(traj: Trajectory, report: VerificationReport) -> str:
+    """One line for humans about the trajectory."""
+    kept = [s for s in traj.segments if not s.smoothed]
+    smooth = f"{len(traj.segments) - len(kept)} of {len(traj.segments)} gear segments smoothed"
+    if report.passed:
+        return (
+            f"trajectory: {traj.duration_s:.2f} s, {smooth}, clearance {report.min_clearance:.3f} m, verified "
+            f"({traj.compute_time_s * 1000:.0f} ms)"
+        )
+    return "trajectory NOT verified: " + "; ".join(f"{c.name}: {c.detail}" for c in report.failures())

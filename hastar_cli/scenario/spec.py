@@ -644,6 +644,44 @@ class SweepSpec(_Model):
         return self
 
 
+#: TPCAP's vehicle limits (the parking benchmark's trajectories were judged against them).
+TPCAP_LIMITS = {"max_speed": 2.5, "max_acceleration": 1.0, "max_steering_rate": 0.5}
+
+
+class TrajectorySpec(_Model):
+    """Beyond the paper: a trajectory a car can drive, written beside the path (``trajectory.csv``).
+
+    The planned path is smoothed per gear segment (a continuous steering profile) and given the fastest
+    speed profile within these limits; the steering angle limit is the planner's full lock.  Defaults:
+    TPCAP's limits.  The car stops at every gear change (``stop_at_gear_change`` must be true)."""
+
+    max_speed: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=50.0)] = Field(
+        default=TPCAP_LIMITS["max_speed"], description="Largest |v|, m/s, forward and reverse."
+    )
+    max_acceleration: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=50.0)] = Field(
+        default=TPCAP_LIMITS["max_acceleration"], description="Largest |dv/dt|, m/s^2."
+    )
+    max_steering_rate: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=50.0)] = Field(
+        default=TPCAP_LIMITS["max_steering_rate"], description="Largest |d delta/dt|, rad/s."
+    )
+    stop_at_gear_change: Annotated[bool, Field(strict=True)] = Field(
+        default=True, description="The car stands still at every gear change (only true is supported)."
+    )
+
+    @field_validator("stop_at_gear_change")
+    @classmethod
+    def _stops(cls, v: bool) -> bool:
+        if v is not True:
+            raise ValueError("only true is supported: a trajectory stops at every gear change")
+        return v
+
+    def limits(self):
+        """The limits as the trajectory core takes them (:class:`hastar_cli.trajectory.Limits`)."""
+        from hastar_cli.trajectory import Limits
+
+        return Limits(self.max_speed, self.max_acceleration, self.max_steering_rate)
+
+
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")
 
 
@@ -666,6 +704,11 @@ class Scenario(_Model):
     #: Optional: the start poses ``hastar sweep`` plans from (see :class:`SweepSpec`).
     sweep: SweepSpec | None = Field(
         default=None, description="Optional: the start poses `hastar sweep` plans from (x, y, psi, samples, seed)."
+    )
+    #: Optional, beyond the paper: a drivable trajectory beside the path (see :class:`TrajectorySpec`).
+    trajectory: TrajectorySpec | None = Field(
+        default=None,
+        description="Optional: also write trajectory.csv, the path smoothed and timed within these limits.",
     )
 
     @field_validator("name")
