@@ -182,43 +182,61 @@ MAX_CSV_BYTES = 64 * 1024 * 1024
 @app.command()
 def verify(
     scenario: Path = typer.Argument(..., help="Scenario YAML file the path is meant for."),
-    path_csv: Path = typer.Argument(..., help="CSV with columns t,x,y,psi,v,delta (any planner's)."),
+    path_csv: Path = typer.Argument(
+        ..., help="CSV with columns t,x,y,psi,v,delta (any planner's), or a trajectory.csv (t,x,y,psi,v,a,delta,...)."
+    ),
 ) -> None:
     """Check a path exactly against the scenario's polygons: collision, bounds, kinematics, start, goal.
 
-    Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid, 130 interrupted.
+    A trajectory CSV (header t,x,y,psi,v,a,delta,delta_rate,gear) is recognised by its header and also
+    checked against the limits of the scenario's `trajectory:` section (TPCAP's when it has none), the
+    failing row named.  Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or
+    invalid, 130 interrupted.
     """
     from hastar_cli.errors import ScenarioError
-    from hastar_cli.geometry.vehicle import Vehicle
     from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
     from hastar_cli.planning.planner import directions_of
     from hastar_cli.scenario.loader import load_scenario, read_text
+    from hastar_cli.scenario.spec import TrajectorySpec
+    from hastar_cli.trajectory import TRAJECTORY_HEADER, verify_trajectory
     from hastar_cli.verify.path import verify_path
 
     try:
         sc = load_scenario(scenario)
         _warn_repairs(sc, scenario)
         text = read_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
+        first = text.lstrip("\ufeff").split("\n", 1)[0]
+        is_trajectory = set(TRAJECTORY_HEADER) <= {c.strip() for c in first.split(",")}
         try:
-            path = parse_csv_table(text, PATH_HEADER)
+            rows = parse_csv_table(text, TRAJECTORY_HEADER if is_trajectory else PATH_HEADER)
         except ValueError as exc:
             raise ScenarioError(str(path_csv), "", str(exc)) from None
     except HastarError as exc:
         _fail(exc)
-    spec = sc.planner
-    vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
-    rep = verify_path(
-        path,
-        vehicle,
-        sc.map.polygons(),
-        tuple(sc.map.bounds),
-        sc.start.as_array(),
-        sc.goal.as_array(),
-        (spec.goal_tolerance.position, spec.goal_tolerance.heading),
-        directions_of(spec),
+    problem = sc.to_problem()
+    tol = problem.planner.goal_tolerance
+    common = (
+        problem.vehicle,
+        list(problem.polygons),
+        problem.bounds,
+        problem.start.as_array(),
+        problem.goal.as_array(),
+        (tol.position, tol.heading),
+        directions_of(problem.planner),
     )
+    if is_trajectory:
+        spec = sc.trajectory or TrajectorySpec()
+        where = "the scenario's trajectory section" if sc.trajectory else "TPCAP's (the scenario has no trajectory:)"
+        typer.echo(
+            f"trajectory limits ({where}): |v| <= {spec.max_speed:g} m/s, |a| <= {spec.max_acceleration:g} m/s^2, "
+            f"|steering rate| <= {spec.max_steering_rate:g} rad/s, |steering| <= {problem.vehicle.max_steer:g} rad"
+        )
+        rep = verify_trajectory(rows, *common, spec.limits())
+    else:
+        rep = verify_path(rows, *common)
+    width = max([12] + [len(c.name) + 1 for c in rep.checks])
     for c in rep.checks:
-        typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<12} {c.detail}")
+        typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<{width}}{c.detail}")
     if rep.min_clearance != float("inf"):
         typer.echo(
             f"min clearance {rep.min_clearance:.4f} m to the {rep.min_clearance_to} at t = {rep.min_clearance_t:.2f} s "
