@@ -273,6 +273,14 @@ def _paper_planner(doc: _Doc) -> None:
 # --------------------------------------------------------------------------------------------- row lots
 
 
+def _trajectory(doc: _Doc) -> None:
+    """TPCAP's vehicle limits: ``hastar plan`` also writes trajectory.csv (beyond the paper)."""
+    doc.add(
+        "trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}",
+        "m/s, m/s^2, rad/s (TPCAP's); also writes trajectory.csv; delete to plan the path only",
+    )
+
+
 def _row_geometry(o: _RowLot, angle_deg: float) -> dict:
     """Stalls, parked cars, start and goal of a row lot with stalls at ``angle_deg`` to the aisle.
 
@@ -358,6 +366,7 @@ def _row_lot_text(o: _RowLot, angle_deg: float, title: str) -> str:
     side = "+x" if spsi == 0 else "-x"
     doc.add(f"start: {_pose(sx, sy, spsi)}", f"aisle centre, past the free stall, facing {side}")
     doc.add(f"goal: {_pose(gx, gy, gpsi)}", f"in stall {o.empty}, facing out, rear on the back line")
+    _trajectory(doc)
     return doc.text()
 
 
@@ -459,6 +468,7 @@ def parallel(opts: ParallelLot | None = None, **kwargs: Any) -> str:
     _paper_planner(doc)
     doc.add(f"start: {_pose(sx, sy, 0.0)}", "in the lane beside the car ahead, facing +x")
     doc.add(f"goal: {_pose(gx, gy, 0.0)}", f"centred in the slot, {num(o.curb_gap)} m off the curb line")
+    _trajectory(doc)
     return doc.text()
 
 

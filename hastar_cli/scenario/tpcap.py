@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hastar_cli.errors import ScenarioError
+from hastar_cli.scenario.spec import TPCAP_LIMITS
 
 #: The benchmark's vehicle (the organisers' viewers): rear axle to rear bumper 0.929 m,
 #: wheelbase 2.8 m, front overhang 0.96 m, width 1.942 m; steering up to 0.75 rad.
@@ -241,6 +242,7 @@ def tpcap_scenario(
         "planner": {**TPCAP_PLANNER, **(TIGHT_PLANNER if tight else {})},
         "start": {"x": case.start[0], "y": case.start[1], "psi": case.start[2]},
         "goal": {"x": case.goal[0], "y": case.goal[1], "psi": case.goal[2]},
+        "trajectory": dict(TPCAP_LIMITS),
     }
 
 
@@ -252,6 +254,8 @@ def scenario_yaml(doc: dict, source: str, notes: list[str], tight: bool = False)
         f"# Imported from the TPCAP case {source} by `{how}`.",
         "# Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,",
         "# steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.",
+        "# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan",
+        "# also writes trajectory.csv, the path smoothed and timed within them.",
     ]
     if tight:
         head.append("# --tight: short primitives and a fine revisit lattice for a very narrow slot.")

@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case1.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case1
 map:
@@ -41,3 +43,4 @@ planner:
   time_limit: 120.0
 start: {x: -16.0199004975124, y: -13.5074626865672, psi: 0.200398553825878}
 goal: {x: -11.3930348258706, y: -14.7512437810945, psi: 0.379494743668899}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case10.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case10
 map:
@@ -52,3 +54,4 @@ planner:
   time_limit: 120.0
 start: {x: 1.17953879144713, y: 5.65298514028592, psi: -3.97310641762305}
 goal: {x: 12.3304934269534, y: -16.4113936263354, psi: -6.11698657169903}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

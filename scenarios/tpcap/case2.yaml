@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case2.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case2
 map:
@@ -41,3 +43,4 @@ planner:
   time_limit: 120.0
 start: {x: -8.85572139303482, y: 0.621890547263682, psi: -0.98971402799757}
 goal: {x: -5.57213930348259, y: -12.7114427860696, psi: 0.761450646475241}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

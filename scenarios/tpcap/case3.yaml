@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case3.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case3
 map:
@@ -41,3 +43,4 @@ planner:
   time_limit: 120.0
 start: {x: -3.88059701492537, y: -2.2636815920398, psi: -0.912370953011526}
 goal: {x: -1.89054726368159, y: -11.8159203980099, psi: 0.146591855791659}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case4.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case4
 map:
@@ -161,3 +163,4 @@ planner:
   time_limit: 120.0
 start: {x: 11.2437810945274, y: 6.14427860696518, psi: -1.70786250110508}
 goal: {x: 14.3283582089552, y: 4.45273631840797, psi: -1.92854240726007}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case5.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case5
 map:
@@ -241,3 +243,4 @@ planner:
   time_limit: 120.0
 start: {x: -5.3731343283582, y: 9.72636815920399, psi: 2.60578141562933}
 goal: {x: -0.547263681592035, y: 15.1990049751244, psi: -1.78946527266884}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case6.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case6
 map:
@@ -145,3 +147,4 @@ planner:
   time_limit: 120.0
 start: {x: -4.17910447761194, y: -2.16417910447761, psi: 1.72739820377691}
 goal: {x: -14.2786069651741, y: 6.39303482587065, psi: -0.330853033811846}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

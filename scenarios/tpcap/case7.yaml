@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case7.csv by `hastar import-tpcap --tight`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # --tight: short primitives and a fine revisit lattice for a very narrow slot.
 # The polygons needed no repair.
 name: tpcap_case7
@@ -43,3 +45,4 @@ planner:
   heading_cell: 0.008726646259971648
 start: {x: -11.2935323383085, y: 1.06965174129354, psi: 1.01580059945631}
 goal: {x: -16.318407960199, y: -2.2636815920398, psi: 1.06108913266801}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case8.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case8
 map:
@@ -41,3 +43,4 @@ planner:
   time_limit: 120.0
 start: {x: -13.3333333333333, y: 2.36318407960199, psi: -0.242208587109621}
 goal: {x: -3.43283582089552, y: 5.29850746268657, psi: -1.83561365670069}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}

@@ -1,6 +1,8 @@
 # Imported from the TPCAP case Case9.csv by `hastar import-tpcap`.
 # Vehicle: the benchmark's (wheelbase 2.8, overhangs 0.96 front / 0.929 rear, width 1.942,
 # steering up to 0.75 rad); bounds: start, goal and obstacles plus a margin.
+# trajectory: TPCAP's limits (|v| <= 2.5 m/s, |a| <= 1 m/s^2, steering rate <= 0.5 rad/s): hastar plan
+# also writes trajectory.csv, the path smoothed and timed within them.
 # The polygons needed no repair.
 name: tpcap_case9
 map:
@@ -37,3 +39,4 @@ planner:
   time_limit: 120.0
 start: {x: 15.3731343283582, y: -3.70646766169154, psi: 0.495551673485828}
 goal: {x: -3.73134328358208, y: -1.96517412935323, psi: 0.694738276196703}
+trajectory: {max_speed: 2.5, max_acceleration: 1.0, max_steering_rate: 0.5}
