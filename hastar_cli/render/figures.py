@@ -55,10 +55,13 @@ from hastar_cli.errors import RenderError
 from hastar_cli.geometry.vehicle import Vehicle
 from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, read_csv_table, write_files
 from hastar_cli.scenario.loader import load_scenario
-from hastar_cli.scenario.spec import Scenario
+from hastar_cli.scenario.spec import Scenario, TrajectorySpec
+from hastar_cli.trajectory import TRAJECTORY_HEADER
 
 #: The files :func:`render_folder` writes, in drawing order.
 PICTURES = ("maneuver.gif", "map.png", "primitives.png", "path.png", "steering.png")
+#: Drawn too when the plan wrote a trajectory (a ``trajectory:`` section).
+TRAJECTORY_PICTURE = "trajectory.png"
 STATUSES = ("success", "no_path", "verification_failed")
 
 #: GIF figure width in inches; the frame is ``round(GIF_WIDTH_IN * dpi)`` pixels wide.
@@ -125,6 +128,12 @@ class SavedPlan:
     steering: np.ndarray  # (m, 5): index, t_start, t_end, delta, v
     branches: np.ndarray  # (B, S+1, 3): x, y, psi
     path_branches: np.ndarray  # (k,) indices into branches
+    trajectory: np.ndarray | None = None  # (n, 9) trajectory.csv (TRAJECTORY_HEADER), when the plan wrote one
+
+    @property
+    def motion(self) -> np.ndarray:
+        """What the GIF animates, rows t, x, y, psi, v, delta: the trajectory's timing when there is one."""
+        return self.path if self.trajectory is None else self.trajectory[:, [0, 1, 2, 3, 4, 6]]
 
     @property
     def status(self) -> str:
@@ -160,7 +169,12 @@ def load_plan(folder: str | Path) -> SavedPlan:
         raise RenderError(f"{folder / path_file}: column t must increase strictly")
     steering = _read_table(folder / "steering.csv", STEERING_HEADER, "", allow_empty=True)
     branches, path_branches = _read_branches(folder / "branches.npz")
-    return SavedPlan(folder, scenario, summary, path_file, path, steering, branches, path_branches)
+    trajectory = None
+    if "trajectory" in summary:
+        trajectory = _read_table(folder / "trajectory.csv", TRAJECTORY_HEADER, "summary.json has a trajectory")
+        if len(trajectory) > 1 and not np.all(np.diff(trajectory[:, 0]) > 0):
+            raise RenderError(f"{folder / 'trajectory.csv'}: column t must increase strictly")
+    return SavedPlan(folder, scenario, summary, path_file, path, steering, branches, path_branches, trajectory)
 
 
 def _missing(p: Path, why: str) -> RenderError:
@@ -327,7 +341,9 @@ class Scene:
             self.view_branches = self.view
 
     def duration(self) -> float:
-        return float(self.saved.path[-1, 0] - self.saved.path[0, 0])
+        """Seconds the GIF spans: the trajectory's when there is one, else the path's."""
+        m = self.saved.motion
+        return float(m[-1, 0] - m[0, 0])
 
     def lot(self, ax, view, adjustable: str = "box") -> None:
         """Inflated regions (light raster, as the search saw them), obstacles (exact, dark), bounds."""
@@ -631,6 +647,74 @@ def figure_steering(scene: Scene, dpi: int) -> Figure:
     return fig
 
 
+def figure_trajectory(scene: Scene, dpi: int) -> Figure:
+    """The trajectory (beyond the paper): v, a, delta and delta_rate over time, the limits dashed, the gear
+    changes marked, reverse shaded."""
+    saved = scene.saved
+    tr = saved.trajectory
+    assert tr is not None
+    spec = saved.scenario.trajectory or TrajectorySpec()
+    t, v, delta, gear = tr[:, 0], tr[:, 4], tr[:, 6], tr[:, 8]
+    dt = np.diff(t)
+    # a and delta_rate as the rows drive them (constant over each step, drawn as steps)
+    acc = np.diff(v) / dt
+    rate = np.diff(delta) / dt
+    panels = [
+        ("v (m/s)", "line", v, spec.max_speed, "speed"),
+        ("a (m/s²)", "steps", acc, spec.max_acceleration, "acceleration"),
+        ("δ (rad)", "steps", delta[:-1], scene.sc.planner.max_steer, "steering angle"),
+        ("δ̇ (rad/s)", "steps", rate, spec.max_steering_rate, "steering rate"),
+    ]
+    width, ah, gap = 8.0, 1.55, 0.12
+    h = _TOP + _BOTTOM + _LEGEND + len(panels) * ah + (len(panels) - 1) * gap
+    fig = _figure(width, h, dpi)
+    shifts = t[1:][gear[1:] != gear[:-1]]
+    axes = []
+    for k, (label, kind, values, lim, name) in enumerate(panels):
+        bottom = _BOTTOM + _LEGEND + (len(panels) - 1 - k) * (ah + gap)
+        ax = fig.add_axes((_LEFT / width, bottom / h, (width - _LEFT - _RIGHT) / width, ah / h))
+        axes.append(ax)
+        rev = gear < 0
+        starts = np.nonzero(rev & ~np.r_[False, rev[:-1]])[0]
+        ends = np.nonzero(rev & ~np.r_[rev[1:], False])[0]
+        for i0, i1 in zip(starts, ends):
+            ax.axvspan(
+                t[i0],
+                t[i1],
+                color=REVERSE_SHADE,
+                lw=0,
+                zorder=0,
+                label="reverse" if k == 0 and i0 == starts[0] else None,
+            )
+        if kind == "line":
+            ax.plot(t, values, color=VEHICLE, lw=1.6, zorder=3, label="trajectory")
+        else:
+            ax.stairs(values, t, baseline=None, color=VEHICLE, lw=1.4, zorder=3)
+        for sgn in (1, -1):
+            ax.axhline(
+                sgn * lim, color="#555555", ls="--", lw=1.0, zorder=2, label="limits" if k == 0 and sgn > 0 else None
+            )
+        for j, ts in enumerate(shifts):
+            ax.axvline(ts, color=PATH, lw=1.0, ls=":", zorder=2, label="gear change" if k == 0 and j == 0 else None)
+        ax.axhline(0.0, color="#999999", lw=0.5, zorder=1)
+        ax.set_xlim(float(t[0]), float(t[-1]))
+        ax.set_ylim(-1.25 * lim, 1.25 * lim)
+        ax.set_ylabel(label, fontsize=9)
+        ax.tick_params(labelsize=8)
+        if k < len(panels) - 1:
+            ax.tick_params(labelbottom=False)
+    axes[-1].set_xlabel("t (s)")
+    smoothed = sum(1 for s_ in saved.summary.get("trajectory", {}).get("segments", []) if s_.get("smoothed"))
+    n_seg = len(saved.summary.get("trajectory", {}).get("segments", []))
+    axes[0].set_title(
+        _title(scene, f"trajectory: {float(t[-1] - t[0]):.2f} s, {smoothed} of {n_seg} gear segments smoothed"),
+        fontsize=11,
+    )
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    return fig
+
+
 # --------------------------------------------------------------------------- Fig. 10a: the GIF
 
 
@@ -719,7 +803,7 @@ class Caption:
 def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, int], None] | None = None) -> bytes:
     """Fig. 10a as GIF bytes: static background drawn once, moving artists blitted per frame."""
     saved = scene.saved
-    p = saved.path
+    p = saved.motion  # the trajectory's timing when there is one
     dpi = options.dpi
     w_px, h_px, rect = _gif_layout(scene.view, dpi)
     # A hair over the pixel count so Agg's truncation to whole pixels gives exactly w_px x h_px.
@@ -904,7 +988,7 @@ def render_files(
         ("primitives.png", figure_primitives),
         ("path.png", figure_path),
         ("steering.png", figure_steering),
-    )
+    ) + (((TRAJECTORY_PICTURE, figure_trajectory),) if saved.trajectory is not None else ())
     report = progress or (lambda done, total: None)
     total = len(gif_times(scene.duration(), options.frames)) + len(pngs)
     files = {"maneuver.gif": render_gif(scene, options, lambda k, n: report(k, total))}
