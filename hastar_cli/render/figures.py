@@ -660,17 +660,17 @@ def figure_trajectory(scene: Scene, dpi: int) -> Figure:
     acc = np.diff(v) / dt
     rate = np.diff(delta) / dt
     panels = [
-        ("v (m/s)", "line", v, spec.max_speed, "speed"),
-        ("a (m/s²)", "steps", acc, spec.max_acceleration, "acceleration"),
-        ("δ (rad)", "steps", delta[:-1], scene.sc.planner.max_steer, "steering angle"),
-        ("δ̇ (rad/s)", "steps", rate, spec.max_steering_rate, "steering rate"),
+        ("v (m/s)", "line", v, spec.max_speed),
+        ("a (m/s²)", "steps", acc, spec.max_acceleration),
+        ("δ (rad)", "steps", delta[:-1], scene.sc.planner.max_steer),
+        ("δ̇ (rad/s)", "steps", rate, spec.max_steering_rate),
     ]
     width, ah, gap = 8.0, 1.55, 0.12
     h = _TOP + _BOTTOM + _LEGEND + len(panels) * ah + (len(panels) - 1) * gap
     fig = _figure(width, h, dpi)
     shifts = t[1:][gear[1:] != gear[:-1]]
     axes = []
-    for k, (label, kind, values, lim, name) in enumerate(panels):
+    for k, (label, kind, values, lim) in enumerate(panels):
         bottom = _BOTTOM + _LEGEND + (len(panels) - 1 - k) * (ah + gap)
         ax = fig.add_axes((_LEFT / width, bottom / h, (width - _LEFT - _RIGHT) / width, ah / h))
         axes.append(ax)
