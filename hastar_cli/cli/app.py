@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -355,7 +356,7 @@ class _SweepProgress:
 
     def __init__(self, quiet: bool):
         self.quiet = quiet
-        self.bar = None
+        self.bar: Any = None
         self.ok = self.n = 0
 
     def __enter__(self):
@@ -495,7 +496,7 @@ def _template_command(kind: str):
         out = kwargs.pop("out")
         _emit_template(kind, out, kwargs)
 
-    command.__signature__ = inspect.Signature(params)
+    command.__signature__ = inspect.Signature(params)  # type: ignore[attr-defined]
     command.__annotations__ = {p.name: p.annotation for p in params}
     command.__doc__ = (templates.LOTS[kind].__doc__ or "").strip()
     command.__name__ = kind
