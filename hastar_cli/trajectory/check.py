@@ -76,89 +76,26 @@ def verify_trajectory(
 
 
 def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, limits):
-    t, x, y, psi, v, a, delta, rate, gear = rows.T
-    n = len(rows)
+    t, _, _, _, v, a, delta, rate, gear = rows.T
     dt = np.diff(t)
-    rep.checks.append(Check("format", True, f"{n} rows"))
+    rep.checks.append(Check("format", True, f"{len(rows)} rows"))
     rep.checks.append(Check("time", True, "t strictly increasing"))
-    ok = abs(v[0]) == 0 and abs(v[-1]) == 0
-    rep.checks.append(
-        Check(
-            "rest",
-            ok,
-            "at rest at the first and the last row"
-            if ok
-            else f"row {0 if v[0] != 0 else n - 1} is not at rest (v = {v[0] if v[0] != 0 else v[-1]:g} m/s)",
-        )
-    )
-
-    def limit(name: str, values: np.ndarray, lim: float, unit: str, what: str, offset: int = 0) -> bool:
-        over = np.abs(values) > lim * (1 + REL_TOL)
-        if over.any():
-            i = _first(over)
-            rep.checks.append(
-                Check(
-                    name,
-                    False,
-                    f"row {i + offset}: |{what}| = {abs(values[i]):.6g} {unit} above the limit {lim:g} {unit}",
-                )
-            )
-            return False
-        top = float(np.abs(values).max()) if len(values) else 0.0
-        rep.checks.append(Check(name, True, f"max |{what}| {top:.4f} {unit} (limit {lim:g})"))
-        return True
-
-    def column(name: str, col: np.ndarray, actual: np.ndarray, what: str) -> None:
-        """The written column must say what the rows do."""
-        off = np.abs(col - actual) > ABS_TOL + 1e-6 * np.abs(actual)
-        c = rep.checks[-1]
-        if off.any() and c.passed:
-            i = _first(off)
-            c.passed = False
-            c.detail = f"row {i}: the {what} column says {col[i]:.6g}, the rows around it {actual[i]:.6g}"
-
-    if limit("speed", v, limits.max_speed, "m/s", "v"):
+    rep.checks.append(_rest(v))
+    if _limit(rep, "speed", v, limits.max_speed, "m/s", "v"):
         wrong = v * gear < 0
         if wrong.any():
             c = rep.checks[-1]
             c.passed, c.detail = False, f"row {_first(wrong)}: v = {v[wrong][0]:g} m/s against gear {gear[wrong][0]:g}"
-    # motion: arc length of each step vs the mean speed times dt, in the gear's direction
-    q = math.sqrt(2.0) * position_quantum(rows[:, :6]) * 2.0
-    ox, oy = float(bounds[0]), float(bounds[1])
-    lx, ly = x - ox, y - oy
-    dx, dy = np.diff(lx), np.diff(ly)
-    chord = np.hypot(dx, dy)
-    dpsi = np.diff(psi)
-    dpsi = (dpsi + math.pi) % (2 * math.pi) - math.pi
-    half = np.abs(dpsi) / 2.0
-    arc = np.where(half > 1e-9, chord * half / np.where(half > 1e-9, np.sin(half), 1.0), chord)
-    driven = 0.5 * (np.abs(v[:-1]) + np.abs(v[1:])) * dt
-    m = psi[:-1] + dpsi / 2.0
-    lon = np.cos(m) * dx + np.sin(m) * dy
-    off = np.abs(arc - driven) > ABS_TOL + 1e-6 * driven + q
-    backwards = (chord > ABS_TOL + q) & (np.sign(lon) != gear[:-1])
-    if off.any():
-        i = _first(off)
-        rep.checks.append(
-            Check(
-                "motion",
-                False,
-                f"row {i}: the step to row {i + 1} is {arc[i]:.6g} m long, its speeds drive {driven[i]:.6g} m",
-            )
-        )
-    elif backwards.any():
-        i = _first(backwards)
-        rep.checks.append(Check("motion", False, f"row {i}: the step to row {i + 1} moves against gear {gear[i]:g}"))
-    else:
-        rep.checks.append(Check("motion", True, "every step as long as its speeds drive, in its gear"))
+    motion, still = _motion(rows, bounds)
+    rep.checks.append(motion)
     acc = np.diff(v) / dt
-    limit("acceleration", acc, limits.max_acceleration, "m/s^2", "a")
-    column("acceleration", a[:-1], acc, "a")
+    _limit(rep, "acceleration", acc, limits.max_acceleration, "m/s^2", "a")
+    _column(rep, a[:-1], acc, "a")
     drate = np.diff(delta) / dt
-    limit("steering_rate", drate, limits.max_steering_rate, "rad/s", "delta_rate")
-    column("steering_rate", rate[:-1], drate, "delta_rate")
+    _limit(rep, "steering_rate", drate, limits.max_steering_rate, "rad/s", "delta_rate")
+    _column(rep, rate[:-1], drate, "delta_rate")
     shift = gear[1:] != gear[:-1]
-    moving_shift = shift & ((v[:-1] != 0) | (v[1:] != 0) | (chord > ABS_TOL + q) | (np.abs(dpsi) > ABS_TOL))
+    moving_shift = shift & ((v[:-1] != 0) | (v[1:] != 0) | ~still)
     if moving_shift.any():
         i = _first(moving_shift)
         rep.checks.append(
@@ -166,9 +103,8 @@ def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, d
         )
     else:
         rep.checks.append(Check("gear_change", True, f"{int(shift.sum())} gear change(s), each at standstill"))
-    # the path checks, on the motion the rows describe
-    path = rows[:, [0, 1, 2, 3, 4, 6]]
-    prep = verify_path(path, vehicle, polygons, bounds, start, goal, goal_tolerance, directions)
+    # every path check, on the motion the rows describe (t, x, y, psi, v, delta)
+    prep = verify_path(rows[:, [0, 1, 2, 3, 4, 6]], vehicle, polygons, bounds, start, goal, goal_tolerance, directions)
     for c in prep.checks:
         if c.name in ("format", "time"):
             continue
@@ -179,6 +115,63 @@ def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, d
     rep.min_clearance_xy, rep.min_clearance_to = prep.min_clearance_xy, prep.min_clearance_to
     rep.placements, rep.distance_evaluations = prep.placements, prep.distance_evaluations
     return rep
+
+
+def _rest(v: np.ndarray) -> Check:
+    if v[0] == 0 and v[-1] == 0:
+        return Check("rest", True, "at rest at the first and the last row")
+    i = 0 if v[0] != 0 else len(v) - 1
+    return Check("rest", False, f"row {i} is not at rest (v = {v[i]:g} m/s)")
+
+
+def _limit(rep: VerificationReport, name: str, values: np.ndarray, lim: float, unit: str, what: str) -> bool:
+    """Append the check |values| <= lim (float rounding allowed for), naming the first row over it."""
+    over = np.abs(values) > lim * (1 + REL_TOL)
+    if over.any():
+        i = _first(over)
+        rep.checks.append(
+            Check(name, False, f"row {i}: |{what}| = {abs(values[i]):.6g} {unit} above the limit {lim:g} {unit}")
+        )
+        return False
+    top = float(np.abs(values).max()) if len(values) else 0.0
+    rep.checks.append(Check(name, True, f"max |{what}| {top:.4f} {unit} (limit {lim:g})"))
+    return True
+
+
+def _column(rep: VerificationReport, col: np.ndarray, actual: np.ndarray, what: str) -> None:
+    """The written column must say what the rows do (else the last check fails, naming the row)."""
+    off = np.abs(col - actual) > ABS_TOL + 1e-6 * np.abs(actual)
+    c = rep.checks[-1]
+    if off.any() and c.passed:
+        i = _first(off)
+        c.passed = False
+        c.detail = f"row {i}: the {what} column says {col[i]:.6g}, the rows around it {actual[i]:.6g}"
+
+
+def _motion(rows: np.ndarray, bounds) -> tuple[Check, np.ndarray]:
+    """Each step's arc length against its mean speed times dt, in the gear's direction; also which steps
+    stand still (same pose, for the gear-change check).  Lengths allow for the rounding of far-away rows."""
+    t, x, y, psi, v, gear = rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3], rows[:, 4], rows[:, 8]
+    q = 2.0 * math.sqrt(2.0) * position_quantum(rows[:, :6])
+    dx, dy = np.diff(x - float(bounds[0])), np.diff(y - float(bounds[1]))
+    chord = np.hypot(dx, dy)
+    dpsi = (np.diff(psi) + math.pi) % (2 * math.pi) - math.pi
+    half = np.abs(dpsi) / 2.0
+    arc = np.where(half > 1e-9, chord * half / np.where(half > 1e-9, np.sin(half), 1.0), chord)
+    driven = 0.5 * (np.abs(v[:-1]) + np.abs(v[1:])) * np.diff(t)
+    mid = psi[:-1] + dpsi / 2.0
+    lon = np.cos(mid) * dx + np.sin(mid) * dy
+    still = (chord <= ABS_TOL + q) & (np.abs(dpsi) <= ABS_TOL)
+    off = np.abs(arc - driven) > ABS_TOL + 1e-6 * driven + q
+    backwards = (chord > ABS_TOL + q) & (np.sign(lon) != gear[:-1])
+    if off.any():
+        i = _first(off)
+        why = f"row {i}: the step to row {i + 1} is {arc[i]:.6g} m long, its speeds drive {driven[i]:.6g} m"
+        return Check("motion", False, why), still
+    if backwards.any():
+        i = _first(backwards)
+        return Check("motion", False, f"row {i}: the step to row {i + 1} moves against gear {gear[i]:g}"), still
+    return Check("motion", True, "every step as long as its speeds drive, in its gear"), still
 
 
 def _name_row(detail: str, t: np.ndarray) -> str:

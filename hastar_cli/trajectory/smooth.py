@@ -45,8 +45,6 @@ TRUST = 0.3
 ROUNDS = 4
 #: The QP keeps |kappa| this fraction below the limit, so the end-pose closure has room.
 KAPPA_MARGIN = 1e-4
-#: Half-width of the windows tried around the steering jumps when a whole segment cannot be smoothed, metres.
-WINDOW = 2.0
 
 #: ``check(poses, kappa, gear, h) -> (clear, why)``: the exact check of a run of constant-curvature steps.
 MotionCheck = Callable[[np.ndarray, np.ndarray, int, np.ndarray], tuple[bool, str]]
@@ -75,7 +73,8 @@ def corridor(
 
 
 def knots_of(seg: Segment) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(knot arc lengths (M,), node index of each knot (M,), interpolation matrix steps x knots (N, M))."""
+    """(node index of each knot (M,), for each step the knot interval holding its middle (N,) and the weight
+    of the interval's second knot there (N,)): kappa_step = (1 - w) kappa[pos] + w kappa[pos + 1]."""
     node_s = np.concatenate([[0.0], np.cumsum(seg.h)])
     total = node_s[-1]
     m = max(4, int(math.ceil(total / KNOT)) + 1)
@@ -86,11 +85,27 @@ def knots_of(seg: Segment) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     mid = 0.5 * (node_s[:-1] + node_s[1:])
     pos = np.clip(np.searchsorted(ks, mid, side="right") - 1, 0, len(ks) - 2)
     w = (mid - ks[pos]) / (ks[pos + 1] - ks[pos])
-    n = len(seg.h)
-    E = np.zeros((n, len(ks)))
-    E[np.arange(n), pos] = 1.0 - w
-    E[np.arange(n), pos + 1] = w
-    return ks, idx, E
+    return idx, pos, w
+
+
+def interpolate(kn: np.ndarray, pos: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Step curvatures from knot curvatures (see :func:`knots_of`)."""
+    return (1.0 - w) * kn[pos] + w * kn[pos + 1]
+
+
+def fit_knots(kappa: np.ndarray, h: np.ndarray, pos: np.ndarray, w: np.ndarray, m: int) -> np.ndarray:
+    """Knot curvatures whose interpolation is nearest ``kappa`` (least squares weighted by step length);
+    the normal equations are tridiagonal.  (Elementwise numpy only: BLAS threads cost more than they save
+    on these sizes when the machine is busy.)"""
+    from scipy.linalg import solve_banded
+
+    a, b = h * (1.0 - w), h * w
+    diag = np.bincount(pos, a * (1.0 - w), m) + np.bincount(pos + 1, b * w, m) + 1e-12
+    off = np.bincount(pos, a * w, m - 1)
+    rhs = np.bincount(pos, a * kappa, m) + np.bincount(pos + 1, b * kappa, m)
+    ab = np.zeros((3, m))
+    ab[0, 1:], ab[1], ab[2, :-1] = off, diag, off
+    return solve_banded((1, 1), ab, rhs)
 
 
 def sensitivities(poses: np.ndarray, s: np.ndarray, kappa: np.ndarray, at: np.ndarray) -> np.ndarray:
@@ -111,35 +126,32 @@ def sensitivities(poses: np.ndarray, s: np.ndarray, kappa: np.ndarray, at: np.nd
 
 
 def knot_jacobians(
-    poses: np.ndarray, s: np.ndarray, kappa: np.ndarray, idx: np.ndarray, E: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+    poses: np.ndarray, s: np.ndarray, kappa: np.ndarray, idx: np.ndarray, pos: np.ndarray, w: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The linearised motion from knot m to knot m + 1.
 
-    Returns (D (M-1, 2): each interval's end minus start position; B (M-1, 3, M): d end pose / d knot
-    curvatures).  A change of the interval's start pose moves it rigidly: d end / d start heading is
-    (-D_y, D_x, 1)."""
+    Returns (D (M-1, 2): each interval's end minus start position; B0, B1 (M-1, 3): d end pose / d the
+    interval's first and second knot curvature).  A change of the interval's start pose moves it
+    rigidly: d end / d start heading is (-D_y, D_x, 1)."""
     _, dk = step_jacobians(poses, s, kappa)
-    n = len(s)
-    interval = np.searchsorted(idx, np.arange(n), side="right") - 1
-    end = idx[interval + 1]
+    end = idx[pos + 1]
     rx = poses[end, 0] - poses[1:, 0]
     ry = poses[end, 1] - poses[1:, 1]
     per_step = np.column_stack([dk[:, 0] - ry * dk[:, 2], dk[:, 1] + rx * dk[:, 2], dk[:, 2]])
     m = len(idx)
-    B = np.zeros((m - 1, 3, m))
-    for c in range(3):
-        np.add.at(B[:, c, :], interval, per_step[:, c : c + 1] * E)
+    B0 = np.column_stack([np.bincount(pos, per_step[:, c] * (1.0 - w), m - 1) for c in range(3)])
+    B1 = np.column_stack([np.bincount(pos, per_step[:, c] * w, m - 1) for c in range(3)])
     D = poses[idx[1:], :2] - poses[idx[:-1], :2]
-    return D, B
+    return D, B0, B1
 
 
-def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, E, H, P_smooth, target_end, trust):
+def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth, target_end, trust):
     """The QP of one round, linearised at knot curvatures ``kn``: variables dk (M), dp (M x 3), slack (M)."""
     s = seg.gear * seg.h
     m = len(idx)
-    kap = E @ kn
+    kap = interpolate(kn, pos, w)
     poses = seg.poses(kap)
-    D, B = knot_jacobians(poses, s, kap, idx, E)
+    D, B0, B1 = knot_jacobians(poses, s, kap, idx, pos, w)
     scale = np.array([1.0, 1.0, rmax])  # heading measured as the far corner moves
     dev0 = (poses[idx] - coarse[idx]) * scale
     nv = 5 * m  # dk (m), dp (3 m, knot-major), slack (m)
@@ -158,7 +170,7 @@ def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, E, H, P_smooth, targ
         np.repeat((k - 1)[:, None], 3, axis=1),
         np.repeat(k[:, None], 3, axis=1),
     ]
-    vals = [np.ones((m - 1, 3)), -np.ones((m - 1, 3)), turn, -B[np.arange(m - 1), :, k - 1], -B[np.arange(m - 1), :, k]]
+    vals = [np.ones((m - 1, 3)), -np.ones((m - 1, 3)), turn, -B0, -B1]
     n_dyn = 3 * (m - 1)
     # Corridor rows (2 per knot and coordinate): scale dp - slack <= rad - dev0, scale dp + slack >= -rad - dev0.
     kk = np.arange(m)
@@ -194,7 +206,11 @@ def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, E, H, P_smooth, targ
     )
     wk = W_DEV * 0.5 * (np.r_[H, 0.0] + np.r_[0.0, H])
     w3 = np.repeat(wk, 3) * np.tile(scale * scale, m)
-    P = sp.block_diag([P_smooth, sp.diags(2.0 * w3), sp.csc_matrix((m, m))], format="coo")
+    ps = P_smooth.tocoo()
+    P = sp.coo_matrix(
+        (np.r_[ps.data, 2.0 * w3], (np.r_[ps.row, m + np.arange(3 * m)], np.r_[ps.col, m + np.arange(3 * m)])),
+        shape=(nv, nv),
+    )
     q = np.r_[P_smooth @ kn, 2.0 * w3 * (dev0 / scale).reshape(-1), np.full(m, RHO)]
     x, status = solve_qp(P, q, A, np.r_[lo, vlo], np.r_[hi, vhi])
     return x, status, end_err
@@ -207,20 +223,19 @@ def smooth_window(
 
     ``coarse`` (N + 1, 3): the coarse poses, on which the corridor (``r_pos``, ``r_psi`` per node) is centred;
     the result starts at ``seg.start`` and ends at ``coarse[-1]``."""
-    _, idx, E = knots_of(seg)
+    idx, pos, w = knots_of(seg)
     ks = np.concatenate([[0.0], np.cumsum(seg.h)])[idx]
     m = len(idx)
     H = np.diff(ks)
     kq = kmax * (1.0 - KAPPA_MARGIN)
-    sw = np.sqrt(seg.h)[:, None]
-    kn = np.clip(np.linalg.lstsq(E * sw, seg.kappa * sw[:, 0], rcond=None)[0], -kq, kq)
+    kn = np.clip(fit_knots(seg.kappa, seg.h, pos, w, m), -kq, kq)
     Dm = sp.diags([-np.ones(m - 1), np.ones(m - 1)], [0, 1], shape=(m - 1, m))
     P_smooth = (Dm.T @ sp.diags(1.0 / H) @ Dm).tocsc() + sp.identity(m, format="csc") * 1e-8
     target = coarse[-1]
     status = "not run"
     for rnd in range(ROUNDS):
         x, status, end_err = _round_qp(
-            seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, E, H, P_smooth, target, TRUST * 0.3**rnd
+            seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth, target, TRUST * 0.3**rnd
         )
         if x is None:
             if rnd == 0:
@@ -230,7 +245,7 @@ def smooth_window(
         kn = np.clip(kn + dk, -kq, kq)
         if float(np.abs(dk).max()) < 1e-6 and float(np.abs(end_err).max()) < 1e-6:
             break
-    kap, closed = close_end(seg, E @ kn, target, kmax)
+    kap, closed = close_end(seg, interpolate(kn, pos, w), target, kmax)
     return Smoothed(kap, seg.poses(kap), closed, status)
 
 
@@ -242,81 +257,57 @@ def close_end(
     s = seg.gear * seg.h
     kap = kappa.copy()
     n = len(kap)
-    for _ in range(6):
-        err = target - seg.poses(kap)[-1]
+    for _ in range(8):
+        poses = seg.poses(kap)
+        err = target - poses[-1]
         if float(np.abs(err).max()) <= tol:
             return kap, True
-        J = sensitivities(seg.poses(kap), s, kap, np.array([n]))[:, 0, :]
-        A = sp.vstack([sp.csc_matrix(J), sp.identity(n, format="csc")], format="csc")
-        x, _ = solve_qp(
-            sp.diags(1.0 / seg.h, format="csc"), np.zeros(n), A, np.r_[err, -kmax - kap], np.r_[err, kmax - kap]
-        )
-        if x is None:
+        step = _min_norm_step(sensitivities(poses, s, kap, np.array([n]))[:, 0, :], err, seg.h, kap, kmax)
+        if step is None:
             return kap, False
-        kap = np.clip(kap + x, -kmax, kmax)
+        kap = np.clip(kap + step, -kmax, kmax)
     return kap, bool(float(np.abs(target - seg.poses(kap)[-1]).max()) <= tol)
 
 
-def windows(kappa: np.ndarray, h: np.ndarray, half: float, longest: float) -> list[tuple[int, int]]:
-    """Step ranges [a, b) around the curvature jumps: ``half`` metres each side of a jump; overlapping ones
-    merge while the merged window stays within ``longest`` metres, else the two split halfway between their
-    jumps.  Windows never overlap, so each is smoothed on its own."""
-    jumps = np.nonzero(np.abs(np.diff(kappa)) > 1e-9)[0] + 1
-    node_s = np.concatenate([[0.0], np.cumsum(h)])
-    total = node_s[-1]
-    groups: list[list[float]] = []  # [lo, hi, last jump's s]
-    for j in jumps:
-        sj = float(node_s[j])
-        lo, hi = max(0.0, sj - half), min(total, sj + half)
-        if groups and lo < groups[-1][1]:
-            g = groups[-1]
-            if max(hi, g[1]) - g[0] <= longest:
-                g[1], g[2] = max(hi, g[1]), sj
-                continue
-            cut = 0.5 * (g[2] + sj)
-            g[1], lo = cut, cut
-        groups.append([lo, hi, sj])
-    out: list[tuple[int, int]] = []
-    for lo, hi, _ in groups:
-        a = int(np.searchsorted(node_s, lo - 1e-12, side="left"))
-        b = min(int(np.searchsorted(node_s, hi + 1e-12, side="right")) - 1, len(h))
-        if out:
-            a = max(a, out[-1][1])
-        if b - a >= 2:
-            out.append((a, b))
-    return out
+def _min_norm_step(J: np.ndarray, err: np.ndarray, h: np.ndarray, kap: np.ndarray, kmax: float) -> np.ndarray | None:
+    """argmin sum dk^2 / h subject to J dk = err and |kap + dk| <= kmax, by an active set: a step pushed past
+    the limit is held at it and the rest solved again (at most one pass per step held)."""
+    dk = np.zeros(len(kap))
+    free = np.ones(len(kap), dtype=bool)
+    for _ in range(len(kap)):
+        Jf = J[:, free] * h[free]
+        rest = err - (J[:, ~free] * dk[~free]).sum(axis=1)
+        try:
+            lam = np.linalg.solve((Jf[:, None, :] * J[None, :, free]).sum(axis=2), rest)
+        except np.linalg.LinAlgError:
+            return None
+        dk[free] = (Jf * lam[:, None]).sum(axis=0)
+        over = free & (np.abs(kap + dk) > kmax)
+        if not over.any():
+            return dk
+        dk[over] = np.sign(kap[over] + dk[over]) * kmax - kap[over]
+        free &= ~over
+        if free.sum() < 3:
+            return None
+    return None
 
 
 def smooth_segment(
     seg: Segment, clearance: np.ndarray, kmax: float, rmax: float, check: MotionCheck
 ) -> tuple[np.ndarray, list[str]]:
-    """Smooth ``seg``'s steering jumps: the whole segment at once, else window by window around them.
+    """Smooth ``seg``'s steering jumps, its start and end poses unchanged.
 
-    Every piece keeps the start and end poses of the coarse path, so the pieces are independent and the
-    segment still ends where it did.  A piece is kept only if ``check`` (the exact check of its continuous
-    motion) passes, in the corridor or, on a second try, in one a third as wide.  Returns the curvature per
-    step and one note per piece kept coarse (none: everything smoothed)."""
-    kappa = seg.kappa.copy()
+    The result is kept only if ``check`` (the exact check of its continuous motion) passes, in the corridor
+    or, on a second try, in one a third as wide.  Returns the curvature per step and a note when the coarse
+    shape was kept (none: smoothed).  (Smoothing windows around single jumps instead, ends fixed, was
+    tried: on TPCAP 1-20 it smoothed no segment the whole-segment problem could not, at twice the time.)"""
     if len(seg.h) < 3 or not (np.abs(np.diff(seg.kappa)) > 1e-9).any():
-        return kappa, []
-    coarse = seg.poses()
+        return seg.kappa.copy(), []
     r_pos, r_psi = corridor(clearance, rmax)
-    notes: list[str] = []
-    for whole in (True, False):
-        kappa, notes = seg.kappa.copy(), []
-        for a, b in [(0, len(seg.h))] if whole else windows(seg.kappa, seg.h, WINDOW, 3.0 * WINDOW):
-            piece = Segment(seg.gear, coarse[a].copy(), seg.h[a:b], seg.kappa[a:b])
-            smoothed, why = _smooth_piece(
-                piece, coarse[a : b + 1], r_pos[a : b + 1], r_psi[a : b + 1], kmax, rmax, check
-            )
-            if smoothed is not None:
-                kappa[a:b] = smoothed
-            else:
-                s0 = float(seg.h[:a].sum())
-                notes.append(f"{s0:.2f}-{s0 + float(seg.h[a:b].sum()):.2f} m kept coarse: {why}")
-        if not notes:
-            break
-    return kappa, notes
+    smoothed, why = _smooth_piece(seg, seg.poses(), r_pos, r_psi, kmax, rmax, check)
+    if smoothed is None:
+        return seg.kappa.copy(), [f"coarse shape kept, only slowed down: {why}"]
+    return smoothed, []
 
 
 def _smooth_piece(
