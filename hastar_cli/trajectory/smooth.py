@@ -42,7 +42,7 @@ RHO = 1e3
 #: the linearisation honest and the rounds converging.
 TRUST = 0.3
 #: Linearise-solve rounds.
-ROUNDS = 4
+ROUNDS = 3
 #: The QP keeps |kappa| this fraction below the limit, so the end-pose closure has room.
 KAPPA_MARGIN = 1e-4
 
