@@ -231,6 +231,7 @@ def verify(
         typer.echo(
             f"trajectory limits ({where}): |v| <= {spec.max_speed:g} m/s, |a| <= {spec.max_acceleration:g} m/s^2, "
             f"|steering rate| <= {spec.max_steering_rate:g} rad/s, |steering| <= {problem.vehicle.max_steer:g} rad"
+            + (f", |jerk| <= {spec.max_jerk:g} m/s^3" if spec.max_jerk is not None else "")
         )
         rep = verify_trajectory(rows, *common, spec.limits())
     else:

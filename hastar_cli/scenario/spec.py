@@ -664,6 +664,9 @@ class TrajectorySpec(_Model):
     max_steering_rate: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=50.0)] = Field(
         default=TPCAP_LIMITS["max_steering_rate"], description="Largest |d delta/dt|, rad/s."
     )
+    max_jerk: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0, le=1000.0)] | None = Field(
+        default=None, description="Optional: largest |da/dt|, m/s^3 (default: no jerk limit)."
+    )
     stop_at_gear_change: Annotated[bool, Field(strict=True)] = Field(
         default=True, description="The car stands still at every gear change (only true is supported)."
     )
@@ -679,7 +682,7 @@ class TrajectorySpec(_Model):
         """The limits as the trajectory core takes them (:class:`hastar_cli.trajectory.Limits`)."""
         from hastar_cli.trajectory import Limits
 
-        return Limits(self.max_speed, self.max_acceleration, self.max_steering_rate)
+        return Limits(self.max_speed, self.max_acceleration, self.max_steering_rate, self.max_jerk)
 
 
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")

@@ -10,7 +10,8 @@ For each gear segment of the path (:func:`~hastar_cli.trajectory.segments.split_
    and the speed profile alone makes it drivable: the car slows to a crawl at each steering jump while
    the wheels turn (``SegmentReport.smoothed`` False, with the reason);
 3. the speed profile (:mod:`~hastar_cli.trajectory.profile`): time-optimal under the speed, acceleration
-   and steering-rate limits, zero at both ends.
+   and steering-rate limits, zero at both ends (with a jerk limit: the fastest profile of one LP whose
+   jerk bound is conservative, :func:`~hastar_cli.trajectory.profile.jerk_limited`).
 
 Segments meet at standstill; the wheels turn there, in place, at the rate limit (and the car stands for
 at least :data:`GEAR_CHANGE_S` at every gear change).
@@ -29,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hastar_cli.geometry.vehicle import Vehicle
-from hastar_cli.trajectory.profile import speed_caps, time_optimal, timing
+from hastar_cli.trajectory.profile import jerk_limited, speed_caps, time_optimal, timing
 from hastar_cli.trajectory.segments import Segment, split_segments
 from hastar_cli.trajectory.smooth import smooth_segment
 from hastar_cli.verify.path import body_clearance, verify_path
@@ -44,11 +45,13 @@ GEAR_CHANGE_S = 0.1
 @dataclass(frozen=True)
 class Limits:
     """What the car can do (``trajectory:`` in a scenario): |v| <= max_speed (m/s), |a| <= max_acceleration
-    (m/s^2), |d delta / dt| <= max_steering_rate (rad/s).  The steering angle limit is the vehicle's."""
+    (m/s^2), |d delta / dt| <= max_steering_rate (rad/s), optionally |da/dt| <= max_jerk (m/s^3).  The
+    steering angle limit is the vehicle's."""
 
     max_speed: float
     max_acceleration: float
     max_steering_rate: float
+    max_jerk: float | None = None
 
 
 @dataclass(frozen=True)
@@ -138,9 +141,11 @@ def build_trajectory(
             )
         poses = seg.poses(kappa)
         delta = np.arctan(kappa * vehicle.wheelbase)
-        v = time_optimal(
-            seg.h, speed_caps(seg.h, delta, limits.max_speed, limits.max_steering_rate), limits.max_acceleration
-        )
+        cap = speed_caps(seg.h, delta, limits.max_speed, limits.max_steering_rate)
+        if limits.max_jerk is None:
+            v = time_optimal(seg.h, cap, limits.max_acceleration)
+        else:
+            v = jerk_limited(seg.h, cap, limits.max_acceleration, limits.max_jerk)
         dt, a = timing(seg.h, v)
         pieces.append((seg.gear, poses, v, dt, a, delta))
         reports.append(

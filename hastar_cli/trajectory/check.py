@@ -9,6 +9,8 @@ Checks (each a :class:`hastar_cli.verify.Check`), on rows ``t, x, y, psi, v, a, 
 ``motion``         each step's arc length is the one its speeds drive ((|v_i| + |v_{i+1}|) / 2 * dt), in the gear's direction
 ``acceleration``   |(v_{i+1} - v_i) / dt| <= max_acceleration, and the a column says so
 ``steering_rate``  |(delta_{i+1} - delta_i) / dt| <= max_steering_rate, and the delta_rate column says so
+``jerk``           with a jerk limit: |(a_{i+1} - a_i) / ((dt_i + dt_{i+1}) / 2)| <= max_jerk, the car at rest
+                   (a = 0) before the first row and after the last
 ``gear_change``    the gear changes only between two rows at standstill at the same pose
 
 then every check of :func:`hastar_cli.verify.verify_path` on the rows' t, x, y, psi, v, delta (start, goal,
@@ -94,6 +96,11 @@ def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, d
     drate = np.diff(delta) / dt
     _limit(rep, "steering_rate", drate, limits.max_steering_rate, "rad/s", "delta_rate")
     _column(rep, rate[:-1], drate, "delta_rate")
+    if limits.max_jerk is not None:
+        # a per step, from rest before the first row to rest after the last one
+        acc0 = np.r_[0.0, acc, 0.0]
+        span = 0.5 * (np.r_[0.0, dt] + np.r_[dt, 0.0])
+        _limit(rep, "jerk", np.diff(acc0) / span, limits.max_jerk, "m/s^3", "jerk")
     shift = gear[1:] != gear[:-1]
     moving_shift = shift & ((v[:-1] != 0) | (v[1:] != 0) | ~still)
     if moving_shift.any():

@@ -54,3 +54,65 @@ def timing(h: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     dt = 2.0 * h / (v[:-1] + v[1:])
     a = (v[1:] - v[:-1]) / dt
     return dt, a
+
+
+def jerk_limited(h: np.ndarray, cap: np.ndarray, max_accel: float, max_jerk: float) -> np.ndarray:
+    """Node speeds under ``cap``, |a| <= ``max_accel`` and |jerk| <= ``max_jerk``, one LP in b = v^2.
+
+    With b the unknowns, a_j = (b_{j+1} - b_j) / (2 h_j) is linear.  Jerk between steps j and j + 1 is
+    (a_{j+1} - a_j) / ((dt_j + dt_{j+1}) / 2), and dt_j = 2 h_j / (v_j + v_{j+1}) >= h_j / max(v̄_j, v̄_{j+1})
+    for any speeds below the accel-limited profile v̄ (:func:`time_optimal`, which bounds every
+    admissible profile).  So |a_{j+1} - a_j| <= max_jerk * (that bound) is linear and sufficient; the
+    first and last step also ramp from and to a = 0 (standing still before and after).  Maximising
+    sum b h picks the fastest such profile in this (conservative) sense."""
+    from hastar_cli.trajectory.qp import solve_qp
+
+    vbar = time_optimal(h, cap, max_accel)
+    n = len(h)
+    ub = np.minimum(cap, vbar) ** 2 * (1.0 - 1e-9)
+    ub[0] = ub[-1] = 0.0
+    vm = np.maximum(vbar[:-1], vbar[1:])
+    with np.errstate(divide="ignore"):
+        dt_min = np.where(vm > 0, h / np.where(vm > 0, vm, 1.0), np.inf)
+    jerk = max_jerk * (1.0 - 1e-6)
+    rows, cols, vals, lo, hi = [], [], [], [], []
+    r = 0
+
+    def accel_row(j: int, scale: float) -> None:  # scale * a_j = scale * (b_{j+1} - b_j) / (2 h_j)
+        rows.extend([r, r])
+        cols.extend([j + 1, j])
+        vals.extend([scale / (2 * h[j]), -scale / (2 * h[j])])
+
+    for j in range(n):  # |a_j| <= max_accel
+        accel_row(j, 1.0)
+        lo.append(-max_accel * (1.0 - 1e-9))
+        hi.append(max_accel * (1.0 - 1e-9))
+        r += 1
+    for j in range(n - 1):  # |a_{j+1} - a_j| <= jerk * (dt_j + dt_{j+1}) / 2
+        bound = jerk * 0.5 * (dt_min[j] + dt_min[j + 1])
+        if not np.isfinite(bound):
+            continue
+        accel_row(j + 1, 1.0)
+        accel_row(j, -1.0)
+        lo.append(-bound)
+        hi.append(bound)
+        r += 1
+    for j in (0, n - 1):  # from and to standing still (a = 0)
+        bound = jerk * 0.5 * dt_min[j]
+        if np.isfinite(bound):
+            accel_row(j, 1.0)
+            lo.append(-bound)
+            hi.append(bound)
+            r += 1
+    rows.extend(range(r, r + n + 1))
+    cols.extend(range(n + 1))
+    vals.extend([1.0] * (n + 1))
+    import scipy.sparse as sp
+
+    A = sp.coo_matrix((vals, (rows, cols)), shape=(r + n + 1, n + 1))
+    weight = 0.5 * (np.r_[h, 0.0] + np.r_[0.0, h])
+    b, _ = solve_qp(sp.coo_matrix((n + 1, n + 1)), -weight, A, np.r_[lo, np.zeros(n + 1)], np.r_[hi, ub])
+    if b is None:
+        raise RuntimeError("the jerk-limited speed profile has no solution")  # b = 0 is always feasible
+    # Solver rounding: a last accel-limited pass under the LP's speeds (it only lowers them, by ~1e-9).
+    return time_optimal(h, np.minimum(cap, np.sqrt(np.clip(b, 0.0, None))), max_accel)

@@ -85,6 +85,7 @@ def test_verify_names_the_row_of_a_limit_broken_by_a_little(planned, tmp_path):
         ({"max_steering_rate": "fast"}, "trajectory.max_steering_rate"),
         ({"stop_at_gear_change": False}, "trajectory.stop_at_gear_change"),
         ({"max_sped": 2.0}, "trajectory.max_sped"),
+        ({"max_jerk": 0}, "trajectory.max_jerk"),
     ],
 )
 def test_a_bad_trajectory_section_is_one_line_exit_2(tmp_path, trajectory, field):

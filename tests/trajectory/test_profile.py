@@ -55,3 +55,23 @@ def test_a_steering_jump_takes_the_time_the_rate_allows():
     v = time_optimal(h, speed_caps(h, delta, 2.5, 0.5), 1.0)
     dt, _ = timing(h, v)
     assert dt[49] >= 1.5 / 0.5 * (1 - 1e-12)  # 1.5 rad at 0.5 rad/s over the step where it happens
+
+
+@given(steps, st.data(), limits, st.floats(0.2, 20.0))
+def test_the_jerk_limited_profile_keeps_every_limit(h, data, lim, jmax):
+    from hastar_cli.trajectory.profile import jerk_limited
+
+    h = np.array(h)
+    delta = np.array(data.draw(st.lists(angles, min_size=len(h), max_size=len(h))))
+    vmax, amax, rate = lim
+    cap = speed_caps(h, delta, vmax, rate)
+    v = jerk_limited(h, cap, amax, jmax)
+    dt, a = timing(h, v)
+    assert v[0] == 0.0 and v[-1] == 0.0 and (v <= cap + 1e-12).all()
+    assert (np.abs(a) <= amax * (1 + 1e-9)).all()
+    assert (np.abs(np.diff(delta)) / dt[:-1] <= rate * (1 + 1e-9)).all()
+    acc0 = np.r_[0.0, a, 0.0]
+    span = 0.5 * (np.r_[0.0, dt] + np.r_[dt, 0.0])
+    assert (np.abs(np.diff(acc0)) / span <= jmax * (1 + 1e-9)).all()
+    # never faster than without the jerk limit
+    assert dt.sum() >= timing(h, time_optimal(h, cap, amax))[0].sum() * (1 - 1e-12)

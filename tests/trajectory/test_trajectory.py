@@ -229,3 +229,19 @@ def test_far_from_the_origin_the_same_trajectory(paper_result):
     near, _ = trajectory_of(paper_with(), paper_result, TPCAP)
     assert abs(traj.duration_s - near.duration_s) < 1e-3 * near.duration_s
     assert math.isfinite(rep.min_clearance)
+
+
+def test_a_jerk_limit_holds_at_every_row_and_is_checked(paper_result):
+    limits = Limits(2.5, 1.0, 0.5, max_jerk=2.0)
+    traj, rep = trajectory_of(paper_with(), paper_result, limits)
+    assert rep.passed, [(c.name, c.detail) for c in rep.failures()]
+    rows = traj.rows
+    dt = np.diff(rows[:, 0])
+    acc = np.r_[0.0, np.diff(rows[:, 4]) / dt, 0.0]
+    jerk = np.diff(acc) / (0.5 * (np.r_[0.0, dt] + np.r_[dt, 0.0]))
+    assert np.abs(jerk).max() <= 2.0 * (1 + 1e-9)
+    assert_limits_by_hand(rows, limits, 0.75)
+    # the same rows against a jerk limit 1 % below their largest jerk: fails, naming the row
+    tight = Limits(2.5, 1.0, 0.5, max_jerk=float(np.abs(jerk).max()) * 0.99)
+    c = _verify(paper_with(), rows, tight).check("jerk")
+    assert not c.passed and c.detail.startswith(f"row {int(np.argmax(np.abs(jerk) > tight.max_jerk * (1 + 1e-9)))}:")
