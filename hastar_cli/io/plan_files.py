@@ -82,8 +82,16 @@ def plan_trajectory(result: PlanResult, scenario: Scenario) -> tuple[Trajectory,
     problem = scenario.to_problem()
     limits = scenario.trajectory.limits()
     polygons = list(problem.polygons)
-    traj = build_trajectory(result.path, problem.vehicle, polygons, problem.bounds, limits)
     tol = problem.planner.goal_tolerance
+    traj = build_trajectory(
+        result.path,
+        problem.vehicle,
+        polygons,
+        problem.bounds,
+        limits,
+        goal=problem.goal.as_array(),
+        goal_tolerance=(tol.position, tol.heading),
+    )
     report = verify_trajectory(
         traj.rows,
         problem.vehicle,

@@ -108,10 +108,14 @@ def build_trajectory(
     bounds: tuple[float, float, float, float],
     limits: Limits,
     smooth: bool = True,
+    goal: np.ndarray | None = None,
+    goal_tolerance: tuple[float, float] | None = None,
 ) -> Trajectory:
     """A trajectory along ``path`` (rows t, x, y, psi, v, delta) within ``limits``; see the module docstring.
 
-    Works in the local frame of the bounds' corner (maps far from the origin) and returns the scenario frame."""
+    With ``goal`` and ``goal_tolerance`` (metres, radians) the last segment, if it cannot be smoothed with
+    its end pose kept, may end anywhere the goal tolerance still allows.  Works in the local frame of the
+    bounds' corner (maps far from the origin) and returns the scenario frame."""
     t_start = time.perf_counter()
     check_time = 0.0
     origin = np.array([bounds[0], bounds[1]], dtype=float)
@@ -132,12 +136,18 @@ def build_trajectory(
 
     pieces, reports = [], []
     at = local[0, 1:4].copy()
-    for seg in split_segments(local, vehicle.wheelbase, STEP):
+    segments = split_segments(local, vehicle.wheelbase, STEP)
+    for k, seg in enumerate(segments):
         seg = Segment(seg.gear, at, seg.h, seg.kappa)  # from where the previous segment really ended
         kappa, notes = seg.kappa, ["smoothing off"]
         if smooth:
+            box = None
+            if k == len(segments) - 1 and goal is not None and goal_tolerance is not None:
+                box = _goal_box(
+                    seg.poses()[-1], np.array([goal[0] - origin[0], goal[1] - origin[1], goal[2]]), goal_tolerance
+                )
             kappa, notes = smooth_segment(
-                seg, body_clearance(seg.poses(), vehicle, lpolys, lbounds), vehicle.max_curvature, rmax, check
+                seg, body_clearance(seg.poses(), vehicle, lpolys, lbounds), vehicle.max_curvature, rmax, check, box
             )
         poses = seg.poses(kappa)
         delta = np.arctan(kappa * vehicle.wheelbase)
@@ -157,6 +167,16 @@ def build_trajectory(
     rows = _assemble(pieces, local[0], limits)
     rows[:, 1:3] += origin
     return Trajectory(rows, tuple(reports), time.perf_counter() - t_start - check_time, check_time)
+
+
+def _goal_box(end: np.ndarray, goal: np.ndarray, tolerance: tuple[float, float]) -> np.ndarray | None:
+    """Half-widths (x, y, psi) of a box around the path's end whose every pose is within the goal
+    tolerance (90 % of the room the end leaves); None when it leaves none."""
+    room_p = tolerance[0] - math.hypot(end[0] - goal[0], end[1] - goal[1])
+    room_h = tolerance[1] - abs(math.remainder(end[2] - goal[2], 2 * math.pi))
+    if room_p <= 0 or room_h <= 0:
+        return None
+    return 0.9 * np.array([room_p / math.sqrt(2.0), room_p / math.sqrt(2.0), room_h])
 
 
 def _assemble(pieces, first_row: np.ndarray, limits: Limits) -> np.ndarray:

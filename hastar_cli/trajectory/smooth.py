@@ -145,7 +145,7 @@ def knot_jacobians(
     return D, B0, B1
 
 
-def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth, target_end, trust):
+def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth, target_end, trust, end_box):
     """The QP of one round, linearised at knot curvatures ``kn``: variables dk (M), dp (M x 3), slack (M)."""
     s = seg.gear * seg.h
     m = len(idx)
@@ -193,7 +193,10 @@ def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth,
     vlo = np.r_[np.maximum(-kq - kn, -trust), np.full(3 * m, -np.inf), np.zeros(m)]
     vhi = np.r_[np.minimum(kq - kn, trust), np.full(3 * m, np.inf), np.full(m, np.inf)]
     vlo[m : m + 3] = vhi[m : m + 3] = 0.0  # the start stays
-    vlo[4 * m - 3 : 4 * m] = vhi[4 * m - 3 : 4 * m] = end_err  # the end is met
+    if end_box is None:
+        vlo[4 * m - 3 : 4 * m] = vhi[4 * m - 3 : 4 * m] = end_err  # the end is met
+    else:  # the end within the box around the target
+        vlo[4 * m - 3 : 4 * m], vhi[4 * m - 3 : 4 * m] = end_err - end_box, end_err + end_box
     rows.append(n_rows + np.arange(nv))
     cols.append(np.arange(nv))
     vals.append(np.ones(nv))
@@ -217,12 +220,19 @@ def _round_qp(seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth,
 
 
 def smooth_window(
-    seg: Segment, coarse: np.ndarray, r_pos: np.ndarray, r_psi: np.ndarray, kmax: float, rmax: float
+    seg: Segment,
+    coarse: np.ndarray,
+    r_pos: np.ndarray,
+    r_psi: np.ndarray,
+    kmax: float,
+    rmax: float,
+    end_box: np.ndarray | None = None,
 ) -> Smoothed:
     """Re-optimise ``seg``'s curvature inside the corridor (see the module docstring).
 
     ``coarse`` (N + 1, 3): the coarse poses, on which the corridor (``r_pos``, ``r_psi`` per node) is centred;
-    the result starts at ``seg.start`` and ends at ``coarse[-1]``."""
+    the result starts at ``seg.start`` and ends at ``coarse[-1]``, or anywhere within ``end_box`` (half-widths
+    in x, y, psi) of it."""
     idx, pos, w = knots_of(seg)
     ks = np.concatenate([[0.0], np.cumsum(seg.h)])[idx]
     m = len(idx)
@@ -235,7 +245,7 @@ def smooth_window(
     status = "not run"
     for rnd in range(ROUNDS):
         x, status, end_err = _round_qp(
-            seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth, target, TRUST * 0.3**rnd
+            seg, coarse, r_pos, r_psi, rmax, kn, kq, idx, pos, w, H, P_smooth, target, TRUST * 0.3**rnd, end_box
         )
         if x is None:
             if rnd == 0:
@@ -245,7 +255,11 @@ def smooth_window(
         kn = np.clip(kn + dk, -kq, kq)
         if float(np.abs(dk).max()) < 1e-6 and float(np.abs(end_err).max()) < 1e-6:
             break
-    kap, closed = close_end(seg, interpolate(kn, pos, w), target, kmax)
+    if end_box is None:
+        kap, closed = close_end(seg, interpolate(kn, pos, w), target, kmax)
+    else:  # the rounds' last linearisation error must fit the box too
+        kap = interpolate(kn, pos, w)
+        closed = bool((np.abs(seg.poses(kap)[-1] - target) <= end_box).all())
     return Smoothed(kap, seg.poses(kap), closed, status)
 
 
@@ -293,7 +307,12 @@ def _min_norm_step(J: np.ndarray, err: np.ndarray, h: np.ndarray, kap: np.ndarra
 
 
 def smooth_segment(
-    seg: Segment, clearance: np.ndarray, kmax: float, rmax: float, check: MotionCheck
+    seg: Segment,
+    clearance: np.ndarray,
+    kmax: float,
+    rmax: float,
+    check: MotionCheck,
+    end_box: np.ndarray | None = None,
 ) -> tuple[np.ndarray, list[str]]:
     """Smooth ``seg``'s steering jumps, its start and end poses unchanged.
 
@@ -304,7 +323,9 @@ def smooth_segment(
     if len(seg.h) < 3 or not (np.abs(np.diff(seg.kappa)) > 1e-9).any():
         return seg.kappa.copy(), []
     r_pos, r_psi = corridor(clearance, rmax)
-    smoothed, why = _smooth_piece(seg, seg.poses(), r_pos, r_psi, kmax, rmax, check)
+    smoothed, why = _smooth_piece(seg, seg.poses(), r_pos, r_psi, kmax, rmax, check, None)
+    if smoothed is None and end_box is not None:  # the last segment may end anywhere within the goal tolerance
+        smoothed, why = _smooth_piece(seg, seg.poses(), r_pos, r_psi, kmax, rmax, check, end_box)
     if smoothed is None:
         return seg.kappa.copy(), [f"coarse shape kept, only slowed down: {why}"]
     return smoothed, []
@@ -318,11 +339,12 @@ def _smooth_piece(
     kmax: float,
     rmax: float,
     check: MotionCheck,
+    end_box: np.ndarray | None,
 ) -> tuple[np.ndarray | None, str]:
     """The piece's smoothed curvature, from the corridor or one a third as wide, or (None, why not)."""
     why = ""
     for shrink in (1.0, 1.0 / 3.0):
-        sm = smooth_window(piece, coarse, r_pos * shrink, r_psi * shrink, kmax, rmax)
+        sm = smooth_window(piece, coarse, r_pos * shrink, r_psi * shrink, kmax, rmax, end_box)
         if not sm.closed:
             return None, f"no smooth steering within the limit keeps its end pose ({sm.status})"
         ok, why = check(sm.poses, sm.kappa, piece.gear, piece.h)

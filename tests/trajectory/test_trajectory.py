@@ -4,6 +4,7 @@ independent one), the paper scenario's steering rate, and broken trajectories th
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -34,8 +35,16 @@ def paper_with(limits: Limits | None = None, **start):
 
 def trajectory_of(sc, result, limits):
     p = sc.to_problem()
-    traj = build_trajectory(result.path, p.vehicle, list(p.polygons), p.bounds, limits)
     tol = p.planner.goal_tolerance
+    traj = build_trajectory(
+        result.path,
+        p.vehicle,
+        list(p.polygons),
+        p.bounds,
+        limits,
+        goal=p.goal.as_array(),
+        goal_tolerance=(tol.position, tol.heading),
+    )
     rep = verify_trajectory(
         traj.rows,
         p.vehicle,
@@ -93,7 +102,9 @@ def test_paper_trajectory_verifies_and_never_exceeds_the_steering_rate(paper_res
 
 
 def test_trajectory_starts_at_start_and_ends_where_the_path_ends(paper_result):
-    traj, _ = trajectory_of(paper_with(), paper_result, TPCAP)
+    sc = paper_with()
+    p = sc.to_problem()
+    traj = build_trajectory(paper_result.path, p.vehicle, list(p.polygons), p.bounds, TPCAP)  # no goal: end kept
     assert np.allclose(traj.rows[0, 1:4], paper_result.path[0, 1:4], atol=1e-9)
     assert np.allclose(traj.rows[-1, 1:4], paper_result.path[-1, 1:4], atol=1e-6)
 
@@ -245,3 +256,28 @@ def test_a_jerk_limit_holds_at_every_row_and_is_checked(paper_result):
     tight = Limits(2.5, 1.0, 0.5, max_jerk=float(np.abs(jerk).max()) * 0.99)
     c = _verify(paper_with(), rows, tight).check("jerk")
     assert not c.passed and c.detail.startswith(f"row {int(np.argmax(np.abs(jerk) > tight.max_jerk * (1 + 1e-9)))}:")
+
+
+def test_a_last_segment_that_cannot_keep_its_end_may_use_the_goal_tolerance():
+    """TPCAP case 17: the last (full-lock) segment has no smooth version ending exactly where the path
+    ends; within the goal tolerance it has one, and the trajectory still ends within the tolerance."""
+    import os
+
+    from conftest import ROOT
+
+    from hastar_cli.scenario.loader import scenario_from_data
+    from hastar_cli.scenario.tpcap import parse_tpcap, tpcap_scenario
+
+    case = Path(os.environ.get("HASTAR_TPCAP_DIR", ROOT.parent / "shared/benchmarks/tpcap")) / "Case17.csv"
+    if not case.is_file():
+        pytest.skip(f"{case} not here (TPCAP cases 11-20 are not bundled)")
+    sc = scenario_from_data(tpcap_scenario(parse_tpcap(case.read_text(), str(case)), "case17"), str(case))
+    result = hastar_cli.plan(sc)
+    assert result.success
+    limits = sc.trajectory.limits()
+    p = sc.to_problem()
+    fixed = build_trajectory(result.path, p.vehicle, list(p.polygons), p.bounds, limits)
+    traj, rep = trajectory_of(sc, result, limits)
+    assert not fixed.segments[-1].smoothed and traj.segments[-1].smoothed
+    assert rep.passed and rep.check("goal").passed
+    assert traj.duration_s < fixed.duration_s
