@@ -65,7 +65,16 @@ def main(argv: list[str] | None = None) -> int:
         runs = []
         for _ in range(args.n):
             t0 = time.perf_counter()
-            tr = build_trajectory(result.path, p.vehicle, list(p.polygons), p.bounds, sc.trajectory.limits())
+            tol = p.planner.goal_tolerance
+            tr = build_trajectory(  # as plan_trajectory builds it
+                result.path,
+                p.vehicle,
+                list(p.polygons),
+                p.bounds,
+                sc.trajectory.limits(),
+                goal=p.goal.as_array(),
+                goal_tolerance=(tol.position, tol.heading),
+            )
             runs.append((tr.compute_time_s, tr.check_time_s, time.perf_counter() - t0))
         med = statistics.median(r[0] for r in runs)
         times.append(med)
