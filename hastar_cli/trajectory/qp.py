@@ -48,6 +48,9 @@ def solve_qp(P, q: np.ndarray, A, lo: np.ndarray, hi: np.ndarray) -> tuple[np.nd
     Pu = sp.csc_matrix((pc.data[upper], (pc.row[upper], pc.col[upper])), shape=pc.shape)
     settings = clarabel.DefaultSettings()
     settings.verbose = False
+    # 1e-6 instead of Clarabel's 1e-8: the rounds re-linearise and the end pose is closed exactly
+    # afterwards, so the last digits buy nothing (TPCAP 1-20: the same durations, ~25 % less time).
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = settings.tol_ktratio = 1e-6
     solver = clarabel.DefaultSolver(Pu, np.asarray(q, dtype=float), Ac, b, cones, settings)
     sol = solver.solve()
     status = str(sol.status)
