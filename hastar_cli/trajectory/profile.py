@@ -25,7 +25,7 @@ def speed_caps(h: np.ndarray, delta: np.ndarray, max_speed: float, max_rate: flo
     cap = np.full(N + 1, float(max_speed))
     if N > 1:
         dd = np.abs(np.diff(delta))
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", over="ignore"):  # a change of 1e-310 rad caps nothing: inf
             c = np.where(dd > 0, max_rate * h[:-1] / np.where(dd > 0, dd, 1.0), np.inf)
         # step j (nodes j, j + 1) carries the change delta_{j+1} - delta_j
         cap[:-2] = np.minimum(cap[:-2], c)
