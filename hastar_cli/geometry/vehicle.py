@@ -35,9 +35,14 @@ class Vehicle:
     max_steer: float  # rad, largest |delta| the planner may command
 
     @classmethod
-    def from_spec(cls, spec, max_steer: float) -> Vehicle:  # spec: scenario.VehicleSpec
+    def from_spec(cls, spec, max_steer: float, padded: bool = True) -> Vehicle:  # spec: scenario.VehicleSpec
+        """The body the planner checks and verification proves clear: the rectangle grown by ``spec.padding``
+        on every side (``padded=False``: the car itself)."""
         rear = (spec.length - spec.wheelbase) / 2.0 if spec.rear_overhang is None else spec.rear_overhang
-        return cls(spec.wheelbase, spec.length, spec.width, float(rear), float(max_steer))
+        p = float(getattr(spec, "padding", 0.0)) if padded else 0.0
+        if p == 0.0:
+            return cls(spec.wheelbase, spec.length, spec.width, float(rear), float(max_steer))
+        return cls(spec.wheelbase, spec.length + 2.0 * p, spec.width + 2.0 * p, float(rear) + p, float(max_steer))
 
     @property
     def front_overhang(self) -> float:

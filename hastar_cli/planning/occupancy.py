@@ -100,8 +100,14 @@ _BATCH_CELLS = 60_000
 _MAX_WINDOW = 1 << 18
 
 
-def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius: float) -> OccupancyMap:
+def build_occupancy(
+    grid: GridSpec, polygons: list[np.ndarray], inflation_radius: float, cells: np.ndarray | None = None
+) -> OccupancyMap:
     """Rasterize ``polygons`` (local frame) and inflate them by ``inflation_radius`` (R, metres).
+
+    ``cells`` (bool, the grid's shape, [iy, ix]): occupied cells of a grid map, each the closed square the cell
+    covers; their distances are exact too (:func:`hastar_cli.geometry.cells.cell_clearance`), so a grid map is
+    rasterized and inflated exactly as the same squares given as polygons would be, without measuring each.
 
     ``clearance`` is min(cap, distance to the bounds' outside, distance to
     every polygon), each polygon's distance taken exactly (0 inside) on the
@@ -119,6 +125,12 @@ def build_occupancy(grid: GridSpec, polygons: list[np.ndarray], inflation_radius
     dy = np.minimum(cy, grid.height - cy)
     clearance = np.minimum(dy[:, None], dx[None, :])
     np.minimum(clearance, cap, out=clearance)
+    if cells is not None:
+        from hastar_cli.geometry.cells import cell_clearance
+
+        if cells.shape != (grid.ny, grid.nx):
+            raise ValueError(f"cells {cells.shape} do not match the grid ({grid.ny}, {grid.nx})")
+        np.minimum(clearance, cell_clearance(cells, res, cap), out=clearance)
     windows: dict[int, list[tuple[np.ndarray, int, int, int, int]]] = {}
     for w in polygon_windows(grid, polygons, cap):
         windows.setdefault(len(w[0]), []).append(w)

@@ -136,7 +136,9 @@ def build_world(source: Problem | ProblemSource) -> World:
     sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
     grid = GridSpec(xmax - xmin, ymax - ymin, res)
     t_occ = time.perf_counter()
-    occ = build_occupancy(grid, polygons, vehicle.half_width + sampling.margin)
+    # A grid map's cells are measured as squares on the grid itself (their rectangles are for verification).
+    raster = polygons if problem.drawn_polygons is None else polygons[: problem.drawn_polygons]
+    occ = build_occupancy(grid, raster, vehicle.half_width + sampling.margin, cells=problem.cells)
     t_occ = time.perf_counter() - t_occ
     if spec.collision == "footprint":
         # >>> beyond the paper: the rectangle against the original map (hastar_cli.planning.collision.footprint)

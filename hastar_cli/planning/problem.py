@@ -117,10 +117,30 @@ class Problem:
     bounds: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax (m); outside is occupied
     resolution: float  # m per occupancy cell
     polygons: tuple[np.ndarray, ...]  # simple (n, 2) obstacle rings, scenario frame (repaired where needed)
-    vehicle: Vehicle
+    vehicle: Vehicle  # the body checked and verified: the car grown by ``padding`` on every side
     start: Pose
     goal: Pose
     planner: PlannerSettings
+    #: Occupied cells of a grid map on this problem's own grid (bool, [iy, ix], cell (0, 0) at the bounds'
+    #: lower-left corner), each the closed square it covers; their rectangles are in ``polygons`` too (for
+    #: verification), but the map measures the squares directly.  None: no grid map, or a rotated one (whose
+    #: cells are ordinary polygons).
+    cells: np.ndarray | None = None
+    #: How many of ``polygons``, from the front, are not ``cells``' rectangles (None: all of them).
+    drawn_polygons: int | None = None
+    padding: float = 0.0  # m, the margin ``vehicle`` includes (``vehicle.padding``)
+
+    def rasterized_polygons(self) -> tuple[np.ndarray, ...]:
+        """The polygons the map must measure as polygons: all but ``cells``' own rectangles."""
+        return self.polygons if self.drawn_polygons is None else self.polygons[: self.drawn_polygons]
+
+    @property
+    def body(self) -> Vehicle:
+        """The car itself, without ``padding``."""
+        if self.padding == 0.0:
+            return self.vehicle
+        v, p = self.vehicle, self.padding
+        return Vehicle(v.wheelbase, v.length - 2.0 * p, v.width - 2.0 * p, v.rear_overhang - p, v.max_steer)
 
     def with_start(self, x: float, y: float, psi: float) -> Problem:
         """The same problem from another start pose (sweeps)."""

@@ -68,6 +68,7 @@ _GIF_MARGINS_IN = {"left": 0.62, "right": 0.14, "bottom": 0.46, "top": 0.40}
 # Colours: obstacles dark, inflated regions lighter, free space white (Fig. 8).
 OBSTACLE = "#4a4a4a"
 INFLATED = "#d4d4d4"
+UNKNOWN_CELL = "#9c9c9c"  # a grid map's unknown cells (README "Grid maps")
 FREE_SEARCH = "#d9f0d3"  # Fig. 6: the centerline must stay in the green free region
 BRANCH = "#4f81bd"
 PATH = "#d62728"
@@ -308,7 +309,9 @@ class Scene:
         self.search_map = occ0.original if self.footprint else occ0.inflated
         self.vehicle = self.world.vehicle
         self.bounds = tuple(float(b) for b in self.sc.map.bounds)
-        self.polygons = self.sc.map.polygons()
+        # A grid map is drawn as its image (Scene.grid_layer); its cells' rectangles would be thousands of patches.
+        self.polygons = self.sc.map.drawn_polygons()
+        self.grid = self.sc.map.grid  # scenario.gridmap.GridView or None
         occ = self.world.occupancy
         ny, nx = occ.inflated.shape
         res = occ.grid.resolution
@@ -336,11 +339,33 @@ class Scene:
         rgba = np.zeros(occ.inflated.shape + (4,), dtype=np.uint8)
         rgba[self.search_map] = _rgba(INFLATED)
         ax.imshow(rgba, origin="lower", extent=self.extent, interpolation="nearest", zorder=0)
+        self.grid_layer(ax)
         if self.polygons:
             ax.add_collection(PolyCollection(self.polygons, facecolors=OBSTACLE, edgecolors="none", zorder=1))
         xmin, ymin, xmax, ymax = self.bounds
         ax.add_patch(RectanglePatch((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=0.8, ec="black", zorder=1))
         _frame(ax, view, adjustable)
+
+    def grid_layer(self, ax, zorder: float = 1) -> None:
+        """A grid map's cells at its own resolution: occupied dark, unknown mid-gray (hatched by nothing: a
+        plain tone), free left clear; rotated by the map's yaw about its origin."""
+        if self.grid is None:
+            return
+        from matplotlib.transforms import Affine2D
+
+        from hastar_cli.scenario.gridmap import OCCUPIED, UNKNOWN
+
+        m = self.grid.map
+        cells = m.cells
+        rgba = np.zeros(cells.shape + (4,), dtype=np.uint8)
+        rgba[cells == OCCUPIED] = _rgba(OBSTACLE)
+        rgba[cells == UNKNOWN] = _rgba(UNKNOWN_CELL)
+        rows, cols = cells.shape
+        x0, y0, yaw = m.origin
+        extent = (x0, x0 + cols * m.resolution, y0, y0 + rows * m.resolution)
+        im = ax.imshow(rgba, origin="lower", extent=extent, interpolation="nearest", zorder=zorder)
+        if yaw != 0.0:
+            im.set_transform(Affine2D().rotate_around(x0, y0, yaw) + ax.transData)
 
     def goal_outline(self, ax, **kw) -> None:
         fp = _place(self.vehicle.corners(), self.goal)

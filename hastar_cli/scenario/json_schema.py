@@ -30,6 +30,18 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
         "resolution": "Occupancy grid cell size, metres.",
         "obstacles": "Each a polygon [[x, y], ...] (at least 3 distinct vertices, simple) or a rectangle "
         "{center, size, heading}.",
+        "ros_map": "A ROS map_server map file (YAML: image, resolution, origin, negate, thresholds, mode), relative "
+        "to this file; bounds and resolution then default to the map's.",
+        "image": "An 8-bit grayscale map image (PGM, PNG, BMP), relative to this file; first row = the map's top; "
+        "give resolution (m per pixel).",
+        "array": "A numpy .npy grid, relative to this file: bool (True occupied) or integers 0-100 (-1 unknown); "
+        "row 0 = the bottom.",
+        "origin": "image / array: [x, y, yaw] of the lower-left cell's outer corner (m, m, rad); yaw rotates the map.",
+        "occupied_thresh": "image / array: occupancy p (1 - gray/255) at or above it is occupied (default 0.65).",
+        "free_thresh": "image / array: occupancy p below it is free (default 0.196); in between is unknown.",
+        "negate": "image: white is occupied (map_server's negate).",
+        "mode": "image: map_server's mode: trinary, scale (in-between values are unknown) or raw (gray = percent).",
+        "unknown": "Grid maps: unknown cells (between the thresholds, or outside the map file) are occupied or free.",
     },
     "Rectangle": {
         "center": "[x, y] of the rectangle's centre, metres.",
@@ -41,6 +53,7 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
         "length": "Bumper to bumper, metres (Table 3: 4.878).",
         "width": "Metres (Table 3: 1.935).",
         "rear_overhang": "Rear axle to rear bumper, metres; default (length - wheelbase) / 2.",
+        "padding": "Safety margin, metres: the body checked and verified is the rectangle grown by it on every side.",
     },
     "PlannerSpec": {
         "Q": "Eq. 10 weights on the (x, y, psi) goal error: a 3x3 symmetric positive definite matrix, "

@@ -31,7 +31,7 @@ import yaml
 from pydantic import ValidationError
 
 from hastar_cli.errors import ScenarioError
-from hastar_cli.scenario.spec import FieldError, Scenario
+from hastar_cli.scenario.spec import GRID_SOURCES, FieldError, Scenario
 
 #: Scenario files are a few kilobytes; the paper's lot is 2 kB.  A 1 MB cap
 #: bounds the (pure-Python) YAML construction and validation to about 10 s.
@@ -199,8 +199,10 @@ def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
     return ScenarioError(source, _fmt_loc(loc), _one_line(msg + extra))
 
 
-def parse_scenario(text: str, source: str = "scenario", default_name: str | None = None) -> Scenario:
-    """Parse YAML text into a validated Scenario (raises ScenarioError)."""
+def parse_scenario(
+    text: str, source: str = "scenario", default_name: str | None = None, path: str | os.PathLike | None = None
+) -> Scenario:
+    """Parse YAML text into a validated Scenario (raises ScenarioError); ``path``: see :func:`scenario_from_data`."""
     try:
         _prescan(text)
         data = yaml.load(text, Loader=_Loader)
@@ -230,11 +232,16 @@ def parse_scenario(text: str, source: str = "scenario", default_name: str | None
         raise ScenarioError(
             source, "YAML", _one_line(f"unreadable YAML: {exc}" if str(exc) else "unreadable YAML")
         ) from None
-    return scenario_from_data(data, source, default_name)
+    return scenario_from_data(data, source, default_name, path)
 
 
-def scenario_from_data(data: Any, source: str = "scenario", default_name: str | None = None) -> Scenario:
-    """Validate an already-parsed document (mappings with text keys, lists, numbers, strings)."""
+def scenario_from_data(
+    data: Any, source: str = "scenario", default_name: str | None = None, path: str | os.PathLike | None = None
+) -> Scenario:
+    """Validate an already-parsed document (mappings with text keys, lists, numbers, strings).
+
+    ``path``: the scenario file, which grid map files (``map.ros_map`` / ``image`` / ``array``) are relative to
+    (None: the working directory)."""
     if data is None:
         raise ScenarioError(source, "", "the file is empty")
     if not isinstance(data, dict):
@@ -242,8 +249,17 @@ def scenario_from_data(data: Any, source: str = "scenario", default_name: str | 
     _check_keys(data, source)
     if "name" not in data and default_name is not None:
         data = {"name": default_name, **data}
+    context = None
+    section = data.get("map")
+    if isinstance(section, dict) and any(section.get(k) is not None for k in GRID_SOURCES):
+        from hastar_cli.scenario.gridmap import load_map_source
+
+        bounds_given = section.get("bounds") is not None
+        section, grid = load_map_source(section, source, path)
+        data = {**data, "map": section}
+        context = {"grid": grid, "bounds_given": bounds_given}
     try:
-        return Scenario.model_validate(data)
+        return Scenario.model_validate(data, context=context)
     except ValidationError as exc:
         raise format_validation_error(source, exc) from None
     except RecursionError:
@@ -292,4 +308,4 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
     safe = "".join(ch if (ch.isascii() and ch.isalnum()) or ch in "_.-" else "_" for ch in stem) or "scenario"
     if safe.startswith("."):  # a name may not start with '.' (outputs/.. would leave outputs/)
         safe = "_" + safe
-    return parse_scenario(text, str(path), default_name=safe)
+    return parse_scenario(text, str(path), default_name=safe, path=path)

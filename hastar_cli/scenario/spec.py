@@ -19,6 +19,7 @@ from hastar_cli.errors import num
 
 if TYPE_CHECKING:
     from hastar_cli.planning.problem import Problem
+    from hastar_cli.scenario.gridmap import GridView
 
 from pydantic import (
     AfterValidator,
@@ -28,8 +29,10 @@ from pydantic import (
     Field,
     PrivateAttr,
     Tag,
+    ValidationInfo,
     WithJsonSchema,
     field_validator,
+    model_serializer,
     model_validator,
 )
 
@@ -221,13 +224,47 @@ Obstacle = Annotated[
 ]
 
 
+#: The ``map`` keys naming a grid map file (README "Grid maps"); at most one per scenario.
+GRID_SOURCES = ("ros_map", "image", "array")
+#: Keys that describe how an ``image`` or ``array`` becomes cells (a ``ros_map`` file holds its own).
+GRID_SETTINGS = ("origin", "occupied_thresh", "free_thresh", "negate", "mode")
+_Fraction = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1.0)]
+
+
+def _without_grid_required(schema: dict) -> None:
+    # bounds and resolution come from the map file when the scenario names one (ros_map, image, array).
+    schema["required"] = [k for k in schema.get("required", []) if k not in ("bounds", "resolution")]
+
+
 class MapSpec(_Model):
-    """The lot: bounds (outside is occupied), grid resolution, obstacles."""
+    """The lot: bounds (outside is occupied), grid resolution, obstacles; or a grid map read from a file."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, json_schema_extra=_without_grid_required)
 
     bounds: Annotated[list[Num], Field(min_length=4, max_length=4)]
     resolution: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_RESOLUTION)]
     obstacles: Annotated[list[Obstacle], Field(max_length=100_000)] = []
+    # --- Grid maps (hastar_cli.scenario.gridmap reads the files; README "Grid maps").
+    #: A ROS map_server map file (YAML naming the image), relative to the scenario file.
+    ros_map: Annotated[str, Field(strict=True, min_length=1, max_length=4096)] | None = None
+    #: An 8-bit grayscale image (PGM, PNG, BMP): first row the top; ``resolution`` is its pixel size.
+    image: Annotated[str, Field(strict=True, min_length=1, max_length=4096)] | None = None
+    #: A numpy ``.npy`` grid: bool (True occupied) or integers 0-100 (-1 unknown); row 0 the bottom.
+    array: Annotated[str, Field(strict=True, min_length=1, max_length=4096)] | None = None
+    #: image / array: [x, y, yaw] of the lower-left cell's outer corner (map_server's origin); default [0, 0, 0].
+    origin: Annotated[list[Num], Field(min_length=3, max_length=3)] | None = None
+    #: image / array: occupancy at or above it is occupied (map_server's occupied_thresh; default 0.65).
+    occupied_thresh: _Fraction | None = None
+    #: image / array: occupancy below it is free (map_server's free_thresh; default 0.196).
+    free_thresh: _Fraction | None = None
+    #: image: white is occupied (map_server's negate; default false).
+    negate: Annotated[bool, Field(strict=True)] | None = None
+    #: image: map_server's mode (default trinary).
+    mode: Literal["trinary", "scale", "raw"] | None = None
+    #: What a cell between the thresholds (or outside the map file, inside the bounds) is.
+    unknown: Literal["occupied", "free"] = "occupied"
     _polygons: tuple | None = PrivateAttr(default=None)
+    _grid: GridView | None = PrivateAttr(default=None)  # set by _grid_source from the loader's context
 
     @field_validator("obstacles", mode="before")
     @classmethod
@@ -245,11 +282,19 @@ class MapSpec(_Model):
         return v
 
     @model_validator(mode="after")
-    def _grid_size(self) -> MapSpec:
+    def _grid_size(self, info: ValidationInfo) -> MapSpec:
         xmin, ymin, xmax, ymax = self.bounds
         nx = (xmax - xmin) / self.resolution
         ny = (ymax - ymin) / self.resolution
         if nx * ny > MAX_CELLS:
+            source = self.grid_source
+            if source is not None:
+                raise FieldError(
+                    "bounds" if (info.context or {}).get("bounds_given") else source,
+                    f"the map is {nx:.0f} x {ny:.0f} = {nx * ny:.3g} cells; the planning grid's limit is "
+                    f"{MAX_CELLS:.0e}: crop it with map.bounds: [xmin, ymin, xmax, ymax] (metres, on the map's "
+                    f"{num(self.resolution)} m cells) around the maneuver",
+                )
             raise ValueError(
                 f"grid would need {nx * ny:.3g} cells ({nx:.0f} x {ny:.0f}); the limit is "
                 f"{MAX_CELLS:.0e}: shrink the bounds or coarsen the resolution"
@@ -257,11 +302,6 @@ class MapSpec(_Model):
         if nx < 2 or ny < 2:
             raise ValueError("grid must be at least 2 x 2 cells: the resolution is coarser than the bounds")
         return self
-
-    @property
-    def origin(self) -> tuple[float, float]:
-        """The local frame's origin: the bounds' lower-left corner."""
-        return (self.bounds[0], self.bounds[1])
 
     def _cleaned(self) -> tuple:
         # Keyed by the obstacle list itself: model_copy(update={"obstacles": ...}) copies private state.
@@ -285,12 +325,97 @@ class MapSpec(_Model):
 
         A polygon that is not simple is replaced by the simple polygons covering all of its enclosed area
         (:mod:`hastar_cli.geometry.polygons`; :meth:`repairs` says which), so the list may be longer than ``obstacles``.
+        A grid map's occupied cells follow, as rectangles (:meth:`cell_polygons`): this is every obstacle as the
+        verification sees it.
         """
-        return [p.copy() for p in self._cleaned()[1]]
+        polys = [p.copy() for p in self._cleaned()[1]]
+        return polys + self.cell_polygons() if self._grid is not None else polys
 
     def repairs(self) -> list[str]:
         """One human-readable line per obstacle polygon that was not simple and was repaired (empty: none)."""
         return list(self._cleaned()[2])
+
+    # --- Grid maps -------------------------------------------------------------------------------------
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        # A map without a grid file is written as before (no grid keys); with one, only the keys in use.
+        out = handler(self)
+        if isinstance(out, dict):
+            for key in (*GRID_SOURCES, *GRID_SETTINGS):
+                if out.get(key) is None:
+                    out.pop(key, None)
+            if self.grid_source is None:
+                out.pop("unknown", None)
+        return out
+
+    @property
+    def grid_source(self) -> str | None:
+        """``"ros_map"``, ``"image"`` or ``"array"`` when the map comes from a grid file, else None."""
+        for key in GRID_SOURCES:
+            if getattr(self, key) is not None:
+                return key
+        return None
+
+    @model_validator(mode="after")
+    def _grid_source(self, info: ValidationInfo) -> MapSpec:
+        given = [k for k in GRID_SOURCES if getattr(self, k) is not None]
+        if len(given) > 1:
+            raise FieldError(given[1], f"give one grid map: {given[0]} or {given[1]}, not both")
+        settings = [k for k in GRID_SETTINGS if getattr(self, k) is not None]
+        if not given:
+            stray = settings + (["unknown"] if "unknown" in self.model_fields_set else [])
+            if stray:
+                raise FieldError(stray[0], "only used with a grid map (map.ros_map, map.image or map.array)")
+            return self
+        if given[0] == "ros_map" and settings:
+            raise FieldError(settings[0], "a ros_map file sets it itself (remove it here, or edit the map file)")
+        if given[0] == "array" and any(k in settings for k in ("negate", "mode")):
+            raise FieldError(next(k for k in ("negate", "mode") if k in settings), "only used with map.image")
+        grid = (info.context or {}).get("grid") if info is not None else None
+        if grid is None:
+            raise FieldError(
+                given[0],
+                "grid map files are read by hastar_cli.load_scenario / parse_scenario "
+                "(relative to the scenario file); Scenario.model_validate alone cannot read them",
+            )
+        from hastar_cli.scenario.gridmap import view_for
+
+        try:
+            self._grid = view_for(grid, self.bounds, self.resolution, self.unknown == "occupied")
+        except ValueError as exc:
+            field = "bounds" if "bounds" in str(exc).split(":")[0] else "resolution"
+            raise FieldError(field, str(exc).split(": ", 1)[1]) from None
+        return self
+
+    @property
+    def grid(self):
+        """The grid map as planned on (:class:`~hastar_cli.scenario.gridmap.GridView`), or None."""
+        return self._grid
+
+    def cell_mask(self) -> np.ndarray | None:
+        """Occupied cells (bool, [iy, ix], row 0 at ``bounds``' ymin) on the planning grid, when the grid map's cells
+        are the planning grid's (yaw 0); None otherwise (no grid map, or a rotated one: see
+        :meth:`rasterized_polygons`)."""
+        g = self._grid
+        return None if g is None or g.mask is None else g.mask
+
+    def cell_polygons(self) -> list[np.ndarray]:
+        """The grid map's occupied cells as disjoint rectangles (4, 2), scenario frame (runs merged); [] without."""
+        g = self._grid
+        return [] if g is None else g.polygons()
+
+    def drawn_polygons(self) -> list[np.ndarray]:
+        """The ``obstacles`` only (repaired as :meth:`polygons` does), without the grid map's cells."""
+        return [p.copy() for p in self._cleaned()[1]]
+
+    def rasterized_polygons(self) -> list[np.ndarray]:
+        """What the planner measures as polygons: the ``obstacles``, plus the grid's cells when they are not
+        the planning grid's own (a rotated map); with :meth:`cell_mask`, everything :meth:`polygons` holds."""
+        g = self._grid
+        if g is None or g.mask is not None:
+            return self.drawn_polygons()
+        return self.drawn_polygons() + g.polygons()
 
 
 class VehicleSpec(_Model):
@@ -300,6 +425,8 @@ class VehicleSpec(_Model):
     length: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 4.878
     width: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=MIN_VEHICLE_DIM)] = 1.935
     rear_overhang: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] | None = None
+    #: Safety margin, metres: the collision check and the verification use the body grown by it on every side.
+    padding: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=10.0)] = 0.0
 
     @model_validator(mode="after")
     def _fits(self) -> VehicleSpec:
@@ -733,6 +860,9 @@ class Scenario(_Model):
             start=Pose(self.start.x, self.start.y, self.start.psi),
             goal=Pose(self.goal.x, self.goal.y, self.goal.psi),
             planner=settings,
+            cells=self.map.cell_mask(),
+            drawn_polygons=None if self.map.grid is None else len(self.map.rasterized_polygons()),
+            padding=self.vehicle.padding,
         )
 
     @model_validator(mode="after")
@@ -790,7 +920,7 @@ def estimate_work(sc: Scenario) -> tuple[int, float]:
     cap = vehicle.half_width + sampling.margin + h + res
     nx, ny = math.ceil((xmax - xmin) / res), math.ceil((ymax - ymin) / res)
     work = 0.0
-    for poly in sc.map.polygons():
+    for poly in sc.map.rasterized_polygons():  # a grid map's own cells are measured directly, not as polygons
         lo = poly.min(axis=0) - (xmin, ymin) - cap
         hi = poly.max(axis=0) - (xmin, ymin) + cap
         wx = min(nx, math.ceil(hi[0] / res) + 1) - max(0, math.floor(lo[0] / res))

@@ -33,7 +33,9 @@ from hastar_cli.scenario.templates import AngledLot, ParallelLot, TemplateError
 from hastar_cli.verify.path import body_clearance, rectangles
 
 ROOT = Path(__file__).resolve().parents[2]
-SCENARIOS = sorted((ROOT / "scenarios").rglob("*.yaml"))
+#: Every bundled scenario; the map_server map files beside the grid-map scenarios (scenarios/maps/*: a YAML
+#: naming an image) are not scenarios.
+SCENARIOS = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml") if not p.read_text().count("\nimage:"))
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
 #: The planner extensions the parallel template relies on (issue 8).
 HAS_DIRECTIONS = "directions" in PlannerSpec.model_fields
