@@ -463,6 +463,22 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
         if not report.passed:
             status = Status.VERIFICATION_FAILED
             reason = "; ".join(f"{c.name}: {c.detail}" for c in report.failures())
+    extra: dict = {}
+    if sc.padding > 0.0 and report is not None:
+        # vehicle.padding: the padded body is what was checked and verified; the car itself is at least
+        # ``padding`` farther from everything, and its own clearance is reported beside.
+        body = verify_path(
+            path,
+            sc.body,
+            [p + world.origin for p in world.polygons],
+            tuple(sc.bounds),
+            sc.start.as_array(),
+            sc.goal.as_array(),
+            (spec.goal_tolerance.position, spec.goal_tolerance.heading),
+            directions_of(spec),
+            exact_goal=out.analytic is not None,
+        )
+        extra = {"padding_m": sc.padding, "min_clearance_body_m": round(float(body.min_clearance), 6)}
     return PlanResult(
         problem=sc,
         status=status,
@@ -482,6 +498,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
         branch_speed=bspeed,
         path_branches=path_branches,
         inflation_radius=world.occupancy.inflation_radius,
+        extra=extra,
     )
 
 
