@@ -22,20 +22,24 @@ def cell_rectangles(occupied: np.ndarray) -> np.ndarray:
     """
     occ = np.asarray(occupied, dtype=bool)
     ny, nx = occ.shape
-    edge = np.zeros((ny, nx + 2), dtype=np.int8)
-    edge[:, 1:-1] = occ
-    d = np.diff(edge, axis=1)  # +1 where a run starts, -1 one past where it ends
-    sr, sc = np.nonzero(d == 1)
-    er, ec = np.nonzero(d == -1)  # row-major order: the k-th start and end belong together
-    if sr.size == 0:
+    w = nx + 2
+    padded = np.zeros((ny, w), dtype=bool)  # a free cell either side of every row: no run crosses rows
+    padded[:, 1:-1] = occ
+    flat = padded.ravel()
+    change = np.flatnonzero(flat[1:] != flat[:-1]) + 1  # first cell of each run, one past its end, alternating
+    if change.size == 0:
         return np.zeros((0, 4), dtype=np.int64)
-    order = np.lexsort((sr, ec, sc))  # by x0, then x1, then row
-    x0, x1, y = sc[order].astype(np.int64), ec[order].astype(np.int64), sr[order].astype(np.int64)
+    start, stop = change[0::2], change[1::2]
+    y = start // w
+    x0 = start - y * w - 1
+    x1 = stop - y * w - 1
+    order = np.lexsort((y, x1, x0))  # by x0, then x1, then row
+    x0, x1, y = x0[order], x1[order], y[order]
     new = np.ones(len(y), dtype=bool)
     new[1:] = (x0[1:] != x0[:-1]) | (x1[1:] != x1[:-1]) | (y[1:] != y[:-1] + 1)
     first = np.nonzero(new)[0]
     last = np.append(first[1:], len(y)) - 1
-    return np.column_stack([x0[first], y[first], x1[first], y[last] + 1])
+    return np.column_stack([x0[first], y[first], x1[first], y[last] + 1]).astype(np.int64)
 
 
 def rectangle_polygons(rects: np.ndarray, resolution: float, origin=(0.0, 0.0), yaw: float = 0.0) -> list[np.ndarray]:
@@ -82,7 +86,7 @@ def _column_nearest(occ: np.ndarray, limit: int, dtype) -> np.ndarray:
     return out
 
 
-def cell_clearance(occupied: np.ndarray, resolution: float, cap: float) -> np.ndarray:
+def cell_clearance(occupied: np.ndarray, resolution: float, cap: float, into: np.ndarray | None = None) -> np.ndarray:
     """Exact distance (m) from every cell centre to the nearest occupied cell's closed square, capped at ``cap``.
 
     From centre (iy, ix) to the square of cell (jy, jx) the distance is res * sqrt(f(ix - jx)^2 + f(iy - jy)^2)
@@ -90,15 +94,20 @@ def cell_clearance(occupied: np.ndarray, resolution: float, cap: float) -> np.nd
     cells is separable: first along each column (the nearest occupied cell of the column decides, f grows
     with |k|), then over the columns within the cap, in integers, so the result is exact up to the final
     square root.  Values at ``cap`` only mean "at least this far"; an all-free grid is ``cap`` everywhere.
+    ``into``: a float64 array of the grid's shape to lower to these distances in place (and return), which
+    spares a second grid-sized array.
     """
     occ = np.asarray(occupied, dtype=bool)
     ny, nx = occ.shape
     K = max(1, int(np.ceil(cap / resolution)) + 1)  # cells beyond K (in x or y) are farther than the cap
     big = (2 * K + 1) ** 2  # quarter units: above every capped value
     dt = np.uint16 if 2 * big < 2**16 else (np.uint32 if 2 * big < 2**32 else np.uint64)
-    out = np.empty((ny, nx), dtype=np.float64)
+    out = np.empty((ny, nx), dtype=np.float64) if into is None else into
     if not occ.any():
-        out.fill(cap)
+        if into is None:
+            out.fill(cap)
+        else:
+            np.minimum(out, cap, out=out)
         return out
     # g[iy, K + ix] = (2 n - 1)^2 for the column distance n (0 on an occupied cell); columns beyond the grid: far.
     g = np.full((ny, nx + 2 * K), big, dtype=dt)
@@ -113,6 +122,7 @@ def cell_clearance(occupied: np.ndarray, resolution: float, cap: float) -> np.nd
     row_min = gi.min(axis=1)
     tmp = np.empty((_STRIP, nx), dtype=dt)
     acc = np.empty((_STRIP, nx), dtype=dt)
+    strip = np.empty((_STRIP, nx), dtype=np.float64)
     scale = resolution / 2.0
     for a in range(0, ny, _STRIP):
         b = min(ny, a + _STRIP)
@@ -126,9 +136,11 @@ def cell_clearance(occupied: np.ndarray, resolution: float, cap: float) -> np.nd
                 np.minimum(d, t, out=d)
                 np.add(g[a:b, K - dx : K - dx + nx], c, out=t)
                 np.minimum(d, t, out=d)
-        o = out[a:b]
+        o = out[a:b] if into is None else strip[:h]
         o[:] = d  # to float64 first: sqrt of a uint16 array would run in float32
         np.sqrt(o, out=o)
         o *= scale
         np.minimum(o, cap, out=o)
+        if into is not None:
+            np.minimum(into[a:b], o, out=into[a:b])
     return out

@@ -130,7 +130,7 @@ def build_occupancy(
 
         if cells.shape != (grid.ny, grid.nx):
             raise ValueError(f"cells {cells.shape} do not match the grid ({grid.ny}, {grid.nx})")
-        np.minimum(clearance, cell_clearance(cells, res, cap), out=clearance)
+        cell_clearance(cells, res, cap, into=clearance)
     windows: dict[int, list[tuple[np.ndarray, int, int, int, int]]] = {}
     for w in polygon_windows(grid, polygons, cap):
         windows.setdefault(len(w[0]), []).append(w)

@@ -11,6 +11,11 @@
   are the same on every run.
 
 Pure numpy + shapely + Pillow; writes only those four files, beside this script.
+
+    python scenarios/maps/make_maps.py --big DIR
+
+writes the scale benchmark of the README ("Grid maps"): a 200 x 200 m lot at 0.05 m (4000 x 4000 cells,
+a 16 MB PGM, not bundled) with its map file and a scenario reversing 40 m into a free stall.
 """
 
 from __future__ import annotations
@@ -163,6 +168,52 @@ def slam_lot() -> None:
     )
 
 
+BIG_SCENARIO = """# A 200 x 200 m lot as a 4000 x 4000 cell map_server map (make_maps.py --big): rows of stalls every
+# 20 m, about one stall in ten free, sensor speckle along the cars.  Reverse 40 m down a driveway into a
+# free stall (the README's scale benchmark).
+name: big_lot_map
+map:
+  ros_map: big_lot.yaml
+start: {x: 100.0, y: 51.0, psi: 0.0}
+goal: {x: 59.7, y: 43.4, psi: 1.5708}
+"""
+
+
+def big_lot(out: Path) -> None:
+    """The scale benchmark's map (16 MB, not bundled): big_lot.pgm + big_lot.yaml + big_lot_map.yaml in ``out``."""
+    rng = np.random.default_rng(4000)
+    n = 4000
+    occ = np.zeros((n, n), dtype=bool)  # row 0 at the bottom
+    for r0 in np.arange(2.0, 196.0, 20.0):
+        for side, y0 in ((0, r0), (1, r0 + 13.0)):
+            for k in range(70):
+                cx = 3.0 + k * 2.7
+                goal_stall = r0 == 42.0 and side == 0 and k == 21
+                if goal_stall or rng.random() < 0.1:
+                    continue
+                c0, c1 = round((cx - 0.95) / RES), round((cx + 0.95) / RES)
+                j0, j1 = round((y0 + rng.normal(0, 0.05)) / RES), round((y0 + 4.8) / RES)
+                occ[j0:j1, c0:c1] = True
+    # speckle: stray returns within 0.3 m of a car
+    near = np.zeros_like(occ)
+    k = round(0.3 / RES)
+    near[:, k:] |= occ[:, :-k]
+    near[:, :-k] |= occ[:, k:]
+    near &= ~occ
+    occ |= near & (rng.random((n, n)) < 0.01)
+    occ[:4] = occ[-4:] = True
+    occ[:, :4] = occ[:, -4:] = True
+    out.mkdir(parents=True, exist_ok=True)
+    write_pgm(out / "big_lot.pgm", np.where(occ, OCC_PX, FREE_PX).astype(np.uint8)[::-1])
+    (out / "big_lot.yaml").write_text(ros_yaml("big_lot.pgm", (0.0, 0.0), "200 x 200 m at 0.05 m (make_maps.py --big)"))
+    (out / "big_lot_map.yaml").write_text(BIG_SCENARIO)
+
+
 if __name__ == "__main__":
-    paper_lot()
-    slam_lot()
+    import sys
+
+    if len(sys.argv) == 3 and sys.argv[1] == "--big":
+        big_lot(Path(sys.argv[2]))
+    else:
+        paper_lot()
+        slam_lot()

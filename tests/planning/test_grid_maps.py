@@ -51,7 +51,12 @@ grids = st.integers(1, 24).flatmap(
 @given(occ=grids, res=st.sampled_from([0.05, 0.1, 0.37, 1.0]), cap=st.floats(0.01, 4.0))
 def test_cell_clearance_is_the_exact_distance_to_the_squares(occ, res, cap):
     got = cell_clearance(occ, res, cap)
-    assert np.allclose(got, brute_clearance(occ, res, cap), rtol=1e-12, atol=1e-15)
+    want = brute_clearance(occ, res, cap)
+    assert np.allclose(got, want, rtol=1e-12, atol=1e-15)
+    before = np.random.default_rng(occ.size).uniform(0.0, 2.0 * cap, occ.shape)
+    into = before.copy()
+    assert cell_clearance(occ, res, cap, into=into) is into  # lowered in place
+    assert np.allclose(into, np.minimum(before, want), rtol=1e-12, atol=1e-15)
 
 
 @CASES
