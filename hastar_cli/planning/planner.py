@@ -137,7 +137,7 @@ def build_world(source: Problem | ProblemSource) -> World:
     grid = GridSpec(xmax - xmin, ymax - ymin, res)
     t_occ = time.perf_counter()
     # A grid map's cells are measured as squares on the grid itself (their rectangles are for verification).
-    raster = polygons if problem.drawn_polygons is None else polygons[: problem.drawn_polygons]
+    raster = polygons if problem.cells_from is None else polygons[: problem.cells_from]
     occ = build_occupancy(grid, raster, vehicle.half_width + sampling.margin, cells=problem.cells)
     t_occ = time.perf_counter() - t_occ
     if spec.collision == "footprint":

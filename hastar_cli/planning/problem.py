@@ -126,13 +126,13 @@ class Problem:
     #: verification), but the map measures the squares directly.  None: no grid map, or a rotated one (whose
     #: cells are ordinary polygons).
     cells: np.ndarray | None = None
-    #: How many of ``polygons``, from the front, are not ``cells``' rectangles (None: all of them).
-    drawn_polygons: int | None = None
+    #: Where ``cells``' rectangles start in ``polygons`` (they are the last ones); None: no such rectangles.
+    cells_from: int | None = None
     padding: float = 0.0  # m, the margin ``vehicle`` includes (``vehicle.padding``)
 
     def rasterized_polygons(self) -> tuple[np.ndarray, ...]:
         """The polygons the map must measure as polygons: all but ``cells``' own rectangles."""
-        return self.polygons if self.drawn_polygons is None else self.polygons[: self.drawn_polygons]
+        return self.polygons if self.cells_from is None else self.polygons[: self.cells_from]
 
     @property
     def body(self) -> Vehicle:

@@ -861,7 +861,7 @@ class Scenario(_Model):
             goal=Pose(self.goal.x, self.goal.y, self.goal.psi),
             planner=settings,
             cells=self.map.cell_mask(),
-            drawn_polygons=None if self.map.grid is None else len(self.map.rasterized_polygons()),
+            cells_from=None if self.map.cell_mask() is None else len(self.map.drawn_polygons()),
             padding=self.vehicle.padding,
         )
 

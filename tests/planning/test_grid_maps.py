@@ -121,7 +121,7 @@ def random_problem(seed: int, res: float, collision: str) -> Problem:
         goal=Pose(2.0, 1.0, 0.0),
         planner=settings_,
         cells=occ,
-        drawn_polygons=0,
+        cells_from=0,
     )
 
 
