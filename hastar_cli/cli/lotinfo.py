@@ -34,6 +34,7 @@ class LotInfo:
     half_width: float
     start_clearance: float  # exact body clearance to obstacles and bounds
     goal_clearance: float
+    grid_map: str | None = None  # one line about a grid map (map.ros_map / image / array), None without
 
     @property
     def cells(self) -> int:
@@ -55,6 +56,7 @@ class LotInfo:
             f"bounds      [{num(xmin)}, {num(ymin)}, {num(xmax)}, {num(ymax)}]: {xmax - xmin:g} x {ymax - ymin:g} m",
             f"grid        {self.nx} x {self.ny} = {self.cells} cells of {self.resolution:g} m",
             f"obstacles   {self.obstacles} ({_count(self.rectangles, 'rectangle')}, {_count(self.polygons, 'polygon')})",
+            *([f"grid map    {self.grid_map}"] if self.grid_map else []),
             f"free area   {self.free_area:.1f} m^2 of {self.area:.1f} m^2 (original occupancy map)",
             f"start-goal  {self.start_goal_distance:.2f} m apart, heading change {self.heading_change:.3f} rad",
             f"clearance   start {self.start_clearance:.3f} m, goal {self.goal_clearance:.3f} m (exact, vehicle body)",
@@ -89,4 +91,25 @@ def lot_info(world: World, sc: Scenario) -> LotInfo:
         half_width=world.vehicle.half_width,
         start_clearance=float(clear[0]),
         goal_clearance=float(clear[1]),
+        grid_map=_grid_line(sc),
+    )
+
+
+def _grid_line(sc: Scenario) -> str | None:
+    """``lot.pgm: 600 x 460 cells of 0.05 m, 12.1 % occupied, 0.4 % unknown (counted as occupied), 310 rectangles``."""
+    g = sc.map.grid
+    if g is None:
+        return None
+    from pathlib import Path
+
+    from hastar_cli.scenario.gridmap import OCCUPIED, UNKNOWN
+
+    rows, cols = g.map.cells.shape
+    occ = float(np.count_nonzero(g.map.cells == OCCUPIED)) / g.map.cells.size
+    unk = float(np.count_nonzero(g.map.cells == UNKNOWN)) / g.map.cells.size
+    yaw = g.map.origin[2]
+    turn = f", turned {yaw:g} rad" if yaw else ""
+    return (
+        f"{Path(g.map.source).name}: {cols} x {rows} cells of {num(g.map.resolution)} m{turn}, {occ:.1%} occupied, "
+        f"{unk:.1%} unknown (counted as {sc.map.unknown}), {_count(len(sc.map.cell_polygons()), 'rectangle')}"
     )
