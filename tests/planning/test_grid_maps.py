@@ -241,3 +241,45 @@ def test_padding_grows_the_checked_body_and_reports_both_clearances(tmp_path):
     assert r.status == "success" and r.verification.passed
     assert r.extra["padding_m"] == 0.05
     assert r.extra["min_clearance_body_m"] >= r.verification.min_clearance + 0.05 - 1e-6
+
+
+def test_a_rotated_map_plans_like_the_unrotated_one(tmp_path):
+    """origin's yaw turns the map about its origin: the paper lot turned by 0.4 rad, start and goal turned
+    with it, still plans and verifies (its cells then reach the planner as rotated rectangles)."""
+    import shutil
+
+    from hastar_cli.scenario.loader import load_scenario as load
+
+    yaw = 0.4
+    shutil.copy(SCENARIOS / "maps" / "paper_lot.pgm", tmp_path / "lot.pgm")
+    ros = (SCENARIOS / "maps" / "paper_lot.yaml").read_text()
+    (tmp_path / "lot.yaml").write_text(
+        ros.replace("paper_lot.pgm", "lot.pgm").replace("origin: [0.0, -3.0, 0.0]", f"origin: [0.0, -3.0, {yaw}]")
+    )
+
+    def turn(x, y, psi):  # about the map's origin (0, -3)
+        c, s = math.cos(yaw), math.sin(yaw)
+        return c * x - s * (y + 3.0), s * x + c * (y + 3.0) - 3.0, psi + yaw
+
+    sx, sy, sp = turn(22.0, 8.75, 0.0)
+    gx, gy, gp = turn(13.65, 1.35, 1.5708)
+    (tmp_path / "s.yaml").write_text(
+        "map: {ros_map: lot.yaml}\n"
+        f"start: {{x: {sx!r}, y: {sy!r}, psi: {sp!r}}}\ngoal: {{x: {gx!r}, y: {gy!r}, psi: {gp!r}}}\n"
+    )
+    sc = load(tmp_path / "s.yaml")
+    assert sc.map.cell_mask() is None and len(sc.map.cell_polygons()) > 90  # rectangles + the outside parts
+    r = plan(sc)
+    assert r.status == "success" and r.verification.passed
+    # and the path, turned back, verifies against the unrotated paper lot's polygons
+    c, s = math.cos(-yaw), math.sin(-yaw)
+    back = r.path.copy()
+    back[:, 1] = c * r.path[:, 1] - s * (r.path[:, 2] + 3.0)
+    back[:, 2] = s * r.path[:, 1] + c * (r.path[:, 2] + 3.0) - 3.0
+    back[:, 3] = r.path[:, 3] - yaw
+    back[0, 1:4] = (22.0, 8.75, 0.0)  # exactly the start (the turn rounds at 1e-15)
+    p = load_scenario(PAPER).to_problem()
+    rep = verify_path(
+        back, p.vehicle, list(p.polygons), p.bounds, p.start.as_array(), p.goal.as_array(), (0.31, 0.051), (-1,)
+    )
+    assert rep.check("collision").passed, rep.check("collision").detail

@@ -494,15 +494,31 @@ class FootprintChecker:
             return False
         v = self.vehicle
         c, s = math.cos(pose[2]), math.sin(pose[2])
-        for poly in self.polygons:
-            ux = c * (poly[:, 0] - pose[0]) + s * (poly[:, 1] - pose[1])
-            uy = -s * (poly[:, 0] - pose[0]) + c * (poly[:, 1] - pose[1])
-            if ((ux >= v.rear_extent) & (ux <= v.front_extent) & (np.abs(uy) <= v.half_width)).any():
-                return False
+        if not self.polygons:
+            return True
+        if not hasattr(self, "_vertices"):  # every polygon's vertices and bounding box, stacked once
+            self._vertices = np.concatenate(self.polygons)
+            self._boxes = np.array(
+                [[p[:, 0].min(), p[:, 1].min(), p[:, 0].max(), p[:, 1].max()] for p in self.polygons]
+            )
+        # (thousands of polygons for a grid map: one array operation, not a loop)
+        pts = self._vertices
+        ux = c * (pts[:, 0] - pose[0]) + s * (pts[:, 1] - pose[1])
+        uy = -s * (pts[:, 0] - pose[0]) + c * (pts[:, 1] - pose[1])
+        if ((ux >= v.rear_extent) & (ux <= v.front_extent) & (np.abs(uy) <= v.half_width)).any():
+            return False
         from hastar_cli.geometry.distance import point_polygon_distance
 
         corners = self.rectangle(pose)
-        return not any((point_polygon_distance(corners, poly) == 0).any() for poly in self.polygons)
+        b = self._boxes
+        # only a polygon whose bounding box holds a corner can hold it (the same answers as testing them all)
+        holds = (
+            (b[:, None, 0] <= corners[None, :, 0])
+            & (corners[None, :, 0] <= b[:, None, 2])
+            & (b[:, None, 1] <= corners[None, :, 1])
+            & (corners[None, :, 1] <= b[:, None, 3])
+        ).any(axis=1)
+        return not any((point_polygon_distance(corners, self.polygons[i]) == 0).any() for i in np.flatnonzero(holds))
 
     def pose_clearance(self, pose: np.ndarray) -> float:
         """Exact distance (m) from the rectangle's boundary to the nearest obstacle edge or map edge."""
