@@ -209,34 +209,41 @@ class EdgeIndex:
         centres = np.column_stack([gx.ravel(), gy.ravel()])  # bucket id = iy * nbx + ix
         radius = reach + bucket / math.sqrt(2.0)
         lib = _lib(lib)
-        if lib is not None and hasattr(lib, "near_edges"):
-            # compiled: the same distances and comparison, as a (buckets, edges) mask
-            a, b = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
-            step = max(1, 4_000_000 // max(1, dummy))  # buckets per call: a mask of at most 4 MB
-            found = []
-            for lo in range(0, len(centres), step):
-                c = np.ascontiguousarray(centres[lo : lo + step])
-                mask = np.empty((len(c), dummy), dtype=np.uint8)
-                lib.near_edges(c, len(c), a, b, dummy, float(radius), mask)
-                r, e = np.nonzero(mask)  # row by row, edges ascending: the lists below
-                found.append((r + lo, e))
-            rows = np.concatenate([r for r, _ in found])
-            cols = np.concatenate([e for _, e in found])
-            counts = np.bincount(rows, minlength=len(centres))
-            self.table = np.full((len(centres), max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
-            first = np.cumsum(counts) - counts
-            self.table[rows, np.arange(len(rows)) - first[rows]] = cols
-            return
-        lists = []
-        step = max(1, 2_000_000 // max(1, dummy))
-        for lo in range(0, len(centres), step):
-            c = centres[lo : lo + step, None, :]
-            d = point_segment_distance(c, self.a[None, :dummy], self.b[None, :dummy])
-            lists.extend(np.nonzero(row <= radius)[0] for row in d)
-        width_ = max(1, max(len(x) for x in lists))
-        self.table = np.full((len(lists), width_), dummy, dtype=np.int64)
-        for i, x in enumerate(lists):
-            self.table[i, : len(x)] = x
+        compiled = lib is not None and hasattr(lib, "near_edges")
+        # One row of buckets at a time, against only the edges whose bounding box comes within the radius of
+        # that row (grown by a hair against rounding): an edge within the radius of a centre has its box
+        # there, so the lists are the same as testing every edge, and a grid map's tens of thousands of
+        # edges cost each row only its own few.
+        lo_e, hi_e = np.minimum(self.a[:dummy], self.b[:dummy]), np.maximum(self.a[:dummy], self.b[:dummy])
+        slack = radius * (1.0 + 1e-9) + 1e-9 * (1.0 + width + height)
+        found_rows, found_cols = [], []
+        for iy in range(self.nby):
+            row = centres[iy * self.nbx : (iy + 1) * self.nbx]
+            x0, x1 = row[0, 0] - slack, row[-1, 0] + slack
+            y0, y1 = row[0, 1] - slack, row[0, 1] + slack
+            sel = np.flatnonzero((hi_e[:, 0] >= x0) & (lo_e[:, 0] <= x1) & (hi_e[:, 1] >= y0) & (lo_e[:, 1] <= y1))
+            if sel.size == 0:
+                continue
+            a_s, b_s = np.ascontiguousarray(self.a[sel]), np.ascontiguousarray(self.b[sel])
+            step = max(1, (4_000_000 if compiled else 2_000_000) // len(sel))
+            for lo in range(0, len(row), step):
+                c = np.ascontiguousarray(row[lo : lo + step])
+                if compiled:
+                    # compiled: the same distances and comparison, as a (buckets, edges) mask
+                    mask = np.empty((len(c), len(sel)), dtype=np.uint8)
+                    lib.near_edges(c, len(c), a_s, b_s, len(sel), float(radius), mask)
+                    hits = mask.astype(bool)
+                else:
+                    hits = point_segment_distance(c[:, None, :], a_s[None], b_s[None]) <= radius
+                r, e = np.nonzero(hits)  # bucket by bucket, edges ascending (sel is ascending): as before
+                found_rows.append(r + iy * self.nbx + lo)
+                found_cols.append(sel[e])
+        rows = np.concatenate(found_rows) if found_rows else np.zeros(0, dtype=np.int64)
+        cols = np.concatenate(found_cols) if found_cols else np.zeros(0, dtype=np.int64)
+        counts = np.bincount(rows, minlength=len(centres))
+        self.table = np.full((len(centres), max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
+        first = np.cumsum(counts) - counts
+        self.table[rows, np.arange(len(rows)) - first[rows]] = cols
 
     def near(self, points: np.ndarray) -> np.ndarray:
         ix = np.clip(np.floor(points[:, 0] / self.bucket), 0, self.nbx - 1).astype(np.int64)
