@@ -428,6 +428,15 @@ class VehicleSpec(_Model):
     #: Safety margin, metres: the collision check and the verification use the body grown by it on every side.
     padding: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=10.0)] = 0.0
 
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        # No padding is written as before (no key): scenario.yaml and summary.json of existing scenarios stay
+        # the same.
+        out = handler(self)
+        if isinstance(out, dict) and out.get("padding") == 0.0:
+            out.pop("padding")
+        return out
+
     @model_validator(mode="after")
     def _fits(self) -> VehicleSpec:
         if self.length <= self.wheelbase:

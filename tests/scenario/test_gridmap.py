@@ -169,7 +169,10 @@ def test_saved_scenario_reloads(tmp_path):
 
 
 def test_polygon_scenarios_dump_as_before(paper_scenario):
-    assert set(paper_scenario.model_dump()["map"]) == {"bounds", "resolution", "obstacles"}
+    """Without a grid map or padding, scenario.yaml and summary.json's parameters hold no new keys."""
+    dumped = paper_scenario.model_dump(mode="json")
+    assert set(dumped["map"]) == {"bounds", "resolution", "obstacles"}
+    assert set(dumped["vehicle"]) == {"wheelbase", "length", "width", "rear_overhang"}
 
 
 # ----------------------------------------------------------------------------------------------- bad input
