@@ -130,6 +130,7 @@ def read_ros_map(yaml_path: Path, source: str, field: str) -> GridMap:
     try:
         if yaml_path.is_dir():
             raise ScenarioError(source, field, f"{name}: is a directory, not a map_server YAML file")
+        _regular(yaml_path, source, field)
         with open(yaml_path, "rb") as fh:
             raw = fh.read(MAX_YAML_BYTES + 1)
     except FileNotFoundError:
@@ -191,6 +192,18 @@ def read_ros_map(yaml_path: Path, source: str, field: str) -> GridMap:
     return GridMap(cells, res, origin_t, str(img))  # type: ignore[arg-type]
 
 
+def _regular(path: Path, source: str, field: str) -> None:
+    """Refuse a FIFO, device or socket unread: reading one could block forever (README "Invalid input")."""
+    import stat
+
+    try:
+        mode = path.stat().st_mode
+    except OSError:
+        return  # opening it reports the problem
+    if not stat.S_ISREG(mode):
+        raise ScenarioError(source, field, f"{path}: not a regular file (a FIFO, device or socket is refused unread)")
+
+
 def _number(v: Any, source: str, field: str) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise ScenarioError(source, field, f"must be a number, got {v!r}"[:200])
@@ -250,6 +263,7 @@ def _read_gray(path: Path, source: str, field: str) -> tuple[np.ndarray, np.ndar
         raise ScenarioError(source, field, f"{name}: is a directory, not an image")
     if not path.exists():
         raise ScenarioError(source, field, f"{name}: no such file")
+    _regular(path, source, field)
     try:
         from PIL import Image, UnidentifiedImageError
     except ImportError:  # pillow is a dependency; a broken install still gets one line
@@ -348,6 +362,8 @@ def read_array(path: Path, t: Thresholds, source: str, field: str) -> np.ndarray
     name = str(path)
     if path.is_dir():
         raise ScenarioError(source, field, f"{name}: is a directory, not a .npy file")
+    if path.exists():
+        _regular(path, source, field)
     try:
         with open(path, "rb") as fh:
             try:

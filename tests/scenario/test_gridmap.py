@@ -265,6 +265,12 @@ def _bad(tmp_path, case):
             "map: {array: g.npy, resolution: 1}\nstart: {x: 1, y: 1, psi: 0}\ngoal: {x: 2, y: 1, psi: 0}\n"
         )
         return tmp_path / "s.yaml"
+    elif kind == "fifo as image":
+        import os
+
+        write_ros(tmp_path, img)
+        (tmp_path / "m.pgm").unlink()
+        os.mkfifo(tmp_path / "m.pgm")
     elif kind == "image without resolution":
         pgm(tmp_path / "m.pgm", img)
         (tmp_path / "s.yaml").write_text(
@@ -301,6 +307,7 @@ BAD = {
     "array of floats": ("s.yaml", "map.array", "dtype float64"),
     "array value 200": ("s.yaml", "map.array", "value 200 at row 0, column 0"),
     "image without resolution": ("s.yaml", "map.resolution", "required"),
+    "fifo as image": ("m.yaml", "image", "not a regular file"),
 }
 
 
