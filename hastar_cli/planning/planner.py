@@ -136,7 +136,9 @@ def build_world(source: Problem | ProblemSource) -> World:
     sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
     grid = GridSpec(xmax - xmin, ymax - ymin, res)
     t_occ = time.perf_counter()
-    occ = build_occupancy(grid, polygons, vehicle.half_width + sampling.margin)
+    # A grid map's cells are measured as squares on the grid itself (their rectangles are for verification).
+    raster = polygons if problem.cells_from is None else polygons[: problem.cells_from]
+    occ = build_occupancy(grid, raster, vehicle.half_width + sampling.margin, cells=problem.cells)
     t_occ = time.perf_counter() - t_occ
     if spec.collision == "footprint":
         # >>> beyond the paper: the rectangle against the original map (hastar_cli.planning.collision.footprint)
@@ -461,6 +463,22 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
         if not report.passed:
             status = Status.VERIFICATION_FAILED
             reason = "; ".join(f"{c.name}: {c.detail}" for c in report.failures())
+    extra: dict = {}
+    if sc.padding > 0.0 and report is not None:
+        # vehicle.padding: the padded body is what was checked and verified; the car itself is at least
+        # ``padding`` farther from everything, and its own clearance is reported beside.
+        body = verify_path(
+            path,
+            sc.body,
+            [p + world.origin for p in world.polygons],
+            tuple(sc.bounds),
+            sc.start.as_array(),
+            sc.goal.as_array(),
+            (spec.goal_tolerance.position, spec.goal_tolerance.heading),
+            directions_of(spec),
+            exact_goal=out.analytic is not None,
+        )
+        extra = {"padding_m": sc.padding, "min_clearance_body_m": round(float(body.min_clearance), 6)}
     return PlanResult(
         problem=sc,
         status=status,
@@ -480,6 +498,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
         branch_speed=bspeed,
         path_branches=path_branches,
         inflation_radius=world.occupancy.inflation_radius,
+        extra=extra,
     )
 
 
