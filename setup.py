@@ -1,20 +1,53 @@
-"""Build hook for the optional compiled kernels; everything else is in pyproject.toml.
+"""Build hook for the optional compiled code; everything else is in pyproject.toml.
 
-``hastar_cli.native._kernels`` (hastar_cli/native/_kernels.c) speeds up the collision check.  It is optional: when no C
-compiler is available the build skips it and hastar runs its pure-numpy code, with the same results.
+* ``hastar_cli.native._kernels`` (hastar_cli/native/_kernels.c): the collision checks, the map's distance
+  fields and the length heuristics.
+* The search loop, ``hastar_cli/planning/search.py``: written in Cython's pure-Python mode, compiled by
+  Cython into an extension module of the same name (a ``.py`` next to a ``.so``: Python imports the ``.so``).
+
+Both are optional: without a C compiler (or without Cython, for the loop) the build skips them and hastar
+runs the same source as Python (and numpy), only slower; ``hastar --version`` names the backend in use.
 """
 
 from setuptools import Extension, setup
 
-setup(
-    ext_modules=[
+#: No fused multiply-add, no fast-math: the same floating-point results as the interpreted code.
+#: -fno-math-errno and -fno-trapping-math only let sqrt and comparisons vectorise; they change no value.
+FLAGS = ["-O3", "-ffp-contract=off", "-fno-fast-math", "-fno-math-errno", "-fno-trapping-math"]
+
+#: Modules written in Cython's pure-Python mode.
+PURE_PYTHON_CORE = ["hastar_cli/planning/search.py"]
+
+
+def extensions() -> list[Extension]:
+    exts = [
         Extension(
             "hastar_cli.native._kernels",
             sources=["hastar_cli/native/_kernels.c"],
-            # Same floating-point results as numpy: no fused multiply-add, no fast-math.  -fno-math-errno and
-            # -fno-trapping-math only let sqrt and comparisons vectorise; they change no value.
-            extra_compile_args=["-O3", "-ffp-contract=off", "-fno-fast-math", "-fno-math-errno", "-fno-trapping-math"],
+            extra_compile_args=FLAGS,
             optional=True,
         )
     ]
-)
+    try:
+        from Cython.Build import cythonize
+    except ImportError:  # no Cython: the loop runs interpreted
+        return exts
+    core = [
+        Extension(path[:-3].replace("/", "."), sources=[path], extra_compile_args=FLAGS, optional=True)
+        for path in PURE_PYTHON_CORE
+    ]
+    return exts + cythonize(
+        core,
+        language_level=3,
+        quiet=True,
+        compiler_directives={
+            "cdivision": False,
+            "boundscheck": False,
+            "wraparound": False,
+            "initializedcheck": False,
+            "embedsignature": True,
+        },
+    )
+
+
+setup(ext_modules=extensions())

@@ -1,17 +1,23 @@
-"""The straightforward implementations the fast ones must match bit for bit.
+"""The straightforward implementations the fast ones must match.
 
 Copied verbatim (modulo names) from the code as it was before the speed work,
-so that tests can compare the optimised map builder and collision checker
-against them on random inputs.
+so that tests can compare the optimised map builder, collision checker and
+search loop against them on random inputs.  :func:`reference_search` is the
+Hybrid A* loop as it was written before the compiled core
+(:func:`hastar_cli.planning.search.search`): numpy arrays per expansion, the
+same collaborators (checker, heuristic, analytic expansion, cost model).
 """
 
 from __future__ import annotations
 
+import heapq
 import math
+import time
 
 import numpy as np
 
 from hastar_cli.geometry.distance import point_polygon_distance
+from hastar_cli.geometry.vehicle import wrap_angle
 
 
 def reference_clearance(grid, polygons, inflation_radius):
@@ -288,3 +294,223 @@ def reference_verify_path(*args, **kwargs):
         return verify_mod.verify_path(*args, **kwargs)
     finally:
         verify_mod._sweep_check = saved
+
+
+# --- the search loop, before the compiled core ------------------------------------------------
+
+
+def reference_search(
+    start: np.ndarray,
+    goal: np.ndarray,
+    prims,
+    checker,
+    settings,
+    heuristic=None,
+    clock=time.perf_counter,
+    analytic=None,
+):
+    """Run the search in the map's local frame; ``start`` and ``goal`` are (x, y, psi).
+
+    ``checker.free_prefix(pose)`` gives, per primitive, the number of checked
+    poses free before the first collision (see
+    :class:`~hastar_cli.planning.primitives.CenterlineChecker`); ``heuristic(poses)``
+    gives J_H for an (n, 3) array (default: Eq. 10 with ``settings.Q``).
+
+    Beyond the paper: ``settings.costs`` (a :class:`~hastar_cli.planning.heuristics.CostModel`)
+    adds an accumulated cost g to J (travelled length, reverse multiplier, gear
+    changes); ``analytic(pose)`` is tried on the popped node at every
+    ``settings.analytic_interval``-th expansion and ends the search when it
+    returns a curve to the goal.  A heuristic of +inf marks a node that cannot
+    reach the goal: it is not queued.
+    """
+    from hastar_cli.planning.search import QuadraticHeuristic, SearchOutcome, SearchTree
+
+    t0 = clock()
+    if heuristic is None:
+        heuristic = QuadraticHeuristic(goal, settings.Q)
+
+    def heur_rows(rows):
+        return np.array([heuristic.value(float(r[0]), float(r[1]), float(r[2])) for r in np.atleast_2d(rows)])
+
+    P = len(prims.primitives)
+    S = prims.n_samples
+    n_sub = prims.n_sub
+    local_samples = np.stack([p.samples for p in prims.primitives])  # (P, S+1, 3)
+    sx, sy, spsi = local_samples[..., 0], local_samples[..., 1], local_samples[..., 2]
+    sample_fine = np.arange(1, S + 1) * n_sub  # checked poses up to and including sample j
+    n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
+    tol_p2 = settings.goal_position_tol**2
+    tol_h = settings.goal_heading_tol
+    gx, gy, gpsi = float(goal[0]), float(goal[1]), float(goal[2])
+
+    def cell_key(x: float, y: float, psi: float) -> tuple[int, int, int]:
+        h = int(math.floor((psi % (2 * math.pi)) / settings.heading_cell)) % n_heading
+        return (int(math.floor(x / settings.xy_cell)), int(math.floor(y / settings.xy_cell)), h)
+
+    tree = SearchTree()
+    start = np.asarray(start, dtype=float)
+    h0 = float(heur_rows(start[None, :])[0])
+    root = _tree_add(tree, start, -1, -1, 0, h0, h0, None)
+    # >>> beyond the paper: accumulated cost g and direction of the last branch, per node id
+    costs = settings.costs
+    g_node = [0.0]
+    dir_node = [0]
+    branch_samples: dict[int, int] = {}  # node id -> samples of its branch, for partial branches
+    # <<<
+    best_cost: dict[tuple[int, int, int], float] = {cell_key(*start): h0}
+    heap: list[tuple[float, int, int]] = [(h0, 0, root)]
+    counter = 1
+    expansions = generated = collision_free = pruned = 0
+    best_partial = root
+    best_partial_err = _goal_distance(start, goal)
+    reason = "the search queue ran empty: every branch collides or revisits a cell"
+
+    # The start pose itself within tolerance: the path is the start alone.
+    e0 = start - goal
+    if e0[0] ** 2 + e0[1] ** 2 <= tol_p2 and abs(float(wrap_angle(e0[2]))) <= tol_h:
+        return SearchOutcome("success", "start is within the goal tolerance", tree, root, 0, 0, 0, 0, 0, clock() - t0)
+
+    while heap:
+        if expansions >= settings.max_expansions:
+            reason = f"max_expansions ({settings.max_expansions}) reached"
+            break
+        if clock() - t0 > settings.time_limit:
+            reason = f"time_limit ({settings.time_limit:g} s) reached"
+            break
+        cost, _, node = heapq.heappop(heap)
+        pose = tree.pose[node]
+        if best_cost.get(cell_key(*pose), math.inf) < cost:
+            continue  # its cell was reached more cheaply since it was queued
+        expansions += 1
+        # >>> beyond the paper: analytic expansion (a direct curve to the goal)
+        if analytic is not None:
+            shot = analytic.attempt(pose, expansions)
+            if shot is not None:
+                return SearchOutcome(
+                    "success",
+                    "analytic curve reached the goal",
+                    tree,
+                    node,
+                    branch_samples.get(node, S),
+                    expansions,
+                    generated,
+                    collision_free,
+                    pruned,
+                    clock() - t0,
+                    analytic=shot,
+                    branch_samples=branch_samples,
+                )
+        # <<<
+        p0_ = float(pose[2])
+        first_hit = np.array(checker.first_hits(float(pose[0]), float(pose[1]), p0_, math.cos(p0_), math.sin(p0_)))
+        generated += P
+        x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
+        c, s = math.cos(p0), math.sin(p0)
+        # Path samples of every branch in the world frame.
+        bx = x0 + c * sx - s * sy
+        by = y0 + s * sx + c * sy
+        bpsi = p0 + spsi
+        # Goal test at the samples reached before any collision.
+        dx = bx[:, 1:] - gx
+        dy = by[:, 1:] - gy
+        dpsi = np.abs(wrap_angle(bpsi[:, 1:] - gpsi))
+        ok = sample_fine[None, :] <= first_hit[:, None]
+        at_goal = ok & (dx * dx + dy * dy <= tol_p2) & (dpsi <= tol_h)
+        n_a = tree.n_actions[node] + 1
+        if at_goal.any():
+            js = np.where(at_goal.any(axis=1), at_goal.argmax(axis=1), S + 1)
+            p = int(np.argmin(js))  # earliest sample; ties go to the first primitive
+            j = int(js[p]) + 1
+            branch = np.column_stack([bx[p], by[p], bpsi[p]])
+            h = float(heur_rows(branch[j][None, :])[0])
+            g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], p, j)
+            goal_node = _tree_add(tree, branch[j].copy(), node, p, n_a, h + settings.k_a * n_a + g, h, branch)
+            collision_free += 1
+            return SearchOutcome(
+                "success",
+                "goal reached",
+                tree,
+                goal_node,
+                j,
+                expansions,
+                generated,
+                collision_free,
+                pruned,
+                clock() - t0,
+                branch_samples=branch_samples,
+            )
+        free = np.nonzero(first_hit >= prims.n_fine)[0]
+        # >>> beyond the paper: a colliding branch kept up to its last free sample (partial_branches)
+        cut = None
+        if settings.partial_branches:
+            last_free = first_hit // n_sub
+            part = np.nonzero((first_hit < prims.n_fine) & (last_free >= 1))[0]
+            cut = np.concatenate([np.full(free.size, S), last_free[part]])
+            free = np.concatenate([free, part])
+        # <<<
+        if free.size == 0:
+            continue
+        if cut is None:
+            ends = np.column_stack([bx[free, -1], by[free, -1], bpsi[free, -1]])
+        else:
+            ends = np.column_stack([bx[free, cut], by[free, cut], bpsi[free, cut]])
+        heur = heur_rows(ends)
+        for k, p in enumerate(free):
+            end = ends[k]
+            h = float(heur[k])
+            # >>> beyond the paper: g (0.0 for the paper, so J is bit-identical); +inf heuristic = dead end
+            m = S if cut is None else int(cut[k])
+            g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], int(p), m)
+            if h == math.inf:
+                pruned += 1
+                continue
+            j_cost = h + settings.k_a * n_a + g
+            # <<<
+            key = cell_key(end[0], end[1], end[2])
+            if best_cost.get(key, math.inf) <= j_cost:
+                pruned += 1
+                continue
+            best_cost[key] = j_cost
+            branch = np.column_stack([bx[p], by[p], bpsi[p]])
+            if m < S:
+                branch[m + 1 :] = branch[m]  # a partial branch stands still after its last free sample
+            new = _tree_add(tree, end.copy(), node, int(p), n_a, j_cost, h, branch)
+            if m < S:
+                branch_samples[new] = m
+            g_node.append(g)
+            dir_node.append(0 if costs is None else costs.direction[p])
+            collision_free += 1
+            err = _goal_distance(end, goal)
+            if err < best_partial_err:
+                best_partial, best_partial_err = new, err
+            heapq.heappush(heap, (j_cost, counter, new))
+            counter += 1
+    return SearchOutcome(
+        "no_path",
+        reason,
+        tree,
+        best_partial,
+        branch_samples.get(best_partial, S) if best_partial else 0,
+        expansions,
+        generated,
+        collision_free,
+        pruned,
+        clock() - t0,
+        branch_samples=branch_samples,
+    )
+
+
+def _goal_distance(pose: np.ndarray, goal: np.ndarray) -> float:
+    """Closeness used to pick the best partial path: position error plus heading error (rad as m)."""
+    return math.hypot(pose[0] - goal[0], pose[1] - goal[1]) + abs(float(wrap_angle(pose[2] - goal[2])))
+
+
+def _tree_add(tree, pose, parent, prim, n_actions, cost, heur, branch) -> int:
+    tree.pose.append(pose)
+    tree.parent.append(parent)
+    tree.prim.append(prim)
+    tree.n_actions.append(n_actions)
+    tree.cost.append(cost)
+    tree.heuristic.append(heur)
+    tree.branch.append(branch)
+    return len(tree.pose) - 1

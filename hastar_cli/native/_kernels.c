@@ -512,332 +512,11 @@ static PyObject *Kernel_first_hits(KernelObject *self, PyObject *const *args, Py
 }
 
 
-/*
- * CenterlineKernel.search(...): the loop of hastar_cli.planning.search_fast.search_fast (the paper's search) in C,
- * for the compiled centerline check.  Same algorithm, same floating-point operations in the same order
- * (no fused multiply-add in this build), so the same tree: search_fast.py documents the loop; this is its
- * transcription, and tests/test_search_fast.py holds the two to identical outcomes.
- *
- * Python semantics reproduced exactly: float % (fmod, then the divisor's sign; +-0 as Python gives it),
- * math.floor to an integer, integer % with a non-negative result, heapq's order on (J, counter) -- a strict
- * total order, so any correct binary heap pops the same sequence -- and dict lookups on the cell key.  The
- * best-partial error uses math.hypot, which CPython computes its own way: libm's hypot (within an ulp or two
- * of it) decides only when the comparison is clear by a relative 1e-9; otherwise, and for every stored
- * value, math.hypot itself is called back.  The "near the goal" test needs no such care: both sides of it
- * lead to the same children (search_fast.py), it only decides whether the goal test runs.
- */
-static double py_mod(double a, double b) { /* Python's float a % b for finite a, b > 0 */
-    double m = fmod(a, b);
-    if (m != 0.0) {
-        if ((b < 0.0) != (m < 0.0)) m += b;
-    } else {
-        m = copysign(0.0, b);
-    }
-    return m;
-}
-
-typedef struct { int64_t ix, iy, ih; double cost; int used; } cell_slot;
-typedef struct { cell_slot *s; size_t cap, n; } cell_map;
-
-static size_t cell_hash(int64_t ix, int64_t iy, int64_t ih) {
-    uint64_t h = (uint64_t)ix * 0x9E3779B97F4A7C15ull;
-    h ^= (uint64_t)iy * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
-    h ^= (uint64_t)ih * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
-    return (size_t)(h ^ (h >> 29));
-}
-
-static cell_slot *cell_find(cell_map *m, int64_t ix, int64_t iy, int64_t ih) { /* the slot, or the empty one */
-    size_t i = cell_hash(ix, iy, ih) & (m->cap - 1);
-    while (m->s[i].used && !(m->s[i].ix == ix && m->s[i].iy == iy && m->s[i].ih == ih)) i = (i + 1) & (m->cap - 1);
-    return &m->s[i];
-}
-
-static int cell_grow(cell_map *m) {
-    cell_map g = {(cell_slot *)calloc(m->cap * 2, sizeof(cell_slot)), m->cap * 2, m->n};
-    if (g.s == NULL) return -1;
-    for (size_t i = 0; i < m->cap; i++)
-        if (m->s[i].used) *cell_find(&g, m->s[i].ix, m->s[i].iy, m->s[i].ih) = m->s[i];
-    free(m->s);
-    *m = g;
-    return 0;
-}
-
-typedef struct { double cost; int64_t counter, node; } heap_item;
-
-static int heap_less(const heap_item *a, const heap_item *b) {
-    return a->cost < b->cost || (a->cost == b->cost && a->counter < b->counter);
-}
-
-static void heap_push(heap_item *h, size_t *n, heap_item it) {
-    size_t i = (*n)++;
-    while (i > 0) {
-        size_t up = (i - 1) / 2;
-        if (!heap_less(&it, &h[up])) break;
-        h[i] = h[up];
-        i = up;
-    }
-    h[i] = it;
-}
-
-static heap_item heap_pop(heap_item *h, size_t *n) {
-    heap_item top = h[0], last = h[--(*n)];
-    size_t i = 0;
-    for (;;) {
-        size_t l = 2 * i + 1;
-        if (l >= *n) break;
-        if (l + 1 < *n && heap_less(&h[l + 1], &h[l])) l++;
-        if (!heap_less(&h[l], &last)) break;
-        h[i] = h[l];
-        i = l;
-    }
-    if (*n > 0) h[i] = last;
-    return top;
-}
-
-/* Per node (Table 2): terminal pose, parent, primitive, N_A, J, J_H, cell key; cos/sin of expanded nodes. */
-typedef struct {
-    double *x, *y, *p, *cost, *heur, *c, *s;
-    int64_t *parent, *prim, *na, *kx, *ky, *kh;
-    size_t n, cap;
-} node_store;
-
-static int nodes_reserve(node_store *ns, size_t want) {
-    if (want <= ns->cap) return 0;
-    size_t cap = ns->cap ? ns->cap : 1024;
-    while (cap < want) cap *= 2;
-    double **d[] = {&ns->x, &ns->y, &ns->p, &ns->cost, &ns->heur, &ns->c, &ns->s};
-    int64_t **q[] = {&ns->parent, &ns->prim, &ns->na, &ns->kx, &ns->ky, &ns->kh};
-    for (int i = 0; i < 7; i++) {
-        double *r = (double *)realloc(*d[i], cap * sizeof(double));
-        if (r == NULL) return -1;
-        *d[i] = r;
-    }
-    for (int i = 0; i < 6; i++) {
-        int64_t *r = (int64_t *)realloc(*q[i], cap * sizeof(int64_t));
-        if (r == NULL) return -1;
-        *q[i] = r;
-    }
-    ns->cap = cap;
-    return 0;
-}
-
-static void nodes_free(node_store *ns) {
-    free(ns->x); free(ns->y); free(ns->p); free(ns->cost); free(ns->heur); free(ns->c); free(ns->s);
-    free(ns->parent); free(ns->prim); free(ns->na); free(ns->kx); free(ns->ky); free(ns->kh);
-}
-
-static double monotonic_s(void) { /* time.perf_counter's clock on Linux */
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-/* math.hypot(dx, dy) via the callback; NAN with an exception set on failure. */
-static double py_hypot(PyObject *fn, double dx, double dy) {
-    PyObject *r = PyObject_CallFunction(fn, "dd", dx, dy);
-    if (r == NULL) return NAN;
-    const double v = PyFloat_AsDouble(r);
-    Py_DECREF(r);
-    return v;
-}
-
-static PyObject *bytes_of(const void *p, size_t n, size_t item) {
-    return PyBytes_FromStringAndSize((const char *)p, (Py_ssize_t)(n * item));
-}
-
-/*
- * search(start (x, y, psi), goal (x, y, psi), h0, key0 (ix, iy, ih), best_err0, ends (bytes: P x 3 doubles,
- *        each primitive's terminal offset), samples (bytes: P x (S+1) x 3 doubles), terms (bytes: T x 3 doubles
- *        (i, j, q)), S, n_sub, n_fine, k_a, tol_p2, tol_h, near, xy_cell, h_cell, n_heading, max_expansions,
- *        time_limit, t0, hypot)
- * -> (status, reason, goal_node, goal_prim, goal_sample, best_partial, expansions, generated, collision_free,
- *     pruned, x, y, psi, parent, prim, n_actions, cost, heuristic, cos, sin) with the per-node columns as bytes.
- * status: 0 no_path (reason 0 queue empty, 1 max_expansions, 2 time_limit), 1 goal reached by the branch of
- * goal_node along goal_prim at goal_sample (the caller appends the goal node, as search_fast does).
- */
-static PyObject *Kernel_search(KernelObject *self, PyObject *args) {
-    double xs, ys, ps, gx, gy, gp, h0, best_err, k_a, tol_p2, tol_h, near, xy_cell, h_cell, time_limit, t0;
-    long long k0x, k0y, k0h, max_exp;
-    Py_ssize_t S, n_sub, n_fine, n_heading;
-    Py_buffer ends_b, samp_b, terms_b;
-    PyObject *hypot_fn;
-    if (!self->held) {
-        PyErr_SetString(PyExc_RuntimeError, "CenterlineKernel is not initialised");
-        return NULL;
-    }
-    if (!PyArg_ParseTuple(args, "(ddd)(ddd)d(LLL)dy*y*y*nnnddddddnLddO", &xs, &ys, &ps, &gx, &gy, &gp, &h0, &k0x, &k0y,
-                          &k0h, &best_err, &ends_b, &samp_b, &terms_b, &S, &n_sub, &n_fine, &k_a, &tol_p2, &tol_h,
-                          &near, &xy_cell, &h_cell, &n_heading, &max_exp, &time_limit, &t0, &hypot_fn))
-        return NULL;
-    const Py_ssize_t P = self->a.P;
-    PyObject *result = NULL;
-    const double *ends = (const double *)ends_b.buf, *samp = (const double *)samp_b.buf;
-    const double *terms = (const double *)terms_b.buf;
-    const Py_ssize_t T = terms_b.len / (Py_ssize_t)(3 * sizeof(double));
-    node_store ns = {0};
-    cell_map cells = {(cell_slot *)calloc(1024, sizeof(cell_slot)), 1024, 0};
-    size_t hcap = 1024, hn = 0;
-    heap_item *heap = (heap_item *)malloc(hcap * sizeof(heap_item));
-    Py_ssize_t *first = self->first;
-    int *tidx = (int *)malloc(sizeof(int) * 2 * (size_t)(T > 0 ? T : 1));
-    if (ends_b.len < (Py_ssize_t)(P * 3 * sizeof(double)) || samp_b.len < (Py_ssize_t)(P * (S + 1) * 3 * sizeof(double)) ||
-        n_heading < 1 || !(xy_cell > 0.0) || !(h_cell > 0.0) || S < 1) {
-        PyErr_SetString(PyExc_ValueError, "search: bad tables");
-        goto done;
-    }
-    if (cells.s == NULL || heap == NULL || tidx == NULL || nodes_reserve(&ns, 1) < 0) {
-        PyErr_NoMemory();
-        goto done;
-    }
-    for (Py_ssize_t t = 0; t < T; t++) {
-        tidx[2 * t] = (int)terms[3 * t];
-        tidx[2 * t + 1] = (int)terms[3 * t + 1];
-        if (tidx[2 * t] < 0 || tidx[2 * t] > 2 || tidx[2 * t + 1] < 0 || tidx[2 * t + 1] > 2) {
-            PyErr_SetString(PyExc_ValueError, "search: bad heuristic terms");
-            goto done;
-        }
-    }
-    ns.x[0] = xs; ns.y[0] = ys; ns.p[0] = ps; ns.parent[0] = -1; ns.prim[0] = -1; ns.na[0] = 0;
-    ns.cost[0] = h0; ns.heur[0] = h0; ns.kx[0] = k0x; ns.ky[0] = k0y; ns.kh[0] = k0h; ns.c[0] = ns.s[0] = 0.0;
-    ns.n = 1;
-    {
-        cell_slot *sl = cell_find(&cells, k0x, k0y, k0h);
-        sl->ix = k0x; sl->iy = k0y; sl->ih = k0h; sl->cost = h0; sl->used = 1;
-        cells.n = 1;
-    }
-    heap_item start_item = {h0, 0, 0};
-    heap_push(heap, &hn, start_item);
-    int64_t counter = 1, expansions = 0, generated = 0, collision_free = 0, pruned = 0, best_partial = 0;
-    int status = 0, reason = 0;
-    int64_t goal_node = -1, goal_prim = -1, goal_sample = -1;
-    const double two_pi = 2.0 * M_PI, pi = M_PI;
-    hits_args a = self->a;
-    while (hn > 0) {
-        if (expansions >= max_exp) { reason = 1; break; }
-        if (monotonic_s() - t0 > time_limit) { reason = 2; break; }
-        if ((expansions & 1023) == 1023 && PyErr_CheckSignals() < 0) goto done; /* Ctrl-C */
-        const heap_item it = heap_pop(heap, &hn);
-        const int64_t node = it.node;
-        {
-            const cell_slot *sl = cell_find(&cells, ns.kx[node], ns.ky[node], ns.kh[node]);
-            if (sl->used && sl->cost < it.cost) continue; /* its cell was reached more cheaply since */
-        }
-        expansions++;
-        generated += P;
-        const double x0 = ns.x[node], y0 = ns.y[node], p0 = ns.p[node];
-        const double c = cos(p0), s = sin(p0);
-        ns.c[node] = c; ns.s[node] = s;
-        const int64_t n_a = ns.na[node] + 1;
-        a.x0 = x0; a.y0 = y0; a.c = c; a.s = s;
-        int near_goal = hypot(x0 - gx, y0 - gy) <= near;
-        first_hits_core(&a, first, near_goal ? 0 : 1);
-        if (near_goal) { /* the reference's goal test: first path sample at the goal, lowest primitive first */
-            Py_ssize_t best_j = S + 1, best_p = -1;
-            for (Py_ssize_t p = 0; p < P; p++) {
-                for (Py_ssize_t j = 0; j < S && j < best_j; j++) {
-                    if ((j + 1) * n_sub > first[p]) break;
-                    const double *q = samp + 3 * (p * (S + 1) + j + 1);
-                    const double bx = x0 + c * q[0] - s * q[1];
-                    const double by = y0 + s * q[0] + c * q[1];
-                    const double dx = bx - gx, dy = by - gy;
-                    const double w = py_mod(p0 + q[2] - gp + pi, two_pi) - pi;
-                    const double dpsi = fabs(w == -pi ? pi : w);
-                    if (dx * dx + dy * dy <= tol_p2 && dpsi <= tol_h) {
-                        best_j = j;
-                        best_p = p;
-                        break;
-                    }
-                }
-            }
-            if (best_p >= 0) {
-                status = 1;
-                goal_node = node;
-                goal_prim = best_p;
-                goal_sample = best_j + 1;
-                break;
-            }
-        }
-        if (nodes_reserve(&ns, ns.n + (size_t)P) < 0) { PyErr_NoMemory(); goto done; }
-        if (hn + (size_t)P > hcap) {
-            heap_item *r = (heap_item *)realloc(heap, 2 * (hcap + (size_t)P) * sizeof(heap_item));
-            if (r == NULL) { PyErr_NoMemory(); goto done; }
-            heap = r;
-            hcap = 2 * (hcap + (size_t)P);
-        }
-        for (Py_ssize_t p = 0; p < P; p++) {
-            if (near_goal ? first[p] < n_fine : first[p] != a.K) continue;
-            const double *e = ends + 3 * p;
-            const double ex = x0 + c * e[0] - s * e[1];
-            const double ey = y0 + s * e[0] + c * e[1];
-            const double ep = p0 + e[2];
-            const double dx = ex - gx, dy = ey - gy;
-            double w = py_mod(ep - gp + pi, two_pi) - pi;
-            if (w == -pi) w = pi;
-            const double ev[3] = {dx, dy, w};
-            double h = 0.0;
-            for (Py_ssize_t t = 0; t < T; t++) h += (ev[tidx[2 * t]] * terms[3 * t + 2]) * ev[tidx[2 * t + 1]];
-            const double j_cost = h + k_a * (double)n_a;
-            const int64_t kx = (int64_t)floor(ex / xy_cell), ky = (int64_t)floor(ey / xy_cell);
-            int64_t kh = (int64_t)floor(py_mod(ep, two_pi) / h_cell) % (int64_t)n_heading;
-            if (kh < 0) kh += (int64_t)n_heading;
-            cell_slot *sl = cell_find(&cells, kx, ky, kh);
-            if (sl->used && sl->cost <= j_cost) {
-                pruned++;
-                continue;
-            }
-            if (!sl->used) {
-                sl->ix = kx; sl->iy = ky; sl->ih = kh; sl->used = 1;
-                cells.n++;
-            }
-            sl->cost = j_cost;
-            if (2 * cells.n > cells.cap && cell_grow(&cells) < 0) { PyErr_NoMemory(); goto done; }
-            const size_t nw = ns.n++;
-            ns.x[nw] = ex; ns.y[nw] = ey; ns.p[nw] = ep; ns.parent[nw] = node; ns.prim[nw] = p; ns.na[nw] = n_a;
-            ns.cost[nw] = j_cost; ns.heur[nw] = h; ns.kx[nw] = kx; ns.ky[nw] = ky; ns.kh[nw] = kh;
-            ns.c[nw] = ns.s[nw] = 0.0;
-            collision_free++;
-            /* err = math.hypot(dx, dy) + abs(w), compared with the best so far */
-            const double approx = hypot(dx, dy) + fabs(w);
-            if (!(approx > best_err * (1.0 + 1e-9))) {
-                const double hy = py_hypot(hypot_fn, dx, dy);
-                if (PyErr_Occurred()) goto done;
-                const double err = hy + fabs(w);
-                if (err < best_err) {
-                    best_partial = (int64_t)nw;
-                    best_err = err;
-                }
-            }
-            heap_item child = {j_cost, counter++, (int64_t)nw};
-            heap_push(heap, &hn, child);
-        }
-    }
-    {
-        const size_t n = ns.n;
-        result = Py_BuildValue("iiLLLLLLLLNNNNNNNNNN", status, reason, (long long)goal_node, (long long)goal_prim,
-                               (long long)goal_sample, (long long)best_partial, (long long)expansions,
-                               (long long)generated, (long long)collision_free, (long long)pruned,
-                               bytes_of(ns.x, n, 8), bytes_of(ns.y, n, 8), bytes_of(ns.p, n, 8),
-                               bytes_of(ns.parent, n, 8), bytes_of(ns.prim, n, 8), bytes_of(ns.na, n, 8),
-                               bytes_of(ns.cost, n, 8), bytes_of(ns.heur, n, 8), bytes_of(ns.c, n, 8),
-                               bytes_of(ns.s, n, 8));
-    }
-done:
-    nodes_free(&ns);
-    free(cells.s);
-    free(heap);
-    free(tidx);
-    PyBuffer_Release(&ends_b);
-    PyBuffer_Release(&samp_b);
-    PyBuffer_Release(&terms_b);
-    return result;
-}
-
 static PyMethodDef Kernel_methods[] = {
     {"free_primitives", (PyCFunction)(void (*)(void))Kernel_free_primitives, METH_FASTCALL,
      "free_primitives(x0, y0, psi, c, s) -> list of the primitives whose whole branch is free"},
     {"first_hits", (PyCFunction)(void (*)(void))Kernel_first_hits, METH_FASTCALL,
      "first_hits(x0, y0, psi, c, s) -> tuple: first colliding checked pose per primitive (K when none)"},
-    {"search", (PyCFunction)Kernel_search, METH_VARARGS, "The paper's search loop (see hastar_cli/planning/search_fast.py)"},
     {NULL, NULL, 0, NULL},
 };
 
@@ -908,6 +587,16 @@ typedef struct {
     const double *piece_reach;
     double skip_margin;
     double *disc_lb; /* scratch: lb - rmax of each disc's cell (-inf off the grid) */
+    /* the primitives' checked poses (set_branches): P runs of K poses, vehicle frame (u, v, cos, sin) */
+    double *br;
+    Py_ssize_t bP, bK;
+    double step_move, edge_reach; /* set_branches: largest move of a body point between checked poses; the
+                                     distance up to which the edge buckets list every edge (see fp_pose_margin) */
+    /* set_box: the rectangle in the vehicle frame and the buckets of edges near its centre (fp_pose_box) */
+    int have_box;
+    double bx0, bx1, bh, bcx, brc, bbucket, bcap;
+    Py_ssize_t bnbx, bnby, btw;
+    int64_t *btable;
 } FootprintObject;
 
 static void Footprint_dealloc(FootprintObject *self) {
@@ -917,6 +606,8 @@ static void Footprint_dealloc(FootprintObject *self) {
     PyMem_Free(self->pts);
     PyMem_Free(self->active);
     PyMem_Free(self->disc_lb);
+    PyMem_Free(self->br);
+    PyMem_Free(self->btable);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -1182,6 +873,102 @@ static int fp_pose_hits(FootprintObject *k, double px, double py, double c, doub
     return 0;
 }
 
+/* The per-pose test of fp_pose_hits with, besides its answer, a lower bound on the distance (m) from the
+ * rectangle's boundary to the obstacles and the outside of the bounds at this pose (*bound; meaningful only
+ * when the pose passes).  The answer is fp_pose_hits' own (the same tests in the same order); the bound
+ * takes, for every part of the boundary, the smallest value its proof used: lb - rmax (lb - rmax <= lo, see
+ * fp_lo_above) minus the part's radius for the grid levels, the exact distance (capped at what the edge
+ * buckets guarantee, edge_reach - the sub-piece's half length) for the last one.  branch_hits uses it to
+ * skip the poses that follow: a body point moves at most step_move between consecutive checked poses. */
+static int fp_pose_margin(FootprintObject *k, double px, double py, double c, double s, double *bound) {
+    const double thr = k->thr;
+    fp_point *pt = k->pts;
+    double L = INFINITY;
+    fp_gather(k, px, py, c, s, k->discs, k->nd, pt);
+    int clear = 1;
+    const double disc_r = k->disc_thr - thr;
+    for (Py_ssize_t j = 0; j < k->nd; j++) {
+        if (pt[j].off || !fp_lo_above(k, &pt[j], k->disc_thr)) {
+            clear = 0;
+            break;
+        }
+        const double b = pt[j].lb - k->rmax - disc_r;
+        if (b < L) L = b;
+    }
+    if (clear) {
+        *bound = L;
+        return 0;
+    }
+    L = INFINITY;
+    for (Py_ssize_t j = 0; j < k->nd; j++) k->disc_lb[j] = pt[j].off ? -INFINITY : pt[j].lb - k->rmax;
+    Py_ssize_t na = 0;
+    const double need_skip = thr + k->skip_margin;
+    for (Py_ssize_t q = 0; q < k->npc; q++) {
+        const double b = k->disc_lb[k->piece_disc[q]] - k->piece_reach[q];
+        if (!(b > need_skip)) k->active[na++] = q;
+        else if (b < L) L = b;
+    }
+    for (Py_ssize_t i = 0; i < na; i++) fp_gather(k, px, py, c, s, k->piece_c + 2 * k->active[i], 1, pt + i);
+    Py_ssize_t nn = 0;
+    for (Py_ssize_t i = 0; i < na; i++) {
+        const Py_ssize_t q = k->active[i];
+        if (pt[i].off || fp_hi_within(k, &pt[i], thr)) return 1;
+        if (!fp_lo_above(k, &pt[i], k->piece_thr[q])) k->near[nn++] = q;
+        else {
+            const double b = pt[i].lb - k->rmax - (k->piece_thr[q] - thr);
+            if (b < L) L = b;
+        }
+    }
+    Py_ssize_t nm = 0;
+    const Py_ssize_t ns = k->ns;
+    for (Py_ssize_t i = 0; i < nn; i++) fp_gather(k, px, py, c, s, k->sub_c + 2 * ns * k->near[i], ns, pt + ns * i);
+    for (Py_ssize_t i = 0; i < nn; i++) {
+        const Py_ssize_t q = k->near[i];
+        const double need = k->sub_thr[q];
+        for (Py_ssize_t j = 0; j < ns; j++) {
+            fp_point *e = pt + ns * i + j;
+            if (e->off || fp_hi_within(k, e, thr)) return 1;
+            if (!fp_lo_above(k, e, need)) k->near_sub[nm++] = q * ns + j;
+            else {
+                const double b = e->lb - k->rmax - (need - thr);
+                if (b < L) L = b;
+            }
+        }
+    }
+    const Py_ssize_t dummy = k->ne - 1;
+    for (Py_ssize_t i = 0; i < nm; i++) {
+        const Py_ssize_t m = k->near_sub[i];
+        const double ax = k->sub_a[2 * m], ay = k->sub_a[2 * m + 1], bx = k->sub_b[2 * m], by = k->sub_b[2 * m + 1];
+        const double pax = px + c * ax - s * ay, pay = py + s * ax + c * ay;
+        const double pbx = px + c * bx - s * by, pby = py + s * bx + c * by;
+        if (!(pax > 0.0 && pax < k->width && pay > 0.0 && pay < k->height && pbx > 0.0 && pbx < k->width &&
+              pby > 0.0 && pby < k->height))
+            return 1;
+        double fx = floor(((pax + pbx) / 2.0) / k->bucket), fy = floor(((pay + pby) / 2.0) / k->bucket);
+        fx = fx < 0.0 ? 0.0 : (fx > (double)(k->nbx - 1) ? (double)(k->nbx - 1) : fx);
+        fy = fy < 0.0 ? 0.0 : (fy > (double)(k->nby - 1) ? (double)(k->nby - 1) : fy);
+        const int64_t *row = k->table + ((Py_ssize_t)fy * k->nbx + (Py_ssize_t)fx) * k->tw;
+        double d = k->edge_reach - (k->sub_thr[m / ns] - thr);
+        for (Py_ssize_t e = 0; e < k->tw; e++) {
+            const Py_ssize_t id = (Py_ssize_t)row[e];
+            if (id == dummy) break;
+            const double q1x = k->ea[2 * id], q1y = k->ea[2 * id + 1], q2x = k->eb[2 * id], q2y = k->eb[2 * id + 1];
+            if (fp_segments_within(pax, pay, pbx, pby, q1x, q1y, q2x, q2y, thr)) return 1;
+            double v = fp_point_segment(pax, pay, q1x, q1y, q2x, q2y);
+            double w = fp_point_segment(pbx, pby, q1x, q1y, q2x, q2y);
+            if (w < v) v = w;
+            w = fp_point_segment(q1x, q1y, pax, pay, pbx, pby);
+            if (w < v) v = w;
+            w = fp_point_segment(q2x, q2y, pax, pay, pbx, pby);
+            if (w < v) v = w;
+            if (v < d) d = v;
+        }
+        if (d < L) L = d;
+    }
+    *bound = L;
+    return 0;
+}
+
 static PyObject *Footprint_first_hits(FootprintObject *self, PyObject *args) {
     PyObject *o_poses, *o_c, *o_s, *o_out;
     Py_ssize_t P, K;
@@ -1271,7 +1058,292 @@ fail0:
     return NULL;
 }
 
+/* Distance from point (u, v) to the box [x0, x1] x [-h, h] (0 inside). */
+static inline double fp_point_box(double u, double v, double x0, double x1, double h) {
+    const double dx = u < x0 ? x0 - u : (u > x1 ? u - x1 : 0.0);
+    const double av = fabs(v), dy = av > h ? av - h : 0.0;
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* 1 when segment pq meets the box [x0, x1] x [-h, h] (Liang-Barsky clipping). */
+static inline int fp_segment_meets_box(double px, double py, double qx, double qy, double x0, double x1, double h) {
+    double t0 = 0.0, t1 = 1.0;
+    const double dx = qx - px, dy = qy - py;
+    const double pp[4] = {-dx, dx, -dy, dy}, qq[4] = {px - x0, x1 - px, py + h, h - py};
+    for (int i = 0; i < 4; i++) {
+        if (pp[i] == 0.0) {
+            if (qq[i] < 0.0) return 0;
+        } else {
+            const double r = qq[i] / pp[i];
+            if (pp[i] < 0.0) {
+                if (r > t1) return 0;
+                if (r > t0) t0 = r;
+            } else {
+                if (r < t0) return 0;
+                if (r < t1) t1 = r;
+            }
+        }
+    }
+    return 1;
+}
+
+/* The footprint test of one pose, exactly: the distance from the solid rectangle to every obstacle edge (and
+ * every edge of the bounds) near it.  Returns 1 when some distance is <= thr (or the rectangle's centre is
+ * off the map), else 0 with *bound = a lower bound on the distance from the rectangle to all of them:
+ * min(the distances measured, bcap) -- an edge not listed in the centre's bucket is farther than
+ * bcap = reach - (the centre's distance to the farthest corner) from every point of the rectangle.  Open
+ * space is decided first on the grid: lb - rmax at the centre's cell, minus that corner distance, bounds the
+ * distance from the whole rectangle to the obstacles and the outside of the bounds.
+ * A rectangle wholly inside an obstacle fails (see the end).  A solid rectangle is no farther from an edge
+ * than its boundary is, so this never passes a pose the boundary test of fp_pose_hits fails; it fails one
+ * that test passes only when an edge lies wholly inside the rectangle, which no motion from a free start can
+ * reach (footprint.py). */
+static int fp_pose_box(FootprintObject *k, double px, double py, double c, double s, double *bound) {
+    const double cx = px + c * k->bcx, cy = py + s * k->bcx;
+    if (!(cx > 0.0 && cx < k->width && cy > 0.0 && cy < k->height)) return 1;
+    fp_point q;
+    const double zero[2] = {k->bcx, 0.0};
+    fp_gather(k, px, py, c, s, zero, 1, &q);
+    if (!q.off) {
+        const double b = q.lb - k->rmax - k->brc;
+        if (b > k->thr + k->skip_margin) {
+            *bound = b;
+            return 0;
+        }
+    }
+    Py_ssize_t ix = (Py_ssize_t)floor(cx / k->bbucket), iy = (Py_ssize_t)floor(cy / k->bbucket);
+    if (ix >= k->bnbx) ix = k->bnbx - 1;
+    if (iy >= k->bnby) iy = k->bnby - 1;
+    const int64_t *row = k->btable + (iy * k->bnbx + ix) * k->btw;
+    const Py_ssize_t dummy = k->ne - 1;
+    double d = k->bcap;
+    for (Py_ssize_t e = 0; e < k->btw; e++) {
+        const Py_ssize_t id = (Py_ssize_t)row[e];
+        if (id == dummy) break;
+        const double ax = k->ea[2 * id] - px, ay = k->ea[2 * id + 1] - py;
+        const double bx = k->eb[2 * id] - px, by = k->eb[2 * id + 1] - py;
+        const double au = c * ax + s * ay, av = -s * ax + c * ay, bu = c * bx + s * by, bv = -s * bx + c * by;
+        const double x0 = k->bx0, x1 = k->bx1, h = k->bh;
+        /* quick reject: both ends beyond the box on the same side by more than d */
+        if ((au < x0 - d && bu < x0 - d) || (au > x1 + d && bu > x1 + d) || (av < -h - d && bv < -h - d) ||
+            (av > h + d && bv > h + d))
+            continue;
+        if (fp_segment_meets_box(au, av, bu, bv, x0, x1, h)) return 1;
+        double v = fp_point_box(au, av, x0, x1, h), w = fp_point_box(bu, bv, x0, x1, h);
+        if (w < v) v = w;
+        const double cu[4] = {x0, x1, x1, x0}, cv[4] = {-h, -h, h, h};
+        for (int i = 0; i < 4; i++) {
+            w = fp_point_segment(cu[i], cv[i], au, av, bu, bv);
+            if (w < v) v = w;
+        }
+        if (v < d) d = v;
+        if (!(d > k->thr)) return 1;
+    }
+    /* No edge within d > thr: the rectangle is wholly outside every obstacle or wholly inside one, and its
+     * centre is then more than h from the obstacles' boundary, so the centre cell's exact clearance (0 inside)
+     * tells which: inside it is 0; outside it is at least h + d - rmax (or the cap). */
+    if (!(q.clr >= 0.5 * k->bh)) return 1;
+    *bound = d;
+    return 0;
+}
+
+/* set_box(x0, x1, h, bucket, nbx, nby, table int64[nbx*nby*tw], tw, reach): the rectangle [x0, x1] x [-h, h]
+ * (vehicle frame) and the edge buckets for fp_pose_box: row i lists (padded with the dummy edge) every edge
+ * within reach + bucket / sqrt(2) of bucket i's centre. */
+static PyObject *Footprint_set_box(FootprintObject *self, PyObject *args) {
+    double x0, x1, h, bucket, reach;
+    Py_ssize_t nbx, nby, tw;
+    PyObject *o_t;
+    if (!PyArg_ParseTuple(args, "ddddnnOnd", &x0, &x1, &h, &bucket, &nbx, &nby, &o_t, &tw, &reach)) return NULL;
+    if (!(x1 > x0) || !(h > 0.0) || !(bucket > 0.0) || nbx <= 0 || nby <= 0 || tw <= 0) {
+        PyErr_SetString(PyExc_ValueError, "set_box: bad arguments");
+        return NULL;
+    }
+    Py_buffer b;
+    if (get_buffer(o_t, &b, 8, nbx * nby * tw, 0, "table") < 0) return NULL;
+    int64_t *tab = (int64_t *)PyMem_Malloc(sizeof(int64_t) * (size_t)(nbx * nby * tw));
+    if (tab == NULL) {
+        PyBuffer_Release(&b);
+        return PyErr_NoMemory();
+    }
+    memcpy(tab, b.buf, sizeof(int64_t) * (size_t)(nbx * nby * tw));
+    PyBuffer_Release(&b);
+    for (Py_ssize_t i = 0; i < nbx * nby * tw; i++)
+        if (tab[i] < 0 || tab[i] >= self->ne) {
+            PyMem_Free(tab);
+            PyErr_SetString(PyExc_ValueError, "set_box: edge index out of range");
+            return NULL;
+        }
+    PyMem_Free(self->btable);
+    self->btable = tab;
+    self->bx0 = x0;
+    self->bx1 = x1;
+    self->bh = h;
+    self->bcx = 0.5 * (x0 + x1);
+    self->brc = hypot(0.5 * (x1 - x0), h) * (1.0 + 1e-12);
+    self->bbucket = bucket;
+    self->bnbx = nbx;
+    self->bnby = nby;
+    self->btw = tw;
+    self->bcap = reach - self->brc;
+    self->have_box = 1;
+    Py_RETURN_NONE;
+}
+
+/* set_branches(fine f64[3*P*K], P, K): the primitives' checked poses in the vehicle frame, for branch_hits. */
+static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
+    PyObject *o_l;
+    Py_ssize_t P, K;
+    double step_move, edge_reach;
+    if (!PyArg_ParseTuple(args, "Onndd", &o_l, &P, &K, &step_move, &edge_reach)) return NULL;
+    if (P <= 0 || K <= 0 || !(step_move > 0.0) || !(edge_reach >= 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "set_branches: bad sizes");
+        return NULL;
+    }
+    Py_buffer b;
+    if (get_buffer(o_l, &b, 8, 3 * P * K, 0, "fine") < 0) return NULL;
+    double *br = (double *)PyMem_Malloc(sizeof(double) * 4 * (size_t)(P * K));
+    if (br == NULL) {
+        PyBuffer_Release(&b);
+        return PyErr_NoMemory();
+    }
+    const double *l = (const double *)b.buf;
+    for (Py_ssize_t i = 0; i < P * K; i++) {
+        br[4 * i] = l[3 * i];
+        br[4 * i + 1] = l[3 * i + 1];
+        br[4 * i + 2] = cos(l[3 * i + 2]);
+        br[4 * i + 3] = sin(l[3 * i + 2]);
+    }
+    PyBuffer_Release(&b);
+    PyMem_Free(self->br);
+    self->br = br;
+    self->bP = P;
+    self->bK = K;
+    self->step_move = step_move;
+    self->edge_reach = edge_reach;
+    Py_RETURN_NONE;
+}
+
+/* branch_hits(x0, y0, psi, c0, s0) -> tuple: per primitive (set_branches), how many of its checked poses pass
+ * before the first failing one (K when all do), the branch started at (x0, y0, psi), c0 = cos(psi),
+ * s0 = sin(psi).  Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa,
+ * s0 ca + c0 sa) of angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which
+ * moves no point of the rectangle by more than ~1e-15 of its size, far inside the check's EPS. */
+static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!self->nbufs || self->br == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_branches first");
+        return NULL;
+    }
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "branch_hits(x0, y0, psi, c0, s0)");
+        return NULL;
+    }
+    double v[5];
+    for (int i = 0; i < 5; i++) {
+        v[i] = PyFloat_AsDouble(args[i]);
+        if (v[i] == -1.0 && PyErr_Occurred()) return NULL;
+    }
+    const double x0 = v[0], y0 = v[1], c0 = v[3], s0 = v[4];
+    const Py_ssize_t P = self->bP, K = self->bK;
+    PyObject *out = PyTuple_New(P);
+    if (out == NULL) return NULL;
+    const double need = self->thr + self->skip_margin, step = self->step_move;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        Py_ssize_t k = 0;
+        while (k < K) {
+            const double *q = self->br + 4 * (p * K + k);
+            const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
+            double bound;
+            const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
+            if (self->have_box ? fp_pose_box(self, px, py, c, s, &bound) : fp_pose_margin(self, px, py, c, s, &bound))
+                break;
+            /* poses k + j with bound - j * step > need pass too: their boundary is within j * step of this one's */
+            Py_ssize_t j = 1;
+            if (bound > need + step) {
+                const double n_skip = floor((bound - need) / step);
+                j = n_skip > (double)K ? K : (Py_ssize_t)n_skip;
+                while (j > 1 && !(bound - (double)j * step > need)) j--;
+                if (j < 1) j = 1;
+            }
+            k += j;
+        }
+        if (k > K) k = K;
+        PyObject *n = PyLong_FromSsize_t(k);
+        if (n == NULL) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(out, p, n);
+    }
+    return out;
+}
+
+/* curve_free(x0, y0, psi0, segments ((curvature, signed length), ...), step) -> bool: every pose along the
+ * constant-curvature pieces driven from (x0, y0, psi0), at most step (m of arc) apart with every piece's end
+ * a pose, passes fp_pose_box (the start pose itself is not checked); poses whose boundary is provably clear
+ * from an earlier pose's bound are skipped as in branch_hits.  An analytic curve's check. */
+static PyObject *Footprint_curve_free(FootprintObject *self, PyObject *args) {
+    double x, y, psi, step;
+    PyObject *o_segs;
+    if (!self->nbufs || !self->have_box) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_box first");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "dddOd", &x, &y, &psi, &o_segs, &step)) return NULL;
+    if (!(step > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "curve_free: step must be > 0");
+        return NULL;
+    }
+    PyObject *seq = PySequence_Fast(o_segs, "curve_free: segments must be a sequence");
+    if (seq == NULL) return NULL;
+    const Py_ssize_t ns = PySequence_Fast_GET_SIZE(seq);
+    const double need = self->thr + self->skip_margin, move = self->step_move;
+    double bound = -INFINITY; /* the last checked pose's bound, minus what was driven since */
+    int free = 1;
+    for (Py_ssize_t i = 0; i < ns && free; i++) {
+        double kappa, len;
+        if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "dd", &kappa, &len)) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+        const Py_ssize_t n = (Py_ssize_t)ceil(fabs(len) / step - 1e-9) > 0 ? (Py_ssize_t)ceil(fabs(len) / step - 1e-9) : 1;
+        const double c0 = cos(psi), s0 = sin(psi);
+        double px = x, py = y, pp = psi;
+        for (Py_ssize_t j = 1; j <= n; j++) {
+            const double sj = len * (double)j / (double)n;
+            pp = psi + kappa * sj;
+            if (fabs(kappa * sj) < 1e-9) {
+                px = x + c0 * sj;
+                py = y + s0 * sj;
+            } else {
+                px = x + (sin(pp) - s0) / kappa;
+                py = y - (cos(pp) - c0) / kappa;
+            }
+            /* one step of at most step_move for every body point (arc <= step, curvature <= the primitives') */
+            bound -= move * (fabs(len) / (double)n) / step;
+            if (bound > need) continue;
+            if (fp_pose_box(self, px, py, cos(pp), sin(pp), &bound)) {
+                free = 0;
+                break;
+            }
+        }
+        x = px;
+        y = py;
+        psi = pp;
+    }
+    Py_DECREF(seq);
+    return PyBool_FromLong(free);
+}
+
 static PyMethodDef Footprint_methods[] = {
+    {"curve_free", (PyCFunction)Footprint_curve_free, METH_VARARGS,
+     "curve_free(x0, y0, psi0, segments, step) -> bool: every pose of an analytic curve passes"},
+    {"set_box", (PyCFunction)Footprint_set_box, METH_VARARGS,
+     "set_box(x0, x1, h, bucket, nbx, nby, table, tw, reach): the rectangle and its edge buckets for branch_hits"},
+    {"set_branches", (PyCFunction)Footprint_set_branches, METH_VARARGS,
+     "set_branches(fine, P, K): the primitives' checked poses (vehicle frame) for branch_hits"},
+    {"branch_hits", (PyCFunction)(void (*)(void))Footprint_branch_hits, METH_FASTCALL,
+     "branch_hits(x0, y0, psi, c0, s0) -> tuple: per primitive, checked poses that pass before the first failing one"},
     {"free_prefix", (PyCFunction)Footprint_free_prefix, METH_VARARGS,
      "free_prefix(x0, y0, psi, local, cos, sin, P, K, out): first_hits of local's poses placed at (x0, y0, psi)"},
     {"first_hits", (PyCFunction)Footprint_first_hits, METH_VARARGS,
@@ -1658,20 +1730,8 @@ f0:
     return NULL;
 }
 
-/*
- * grid_dijkstra(free: uint8[ny*nx], ny, nx, source, w_axis, w_diag, out: f64[ny*nx])
- * The distances scipy.sparse.csgraph.dijkstra(directed=False, indices=source) finds on the 8-connected
- * graph of free cells (HolonomicHeuristic: an edge between neighbours that are both free, w_axis across a
- * side, w_diag across a corner), inf where unreachable.  Both compute every distance as
- * D(v) = min over neighbours u settled before v of fl(D(u) + w(u, v)), D(source) = 0.  A neighbour settled
- * later has D(u) >= D(v), so the minimum may as well run over all neighbours; and since fl(d + w) > d for
- * these weights (w >= 0.005 m against distances far below 10^10 m), that system has one solution: at a
- * vertex v where two solutions differ, with the smaller of its two values least among such vertices,
- * the neighbour u achieving D(v) = fl(D(u) + w) has D(u) < D(v), so both solutions agree at u, and then
- * the other solution's D'(v) <= fl(D(u) + w) = D(v) < D'(v).  So any Dijkstra (here a binary heap with
- * lazy deletion, scipy a Fibonacci heap) gives the same bits, whatever its order among ties.  Returns
- * False when some fl(d + w) == d was met (the caller then asks scipy).
- */
+/* A binary min-heap of (distance, cell) for LengthHeuristic's lazy Dijkstra (lazy deletion: a cell may be
+ * pushed more than once; the first pop settles it). */
 typedef struct { double d; int64_t v; } dj_item;
 
 static void dj_push(dj_item *h, size_t *n, dj_item it) {
@@ -1701,167 +1761,217 @@ static dj_item dj_pop(dj_item *h, size_t *n) {
     return top;
 }
 
-static PyObject *grid_dijkstra(PyObject *self, PyObject *args) {
-    PyObject *o_free, *o_out;
-    Py_ssize_t ny, nx, src;
-    double wa, wd;
-    if (!PyArg_ParseTuple(args, "OnnnddO", &o_free, &ny, &nx, &src, &wa, &wd, &o_out)) return NULL;
-    if (ny <= 0 || nx <= 0 || src < 0 || src >= ny * nx || !(wa > 0.0) || !(wd > 0.0)) {
-        PyErr_SetString(PyExc_ValueError, "grid_dijkstra: bad arguments");
-        return NULL;
-    }
-    Py_buffer fb, ob;
-    if (get_buffer(o_free, &fb, 1, ny * nx, 0, "free") < 0) return NULL;
-    if (get_buffer(o_out, &ob, 8, ny * nx, 1, "out") < 0) {
-        PyBuffer_Release(&fb);
-        return NULL;
-    }
-    const uint8_t *fr = (const uint8_t *)fb.buf;
-    double *dist = (double *)ob.buf;
-    const size_t N = (size_t)(ny * nx);
-    /* every improvement pushes one item: at most 8 per vertex, plus the source */
-    dj_item *heap = (dj_item *)malloc(sizeof(dj_item) * (8 * N + 1));
-    uint8_t *done = (uint8_t *)calloc(N, 1);
-    int ok = heap != NULL && done != NULL, degenerate = 0;
-    if (ok) {
-        for (size_t i = 0; i < N; i++) dist[i] = INFINITY;
-        size_t n = 0;
-        dist[src] = 0.0;
-        dj_push(heap, &n, (dj_item){0.0, (int64_t)src});
-        static const int DY[8] = {-1, -1, -1, 0, 0, 1, 1, 1}, DX[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
-        while (n > 0) {
-            dj_item it = dj_pop(heap, &n);
-            if (done[it.v]) continue;
-            done[it.v] = 1;
-            const Py_ssize_t y = it.v / nx, x = it.v % nx;
-            if (!fr[it.v]) continue; /* no edges leave a blocked cell (only the source can be one) */
-            for (int k = 0; k < 8; k++) {
-                const Py_ssize_t yy = y + DY[k], xx = x + DX[k];
-                if (yy < 0 || yy >= ny || xx < 0 || xx >= nx) continue;
-                const Py_ssize_t v = yy * nx + xx;
-                if (done[v] || !fr[v]) continue;
-                const double nd = it.d + ((DY[k] != 0 && DX[k] != 0) ? wd : wa);
-                if (!(nd > it.d)) degenerate = 1; /* the argument above needs fl(d + w) > d */
-                if (nd < dist[v]) {
-                    dist[v] = nd;
-                    dj_push(heap, &n, (dj_item){nd, (int64_t)v});
-                }
-            }
-        }
-    }
-    free(heap);
-    free(done);
-    PyBuffer_Release(&fb);
-    PyBuffer_Release(&ob);
-    if (!ok) return PyErr_NoMemory();
-    return PyBool_FromLong(!degenerate);
-}
-
-/*
- * holonomic_lookup(poses f64[3n], n, cell, offset, distance f64[cy*cx], cy, cx, out f64[n]): HolonomicHeuristic's
- * value at each pose: with ix = floor(x / cell), iy = floor(y / cell) (the array code's quotient and floor; a
- * value off the grid, infinite or NaN gives +inf as its int64 cast does), max(distance[iy, ix] - offset, 0).
- */
-static inline double holonomic_one(const double *p, double cell, double off, const double *d, Py_ssize_t cy,
-                                   Py_ssize_t cx) {
-    const double fx = floor(p[0] / cell), fy = floor(p[1] / cell);
-    if (fx >= 0.0 && fx < (double)cx && fy >= 0.0 && fy < (double)cy) {
-        const double v = d[(Py_ssize_t)fy * cx + (Py_ssize_t)fx] - off;
-        return v >= 0.0 ? v : 0.0; /* np.maximum(v, 0.0); v is never NaN (distances are >= 0 or inf) */
-    }
-    return INFINITY;
-}
-
-static PyObject *holonomic_lookup(PyObject *self, PyObject *args) {
-    PyObject *o_p, *o_d, *o_out;
-    Py_ssize_t n, cy, cx;
-    double cell, off;
-    if (!PyArg_ParseTuple(args, "OnddOnnO", &o_p, &n, &cell, &off, &o_d, &cy, &cx, &o_out)) return NULL;
-    if (n < 0 || cy <= 0 || cx <= 0) {
-        PyErr_SetString(PyExc_ValueError, "holonomic_lookup: bad sizes");
-        return NULL;
-    }
-    Py_buffer b[3];
-    if (get_buffer(o_p, &b[0], 8, 3 * n, 0, "poses") < 0) return NULL;
-    if (get_buffer(o_d, &b[1], 8, cy * cx, 0, "distance") < 0) {
-        PyBuffer_Release(&b[0]);
-        return NULL;
-    }
-    if (get_buffer(o_out, &b[2], 8, n, 1, "out") < 0) {
-        PyBuffer_Release(&b[1]);
-        PyBuffer_Release(&b[0]);
-        return NULL;
-    }
-    const double *p = (const double *)b[0].buf, *d = (const double *)b[1].buf;
-    double *out = (double *)b[2].buf;
-    for (Py_ssize_t i = 0; i < n; i++) out[i] = holonomic_one(p + 3 * i, cell, off, d, cy, cx);
-    PyBuffer_Release(&b[2]);
-    PyBuffer_Release(&b[1]);
-    PyBuffer_Release(&b[0]);
-    Py_RETURN_NONE;
-}
-
-/*
- * heuristic_eval(poses f64[3n], n, rs (None or (gx, gy, gp, radius, program, C, flip, rep)),
- *                hol (None or (cell, offset, distance f64[cy*cx], cy, cx)), weight (None or w), out f64[n])
- * The planner's heuristics in one call, value for value: ReedsSheppHeuristic (rs_lengths), HolonomicHeuristic
- * (holonomic_lookup), MaxHeuristic(ReedsShepp, Holonomic) = np.maximum(rs, hol) (the first argument when it
- * is >= the second or NaN, else the second), each optionally WeightedHeuristic: w * value.
- */
 static inline double np_maximum(double a, double b) { return (a >= b || a != a) ? a : b; }
 
-static PyObject *heuristic_eval(PyObject *self, PyObject *args) {
-    PyObject *o_p, *o_rs, *o_hol, *o_w, *o_out;
-    Py_ssize_t n;
-    if (!PyArg_ParseTuple(args, "OnOOOO", &o_p, &n, &o_rs, &o_hol, &o_w, &o_out)) return NULL;
-    int use_rs = o_rs != Py_None, use_hol = o_hol != Py_None, weighted = o_w != Py_None;
-    double gx = 0, gy = 0, gp = 0, radius = 1, cell = 1, off = 0, w = 1;
-    PyObject *o_prog = NULL, *o_d = NULL;
-    Py_ssize_t C = 0, cy = 0, cx = 0;
-    int flip = 0, rep = 0;
-    if (n < 0 || (!use_rs && !use_hol)) {
-        PyErr_SetString(PyExc_ValueError, "heuristic_eval: bad arguments");
-        return NULL;
+
+/*
+ * LengthHeuristic(rs, grid, weight): the planner's length heuristic for one pose at a time (value(x, y, psi),
+ * the search's Heuristic interface), weight * max(curve length, obstacle distance).
+ *
+ * rs: None or (gx, gy, gpsi, radius, program, C, flip, rep): the shortest Reeds-Shepp / Dubins length to the
+ *     goal, obstacles ignored (rs_length_one).
+ * grid: None or (free uint8[cy*cx], cy, cx, cell, source, scale, offset): the shortest distance from the
+ *     pose's cell to the goal's (source) over free cells, 16-connected (the 8 neighbours, and the knight
+ *     moves (2, 1) whose two middle cells are free too), each move costing its length; the value is
+ *     max(0, d * scale - offset).  The distances are computed lazily: a Dijkstra search from the goal runs
+ *     only until the cell asked for is settled, so a plan pays for the part of the map its search visits.
+ *     Off the grid, or unreachable: +inf.
+ */
+typedef struct {
+    PyObject_HEAD
+    int use_rs, use_grid;
+    double gx, gy, gp, radius;
+    double *prog;
+    Py_ssize_t C;
+    int flip, rep;
+    double cell, scale, offset, weight;
+    Py_ssize_t cy, cx;
+    uint8_t *free, *done;
+    double *dist;
+    dj_item *heap;
+    size_t hn, hcap;
+    Py_ssize_t settled;
+} LengthObject;
+
+static void Length_dealloc(LengthObject *self) {
+    PyMem_Free(self->prog);
+    PyMem_Free(self->free);
+    PyMem_Free(self->done);
+    PyMem_Free(self->dist);
+    PyMem_Free(self->heap);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Length_init(LengthObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *o_rs, *o_grid;
+    double w;
+    if (self->prog != NULL || self->free != NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is already initialised");
+        return -1;
     }
-    if (use_rs && !PyArg_ParseTuple(o_rs, "ddddOnpi", &gx, &gy, &gp, &radius, &o_prog, &C, &flip, &rep)) return NULL;
-    if (use_hol && !PyArg_ParseTuple(o_hol, "ddOnn", &cell, &off, &o_d, &cy, &cx)) return NULL;
-    if (weighted && (w = PyFloat_AsDouble(o_w), PyErr_Occurred())) return NULL;
-    if ((use_rs && (!(radius > 0.0) || rep < 0 || rep > 2)) || (use_hol && (cy <= 0 || cx <= 0))) {
-        PyErr_SetString(PyExc_ValueError, "heuristic_eval: bad arguments");
-        return NULL;
+    if (!PyArg_ParseTuple(args, "OOd", &o_rs, &o_grid, &w)) return -1;
+    self->weight = w;
+    self->use_rs = o_rs != Py_None;
+    self->use_grid = o_grid != Py_None;
+    if (!self->use_rs && !self->use_grid) {
+        PyErr_SetString(PyExc_ValueError, "LengthHeuristic: nothing to compute");
+        return -1;
     }
-    Py_buffer bp, bo, bprog, bd;
-    int got = 0;
-    if (get_buffer(o_p, &bp, 8, 3 * n, 0, "poses") < 0) return NULL;
-    got = 1;
-    if (get_buffer(o_out, &bo, 8, n, 1, "out") < 0) goto done;
-    got = 2;
-    if (use_rs && rs_program(o_prog, &bprog, C) < 0) goto done;
-    got = 3;
-    if (use_hol && get_buffer(o_d, &bd, 8, cy * cx, 0, "distance") < 0) goto done;
-    got = 4;
-    {
-        const double *p = (const double *)bp.buf;
-        double *out = (double *)bo.buf;
-        for (Py_ssize_t i = 0; i < n; i++) {
-            double v;
-            if (use_rs) {
-                v = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)bprog.buf, C, flip, rep);
-                if (use_hol) v = np_maximum(v, holonomic_one(p + 3 * i, cell, off, (const double *)bd.buf, cy, cx));
-            } else {
-                v = holonomic_one(p + 3 * i, cell, off, (const double *)bd.buf, cy, cx);
+    if (self->use_rs) {
+        PyObject *o_prog;
+        if (!PyArg_ParseTuple(o_rs, "ddddOnpi", &self->gx, &self->gy, &self->gp, &self->radius, &o_prog, &self->C,
+                              &self->flip, &self->rep))
+            return -1;
+        if (!(self->radius > 0.0) || self->rep < 0 || self->rep > 2) {
+            PyErr_SetString(PyExc_ValueError, "LengthHeuristic: bad Reeds-Shepp arguments");
+            return -1;
+        }
+        Py_buffer pb;
+        if (rs_program(o_prog, &pb, self->C) < 0) return -1;
+        self->prog = (double *)PyMem_Malloc(sizeof(double) * RS_W * (size_t)self->C);
+        if (self->prog == NULL) {
+            PyBuffer_Release(&pb);
+            PyErr_NoMemory();
+            return -1;
+        }
+        memcpy(self->prog, pb.buf, sizeof(double) * RS_W * (size_t)self->C);
+        PyBuffer_Release(&pb);
+    }
+    if (self->use_grid) {
+        PyObject *o_free;
+        Py_ssize_t source;
+        if (!PyArg_ParseTuple(o_grid, "Onndndd", &o_free, &self->cy, &self->cx, &self->cell, &source, &self->scale,
+                              &self->offset))
+            return -1;
+        const Py_ssize_t n = self->cy * self->cx;
+        if (self->cy <= 0 || self->cx <= 0 || !(self->cell > 0.0) || source < 0 || source >= n) {
+            PyErr_SetString(PyExc_ValueError, "LengthHeuristic: bad grid arguments");
+            return -1;
+        }
+        Py_buffer fb;
+        if (get_buffer(o_free, &fb, 1, n, 0, "free") < 0) return -1;
+        self->free = (uint8_t *)PyMem_Malloc((size_t)n);
+        self->done = (uint8_t *)PyMem_Calloc((size_t)n, 1);
+        self->dist = (double *)PyMem_Malloc(sizeof(double) * (size_t)n);
+        self->hcap = 1024;
+        self->heap = (dj_item *)PyMem_Malloc(sizeof(dj_item) * self->hcap);
+        if (self->free == NULL || self->done == NULL || self->dist == NULL || self->heap == NULL) {
+            PyBuffer_Release(&fb);
+            PyErr_NoMemory();
+            return -1;
+        }
+        memcpy(self->free, fb.buf, (size_t)n);
+        PyBuffer_Release(&fb);
+        for (Py_ssize_t i = 0; i < n; i++) self->dist[i] = INFINITY;
+        self->free[source] = 1;
+        self->dist[source] = 0.0;
+        dj_item s = {0.0, (int64_t)source};
+        dj_push(self->heap, &self->hn, s);
+    }
+    return 0;
+}
+
+/* Settle cells until cell i is (or the queue runs dry): its distance, +inf when unreachable. */
+static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
+    static const int mv[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
+                                  {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+    const double axis = k->cell, diag = k->cell * sqrt(2.0), knight = k->cell * sqrt(5.0);
+    const Py_ssize_t cx = k->cx, cy = k->cy;
+    while (!k->done[i] && k->hn > 0) {
+        const dj_item it = dj_pop(k->heap, &k->hn);
+        const Py_ssize_t u = (Py_ssize_t)it.v;
+        if (k->done[u]) continue;
+        k->done[u] = 1;
+        k->settled++;
+        const Py_ssize_t ux = u % cx, uy = u / cx;
+        for (int m = 0; m < 16; m++) {
+            const Py_ssize_t vx = ux + mv[m][0], vy = uy + mv[m][1];
+            if (vx < 0 || vx >= cx || vy < 0 || vy >= cy) continue;
+            const Py_ssize_t v = vy * cx + vx;
+            if (!k->free[v] || k->done[v]) continue;
+            double w;
+            if (m < 4) w = axis;
+            else if (m < 8) w = diag;
+            else {
+                /* the two cells the move passes between its ends */
+                const int ax = abs(mv[m][0]) == 2, sx = mv[m][0] > 0 ? 1 : -1, sy = mv[m][1] > 0 ? 1 : -1;
+                const Py_ssize_t m1x = ux + (ax ? sx : 0), m1y = uy + (ax ? 0 : sy);
+                const Py_ssize_t m2x = ux + (ax ? sx : mv[m][0]), m2y = uy + (ax ? mv[m][1] : sy);
+                if (!k->free[m1y * cx + m1x] || !k->free[m2y * cx + m2x]) continue;
+                w = knight;
             }
-            out[i] = weighted ? w * v : v;
+            const double nd = it.d + w;
+            if (nd < k->dist[v]) {
+                k->dist[v] = nd;
+                if (k->hn == k->hcap) {
+                    dj_item *r = (dj_item *)PyMem_Realloc(k->heap, sizeof(dj_item) * 2 * k->hcap);
+                    if (r == NULL) return -1.0; /* the caller raises MemoryError */
+                    k->heap = r;
+                    k->hcap *= 2;
+                }
+                dj_item nit = {nd, (int64_t)v};
+                dj_push(k->heap, &k->hn, nit);
+            }
         }
     }
-done:
-    if (got >= 4 && use_hol) PyBuffer_Release(&bd);
-    if (got >= 3 && use_rs) PyBuffer_Release(&bprog);
-    if (got >= 2) PyBuffer_Release(&bo);
-    PyBuffer_Release(&bp);
-    if (got < 4) return NULL;
-    Py_RETURN_NONE;
+    return k->done[i] ? k->dist[i] : INFINITY;
 }
+
+static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (self->prog == NULL && self->free == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
+        return NULL;
+    }
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "value(x, y, psi)");
+        return NULL;
+    }
+    double p[3];
+    for (int i = 0; i < 3; i++) {
+        p[i] = PyFloat_AsDouble(args[i]);
+        if (p[i] == -1.0 && PyErr_Occurred()) return NULL;
+    }
+    double v = 0.0;
+    if (self->use_rs) v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C,
+                                        self->flip, self->rep);
+    if (self->use_grid) {
+        const double fx = floor(p[0] / self->cell), fy = floor(p[1] / self->cell);
+        double h = INFINITY;
+        if (fx >= 0.0 && fx < (double)self->cx && fy >= 0.0 && fy < (double)self->cy) {
+            const double d = length_grid_distance(self, (Py_ssize_t)fy * self->cx + (Py_ssize_t)fx);
+            if (d == -1.0) return PyErr_NoMemory();
+            h = d * self->scale - self->offset;
+            if (!(h > 0.0)) h = d == INFINITY ? INFINITY : 0.0;
+        }
+        v = self->use_rs ? np_maximum(v, h) : h;
+    }
+    return PyFloat_FromDouble(self->weight * v);
+}
+
+static PyObject *Length_settled(LengthObject *self, void *closure) { return PyLong_FromSsize_t(self->settled); }
+
+static PyGetSetDef Length_getset[] = {
+    {"settled", (getter)Length_settled, NULL, "grid cells the lazy distance search has settled so far", NULL},
+    {NULL, NULL, NULL, NULL, NULL},
+};
+
+static PyMethodDef Length_methods[] = {
+    {"value", (PyCFunction)(void (*)(void))Length_value, METH_FASTCALL, "value(x, y, psi) -> float"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject LengthType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "hastar_cli.native._kernels.LengthHeuristic",
+    .tp_basicsize = sizeof(LengthObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "weight * max(Reeds-Shepp length, lazy grid distance) of one pose (see value).",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Length_init,
+    .tp_dealloc = (destructor)Length_dealloc,
+    .tp_methods = Length_methods,
+    .tp_getset = Length_getset,
+};
 
 static PyMethodDef methods[] = {
     {"chebyshev_field", chebyshev_field, METH_VARARGS, "Capped chessboard distance to the nearest occupied cell."},
@@ -1870,9 +1980,6 @@ static PyMethodDef methods[] = {
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
     {"edt", edt, METH_VARARGS, "Exact Euclidean distance (cells) to the nearest feature cell."},
     {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
-    {"holonomic_lookup", holonomic_lookup, METH_VARARGS, "The holonomic heuristic's grid lookup."},
-    {"heuristic_eval", heuristic_eval, METH_VARARGS, "The planner's length heuristics in one call."},
-    {"grid_dijkstra", grid_dijkstra, METH_VARARGS, "Dijkstra distances on an 8-connected grid of free cells."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},
     {NULL, NULL, 0, NULL},
@@ -1881,7 +1988,8 @@ static PyMethodDef methods[] = {
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_kernels", "hastar compiled kernels", -1, methods};
 
 PyMODINIT_FUNC PyInit__kernels(void) {
-    if (PyType_Ready(&KernelType) < 0 || PyType_Ready(&FootprintType) < 0) return NULL;
+    if (PyType_Ready(&KernelType) < 0 || PyType_Ready(&FootprintType) < 0 || PyType_Ready(&LengthType) < 0)
+        return NULL;
     PyObject *m = PyModule_Create(&module);
     if (m == NULL) return NULL;
     Py_INCREF(&KernelType);
@@ -1893,6 +2001,12 @@ PyMODINIT_FUNC PyInit__kernels(void) {
     Py_INCREF(&FootprintType);
     if (PyModule_AddObject(m, "FootprintKernel", (PyObject *)&FootprintType) < 0) {
         Py_DECREF(&FootprintType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    Py_INCREF(&LengthType);
+    if (PyModule_AddObject(m, "LengthHeuristic", (PyObject *)&LengthType) < 0) {
+        Py_DECREF(&LengthType);
         Py_DECREF(m);
         return NULL;
     }

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -50,12 +51,48 @@ def rs_directions(spec) -> str:
     return spec.directions
 
 
+#: Most expansions between two analytic attempts under the distance schedule.
+MAX_WAIT = 25
+
+
+class CurveChecker(Protocol):
+    """What the analytic expansion checks a curve with (the planner's own collision check, for any poses)."""
+
+    def first_collision(self, poses: np.ndarray) -> int:
+        """Index of the first pose (local frame, (n, 3)) that fails, or n when all pass."""
+        ...
+
+    def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
+        """Every pose along the constant-curvature pieces (curvature 1/m, signed length m) driven from
+        ``start``, at most ``step`` m of arc apart with every piece's end a pose, passes."""
+        ...
+
+
+def sampled_curve_free(checker: CurveChecker, start: np.ndarray, pieces, step: float) -> bool:
+    """:meth:`CurveChecker.curve_free` by sampling the poses and checking them piece by piece (the first failing
+    piece stops it)."""
+    from hastar_cli.geometry.vehicle import arc_poses
+
+    pose = np.array(start, dtype=float)
+    for kappa, length in pieces:
+        n = max(1, int(math.ceil(abs(length) / step - 1e-9)))
+        poses = arc_poses(pose, np.linspace(0.0, length, n + 1), kappa)
+        poses[0] = pose
+        if checker.first_collision(poses[1:]) < len(poses) - 1:
+            return False
+        pose = poses[-1]
+    return True
+
+
 class CenterlinePoses:
     """The paper's centerline check for arbitrary poses (same samples and inflated map as the primitives)."""
 
     def __init__(self, occ, vehicle: Vehicle, spacing: float):
         self.occ = occ
         self.offsets = vehicle.centerline_offsets(spacing)
+
+    def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
+        return sampled_curve_free(self, start, pieces, step)
 
     def first_collision(self, poses: np.ndarray) -> int:
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
@@ -66,9 +103,19 @@ class CenterlinePoses:
 
 
 class AnalyticExpander:
-    """Callable for the search: ``expander(pose)`` -> :class:`Shot` or None.  Counts its attempts."""
+    """The search's :class:`~hastar_cli.planning.search.AnalyticExpansion`: ``expander(pose)`` -> :class:`Shot`
+    or None, tried at every ``interval``-th expansion (:meth:`attempt`).  Counts its attempts."""
 
-    def __init__(self, goal: np.ndarray, vehicle: Vehicle, directions: str, checker, pose_step: float):
+    def __init__(
+        self,
+        goal: np.ndarray,
+        vehicle: Vehicle,
+        directions: str,
+        checker: CurveChecker,
+        pose_step: float,
+        interval: int = 1,
+        spacing: float | None = None,
+    ):
         from hastar_cli.planning import reeds_shepp
 
         self._rs = reeds_shepp
@@ -78,8 +125,29 @@ class AnalyticExpander:
         self.directions = directions
         self.checker = checker
         self.pose_step = float(pose_step)
+        self.interval = max(1, int(interval))
+        self.spacing = spacing
+        self._wait = 0
         self.attempts = 0
         self.collided = 0
+
+    def attempt(self, pose: np.ndarray, expansion: int) -> Shot | None:
+        """The curve from ``pose``, popped at the ``expansion``-th expansion (from 1), when an attempt is due.
+
+        Fixed schedule (``spacing`` None): every ``interval``-th expansion.  Scheduled by distance: after an
+        attempt from d metres away the next one waits ceil(d / spacing) expansions (at most ``MAX_WAIT``), so
+        curves are tried often near the goal, where they succeed, and rarely far from it.
+        """
+        if self.spacing is None:
+            if (expansion - 1) % self.interval:
+                return None
+            return self(pose)
+        self._wait -= 1
+        if self._wait > 0:
+            return None
+        d = math.hypot(float(pose[0]) - self.goal[0], float(pose[1]) - self.goal[1])
+        self._wait = min(MAX_WAIT, max(1, math.ceil(d / self.spacing)))
+        return self(pose)
 
     def __call__(self, pose: np.ndarray) -> Shot | None:
         self.attempts += 1
@@ -87,12 +155,10 @@ class AnalyticExpander:
         segs = [s for s in path.segments if abs(s.length) > 0.0]
         if not segs:
             return Shot(np.array(pose, dtype=float), self.goal.copy(), (), (), 0.0, "")
-        # Every pose after the start is checked; each pose's answer is its own, so the curve is refused at
-        # the first segment holding a failing pose, before the later segments are even sampled.
-        for part in path.iter_segment_poses(self.pose_step):
-            if self.checker.first_collision(part[1:]) < len(part) - 1:
-                self.collided += 1
-                return None
+        pieces = [(s.curvature(self.radius), float(s.length)) for s in segs]
+        if not self.checker.curve_free(np.asarray(pose, dtype=float), pieces, self.pose_step):
+            self.collided += 1
+            return None
         steer = self.vehicle.max_steer
         return Shot(
             start=np.array(pose, dtype=float),

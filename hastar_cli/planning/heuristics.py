@@ -73,7 +73,14 @@ def cost_model(spec, primitives, length_cost: bool) -> CostModel | None:
     return CostModel(tuple(extra), tuple(direction), float(sw), primitives.n_samples)
 
 
-class ReedsSheppHeuristic:
+class _Scalar:
+    """The search's interface (:class:`~hastar_cli.planning.search.Heuristic`) from the batch call."""
+
+    def value(self, x: float, y: float, psi: float) -> float:
+        return float(self(np.array([[x, y, psi]]))[0])  # type: ignore[operator]
+
+
+class ReedsSheppHeuristic(_Scalar):
     """Reeds-Shepp length (m) from each pose to the goal, obstacles ignored, in the allowed directions."""
 
     def __init__(self, goal: np.ndarray, radius: float, directions: tuple[int, ...]):
@@ -95,17 +102,27 @@ class ReedsSheppHeuristic:
         return np.atleast_1d(self._length(poses, self.goal, self.radius, self.directions))
 
 
-class HolonomicHeuristic:
+#: The largest ratio of a 16-connected grid path's length to the straight line it follows (1.02749, between
+#: the axis, diagonal and knight-move directions); dividing by it makes the grid distance a lower bound of
+#: the Euclidean length along the same cells.
+GRID16_RATIO = 1.0275
+
+
+class HolonomicHeuristic(_Scalar):
     """2-D shortest distance (m) from the rear axle to the goal around the obstacles, on a coarse grid.
 
-    Computed once per plan.  A fine cell is blocked when no rear-axle
-    position inside it can be valid: its centre's clearance plus the
-    half-diagonal h is at most ``need`` (the clearance any valid pose gives
-    its rear axle).  A coarse cell of ``cell`` metres is free when any of its
-    fine cells is, so narrow passages stay open.  Dijkstra over the 8-connected
-    free coarse cells from the goal's cell; the value at a pose is that
-    distance minus one coarse diagonal (so the goal's neighbourhood reads 0),
-    +inf where the goal cannot be reached.
+    A fine cell is blocked when no rear-axle position inside it can be valid: its centre's clearance plus
+    the half-diagonal h is at most ``need`` (the clearance any valid pose gives its rear axle).  A coarse cell
+    of ``cell`` metres is free when any of its fine cells is, so narrow passages stay open.  Distances run
+    over the 16-connected free coarse cells from the goal's cell (the 8 neighbours and the knight moves whose
+    two middle cells are free), each move costing its length.  The value at a pose is that distance divided
+    by :data:`GRID16_RATIO` minus two coarse diagonals (the pose's and the goal's offsets from their cell
+    centres), at least 0, +inf where the goal cannot be reached: a lower bound of the length still to
+    drive (``tests/planning/test_heuristic_bound.py`` checks it against exact lattice costs).
+
+    With the compiled kernels the distances are computed lazily, as the search asks for them
+    (:class:`~hastar_cli.native._kernels.LengthHeuristic`, see :func:`compile_heuristic`); without, all at
+    once with scipy.
     """
 
     def __init__(self, occ: OccupancyMap, goal: np.ndarray, need: float, cell: float = 0.25, kernels="auto"):
@@ -118,68 +135,72 @@ class HolonomicHeuristic:
         pad = np.zeros((cy * k, cx * k), dtype=bool)
         pad[:ny, :nx] = free_fine
         free = pad.reshape(cy, k, cx, k).any(axis=(1, 3))
-        gi = (min(int(goal[1] // self.cell), cy - 1), min(int(goal[0] // self.cell), cx - 1))
+        gi = (min(max(int(goal[1] // self.cell), 0), cy - 1), min(max(int(goal[0] // self.cell), 0), cx - 1))
         free[gi] = True
-        idx = np.arange(cy * cx).reshape(cy, cx)
-        dist = _grid_distances(free, int(idx[gi]), self.cell * math.hypot(0, 1), self.cell * math.hypot(1, 1), kernels)
-        if dist is None:
-            from scipy.sparse import coo_matrix
-            from scipy.sparse.csgraph import dijkstra
-
-            rows, cols, w = [], [], []
-            for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):  # each undirected neighbour pair once
-                src = (_from(cy, dy), _from(cx, dx))
-                dst = (_to(cy, dy), _to(cx, dx))
-                both = free[src] & free[dst]
-                rows.append(idx[src][both])
-                cols.append(idx[dst][both])
-                w.append(np.full(int(both.sum()), self.cell * math.hypot(dx, dy)))
-            r = np.concatenate(rows)
-            c = np.concatenate(cols)
-            ww = np.concatenate(w)
-            graph = coo_matrix((ww, (r, c)), shape=(cy * cx, cy * cx)).tocsr()
-            dist = dijkstra(graph, directed=False, indices=int(idx[gi]))
-        self.distance = dist.reshape(cy, cx)  # m, between coarse cell centres; inf where unreachable
-        self._offset = self.cell * math.sqrt(2.0)
+        self.free = free
+        self.source = gi[0] * cx + gi[1]
+        self.scale = 1.0 / GRID16_RATIO
+        self.offset = 2.0 * self.cell * math.sqrt(2.0)
         self._shape = (cy, cx)
-        self._rows = self.distance.tolist()  # for the per-pose loop of __call__
-        lib = _kernels(kernels)
-        self._lookup = getattr(lib, "holonomic_lookup", None)
-        self._flat = np.ascontiguousarray(self.distance.ravel())
+        self._distance: np.ndarray | None = None
+        self._lib = _kernels(kernels)
+
+    @property
+    def distance(self) -> np.ndarray:
+        """(cy, cx) m from each coarse cell centre to the goal's, inf where unreachable (all of it, by scipy)."""
+        if self._distance is None:
+            self._distance = grid16_distances(self.free, self.source, self.cell).reshape(self._shape)
+        return self._distance
+
+    def grid_args(self) -> tuple:
+        """The ``grid`` argument of the compiled LengthHeuristic."""
+        cy, cx = self._shape
+        free = np.ascontiguousarray(self.free, dtype=np.uint8).ravel()
+        return (free, cy, cx, float(self.cell), int(self.source), float(self.scale), float(self.offset))
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
         poses = np.atleast_2d(poses)
-        if self._lookup is not None and poses.dtype == np.float64 and poses.shape[1:] == (3,):
-            out = np.empty(len(poses))  # compiled: the same quotient, floor, lookup, difference and clamp
-            self._lookup(
-                np.ascontiguousarray(poses), len(poses), self.cell, self._offset, self._flat, *self._shape, out
-            )
-            return out
-        if len(poses) <= 32:
-            # The search's batches (one expansion's children), per pose on Python floats: the same
-            # quotient, floor, lookup, difference and clamp as the array code below.
-            cy, cx = self._shape
-            cell, off, rows = self.cell, self._offset, self._rows
-            out = []
-            for x, y in poses[:, :2].tolist():
-                qx, qy = x / cell, y / cell
-                if not (math.isfinite(qx) and math.isfinite(qy)):  # the array code's int64 cast: off the grid
-                    out.append(math.inf)
-                    continue
-                iy, ix = math.floor(qy), math.floor(qx)
-                if 0 <= ix < cx and 0 <= iy < cy:
-                    v = rows[iy][ix] - off
-                    out.append(v if v > 0.0 else 0.0)  # np.maximum(v, 0.0); v is never NaN
-                else:
-                    out.append(math.inf)
-            return np.array(out, dtype=float)
-        iy = np.floor(poses[:, 1] / self.cell).astype(np.int64)
-        ix = np.floor(poses[:, 0] / self.cell).astype(np.int64)
         cy, cx = self._shape
-        ok = (ix >= 0) & (ix < cx) & (iy >= 0) & (iy < cy)
+        with np.errstate(invalid="ignore"):
+            qx, qy = np.floor(poses[:, 0] / self.cell), np.floor(poses[:, 1] / self.cell)
+        ok = (qx >= 0) & (qx < cx) & (qy >= 0) & (qy < cy)
         out = np.full(len(poses), np.inf)
-        out[ok] = np.maximum(self.distance[iy[ok], ix[ok]] - self._offset, 0.0)
+        d = self.distance[qy[ok].astype(np.int64), qx[ok].astype(np.int64)]
+        with np.errstate(invalid="ignore"):
+            out[ok] = np.where(np.isinf(d), np.inf, np.maximum(d * self.scale - self.offset, 0.0))
         return out
+
+
+#: The 16-connected moves (dx, dy) of :class:`HolonomicHeuristic`, each undirected pair once.
+_MOVES16 = ((1, 0), (0, 1), (1, 1), (1, -1), (2, 1), (2, -1), (1, 2), (1, -2))
+
+
+def grid16_distances(free: np.ndarray, source: int, cell: float) -> np.ndarray:
+    """Shortest distances (m, flat) from cell ``source`` over the 16-connected free cells (scipy's Dijkstra)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    cy, cx = free.shape
+    idx = np.arange(cy * cx).reshape(cy, cx)
+    rows, cols, w = [], [], []
+    for dx, dy in _MOVES16:
+        src = (_from(cy, dy), _from(cx, dx))
+        dst = (_to(cy, dy), _to(cx, dx))
+        ok = free[src] & free[dst]
+        if abs(dx) == 2 or abs(dy) == 2:  # a knight move: the two cells between its ends must be free
+            sx, sy = (1 if dx > 0 else -1), (1 if dy > 0 else -1)
+            m1 = (sx if abs(dx) == 2 else 0, 0 if abs(dx) == 2 else sy)
+            m2 = (sx if abs(dx) == 2 else dx, dy if abs(dx) == 2 else sy)
+            for mx, my in (m1, m2):
+                sh = np.zeros_like(free)
+                ys, xs = _to(cy, my), _to(cx, mx)
+                sh[_from(cy, my), _from(cx, mx)] = free[ys, xs]
+                ok &= sh[src]
+        rows.append(idx[src][ok])
+        cols.append(idx[dst][ok])
+        w.append(np.full(int(ok.sum()), cell * math.hypot(dx, dy)))
+    graph = coo_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(cy * cx, cy * cx))
+    return dijkstra(graph.tocsr(), directed=False, indices=int(source))
 
 
 def _kernels(kernels):
@@ -189,20 +210,6 @@ def _kernels(kernels):
 
         return KERNELS
     return kernels
-
-
-def _grid_distances(free: np.ndarray, source: int, w_axis: float, w_diag: float, kernels="auto"):
-    """Dijkstra distances from ``source`` over the 8-connected free cells (flat, inf where unreachable) by the
-    compiled kernel (hastar_cli/native/_kernels.c, grid_dijkstra: scipy's numbers, bit for bit, see there), or None
-    when it is not built (the caller then builds the graph for scipy)."""
-    kernels = _kernels(kernels)
-    if kernels is None or not hasattr(kernels, "grid_dijkstra"):
-        return None
-    cy, cx = free.shape
-    out = np.empty(cy * cx)
-    if not kernels.grid_dijkstra(np.ascontiguousarray(free, dtype=np.uint8), cy, cx, source, w_axis, w_diag, out):
-        return None
-    return out
 
 
 def _from(n: int, d: int) -> slice:
@@ -215,7 +222,7 @@ def _to(n: int, d: int) -> slice:
     return slice(max(0, d), n + min(0, d))
 
 
-class MaxHeuristic:
+class MaxHeuristic(_Scalar):
     """The larger of several heuristics (each a lower bound, so the maximum is one too)."""
 
     def __init__(self, *parts):
@@ -228,7 +235,7 @@ class MaxHeuristic:
         return out
 
 
-class WeightedHeuristic:
+class WeightedHeuristic(_Scalar):
     """w * h (weighted A*: faster, at most w times longer than the best path in the graph)."""
 
     def __init__(self, h, weight: float):
@@ -239,41 +246,22 @@ class WeightedHeuristic:
         return self.weight * self.h(poses)
 
 
-class CompiledHeuristic:
-    """The planner's length heuristic in one compiled call (hastar_cli/native/_kernels.c, heuristic_eval), value for
-    value: ReedsShepp, Holonomic, Max(ReedsShepp, Holonomic), each optionally weighted (see
-    :func:`compile_heuristic`).  ``source`` is the heuristic it stands for."""
-
-    def __init__(self, source, lib, rs, hol, weight):
-        self.source = source
-        self._eval = lib.heuristic_eval
-        self._rs, self._hol, self._weight = rs, hol, weight
-        self._keep = (rs, hol)  # the buffers the tuples hold
-
-    def __call__(self, poses: np.ndarray) -> np.ndarray:
-        poses = np.ascontiguousarray(np.atleast_2d(poses), dtype=np.float64)
-        if poses.shape[1:] != (3,):
-            return self.source(poses)
-        out = np.empty(len(poses))
-        self._eval(poses, len(poses), self._rs, self._hol, self._weight, out)
-        return out
-
-
 def compile_heuristic(h, kernels="auto"):
-    """``h`` as one compiled call when it is one of the compositions the planner builds (Reeds-Shepp and / or
+    """``h`` as one compiled object (:class:`~hastar_cli.native._kernels.LengthHeuristic`, whose ``value`` the
+    search calls per pose) when it is one of the compositions the planner builds (Reeds-Shepp and / or
     holonomic, Reeds-Shepp first under Max, optionally weighted) and the kernels can give its values
     (Reeds-Shepp: only when :func:`hastar_cli.planning.reeds_shepp._compiled_solver` is in use); otherwise ``h``."""
     lib = _kernels(kernels)
-    if h is None or lib is None or not hasattr(lib, "heuristic_eval"):
+    if h is None or lib is None or not hasattr(lib, "LengthHeuristic"):
         return h
-    inner, weight = h, None
+    inner, weight = h, 1.0
     if isinstance(inner, WeightedHeuristic):
         inner, weight = inner.h, inner.weight
     parts = list(inner.parts) if isinstance(inner, MaxHeuristic) else [inner]
     kinds = [type(p) for p in parts]
     if kinds not in ([ReedsSheppHeuristic], [HolonomicHeuristic], [ReedsSheppHeuristic, HolonomicHeuristic]):
         return h
-    rs = hol = None
+    rs = grid = None
     for p in parts:
         if isinstance(p, ReedsSheppHeuristic):
             solver = p._solver()
@@ -285,6 +273,5 @@ def compile_heuristic(h, kernels="auto"):
             g = p.goal
             rs = (float(g[0]), float(g[1]), float(g[2]), float(p.radius), prog, len(prog), flip, rep)
         else:
-            cy, cx = p._shape
-            hol = (float(p.cell), float(p._offset), p._flat, cy, cx)
-    return CompiledHeuristic(h, lib, rs, hol, None if weight is None else float(weight))
+            grid = p.grid_args()
+    return lib.LengthHeuristic(rs, grid, float(weight))

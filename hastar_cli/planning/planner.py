@@ -26,8 +26,7 @@ from hastar_cli.planning.primitives import (
     sampling_plan,
 )
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem
-from hastar_cli.planning.search import SearchOutcome, SearchSettings
-from hastar_cli.planning.search_fast import search_beyond_fast, search_fast
+from hastar_cli.planning.search import SearchOutcome, SearchSettings, search
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
 
 
@@ -127,7 +126,6 @@ def build_world(source: Problem | ProblemSource) -> World:
     """Rasterize and inflate the map and precompute the primitives (the part a sweep shares)."""
     t0 = time.perf_counter()
     problem = as_problem(source)
-    spec = problem.planner
     vehicle = problem.vehicle
     xmin, ymin, xmax, ymax = problem.bounds
     origin = np.array([xmin, ymin], dtype=float)
@@ -138,20 +136,7 @@ def build_world(source: Problem | ProblemSource) -> World:
     t_occ = time.perf_counter()
     occ = build_occupancy(grid, polygons, vehicle.half_width + sampling.margin)
     t_occ = time.perf_counter() - t_occ
-    if spec.collision == "footprint":
-        # >>> beyond the paper: the rectangle against the original map (hastar_cli.planning.collision.footprint)
-        from hastar_cli.planning.collision.footprint import FootprintChecker
-
-        sampling = footprint_sampling(sampling, res)
-        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
-        checker = FootprintChecker(occ, prims, vehicle, sampling.pose_step, vehicle.max_curvature, polygons)
-        pose_checker = checker
-    else:
-        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
-        checker = CenterlineChecker(occ, prims)
-        from hastar_cli.planning.analytic import CenterlinePoses
-
-        pose_checker = CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
+    prims, checker, pose_checker = _search_parts(problem, occ, polygons)
     return World(
         problem,
         vehicle,
@@ -164,6 +149,26 @@ def build_world(source: Problem | ProblemSource) -> World:
         pose_checker=pose_checker,
         occupancy_time_s=t_occ,
     )
+
+
+def _search_parts(problem: Problem, occ: OccupancyMap, polygons: list[np.ndarray]):
+    """The primitives, the branch checker and the pose checker (analytic curves) for ``problem`` on ``occ``."""
+    spec = problem.planner
+    vehicle = problem.vehicle
+    res = problem.resolution
+    sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
+    if spec.collision == "footprint":
+        # >>> beyond the paper: the rectangle against the original map (hastar_cli.planning.collision.footprint)
+        from hastar_cli.planning.collision.footprint import FootprintChecker
+
+        sampling = footprint_sampling(sampling, res)
+        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+        checker = FootprintChecker(occ, prims, vehicle, sampling.pose_step, vehicle.max_curvature, polygons)
+        return prims, checker, checker
+    prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+    from hastar_cli.planning.analytic import CenterlinePoses
+
+    return prims, CenterlineChecker(occ, prims), CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
 
 
 def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:
@@ -275,18 +280,26 @@ def plan(problem: Problem | ProblemSource, world: World | None = None, source: s
     else:
         map_time = 0.0
     check_endpoints(world, source)
-    start, goal, settings, heuristic, analytic, prep_time = search_setup(world, problem)
     backwards = problem.planner.search_from == "goal"
-    if heuristic is None and analytic is None and settings.costs is None and not settings.partial_branches:
-        # The paper's method: the same search, bit for bit, with the per-expansion overhead taken out.
-        out = search_fast(start, goal, world.primitives, world.checker, settings)
-    else:
-        # The same search as hastar_cli.planning.search.search (the definition), its bookkeeping on Python floats.
-        out = search_beyond_fast(
-            start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic
-        )
-    out.search_time_s += prep_time
+    plan_stages = stages(problem.planner)
+    report = []
+    search_time = 0.0
+    for k, spec in enumerate(plan_stages):
+        if k > 0:
+            t0 = time.perf_counter()
+            world = stage_world(world, spec)  # the same map; primitives and checker for the finer settings
+            map_time += time.perf_counter() - t0
+        start, goal, settings, heuristic, analytic, prep_time = search_setup(world, world.problem)
+        out = search(start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic)
+        out.search_time_s += prep_time
+        search_time += out.search_time_s
+        report.append(_stage_report(spec, out))
+        if out.status == Status.SUCCESS:
+            break
+    out.search_time_s = search_time
     result = assemble(world, out, map_time, backwards=backwards)
+    if len(plan_stages) > 1:
+        result.extra["stages"] = report
     if analytic is not None:
         result.extra["analytic_expansion"] = {
             "attempts": analytic.attempts,
@@ -296,6 +309,73 @@ def plan(problem: Problem | ProblemSource, world: World | None = None, source: s
             "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
         }
     return result
+
+
+#: Finer stages after the first when a general configuration finds no path (``planner.retry``).
+RETRY_STAGES = 2
+#: Share of the expansion and time budget each stage but the last may spend.
+STAGE_SHARE = 0.25
+
+
+def stages(spec: PlannerSettings) -> list[PlannerSettings]:
+    """The searches :func:`plan` runs in turn until one finds a path: the settings as given, then (for a
+    general configuration with ``retry``) up to :data:`RETRY_STAGES` finer ones, each with primitives half as
+    long (the same samples per primitive), a revisit lattice four times finer in x and y and twice in heading.
+    Every stage but the last gets :data:`STAGE_SHARE` of ``max_expansions`` and ``time_limit``, the last what
+    the others left.  The paper's configuration is one search, as given."""
+    if not (spec.general and spec.retry):
+        return [spec]
+    out = [spec]
+    for _ in range(RETRY_STAGES):
+        p = out[-1]
+        out.append(
+            replace(
+                p,
+                duration=p.duration / 2.0,
+                time_step=p.time_step / 2.0,
+                xy_cell=p.xy_cell / 4.0,
+                heading_cell=p.heading_cell / 2.0,
+            )
+        )
+    share_exp = max(1, int(spec.max_expansions * STAGE_SHARE))
+    share_t = spec.time_limit * STAGE_SHARE
+    n = len(out)
+    last_exp = max(1, spec.max_expansions - share_exp * (n - 1))
+    last_t = spec.time_limit - share_t * (n - 1)
+    return [
+        replace(p, max_expansions=share_exp if k < n - 1 else last_exp, time_limit=share_t if k < n - 1 else last_t)
+        for k, p in enumerate(out)
+    ]
+
+
+def stage_world(world: World, spec: PlannerSettings) -> World:
+    """``world`` for other search settings: the same map, the primitives and checkers ``spec`` needs."""
+    problem = replace(world.problem, planner=spec)
+    t0 = time.perf_counter()
+    prims, checker, pose_checker = _search_parts(problem, world.occupancy, world.polygons)
+    return replace(
+        world,
+        problem=problem,
+        primitives=prims,
+        checker=checker,
+        pose_checker=pose_checker,
+        build_time_s=time.perf_counter() - t0,
+    )
+
+
+def _stage_report(spec: PlannerSettings, out: SearchOutcome) -> dict:
+    """One entry of summary.json's ``stages``: the settings that changed, the work done and the outcome."""
+    return {
+        "duration_s": round(spec.duration, 6),
+        "time_step_s": round(spec.time_step, 6),
+        "xy_cell_m": round(spec.xy_cell, 6),
+        "heading_cell_rad": round(spec.heading_cell, 6),
+        "max_expansions": spec.max_expansions,
+        "time_limit_s": round(spec.time_limit, 6),
+        "expansions": out.expansions,
+        "status": str(out.status),
+        "reason": out.reason,
+    }
 
 
 def search_setup(world: World, problem: Problem):
@@ -325,7 +405,6 @@ def search_setup(world: World, problem: Problem):
     settings = replace(
         settings,
         costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
-        analytic_interval=spec.analytic_interval,
         partial_branches=spec.partial_branches,
     )
     return start, goal, settings, heuristic, analytic, time.perf_counter() - t_prep
@@ -358,7 +437,14 @@ def beyond_the_paper(world: World, goal: np.ndarray):
     analytic = None
     if spec.analytic_expansion:
         analytic = AnalyticExpander(
-            goal, veh, rs_directions(spec), world.pose_checker, world.primitives.sampling.pose_step
+            goal,
+            veh,
+            rs_directions(spec),
+            world.pose_checker,
+            world.primitives.sampling.pose_step,
+            spec.analytic_interval,
+            # general configurations: attempts scheduled by the distance to the goal, one primitive apart
+            spacing=abs(spec.speed) * spec.duration if spec.general else None,
         )
     return heuristic, analytic
 

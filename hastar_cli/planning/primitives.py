@@ -137,6 +137,11 @@ class DenseCenterlineChecker:
         hit = (self._flat[idx] | off).reshape(self._shape).any(axis=2)  # (P, K)
         return np.where(hit.any(axis=1), hit.argmax(axis=1), self._shape[1])
 
+    def first_hits(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
+        """The search's interface (:class:`~hastar_cli.planning.search.BranchChecker`): :meth:`free_prefix`
+        from (x0, y0, psi); c, s = math.cos/sin(psi).  (Replaced per instance by the compiled kernel's.)"""
+        return self.free_prefix((x0, y0, psi)).tolist()
+
     def free_branches(self, pose) -> np.ndarray:
         """Per primitive: True when the whole branch is free (``free_prefix(pose) == n_fine``)."""
         return self.free_prefix(pose) >= self._shape[1]
@@ -249,9 +254,10 @@ class CenterlineChecker(DenseCenterlineChecker):
             kernel = self._c.CenterlineKernel(
                 self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample, self._discs
             )
-            self.kernel = kernel  # search_fast runs the whole paper search in it (CenterlineKernel.search)
+            self.kernel = kernel
             self._first_hits = kernel.first_hits  # (x0, y0, psi, c, s) -> tuple
-            self.free_list = kernel.free_primitives  # same signature and answer as the free_list method
+            self.free_list = kernel.free_primitives  # type: ignore[method-assign]  # same answer as free_list
+            self.first_hits = kernel.first_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
             return
         # numpy: groups of kb poses x cb points; a short last block repeats a sample of its own (harmless).
         pts = prims.all_points.reshape(P, K, C, 2)

@@ -90,6 +90,19 @@ class PlannerSettings:
     analytic_interval: int = 1
     partial_branches: bool = False
     search_from: str = "start"  # start | goal
+    retry: bool = True  # general configurations: retry finer when no path is found (see planner.stages)
+
+    @property
+    def general(self) -> bool:
+        """True when the settings leave the paper's configuration (the footprint check, both directions, a
+        length heuristic or analytic expansion): the planner then schedules analytic expansion by distance
+        and retries on a finer lattice (:func:`hastar_cli.planning.planner.stages`)."""
+        return (
+            self.collision == "footprint"
+            or Directions(self.directions) == Directions.BOTH
+            or self.heuristic != "quadratic"
+            or self.analytic_expansion
+        )
 
     @property
     def samples_per_primitive(self) -> int:

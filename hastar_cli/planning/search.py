@@ -1,30 +1,36 @@
-"""The modified Hybrid A* search (paper, Fig. 3 and Table 2).
+"""The Hybrid A* search: one loop for the paper's method and every option beyond it (paper, Fig. 3, Table 2).
 
-Pop the partial path with the lowest J (Eq. 12); generate one branch per
-motion primitive from its terminal node; collision-check each against the
-inflated map; push the survivors; a node whose branches all collide simply
-yields to the next best.  The search ends when a branch comes within the goal
-tolerance at one of its samples (the path ends at that sample), or when the
-queue, ``max_expansions`` or ``time_limit`` runs out (``no_path``).
+Pop the partial path with the lowest J; generate one branch per motion primitive from its terminal node;
+collision-check each; push the survivors; a node whose branches all collide simply yields to the next best.
+The search ends when a branch comes within the goal tolerance at one of its samples (the path ends at that
+sample), when the analytic expansion connects a popped node to the goal, or when the queue,
+``max_expansions`` or ``time_limit`` runs out (``no_path``).
 
-Queue entries are (J, insertion counter, node id): ties break by insertion
-order, so the search is deterministic.  Table 2's fields are all kept, as
-arrays indexed by node id: action sequence = the chain of ``prim`` values up
-the ``parent`` links; cost ``cost``; terminal node states ``pose``; expanded
-branch trajectory ``branch``; the overall trajectory and input history are
-recovered by following ``parent`` (:meth:`SearchTree.path_nodes`).
+The parts that differ between configurations are collaborators with small typed interfaces (the way
+nav2_smac_planner templates one A* over its node types):
 
-This is the readable definition; :func:`hastar_cli.planning.planner.plan` runs
-:func:`hastar_cli.planning.search_fast.search_fast` (the paper's method) or
-:func:`hastar_cli.planning.search_fast.search_beyond_fast` (any option beyond it), the
-same loop with the per-expansion overhead taken out, which
-``tests/test_search_fast.py`` and ``tests/test_search_beyond_fast.py`` hold to
-identical outcomes (tree, counts, path) on random lots.
+* :class:`BranchChecker` -- per primitive, how many checked poses of its branch are free (the paper's
+  centerline check, :class:`~hastar_cli.planning.primitives.CenterlineChecker`, or the rectangle,
+  :class:`~hastar_cli.planning.collision.footprint.FootprintChecker`);
+* :class:`Heuristic` -- J_H of a pose (Eq. 10, :class:`QuadraticHeuristic`, or a length,
+  :mod:`hastar_cli.planning.heuristics`); +inf marks a pose that cannot reach the goal (not queued);
+* :class:`AnalyticExpansion` -- a direct curve from a popped node to the goal, or None
+  (:class:`~hastar_cli.planning.analytic.AnalyticExpander`, which also decides when to try);
+* the accumulated cost g -- :class:`~hastar_cli.planning.heuristics.CostModel`, data: what a branch of each
+  primitive adds, its direction and the gear-change cost (None = the paper's J = J_H + K_A N_A).
 
-Revisits (as Hybrid A* does): the (x, y, psi) space is cut into cells of
-``xy_cell`` x ``xy_cell`` x ``heading_cell``; a branch whose end falls in a cell
-already reached at a cost <= its own is pruned, and a queued node whose cell
-was since reached more cheaply is skipped when popped.
+J = J_H + K_A * N_A + g.  Queue entries are (J, insertion counter, node id): ties break by insertion
+order, so the search is deterministic.  Revisits (as Hybrid A* does): the (x, y, psi) space is cut into
+cells of ``xy_cell`` x ``xy_cell`` x ``heading_cell``; a branch whose end falls in a cell already reached at
+a cost <= its own is pruned, and a queued node whose cell was since reached more cheaply is skipped when
+popped.
+
+Compiled.  This file is written in Cython's pure-Python mode: setup.py compiles it when Cython and a C
+compiler are available (C doubles, libm's floor/cos/sin, no boxing in the inner loop); otherwise it is
+imported as the Python it is, with the same operations (``hastar_cli.native.backend_name()`` says which).
+The arithmetic is IEEE double either way, in the same order; Python's float ``%`` and Cython's (cdivision
+off) are the same fmod-based definition.  ``tests/reference_impl.py`` holds a straightforward numpy
+version that the tests compare this loop with.
 """
 
 from __future__ import annotations
@@ -32,13 +38,28 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
-from hastar_cli.geometry.vehicle import wrap_angle
-from hastar_cli.planning.cost import heuristic_cost
-from hastar_cli.planning.primitives import PrimitiveSet
+try:
+    import cython
+except ModuleNotFoundError:  # interpreted without Cython installed
+    from hastar_cli.native.cython_shim import cython
+
+if cython.compiled:
+    from cython.cimports.cpython.exc import PyErr_CheckSignals
+    from cython.cimports.libc.math import cos, fabs, floor, hypot, sin
+else:
+    from math import cos, fabs, floor, hypot, sin
+
+    def PyErr_CheckSignals() -> int:
+        return 0
+
+
+QUEUE_EMPTY = "the search queue ran empty: every branch collides or revisits a cell"
 
 
 @dataclass(frozen=True)
@@ -51,10 +72,97 @@ class SearchSettings:
     heading_cell: float
     max_expansions: int
     time_limit: float
-    # --- Beyond the paper (hastar_cli.planning.heuristics.CostModel); None = the paper's J = J_H + K_A * N_A.
-    costs: object = None
-    analytic_interval: int = 1  # try the analytic hook at every N-th expansion
+    #: The accumulated cost g (:class:`~hastar_cli.planning.heuristics.CostModel`); None = the paper's.
+    costs: CostTable | None = None
     partial_branches: bool = False  # keep colliding branches up to their last free sample
+
+
+class CostTable(Protocol):
+    """What a branch adds to g: ``extra[p]`` for a full branch of primitive p (a partial one pays its
+    share), and ``switch_cost`` when ``direction[p]`` differs from the previous branch's."""
+
+    extra: tuple[float, ...]
+    direction: tuple[int, ...]
+    switch_cost: float
+
+
+class BranchChecker(Protocol):
+    """The collision check of the branches leaving one pose."""
+
+    def first_hits(self, x: float, y: float, psi: float, c: float, s: float) -> Sequence[int]:
+        """Per primitive started at (x, y, psi), c and s = cos, sin(psi): how many of its checked poses are
+        free before the first collision (``n_fine`` when the whole branch is free)."""
+        ...
+
+
+class Heuristic(Protocol):
+    def value(self, x: float, y: float, psi: float) -> float:
+        """J_H of one pose; +inf when the goal cannot be reached from it."""
+        ...
+
+
+class AnalyticExpansion(Protocol):
+    def attempt(self, pose: np.ndarray, expansion: int) -> object | None:
+        """At the ``expansion``-th expansion (from 1), popping ``pose``: a collision-free curve to the goal
+        (:class:`~hastar_cli.planning.analytic.Shot`) or None (not due, no curve, or it collides)."""
+        ...
+
+
+@cython.cclass
+class QuadraticHeuristic:
+    """Eq. 10 as the search's heuristic: J_H = e^T Q e, the nonzero terms summed in
+    :func:`~hastar_cli.planning.cost.quadratic_rows`' order (so J is the same float as the array code's)."""
+
+    gx: cython.double
+    gy: cython.double
+    gpsi: cython.double
+    n_terms: cython.int
+    ti: list
+    tj: list
+    tq: list
+
+    def __init__(self, goal: np.ndarray, Q: np.ndarray) -> None:
+        from hastar_cli.planning.cost import quadratic_terms
+
+        self.gx, self.gy, self.gpsi = float(goal[0]), float(goal[1]), float(goal[2])
+        terms = quadratic_terms(Q)
+        self.n_terms = len(terms)
+        self.ti = [int(t[0]) for t in terms]
+        self.tj = [int(t[1]) for t in terms]
+        self.tq = [float(t[2]) for t in terms]
+
+    @cython.ccall
+    def value(self, x: cython.double, y: cython.double, psi: cython.double) -> cython.double:
+        e0: cython.double = x - self.gx
+        e1: cython.double = y - self.gy
+        e2: cython.double = wrap(psi - self.gpsi)
+        acc: cython.double = 0.0
+        k: cython.int
+        a: cython.double
+        b: cython.double
+        for k in range(self.n_terms):
+            i: cython.int = self.ti[k]
+            j: cython.int = self.tj[k]
+            a = e0 if i == 0 else (e1 if i == 1 else e2)
+            b = e0 if j == 0 else (e1 if j == 1 else e2)
+            acc += (a * cython.cast(cython.double, self.tq[k])) * b
+        return acc
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        poses = np.atleast_2d(poses)
+        return np.array([self.value(float(p[0]), float(p[1]), float(p[2])) for p in poses])
+
+
+TWO_PI = 2.0 * math.pi
+PI = math.pi
+
+
+@cython.cfunc
+@cython.inline
+def wrap(a: cython.double) -> cython.double:
+    """:func:`hastar_cli.geometry.vehicle.wrap_angle` on one float: (-pi, pi], the same bits."""
+    w: cython.double = (a + PI) % TWO_PI - PI
+    return PI if w == -PI else w
 
 
 @dataclass
@@ -68,16 +176,6 @@ class SearchTree:
     cost: list = field(default_factory=list)  # J
     heuristic: list = field(default_factory=list)  # J_H
     branch: list = field(default_factory=list)  # (S+1, 3) expanded branch trajectory; None for the start
-
-    def add(self, pose, parent, prim, n_actions, cost, heur, branch) -> int:
-        self.pose.append(pose)
-        self.parent.append(parent)
-        self.prim.append(prim)
-        self.n_actions.append(n_actions)
-        self.cost.append(cost)
-        self.heuristic.append(heur)
-        self.branch.append(branch)
-        return len(self.pose) - 1
 
     def path_nodes(self, node: int) -> list[int]:
         """Node ids from the start to ``node``."""
@@ -104,211 +202,342 @@ class SearchOutcome:
     branch_samples: dict = field(default_factory=dict)  # node id -> samples used, for partial branches only
 
 
-class QuadraticHeuristic:
-    """Eq. 10 as the search's heuristic: J_H for many poses at once."""
+@cython.cclass
+class _Nodes:
+    """The tree as columns (Table 2): terminal pose, parent, primitive, N_A, J, J_H, g, direction, samples used,
+    and cos/sin of the heading of every expanded node."""
 
-    def __init__(self, goal: np.ndarray, Q: np.ndarray):
-        self.goal = np.asarray(goal, dtype=float)
-        self.Q = np.asarray(Q, dtype=float)
+    x: list
+    y: list
+    p: list
+    parent: list
+    prim: list
+    na: list
+    cost: list
+    heur: list
+    g: list
+    dirn: list
+    cut: dict
+    cos: dict
+    sin: dict
 
-    def __call__(self, poses: np.ndarray) -> np.ndarray:
-        return np.atleast_1d(heuristic_cost(poses, self.goal, self.Q))
+    def __init__(self) -> None:
+        self.x, self.y, self.p = [], [], []
+        self.parent, self.prim, self.na, self.cost, self.heur = [], [], [], [], []
+        self.g, self.dirn = [], []
+        self.cut, self.cos, self.sin = {}, {}, {}
+
+    @cython.ccall
+    def add(
+        self,
+        x: cython.double,
+        y: cython.double,
+        p: cython.double,
+        parent: cython.Py_ssize_t,
+        prim: cython.Py_ssize_t,
+        na: cython.Py_ssize_t,
+        cost: cython.double,
+        heur: cython.double,
+        g: cython.double,
+        dirn: cython.int,
+    ) -> cython.Py_ssize_t:
+        n: cython.Py_ssize_t = len(self.x)
+        self.x.append(x)
+        self.y.append(y)
+        self.p.append(p)
+        self.parent.append(parent)
+        self.prim.append(prim)
+        self.na.append(na)
+        self.cost.append(cost)
+        self.heur.append(heur)
+        self.g.append(g)
+        self.dirn.append(dirn)
+        return n
 
 
 def search(
     start: np.ndarray,
     goal: np.ndarray,
-    prims: PrimitiveSet,
-    checker,
+    prims,
+    checker: BranchChecker,
     settings: SearchSettings,
-    heuristic=None,
-    clock=time.perf_counter,
-    analytic=None,
+    heuristic: Heuristic | None = None,
+    analytic: AnalyticExpansion | None = None,
+    clock: Callable[[], float] = time.perf_counter,
 ) -> SearchOutcome:
     """Run the search in the map's local frame; ``start`` and ``goal`` are (x, y, psi).
 
-    ``checker.free_prefix(pose)`` gives, per primitive, the number of checked
-    poses free before the first collision (see
-    :class:`~hastar_cli.planning.primitives.CenterlineChecker`); ``heuristic(poses)``
-    gives J_H for an (n, 3) array (default: Eq. 10 with ``settings.Q``).
-
-    Beyond the paper: ``settings.costs`` (a :class:`~hastar_cli.planning.heuristics.CostModel`)
-    adds an accumulated cost g to J (travelled length, reverse multiplier, gear
-    changes); ``analytic(pose)`` is tried on the popped node at every
-    ``settings.analytic_interval``-th expansion and ends the search when it
-    returns a curve to the goal.  A heuristic of +inf marks a node that cannot
-    reach the goal: it is not queued.
+    ``prims`` is the :class:`~hastar_cli.planning.primitives.PrimitiveSet` the checker was built for;
+    ``heuristic`` defaults to Eq. 10 with ``settings.Q``.
     """
-    t0 = clock()
+    t0: cython.double = clock()
     if heuristic is None:
         heuristic = QuadraticHeuristic(goal, settings.Q)
-    P = len(prims.primitives)
-    S = prims.n_samples
-    n_sub = prims.n_sub
-    local_samples = np.stack([p.samples for p in prims.primitives])  # (P, S+1, 3)
-    sx, sy, spsi = local_samples[..., 0], local_samples[..., 1], local_samples[..., 2]
-    sample_fine = np.arange(1, S + 1) * n_sub  # checked poses up to and including sample j
-    n_heading = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
-    tol_p2 = settings.goal_position_tol**2
-    tol_h = settings.goal_heading_tol
-    gx, gy, gpsi = float(goal[0]), float(goal[1]), float(goal[2])
-
-    def cell_key(x: float, y: float, psi: float) -> tuple[int, int, int]:
-        h = int(math.floor((psi % (2 * math.pi)) / settings.heading_cell)) % n_heading
-        return (int(math.floor(x / settings.xy_cell)), int(math.floor(y / settings.xy_cell)), h)
-
-    tree = SearchTree()
-    start = np.asarray(start, dtype=float)
-    h0 = float(heuristic(start[None, :])[0])
-    root = tree.add(start, -1, -1, 0, h0, h0, None)
-    # >>> beyond the paper: accumulated cost g and direction of the last branch, per node id
+    P: cython.Py_ssize_t = len(prims.primitives)
+    S: cython.Py_ssize_t = prims.n_samples
+    n_sub: cython.Py_ssize_t = prims.n_sub
+    n_fine: cython.Py_ssize_t = prims.n_fine
+    local = np.ascontiguousarray(np.stack([prim.samples for prim in prims.primitives]), dtype=np.float64)  # (P, S+1, 3)
+    samp: cython.double[:, :, ::1] = local
+    reach: cython.double = float(np.hypot(local[..., 0], local[..., 1]).max())
+    n_heading: cython.longlong = max(1, int(math.ceil(2 * math.pi / settings.heading_cell - 1e-9)))
+    xy_cell: cython.double = settings.xy_cell
+    h_cell: cython.double = settings.heading_cell
+    tol_p2: cython.double = settings.goal_position_tol**2
+    tol_h: cython.double = settings.goal_heading_tol
+    near: cython.double = reach + settings.goal_position_tol + 1e-6  # farther, no sample can pass the goal test
+    k_a: cython.double = settings.k_a
+    gx: cython.double = float(goal[0])
+    gy: cython.double = float(goal[1])
+    gpsi: cython.double = float(goal[2])
+    max_exp: cython.longlong = settings.max_expansions
+    time_limit: cython.double = settings.time_limit
+    partial: cython.bint = settings.partial_branches
     costs = settings.costs
-    g_node = [0.0]
-    dir_node = [0]
-    branch_samples: dict[int, int] = {}  # node id -> samples of its branch, for partial branches
-    # <<<
-    best_cost: dict[tuple[int, int, int], float] = {cell_key(*start): h0}
-    heap: list[tuple[float, int, int]] = [(h0, 0, root)]
-    counter = 1
-    expansions = generated = collision_free = pruned = 0
-    best_partial = root
-    best_partial_err = _goal_distance(start, goal)
-    reason = "the search queue ran empty: every branch collides or revisits a cell"
+    has_costs: cython.bint = costs is not None
+    extra = np.zeros(P) if costs is None else np.asarray(costs.extra, dtype=np.float64)
+    extra_v: cython.double[::1] = extra
+    direction = np.zeros(P, dtype=np.int64) if costs is None else np.asarray(costs.direction, dtype=np.int64)
+    dir_v: cython.longlong[::1] = direction
+    switch: cython.double = 0.0 if costs is None else float(costs.switch_cost)
 
-    # The start pose itself within tolerance: the path is the start alone.
-    e0 = start - goal
-    if e0[0] ** 2 + e0[1] ** 2 <= tol_p2 and abs(float(wrap_angle(e0[2]))) <= tol_h:
-        return SearchOutcome("success", "start is within the goal tolerance", tree, root, 0, 0, 0, 0, 0, clock() - t0)
+    start = np.asarray(start, dtype=float)
+    goal = np.asarray(goal, dtype=float)
+    xs: cython.double = float(start[0])
+    ys: cython.double = float(start[1])
+    ps: cython.double = float(start[2])
+    nodes = _Nodes()
+    h0: cython.double = heuristic.value(xs, ys, ps)
+    nodes.add(xs, ys, ps, -1, -1, 0, h0, h0, 0.0, 0)
+    best_cost: dict = {_cell(xs, ys, ps, xy_cell, h_cell, n_heading): h0}
+    heap: list = [(h0, 0, 0)]
+    counter: cython.longlong = 1
+    expansions: cython.longlong = 0
+    generated: cython.longlong = 0
+    collision_free: cython.longlong = 0
+    pruned: cython.longlong = 0
+    best_partial: cython.Py_ssize_t = 0
+    best_err: cython.double = hypot(xs - gx, ys - gy) + fabs(wrap(ps - gpsi))
+    reason = QUEUE_EMPTY
 
+    def finish(status: str, why: str, goal_node: int, goal_sample: int, goal_branch=None, shot=None):
+        tree = _build_tree(start, nodes, local)
+        if goal_branch is not None:
+            tree.branch[goal_node] = goal_branch
+        return SearchOutcome(
+            status,
+            why,
+            tree,
+            goal_node,
+            goal_sample,
+            expansions,
+            generated,
+            collision_free,
+            pruned,
+            clock() - t0,
+            analytic=shot,
+            branch_samples=dict(nodes.cut),
+        )
+
+    if (xs - gx) ** 2 + (ys - gy) ** 2 <= tol_p2 and fabs(wrap(ps - gpsi)) <= tol_h:
+        return finish("success", "start is within the goal tolerance", 0, 0)
+
+    node: cython.Py_ssize_t
+    new: cython.Py_ssize_t
+    p: cython.Py_ssize_t
+    q: cython.Py_ssize_t
+    best_j: cython.Py_ssize_t
+    best_p: cython.Py_ssize_t
+    j: cython.Py_ssize_t
+    m: cython.Py_ssize_t
+    fh: cython.Py_ssize_t
+    na_child: cython.Py_ssize_t
+    dir_parent: cython.longlong
+    x0: cython.double
+    y0: cython.double
+    p0: cython.double
+    c: cython.double
+    s: cython.double
+    ex: cython.double
+    ey: cython.double
+    ep: cython.double
+    h: cython.double
+    g: cython.double
+    g_parent: cython.double
+    j_cost: cython.double
+    cost: cython.double
+    err: cython.double
+    bx: cython.double
+    by: cython.double
+    w: cython.double
+    pop = heapq.heappop
+    push = heapq.heappush
     while heap:
-        if expansions >= settings.max_expansions:
+        if expansions >= max_exp:
             reason = f"max_expansions ({settings.max_expansions}) reached"
             break
-        if clock() - t0 > settings.time_limit:
+        if clock() - t0 > time_limit:
             reason = f"time_limit ({settings.time_limit:g} s) reached"
             break
-        cost, _, node = heapq.heappop(heap)
-        pose = tree.pose[node]
-        if best_cost.get(cell_key(*pose), math.inf) < cost:
+        if (expansions & 1023) == 1023 and PyErr_CheckSignals() != 0:
+            raise KeyboardInterrupt
+        item = pop(heap)
+        cost = item[0]
+        node = item[2]
+        x0 = nodes.x[node]
+        y0 = nodes.y[node]
+        p0 = nodes.p[node]
+        if best_cost.get(_cell(x0, y0, p0, xy_cell, h_cell, n_heading), math.inf) < cost:
             continue  # its cell was reached more cheaply since it was queued
         expansions += 1
-        # >>> beyond the paper: analytic expansion (a direct curve to the goal)
-        if analytic is not None and (expansions - 1) % settings.analytic_interval == 0:
-            shot = analytic(pose)
+        if analytic is not None:
+            shot = analytic.attempt(start if node == 0 else np.array([x0, y0, p0]), expansions)
             if shot is not None:
-                return SearchOutcome(
-                    "success",
-                    "analytic curve reached the goal",
-                    tree,
-                    node,
-                    branch_samples.get(node, S),
-                    expansions,
-                    generated,
-                    collision_free,
-                    pruned,
-                    clock() - t0,
-                    analytic=shot,
-                    branch_samples=branch_samples,
-                )
-        # <<<
-        first_hit = checker.free_prefix(pose)
+                return finish("success", "analytic curve reached the goal", node, nodes.cut.get(node, S), shot=shot)
+        c = cos(p0)
+        s = sin(p0)
+        nodes.cos[node] = c
+        nodes.sin[node] = s
+        first = checker.first_hits(x0, y0, p0, c, s)
         generated += P
-        x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
-        c, s = math.cos(p0), math.sin(p0)
-        # Path samples of every branch in the world frame.
-        bx = x0 + c * sx - s * sy
-        by = y0 + s * sx + c * sy
-        bpsi = p0 + spsi
-        # Goal test at the samples reached before any collision.
-        dx = bx[:, 1:] - gx
-        dy = by[:, 1:] - gy
-        dpsi = np.abs(wrap_angle(bpsi[:, 1:] - gpsi))
-        ok = sample_fine[None, :] <= first_hit[:, None]
-        at_goal = ok & (dx * dx + dy * dy <= tol_p2) & (dpsi <= tol_h)
-        n_a = tree.n_actions[node] + 1
-        if at_goal.any():
-            js = np.where(at_goal.any(axis=1), at_goal.argmax(axis=1), S + 1)
-            p = int(np.argmin(js))  # earliest sample; ties go to the first primitive
-            j = int(js[p]) + 1
-            branch = np.column_stack([bx[p], by[p], bpsi[p]])
-            h = float(heuristic(branch[j][None, :])[0])
-            g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], p, j)
-            goal_node = tree.add(branch[j].copy(), node, p, n_a, h + settings.k_a * n_a + g, h, branch)
-            collision_free += 1
-            return SearchOutcome(
-                "success",
-                "goal reached",
-                tree,
-                goal_node,
-                j,
-                expansions,
-                generated,
-                collision_free,
-                pruned,
-                clock() - t0,
-                branch_samples=branch_samples,
-            )
-        free = np.nonzero(first_hit >= prims.n_fine)[0]
-        # >>> beyond the paper: a colliding branch kept up to its last free sample (partial_branches)
-        cut = None
-        if settings.partial_branches:
-            last_free = first_hit // n_sub
-            part = np.nonzero((first_hit < prims.n_fine) & (last_free >= 1))[0]
-            cut = np.concatenate([np.full(free.size, S), last_free[part]])
-            free = np.concatenate([free, part])
-        # <<<
-        if free.size == 0:
-            continue
-        if cut is None:
-            ends = np.column_stack([bx[free, -1], by[free, -1], bpsi[free, -1]])
-        else:
-            ends = np.column_stack([bx[free, cut], by[free, cut], bpsi[free, cut]])
-        heur = heuristic(ends)
-        for k, p in enumerate(free):
-            end = ends[k]
-            h = float(heur[k])
-            # >>> beyond the paper: g (0.0 for the paper, so J is bit-identical); +inf heuristic = dead end
-            m = S if cut is None else int(cut[k])
-            g = 0.0 if costs is None else costs.child(g_node[node], dir_node[node], int(p), m)
+        na_child = nodes.na[node] + 1
+        g_parent = nodes.g[node]
+        dir_parent = nodes.dirn[node]
+        if hypot(x0 - gx, y0 - gy) <= near:
+            # The goal test: the earliest path sample within tolerance, before the branch's first collision;
+            # ties go to the lowest primitive.
+            best_j = S + 1
+            best_p = -1
+            for p in range(P):
+                fh = first[p]
+                j = 0
+                while j < S and j < best_j:
+                    if (j + 1) * n_sub > fh:
+                        break
+                    bx = x0 + c * samp[p, j + 1, 0] - s * samp[p, j + 1, 1]
+                    by = y0 + s * samp[p, j + 1, 0] + c * samp[p, j + 1, 1]
+                    w = wrap(p0 + samp[p, j + 1, 2] - gpsi)
+                    if (bx - gx) * (bx - gx) + (by - gy) * (by - gy) <= tol_p2 and fabs(w) <= tol_h:
+                        best_j = j
+                        best_p = p
+                        break
+                    j += 1
+            if best_p >= 0:
+                p = best_p
+                j = best_j + 1
+                branch = np.column_stack(
+                    [
+                        x0 + c * local[p, :, 0] - s * local[p, :, 1],
+                        y0 + s * local[p, :, 0] + c * local[p, :, 1],
+                        p0 + local[p, :, 2],
+                    ]
+                )
+                ex, ey, ep = float(branch[j, 0]), float(branch[j, 1]), float(branch[j, 2])
+                h = heuristic.value(ex, ey, ep)
+                g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, j, S)
+                new = nodes.add(ex, ey, ep, node, p, na_child, h + k_a * na_child + g, h, g, dir_v[p])
+                collision_free += 1
+                return finish("success", "goal reached", new, j, goal_branch=branch)
+        for q in range(2 * P if partial else P):
+            # Full branches first (ascending), then, with partial_branches, the colliding ones that have a free
+            # sample, cut at their last free sample.
+            if q < P:
+                p = q
+                if first[p] < n_fine:
+                    continue
+                m = S
+            else:
+                p = q - P
+                fh = first[p]
+                if fh >= n_fine or fh // n_sub < 1:
+                    continue
+                m = fh // n_sub
+            ex = x0 + c * samp[p, m, 0] - s * samp[p, m, 1]
+            ey = y0 + s * samp[p, m, 0] + c * samp[p, m, 1]
+            ep = p0 + samp[p, m, 2]
+            h = heuristic.value(ex, ey, ep)
+            g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, m, S)
             if h == math.inf:
-                pruned += 1
+                pruned += 1  # the goal cannot be reached from there
                 continue
-            j_cost = h + settings.k_a * n_a + g
-            # <<<
-            key = cell_key(end[0], end[1], end[2])
+            j_cost = h + k_a * na_child + g
+            key = _cell(ex, ey, ep, xy_cell, h_cell, n_heading)
             if best_cost.get(key, math.inf) <= j_cost:
                 pruned += 1
                 continue
             best_cost[key] = j_cost
-            branch = np.column_stack([bx[p], by[p], bpsi[p]])
+            new = nodes.add(ex, ey, ep, node, p, na_child, j_cost, h, g, dir_v[p])
             if m < S:
-                branch[m + 1 :] = branch[m]  # a partial branch stands still after its last free sample
-            new = tree.add(end.copy(), node, int(p), n_a, j_cost, h, branch)
-            if m < S:
-                branch_samples[new] = m
-            g_node.append(g)
-            dir_node.append(0 if costs is None else costs.direction[p])
+                nodes.cut[new] = m
             collision_free += 1
-            err = _goal_distance(end, goal)
-            if err < best_partial_err:
-                best_partial, best_partial_err = new, err
-            heapq.heappush(heap, (j_cost, counter, new))
+            err = hypot(ex - gx, ey - gy) + fabs(wrap(ep - gpsi))
+            if err < best_err:
+                best_partial = new
+                best_err = err
+            push(heap, (j_cost, counter, new))
             counter += 1
-    return SearchOutcome(
-        "no_path",
-        reason,
-        tree,
-        best_partial,
-        branch_samples.get(best_partial, S) if best_partial else 0,
-        expansions,
-        generated,
-        collision_free,
-        pruned,
-        clock() - t0,
-        branch_samples=branch_samples,
-    )
+    return finish("no_path", reason, best_partial, nodes.cut.get(best_partial, S) if best_partial else 0)
 
 
-def _goal_distance(pose: np.ndarray, goal: np.ndarray) -> float:
-    """Closeness used to pick the best partial path: position error plus heading error (rad as m)."""
-    return math.hypot(pose[0] - goal[0], pose[1] - goal[1]) + abs(float(wrap_angle(pose[2] - goal[2])))
+@cython.cfunc
+@cython.inline
+def _child_cost(
+    has_costs: cython.bint,
+    g_parent: cython.double,
+    dir_parent: cython.longlong,
+    extra: cython.double,
+    dirn: cython.longlong,
+    switch: cython.double,
+    samples: cython.Py_ssize_t,
+    S: cython.Py_ssize_t,
+) -> cython.double:
+    """g after a branch followed for ``samples`` of its S samples (0 for the paper's cost)."""
+    if not has_costs:
+        return 0.0
+    g: cython.double = g_parent + extra * (cython.cast(cython.double, samples) / cython.cast(cython.double, S))
+    if dir_parent != 0 and dir_parent != dirn:
+        g += switch
+    return g
+
+
+@cython.cfunc
+def _cell(
+    x: cython.double,
+    y: cython.double,
+    psi: cython.double,
+    xy_cell: cython.double,
+    h_cell: cython.double,
+    n_heading: cython.longlong,
+) -> tuple:
+    """The revisit cell of a pose."""
+    kh: cython.longlong = cython.cast(cython.longlong, floor((psi % TWO_PI) / h_cell)) % n_heading
+    return (cython.cast(cython.longlong, floor(x / xy_cell)), cython.cast(cython.longlong, floor(y / xy_cell)), kh)
+
+
+def _build_tree(start: np.ndarray, nodes: _Nodes, local: np.ndarray) -> SearchTree:
+    """The :class:`SearchTree`: node columns, and every branch trajectory rebuilt from its parent's pose and
+    primitive (a partial branch stands still after its last sample)."""
+    tree = SearchTree()
+    n = len(nodes.x)
+    poses = np.column_stack([nodes.x, nodes.y, nodes.p])
+    tree.pose = [start] + list(poses[1:])
+    tree.parent = list(nodes.parent)
+    tree.prim = list(nodes.prim)
+    tree.n_actions = list(nodes.na)
+    tree.cost = list(nodes.cost)
+    tree.heuristic = list(nodes.heur)
+    tree.branch = [None] * n
+    if n > 1:
+        par = np.array(nodes.parent[1:])
+        pr = np.array(nodes.prim[1:])
+        sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
+        c = np.array([nodes.cos[q] for q in nodes.parent[1:]])[:, None]
+        s = np.array([nodes.sin[q] for q in nodes.parent[1:]])[:, None]
+        bx = poses[par, 0:1] + c * sx[pr] - s * sy[pr]
+        by = poses[par, 1:2] + s * sx[pr] + c * sy[pr]
+        bpsi = poses[par, 2:3] + spsi[pr]
+        br = np.stack([bx, by, bpsi], axis=2)  # (n-1, S+1, 3)
+        for k, m in nodes.cut.items():
+            br[k - 1, m + 1 :] = br[k - 1, m]
+        tree.branch[1:] = list(br)
+    return tree

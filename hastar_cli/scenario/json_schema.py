@@ -65,6 +65,8 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
         "heuristic_weight": "Scales the length heuristics (1 = plain A*).",
         "analytic_expansion": "Try a Reeds-Shepp curve from expanded nodes straight to the goal.",
         "analytic_interval": "Try it at every N-th expansion.",
+        "retry": "Beyond the paper's configuration: retry on a finer lattice with shorter primitives when "
+        "no path is found (false: one search only).",
         "partial_branches": "Keep a colliding branch up to its last free path sample (multi-point turns in "
         "tight slots).",
         "search_from": "start (the paper) or goal: grow the tree from the goal and connect to the start with an "

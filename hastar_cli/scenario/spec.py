@@ -388,6 +388,10 @@ class PlannerSpec(_Model):
     #: start with an analytic curve (a tight goal is easier to leave than to find), then drive it in
     #: reverse order.  Needs ``directions: both`` and ``analytic_expansion: true``.
     search_from: Literal["start", "goal"] = "start"
+    #: When a search that leaves the paper's configuration finds no path (queue empty, budget spent), try
+    #: again on a finer lattice with shorter primitives (summary.json ``stages``).  false: one search only.
+    #: The paper's configuration is never retried.
+    retry: Annotated[bool, Field(strict=True)] = True
 
     @field_validator("Q", mode="before")
     @classmethod
@@ -723,6 +727,7 @@ class Scenario(_Model):
             analytic_interval=p.analytic_interval,
             partial_branches=p.partial_branches,
             search_from=p.search_from,
+            retry=p.retry,
         )
         return Problem(
             name=self.name or "scenario",

@@ -259,7 +259,8 @@ def test_paper_curb_centerline_cli_exits_2_with_a_collision_message(tmp_path):
 
 
 def test_holonomic_heuristic_by_hand():
-    """Open 20 x 10 m lot: about the straight-line distance; a wall makes it go round; a sealed box is inf."""
+    """Open 20 x 10 m lot: just below the straight-line distance (a lower bound: the grid's 2.75 % and two
+    cell diagonals taken off); a wall makes it go round; a sealed box is inf."""
     from hastar_cli.planning.heuristics import HolonomicHeuristic
     from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 
@@ -267,13 +268,13 @@ def test_holonomic_heuristic_by_hand():
     occ = build_occupancy(grid, [], 1.0)
     h = HolonomicHeuristic(occ, np.array([15.0, 5.0, 0.0]), need=0.9)
     d = h(np.array([[5.0, 5.0, 0.0], [15.0, 5.0, 1.0], [5.0, 2.0, 0.0]]))
-    assert 10.0 - 0.5 <= d[0] <= 10.0 + 0.1
+    assert 10.0 - 1.1 <= d[0] <= 10.0
     assert d[1] == 0.0
-    assert math.hypot(10, 3) - 0.5 <= d[2] <= math.hypot(10, 3) * 1.09
+    assert math.hypot(10, 3) - 1.2 <= d[2] <= math.hypot(10, 3)
     wall = [np.array([[9.9, 0.0], [10.1, 0.0], [10.1, 8.0], [9.9, 8.0]])]
     h = HolonomicHeuristic(build_occupancy(grid, wall, 1.0), np.array([15.0, 2.0, 0.0]), need=0.9)
     around = math.hypot(5, 7.0) * 2  # up to the gap above the wall and down again
-    assert h(np.array([[5.0, 2.0, 0.0]]))[0] >= around - 1.0
+    assert around - 2.0 <= h(np.array([[5.0, 2.0, 0.0]]))[0] <= around
     box = [
         np.array([[12.0, 1.0], [18.0, 1.0], [18.0, 9.0], [12.0, 9.0]]),
     ]

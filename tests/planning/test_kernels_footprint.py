@@ -249,52 +249,33 @@ def test_tables_alike(seed, res, piece):
 # --------------------------------------------------------------------- holonomic heuristic
 
 
+def close(a, b):
+    """Equal up to the order of a Dijkstra's sums (inf where inf)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and np.array_equal(np.isinf(a), np.isinf(b)) and np.allclose(a, b, rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 @settings(max_examples=100, deadline=None, derandomize=True)
 @given(masks, st.integers(0, 2**31 - 1), st.sampled_from([0.05, 0.25, 1.0]))
-def test_grid_dijkstra_is_scipys(blocked, seed, cell):
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
-
-    from hastar_cli.planning.heuristics import _from, _grid_distances, _to
+def test_lazy_grid_distances_are_scipys(blocked, seed, cell):
+    """The compiled lazy 16-connected Dijkstra, asked cell by cell in random order, gives scipy's distances."""
+    from hastar_cli.planning.heuristics import grid16_distances
 
     free = ~blocked
     cy, cx = free.shape
-    src = int(np.random.default_rng(seed).integers(cy * cx))
+    rng = np.random.default_rng(seed)
+    src = int(rng.integers(cy * cx))
     free.flat[src] = True
-    idx = np.arange(cy * cx).reshape(cy, cx)
-    rows, cols, w = [], [], []
-    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
-        s_, d_ = (_from(cy, dy), _from(cx, dx)), (_to(cy, dy), _to(cx, dx))
-        both = free[s_] & free[d_]
-        rows.append(idx[s_][both])
-        cols.append(idx[d_][both])
-        w.append(np.full(int(both.sum()), cell * math.hypot(dx, dy)))
-    graph = coo_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(cy * cx,) * 2)
-    want = dijkstra(graph.tocsr(), directed=False, indices=src)
-    got = _grid_distances(free, src, cell * math.hypot(0, 1), cell * math.hypot(1, 1), KERNELS)
-    assert same(got, want)
+    want = grid16_distances(free, src, cell)
+    lazy = KERNELS.LengthHeuristic(None, (free.astype(np.uint8).ravel(), cy, cx, cell, src, 1.0, 0.0), 1.0)
+    got = np.empty(cy * cx)
+    for i in rng.permutation(cy * cx):
+        got[i] = lazy.value((i % cx + 0.5) * cell, (i // cx + 0.5) * cell, 0.0)
+    assert close(got, want)
 
 
-@settings(max_examples=30, deadline=None, derandomize=True)
-@given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]))
-def test_holonomic_heuristic_alike(seed, res):
-    from hastar_cli.planning.heuristics import HolonomicHeuristic
-
-    rng, polys, occ = lot(seed, res)
-    goal = np.array([rng.uniform(1, SIZE - 1), rng.uniform(1, SIZE - 1), 0.0])
-    a = HolonomicHeuristic(occ, goal, 0.9, kernels=None)
-    b = HolonomicHeuristic(occ, goal, 0.9, kernels=KERNELS)
-    assert same(a.distance, b.distance)
-    poses = np.column_stack([rng.uniform(-2, SIZE + 2, (300, 2)), np.zeros(300)])
-    poses[:3, 0] = [math.nan, math.inf, 1e300]
-    with np.errstate(invalid="ignore"):
-        want = a(poses)  # the numpy array code (more than 32 poses)
-    assert same(b(poses), want)  # compiled lookup
-    for lo in range(0, 300, 10):  # the search's small batches: numpy's per-pose loop, and compiled
-        assert same(a(poses[lo : lo + 10]), want[lo : lo + 10])
-        assert same(b(poses[lo : lo + 10]), want[lo : lo + 10])
-
-
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 @settings(max_examples=40, deadline=None, derandomize=True)
 @given(
     seed=st.integers(0, 2**31 - 1),
@@ -304,7 +285,6 @@ def test_holonomic_heuristic_alike(seed, res):
 )
 def test_compiled_heuristic_alike(seed, kind, weight, directions):
     from hastar_cli.planning.heuristics import (
-        CompiledHeuristic,
         HolonomicHeuristic,
         MaxHeuristic,
         ReedsSheppHeuristic,
@@ -326,14 +306,13 @@ def test_compiled_heuristic_alike(seed, kind, weight, directions):
     if kind != "holonomic" and reeds_shepp._compiled_solver() is None:
         assert c is h
         return
-    assert isinstance(c, CompiledHeuristic)
+    assert isinstance(c, KERNELS.LengthHeuristic)
     poses = np.column_stack([rng.uniform(-2, SIZE + 2, (60, 2)), rng.uniform(-7, 7, 60)])
     poses[0] = goal
     with np.errstate(invalid="ignore"):
         want = h(poses)
-    assert same(c(poses), want)
-    for lo in range(0, 60, 7):
-        assert same(c(poses[lo : lo + 7]), h(poses[lo : lo + 7]))
+    assert close([c.value(*map(float, p)) for p in poses], want)
+    assert close([h.value(*map(float, p)) for p in poses], want)
 
 
 def test_other_heuristics_are_left_alone():

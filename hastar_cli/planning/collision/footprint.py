@@ -84,6 +84,9 @@ from hastar_cli.planning.occupancy import OccupancyMap
 
 #: Absolute slack (m) against floating-point rounding.
 EPS = 1e-9
+#: m: how far beyond the check's threshold the compiled exact test looks for edges (the most one pose's
+#: clearance can prove for the poses after it, see set_box in _kernels.c)
+BOX_SKIP = 0.5
 
 
 def _lib(lib):
@@ -305,6 +308,7 @@ class FootprintChecker:
             self._shape = (len(prims.primitives), prims.n_fine)
         # The compiled per-pose test (FootprintKernel).
         self._fk = None
+        self._box_edges: EdgeIndex | None = None
         if lib is not None and hasattr(lib, "FootprintKernel"):
             f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
             self._kernel_tables = tables = (  # kept alive with the kernel, which holds their buffers
@@ -365,6 +369,28 @@ class FootprintChecker:
                 piece_reach,
                 skip_margin,
             )
+            if prims is not None:
+                # a body point moves at most 2 * motion_margin between consecutive checked poses (see above)
+                step_move = 2.0 * self.motion_margin * (1.0 + 1e-9)
+                self._fk.set_branches(self._fine, *self._shape, step_move, float(sub_half.max()) + self.threshold)
+                # The whole rectangle against the edges near its centre (fp_pose_box in _kernels.c).
+                half_diag = math.hypot((vehicle.front_extent - vehicle.rear_extent) / 2.0, vehicle.half_width)
+                box_reach = half_diag + self.threshold + BOX_SKIP
+                be = EdgeIndex(self.polygons, g.width, g.height, box_reach, bucket=1.0, lib=lib)
+                self._box_edges = be  # the same edges in the same order as self.edges: the ids agree
+                table = np.ascontiguousarray(be.table, dtype=np.int64)
+                self._fk.set_box(
+                    float(vehicle.rear_extent),
+                    float(vehicle.front_extent),
+                    float(vehicle.half_width),
+                    be.bucket,
+                    be.nbx,
+                    be.nby,
+                    table,
+                    table.shape[1],
+                    box_reach,
+                )
+                self.first_hits = self._fk.branch_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
 
     @property
     def margin(self) -> float:
@@ -468,6 +494,19 @@ class FootprintChecker:
         poses = transform(self._fine, pose)
         hit = self._hits(poses).reshape(self._shape)
         return np.where(hit.any(axis=1), hit.argmax(axis=1), self._shape[1])
+
+    def first_hits(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
+        """The search's interface (:class:`~hastar_cli.planning.search.BranchChecker`): :meth:`free_prefix`.
+        (Replaced per instance by the compiled kernel's exact test, ``branch_hits``.)"""
+        return self.free_prefix((x0, y0, psi)).tolist()
+
+    def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
+        """Every pose along an analytic curve passes (:class:`~hastar_cli.planning.analytic.CurveChecker`)."""
+        if self._box_edges is not None:  # compiled: the exact test with clearance skipping
+            return bool(self._fk.curve_free(float(start[0]), float(start[1]), float(start[2]), pieces, float(step)))
+        from hastar_cli.planning.analytic import sampled_curve_free
+
+        return sampled_curve_free(self, start, pieces, step)
 
     def first_collision(self, poses: np.ndarray) -> int:
         """Index of the first pose (local frame, (n, 3)) that fails, or n when all pass."""

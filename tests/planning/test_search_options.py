@@ -1,4 +1,4 @@
-"""``search_beyond_fast`` (what plan() runs with any option beyond the paper) gives ``search``'s outcome.
+"""The search core (what plan() runs, for every option) gives the reference loop's outcome (tests/reference_impl.py).
 
 Random lots, starts, goals and option sets (collision check, directions, heuristic and weight, analytic
 expansion and its interval, partial branches, the search's direction, costs); both searches run on the
@@ -13,12 +13,12 @@ import math
 import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
-from test_search_fast import _same_outcome
+from reference_impl import reference_search
+from test_search_core import _same_outcome
 
 from hastar_cli.errors import PoseInCollision
 from hastar_cli.planning.planner import build_world, check_endpoints, search_setup
 from hastar_cli.planning.search import search
-from hastar_cli.planning.search_fast import search_beyond_fast
 from hastar_cli.scenario.loader import scenario_from_data
 
 CAR = {"wheelbase": 2.8, "length": 4.689, "width": 1.942, "rear_overhang": 0.929}
@@ -82,7 +82,7 @@ def outcomes(sc):
     except PoseInCollision:
         return None
     runs = []
-    for fn in (search, search_beyond_fast):
+    for fn in (reference_search, search):
         start, goal, st_, heuristic, analytic, _ = search_setup(world, sc)
         out = fn(start, goal, world.primitives, world.checker, st_, heuristic=heuristic, analytic=analytic)
         runs.append((out, analytic))
@@ -104,7 +104,7 @@ def test_fast_search_with_options_equals_search(bx, start, goal, opts, wall):
         assume(False)
     runs = outcomes(sc)
     assume(runs is not None)
-    (ref, a_ref), (fast, a_fast) = runs
+    (ref, a_ref), (fast, a_fast) = runs  # the reference, then the core
     _same_outcome(fast, ref)
     assert fast.branch_samples == ref.branch_samples
     assert (fast.analytic is None) == (ref.analytic is None)

@@ -1,28 +1,45 @@
-"""The fast search loop and the fast checker give exactly the straightforward code's answers.
+"""The search core (compiled or not) and the fast checker give the straightforward code's answers.
 
-``search_fast`` against ``search`` (same tree, same counts, same outcome) on
-random lots, starts and goals; ``CenterlineChecker`` against the dense
-point-by-point check on random poses (including poses at and past the map
-edge); the scalar arithmetic of the fast loop against the array code.
+:func:`~hastar_cli.planning.search.search` against ``tests/reference_impl.reference_search`` (same
+tree, same counts, same outcome) on random lots, starts and goals; the compiled module against the same
+source run as Python; ``CenterlineChecker`` against the dense point-by-point check on random poses
+(including poses at and past the map edge); Eq. 10's scalar form against the array code.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from reference_impl import backend_params, reference_free_prefix
+from reference_impl import backend_params, reference_free_prefix, reference_search
 
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
 from hastar_cli.native.kernels import KERNELS
-from hastar_cli.planning.cost import quadratic_rows, quadratic_terms
+from hastar_cli.planning import search as core
+from hastar_cli.planning.cost import heuristic_cost, quadratic_rows, quadratic_terms
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 from hastar_cli.planning.primitives import CenterlineChecker, DenseCenterlineChecker, build_primitives, sampling_plan
-from hastar_cli.planning.search import SearchSettings, search
-from hastar_cli.planning.search_fast import _wrap, search_fast
+from hastar_cli.planning.search import QuadraticHeuristic, SearchSettings, search
+
+
+@functools.cache
+def interpreted_core():
+    """hastar_cli/planning/search.py imported as plain Python (what runs when the core is not compiled)."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    path = Path(core.__file__).with_name("search.py")
+    spec = importlib.util.spec_from_file_location("hastar_search_interpreted", path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod  # dataclasses look their module up there
+    spec.loader.exec_module(mod)
+    return mod
+
 
 #: The checker's two implementations: numpy, and the compiled kernel when it is built (pip install).
 BACKENDS = backend_params()
@@ -83,15 +100,15 @@ poses = st.tuples(st.floats(3, 21), st.floats(3, 13), st.floats(-math.pi, math.p
 @pytest.mark.parametrize("backend", BACKENDS)
 @settings(max_examples=20, deadline=None)
 @given(boxes, poses, poses, st.sampled_from([-1.0, 1.0]))
-def test_fast_search_equals_reference_search(backend, bx, start, goal, speed):
+def test_core_search_equals_reference_search(backend, bx, start, goal, speed):
     occ, prims = _world(bx, speed=speed)
     start, goal = np.array(start), np.array(goal)
-    ref = search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings())
-    fast = search_fast(start, goal, prims, CenterlineChecker(occ, prims, kernels=backend), _settings())
+    ref = reference_search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings())
+    fast = search(start, goal, prims, CenterlineChecker(occ, prims, kernels=backend), _settings())
     _same_outcome(fast, ref)
 
 
-def test_fast_search_equals_reference_reaching_the_goal():
+def test_core_search_equals_reference_reaching_the_goal():
     # Goal = the end of a short primitive sequence from the start: the goal test must fire identically.
     occ, prims = _world([(12.0, 2.0, 6.0, 2.0, 0.0)])
     start = np.array([8.0, 8.0, 0.3])
@@ -100,27 +117,10 @@ def test_fast_search_equals_reference_reaching_the_goal():
         end = prims.primitives[p].samples[-1]
         c, s = math.cos(goal[2]), math.sin(goal[2])
         goal = np.array([goal[0] + c * end[0] - s * end[1], goal[1] + s * end[0] + c * end[1], goal[2] + end[2]])
-    ref = search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(3000))
-    fast = search_fast(start, goal, prims, CenterlineChecker(occ, prims), _settings(3000))
+    ref = reference_search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(3000))
+    fast = search(start, goal, prims, CenterlineChecker(occ, prims), _settings(3000))
     assert ref.status == "success"
     _same_outcome(fast, ref)
-
-
-def test_fast_search_with_a_checker_without_free_branches():
-    occ, prims = _world([(14.0, 9.0, 3.0, 2.0, 0.4)])
-
-    class PrefixOnly:  # the interface other checkers (footprint) provide
-        def __init__(self):
-            self.inner = DenseCenterlineChecker(occ, prims)
-
-        def free_prefix(self, pose):
-            return self.inner.free_prefix(pose)
-
-    start, goal = np.array([6.0, 8.0, 0.0]), np.array([18.0, 6.0, 1.0])
-    _same_outcome(
-        search_fast(start, goal, prims, PrefixOnly(), _settings(150)),
-        search(start, goal, prims, DenseCenterlineChecker(occ, prims), _settings(150)),
-    )
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
@@ -163,14 +163,23 @@ def test_fast_checker_still_finds_thin_obstacles(backend):
     assert not fast.free_branches(np.array([5.0, 6.0, 0.0])).any()  # the front bumper reaches the wall band
 
 
-@given(st.floats(-1e4, 1e4, allow_nan=False))
-def test_scalar_wrap_is_wrap_angle(a):
-    assert _wrap(a) == float(wrap_angle(a)) == float(wrap_angle(np.array([a]))[0])
+@settings(max_examples=200)
+@given(
+    st.tuples(st.floats(-1e4, 1e4), st.floats(-1e4, 1e4), st.floats(-50, 50)),
+    st.sampled_from([np.diag([1.0, 5.0, 1.0]), np.array([[2.0, 0.3, 0.0], [0.3, 1.0, -0.2], [0.0, -0.2, 0.5]])]),
+)
+def test_quadratic_heuristic_is_eq_10_bit_for_bit(pose, Q):
+    goal = np.array([3.0, -2.0, 1.0])
+    want = float(heuristic_cost(np.array([pose]), goal, Q)[0])
+    assert QuadraticHeuristic(goal, Q).value(*pose) == want
+    assert interpreted_core().QuadraticHeuristic(goal, Q).value(*pose) == want
 
 
-def test_scalar_wrap_edge_values():
+def test_quadratic_heuristic_wraps_the_heading_edge_values():
+    goal = np.zeros(3)
+    Q = np.diag([0.0, 0.0, 1.0])
     for a in (math.pi, -math.pi, 3 * math.pi, -3 * math.pi, 0.0, -0.0, 2 * math.pi, np.nextafter(math.pi, 4)):
-        assert _wrap(a) == float(wrap_angle(a))
+        assert QuadraticHeuristic(goal, Q).value(0.0, 0.0, float(a)) == float(wrap_angle(a)) ** 2
 
 
 @settings(max_examples=200)
@@ -214,7 +223,6 @@ def _rolled_goal(prims, start, seq):
     return goal
 
 
-@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 @settings(max_examples=60, deadline=None, derandomize=True)
 @given(
     boxes,
@@ -225,9 +233,10 @@ def _rolled_goal(prims, start, seq):
     st.integers(1, 600),
     st.sampled_from([0.5, 0.37]),
 )
-def test_compiled_search_loop_equals_python_loop(bx, start, seq, speed, Q, max_exp, xy_cell):
-    # CenterlineKernel.search (C) against search_fast's Python loop on the same compiled checker: goals made
-    # by rolling out primitives (so the goal test fires), random goals (no_path, best partial), budgets.
+def test_compiled_core_equals_the_same_source_interpreted(bx, start, seq, speed, Q, max_exp, xy_cell):
+    # The module as built (compiled when Cython was there) against search.py run as Python, on the same
+    # checker: goals made by rolling out primitives (so the goal test fires), random goals (no_path, best
+    # partial), budgets.  Same IEEE operations in the same order: the same tree, float for float.
     occ, prims = _world(bx, speed=speed)
     start = np.array(start)
     goal = _rolled_goal(prims, start, seq)
@@ -242,20 +251,18 @@ def test_compiled_search_loop_equals_python_loop(bx, start, seq, speed, Q, max_e
         time_limit=1e9,
     )
     checker = CenterlineChecker(occ, prims)
-    assert checker.kernel is not None
-    compiled = search_fast(start, goal, prims, checker, st_)
-    python_loop = search_fast(start, goal, prims, checker, st_, clock=lambda: 0.0)  # a custom clock: Python loop
+    compiled = search(start, goal, prims, checker, st_)
+    python_loop = interpreted_core().search(start, goal, prims, checker, st_)
     _same_outcome(compiled, python_loop)
 
 
-@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
-def test_compiled_search_stops_on_time_limit_and_budget():
+def test_search_stops_on_time_limit_and_budget():
     occ, prims = _world([(20.0, 3.0, 2.0, 2.0, 0.0)])
     start, goal = np.array([12.0, 8.0, 0.0]), np.array([3.0, 3.0, 2.0])
     s0 = _settings(50)
-    out = search_fast(start, goal, prims, CenterlineChecker(occ, prims), s0)
+    out = search(start, goal, prims, CenterlineChecker(occ, prims), s0)
     assert out.status == "no_path" and out.reason == "max_expansions (50) reached" and out.expansions == 50
     from dataclasses import replace
 
-    out = search_fast(start, goal, prims, CenterlineChecker(occ, prims), replace(s0, time_limit=0.0))
-    assert out.status == "no_path" and out.reason == "time_limit (0 s) reached" and out.expansions == 0
+    out = search(start, goal, prims, CenterlineChecker(occ, prims), replace(s0, time_limit=-1.0))
+    assert out.status == "no_path" and out.reason == "time_limit (-1 s) reached" and out.expansions == 0
