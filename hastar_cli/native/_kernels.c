@@ -1601,95 +1601,6 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
 }
 
 /*
- * edt(feature: uint8[H*W], H, W, out: f64[H*W]) -> bool
- * out[i] = the Euclidean distance (in cells) from cell i to the nearest cell with feature != 0, as
- * scipy.ndimage.distance_transform_edt(feature == 0) computes it: that function finds an exact nearest
- * feature (Maurer et al.'s algorithm) and returns sqrt(float(dy^2 + dx^2)) of its integer offsets, so
- * its value is sqrt of the exact minimum squared integer distance, which this computes by Meijster et al.'s
- * exact two-pass algorithm in integers (the nearest feature found may differ in a tie, the distance
- * cannot) and rounds the same way (an integer below 2^53, one correctly rounded sqrt).  Returns False,
- * writing nothing, when no cell is a feature (scipy then returns values of its own; the caller asks it).
- */
-static PyObject *edt(PyObject *self, PyObject *args) {
-    PyObject *o_f, *o_out;
-    Py_ssize_t H, W;
-    if (!PyArg_ParseTuple(args, "OnnO", &o_f, &H, &W, &o_out)) return NULL;
-    if (H <= 0 || W <= 0 || H > (1 << 24) || W > (1 << 24)) {
-        PyErr_SetString(PyExc_ValueError, "edt: bad shape");
-        return NULL;
-    }
-    Py_buffer fb, ob;
-    if (get_buffer(o_f, &fb, 1, H * W, 0, "feature") < 0) return NULL;
-    if (get_buffer(o_out, &ob, 8, H * W, 1, "out") < 0) {
-        PyBuffer_Release(&fb);
-        return NULL;
-    }
-    const uint8_t *f = (const uint8_t *)fb.buf;
-    double *out = (double *)ob.buf;
-    int any = 0;
-    for (Py_ssize_t i = 0; i < H * W && !any; i++) any = f[i] != 0;
-    int ok = 1;
-    if (any) {
-        const int64_t inf = (int64_t)H + W; /* "no feature in this column": larger than any real offset */
-        int64_t *g = (int64_t *)malloc(sizeof(int64_t) * (size_t)(H * W));
-        int64_t *s = (int64_t *)malloc(sizeof(int64_t) * (size_t)W);
-        int64_t *t = (int64_t *)malloc(sizeof(int64_t) * (size_t)W);
-        if (g == NULL || s == NULL || t == NULL) {
-            ok = 0;
-        } else {
-            /* phase 1: per column, the distance to the nearest feature in that column */
-            for (Py_ssize_t x = 0; x < W; x++) g[x] = f[x] ? 0 : inf; /* row by row: every column at once */
-            for (Py_ssize_t y = 1; y < H; y++)
-                for (Py_ssize_t x = 0; x < W; x++) g[y * W + x] = f[y * W + x] ? 0 : g[(y - 1) * W + x] + 1;
-            for (Py_ssize_t y = H - 2; y >= 0; y--)
-                for (Py_ssize_t x = 0; x < W; x++)
-                    if (g[(y + 1) * W + x] < g[y * W + x]) g[y * W + x] = g[(y + 1) * W + x] + 1;
-            /* phase 2: per row, the lower envelope of the parabolas (x - i)^2 + g(i)^2 */
-            for (Py_ssize_t y = 0; y < H; y++) {
-                const int64_t *gy = g + y * W;
-                double *row = out + y * W;
-#define MJ_F(x, i) (((int64_t)(x) - (int64_t)(i)) * ((int64_t)(x) - (int64_t)(i)) + gy[i] * gy[i])
-                Py_ssize_t q = 0;
-                s[0] = 0;
-                t[0] = 0;
-                for (Py_ssize_t u = 1; u < W; u++) {
-                    while (q >= 0 && MJ_F(t[q], s[q]) > MJ_F(t[q], u)) q--;
-                    if (q < 0) {
-                        q = 0;
-                        s[0] = u;
-                    } else {
-                        /* Sep(i, u) = floor((u^2 - i^2 + g(u)^2 - g(i)^2) / (2 (u - i))), u > i */
-                        const int64_t i = s[q];
-                        const int64_t num = (int64_t)u * u - i * i + gy[u] * gy[u] - gy[i] * gy[i];
-                        const int64_t den = 2 * ((int64_t)u - i);
-                        int64_t sep = num / den;
-                        if ((num % den != 0) && (num < 0)) sep -= 1;
-                        const int64_t w = 1 + sep;
-                        if (w < W) {
-                            q++;
-                            s[q] = u;
-                            t[q] = w;
-                        }
-                    }
-                }
-                for (Py_ssize_t u = W - 1; u >= 0; u--) {
-                    row[u] = sqrt((double)MJ_F(u, s[q]));
-                    if (u == t[q]) q--;
-                }
-#undef MJ_F
-            }
-        }
-        free(g);
-        free(s);
-        free(t);
-    }
-    PyBuffer_Release(&fb);
-    PyBuffer_Release(&ob);
-    if (!ok) return PyErr_NoMemory();
-    return PyBool_FromLong(any);
-}
-
-/*
  * near_edges(centres: f64[2*nc], nc, a: f64[2*ne], b: f64[2*ne], ne, radius, out: uint8[nc*ne])
  * out[i*ne + e] = footprint.point_segment_distance(centre i, edge a_e b_e) <= radius, with that function's
  * arithmetic (EdgeIndex's bucket lists).
@@ -1978,7 +1889,6 @@ static PyMethodDef methods[] = {
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
     {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
-    {"edt", edt, METH_VARARGS, "Exact Euclidean distance (cells) to the nearest feature cell."},
     {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},

@@ -28,10 +28,68 @@ def load():
 KERNELS = load()
 
 
+#: Modules setup.py compiles from Cython pure-Python sources; without the build their ``.py`` runs as Python.
+CORE_MODULES = ("hastar_cli.planning.search",)
+
+#: How much slower planning runs without the compiled code (the search loop and these kernels), measured
+#: with ``HASTAR_PURE_NUMPY=1 python -m hastar_cli.tools.bench`` on the bundled TPCAP scenarios and the
+#: paper lot (median ratio of planning times; see CHANGELOG).
+INTERPRETED_SLOWDOWN = "{slowdown}"
+
+
+def pure_requested() -> bool:
+    """``HASTAR_PURE_NUMPY=1``: run without any compiled code (the tests and the bench use it to compare)."""
+    return os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0")
+
+
+def core_compiled() -> bool:
+    """True when the search core was compiled at install (and is not switched off by HASTAR_PURE_NUMPY)."""
+    import importlib.machinery
+    import importlib.util
+
+    if pure_requested():
+        return False
+    for name in CORE_MODULES:
+        spec = importlib.util.find_spec(name)
+        origin = "" if spec is None or spec.origin is None else spec.origin
+        if not origin.endswith(tuple(importlib.machinery.EXTENSION_SUFFIXES)):
+            return False
+    return True
+
+
 def backend_name() -> str:
     """One line naming the backend in use (``hastar --version`` prints it)."""
-    if KERNELS is not None:
-        return "compiled kernels (hastar_cli.native._kernels)"
-    if os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0"):
-        return "interpreted numpy code (HASTAR_PURE_NUMPY is set)"
-    return "interpreted numpy code (the compiled kernels are not built: no C compiler at install?)"
+    core, kernels = core_compiled(), KERNELS is not None
+    if core and kernels:
+        return "compiled core (Cython search loop, C kernels)"
+    if pure_requested():
+        return "interpreted Python and numpy (HASTAR_PURE_NUMPY is set)"
+    missing = [what for what, ok in (("search loop", core), ("kernels", kernels)) if not ok]
+    return f"partly interpreted: no compiled {' or '.join(missing)} (no C compiler or Cython at install?)"
+
+
+def backend_warning() -> str | None:
+    """The one line ``hastar plan`` and the bench print when compiled code is missing, else None."""
+    if core_compiled() and KERNELS is not None:
+        return None
+    return (
+        f"note: {backend_name()}; planning is about {INTERPRETED_SLOWDOWN} slower than with the compiled core "
+        "(reinstall with a C compiler: pip install --force-reinstall --no-binary hastar-cli hastar-cli)"
+    )
+
+
+def import_source(name: str) -> None:
+    """Import module ``name`` from its ``.py`` source even where a compiled build sits next to it (for
+    ``HASTAR_PURE_NUMPY``: the interpreted core, measured and tested against the compiled one)."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    parent = importlib.util.find_spec(name.rpartition(".")[0])
+    assert parent is not None and parent.submodule_search_locations
+    path = Path(list(parent.submodule_search_locations)[0]) / (name.rpartition(".")[2] + ".py")
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)

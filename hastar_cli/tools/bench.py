@@ -214,6 +214,10 @@ def main(argv: list[str] | None = None) -> int:
     paths = args.scenarios or default_scenarios()
     if not paths:
         ap.error("no scenario files given and none found under scenarios/")
+    from hastar_cli.native.kernels import backend_warning
+
+    if (note := backend_warning()) is not None:
+        print(note, file=sys.stderr)
     rows = [bench_scenario(p, args.runs, args.warmup) for p in paths] if args.runs else []
     cli = bench_cli(paths[0], args.cli_runs) if args.cli else None
     env = environment()

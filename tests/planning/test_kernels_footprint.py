@@ -210,32 +210,6 @@ masks = st.builds(
 )
 
 
-@settings(max_examples=150, deadline=None, derandomize=True)
-@given(masks)
-def test_distance_field_is_scipys(occupied):
-    from scipy.ndimage import distance_transform_edt
-
-    from hastar_cli.planning.collision.footprint import distance_cells
-
-    want = distance_transform_edt(~occupied)
-    got = distance_cells(occupied, KERNELS)
-    assert got.dtype == want.dtype and same(got, want)
-    out = np.full(occupied.shape, -1.0)
-    assert bool(KERNELS.edt(np.ascontiguousarray(occupied, dtype=np.uint8), *occupied.shape, out)) == occupied.any()
-
-
-def test_distance_field_on_a_large_grid():
-    from scipy.ndimage import distance_transform_edt
-
-    rng = np.random.default_rng(7)
-    occupied = np.zeros((330, 460), dtype=bool)
-    occupied[rng.integers(0, 330, 40), rng.integers(0, 460, 40)] = True
-    occupied[100:140, 200:320] = True
-    from hastar_cli.planning.collision.footprint import distance_cells
-
-    assert same(distance_cells(occupied, KERNELS), distance_transform_edt(~occupied))
-
-
 @CASES
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.2]), piece=st.sampled_from([0.5, 5.0]))
 def test_tables_alike(seed, res, piece):

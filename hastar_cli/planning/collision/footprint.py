@@ -7,16 +7,10 @@ centimetres from a curb.  ``planner.collision: footprint``.
 
 Grid field (the fast part).  ``lb[iy, ix]`` is a lower bound on the distance
 (m) from the centre c of cell (iy, ix) to the nearest obstacle point or point
-outside the bounds:
-
-    lb(c) = max(clearance(c), res * edt(c) - h)
-
-``clearance`` is :attr:`OccupancyMap.clearance` (the exact distance, capped,
-so never above the true one).  ``edt(c)`` is the Euclidean distance, in cells,
-from c to the nearest cell centre of the *original* map (occupied when its
-centre is within h = res/sqrt(2) of an obstacle, or outside the bounds); every
-obstacle point o lies in a cell whose centre c_o is within h of it, and that
-cell is occupied, so |c - o| >= |c - c_o| - h >= res * edt(c) - h.  For a
+outside the bounds: :attr:`OccupancyMap.clearance`, the exact distance capped
+at the map's clearance cap (never above the true one; it was once raised with
+a full-grid Euclidean distance transform, which cost more to build than it
+saved: far from obstacles the compiled exact test below needs no field).  For a
 point p in the cell with centre c, ``slack(p) = lb(c) - |p - c|`` is a lower
 bound on dist(p, obstacles) (triangle inequality); off the grid it is -inf.
 
@@ -86,7 +80,7 @@ from hastar_cli.planning.occupancy import OccupancyMap
 EPS = 1e-9
 #: m: how far beyond the check's threshold the compiled exact test looks for edges (the most one pose's
 #: clearance can prove for the poses after it, see set_box in _kernels.c)
-BOX_SKIP = 0.5
+BOX_SKIP = 1.0
 
 
 def _lib(lib):
@@ -128,31 +122,6 @@ def disc_cover(vehicle: Vehicle, n: int) -> tuple[np.ndarray, float]:
     seg = vehicle.length / n
     x = vehicle.rear_extent + seg * (np.arange(n) + 0.5)
     return np.column_stack([x, np.zeros(n)]), math.hypot(seg / 2.0, vehicle.half_width)
-
-
-def lower_bound_field(occ: OccupancyMap, lib="auto") -> np.ndarray:
-    """lb (m) per cell: a lower bound on the distance from its centre to obstacles or the bounds' outside."""
-    res = occ.grid.resolution
-    h = occ.grid.half_diagonal
-    if occ.original.all():
-        return np.zeros(occ.original.shape)
-    edt = distance_cells(occ.original, lib) * res - h
-    return np.maximum(occ.clearance, edt)
-
-
-def distance_cells(occupied: np.ndarray, lib="auto") -> np.ndarray:
-    """Euclidean distance (cells) from every cell centre to the nearest occupied one:
-    ``scipy.ndimage.distance_transform_edt(~occupied)``, or the compiled kernel's exact copy of it
-    (hastar_cli/native/_kernels.c, edt: the same numbers) when it is built, which spares the CLI scipy's import.
-    ``lib``: the kernels module, None for scipy, "auto" for :data:`hastar_cli.native.kernels.KERNELS`."""
-    lib = _lib(lib)
-    if lib is not None and hasattr(lib, "edt"):
-        out = np.empty(occupied.shape)
-        if lib.edt(np.ascontiguousarray(occupied, dtype=np.uint8), occupied.shape[0], occupied.shape[1], out):
-            return out
-    from scipy.ndimage import distance_transform_edt  # here, not at import: scipy costs the CLI a third of a second
-
-    return distance_transform_edt(~occupied)
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -278,7 +247,7 @@ class FootprintChecker:
         self.polygons = [np.asarray(p, dtype=float) for p in polygons]
         # The compiled kernels (hastar_cli/native/_kernels.c): the same answers, see there.  kernels=None: numpy only.
         lib = _lib(kernels)
-        self._lb = lower_bound_field(occ, lib).ravel()
+        self._lb = np.ascontiguousarray(occ.clearance, dtype=np.float64).ravel()
         self._ny, self._nx = occ.original.shape
         self._res = res
         self._inv_res = 1.0 / res
