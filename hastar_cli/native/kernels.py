@@ -32,9 +32,9 @@ KERNELS = load()
 CORE_MODULES = ("hastar_cli.planning.search",)
 
 #: How much slower planning runs without the compiled code (the search loop and these kernels), measured
-#: with ``HASTAR_PURE_NUMPY=1 python -m hastar_cli.tools.bench`` on the bundled TPCAP scenarios and the
-#: paper lot (median ratio of planning times; see CHANGELOG).
-INTERPRETED_SLOWDOWN = "{slowdown}"
+#: with ``python -m hastar_cli.tools.bench -n 1`` with and without ``HASTAR_PURE_NUMPY=1`` on TPCAP cases
+#: 1, 3, 6, 9 and the paper lot: 18x, 59x, 43x, 96x and 8x (same expansions, same paths).
+INTERPRETED_SLOWDOWN = "10-100x"
 
 
 def pure_requested() -> bool:

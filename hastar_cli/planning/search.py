@@ -46,7 +46,7 @@ import numpy as np
 
 try:
     import cython
-except ModuleNotFoundError:  # interpreted without Cython installed
+except ImportError:  # interpreted without Cython installed
     from hastar_cli.native.cython_shim import cython
 
 if cython.compiled:
