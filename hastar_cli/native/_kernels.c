@@ -590,8 +590,7 @@ typedef struct {
     /* the primitives' checked poses (set_branches): P runs of K poses, vehicle frame (u, v, cos, sin) */
     double *br;
     Py_ssize_t bP, bK;
-    double step_move, edge_reach; /* set_branches: largest move of a body point between checked poses; the
-                                     distance up to which the edge buckets list every edge (see fp_pose_margin) */
+    double step_move; /* set_branches: the largest move of a body point between consecutive checked poses */
     /* set_box: the rectangle in the vehicle frame and the buckets of edges near its centre (fp_pose_box) */
     int have_box;
     double bx0, bx1, bh, bcx, brc, bbucket, bcap;
@@ -873,102 +872,6 @@ static int fp_pose_hits(FootprintObject *k, double px, double py, double c, doub
     return 0;
 }
 
-/* The per-pose test of fp_pose_hits with, besides its answer, a lower bound on the distance (m) from the
- * rectangle's boundary to the obstacles and the outside of the bounds at this pose (*bound; meaningful only
- * when the pose passes).  The answer is fp_pose_hits' own (the same tests in the same order); the bound
- * takes, for every part of the boundary, the smallest value its proof used: lb - rmax (lb - rmax <= lo, see
- * fp_lo_above) minus the part's radius for the grid levels, the exact distance (capped at what the edge
- * buckets guarantee, edge_reach - the sub-piece's half length) for the last one.  branch_hits uses it to
- * skip the poses that follow: a body point moves at most step_move between consecutive checked poses. */
-static int fp_pose_margin(FootprintObject *k, double px, double py, double c, double s, double *bound) {
-    const double thr = k->thr;
-    fp_point *pt = k->pts;
-    double L = INFINITY;
-    fp_gather(k, px, py, c, s, k->discs, k->nd, pt);
-    int clear = 1;
-    const double disc_r = k->disc_thr - thr;
-    for (Py_ssize_t j = 0; j < k->nd; j++) {
-        if (pt[j].off || !fp_lo_above(k, &pt[j], k->disc_thr)) {
-            clear = 0;
-            break;
-        }
-        const double b = pt[j].lb - k->rmax - disc_r;
-        if (b < L) L = b;
-    }
-    if (clear) {
-        *bound = L;
-        return 0;
-    }
-    L = INFINITY;
-    for (Py_ssize_t j = 0; j < k->nd; j++) k->disc_lb[j] = pt[j].off ? -INFINITY : pt[j].lb - k->rmax;
-    Py_ssize_t na = 0;
-    const double need_skip = thr + k->skip_margin;
-    for (Py_ssize_t q = 0; q < k->npc; q++) {
-        const double b = k->disc_lb[k->piece_disc[q]] - k->piece_reach[q];
-        if (!(b > need_skip)) k->active[na++] = q;
-        else if (b < L) L = b;
-    }
-    for (Py_ssize_t i = 0; i < na; i++) fp_gather(k, px, py, c, s, k->piece_c + 2 * k->active[i], 1, pt + i);
-    Py_ssize_t nn = 0;
-    for (Py_ssize_t i = 0; i < na; i++) {
-        const Py_ssize_t q = k->active[i];
-        if (pt[i].off || fp_hi_within(k, &pt[i], thr)) return 1;
-        if (!fp_lo_above(k, &pt[i], k->piece_thr[q])) k->near[nn++] = q;
-        else {
-            const double b = pt[i].lb - k->rmax - (k->piece_thr[q] - thr);
-            if (b < L) L = b;
-        }
-    }
-    Py_ssize_t nm = 0;
-    const Py_ssize_t ns = k->ns;
-    for (Py_ssize_t i = 0; i < nn; i++) fp_gather(k, px, py, c, s, k->sub_c + 2 * ns * k->near[i], ns, pt + ns * i);
-    for (Py_ssize_t i = 0; i < nn; i++) {
-        const Py_ssize_t q = k->near[i];
-        const double need = k->sub_thr[q];
-        for (Py_ssize_t j = 0; j < ns; j++) {
-            fp_point *e = pt + ns * i + j;
-            if (e->off || fp_hi_within(k, e, thr)) return 1;
-            if (!fp_lo_above(k, e, need)) k->near_sub[nm++] = q * ns + j;
-            else {
-                const double b = e->lb - k->rmax - (need - thr);
-                if (b < L) L = b;
-            }
-        }
-    }
-    const Py_ssize_t dummy = k->ne - 1;
-    for (Py_ssize_t i = 0; i < nm; i++) {
-        const Py_ssize_t m = k->near_sub[i];
-        const double ax = k->sub_a[2 * m], ay = k->sub_a[2 * m + 1], bx = k->sub_b[2 * m], by = k->sub_b[2 * m + 1];
-        const double pax = px + c * ax - s * ay, pay = py + s * ax + c * ay;
-        const double pbx = px + c * bx - s * by, pby = py + s * bx + c * by;
-        if (!(pax > 0.0 && pax < k->width && pay > 0.0 && pay < k->height && pbx > 0.0 && pbx < k->width &&
-              pby > 0.0 && pby < k->height))
-            return 1;
-        double fx = floor(((pax + pbx) / 2.0) / k->bucket), fy = floor(((pay + pby) / 2.0) / k->bucket);
-        fx = fx < 0.0 ? 0.0 : (fx > (double)(k->nbx - 1) ? (double)(k->nbx - 1) : fx);
-        fy = fy < 0.0 ? 0.0 : (fy > (double)(k->nby - 1) ? (double)(k->nby - 1) : fy);
-        const int64_t *row = k->table + ((Py_ssize_t)fy * k->nbx + (Py_ssize_t)fx) * k->tw;
-        double d = k->edge_reach - (k->sub_thr[m / ns] - thr);
-        for (Py_ssize_t e = 0; e < k->tw; e++) {
-            const Py_ssize_t id = (Py_ssize_t)row[e];
-            if (id == dummy) break;
-            const double q1x = k->ea[2 * id], q1y = k->ea[2 * id + 1], q2x = k->eb[2 * id], q2y = k->eb[2 * id + 1];
-            if (fp_segments_within(pax, pay, pbx, pby, q1x, q1y, q2x, q2y, thr)) return 1;
-            double v = fp_point_segment(pax, pay, q1x, q1y, q2x, q2y);
-            double w = fp_point_segment(pbx, pby, q1x, q1y, q2x, q2y);
-            if (w < v) v = w;
-            w = fp_point_segment(q1x, q1y, pax, pay, pbx, pby);
-            if (w < v) v = w;
-            w = fp_point_segment(q2x, q2y, pax, pay, pbx, pby);
-            if (w < v) v = w;
-            if (v < d) d = v;
-        }
-        if (d < L) L = d;
-    }
-    *bound = L;
-    return 0;
-}
-
 static PyObject *Footprint_first_hits(FootprintObject *self, PyObject *args) {
     PyObject *o_poses, *o_c, *o_s, *o_out;
     Py_ssize_t P, K;
@@ -1190,13 +1093,14 @@ static PyObject *Footprint_set_box(FootprintObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
-/* set_branches(fine f64[3*P*K], P, K): the primitives' checked poses in the vehicle frame, for branch_hits. */
+/* set_branches(fine f64[3*P*K], P, K, step_move): the primitives' checked poses in the vehicle frame, and the
+ * largest move of a body point between consecutive ones, for branch_hits. */
 static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
     PyObject *o_l;
     Py_ssize_t P, K;
-    double step_move, edge_reach;
-    if (!PyArg_ParseTuple(args, "Onndd", &o_l, &P, &K, &step_move, &edge_reach)) return NULL;
-    if (P <= 0 || K <= 0 || !(step_move > 0.0) || !(edge_reach >= 0.0)) {
+    double step_move;
+    if (!PyArg_ParseTuple(args, "Onnd", &o_l, &P, &K, &step_move)) return NULL;
+    if (P <= 0 || K <= 0 || !(step_move > 0.0)) {
         PyErr_SetString(PyExc_ValueError, "set_branches: bad sizes");
         return NULL;
     }
@@ -1220,7 +1124,6 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
     self->bP = P;
     self->bK = K;
     self->step_move = step_move;
-    self->edge_reach = edge_reach;
     Py_RETURN_NONE;
 }
 
@@ -1230,8 +1133,8 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
  * s0 ca + c0 sa) of angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which
  * moves no point of the rectangle by more than ~1e-15 of its size, far inside the check's EPS. */
 static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!self->nbufs || self->br == NULL) {
-        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_branches first");
+    if (!self->nbufs || self->br == NULL || !self->have_box) {
+        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_branches and set_box first");
         return NULL;
     }
     if (nargs != 5) {
@@ -1255,8 +1158,7 @@ static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *a
             const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
             double bound;
             const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
-            if (self->have_box ? fp_pose_box(self, px, py, c, s, &bound) : fp_pose_margin(self, px, py, c, s, &bound))
-                break;
+            if (fp_pose_box(self, px, py, c, s, &bound)) break;
             /* poses k + j with bound - j * step > need pass too: their boundary is within j * step of this one's */
             Py_ssize_t j = 1;
             if (bound > need + step) {

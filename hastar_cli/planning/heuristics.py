@@ -83,7 +83,7 @@ class _Scalar:
 class ReedsSheppHeuristic(_Scalar):
     """Reeds-Shepp length (m) from each pose to the goal, obstacles ignored, in the allowed directions."""
 
-    def __init__(self, goal: np.ndarray, radius: float, directions: tuple[int, ...]):
+    def __init__(self, goal: np.ndarray, radius: float, directions: str):
         from hastar_cli.planning import reeds_shepp
 
         self._length = reeds_shepp.path_length
@@ -99,7 +99,7 @@ class ReedsSheppHeuristic(_Scalar):
             out = solver.lengths(poses, self.goal, self.radius, self.directions)
             if out is not None:
                 return out
-        return np.atleast_1d(self._length(poses, self.goal, self.radius, self.directions))
+        return np.atleast_1d(self._length(poses, self.goal, self.radius, self.directions))  # type: ignore[arg-type]
 
 
 #: The largest ratio of a 16-connected grid path's length to the straight line it follows (1.02749, between
@@ -134,7 +134,7 @@ class HolonomicHeuristic(_Scalar):
         cy, cx = -(-ny // k), -(-nx // k)
         pad = np.zeros((cy * k, cx * k), dtype=bool)
         pad[:ny, :nx] = free_fine
-        free = pad.reshape(cy, k, cx, k).any(axis=(1, 3))
+        free = np.asarray(pad.reshape(cy, k, cx, k).any(axis=(1, 3)))
         gi = (min(max(int(goal[1] // self.cell), 0), cy - 1), min(max(int(goal[0] // self.cell), 0), cx - 1))
         free[gi] = True
         self.free = free

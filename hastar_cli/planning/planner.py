@@ -16,6 +16,7 @@ import numpy as np
 
 from hastar_cli.errors import PoseInCollision, num
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
+from hastar_cli.planning.analytic import CurveChecker
 from hastar_cli.planning.heuristics import cost_model
 from hastar_cli.planning.occupancy import GridSpec, OccupancyMap, build_occupancy
 from hastar_cli.planning.primitives import (
@@ -26,7 +27,7 @@ from hastar_cli.planning.primitives import (
     sampling_plan,
 )
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem
-from hastar_cli.planning.search import SearchOutcome, SearchSettings, search
+from hastar_cli.planning.search import Heuristic, SearchOutcome, SearchSettings, search
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
 
 
@@ -43,7 +44,7 @@ class World:
     checker: CenterlineChecker
     build_time_s: float  # s, everything below (map + primitives + checkers)
     #: Checks arbitrary pose sequences with the search's semantics (``first_collision``), for analytic curves.
-    pose_checker: object = None
+    pose_checker: CurveChecker | None = None
     occupancy_time_s: float = 0.0  # s, of which rasterizing and inflating the map
 
     def to_local(self, pose: np.ndarray) -> np.ndarray:
@@ -162,10 +163,12 @@ def _search_parts(problem: Problem, occ: OccupancyMap, polygons: list[np.ndarray
         from hastar_cli.planning.collision.footprint import FootprintChecker
 
         sampling = footprint_sampling(sampling, res)
-        prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+        prims = build_primitives(
+            vehicle, list(spec.steering_angles), spec.speeds, spec.duration, spec.time_step, sampling
+        )
         checker = FootprintChecker(occ, prims, vehicle, sampling.pose_step, vehicle.max_curvature, polygons)
         return prims, checker, checker
-    prims = build_primitives(vehicle, spec.steering_angles, spec.speeds, spec.duration, spec.time_step, sampling)
+    prims = build_primitives(vehicle, list(spec.steering_angles), spec.speeds, spec.duration, spec.time_step, sampling)
     from hastar_cli.planning.analytic import CenterlinePoses
 
     return prims, CenterlineChecker(occ, prims), CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
@@ -423,9 +426,9 @@ def beyond_the_paper(world: World, goal: np.ndarray):
 
     spec = world.problem.planner
     veh = world.vehicle
-    heuristic = None
+    heuristic: Heuristic | None = None
     if spec.heuristic != "quadratic":
-        parts = []
+        parts: list[Heuristic] = []
         if spec.heuristic in ("reeds_shepp", "max"):
             parts.append(ReedsSheppHeuristic(goal, veh.min_turning_radius, rs_directions(spec)))
         if spec.heuristic in ("holonomic", "max"):
@@ -436,6 +439,7 @@ def beyond_the_paper(world: World, goal: np.ndarray):
         heuristic = compile_heuristic(heuristic)  # the same values in one compiled call, when the kernels allow
     analytic = None
     if spec.analytic_expansion:
+        assert world.pose_checker is not None
         analytic = AnalyticExpander(
             goal,
             veh,

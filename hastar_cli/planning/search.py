@@ -40,7 +40,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -58,6 +58,9 @@ else:
     def PyErr_CheckSignals() -> int:
         return 0
 
+
+if TYPE_CHECKING:
+    from hastar_cli.planning.analytic import Shot
 
 QUEUE_EMPTY = "the search queue ran empty: every branch collides or revisits a cell"
 
@@ -81,9 +84,14 @@ class CostTable(Protocol):
     """What a branch adds to g: ``extra[p]`` for a full branch of primitive p (a partial one pays its
     share), and ``switch_cost`` when ``direction[p]`` differs from the previous branch's."""
 
-    extra: tuple[float, ...]
-    direction: tuple[int, ...]
-    switch_cost: float
+    @property
+    def extra(self) -> tuple[float, ...]: ...
+
+    @property
+    def direction(self) -> tuple[int, ...]: ...
+
+    @property
+    def switch_cost(self) -> float: ...
 
 
 class BranchChecker(Protocol):
@@ -102,7 +110,7 @@ class Heuristic(Protocol):
 
 
 class AnalyticExpansion(Protocol):
-    def attempt(self, pose: np.ndarray, expansion: int) -> object | None:
+    def attempt(self, pose: np.ndarray, expansion: int) -> Shot | None:
         """At the ``expansion``-th expansion (from 1), popping ``pose``: a collision-free curve to the goal
         (:class:`~hastar_cli.planning.analytic.Shot`) or None (not due, no curve, or it collides)."""
         ...
@@ -198,7 +206,9 @@ class SearchOutcome:
     collision_free: int
     pruned: int
     search_time_s: float
-    analytic: object = None  # the accepted analytic curve (hastar_cli.planning.analytic.Shot), when it ended the search
+    analytic: Shot | None = (
+        None  # the accepted analytic curve (hastar_cli.planning.analytic.Shot), when it ended the search
+    )
     branch_samples: dict = field(default_factory=dict)  # node id -> samples used, for partial branches only
 
 

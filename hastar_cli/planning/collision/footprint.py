@@ -269,7 +269,12 @@ class FootprintChecker:
         self._piece_threshold = half + self.threshold
         self._sub_threshold = sub_half[:, None] + self.threshold  # (pieces, 1)
         g = occ.grid
-        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold, lib=lib)
+        # One edge index serves both exact tests: the sub-pieces' (which need every edge within
+        # sub_half + threshold of a point) and the whole rectangle's (within its half diagonal + threshold +
+        # BOX_SKIP of its centre, see set_box in _kernels.c); the larger reach lists a superset.
+        half_diag = math.hypot((vehicle.front_extent - vehicle.rear_extent) / 2.0, vehicle.half_width)
+        self._box_reach = max(half_diag + self.threshold + BOX_SKIP, float(sub_half.max()) + self.threshold)
+        self.edges = EdgeIndex(self.polygons, g.width, g.height, self._box_reach, lib=lib)
         if prims is not None:
             self._fine = np.ascontiguousarray(
                 np.concatenate([p.fine for p in prims.primitives]), dtype=np.float64
@@ -341,12 +346,9 @@ class FootprintChecker:
             if prims is not None:
                 # a body point moves at most 2 * motion_margin between consecutive checked poses (see above)
                 step_move = 2.0 * self.motion_margin * (1.0 + 1e-9)
-                self._fk.set_branches(self._fine, *self._shape, step_move, float(sub_half.max()) + self.threshold)
+                self._fk.set_branches(self._fine, *self._shape, step_move)
                 # The whole rectangle against the edges near its centre (fp_pose_box in _kernels.c).
-                half_diag = math.hypot((vehicle.front_extent - vehicle.rear_extent) / 2.0, vehicle.half_width)
-                box_reach = half_diag + self.threshold + BOX_SKIP
-                be = EdgeIndex(self.polygons, g.width, g.height, box_reach, bucket=1.0, lib=lib)
-                self._box_edges = be  # the same edges in the same order as self.edges: the ids agree
+                be = self._box_edges = self.edges
                 table = np.ascontiguousarray(be.table, dtype=np.int64)
                 self._fk.set_box(
                     float(vehicle.rear_extent),
@@ -357,7 +359,7 @@ class FootprintChecker:
                     be.nby,
                     table,
                     table.shape[1],
-                    box_reach,
+                    self._box_reach,
                 )
                 self.first_hits = self._fk.branch_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
 
@@ -445,6 +447,7 @@ class FootprintChecker:
         c = np.cos(poses[:, 2])  # the numpy code's cosines and sines, same expression on the same array
         s = np.sin(poses[:, 2])
         out = np.empty(P, dtype=np.int64)
+        assert self._fk is not None
         self._fk.first_hits(np.ascontiguousarray(poses), c, s, P, K, out)
         return out
 
@@ -467,11 +470,11 @@ class FootprintChecker:
     def first_hits(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
         """The search's interface (:class:`~hastar_cli.planning.search.BranchChecker`): :meth:`free_prefix`.
         (Replaced per instance by the compiled kernel's exact test, ``branch_hits``.)"""
-        return self.free_prefix((x0, y0, psi)).tolist()
+        return self.free_prefix(np.array([x0, y0, psi])).tolist()
 
     def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
         """Every pose along an analytic curve passes (:class:`~hastar_cli.planning.analytic.CurveChecker`)."""
-        if self._box_edges is not None:  # compiled: the exact test with clearance skipping
+        if self._fk is not None and self._box_edges is not None:  # compiled: the exact test, clearance skipping
             return bool(self._fk.curve_free(float(start[0]), float(start[1]), float(start[2]), pieces, float(step)))
         from hastar_cli.planning.analytic import sampled_curve_free
 
