@@ -1132,7 +1132,7 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
  * s0 = sin(psi).  Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa,
  * s0 ca + c0 sa) of angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which
  * moves no point of the rectangle by more than ~1e-15 of its size, far inside the check's EPS. */
-static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs) {
+static PyObject *footprint_branches(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs, int free_only) {
     if (!self->nbufs || self->br == NULL || !self->have_box) {
         PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_branches and set_box first");
         return NULL;
@@ -1148,7 +1148,7 @@ static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *a
     }
     const double x0 = v[0], y0 = v[1], c0 = v[3], s0 = v[4];
     const Py_ssize_t P = self->bP, K = self->bK;
-    PyObject *out = PyTuple_New(P);
+    PyObject *out = free_only ? PyList_New(0) : PyTuple_New(P);
     if (out == NULL) return NULL;
     const double need = self->thr + self->skip_margin, step = self->step_move;
     for (Py_ssize_t p = 0; p < P; p++) {
@@ -1170,14 +1170,33 @@ static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *a
             k += j;
         }
         if (k > K) k = K;
-        PyObject *n = PyLong_FromSsize_t(k);
+        if (free_only && k < K) continue;
+        PyObject *n = PyLong_FromSsize_t(free_only ? p : k);
         if (n == NULL) {
             Py_DECREF(out);
             return NULL;
         }
-        PyTuple_SET_ITEM(out, p, n);
+        if (!free_only) {
+            PyTuple_SET_ITEM(out, p, n);
+        } else {
+            const int bad = PyList_Append(out, n);
+            Py_DECREF(n);
+            if (bad < 0) {
+                Py_DECREF(out);
+                return NULL;
+            }
+        }
     }
     return out;
+}
+
+static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    return footprint_branches(self, args, nargs, 0);
+}
+
+/* branch_free(x0, y0, psi, c0, s0) -> list: the primitives (ascending) whose whole branch passes. */
+static PyObject *Footprint_branch_free(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    return footprint_branches(self, args, nargs, 1);
 }
 
 /* curve_free(x0, y0, psi0, segments ((curvature, signed length), ...), step) -> bool: every pose along the
@@ -1244,6 +1263,8 @@ static PyMethodDef Footprint_methods[] = {
      "set_box(x0, x1, h, bucket, nbx, nby, table, tw, reach): the rectangle and its edge buckets for branch_hits"},
     {"set_branches", (PyCFunction)Footprint_set_branches, METH_VARARGS,
      "set_branches(fine, P, K): the primitives' checked poses (vehicle frame) for branch_hits"},
+    {"branch_free", (PyCFunction)(void (*)(void))Footprint_branch_free, METH_FASTCALL,
+     "branch_free(x0, y0, psi, c0, s0) -> list: the primitives whose whole branch passes"},
     {"branch_hits", (PyCFunction)(void (*)(void))Footprint_branch_hits, METH_FASTCALL,
      "branch_hits(x0, y0, psi, c0, s0) -> tuple: per primitive, checked poses that pass before the first failing one"},
     {"free_prefix", (PyCFunction)Footprint_free_prefix, METH_VARARGS,

@@ -142,6 +142,14 @@ class DenseCenterlineChecker:
         from (x0, y0, psi); c, s = math.cos/sin(psi).  (Replaced per instance by the compiled kernel's.)"""
         return self.free_prefix((x0, y0, psi)).tolist()
 
+    def free_list(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
+        """Primitives (ascending) whose whole branch from (x0, y0, psi) is free; c, s = math.cos/sin(psi).
+
+        The search's fast path: the same answer as ``np.flatnonzero(free_branches(pose))``.  (With the
+        compiled kernel this method is replaced, per instance, by the kernel call itself.)
+        """
+        return np.flatnonzero(self.free_branches((x0, y0, psi))).tolist()
+
     def free_branches(self, pose) -> np.ndarray:
         """Per primitive: True when the whole branch is free (``free_prefix(pose) == n_fine``)."""
         return self.free_prefix(pose) >= self._shape[1]
@@ -324,14 +332,6 @@ class CenterlineChecker(DenseCenterlineChecker):
         fy += fx
         fy += self._base
         return open_groups, self._occp[fy.astype(np.intp)]
-
-    def free_list(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
-        """Primitives (ascending) whose whole branch from (x0, y0, psi) is free; c, s = math.cos/sin(psi).
-
-        The search's fast path: the same answer as ``np.flatnonzero(free_branches(pose))``.  (With the
-        compiled kernel this method is replaced, per instance, by the kernel call itself.)
-        """
-        return np.flatnonzero(self.free_branches((x0, y0, psi))).tolist()
 
     def _inside(self, pose) -> bool:
         x, y = float(pose[0]), float(pose[1])

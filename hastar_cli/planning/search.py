@@ -102,6 +102,12 @@ class BranchChecker(Protocol):
         free before the first collision (``n_fine`` when the whole branch is free)."""
         ...
 
+    def free_list(self, x: float, y: float, psi: float, c: float, s: float) -> Sequence[int]:
+        """The primitives (ascending) whose whole branch is free: ``first_hits``' full ones, possibly found
+        faster (a branch may be given up at any colliding pose).  The search asks this far from the goal
+        when it keeps no partial branches."""
+        ...
+
 
 class Heuristic(Protocol):
     def value(self, x: float, y: float, psi: float) -> float:
@@ -356,6 +362,7 @@ def search(
     new: cython.Py_ssize_t
     p: cython.Py_ssize_t
     q: cython.Py_ssize_t
+    is_near: cython.bint
     best_j: cython.Py_ssize_t
     best_p: cython.Py_ssize_t
     j: cython.Py_ssize_t
@@ -408,12 +415,17 @@ def search(
         s = sin(p0)
         nodes.cos[node] = c
         nodes.sin[node] = s
-        first = checker.first_hits(x0, y0, p0, c, s)
+        is_near = hypot(x0 - gx, y0 - gy) <= near
+        full = None  # far from the goal, without partial branches, only the wholly free branches matter
+        if is_near or partial:
+            first = checker.first_hits(x0, y0, p0, c, s)
+        else:
+            full = checker.free_list(x0, y0, p0, c, s)
         generated += P
         na_child = nodes.na[node] + 1
         g_parent = nodes.g[node]
         dir_parent = nodes.dirn[node]
-        if hypot(x0 - gx, y0 - gy) <= near:
+        if is_near:
             # The goal test: the earliest path sample within tolerance, before the branch's first collision;
             # ties go to the lowest primitive.
             best_j = S + 1
@@ -448,10 +460,14 @@ def search(
                 new = nodes.add(ex, ey, ep, node, p, na_child, h + k_a * na_child + g, h, g, dir_v[p])
                 collision_free += 1
                 return finish("success", "goal reached", new, j, goal_branch=branch)
-        for q in range(2 * P if partial else P):
+        n_children: cython.Py_ssize_t = len(full) if full is not None else (2 * P if partial else P)
+        for q in range(n_children):
             # Full branches first (ascending), then, with partial_branches, the colliding ones that have a free
             # sample, cut at their last free sample.
-            if q < P:
+            if full is not None:
+                p = full[q]
+                m = S
+            elif q < P:
                 p = q
                 if first[p] < n_fine:
                     continue

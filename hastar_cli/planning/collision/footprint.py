@@ -362,6 +362,7 @@ class FootprintChecker:
                     self._box_reach,
                 )
                 self.first_hits = self._fk.branch_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
+                self.free_list = self._fk.branch_free  # type: ignore[method-assign]
 
     @property
     def margin(self) -> float:
@@ -471,6 +472,11 @@ class FootprintChecker:
         """The search's interface (:class:`~hastar_cli.planning.search.BranchChecker`): :meth:`free_prefix`.
         (Replaced per instance by the compiled kernel's exact test, ``branch_hits``.)"""
         return self.free_prefix(np.array([x0, y0, psi])).tolist()
+
+    def free_list(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
+        """The primitives (ascending) whose whole branch passes (replaced per instance when compiled)."""
+        K = self._shape[1]
+        return [p for p, k in enumerate(self.first_hits(x0, y0, psi, c, s)) if k >= K]
 
     def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
         """Every pose along an analytic curve passes (:class:`~hastar_cli.planning.analytic.CurveChecker`)."""
