@@ -84,12 +84,15 @@ def plan(
     """
     from hastar_cli.io.folders import write_files
     from hastar_cli.io.plan_files import plan_files, summary_line
+    from hastar_cli.native.kernels import backend_warning
     from hastar_cli.planning.planner import plan as run_plan
     from hastar_cli.scenario.loader import load_scenario
 
     try:
         sc = load_scenario(scenario)
         _warn_repairs(sc, scenario)
+        if (note := backend_warning()) is not None:
+            typer.echo(note, err=True)  # one line: the compiled core is missing, and what that costs
         result = run_plan(sc, source=str(scenario))
         target = out if out is not None else default_out_dir(sc.name or scenario.stem)
         write_files(target, plan_files(result, sc))

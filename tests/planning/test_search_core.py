@@ -266,3 +266,32 @@ def test_search_stops_on_time_limit_and_budget():
 
     out = search(start, goal, prims, CenterlineChecker(occ, prims), replace(s0, time_limit=-1.0))
     assert out.status == "no_path" and out.reason == "time_limit (-1 s) reached" and out.expansions == 0
+
+
+def test_without_cython_or_the_build_the_same_source_runs_and_says_so(tmp_path):
+    """No Cython installed, compiled code switched off: search.py imports through the shim, plans the paper
+    lot to the golden path, and the backend note names what is missing."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    code = f"""
+import os, sys
+sys.modules["cython"] = None  # as if Cython were not installed
+os.environ["HASTAR_PURE_NUMPY"] = "1"
+import hastar_cli.planning.search as s
+from hastar_cli.native.kernels import backend_name, backend_warning
+assert s.__file__.endswith("search.py") and not s.cython.compiled, s.__file__
+from hastar_cli.io.plan_files import plan_files
+from hastar_cli.planning.planner import plan
+from hastar_cli.scenario.loader import load_scenario
+sc = load_scenario({str(root / "scenarios" / "paper_reverse_parking.yaml")!r})
+files = plan_files(plan(sc), sc)
+assert files["path.csv"] == open({str(root / "tests" / "golden" / "paper_path.csv")!r}).read()
+print(backend_name())
+print(backend_warning())
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path)
+    name, note = out.stdout.strip().splitlines()
+    assert "interpreted" in name and note.startswith("note: ") and "slower" in note
