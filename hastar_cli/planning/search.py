@@ -35,6 +35,7 @@ version that the tests compare this loop with.
 
 from __future__ import annotations
 
+import gc
 import heapq
 import math
 import time
@@ -284,8 +285,29 @@ def search(
     """Run the search in the map's local frame; ``start`` and ``goal`` are (x, y, psi).
 
     ``prims`` is the :class:`~hastar_cli.planning.primitives.PrimitiveSet` the checker was built for;
-    ``heuristic`` defaults to Eq. 10 with ``settings.Q``.
+    ``heuristic`` defaults to Eq. 10 with ``settings.Q``.  Python's cyclic garbage collector is paused
+    meanwhile: the search makes hundreds of thousands of small tuples and lists, none of which can form a
+    cycle, and the collector's passes over them were a tenth of a search's time.
     """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _search(start, goal, prims, checker, settings, heuristic, analytic, clock)
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _search(
+    start: np.ndarray,
+    goal: np.ndarray,
+    prims,
+    checker: BranchChecker,
+    settings: SearchSettings,
+    heuristic: Heuristic | None = None,
+    analytic: AnalyticExpansion | None = None,
+    clock: Callable[[], float] = time.perf_counter,
+) -> SearchOutcome:
     t0: cython.double = clock()
     if heuristic is None:
         heuristic = QuadraticHeuristic(goal, settings.Q)
