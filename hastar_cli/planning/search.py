@@ -298,16 +298,8 @@ def search(
             gc.enable()
 
 
-def _search(
-    start: np.ndarray,
-    goal: np.ndarray,
-    prims,
-    checker: BranchChecker,
-    settings: SearchSettings,
-    heuristic: Heuristic | None = None,
-    analytic: AnalyticExpansion | None = None,
-    clock: Callable[[], float] = time.perf_counter,
-) -> SearchOutcome:
+def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -> SearchOutcome:
+    """:func:`search`'s loop (its arguments, in its order)."""
     t0: cython.double = clock()
     if heuristic is None:
         heuristic = QuadraticHeuristic(goal, settings.Q)
