@@ -298,8 +298,9 @@ def search(
             gc.enable()
 
 
-def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -> SearchOutcome:
-    """:func:`search`'s loop (its arguments, in its order)."""
+def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -> SearchOutcome:  # long: one loop
+    """:func:`search`'s loop (its arguments, in its order).  Long because it is the inner loop: compiled,
+    its locals are C values, and splitting it further would pass a dozen of them through every call."""
     t0: cython.double = clock()
     if heuristic is None:
         heuristic = QuadraticHeuristic(goal, settings.Q)
@@ -377,8 +378,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     p: cython.Py_ssize_t
     q: cython.Py_ssize_t
     is_near: cython.bint
-    best_j: cython.Py_ssize_t
-    best_p: cython.Py_ssize_t
+    hit: cython.Py_ssize_t
     j: cython.Py_ssize_t
     m: cython.Py_ssize_t
     fh: cython.Py_ssize_t
@@ -398,9 +398,6 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     j_cost: cython.double
     cost: cython.double
     err: cython.double
-    bx: cython.double
-    by: cython.double
-    w: cython.double
     pop = heapq.heappop
     push = heapq.heappush
     while heap:
@@ -442,25 +439,10 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
         if is_near:
             # The goal test: the earliest path sample within tolerance, before the branch's first collision;
             # ties go to the lowest primitive.
-            best_j = S + 1
-            best_p = -1
-            for p in range(P):
-                fh = first[p]
-                j = 0
-                while j < S and j < best_j:
-                    if (j + 1) * n_sub > fh:
-                        break
-                    bx = x0 + c * samp[p, j + 1, 0] - s * samp[p, j + 1, 1]
-                    by = y0 + s * samp[p, j + 1, 0] + c * samp[p, j + 1, 1]
-                    w = wrap(p0 + samp[p, j + 1, 2] - gpsi)
-                    if (bx - gx) * (bx - gx) + (by - gy) * (by - gy) <= tol_p2 and fabs(w) <= tol_h:
-                        best_j = j
-                        best_p = p
-                        break
-                    j += 1
-            if best_p >= 0:
-                p = best_p
-                j = best_j + 1
+            hit = _goal_sample(first, samp, P, S, n_sub, x0, y0, p0, c, s, gx, gy, gpsi, tol_p2, tol_h)
+            if hit >= 0:
+                p = hit // (S + 1)
+                j = hit % (S + 1)
                 branch = np.column_stack(
                     [
                         x0 + c * local[p, :, 0] - s * local[p, :, 1],
@@ -517,6 +499,52 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             push(heap, (j_cost, counter, new))
             counter += 1
     return finish("no_path", reason, best_partial, nodes.cut.get(best_partial, S) if best_partial else 0)
+
+
+@cython.cfunc
+def _goal_sample(
+    first,
+    samp: cython.double[:, :, ::1],
+    P: cython.Py_ssize_t,
+    S: cython.Py_ssize_t,
+    n_sub: cython.Py_ssize_t,
+    x0: cython.double,
+    y0: cython.double,
+    p0: cython.double,
+    c: cython.double,
+    s: cython.double,
+    gx: cython.double,
+    gy: cython.double,
+    gpsi: cython.double,
+    tol_p2: cython.double,
+    tol_h: cython.double,
+) -> cython.Py_ssize_t:
+    """The goal test of the branches from (x0, y0, p0): the earliest path sample j (1..S) within tolerance,
+    before the branch's first collision (``first[p]`` free checked poses); ties go to the lowest primitive.
+    Returns p * (S + 1) + j, or -1 when no sample passes."""
+    best_j: cython.Py_ssize_t = S + 1
+    best_p: cython.Py_ssize_t = -1
+    p: cython.Py_ssize_t
+    j: cython.Py_ssize_t
+    fh: cython.Py_ssize_t
+    bx: cython.double
+    by: cython.double
+    w: cython.double
+    for p in range(P):
+        fh = first[p]
+        j = 0
+        while j < S and j < best_j:
+            if (j + 1) * n_sub > fh:
+                break
+            bx = x0 + c * samp[p, j + 1, 0] - s * samp[p, j + 1, 1]
+            by = y0 + s * samp[p, j + 1, 0] + c * samp[p, j + 1, 1]
+            w = wrap(p0 + samp[p, j + 1, 2] - gpsi)
+            if (bx - gx) * (bx - gx) + (by - gy) * (by - gy) <= tol_p2 and fabs(w) <= tol_h:
+                best_j = j
+                best_p = p
+                break
+            j += 1
+    return -1 if best_p < 0 else best_p * (S + 1) + best_j + 1
 
 
 @cython.cfunc

@@ -227,7 +227,7 @@ class FootprintChecker:
     ``polygons`` are the obstacles in the local frame (the map's).
     """
 
-    def __init__(
+    def __init__(  # long: the check's tables, grid to exact level, and the kernel bound to them
         self,
         occ: OccupancyMap,
         prims,
@@ -344,25 +344,30 @@ class FootprintChecker:
                 skip_margin,
             )
             if prims is not None:
-                # a body point moves at most 2 * motion_margin between consecutive checked poses (see above)
-                step_move = 2.0 * self.motion_margin * (1.0 + 1e-9)
-                self._fk.set_branches(self._fine, *self._shape, step_move)
-                # The whole rectangle against the edges near its centre (fp_pose_box in _kernels.c).
-                be = self._box_edges = self.edges
-                table = np.ascontiguousarray(be.table, dtype=np.int64)
-                self._fk.set_box(
-                    float(vehicle.rear_extent),
-                    float(vehicle.front_extent),
-                    float(vehicle.half_width),
-                    be.bucket,
-                    be.nbx,
-                    be.nby,
-                    table,
-                    table.shape[1],
-                    self._box_reach,
-                )
-                self.first_hits = self._fk.branch_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
-                self.free_list = self._fk.branch_free  # type: ignore[method-assign]
+                self._bind_branches(vehicle)
+
+    def _bind_branches(self, vehicle: Vehicle) -> None:
+        """Give the kernel the primitives and the rectangle's edge buckets; the search's checks become its calls."""
+        assert self._fk is not None
+        # a body point moves at most 2 * motion_margin between consecutive checked poses (see above)
+        step_move = 2.0 * self.motion_margin * (1.0 + 1e-9)
+        self._fk.set_branches(self._fine, *self._shape, step_move)
+        # The whole rectangle against the edges near its centre (fp_pose_box in _kernels.c).
+        be = self._box_edges = self.edges
+        table = np.ascontiguousarray(be.table, dtype=np.int64)
+        self._fk.set_box(
+            float(vehicle.rear_extent),
+            float(vehicle.front_extent),
+            float(vehicle.half_width),
+            be.bucket,
+            be.nbx,
+            be.nby,
+            table,
+            table.shape[1],
+            self._box_reach,
+        )
+        self.first_hits = self._fk.branch_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
+        self.free_list = self._fk.branch_free  # type: ignore[method-assign]
 
     @property
     def margin(self) -> float:
