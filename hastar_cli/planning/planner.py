@@ -541,7 +541,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
             path,
             world.vehicle,
             [p + world.origin for p in world.polygons],
-            tuple(sc.bounds),
+            sc.bounds,
             sc.start.as_array(),
             sc.goal.as_array(),
             (spec.goal_tolerance.position, spec.goal_tolerance.heading),

@@ -183,13 +183,13 @@ class EdgeIndex:
         lib = _lib(lib)
         if lib is not None and hasattr(lib, "near_edges"):
             # compiled: the same distances and comparison, as a (buckets, edges) mask
-            a, b = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
+            ea, eb = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
             step = max(1, 4_000_000 // max(1, dummy))  # buckets per call: a mask of at most 4 MB
             found = []
             for lo in range(0, len(centres), step):
                 c = np.ascontiguousarray(centres[lo : lo + step])
                 mask = np.empty((len(c), dummy), dtype=np.uint8)
-                lib.near_edges(c, len(c), a, b, dummy, float(radius), mask)
+                lib.near_edges(c, len(c), ea, eb, dummy, float(radius), mask)
                 r, e = np.nonzero(mask)  # row by row, edges ascending: the lists below
                 found.append((r + lo, e))
             rows = np.concatenate([r for r, _ in found])
@@ -199,7 +199,7 @@ class EdgeIndex:
             first = np.cumsum(counts) - counts
             self.table[rows, np.arange(len(rows)) - first[rows]] = cols
             return
-        lists = []
+        lists: list[np.ndarray] = []
         step = max(1, 2_000_000 // max(1, dummy))
         for lo in range(0, len(centres), step):
             c = centres[lo : lo + step, None, :]
@@ -285,7 +285,7 @@ class FootprintChecker:
         self._box_edges: EdgeIndex | None = None
         if lib is not None and hasattr(lib, "FootprintKernel"):
             f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-            self._kernel_tables = tables = (  # kept alive with the kernel, which holds their buffers
+            self._kernel_tables: tuple[np.ndarray, ...] = (  # kept alive with the kernel, which holds their buffers
                 f64(self._lb),
                 f64(self._clear),
                 f64(self.discs),
@@ -299,6 +299,7 @@ class FootprintChecker:
                 f64(self.edges.b),
                 np.ascontiguousarray(self.edges.table, dtype=np.int64),
             )
+            tables = self._kernel_tables
             # For each piece, the disc whose centre is nearest to all of it and that distance (vehicle frame), over
             # every point of the piece the check uses, rounded up: the kernel skips a piece that disc proves clear.
             pts = np.concatenate([self.sub_a, self.sub_b, self.sub_c, self.piece_c[:, None, :]], axis=1)
@@ -307,7 +308,7 @@ class FootprintChecker:
             piece_reach = f64(reach.min(axis=0) * (1.0 + 1e-9) + 1e-9)
             # Rounding errors in coordinates, distances and bounds are ~1e-15 of the map's size; this is 10^6 times that.
             skip_margin = 1e-9 * (1.0 + float(g.width) + float(g.height) + float(vehicle.length))
-            self._kernel_tables += (piece_disc, piece_reach)
+            self._kernel_tables = (*self._kernel_tables, piece_disc, piece_reach)
             lb, clr, discs, pc, pt, sc, sa, sb, st, ea, eb, table = tables
             self._fk = lib.FootprintKernel(
                 lb,
@@ -426,7 +427,7 @@ class FootprintChecker:
         cc, ss, cx, cy = c[cand, None], s[cand, None], px[cand, None], py[cand, None]
         ux, uy = self.piece_c[:, 0], self.piece_c[:, 1]
         lo, hi = self.bounds(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy)  # (M, pieces)
-        failed = (hi <= self.threshold).any(axis=1)
+        failed = np.asarray((hi <= self.threshold).any(axis=1))
         hit[cand[failed]] = True
         near = ~(lo > self._piece_threshold) & ~failed[:, None]
         pose_k, piece_k = np.nonzero(near)
@@ -436,7 +437,7 @@ class FootprintChecker:
         cc, ss, cx, cy = c[cand[pose_k], None], s[cand[pose_k], None], px[cand[pose_k], None], py[cand[pose_k], None]
         ux, uy = self.sub_c[piece_k, :, 0], self.sub_c[piece_k, :, 1]  # (Q, n_split)
         lo, hi = self.bounds(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy)
-        failed = (hi <= self.threshold).any(axis=1)
+        failed = np.asarray((hi <= self.threshold).any(axis=1))
         hit[cand[pose_k[failed]]] = True
         near = ~(lo > self._sub_threshold[piece_k]) & ~failed[:, None]
         q_k, sub_k = np.nonzero(near)
