@@ -83,67 +83,50 @@ def backend_params():
 
 
 # ---------------------------------------------------------------- exact path verification
-# hastar_cli.verify.path._sweep_check as it was before the verification speed work
-# (every placement's distance computed with shapely, one golden-section
-# evaluation per call), copied verbatim but for the name.  It uses the
-# verify module's helpers (_motions, _clearances, _obstacle_union, ...),
-# which the speed work left unchanged.
+# hastar_cli.verify's sweep in its slow form: every placement's distance to every obstacle, area and
+# linework each on its own (no window, no bound, no first-placement-only area test), one golden-section
+# evaluation per call.  It shares only the motion reconstruction and the obstacle geometries
+# (ObstacleSet.lines / .areas) with the fast form.
+
+import shapely  # noqa: E402
 
 from hastar_cli.geometry.vehicle import Vehicle  # noqa: E402
-from hastar_cli.verify.path import (  # noqa: E402
-    MAX_PLACEMENTS,
-    MAX_REFINE,
-    MIN_STEP,
-    STEP,
-    Check,
-    VerificationReport,
-    _clearances,
-    _motions,
-    _num,
-    _obstacle_union,
-)
+from hastar_cli.verify.path import _num  # noqa: E402
+from hastar_cli.verify.report import Check, VerificationReport  # noqa: E402
+from hastar_cli.verify.sweep import MAX_PLACEMENTS, MAX_REFINE, MIN_STEP, STEP, bounds_clearance, rectangles  # noqa: E402
 
 
-def reference_sweep_check(
-    local: np.ndarray,
-    vehicle: Vehicle,
-    polygons: list[np.ndarray],
-    bounds,
-    rep: VerificationReport,
-    origin,
-    quantum: float = 0.0,
-) -> tuple[Check, Check]:
-    """The ``bounds`` and ``collision`` checks over the continuous motion (see the module docstring);
-    ``quantum`` as in the fast form (the rounding allowance of far-away rows, passed on to ``_motions``)."""
+def _clearances(poses, vehicle, geoms, bounds):
+    rects = rectangles(poses, vehicle)
+    to_bounds = bounds_clearance(rects, bounds)
+    if geoms is None:
+        return np.full(len(poses), np.inf), to_bounds
+    with np.errstate(all="ignore"):
+        polys = shapely.polygons(rects)
+        d = shapely.distance(polys[:, None], geoms[None, :]).min(axis=1)
+    return d, to_bounds
+
+
+def reference_swept_checks(local, mot, vehicle: Vehicle, obstacles, bounds, rep: VerificationReport, origin):
+    """The ``bounds`` and ``collision`` checks over the continuous motion, every placement exactly."""
     if len(local) == 1:
         idx, tau = np.zeros(1, dtype=np.int64), np.zeros(1)
-        mot = None
         poses, times = local[:, 1:4].copy(), local[:, 0].copy()
-        counts = np.zeros(0, dtype=np.int64)
         step = np.zeros(0)
     else:
-        mot = _motions(local, vehicle, quantum)
         with np.errstate(over="ignore", invalid="ignore"):
             need = np.maximum(1.0, np.ceil(mot.disp / STEP))
             total_f = float(need.sum()) + len(need)
         if not math.isfinite(total_f) or total_f > MAX_PLACEMENTS:
             shown = f"{total_f:.3g}" if math.isfinite(total_f) else "unboundedly many"
-            msg = (
-                f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
-            )
+            msg = f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
             x, y = local[:, 1], local[:, 2]
             out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
             if len(out):  # the rear axle itself is off the map: no need to look between rows
                 j = int(out[0])
-                return (
-                    Check(
-                        "bounds",
-                        False,
-                        f"the vehicle leaves the map: row {j} (rear axle x = "
-                        f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it",
-                    ),
-                    Check("collision", False, msg),
-                )
+                return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
+                              f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
+                        Check("collision", False, msg))
             return Check("bounds", False, msg), Check("collision", False, msg)
         counts = need.astype(np.int64)
         # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
@@ -155,8 +138,8 @@ def reference_sweep_check(
         poses[last] = local[1:, 1:4]  # land exactly on the rows
         poses[start] = local[:-1, 1:4]
         step = mot.disp / counts
-    obstacles = _obstacle_union(polygons)
-    to_obst, to_bounds = _clearances(poses, vehicle, obstacles, bounds)
+    geoms = np.concatenate([obstacles.areas, obstacles.lines]) if len(obstacles) else None
+    to_obst, to_bounds = _clearances(poses, vehicle, geoms, bounds)
     rep.placements = len(poses)
 
     def at(t: float, pose) -> str:
@@ -173,7 +156,7 @@ def reference_sweep_check(
 
             def f(t: float) -> tuple[float, np.ndarray]:
                 pm = mot.poses(i, np.array([t]))  # noqa: B023 (called at once, inside the loop)
-                o, bd = _clearances(pm, vehicle, obstacles, bounds)
+                o, bd = _clearances(pm, vehicle, geoms, bounds)
                 return float(o[0] if what == "obstacle" else bd[0]), pm[0]
 
             c_ = b_ - g * (b_ - a_)
@@ -235,7 +218,7 @@ def reference_sweep_check(
             budget -= len(si)
             tm = 0.5 * (ta + tb)
             pm = mot.poses(si, tm)
-            o, bd = _clearances(pm, vehicle, obstacles, bounds)
+            o, bd = _clearances(pm, vehicle, geoms, bounds)
             cm = o if what == "obstacle" else bd
             rep.placements += len(si)
             w = int(np.argmin(cm))
@@ -253,12 +236,12 @@ def reference_sweep_check(
         return True, "", best
 
     ok_b, why_b, best_b = prove(to_bounds, "map edge")
-    ok_o, why_o, best_o = prove(to_obst, "obstacle") if obstacles is not None else (True, "", (math.inf, math.nan, ()))
+    ok_o, why_o, best_o = prove(to_obst, "obstacle") if geoms is not None else (True, "", (math.inf, math.nan, ()))
     best, to = (best_o, "obstacle") if best_o[0] <= best_b[0] else (best_b, "map edge")
     rep.min_clearance, rep.min_clearance_t, rep.min_clearance_to = best[0], best[1], to
     rep.min_clearance_xy = (float(best[2][0] + origin[0]), float(best[2][1] + origin[1]))
     cb = Check("bounds", ok_b, f"inside the map, {best_b[0]:.3f} m from its edge at the closest" if ok_b else why_b)
-    if obstacles is None:
+    if geoms is None:
         co = Check("collision", True, "no obstacles")
     elif ok_o:
         co = Check(
@@ -282,9 +265,9 @@ def reference_verify_path(*args, **kwargs):
     """:func:`hastar_cli.verify.path.verify_path` with the sweep check above (the slow oracle)."""
     import hastar_cli.verify.path as verify_mod
 
-    saved = verify_mod._sweep_check
-    verify_mod._sweep_check = reference_sweep_check
+    saved = verify_mod._swept_checks
+    verify_mod._swept_checks = reference_swept_checks
     try:
         return verify_mod.verify_path(*args, **kwargs)
     finally:
-        verify_mod._sweep_check = saved
+        verify_mod._swept_checks = saved

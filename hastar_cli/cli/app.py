@@ -176,15 +176,17 @@ MAX_CSV_BYTES = 64 * 1024 * 1024
 @app.command()
 def verify(
     scenario: Path = typer.Argument(..., help="Scenario YAML file the path is meant for."),
-    path_csv: Path = typer.Argument(..., help="CSV with columns t,x,y,psi,v,delta (any planner's)."),
+    path_csv: Path = typer.Argument(
+        ..., help="CSV with columns t,x,y,psi,v,delta (any planner's), or pose-only x,y,psi [+ t, v or direction, delta]."
+    ),
 ) -> None:
-    """Check a path exactly against the scenario's polygons: collision, bounds, kinematics, start, goal.
+    """Check a path exactly against the scenario's obstacles as drawn: collision, bounds, kinematics, start, goal.
 
     Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid, 130 interrupted.
     """
     from hastar_cli.errors import ScenarioError
     from hastar_cli.geometry.vehicle import Vehicle
-    from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
+    from hastar_cli.io.path_csv import read_path_rows
     from hastar_cli.planning.planner import directions_of
     from hastar_cli.scenario.loader import load_scenario, read_text
     from hastar_cli.verify.path import verify_path
@@ -194,7 +196,7 @@ def verify(
         _warn_repairs(sc, scenario)
         text = read_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
         try:
-            path = parse_csv_table(text, PATH_HEADER)
+            path = read_path_rows(text)
         except ValueError as exc:
             raise ScenarioError(str(path_csv), "", str(exc)) from None
     except HastarError as exc:
@@ -210,6 +212,7 @@ def verify(
         sc.goal.as_array(),
         (spec.goal_tolerance.position, spec.goal_tolerance.heading),
         directions_of(spec),
+        drawn=sc.map.drawn(),
     )
     for c in rep.checks:
         typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<12} {c.detail}")

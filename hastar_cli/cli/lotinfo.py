@@ -73,7 +73,9 @@ def lot_info(world: World, sc: Scenario) -> LotInfo:
     n_rect = sum(isinstance(o, Rectangle) for o in sc.map.obstacles)
     start, goal = sc.start.as_array(), sc.goal.as_array()
     local = np.stack([world.to_local(start), world.to_local(goal)])
-    clear = body_clearance(local, world.vehicle, world.polygons, world.local_bounds)
+    clear = body_clearance(
+        local, world.vehicle, world.polygons, world.local_bounds, [d - world.origin for d in world.problem.drawn]
+    )
     return LotInfo(
         name=sc.name or "",
         bounds=tuple(sc.map.bounds),

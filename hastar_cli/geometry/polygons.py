@@ -10,6 +10,17 @@ comes out as the full star including its centre pentagon, a bow-tie as its two
 triangles, a ring whose closing vertex is a rounding error off the first as
 (essentially) the polygon itself.
 
+Every drawn edge is inside the cover: the repair is the union of those faces and a strip
+2 x :data:`STRIP_HALF_WIDTH` wide along every edge of the ring as drawn (zero-width spikes, retraced
+edges, and the slivers between a spike's outgoing and return edges that cross by 1e-13 m included), so a
+reader testing the ring's edges, whatever it makes of the faces, finds nothing outside the cover.
+
+The work is bounded before it is done: crossings are counted first (an STRtree query, stopped once it
+has compared more than :data:`MAX_REPAIR_PAIRS` pairs of edge envelopes), and a ring with more than
+:data:`MAX_REPAIR_CROSSINGS` crossings is refused (``hastar import-tpcap`` replaces it by its convex
+hull), so any ring is answered in about a second.  Repairs are remembered by the ring's bytes: the
+loader's validation and its polygon list ask for the same ring twice.
+
 Pure: arrays in, arrays out.  Geometry is done relative to the ring's minimum
 corner so far-from-origin coordinates (UTM, 10^6 m) keep their precision;
 results are in the caller's (file) frame.
@@ -21,10 +32,14 @@ import re
 
 import numpy as np
 
-#: Most pairs of crossing or touching non-adjacent edges a ring may have to be repaired: noding a ring
-#: whose every edge crosses every other would create n^2 / 2 vertices (10^9 for a 50 000-vertex file).
-#: Counted in bounded memory before any noding; a CAD ring with a few stray crossings needs a handful.
-MAX_REPAIR_CROSSINGS = 100_000
+#: Most pairs of crossing or touching non-adjacent edges a ring may have to be repaired: noding,
+#: polygonizing and joining the faces take about 0.3 s per thousand crossings (a {301/150} star, 45,000
+#: crossings, took 8 s; a 27 kB one with 99,000, 259 s).  Counted in bounded time before any noding; a
+#: CAD ring with a few stray crossings needs a handful.
+MAX_REPAIR_CROSSINGS = 2_000
+#: Most pairs of edge envelopes the crossing count compares before it gives up (a spiral's nested
+#: envelopes make every pair a candidate): a few seconds of work at most.
+MAX_REPAIR_PAIRS = 2_000_000
 
 #: Half-width (m) of the strip that stands in for a ring's zero-width parts (spikes, retraced edges), as
 #: ``hastar import-tpcap`` keeps a polygon drawn as a segment.
@@ -70,36 +85,55 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
     1 cm strip.  Raises ValueError when the ring encloses no area at all (its edges only retrace each
     other).
     """
-    ring = np.asarray(ring, dtype=float)
-    crossings = count_crossings(ring - ring.min(axis=0), MAX_REPAIR_CROSSINGS)
-    if crossings > MAX_REPAIR_CROSSINGS:
-        raise ValueError(
-            f"polygon is not simple and its edges cross or touch more than {MAX_REPAIR_CROSSINGS:,} "
-            "times: too tangled to repair; redraw it"
-        )
-    return _cover(ring, 0)
+    ring = np.ascontiguousarray(ring, dtype=float)
+    key = (ring.shape, ring.tobytes())
+    hit = _CACHE.get(key)
+    if hit is None:
+        crossings = count_crossings(ring - ring.min(axis=0), MAX_REPAIR_CROSSINGS)
+        if crossings > MAX_REPAIR_CROSSINGS:
+            hit = ValueError(
+                f"polygon is not simple and its edges cross or touch more than {MAX_REPAIR_CROSSINGS:,} "
+                "times: too tangled to repair; redraw it"
+            )
+        else:
+            try:
+                hit = _cover(ring, 0)
+            except ValueError as exc:
+                hit = exc
+        if len(_CACHE) >= 256:
+            _CACHE.pop(next(iter(_CACHE)))
+        _CACHE[key] = hit
+    if isinstance(hit, ValueError):
+        raise ValueError(str(hit))
+    return [p.copy() for p in hit]
+
+
+_CACHE: dict[tuple, list[np.ndarray] | ValueError] = {}
 
 
 def count_crossings(local: np.ndarray, limit: int) -> int:
     """Pairs of non-adjacent edges of the ring that intersect, counted up to just past ``limit``.
 
-    An STRtree query in chunks of 64 edges: memory stays bounded (64 x n pairs at worst) and the count
-    stops once it is past ``limit``.
+    Chunks of 16 edges against an STRtree of all of them: memory stays bounded (16 x n candidate pairs
+    at worst), and the count stops once it is past ``limit`` or once :data:`MAX_REPAIR_PAIRS` envelope
+    pairs have been compared (then it returns ``limit + 1``: too tangled to repair in bounded time).
     """
     import shapely
 
     n = len(local)
     segs = shapely.linestrings(np.stack([local, np.roll(local, -1, axis=0)], axis=1))
     tree = shapely.STRtree(segs)
-    total = 0
-    for start in range(0, n, 64):
-        a, b = tree.query(segs[start : start + 64], predicate="intersects")
+    total = pairs = 0
+    for start in range(0, n, 16):
+        a, b = tree.query(segs[start : start + 16])
         a = a + start
+        pairs += len(a)
         gap = np.abs(a - b)
-        total += int(np.count_nonzero((gap > 1) & (gap < n - 1)))  # each pair is seen from both sides
-        if total > 2 * limit:
-            break
-    return total // 2
+        keep = (gap > 1) & (gap < n - 1) & (a < b)  # non-adjacent, each pair once
+        total += int(np.count_nonzero(shapely.intersects(segs[a[keep]], segs[b[keep]])))
+        if total > limit or pairs > MAX_REPAIR_PAIRS:
+            return max(total, limit + 1)
+    return total
 
 
 def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
@@ -110,36 +144,31 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
     closed = shapely.linestrings(np.vstack([local, local[:1]]))
     try:
         noded = shapely.node(closed)
-        faces, cuts, dangles, _ = shapely.polygonize_full(shapely.get_parts(noded))
-        faces = shapely.get_parts(faces)
-        union = shapely.unary_union(faces) if len(faces) else shapely.Polygon()
-        # Linework that bounds no face (a zero-width spike, a retraced edge) is still part of the ring as
-        # drawn, and a reader testing the ring's edges would hit it: it is kept as a strip 2 x STRIP_HALF_WIDTH
-        # wide (square ends), joined to the faces -- only when there are faces (a ring of nothing but
-        # such lines is refused below).
-        lines = [g for g in shapely.get_parts([cuts, dangles]) if not g.is_empty and g.length > 0]
-        if len(faces) and lines:
-            strips = shapely.buffer(shapely.union_all(lines), STRIP_HALF_WIDTH, cap_style="square", join_style="mitre")
-            union = shapely.union(union, strips)
-        filled = [
-            shapely.Polygon(p.exterior) for p in shapely.get_parts(union) if p.geom_type == "Polygon" and p.area > 0
-        ]
-        if filled:  # filled parts may now nest, or (touching) enclose new holes: union and fill once more
-            filled = [
-                shapely.Polygon(p.exterior)
-                for p in shapely.get_parts(shapely.unary_union(filled))
-                if p.geom_type == "Polygon" and p.area > 0
-            ]
-        parts = [np.asarray(p.exterior.coords, dtype=float)[:-1] + lo for p in filled]
+        faces = shapely.get_parts(shapely.polygonize_full(shapely.get_parts(noded))[0])
+        faces = [f for f in faces if f.area > 0 and not _flat(np.asarray(f.exterior.coords)[:-1])]
+        if not faces:
+            raise ValueError("polygon encloses no area (its edges only retrace each other)")
+        # Every bounded face with area, holes filled: the region under any fill rule.  A face flatter than
+        # 1e-12 of its extent (the sliver between a spike's outgoing and return edges, crossing by 1e-13 m)
+        # is not kept as a face; its edges are covered below with the rest of the linework.
+        cover = _filled(shapely.unary_union(faces))
+        # Every drawn edge is part of the ring as a reader tests it, zero-width spikes and retraced edges
+        # included, and a face's boundary runs through rounded crossing points a few 1e-17 m off the drawn
+        # edge: the whole drawn linework is kept as a strip 2 x STRIP_HALF_WIDTH wide (square ends), joined
+        # to the faces, so every point of every drawn edge is at least STRIP_HALF_WIDTH inside the cover.
+        # (Edge by edge: GEOS's buffer of one line that doubles back on itself can lose the retraced part.)
+        edges = shapely.multilinestrings(shapely.linestrings(np.stack([local, np.roll(local, -1, axis=0)], axis=1)))
+        strips = shapely.buffer(edges, STRIP_HALF_WIDTH, cap_style="square", join_style="mitre")
+        cover = _filled(shapely.union(cover, strips))
+        parts = [np.asarray(p.exterior.coords, dtype=float)[:-1] + lo for p in shapely.get_parts(cover)
+                 if p.geom_type == "Polygon" and p.area > 0]
     except shapely.errors.GEOSException:
         parts = [h for h in [_hull(ring)] if h is not None]
     if not parts:
         raise ValueError("polygon encloses no area (its edges only retrace each other)")
     out = []
     for xy in parts:
-        if _flat(
-            xy
-        ):  # a sliver thinner than 1e-12 of the extent (the loader would call it zero area): nothing to cover
+        if _flat(xy):  # cannot happen for a face kept above or a strip; kept as a guard
             continue
         if is_simple(xy):
             out.append(xy)
@@ -152,6 +181,16 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
     if not out:
         raise ValueError("polygon encloses no area (its edges only retrace each other)")
     return out
+
+
+def _filled(geom):
+    """The polygonal parts of ``geom`` with their holes filled, unioned (filled parts may nest or touch)."""
+    import shapely
+
+    for _ in range(2):
+        geom = shapely.unary_union([shapely.Polygon(p.exterior) for p in shapely.get_parts(geom)
+                                    if p.geom_type == "Polygon" and p.area > 0])
+    return geom
 
 
 def _flat(xy: np.ndarray) -> bool:
@@ -188,5 +227,5 @@ def repair_note(label: str, why: str, parts: int) -> str:
     """The human-readable line recorded for one repaired polygon."""
     return (
         f"{label}: not simple ({why}); covered by {parts} simple polygon{'s' if parts != 1 else ''} "
-        "(all enclosed area, holes filled)"
+        f"(all enclosed area, holes filled, and every drawn edge within {200 * STRIP_HALF_WIDTH:g} cm wide strips)"
     )

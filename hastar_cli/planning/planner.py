@@ -28,6 +28,7 @@ from hastar_cli.planning.primitives import (
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem
 from hastar_cli.planning.search import SearchOutcome, SearchSettings
 from hastar_cli.planning.search_fast import search_beyond_fast, search_fast
+from hastar_cli.verify.obstacles import ObstacleSet
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
 
 
@@ -205,7 +206,7 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
         offs = np.array([world.vehicle.rear_extent, world.vehicle.front_extent])
         seg = np.column_stack([local[0] + offs * math.cos(local[2]), local[1] + offs * math.sin(local[2])])
         clear_line = _segment_clearance(seg, world)
-        body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
+        body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0])
         if body <= 0:
             body_txt = "the vehicle body itself overlaps an obstacle or leaves the map"
         else:
@@ -232,7 +233,7 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
 
 def _footprint_collision(world: World, source: str, which: str, pose, local: np.ndarray) -> None:
     chk = world.checker
-    body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
+    body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0])
     if body <= 0:
         body_txt = "the vehicle body overlaps an obstacle or the map edge"
     else:
@@ -249,6 +250,11 @@ def _footprint_collision(world: World, source: str, which: str, pose, local: np.
     )
 
 
+def _drawn(world: World) -> list[np.ndarray]:
+    """The repaired polygons' rings as drawn, local frame (verification counts their edges as obstacles)."""
+    return [d - world.origin for d in world.problem.drawn]
+
+
 def _segment_clearance(seg: np.ndarray, world: World) -> float:
     import shapely
 
@@ -257,8 +263,9 @@ def _segment_clearance(seg: np.ndarray, world: World) -> float:
     to_bounds = float(np.minimum.reduce([seg[:, 0], gx - seg[:, 0], seg[:, 1], gy - seg[:, 1]]).min())
     if not world.polygons:
         return to_bounds
-    obst = shapely.union_all([shapely.Polygon(p) for p in world.polygons])
-    return min(float(shapely.distance(line, obst)), to_bounds)
+    # Every obstacle as drawn, a zero-area one included (a union would drop it): verification's own set.
+    obst = ObstacleSet(world.polygons, _drawn(world))
+    return min(float(obst.distance(np.array([line]))[0]), to_bounds)
 
 
 def plan(problem: Problem | ProblemSource, world: World | None = None, source: str = "scenario") -> PlanResult:
@@ -450,13 +457,14 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
         report = verify_path(
             path,
             world.vehicle,
-            [p + world.origin for p in world.polygons],
+            list(sc.polygons),  # the scenario's own numbers (not rounded through the local frame)
             tuple(sc.bounds),
             sc.start.as_array(),
             sc.goal.as_array(),
             (spec.goal_tolerance.position, spec.goal_tolerance.heading),
             directions_of(spec),
             exact_goal=out.analytic is not None,
+            drawn=list(sc.drawn),
         )
         if not report.passed:
             status = Status.VERIFICATION_FAILED

@@ -121,6 +121,7 @@ class Problem:
     start: Pose
     goal: Pose
     planner: PlannerSettings
+    drawn: tuple[np.ndarray, ...] = ()  # rings of the repaired polygons as drawn (verification checks their edges)
 
     def with_start(self, x: float, y: float, psi: float) -> Problem:
         """The same problem from another start pose (sweeps)."""

@@ -268,7 +268,7 @@ class MapSpec(_Model):
         if self._polygons is None or self._polygons[0] is not self.obstacles:
             from hastar_cli.geometry.polygons import repair_note
 
-            polys, notes = [], []
+            polys, notes, drawn = [], [], []
             for i, ob in enumerate(self.obstacles):
                 if isinstance(ob, Rectangle):
                     polys.append(ob.vertices())
@@ -277,7 +277,8 @@ class MapSpec(_Model):
                 polys.extend(parts)
                 if why is not None:
                     notes.append(repair_note(f"obstacle {i} (map.obstacles[{i}])", why, len(parts)))
-            self._polygons = (self.obstacles, polys, notes)
+                    drawn.append(np.asarray(ob, dtype=float).reshape(-1, 2))
+            self._polygons = (self.obstacles, polys, notes, drawn)
         return self._polygons
 
     def polygons(self) -> list[np.ndarray]:
@@ -291,6 +292,10 @@ class MapSpec(_Model):
     def repairs(self) -> list[str]:
         """One human-readable line per obstacle polygon that was not simple and was repaired (empty: none)."""
         return list(self._cleaned()[2])
+
+    def drawn(self) -> list[np.ndarray]:
+        """The rings of the repaired polygons as the file draws them: verification checks their edges too."""
+        return [p.copy() for p in self._cleaned()[3]]
 
 
 class VehicleSpec(_Model):
@@ -729,6 +734,7 @@ class Scenario(_Model):
             bounds=tuple(float(b) for b in self.map.bounds),  # type: ignore[arg-type]
             resolution=self.map.resolution,
             polygons=tuple(self.map.polygons()),
+            drawn=tuple(self.map.drawn()),
             vehicle=Vehicle.from_spec(self.vehicle, p.max_steer),
             start=Pose(self.start.x, self.start.y, self.start.psi),
             goal=Pose(self.goal.x, self.goal.y, self.goal.psi),

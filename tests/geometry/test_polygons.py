@@ -20,7 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hastar_cli.errors import ScenarioError
-from hastar_cli.geometry.polygons import covering_polygons
+from hastar_cli.geometry.polygons import STRIP_HALF_WIDTH, covering_polygons
 from hastar_cli.scenario.loader import parse_scenario
 from hastar_cli.scenario.spec import _clean_polygon
 
@@ -63,6 +63,23 @@ def assert_covers(ring: np.ndarray, parts: list[np.ndarray], pts: np.ndarray, to
             assert cover.covers(shapely.Point(p)) or near_edge(ring, p, tol), (ring.tolist(), p)
 
 
+def strip_cover(ring: np.ndarray) -> shapely.Geometry:
+    """What the repair promises, built independently: the ring's faces (even-odd region plus everything the
+    winding rule fills: make_valid of the ring, holes filled) and a 1 cm strip along every drawn edge."""
+    closed = np.vstack([ring, ring[:1]])
+    edges = shapely.multilinestrings([shapely.LineString(closed[i : i + 2]) for i in range(len(ring))])
+    faces = shapely.polygonize(shapely.get_parts(shapely.node(shapely.LineString(closed))))
+    return shapely.union(faces, shapely.buffer(edges, STRIP_HALF_WIDTH, cap_style="square", join_style="mitre"))
+
+
+def assert_is_strip_cover(ring: np.ndarray, parts, shift) -> None:
+    """The parts cover the promised set, and are not much more (not a convex hull)."""
+    cover = shapely.union_all([shapely.Polygon(p - shift) for p in parts])
+    want = strip_cover(np.asarray(ring, dtype=float))
+    assert cover.buffer(1e-7).covers(want)
+    assert cover.difference(want.buffer(1e-7)).area < 1e-9
+
+
 def simple_parts(parts):
     for p in parts:
         assert shapely.is_valid(shapely.Polygon(p)), p
@@ -86,9 +103,8 @@ def test_bowtie_becomes_its_two_triangles(shift):
     parts, why = _clean_polygon((BOWTIE + shift).tolist())
     assert why.startswith("Self-intersection at [")
     simple_parts(parts)
-    assert len(parts) == 2
-    area = sum(shapely.Polygon(p).area for p in parts)
-    assert area == pytest.approx(2.0, abs=1e-6)
+    assert len(parts) == 1  # the two triangles, joined by the strips along their edges at the crossing
+    assert_is_strip_cover(BOWTIE, parts, shift)
     grid = np.stack(np.meshgrid(np.linspace(0, 2, 21), np.linspace(0, 2, 21)), -1).reshape(-1, 2)
     assert_covers(BOWTIE + shift, parts, grid + shift, tol=1e-8 if shift.any() else 1e-9)
 
@@ -102,7 +118,7 @@ def test_pentagram_covers_the_centre(shift):
     poly = shapely.Polygon(star - shift)
     assert poly.contains(shapely.Point(0, 0))  # nonzero winding fills the centre; even-odd does not
     assert crossings_odd(PENTAGRAM, np.zeros(2)) is False and winding(PENTAGRAM, np.zeros(2)) != 0
-    assert len(star) == 10
+    assert_is_strip_cover(PENTAGRAM, parts, shift)
     rng = np.random.default_rng(1)
     assert_covers(PENTAGRAM + shift, parts, rng.uniform(-10, 10, (500, 2)) + shift, tol=1e-8 if shift.any() else 1e-9)
 
@@ -112,7 +128,7 @@ def test_self_touching_ring(shift):
     parts, why = _clean_polygon((TOUCHING + shift).tolist())
     assert "Self-intersection" in why
     simple_parts(parts)
-    assert sum(shapely.Polygon(p).area for p in parts) == pytest.approx(8.0, abs=1e-6)
+    assert_is_strip_cover(TOUCHING, parts, shift)
     rng = np.random.default_rng(2)
     assert_covers(TOUCHING + shift, parts, rng.uniform(0, 4, (400, 2)) + shift, tol=1e-8 if shift.any() else 1e-9)
 
@@ -125,10 +141,10 @@ def test_nanometre_spike_is_essentially_the_polygon(shift):
     simple_parts(parts)
     cover = shapely.union_all([shapely.Polygon(p - shift) for p in parts])
     square = shapely.Polygon(SQUARE)
-    # The square, plus the spike's 1 nm of zero-width linework kept as a 1 cm strip (a blob at the corner).
-    assert cover.symmetric_difference(square).area < 2e-4
-    assert cover.buffer(1e-8).covers(shapely.Polygon(SQUARE))
-    assert cover.buffer(1e-8).covers(shapely.Point(SPIKE[-1]))
+    # The square and a 1 cm strip along its drawn edges (the spike's 1 nm among them).
+    assert cover.covers(square) and cover.covers(shapely.Point(SPIKE[-1]))
+    assert cover.difference(square).area < 16 * 0.0051
+    assert_is_strip_cover(SPIKE, parts, shift)
 
 
 @pytest.mark.parametrize("ring", [SQUARE, SQUARE[::-1], PENTAGRAM[[0, 3, 1, 4, 2]], SQUARE + FAR + 0.1])
@@ -183,10 +199,11 @@ def test_scenario_records_repairs_and_refuses_empty_ones():
     (note,) = sc.map.repairs()
     n = len(data["map"]["obstacles"]) - 1
     assert note == (
-        f"obstacle {n} (map.obstacles[{n}]): not simple (Self-intersection at [2 -1.5]); covered by 2 "
-        "simple polygons (all enclosed area, holes filled)"
+        f"obstacle {n} (map.obstacles[{n}]): not simple (Self-intersection at [2 -1.5]); covered by 1 "
+        "simple polygon (all enclosed area, holes filled, and every drawn edge within 1 cm wide strips)"
     )
-    assert len(sc.map.polygons()) == len(data["map"]["obstacles"]) + 1
+    assert len(sc.map.polygons()) == len(data["map"]["obstacles"])
+    assert [d.tolist() for d in sc.map.drawn()] == [data["map"]["obstacles"][-1]]
     data["map"]["obstacles"][-1] = [[1, -2], [3, -2], [3, -1], [3, -2]]
     with pytest.raises(ScenarioError) as info:
         parse_scenario(yaml.safe_dump(data), "lot.yaml")
@@ -215,7 +232,7 @@ def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     want = (
         f"warning: {scen}: obstacle {k} (map.obstacles[{k}]): not simple (Self-intersection at [16.35 2.75]); "
-        "covered by 2 simple polygons (all enclosed area, holes filled)\n"
+        "covered by 1 simple polygon (all enclosed area, holes filled, and every drawn edge within 1 cm wide strips)\n"
     )
     assert proc.stderr == want
     summary = json.loads((out / "summary.json").read_text())
@@ -292,4 +309,5 @@ def test_a_zero_width_spike_is_kept_as_a_strip_not_hulled():
         assert cover.buffer(1e-8).covers(shapely.Polygon(SQUARE))
         assert cover.buffer(1e-8).covers(spike)
         extra = cover.difference(shapely.Polygon(SQUARE)).area
-        assert 0.009 < extra < 0.0102  # the 1.005 m x 1 cm strip (square end), not the 4 m^2 hull growth
+        assert extra < 17 * 0.0101  # 1 cm strips along the 17 m of drawn edges, not the 4 m^2 hull growth
+        assert_is_strip_cover(ring, parts, shift)

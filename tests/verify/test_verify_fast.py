@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 from reference_impl import reference_verify_path
 
 import hastar_cli.verify.path as verify_mod
+import hastar_cli.verify.sweep as sweep_mod
 from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
 from hastar_cli.scenario.spec import VehicleSpec
 from hastar_cli.verify.path import verify_path
@@ -266,8 +267,8 @@ def test_chunking_and_anchor_spacing_do_not_change_the_answer(monkeypatch, chunk
     # Several chunks (each bounded on its own), and anchors from every placement to only the ends.
     path = drive((8.0, 6.0, 0.3), [(1.0, 0.75, 3.0), (-1.0, -0.4, 3.0)], dt=0.25)
     post = snap(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]) + path[8, 1:3], path[8, 1:4], 2e-3)
-    monkeypatch.setattr(verify_mod, "_CHUNK", chunk)
-    monkeypatch.setattr(verify_mod, "ANCHOR_EVERY", every)
+    monkeypatch.setattr(sweep_mod, "CHUNK", chunk)
+    monkeypatch.setattr(sweep_mod, "ANCHOR_EVERY", every)
     assert_same(path, [post, post + [6.0, -3.0]])
 
 

@@ -1,0 +1,151 @@
+"""The obstacles as verification sees them: every one as drawn, none ever merged away.
+
+Each obstacle is kept on its own (no union: GEOS drops a zero-area polygon from a union, and a wall of
+width 1e-300 m is still a wall):
+
+* its **linework** -- the closed ring of its vertices as a line, or a point when every vertex is the same
+  point -- so a polygon that is a segment in floating point (a rectangle of width 1e-300, a ring that
+  collapses after the frame shift) is still a segment, and a ring's drawn edges (``drawn``: the rings of
+  repaired polygons as the file wrote them) are checked as lines whatever the repair made of them;
+* its **area**, when it is a valid polygon with area (for a polygon that is not valid, the polygonal part
+  of shapely's ``make_valid``).
+
+A rectangle that touches no linework is either inside an area or clear of every obstacle; the distance
+to the obstacles is therefore the distance to the nearest linework unless the rectangle lies inside an
+area.  A continuous motion whose distance to the linework stays positive never enters or leaves an area,
+so along a path only its first placement needs the area test (:meth:`ObstacleSet.inside`).
+
+An STRtree over the linework finds the nearest obstacle of a placement among thousands without looking
+at the far ones (:meth:`ObstacleSet.nearest`), and the sweep asks for the few obstacles near a stretch
+of the path once (:meth:`ObstacleSet.near`).  Pure: arrays in, numbers out.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+
+class ObstacleSet:
+    """Obstacle linework and areas in one frame; see the module docstring."""
+
+    def __init__(self, polygons: list[np.ndarray], drawn: list[np.ndarray] = ()) -> None:
+        import shapely
+
+        polygons = [np.asarray(p, dtype=float).reshape(-1, 2) for p in polygons]
+        drawn = [np.asarray(p, dtype=float).reshape(-1, 2) for p in drawn]
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            self.lines = _linework(polygons + drawn)
+            self.areas = _areas(polygons)
+        self._tree = shapely.STRtree(self.lines) if len(self.lines) else None
+        self._area_tree = shapely.STRtree(self.areas) if len(self.areas) else None
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def nearest(self, geoms: np.ndarray) -> np.ndarray:
+        """Exact distance from each shapely geometry to the nearest linework (inf when there is none)."""
+        out = np.full(len(geoms), np.inf)
+        if self._tree is None or not len(geoms):
+            return out
+        with warnings.catch_warnings():  # coordinates near 1e300 overflow: NaN/inf handled by the caller
+            warnings.simplefilter("ignore", RuntimeWarning)
+            idx, dist = self._tree.query_nearest(geoms, return_distance=True, all_matches=False)
+        out[idx[0]] = dist
+        # With linework present every distance is finite unless the coordinates overflowed (or a geometry
+        # was skipped for them): say "cannot be computed" (NaN), never "clear" (inf).
+        out[~np.isfinite(out)] = np.nan
+        return out
+
+    def inside(self, geoms: np.ndarray) -> np.ndarray:
+        """True for each geometry that meets an obstacle's area (inside it, or touching it)."""
+        out = np.zeros(len(geoms), dtype=bool)
+        if self._area_tree is None or not len(geoms):
+            return out
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            hit = self._area_tree.query(geoms, predicate="intersects")
+        out[np.unique(hit[0])] = True
+        return out
+
+    def distance(self, geoms: np.ndarray) -> np.ndarray:
+        """Exact distance from each geometry to the obstacles: 0 inside an area, else to the nearest linework."""
+        d = self.nearest(geoms)
+        d[self.inside(geoms) & ~np.isnan(d)] = 0.0
+        return d
+
+    def near(self, box: tuple[float, float, float, float]):
+        """One prepared geometry holding every linework whose envelope meets ``box`` (xmin, ymin, xmax,
+        ymax), or None: the distance to it equals the distance to all obstacles for any geometry whose
+        nearest linework lies within the box."""
+        import shapely
+
+        if self._tree is None:
+            return None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            hit = self._tree.query(shapely.box(*box))
+        if not len(hit):
+            return None
+        geom = shapely.geometrycollections(list(self.lines[np.sort(hit)]))
+        shapely.prepare(geom)
+        return geom
+
+
+def _by_size(rings: list[np.ndarray]) -> dict[int, list[int]]:
+    groups: dict[int, list[int]] = {}
+    for i, r in enumerate(rings):
+        groups.setdefault(len(r), []).append(i)
+    return groups
+
+
+def _linework(rings: list[np.ndarray]) -> np.ndarray:
+    """Each ring's edges as one closed line, or a point when all its vertices are one point (vectorised
+    over rings of one size: a map of 5,000 rectangles is four array calls)."""
+    import shapely
+
+    out = np.empty(len(rings), dtype=object)
+    for size, ids in _by_size(rings).items():
+        if size == 0:
+            out[ids] = [shapely.Point() for _ in ids]
+            continue
+        arr = np.stack([rings[i] for i in ids])
+        point = (arr == arr[:, :1]).all(axis=(1, 2))
+        if point.any():
+            out[np.array(ids)[point]] = shapely.points(arr[point, 0])
+        if (~point).any():
+            closed = np.concatenate([arr[~point], arr[~point, :1]], axis=1)
+            out[np.array(ids)[~point]] = shapely.linestrings(closed)
+    return out
+
+
+def _areas(rings: list[np.ndarray]) -> np.ndarray:
+    """The valid polygons with area among ``rings``; for an invalid one, the polygonal parts of shapely's
+    ``make_valid`` (its boundary lies on the ring's own edges)."""
+    import shapely
+
+    out = []
+    for size, ids in _by_size(rings).items():
+        if size < 3:
+            continue
+        polys = shapely.polygons(np.stack([rings[i] for i in ids]))
+        ok = shapely.is_valid(polys) & (shapely.area(polys) > 0)
+        out.extend(polys[ok])
+        for poly in polys[~ok]:
+            for part in shapely.get_parts(shapely.make_valid(poly)):
+                if part.geom_type == "Polygon" and part.area > 0:
+                    out.append(part)
+                elif part.geom_type in ("MultiPolygon", "GeometryCollection"):
+                    out.extend(p for p in shapely.get_parts(part) if p.geom_type == "Polygon" and p.area > 0)
+    return np.array(out, dtype=object)
+
+
+def box_of(corners: np.ndarray, grow: float) -> tuple[float, float, float, float]:
+    """Envelope (xmin, ymin, xmax, ymax) of corner arrays (..., 2), grown by ``grow`` on every side."""
+    lo = corners.reshape(-1, 2).min(axis=0)
+    hi = corners.reshape(-1, 2).max(axis=0)
+    g = grow if math.isfinite(grow) else 0.0
+    return (float(lo[0] - g), float(lo[1] - g), float(hi[0] + g), float(hi[1] + g))

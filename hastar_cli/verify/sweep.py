@@ -1,0 +1,552 @@
+"""The ``bounds`` and ``collision`` checks: the exact vehicle rectangle along the continuous motion.
+
+The rectangle is placed along the reconstructed motion (:mod:`hastar_cli.verify.motion`) so that no body
+point moves more than :data:`STEP` between two placements, and its exact distance to the obstacles'
+linework (:mod:`hastar_cli.verify.obstacles`) and, separately, to the outside of the bounds is computed.
+Why that proves the continuous motion clear: distance is 1-Lipschitz in body-point motion, so if a body
+point moves at most D between placements with clearances c0 and c1, at every moment in between it is
+within l0 of where it was at the first and l1 of where it is at the second, with l0 + l1 <= D; it can
+only touch an obstacle if c0 <= l0 and c1 <= l1, i.e. c0 + c1 <= D.  Every interval with c0 + c1 <= D
+(a graze) is bisected until it is proven or shrinks below :data:`MIN_STEP`; a placement with clearance 0
+is contact.  A motion that never touches an obstacle's linework never enters its area, so the area test
+is needed at the first placement only.
+
+The work, in the order it is done:
+
+1. :func:`placements` -- tau values along every step, the poses, how far a body point moves between
+   consecutive placements;
+2. :class:`NearObstacles` -- per window of placements, the few obstacles that can be nearest to any
+   placement in it (an STRtree query): obstacles far from the path cost nothing;
+3. :func:`bounded_clearance` -- the obstacle distance exactly at spaced anchors and then only where the
+   Lipschitz lower bound cannot rule a placement out of deciding anything (the minimum, a contact, an
+   interval to bisect);
+4. :func:`golden` -- the continuous minimum near the smallest placement, for the report;
+5. :func:`bisect` -- the grazing intervals.
+
+The answer, every number reported included, is the one evaluating every placement exactly gives
+(``tests/verify/test_verify_fast.py`` checks it against that slower form).  Pure: no files.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from hastar_cli.geometry.vehicle import Vehicle
+from hastar_cli.verify.motion import Motion
+from hastar_cli.verify.obstacles import ObstacleSet, box_of
+
+#: Largest body-point displacement between two checked placements, metres.
+STEP = 0.005
+#: Bisection of a grazing interval stops below this displacement, metres.
+MIN_STEP = 1e-9
+#: Most placements one verification evaluates (a 10 km path at STEP).
+MAX_PLACEMENTS = 2_000_000
+#: Most extra placements bisection may add.
+MAX_REFINE = 200_000
+#: Placements handled per array operation (bounds memory).
+CHUNK = 65_536
+#: The obstacle distance is computed exactly at every this many placements first; a
+#: lower bound then decides where else it is needed (:func:`bounded_clearance`).
+ANCHOR_EVERY = 64
+#: Placements per window sharing one set of near obstacles (:class:`NearObstacles`).
+WINDOW = 512
+#: Local coordinates (m) beyond which the bound is not used: every placement is evaluated.
+BOUND_SCALE_LIMIT = 1e9
+
+
+def rectangles(poses: np.ndarray, vehicle: Vehicle) -> np.ndarray:
+    """Vehicle body corners (n, 4, 2) for rear-axle poses (n, 3)."""
+    corners = vehicle.corners()
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    x = poses[:, 0:1] + c[:, None] * corners[None, :, 0] - s[:, None] * corners[None, :, 1]
+    y = poses[:, 1:2] + s[:, None] * corners[None, :, 0] + c[:, None] * corners[None, :, 1]
+    return np.stack([x, y], axis=-1)
+
+
+def bounds_clearance(rects: np.ndarray, bounds) -> np.ndarray:
+    """Signed distance of each rectangle (n, 4, 2) to the outside of the axis-aligned bounds."""
+    xmin, ymin, xmax, ymax = bounds
+    cx, cy = rects[..., 0], rects[..., 1]
+    # The rectangle is convex and the bounds axis-aligned: the corners are the extreme points.
+    return np.minimum.reduce([cx - xmin, xmax - cx, cy - ymin, ymax - cy]).min(axis=1)
+
+
+def _polygons(rects: np.ndarray):
+    import shapely
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return shapely.polygons(rects)
+
+
+@dataclass
+class Placements:
+    """Where the rectangle is placed: step ``idx`` at fraction ``tau``, pose and time; ``step[i]`` the body
+    travel between consecutive placements of step i, ``trans[k]`` that between placements k and k + 1
+    (0 between the two copies of a row)."""
+
+    idx: np.ndarray
+    tau: np.ndarray
+    poses: np.ndarray
+    times: np.ndarray
+    counts: np.ndarray
+    step: np.ndarray
+    trans: np.ndarray
+
+
+def placements(local: np.ndarray, mot: Motion | None) -> Placements | float:
+    """The placements of the path (rows ``local``), or the number it would need when that is more than
+    :data:`MAX_PLACEMENTS` (or not finite)."""
+    if mot is None:
+        z = np.zeros(0)
+        return Placements(np.zeros(1, dtype=np.int64), np.zeros(1), local[:, 1:4].copy(), local[:, 0].copy(),
+                          np.zeros(0, dtype=np.int64), z, z)
+    with np.errstate(over="ignore", invalid="ignore"):
+        need = np.maximum(1.0, np.ceil(mot.disp / STEP))
+        total = float(need.sum()) + len(need)
+    if not math.isfinite(total) or total > MAX_PLACEMENTS:
+        return total
+    counts = need.astype(np.int64)
+    # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).
+    idx = np.repeat(np.arange(len(counts)), counts + 1)
+    start = np.cumsum(counts + 1) - (counts + 1)
+    tau = (np.arange(len(idx)) - np.repeat(start, counts + 1)) / np.repeat(counts, counts + 1)
+    poses, times = mot.poses(idx, tau), mot.times(idx, tau)
+    poses[start + counts] = local[1:, 1:4]  # land exactly on the rows
+    poses[start] = local[:-1, 1:4]
+    step = mot.disp / counts
+    same = idx[1:] == idx[:-1]
+    return Placements(idx, tau, poses, times, counts, step, np.where(same, step[idx[:-1]], 0.0))
+
+
+class NearObstacles:
+    """Exact obstacle distances for placements of one path, looking only at obstacles near it.
+
+    The placements are cut into windows of :data:`WINDOW`.  For a window whose first placement is d from
+    its nearest obstacle and whose placements (and the poses between them) are within D body travel of
+    that first one, every pose's nearest obstacle is within d + D of it (distance is 1-Lipschitz), hence
+    inside the window's envelope grown by d + D: the obstacles meeting that box, joined into one prepared
+    geometry, give every pose in the window its exact distance to all obstacles.
+    """
+
+    def __init__(self, obstacles: ObstacleSet, pl: Placements, vehicle: Vehicle, rep) -> None:
+        self.rep = rep
+        n = len(pl.poses)
+        if len(pl.counts):  # windows follow steps: every pose of a step (bisection's too) shares its window
+            step_first = np.cumsum(pl.counts + 1) - (pl.counts + 1)
+            sel = np.searchsorted(step_first, np.arange(0, n, WINDOW))
+            win_first_step = np.unique(np.r_[0, sel[sel < len(step_first)]])
+            cut = np.r_[step_first[win_first_step], n]
+            self.win_of_step = np.searchsorted(win_first_step, np.arange(len(pl.counts)), side="right") - 1
+        else:
+            cut = np.array([0, n])
+            self.win_of_step = np.zeros(1, dtype=np.int64)
+        self.win_of = np.repeat(np.arange(len(cut) - 1), np.diff(cut))
+        cum = np.concatenate([[0.0], np.cumsum(pl.trans)]) if n > 1 else np.zeros(n)
+        rects = rectangles(pl.poses[cut[:-1]], vehicle)
+        d0 = obstacles.nearest(_polygons(rects))
+        rep.distance_evaluations += len(d0)
+        geoms = []
+        for w in range(len(cut) - 1):
+            a, b = int(cut[w]), int(cut[w + 1])
+            travel = float(cum[b - 1] - cum[a]) + (float(pl.trans[a:b - 1].max()) if b - a > 1 else 0.0)
+            corners = rectangles(pl.poses[a:b], vehicle)
+            grow = float(d0[w]) + travel + STEP
+            geoms.append(obstacles.near(box_of(corners, grow)) if math.isfinite(grow) else None)
+        self.geoms = np.array(geoms + [None], dtype=object)[:-1]
+        self.finite = bool(np.isfinite(d0).all())
+        self.obstacles = obstacles
+
+    def distance(self, rects: np.ndarray, win: np.ndarray) -> np.ndarray:
+        """Exact distance of each rectangle (n, 4, 2) in window ``win`` (n,) to the obstacles' linework."""
+        import shapely
+
+        out = np.full(len(rects), np.inf)
+        if not len(rects):
+            return out
+        g = self.geoms[win]
+        has = np.array([x is not None for x in g], dtype=bool)
+        if has.any():
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                out[has] = shapely.distance(_polygons(rects[has]), g[has])
+        if not has.all() or not self.finite:  # a window without near obstacles: ask the whole set
+            rest = ~has
+            out[rest] = self.obstacles.nearest(_polygons(rects[rest]))
+        out[~np.isfinite(out)] = np.nan
+        self.rep.distance_evaluations += len(rects)
+        return out
+
+
+class _NoBound(Exception):
+    """A number the lower bound rests on is not finite: evaluate every placement instead."""
+
+
+def bounded_clearance(
+    rects: np.ndarray, trans: np.ndarray, pair_need: np.ndarray, exact, margin: float, best: float
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """Obstacle clearance of consecutive placements: exact where it can matter, a proven lower bound elsewhere.
+
+    ``rects`` (n, 4, 2) are consecutive placements; ``trans[k]`` bounds how far
+    any body point moves from placement k to k + 1 (0 between the two copies of
+    a row); ``pair_need[k]`` is the bisection threshold of the pair (k, k + 1)
+    (``-inf`` for a pair that straddles a row); ``exact(sel)`` the exact
+    distances of placements ``sel``; ``best`` is the smallest exact clearance
+    found so far (earlier chunks).  Returns ``(clear, exact, best)``:
+    ``clear[k]`` is the exact distance where ``exact[k]``, and else a lower
+    bound of it such that
+
+    * ``clear[k] > best``, the smallest exact value: no placement left out can
+      be (or tie with) the minimum, nor be in contact (``best >= 0``), and
+    * ``clear[k] + clear[k + 1] > pair_need[k]`` for every pair with a member
+      left out: no pair the bisection would refine is left out.
+
+    So the minimum, its first index, the first contact and the set of pairs to
+    bisect (with their end values) are exactly those of evaluating every
+    placement.
+
+    The bound.  Distance to a fixed set is 1-Lipschitz in the moving body: if
+    every body point moves at most D from placement a to placement k, then
+    clear(k) >= clear(a) - D.  With D(a, k) = cum[k] - cum[a] (``cum`` the
+    running sum of ``trans``), for k between exactly evaluated placements a < k < b::
+
+        clear(k) >= max(clear(a) - D(a, k), clear(b) - D(k, b)) - margin       (lb)
+                 >= (clear(a) + clear(b) - D(a, b)) / 2 - margin               (the gap's floor)
+
+    ``margin`` covers floating point (the poses, corners and distances are
+    rounded, a few ulps of the coordinates, far below the ``1e-9 + 1e-12 *
+    scale`` the caller passes) plus the rounding of the running sum.  A gap
+    whose floor is above both ``best`` and half the largest ``pair_need`` needs
+    nothing inside it; any other gap is split at its middle placement, which is
+    evaluated exactly.  Finally every left-out placement's own bound (lb) is
+    tested against both conditions above, and any that fails is evaluated
+    exactly, until none fails: the guarantee is checked, not assumed.
+    """
+    n = len(rects)
+    cum = np.concatenate([[0.0], np.cumsum(trans)])
+    margin = margin + 1e-10 * float(cum[-1])  # cumsum rounds; at most n * 2^-53 of the total
+    half = max(0.0, float(pair_need.max()) / 2.0)
+
+    def ex(sel: np.ndarray) -> np.ndarray:
+        v = exact(sel)
+        if not np.isfinite(v).all():
+            raise _NoBound
+        return v
+
+    ev_idx = np.unique(np.r_[np.arange(0, n, ANCHOR_EVERY), n - 1])
+    vals = ex(ev_idx)
+    best = min(best, float(vals.min()))
+    while True:  # split the gaps whose floor does not clear max(best, half), a level at a time
+        a, b = ev_idx[:-1], ev_idx[1:]
+        floor = 0.5 * (vals[:-1] + vals[1:] - (cum[b] - cum[a])) - margin
+        split = np.nonzero((b - a > 1) & (floor <= max(best, half)))[0]
+        if not len(split):
+            break
+        mid = (a[split] + b[split]) // 2
+        mv = ex(mid)
+        best = min(best, float(mv.min()))
+        ev_idx, vals = np.insert(ev_idx, split + 1, mid), np.insert(vals, split + 1, mv)
+    k = np.arange(n)
+    while True:  # every left-out placement's own bound must satisfy both conditions
+        pos = np.minimum(np.searchsorted(ev_idx, k, side="right") - 1, len(ev_idx) - 2)
+        a, b = ev_idx[pos], ev_idx[pos + 1]
+        clear = np.maximum(vals[pos] - (cum[k] - cum[a]), vals[pos + 1] - (cum[b] - cum[k])) - margin
+        clear[ev_idx] = vals
+        ev = np.zeros(n, dtype=bool)
+        ev[ev_idx] = True
+        bad = ~ev & (clear <= best)
+        pair = (clear[:-1] + clear[1:] <= pair_need) & ~(ev[:-1] & ev[1:])
+        bad[:-1] |= pair & ~ev[:-1]
+        bad[1:] |= pair & ~ev[1:]
+        if not bad.any():
+            return clear, ev, best
+        new = np.nonzero(bad)[0]
+        nv = ex(new)
+        best = min(best, float(nv.min()))
+        ev_idx = np.concatenate([ev_idx, new])
+        order = np.argsort(ev_idx)
+        ev_idx, vals = ev_idx[order], np.concatenate([vals, nv])[order]
+
+
+def _bound_scale(pl: Placements, mot: Motion, vehicle: Vehicle, obstacles: ObstacleSet, bounds) -> tuple[float, np.ndarray]:
+    """(coordinate scale of the problem, per-pair travel bound for the Lipschitz bound)."""
+    import shapely
+
+    corners = vehicle.corners()
+    rmax = float(np.hypot(corners[:, 0], corners[:, 1]).max())
+    with np.errstate(all="ignore"):
+        sizes = [float(np.abs(pl.poses[:, :2]).max()), float(np.abs(np.asarray(bounds, dtype=float)).max())]
+        if len(obstacles):
+            sizes.append(float(np.abs(shapely.bounds(obstacles.lines)).max()))
+        scale = max(sizes) + rmax * (1.0 + float(np.abs(pl.poses[:, 2]).max()))
+        # mot.disp bounds the travel of the arc and of the residual separately; the residual's
+        # turn also tilts the arc's rotation, by at most rmax * |k s| * |residual heading|.
+        extra = np.where(mot.arc, rmax * np.abs(mot.k * mot.s) * np.abs(mot.delta[:, 2]), 0.0)
+        lstep = (mot.disp + extra) / pl.counts
+    return scale, lstep
+
+
+def placement_clearances(
+    pl: Placements, mot: Motion | None, vehicle: Vehicle, obstacles: ObstacleSet | None, near: NearObstacles | None,
+    bounds, rep,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(obstacle clearance, signed map-edge clearance) per placement, chunked.
+
+    The map-edge clearance is exact everywhere (numpy, cheap).  The obstacle
+    clearance is exact wherever it can decide anything and a proven lower bound
+    elsewhere (:func:`bounded_clearance`); with numbers the bound cannot rest
+    on (not finite, or beyond 1e9 m in the local frame) every placement is
+    evaluated exactly instead.
+    """
+    poses, idx, n = pl.poses, pl.idx, len(pl.poses)
+    fast = near is not None and mot is not None and n > 2
+    if fast:
+        scale, lstep = _bound_scale(pl, mot, vehicle, obstacles, bounds)
+        fast = math.isfinite(scale) and scale <= BOUND_SCALE_LIMIT and bool(np.isfinite(lstep).all())
+    to_obst = np.full(n, np.inf)
+    to_bounds = np.empty(n)
+    if fast:
+        same = idx[1:] == idx[:-1]
+        trans = np.where(same, lstep[idx[:-1]], 0.0)  # the two copies of a row are the same pose
+        pair_need = np.where(same, pl.step[idx[:-1]], -np.inf)
+        margin = 1e-9 + 1e-12 * scale
+    best = math.inf
+    win = near.win_of if near is not None else None
+    try:
+        for lo in range(0, n, CHUNK):
+            hi = min(n, lo + CHUNK)
+            rects = rectangles(poses[lo:hi], vehicle)
+            to_bounds[lo:hi] = bounds_clearance(rects, bounds)
+            if near is None:
+                continue
+            w = win[lo:hi]
+            if fast and hi - lo > 2:
+                clear, _, best = bounded_clearance(
+                    rects, trans[lo : hi - 1], pair_need[lo : hi - 1], lambda sel: near.distance(rects[sel], w[sel]),
+                    margin, best,
+                )
+                to_obst[lo:hi] = clear
+            else:
+                to_obst[lo:hi] = near.distance(rects, w)
+    except _NoBound:
+        to_obst = np.full(n, np.nan)
+        for lo in range(0, n, CHUNK):
+            hi = min(n, lo + CHUNK)
+            rects = rectangles(poses[lo:hi], vehicle)
+            to_bounds[lo:hi] = bounds_clearance(rects, bounds)
+            to_obst[lo:hi] = near.distance(rects, win[lo:hi])
+    return to_obst, to_bounds
+
+
+class _Evaluator:
+    """Clearance of arbitrary poses on the path's steps: to the obstacles or to the map edge."""
+
+    def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds) -> None:
+        self.vehicle, self.near, self.bounds = vehicle, near, bounds
+
+    def __call__(self, pm: np.ndarray, steps: np.ndarray, obst: np.ndarray) -> np.ndarray:
+        out = np.empty(len(pm))
+        for lo in range(0, len(pm), CHUNK):
+            rects = rectangles(pm[lo : lo + CHUNK], self.vehicle)
+            o = obst[lo : lo + CHUNK]
+            part = np.empty(len(rects))
+            if o.any():
+                part[o] = self.near.distance(rects[o], self.near.win_of_step[steps[lo : lo + CHUNK][o]])
+            if not o.all():
+                part[~o] = bounds_clearance(rects[~o], self.bounds)
+            out[lo : lo + CHUNK] = part
+        return out
+
+
+def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, evaluate: _Evaluator) -> list[tuple]:
+    """Golden-section search for the minimum on each (obstacle?, step, tau_a, tau_b), side by side.
+
+    Each search makes the very evaluations, in the very order, that it
+    would make alone (30 iterations after the first two points).  Only the
+    distance calls are shared: each call evaluates, for every search, every
+    point the next few iterations can ask for (both outcomes of each
+    comparison not yet made), so 30 iterations take a dozen calls.  Returns
+    per search ((tau_c, (clearance, pose)), (tau_d, (clearance, pose))).
+    """
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    m_ = len(searches)
+    cache: list[dict[float, tuple[float, np.ndarray]]] = [{} for _ in range(m_)]
+
+    def after(a, b, c, d, left: bool):
+        """The bracket after one iteration, and the point it evaluates (as the search computes them)."""
+        if left:
+            b, d = d, c
+            c = b - g * (b - a)
+            return (a, b, c, d), c
+        a, c = c, d
+        d = a + g * (b - a)
+        return (a, b, c, d), d
+
+    def reach(state, left, depth: int, out: list) -> None:
+        for lf in ((True, False) if left is None else (left,)):
+            nxt, t = after(*state, lf)
+            out.append(t)
+            if depth > 1:
+                reach(nxt, None, depth - 1, out)
+
+    def fill(wanted: list[list[float]]) -> None:
+        q_, t_ = [], []
+        for q in range(m_):
+            for t in wanted[q]:
+                if t not in cache[q]:
+                    cache[q][t] = None  # placeholder: each point once
+                    q_.append(q)
+                    t_.append(t)
+        if not q_:
+            return
+        steps = np.concatenate([searches[q][1] for q in q_])
+        pm = mot.poses(steps, np.array(t_))
+        v = evaluate(pm, steps, np.array([searches[q][0] for q in q_], dtype=bool))
+        for n_, (q, t) in enumerate(zip(q_, t_)):
+            cache[q][t] = (float(v[n_]), pm[n_])
+
+    state = []
+    for _, _, a, b in searches:
+        c, d = b - g * (b - a), a + g * (b - a)
+        state.append((a, b, c, d))
+    wanted = []
+    for q in range(m_):
+        w = [state[q][2], state[q][3]]
+        reach(state[q], None, 2, w)
+        wanted.append(w)
+    fill(wanted)
+    fc = [cache[q][state[q][2]] for q in range(m_)]
+    fd = [cache[q][state[q][3]] for q in range(m_)]
+    done = 0
+    while done < 30:
+        depth = 2 if done == 0 else min(3, 30 - done)
+        if done:
+            wanted = []
+            for q in range(m_):
+                w: list[float] = []
+                reach(state[q], fc[q][0] < fd[q][0], depth, w)
+                wanted.append(w)
+            fill(wanted)
+        for _ in range(depth):
+            for q in range(m_):
+                left = fc[q][0] < fd[q][0]
+                state[q], t = after(*state[q], left)
+                if left:
+                    fd[q], fc[q] = fc[q], cache[q][t]
+                else:
+                    fc[q], fd[q] = fd[q], cache[q][t]
+        done += depth
+    return [((state[q][2], fc[q]), (state[q][3], fd[q])) for q in range(m_)]
+
+
+def _at(t: float, pose, origin) -> str:
+    return f"at t = {t:.3f} s (rear axle x = {pose[0] + origin[0]:.3f}, y = {pose[1] + origin[1]:.3f})"
+
+
+def first_look(clear: np.ndarray, what: str, pl: Placements, mot: Motion | None, origin):
+    """A finished (proven clear, failure text, (min clearance, t, pose)), or the index of the minimum."""
+    touch = "leaves the map" if what == "map edge" else "touches an obstacle"
+    times, poses = pl.times, pl.poses
+    if np.isnan(clear).any():
+        k = int(np.argmax(np.isnan(clear)))
+        return (False, f"the clearance to the {what} cannot be computed {_at(float(times[k]), poses[k], origin)}",
+                (math.nan, float(times[k]), tuple(poses[k]))), None
+    j = int(np.argmin(clear))
+    best = (float(clear[j]), float(times[j]), tuple(poses[j]))
+    if clear[j] <= 0:
+        first = int(np.argmax(clear <= 0))
+        return (False, f"the vehicle {touch} {_at(float(times[first]), poses[first], origin)}", best), None
+    if mot is None:
+        return (True, "", best), None
+    return None, (j, best)
+
+
+def bisect(clear: np.ndarray, what: str, best, pl: Placements, mot: Motion, evaluate: _Evaluator, rep, origin):
+    """Intervals (k, k+1) within one step whose clearances do not prove them clear
+    are bisected, all of them a level at a time."""
+    touch = "leaves the map" if what == "map edge" else "touches an obstacle"
+    idx, tau = pl.idx, pl.tau
+    same = idx[1:] == idx[:-1]
+    need = pl.step[idx[:-1]]
+    q = np.nonzero(same & (clear[:-1] + clear[1:] <= need))[0]
+    si, ta, tb = idx[q], tau[q], tau[q + 1]
+    ca, cb, d = clear[q], clear[q + 1], need[q]
+    budget = MAX_REFINE
+    while len(si):
+        if float(d.max()) < MIN_STEP or len(si) > budget:
+            w = int(np.argmin(np.minimum(ca, cb)))
+            tq = float(mot.times(si[w : w + 1], ta[w : w + 1])[0])
+            return False, (f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
+                           f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"), best
+        budget -= len(si)
+        tm = 0.5 * (ta + tb)
+        pm = mot.poses(si, tm)
+        cm = evaluate(pm, si, np.full(len(si), what == "obstacle"))
+        rep.placements += len(si)
+        if np.isnan(cm).any():
+            w = int(np.argmax(np.isnan(cm)))
+            return False, (f"the clearance to the {what} cannot be computed "
+                           f"{_at(float(mot.times(si[w:w + 1], tm[w:w + 1])[0]), pm[w], origin)}"), best
+        w = int(np.argmin(cm))
+        if cm[w] < best[0]:
+            best = (float(cm[w]), float(mot.times(si[w : w + 1], tm[w : w + 1])[0]), tuple(pm[w]))
+        if cm[w] <= 0:
+            return False, f"the vehicle {touch} between placements {_at(best[1], pm[w], origin)}", best
+        d = d / 2.0
+        left = ca + cm <= d
+        right = cm + cb <= d
+        si = np.concatenate([si[left], si[right]])
+        ta, tb = np.concatenate([ta[left], tm[right]]), np.concatenate([tm[left], tb[right]])
+        ca, cb = np.concatenate([ca[left], cm[right]]), np.concatenate([cm[left], cb[right]])
+        d = np.concatenate([d[left], d[right]])
+    return True, "", best
+
+
+def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: ObstacleSet, bounds, rep, origin):
+    """Results of the sweep: {"map edge": (ok, why, best), "obstacle": (ok, why, best) or None}, or the
+    placement count when it is too large (a float)."""
+    pl = placements(local, mot)
+    if isinstance(pl, float):
+        return pl
+    has_obst = len(obstacles) > 0
+    near = NearObstacles(obstacles, pl, vehicle, rep) if has_obst else None
+    to_obst, to_bounds = placement_clearances(pl, mot, vehicle, obstacles, near, bounds, rep)
+    rep.placements = len(pl.poses)
+    if has_obst:  # the first placement inside an obstacle's area touches no linework: contact there
+        if obstacles.inside(_polygons(rectangles(pl.poses[:1], vehicle)))[0]:
+            to_obst[0] = 0.0
+    evaluate = _Evaluator(vehicle, near, bounds)
+    whats = [(to_bounds, "map edge")] + ([(to_obst, "obstacle")] if has_obst else [])
+    done, pending = {}, {}
+    for clear, what in whats:
+        done[what], pending[what] = first_look(clear, what, pl, mot, origin)
+    searches, owner = [], []
+    idx, tau = pl.idx, pl.tau
+    for clear, what in whats:
+        if pending[what] is None:
+            continue
+        j = pending[what][0]
+        for lo, hi in ((j - 1, j), (j, j + 1)):  # the continuous minimum near placement j, on its two intervals
+            if lo < 0 or hi >= len(idx) or idx[lo] != idx[hi]:
+                continue
+            searches.append((what == "obstacle", idx[lo : lo + 1], float(tau[lo]), float(tau[hi])))
+            owner.append(what)
+    found = golden(searches, mot, evaluate) if searches else []
+    for clear, what in whats:
+        if pending[what] is None:
+            continue
+        best = pending[what][1]
+        for (_, i, _, _), who, res in zip(searches, owner, found):
+            if who != what:
+                continue
+            rep.placements += 32
+            for t_, (cv, pv) in res:
+                if cv < best[0]:
+                    best = (cv, float(mot.times(i, np.array([t_]))[0]), tuple(pv))
+        done[what] = bisect(clear, what, best, pl, mot, evaluate, rep, origin)
+    done.setdefault("obstacle", None)
+    return done
