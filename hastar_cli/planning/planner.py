@@ -8,6 +8,7 @@ lower-left corner; results are reported in the scenario's own frame.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -62,6 +63,11 @@ class World:
     def local_bounds(self) -> tuple[float, float, float, float]:
         g = self.occupancy.grid
         return (0.0, 0.0, g.width, g.height)
+
+    @functools.cached_property
+    def obstacles(self) -> ObstacleSet:
+        """Every obstacle as drawn (local frame), as verification checks them: built once per map."""
+        return ObstacleSet([p - self.origin for p in self.problem.polygons], _drawn(self))
 
 
 @dataclass
@@ -264,8 +270,7 @@ def _segment_clearance(seg: np.ndarray, world: World) -> float:
     if not world.polygons:
         return to_bounds
     # Every obstacle as drawn, a zero-area one included (a union would drop it): verification's own set.
-    obst = ObstacleSet(world.polygons, _drawn(world))
-    return min(float(obst.distance(np.array([line]))[0]), to_bounds)
+    return min(float(world.obstacles.distance(np.array([line]))[0]), to_bounds)
 
 
 def plan(problem: Problem | ProblemSource, world: World | None = None, source: str = "scenario") -> PlanResult:
@@ -465,6 +470,7 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
             directions_of(spec),
             exact_goal=out.analytic is not None,
             drawn=list(sc.drawn),
+            obstacles=world.obstacles,
         )
         if not report.passed:
             status = Status.VERIFICATION_FAILED

@@ -42,6 +42,18 @@ class ObstacleSet:
             self.areas = _areas(polygons)
         self._tree = shapely.STRtree(self.lines) if len(self.lines) else None
         self._area_tree = shapely.STRtree(self.areas) if len(self.areas) else None
+        self._all = None
+
+    def __getstate__(self) -> dict:  # STRtrees and prepared geometries do not pickle: rebuilt on arrival
+        return {"lines": self.lines, "areas": self.areas}
+
+    def __setstate__(self, state: dict) -> None:
+        import shapely
+
+        self.lines, self.areas = state["lines"], state["areas"]
+        self._tree = shapely.STRtree(self.lines) if len(self.lines) else None
+        self._area_tree = shapely.STRtree(self.areas) if len(self.areas) else None
+        self._all = None
 
     def __len__(self) -> int:
         return len(self.lines)
@@ -77,22 +89,27 @@ class ObstacleSet:
         d[self.inside(geoms) & ~np.isnan(d)] = 0.0
         return d
 
-    def near(self, box: tuple[float, float, float, float]):
-        """One prepared geometry holding every linework whose envelope meets ``box`` (xmin, ymin, xmax,
-        ymax), or None: the distance to it equals the distance to all obstacles for any geometry whose
-        nearest linework lies within the box."""
+    def near(self, box: tuple[float, float, float, float] | None):
+        """(one prepared geometry holding every linework whose envelope meets ``box`` (xmin, ymin, xmax,
+        ymax; None: all of them), or None; how many): the distance to it equals the distance to all
+        obstacles for any geometry whose nearest linework lies within the box."""
         import shapely
 
         if self._tree is None:
-            return None
+            return None, 0
+        if box is None:
+            if self._all is None:
+                self._all = shapely.geometrycollections(list(self.lines))
+                shapely.prepare(self._all)
+            return self._all, len(self.lines)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             hit = self._tree.query(shapely.box(*box))
         if not len(hit):
-            return None
+            return None, 0
         geom = shapely.geometrycollections(list(self.lines[np.sort(hit)]))
         shapely.prepare(geom)
-        return geom
+        return geom, len(hit)
 
 
 def _by_size(rings: list[np.ndarray]) -> dict[int, list[int]]:

@@ -83,21 +83,24 @@ def verify_path(
     directions: tuple[int, ...],
     exact_goal: bool = False,
     drawn: list[np.ndarray] = (),
+    obstacles: ObstacleSet | None = None,
 ) -> VerificationReport:
     """Check ``path`` (n, 6: t, x, y, psi, v, delta) exactly; see the module docstring.
 
     ``polygons``: the obstacles (simple polygons; any ring is taken as drawn); ``drawn``: rings whose edges
-    are obstacles too (the rings of repaired polygons as the file wrote them).  ``directions`` holds the
-    allowed signs of motion (-1 reverse, +1 forward).  All geometry is shifted to a local frame (the
-    bounds' corner) first.
+    are obstacles too (the rings of repaired polygons as the file wrote them).  ``obstacles``: the same
+    two, already made an :class:`ObstacleSet` in the local frame (``polygons - bounds corner``), to build
+    it once per map (the planner's world does); ``polygons`` and ``drawn`` are then not read.
+    ``directions`` holds the allowed signs of motion (-1 reverse, +1 forward).  All geometry is shifted to
+    a local frame (the bounds' corner) first.
     """
     # Hostile rows (coordinates near 1e300) overflow harmlessly into inf: the checks fail on them.
     with np.errstate(over="ignore", invalid="ignore"):
         return _verify(np.asarray(path, dtype=float), vehicle, polygons, drawn, bounds, start, goal, goal_tolerance,
-                       directions, exact_goal)
+                       directions, exact_goal, obstacles)
 
 
-def _verify(path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance, directions, exact_goal):
+def _verify(path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance, directions, exact_goal, obstacles):
     rep = VerificationReport()
     why = kinematics.format_problem(path)
     if why is not None:
@@ -117,8 +120,9 @@ def _verify(path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance,
     rep.checks.append(kinematics.steering_check(path, vehicle))
     mot = reconstruct(local, vehicle, q) if len(local) > 1 else None
     rep.checks.extend(kinematics.motion_checks(mot, vehicle, directions))
-    obstacles = ObstacleSet([np.asarray(p, dtype=float) - origin for p in polygons],
-                            [np.asarray(p, dtype=float) - origin for p in drawn])
+    if obstacles is None:
+        obstacles = ObstacleSet([np.asarray(p, dtype=float) - origin for p in polygons],
+                                [np.asarray(p, dtype=float) - origin for p in drawn])
     rep.checks.extend(_swept_checks(local, mot, vehicle, obstacles, lb, rep, origin))
     return rep
 

@@ -52,8 +52,10 @@ CHUNK = 65_536
 #: The obstacle distance is computed exactly at every this many placements first; a
 #: lower bound then decides where else it is needed (:func:`bounded_clearance`).
 ANCHOR_EVERY = 64
-#: Placements per window sharing one set of near obstacles (:class:`NearObstacles`).
+#: Placements per window sharing one set of near obstacles (:class:`NearObstacles`), when one window for
+#: the whole path would hold more than 4 x FEW obstacles; a map of at most FEW obstacles is one window.
 WINDOW = 512
+FEW = 64
 #: Local coordinates (m) beyond which the bound is not used: every placement is evaluated.
 BOUND_SCALE_LIMIT = 1e9
 
@@ -134,11 +136,42 @@ class NearObstacles:
     """
 
     def __init__(self, obstacles: ObstacleSet, pl: Placements, vehicle: Vehicle, rep) -> None:
-        self.rep = rep
+        self.rep, self.obstacles, self.finite = rep, obstacles, True
         n = len(pl.poses)
-        if len(pl.counts):  # windows follow steps: every pose of a step (bisection's too) shares its window
+        if len(obstacles) <= FEW:  # a small map: one window holding every obstacle, nothing to look up
+            self._cut(pl, n)
+            self.geoms = np.array([obstacles.near(None)[0]] * 1 + [None], dtype=object)[:-1]
+            return
+        # One window for the whole path first (obstacles far from it cost nothing); windows of WINDOW
+        # placements when that window still holds many obstacles (a grid map's thousands of cells).
+        for size in (n, WINDOW):
+            cut = self._cut(pl, size)
+            cum = np.concatenate([[0.0], np.cumsum(pl.trans)]) if n > 1 else np.zeros(n)
+            d0 = obstacles.nearest(_polygons(rectangles(pl.poses[cut[:-1]], vehicle)))
+            rep.distance_evaluations += len(d0)
+            geoms, most = [], 0
+            for w in range(len(cut) - 1):
+                a, b = int(cut[w]), int(cut[w + 1])
+                travel = float(cum[b - 1] - cum[a]) + (float(pl.trans[a : b - 1].max()) if b - a > 1 else 0.0)
+                grow = float(d0[w]) + travel + STEP
+                if not math.isfinite(grow):
+                    geoms.append(None)
+                    continue
+                geom, count = obstacles.near(box_of(rectangles(pl.poses[a:b], vehicle), grow))
+                geoms.append(geom)
+                most = max(most, count)
+            self.finite = bool(np.isfinite(d0).all())
+            if most <= 4 * FEW or size == WINDOW or n <= WINDOW:
+                break
+        self.geoms = np.array(geoms + [None], dtype=object)[:-1]
+
+    def _cut(self, pl: Placements, size: int) -> np.ndarray:
+        """Window boundaries (placement indices) for windows of about ``size`` placements, following steps:
+        every pose of a step (bisection's too) shares its step's window."""
+        n = len(pl.poses)
+        if len(pl.counts):
             step_first = np.cumsum(pl.counts + 1) - (pl.counts + 1)
-            sel = np.searchsorted(step_first, np.arange(0, n, WINDOW))
+            sel = np.searchsorted(step_first, np.arange(0, n, max(size, 1)))
             win_first_step = np.unique(np.r_[0, sel[sel < len(step_first)]])
             cut = np.r_[step_first[win_first_step], n]
             self.win_of_step = np.searchsorted(win_first_step, np.arange(len(pl.counts)), side="right") - 1
@@ -146,20 +179,7 @@ class NearObstacles:
             cut = np.array([0, n])
             self.win_of_step = np.zeros(1, dtype=np.int64)
         self.win_of = np.repeat(np.arange(len(cut) - 1), np.diff(cut))
-        cum = np.concatenate([[0.0], np.cumsum(pl.trans)]) if n > 1 else np.zeros(n)
-        rects = rectangles(pl.poses[cut[:-1]], vehicle)
-        d0 = obstacles.nearest(_polygons(rects))
-        rep.distance_evaluations += len(d0)
-        geoms = []
-        for w in range(len(cut) - 1):
-            a, b = int(cut[w]), int(cut[w + 1])
-            travel = float(cum[b - 1] - cum[a]) + (float(pl.trans[a:b - 1].max()) if b - a > 1 else 0.0)
-            corners = rectangles(pl.poses[a:b], vehicle)
-            grow = float(d0[w]) + travel + STEP
-            geoms.append(obstacles.near(box_of(corners, grow)) if math.isfinite(grow) else None)
-        self.geoms = np.array(geoms + [None], dtype=object)[:-1]
-        self.finite = bool(np.isfinite(d0).all())
-        self.obstacles = obstacles
+        return cut
 
     def distance(self, rects: np.ndarray, win: np.ndarray) -> np.ndarray:
         """Exact distance of each rectangle (n, 4, 2) in window ``win`` (n,) to the obstacles' linework."""

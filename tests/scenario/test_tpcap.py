@@ -116,12 +116,12 @@ def test_repairs_are_deliberate_and_noted():
     doc = tpcap_scenario(case, "messy")
     sc = scenario_from_data(doc)  # every obstacle is a valid simple polygon now
     notes = " | ".join(case.notes)
-    assert "polygon 0: not simple" in notes and "covered by 2 simple polygons" in notes
+    assert "polygon 0: not simple" in notes and "covered by 1 simple polygon" in notes  # triangles + edge strips
     assert sc.map.repairs() == []  # the imported polygons are simple: loading repairs nothing again
     assert "polygon 1: dropped 3 repeated vertices" in notes
     assert "polygon 3: zero area (a segment)" in notes
     polys = sc.map.polygons()
-    assert len(polys) == 2 + 1 + 1 + 1 + 1
+    assert len(polys) == 1 + 1 + 1 + 1 + 1
     import shapely
 
     union = shapely.union_all([shapely.Polygon(p) for p in polys])

@@ -1,0 +1,12 @@
+name: trust
+map:
+  bounds: [0, 0, 40, 40]
+  resolution: 0.1
+  obstacles:
+  - - [1, 1]
+    - [2, 1]
+    - [2, 2]
+vehicle: {wheelbase: 2.896, length: 4.878, width: 1.935}
+planner: {speed: -1.0, directions: reverse}
+start: {x: 20.0, y: 20.0, psi: 0.0}
+goal: {x: 18.93678177444921, y: 26.02981019285241, psi: 3.490658503988659}
