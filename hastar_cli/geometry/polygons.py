@@ -156,9 +156,17 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
         # included, and a face's boundary runs through rounded crossing points a few 1e-17 m off the drawn
         # edge: the whole drawn linework is kept as a strip 2 x STRIP_HALF_WIDTH wide (square ends), joined
         # to the faces, so every point of every drawn edge is at least STRIP_HALF_WIDTH inside the cover.
-        # (Edge by edge: GEOS's buffer of one line that doubles back on itself can lose the retraced part.)
-        edges = shapely.multilinestrings(shapely.linestrings(np.stack([local, np.roll(local, -1, axis=0)], axis=1)))
-        strips = shapely.buffer(edges, STRIP_HALF_WIDTH, cap_style="square", join_style="mitre")
+        # Round joins (two segments per quarter turn): every point within 0.92 x STRIP_HALF_WIDTH of a drawn
+        # edge is inside, at sharp vertices and spike tips too.
+        strips = shapely.buffer(closed, STRIP_HALF_WIDTH, quad_segs=2, join_style="round")
+        # GEOS's buffer of one line that doubles back on itself can lose the retraced part: every edge the
+        # strip does not cover gets its own strip (checked edge by edge, not assumed).
+        edges = shapely.linestrings(np.stack([local, np.roll(local, -1, axis=0)], axis=1))
+        shapely.prepare(strips)
+        lost = ~shapely.covers(strips, edges)
+        if lost.any():
+            extra = shapely.buffer(shapely.multilinestrings(edges[lost]), STRIP_HALF_WIDTH, quad_segs=2)
+            strips = shapely.union(strips, extra)
         cover = _filled(shapely.union(cover, strips))
         parts = [np.asarray(p.exterior.coords, dtype=float)[:-1] + lo for p in shapely.get_parts(cover)
                  if p.geom_type == "Polygon" and p.area > 0]

@@ -52,7 +52,7 @@ def test_self_intersection_location_is_in_the_file_frame():
     (note,) = sc.map.repairs()
     assert note.startswith("obstacle 0 (map.obstacles[0]): not simple (Self-intersection at ")
     assert "[512355.5 5401242.5]" in note  # where the two edges cross, as the file writes coordinates
-    assert "covered by 2 simple polygons" in note
+    assert "covered by 1 simple polygon " in note  # the two triangles joined by the strips along their edges
 
 
 def test_validate_shows_far_bounds_in_full():
@@ -75,10 +75,10 @@ def test_a_nearly_repeated_closing_vertex_is_named():
     # 5401240.4999999995 is stored as the nearest double, 9.3e-10 m below 5401240.5
     assert "two consecutive vertices (near [512353.5 5401240.5]) are only 9.3e-10 m apart" in note
     assert "covered by 1 simple polygon " in note and "\n" not in note
-    (poly,) = sc.map.polygons()  # the square itself, and the nanometre spike kept as a 1 cm strip
+    (poly,) = sc.map.polygons()  # the square itself and a 1 cm strip along its drawn edges (the spike's too)
     import shapely
 
     lo = np.array([512353.5, 5401240.5])
     cover = shapely.Polygon(poly - lo)
     assert cover.buffer(1e-8).covers(shapely.box(0.0, 0.0, 4.0, 4.0))
-    assert cover.area - 16.0 < 2e-4 and cover.bounds[0] > -0.0051 and cover.bounds[1] > -0.0051
+    assert cover.area - 16.0 < 16 * 0.0051 and cover.bounds[0] > -0.0051 and cover.bounds[1] > -0.0051

@@ -63,21 +63,22 @@ def assert_covers(ring: np.ndarray, parts: list[np.ndarray], pts: np.ndarray, to
             assert cover.covers(shapely.Point(p)) or near_edge(ring, p, tol), (ring.tolist(), p)
 
 
-def strip_cover(ring: np.ndarray) -> shapely.Geometry:
-    """What the repair promises, built independently: the ring's faces (even-odd region plus everything the
-    winding rule fills: make_valid of the ring, holes filled) and a 1 cm strip along every drawn edge."""
+def strip_cover(ring: np.ndarray, width: float) -> shapely.Geometry:
+    """What the repair promises, built independently: the ring's faces (every bounded face of its noded
+    edges) and every point within ``width`` of a drawn edge."""
     closed = np.vstack([ring, ring[:1]])
     edges = shapely.multilinestrings([shapely.LineString(closed[i : i + 2]) for i in range(len(ring))])
     faces = shapely.polygonize(shapely.get_parts(shapely.node(shapely.LineString(closed))))
-    return shapely.union(faces, shapely.buffer(edges, STRIP_HALF_WIDTH, cap_style="square", join_style="mitre"))
+    return shapely.union(faces, shapely.buffer(edges, width, quad_segs=16))
 
 
 def assert_is_strip_cover(ring: np.ndarray, parts, shift) -> None:
-    """The parts cover the promised set, and are not much more (not a convex hull)."""
+    """The parts cover the faces and 0.9 of the strip around every drawn edge, and hardly more than the
+    faces and the whole strip (not a convex hull)."""
+    ring = np.asarray(ring, dtype=float)
     cover = shapely.union_all([shapely.Polygon(p - shift) for p in parts])
-    want = strip_cover(np.asarray(ring, dtype=float))
-    assert cover.buffer(1e-7).covers(want)
-    assert cover.difference(want.buffer(1e-7)).area < 1e-9
+    assert cover.buffer(1e-7).covers(strip_cover(ring, 0.9 * STRIP_HALF_WIDTH))
+    assert cover.difference(strip_cover(ring, 1.01 * STRIP_HALF_WIDTH)).area < 1e-9
 
 
 def simple_parts(parts):
