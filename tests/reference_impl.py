@@ -119,14 +119,22 @@ def reference_swept_checks(local, mot, vehicle: Vehicle, obstacles, bounds, rep:
             total_f = float(need.sum()) + len(need)
         if not math.isfinite(total_f) or total_f > MAX_PLACEMENTS:
             shown = f"{total_f:.3g}" if math.isfinite(total_f) else "unboundedly many"
-            msg = f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            msg = (
+                f"the path needs {shown} placements at {STEP * 1000:g} mm (more than {MAX_PLACEMENTS:,}); not verified"
+            )
             x, y = local[:, 1], local[:, 2]
             out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
             if len(out):  # the rear axle itself is off the map: no need to look between rows
                 j = int(out[0])
-                return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
-                              f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
-                        Check("collision", False, msg))
+                return (
+                    Check(
+                        "bounds",
+                        False,
+                        f"the vehicle leaves the map: row {j} (rear axle x = "
+                        f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it",
+                    ),
+                    Check("collision", False, msg),
+                )
             return Check("bounds", False, msg), Check("collision", False, msg)
         counts = need.astype(np.int64)
         # Placements tau = 0, 1/n, ..., 1 on every step (rows appear twice; harmless).

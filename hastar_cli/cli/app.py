@@ -178,7 +178,8 @@ MAX_CSV_BYTES = 64 * 1024 * 1024
 def verify(
     scenario: Path = typer.Argument(..., help="Scenario YAML file the path is meant for."),
     path_csv: Path = typer.Argument(
-        ..., help="CSV with columns t,x,y,psi,v,delta (any planner's), or pose-only x,y,psi [+ t, v or direction, delta]."
+        ...,
+        help="CSV with columns t,x,y,psi,v,delta (any planner's), or pose-only x,y,psi [+ t, v or direction, delta].",
     ),
 ) -> None:
     """Check a path exactly against the scenario's obstacles as drawn: collision, bounds, kinematics, start, goal.

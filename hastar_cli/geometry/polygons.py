@@ -168,8 +168,11 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
             extra = shapely.buffer(shapely.multilinestrings(edges[lost]), STRIP_HALF_WIDTH, quad_segs=2)
             strips = shapely.union(strips, extra)
         cover = _filled(shapely.union(cover, strips))
-        parts = [np.asarray(p.exterior.coords, dtype=float)[:-1] + lo for p in shapely.get_parts(cover)
-                 if p.geom_type == "Polygon" and p.area > 0]
+        parts = [
+            np.asarray(p.exterior.coords, dtype=float)[:-1] + lo
+            for p in shapely.get_parts(cover)
+            if p.geom_type == "Polygon" and p.area > 0
+        ]
     except shapely.errors.GEOSException:
         parts = [h for h in [_hull(ring)] if h is not None]
     if not parts:
@@ -196,8 +199,9 @@ def _filled(geom):
     import shapely
 
     for _ in range(2):
-        geom = shapely.unary_union([shapely.Polygon(p.exterior) for p in shapely.get_parts(geom)
-                                    if p.geom_type == "Polygon" and p.area > 0])
+        geom = shapely.unary_union(
+            [shapely.Polygon(p.exterior) for p in shapely.get_parts(geom) if p.geom_type == "Polygon" and p.area > 0]
+        )
     return geom
 
 

@@ -212,7 +212,9 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
         offs = np.array([world.vehicle.rear_extent, world.vehicle.front_extent])
         seg = np.column_stack([local[0] + offs * math.cos(local[2]), local[1] + offs * math.sin(local[2])])
         clear_line = _segment_clearance(seg, world)
-        body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0])
+        body = float(
+            body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0]
+        )
         if body <= 0:
             body_txt = "the vehicle body itself overlaps an obstacle or leaves the map"
         else:

@@ -8,5 +8,13 @@ from hastar_cli.verify.obstacles import ObstacleSet
 from hastar_cli.verify.path import STEP, body_clearance, rectangles, verify_path
 from hastar_cli.verify.report import CHECK_NAMES, Check, VerificationReport
 
-__all__ = ["CHECK_NAMES", "STEP", "Check", "ObstacleSet", "VerificationReport", "body_clearance", "rectangles",
-           "verify_path"]
+__all__ = [
+    "CHECK_NAMES",
+    "STEP",
+    "Check",
+    "ObstacleSet",
+    "VerificationReport",
+    "body_clearance",
+    "rectangles",
+    "verify_path",
+]

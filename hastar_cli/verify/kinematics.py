@@ -38,14 +38,21 @@ def endpoint_checks(path: np.ndarray, start, goal, goal_tolerance, exact_goal: b
     """The ``start`` and ``goal`` checks; ``q`` the rounding of rows written far out."""
     s_err = math.hypot(path[0, 1] - start[0], path[0, 2] - start[1])
     s_herr = abs(float(wrap_angle(path[0, 3] - start[2])))
-    c_start = Check("start", s_err <= POSE_TOL + q and s_herr <= POSE_TOL,
-                    f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose")  # .3g: any magnitude
+    c_start = Check(
+        "start",
+        s_err <= POSE_TOL + q and s_herr <= POSE_TOL,
+        f"first row is {s_err:.3g} m / {s_herr:.3g} rad from the start pose",
+    )  # .3g: any magnitude
     g_err = math.hypot(path[-1, 1] - goal[0], path[-1, 2] - goal[1])
     g_herr = abs(float(wrap_angle(path[-1, 3] - goal[2])))
     tol_p, tol_h = (POSE_TOL + q, POSE_TOL) if exact_goal else goal_tolerance
-    c_goal = Check("goal", g_err <= tol_p + 1e-12 and g_herr <= tol_h + 1e-12,
-                   f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)"
-                   if g_err < 1e6 else f"last row is {g_err:.4g} m from the goal (tolerance {tol_p:g} m)")
+    c_goal = Check(
+        "goal",
+        g_err <= tol_p + 1e-12 and g_herr <= tol_h + 1e-12,
+        f"last row is {g_err:.4f} m / {g_herr:.4f} rad from the goal (tolerance {tol_p:g} m / {tol_h:g} rad)"
+        if g_err < 1e6
+        else f"last row is {g_err:.4g} m from the goal (tolerance {tol_p:g} m)",
+    )
     return c_start, c_goal
 
 
@@ -55,7 +62,9 @@ def steering_check(path: np.ndarray, vehicle: Vehicle):
     if not len(given):
         return Check("steering", True, "no delta column (pose-only rows): the curvature check bounds the steering")
     dmax = float(np.abs(given).max())
-    return Check("steering", dmax <= vehicle.max_steer + 1e-9, f"max |delta| {dmax:.4f} rad (limit {vehicle.max_steer:.4f})")
+    return Check(
+        "steering", dmax <= vehicle.max_steer + 1e-9, f"max |delta| {dmax:.4f} rad (limit {vehicle.max_steer:.4f})"
+    )
 
 
 def motion_checks(mot: Motion | None, vehicle: Vehicle, directions: tuple[int, ...]):
@@ -72,10 +81,20 @@ def motion_checks(mot: Motion | None, vehicle: Vehicle, directions: tuple[int, .
         if not np.isfinite(mot.kappa).all():
             worst = math.inf
     allowed = DIRECTION_NAMES.get(tuple(sorted(directions)), "forward and reverse")
-    c_lat = Check("no_sideways", not bad_lat, "every step is one a car can make (along its heading)" if not bad_lat
-                  else f"sideways motion at rows {_rows(bad_lat)}")
-    c_curv = Check("curvature", not bad_curv, f"max curvature {worst:.4f} 1/m (limit {kmax:.4f})" if not bad_curv
-                   else f"curvature above {kmax:.4f} 1/m at rows {_rows(bad_curv)}")
+    c_lat = Check(
+        "no_sideways",
+        not bad_lat,
+        "every step is one a car can make (along its heading)"
+        if not bad_lat
+        else f"sideways motion at rows {_rows(bad_lat)}",
+    )
+    c_curv = Check(
+        "curvature",
+        not bad_curv,
+        f"max curvature {worst:.4f} 1/m (limit {kmax:.4f})"
+        if not bad_curv
+        else f"curvature above {kmax:.4f} 1/m at rows {_rows(bad_curv)}",
+    )
     if against:
         c_dir = Check("direction", False, f"the rows move against the sign of their own v at rows {_rows(against)}")
     elif bad_dir:

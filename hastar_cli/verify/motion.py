@@ -125,8 +125,12 @@ def reconstruct(local: np.ndarray, vehicle: Vehicle, quantum: float = 0.0) -> Mo
         k1 = np.asarray(curvature(np.where(np.isfinite(d0), d0, 0.0), vehicle.wheelbase), dtype=float)
         s1 = np.where(given, v0, 0.0) * dt
         res1 = residual(p0, p1, s1, k1)
-        own = (given & np.isfinite(d0) & (np.hypot(res1[:, 0], res1[:, 1]) <= POSE_TOL + quantum)
-               & (np.abs(res1[:, 2]) <= POSE_TOL))
+        own = (
+            given
+            & np.isfinite(d0)
+            & (np.hypot(res1[:, 0], res1[:, 1]) <= POSE_TOL + quantum)
+            & (np.abs(res1[:, 2]) <= POSE_TOL)
+        )
         # 2. the circular arc tangent to the first row's heading, through the second row.
         mid = psi0 + dpsi / 2.0
         lat = -np.sin(mid) * dx + np.cos(mid) * dy
@@ -164,7 +168,7 @@ def reconstruct(local: np.ndarray, vehicle: Vehicle, quantum: float = 0.0) -> Mo
         # Kinematic measures of the rows as written (rounding of far-away rows undone: q_step on the chord).
         sideways = ~own & moving & (np.abs(lat) > lateral_limit(chord, kmax) + q_step)
         arc_least = arc_len + q_step  # the long way round has the same curvature as the short way
-        kappa = np.where(own, np.abs(k1),
-                         np.where(moving, np.abs(dpsi) / arc_least, np.where(np.abs(dpsi) > 1e-9, np.inf, 0.0)))
-    return Motion(p0, is_arc, s, k, delta, t0, dt, disp, resid, kind, sign.astype(np.int8), against, sideways,
-                  kappa)
+        kappa = np.where(
+            own, np.abs(k1), np.where(moving, np.abs(dpsi) / arc_least, np.where(np.abs(dpsi) > 1e-9, np.inf, 0.0))
+        )
+    return Motion(p0, is_arc, s, k, delta, t0, dt, disp, resid, kind, sign.astype(np.int8), against, sideways, kappa)

@@ -43,14 +43,30 @@ from hastar_cli.verify.report import CHECK_NAMES, Check, VerificationReport
 from hastar_cli.verify.sweep import MAX_PLACEMENTS, MAX_REFINE, MIN_STEP, STEP, bounds_clearance, rectangles, sweep
 
 __all__ = [
-    "CHECK_NAMES", "Check", "LATERAL_REL", "LATERAL_TOL", "MAX_PLACEMENTS", "MAX_REFINE", "MIN_STEP", "POSE_TOL",
-    "STEP", "ObstacleSet", "VerificationReport", "body_clearance", "lateral_limit", "position_quantum", "rectangles",
+    "CHECK_NAMES",
+    "Check",
+    "LATERAL_REL",
+    "LATERAL_TOL",
+    "MAX_PLACEMENTS",
+    "MAX_REFINE",
+    "MIN_STEP",
+    "POSE_TOL",
+    "STEP",
+    "ObstacleSet",
+    "VerificationReport",
+    "body_clearance",
+    "lateral_limit",
+    "position_quantum",
+    "rectangles",
     "verify_path",
 ]
 
 
 def body_clearance(
-    poses: np.ndarray, vehicle: Vehicle, polygons: list[np.ndarray], bounds: tuple[float, float, float, float],
+    poses: np.ndarray,
+    vehicle: Vehicle,
+    polygons: list[np.ndarray],
+    bounds: tuple[float, float, float, float],
     drawn: list[np.ndarray] = (),
 ) -> np.ndarray:
     """Exact clearance (m) of the vehicle rectangle at each pose to the obstacles and the bounds' outside.
@@ -96,8 +112,19 @@ def verify_path(
     """
     # Hostile rows (coordinates near 1e300) overflow harmlessly into inf: the checks fail on them.
     with np.errstate(over="ignore", invalid="ignore"):
-        return _verify(np.asarray(path, dtype=float), vehicle, polygons, drawn, bounds, start, goal, goal_tolerance,
-                       directions, exact_goal, obstacles)
+        return _verify(
+            np.asarray(path, dtype=float),
+            vehicle,
+            polygons,
+            drawn,
+            bounds,
+            start,
+            goal,
+            goal_tolerance,
+            directions,
+            exact_goal,
+            obstacles,
+        )
 
 
 def _verify(path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance, directions, exact_goal, obstacles):
@@ -121,8 +148,10 @@ def _verify(path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance,
     mot = reconstruct(local, vehicle, q) if len(local) > 1 else None
     rep.checks.extend(kinematics.motion_checks(mot, vehicle, directions))
     if obstacles is None:
-        obstacles = ObstacleSet([np.asarray(p, dtype=float) - origin for p in polygons],
-                                [np.asarray(p, dtype=float) - origin for p in drawn])
+        obstacles = ObstacleSet(
+            [np.asarray(p, dtype=float) - origin for p in polygons],
+            [np.asarray(p, dtype=float) - origin for p in drawn],
+        )
     rep.checks.extend(_swept_checks(local, mot, vehicle, obstacles, lb, rep, origin))
     return rep
 
@@ -141,9 +170,15 @@ def _swept_checks(local, mot, vehicle, obstacles: ObstacleSet, bounds, rep, orig
         out = np.nonzero((x < bounds[0]) | (x > bounds[2]) | (y < bounds[1]) | (y > bounds[3]))[0]
         if len(out):  # the rear axle itself is off the map: no need to look between rows
             j = int(out[0])
-            return (Check("bounds", False, f"the vehicle leaves the map: row {j} (rear axle x = "
-                          f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it"),
-                    Check("collision", False, msg))
+            return (
+                Check(
+                    "bounds",
+                    False,
+                    f"the vehicle leaves the map: row {j} (rear axle x = "
+                    f"{_num(x[j] + origin[0])}, y = {_num(y[j] + origin[1])}) is outside it",
+                ),
+                Check("collision", False, msg),
+            )
         return Check("bounds", False, msg), Check("collision", False, msg)
     ok_b, why_b, best_b = done["map edge"]
     ok_o, why_o, best_o = done["obstacle"] if done["obstacle"] is not None else (True, "", (math.inf, math.nan, ()))
@@ -154,15 +189,18 @@ def _swept_checks(local, mot, vehicle, obstacles: ObstacleSet, bounds, rep, orig
     if done["obstacle"] is None:
         co = Check("collision", True, "no obstacles")
     elif ok_o:
-        co = Check("collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s "
-                   f"({rep.placements} placements)")
+        co = Check(
+            "collision", True, f"min clearance {best_o[0]:.4f} m at t = {best_o[1]:.2f} s ({rep.placements} placements)"
+        )
     else:
         co = Check("collision", False, why_o)
     if mot is not None:
         approx = np.isfinite(mot.resid) & (mot.resid > 0)
         if approx.any():
-            note = (f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
-                    f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm")
+            note = (
+                f"; {int(approx.sum())} step(s) are not one arc (steering changed between rows?): their motion "
+                f"is reconstructed to within {float(mot.resid[approx].max()) * 1000:.2f} mm"
+            )
             cb.detail += note
             co.detail += note
     return cb, co

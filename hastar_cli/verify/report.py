@@ -6,7 +6,16 @@ import math
 from dataclasses import dataclass, field
 
 CHECK_NAMES = (
-    "format", "time", "start", "goal", "steering", "no_sideways", "curvature", "direction", "bounds", "collision",
+    "format",
+    "time",
+    "start",
+    "goal",
+    "steering",
+    "no_sideways",
+    "curvature",
+    "direction",
+    "bounds",
+    "collision",
 )
 
 

@@ -105,8 +105,15 @@ def placements(local: np.ndarray, mot: Motion | None) -> Placements | float:
     :data:`MAX_PLACEMENTS` (or not finite)."""
     if mot is None:
         z = np.zeros(0)
-        return Placements(np.zeros(1, dtype=np.int64), np.zeros(1), local[:, 1:4].copy(), local[:, 0].copy(),
-                          np.zeros(0, dtype=np.int64), z, z)
+        return Placements(
+            np.zeros(1, dtype=np.int64),
+            np.zeros(1),
+            local[:, 1:4].copy(),
+            local[:, 0].copy(),
+            np.zeros(0, dtype=np.int64),
+            z,
+            z,
+        )
     with np.errstate(over="ignore", invalid="ignore"):
         need = np.maximum(1.0, np.ceil(mot.disp / STEP))
         total = float(need.sum()) + len(need)
@@ -132,10 +139,11 @@ class NearObstacles:
     its nearest obstacle and whose placements (and the poses between them) are within D body travel of
     that first one, every pose's nearest obstacle is within d + D of it (distance is 1-Lipschitz), hence
     inside the window's envelope grown by d + D: the obstacles meeting that box, joined into one prepared
-    geometry, give every pose in the window its exact distance to all obstacles.
+    geometry, give every pose in the window its exact distance to all obstacles.  ``trans[k]`` bounds the
+    body travel from placement k to k + 1; a window whose numbers are not finite asks the whole set.
     """
 
-    def __init__(self, obstacles: ObstacleSet, pl: Placements, vehicle: Vehicle, rep) -> None:
+    def __init__(self, obstacles: ObstacleSet, pl: Placements, vehicle: Vehicle, rep, trans: np.ndarray) -> None:
         self.rep, self.obstacles, self.finite = rep, obstacles, True
         n = len(pl.poses)
         if len(obstacles) <= FEW:  # a small map: one window holding every obstacle, nothing to look up
@@ -146,13 +154,13 @@ class NearObstacles:
         # placements when that window still holds many obstacles (a grid map's thousands of cells).
         for size in (n, WINDOW):
             cut = self._cut(pl, size)
-            cum = np.concatenate([[0.0], np.cumsum(pl.trans)]) if n > 1 else np.zeros(n)
+            cum = np.concatenate([[0.0], np.cumsum(trans)]) if n > 1 else np.zeros(n)
             d0 = obstacles.nearest(_polygons(rectangles(pl.poses[cut[:-1]], vehicle)))
             rep.distance_evaluations += len(d0)
             geoms, most = [], 0
             for w in range(len(cut) - 1):
                 a, b = int(cut[w]), int(cut[w + 1])
-                travel = float(cum[b - 1] - cum[a]) + (float(pl.trans[a : b - 1].max()) if b - a > 1 else 0.0)
+                travel = float(cum[b - 1] - cum[a]) + (float(trans[a : b - 1].max()) if b - a > 1 else 0.0)
                 grow = float(d0[w]) + travel + STEP
                 if not math.isfinite(grow):
                     geoms.append(None)
@@ -206,7 +214,7 @@ class _NoBound(Exception):
     """A number the lower bound rests on is not finite: evaluate every placement instead."""
 
 
-def bounded_clearance(
+def bounded_clearance(  # long: one proof; half of it is the docstring that states it
     rects: np.ndarray, trans: np.ndarray, pair_need: np.ndarray, exact, margin: float, best: float
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """Obstacle clearance of consecutive placements: exact where it can matter, a proven lower bound elsewhere.
@@ -292,7 +300,9 @@ def bounded_clearance(
         ev_idx, vals = ev_idx[order], np.concatenate([vals, nv])[order]
 
 
-def _bound_scale(pl: Placements, mot: Motion, vehicle: Vehicle, obstacles: ObstacleSet, bounds) -> tuple[float, np.ndarray]:
+def _bound_scale(
+    pl: Placements, mot: Motion, vehicle: Vehicle, obstacles: ObstacleSet, bounds
+) -> tuple[float, np.ndarray]:
     """(coordinate scale of the problem, per-pair travel bound for the Lipschitz bound)."""
     import shapely
 
@@ -311,8 +321,13 @@ def _bound_scale(pl: Placements, mot: Motion, vehicle: Vehicle, obstacles: Obsta
 
 
 def placement_clearances(
-    pl: Placements, mot: Motion | None, vehicle: Vehicle, obstacles: ObstacleSet | None, near: NearObstacles | None,
-    bounds, rep,
+    pl: Placements,
+    mot: Motion | None,
+    vehicle: Vehicle,
+    obstacles: ObstacleSet | None,
+    near: NearObstacles | None,
+    bounds,
+    rep,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(obstacle clearance, signed map-edge clearance) per placement, chunked.
 
@@ -346,8 +361,12 @@ def placement_clearances(
             w = win[lo:hi]
             if fast and hi - lo > 2:
                 clear, _, best = bounded_clearance(
-                    rects, trans[lo : hi - 1], pair_need[lo : hi - 1], lambda sel: near.distance(rects[sel], w[sel]),
-                    margin, best,
+                    rects,
+                    trans[lo : hi - 1],
+                    pair_need[lo : hi - 1],
+                    lambda sel: near.distance(rects[sel], w[sel]),  # noqa: B023 (called within the iteration)
+                    margin,
+                    best,
                 )
                 to_obst[lo:hi] = clear
             else:
@@ -407,7 +426,7 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
         return (a, b, c, d), d
 
     def reach(state, left, depth: int, out: list) -> None:
-        for lf in ((True, False) if left is None else (left,)):
+        for lf in (True, False) if left is None else (left,):
             nxt, t = after(*state, lf)
             out.append(t)
             if depth > 1:
@@ -473,8 +492,11 @@ def first_look(clear: np.ndarray, what: str, pl: Placements, mot: Motion | None,
     times, poses = pl.times, pl.poses
     if np.isnan(clear).any():
         k = int(np.argmax(np.isnan(clear)))
-        return (False, f"the clearance to the {what} cannot be computed {_at(float(times[k]), poses[k], origin)}",
-                (math.nan, float(times[k]), tuple(poses[k]))), None
+        return (
+            False,
+            f"the clearance to the {what} cannot be computed {_at(float(times[k]), poses[k], origin)}",
+            (math.nan, float(times[k]), tuple(poses[k])),
+        ), None
     j = int(np.argmin(clear))
     best = (float(clear[j]), float(times[j]), tuple(poses[j]))
     if clear[j] <= 0:
@@ -500,8 +522,14 @@ def bisect(clear: np.ndarray, what: str, best, pl: Placements, mot: Motion, eval
         if float(d.max()) < MIN_STEP or len(si) > budget:
             w = int(np.argmin(np.minimum(ca, cb)))
             tq = float(mot.times(si[w : w + 1], ta[w : w + 1])[0])
-            return False, (f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
-                           f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"), best
+            return (
+                False,
+                (
+                    f"the vehicle grazes the {what} near t = {tq:.3f} s: clearance "
+                    f"{min(ca[w], cb[w]):.2e} m cannot be proven positive"
+                ),
+                best,
+            )
         budget -= len(si)
         tm = 0.5 * (ta + tb)
         pm = mot.poses(si, tm)
@@ -509,8 +537,14 @@ def bisect(clear: np.ndarray, what: str, best, pl: Placements, mot: Motion, eval
         rep.placements += len(si)
         if np.isnan(cm).any():
             w = int(np.argmax(np.isnan(cm)))
-            return False, (f"the clearance to the {what} cannot be computed "
-                           f"{_at(float(mot.times(si[w:w + 1], tm[w:w + 1])[0]), pm[w], origin)}"), best
+            return (
+                False,
+                (
+                    f"the clearance to the {what} cannot be computed "
+                    f"{_at(float(mot.times(si[w : w + 1], tm[w : w + 1])[0]), pm[w], origin)}"
+                ),
+                best,
+            )
         w = int(np.argmin(cm))
         if cm[w] < best[0]:
             best = (float(cm[w]), float(mot.times(si[w : w + 1], tm[w : w + 1])[0]), tuple(pm[w]))
@@ -533,7 +567,15 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
     if isinstance(pl, float):
         return pl
     has_obst = len(obstacles) > 0
-    near = NearObstacles(obstacles, pl, vehicle, rep) if has_obst else None
+    near = None
+    if has_obst:
+        trans = pl.trans
+        if mot is not None:  # the travel bound with the residual's tilt (as the Lipschitz bound takes it)
+            with np.errstate(all="ignore"):
+                lstep = _bound_scale(pl, mot, vehicle, obstacles, bounds)[1]
+                same = pl.idx[1:] == pl.idx[:-1]
+                trans = np.where(same, lstep[pl.idx[:-1]], 0.0) * (1.0 + 1e-9)
+        near = NearObstacles(obstacles, pl, vehicle, rep, trans)
     to_obst, to_bounds = placement_clearances(pl, mot, vehicle, obstacles, near, bounds, rep)
     rep.placements = len(pl.poses)
     if has_obst:  # the first placement inside an obstacle's area touches no linework: contact there
@@ -546,7 +588,7 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
         done[what], pending[what] = first_look(clear, what, pl, mot, origin)
     searches, owner = [], []
     idx, tau = pl.idx, pl.tau
-    for clear, what in whats:
+    for _clear, what in whats:
         if pending[what] is None:
             continue
         j = pending[what][0]

@@ -13,6 +13,7 @@ this project's own cases (the reporters' originals are held back):
 * against_v     a straight step backwards whose v says forward
 * poses_*       the same holes with pose-only rows (x, y, psi [+ direction])
 """
+
 import math
 import pathlib
 
@@ -28,9 +29,14 @@ cases = {}  # name -> (scenario dict, rows, header, failing check)
 
 
 def lot(obstacles, start, goal, **planner):
-    return {"name": "trust", "map": {"bounds": [0, 0, 40, 40], "resolution": 0.1, "obstacles": obstacles},
-            "vehicle": VEH, "planner": {"speed": 1.0, "directions": "both", **planner},
-            "start": {"x": start[0], "y": start[1], "psi": start[2]}, "goal": {"x": goal[0], "y": goal[1], "psi": goal[2]}}
+    return {
+        "name": "trust",
+        "map": {"bounds": [0, 0, 40, 40], "resolution": 0.1, "obstacles": obstacles},
+        "vehicle": VEH,
+        "planner": {"speed": 1.0, "directions": "both", **planner},
+        "start": {"x": start[0], "y": start[1], "psi": start[2]},
+        "goal": {"x": goal[0], "y": goal[1], "psi": goal[2]},
+    }
 
 
 def straight(x0, x1, y, v=1.0, dt=0.1):
@@ -52,17 +58,29 @@ for eps in (1e-13, 1e-11, 0.0):
     rows = straight(5.0, 35.0, 30.0)
     cases[f"spike_{eps:g}"] = (lot([wall], (5, 30, 0), (35, 30, 0)), rows, None, "collision")
 for w in (1e-300, 1e-30, 1e-16):
-    obs = [{"center": [20, 20], "size": [w, 40], "heading": 0.0}, {"center": [2, 38], "size": [1, 1]},
-           [[36, 36], [38, 36], [38, 38], [36, 38]]]
+    obs = [
+        {"center": [20, 20], "size": [w, 40], "heading": 0.0},
+        {"center": [2, 38], "size": [1, 1]},
+        [[36, 36], [38, 36], [38, 38], [36, 38]],
+    ]
     cases[f"thin_{w:g}"] = (lot(obs, (5, 20, 0), (35, 20, 0)), straight(5.0, 35.0, 20.0), None, "collision")
 for deg in (200, 270, 359):
     rows = arc(math.radians(deg), 1.0, D)
-    cases[f"arc_{deg}"] = (lot([[[1, 1], [2, 1], [2, 2]]], rows[0][1:4], rows[-1][1:4], speed=-1.0, directions="reverse"),
-                           rows, None, "direction")
+    cases[f"arc_{deg}"] = (
+        lot([[[1, 1], [2, 1], [2, 2]]], rows[0][1:4], rows[-1][1:4], speed=-1.0, directions="reverse"),
+        rows,
+        None,
+        "direction",
+    )
 rows = arc(math.radians(270), 1.0, D)
 for r in rows:
     r[5] = 0.7499  # rounded in the file: the row's own arc misses the next row by 2.5 cm
-block = [[20 + R - 0.3, 20 + R - 0.3], [20 + R + 0.3, 20 + R - 0.3], [20 + R + 0.3, 20 + R + 0.3], [20 + R - 0.3, 20 + R + 0.3]]
+block = [
+    [20 + R - 0.3, 20 + R - 0.3],
+    [20 + R + 0.3, 20 + R - 0.3],
+    [20 + R + 0.3, 20 + R + 0.3],
+    [20 + R - 0.3, 20 + R + 0.3],
+]
 cases["longway_270"] = (lot([block], rows[0][1:4], rows[-1][1:4]), rows, None, "collision")
 rows = straight(10.0, 20.0, 20.0)
 xs = [r[1] for r in rows][::-1]
@@ -80,8 +98,12 @@ for i in range(31):  # the same forward arc as 31 poses
     s = (math.radians(270) / K) * i / 30
     dense.append([20 + math.sin(K * s) / K, 20 + (1 - math.cos(K * s)) / K, K * s])
 cases["poses_forward_in_reverse_lot"] = (sc, dense, ["x", "y", "psi"], "direction")
-cases["poses_direction_contradicts"] = (lot([[[1, 1], [2, 1], [2, 2]]], dense[0], dense[-1]),
-                                        [p + [-1] for p in dense], ["x", "y", "psi", "direction"], "direction")
+cases["poses_direction_contradicts"] = (
+    lot([[[1, 1], [2, 1], [2, 2]]], dense[0], dense[-1]),
+    [p + [-1] for p in dense],
+    ["x", "y", "psi", "direction"],
+    "direction",
+)
 
 expected = {}
 for name, (sc, rows, header, check) in cases.items():

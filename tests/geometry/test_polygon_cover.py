@@ -1,10 +1,12 @@
 """The repair of a non-simple ring covers every point of every edge as drawn (spikes, retraced edges,
 near-touching vertices, far from the origin)."""
+
 from __future__ import annotations
 
 import numpy as np
 import shapely
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hastar_cli.geometry.polygons import covering_polygons, is_simple
 
@@ -19,8 +21,9 @@ def _ring(draw) -> np.ndarray:
         r = draw(st.floats(1.0, 20.0))
         ring = np.column_stack([r * np.cos(ang), r * np.sin(ang)])
     else:  # random grid points: mostly self-intersecting already
-        ring = np.array(draw(st.lists(st.tuples(st.integers(0, 8), st.integers(0, 8)), min_size=n, max_size=n)),
-                        dtype=float)
+        ring = np.array(
+            draw(st.lists(st.tuples(st.integers(0, 8), st.integers(0, 8)), min_size=n, max_size=n)), dtype=float
+        )
     for _ in range(draw(st.integers(0, 3))):
         kind = draw(st.sampled_from(["spike", "retrace", "touch"]))
         i = draw(st.integers(0, len(ring) - 1))
@@ -33,11 +36,11 @@ def _ring(draw) -> np.ndarray:
             nrm = np.array([-d[1], d[0]])
             tip = p + length * d
             ins = [tip, tip + eps * nrm, p - eps * nrm] if eps else [tip, p]
-            ring = np.vstack([ring[: i + 1], ins, ring[i + 1:]])
+            ring = np.vstack([ring[: i + 1], ins, ring[i + 1 :]])
         elif kind == "retrace":  # walk back along the previous edge and forth again
             q = ring[i - 1]
             f = draw(st.floats(0.1, 1.0))
-            ring = np.vstack([ring[: i + 1], [p + f * (q - p), p], ring[i + 1:]])
+            ring = np.vstack([ring[: i + 1], [p + f * (q - p), p], ring[i + 1 :]])
         else:  # move a vertex to within eps of the middle of another edge
             j = draw(st.integers(0, len(ring) - 1))
             a, b = ring[j], ring[(j + 1) % len(ring)]

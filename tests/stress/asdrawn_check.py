@@ -8,7 +8,9 @@ samples at most 1 cm of body travel apart, a pair whose clearances do not prove 
 (c0 + c1 <= travel; distance is 1-Lipschitz) is bisected up to 30 times, then reported as an unproven
 graze.  Uses no hastar code.
 """
+
 import math
+
 import numpy as np
 import shapely
 
@@ -16,14 +18,20 @@ import shapely
 def rect_corners(center, size, heading):
     c, s = math.cos(heading), math.sin(heading)
     ln, wd = size
-    return [(center[0] + c * a - s * b, center[1] + s * a + c * b)
-            for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))]
+    return [
+        (center[0] + c * a - s * b, center[1] + s * a + c * b)
+        for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))
+    ]
 
 
 def drawn_rings(doc, origin):
     out = []
     for ob in doc["map"].get("obstacles") or []:
-        pts = rect_corners(ob["center"], ob["size"], ob.get("heading", 0.0)) if isinstance(ob, dict) else [tuple(map(float, p)) for p in ob]
+        pts = (
+            rect_corners(ob["center"], ob["size"], ob.get("heading", 0.0))
+            if isinstance(ob, dict)
+            else [tuple(map(float, p)) for p in ob]
+        )
         out.append(np.array([(x - origin[0], y - origin[1]) for x, y in pts], float))
     return out
 
@@ -44,9 +52,12 @@ def winding_or_odd(ring, px, py):
 class Obstacles:
     def __init__(self, rings):
         self.rings = rings
-        self.lines = [shapely.LinearRing(r) if len(np.unique(r, axis=0)) >= 3 else
-                      (shapely.LineString(np.unique(r, axis=0)) if len(np.unique(r, axis=0)) == 2 else shapely.Point(r[0]))
-                      for r in rings]
+        self.lines = [
+            shapely.LinearRing(r)
+            if len(np.unique(r, axis=0)) >= 3
+            else (shapely.LineString(np.unique(r, axis=0)) if len(np.unique(r, axis=0)) == 2 else shapely.Point(r[0]))
+            for r in rings
+        ]
         self.tree = shapely.STRtree(self.lines) if self.lines else None
 
     def clearance(self, rects):
@@ -60,7 +71,7 @@ class Obstacles:
         idx, dist = self.tree.query_nearest(polys, return_distance=True, all_matches=False)
         out[idx[0]] = np.minimum(out[idx[0]], dist)
         # inside: a corner enclosed by a ring (then the whole rectangle is, if it touches no edge)
-        for j, ring in enumerate(self.rings):
+        for ring in self.rings:
             if len(ring) < 3:
                 continue
             lo, hi = ring.min(0), ring.max(0)
@@ -79,13 +90,16 @@ def check(doc, path, step=0.01, depth=30):
     rear = veh.get("rear_overhang")
     rear = (ln - L) / 2 if rear is None else rear
     front = ln - rear
-    cx = np.array([-rear, front, front, -rear]); cy = np.array([-wd / 2, -wd / 2, wd / 2, wd / 2])
+    cx = np.array([-rear, front, front, -rear])
+    cy = np.array([-wd / 2, -wd / 2, wd / 2, wd / 2])
     rmax = float(np.hypot(cx, cy).max())
     xmin, ymin, xmax, ymax = doc["map"]["bounds"]
     obs = Obstacles(drawn_rings(doc, (xmin, ymin)))
-    P = np.array(path, float).copy(); P[:, 1] -= xmin; P[:, 2] -= ymin
+    P = np.array(path, float).copy()
+    P[:, 1] -= xmin
+    P[:, 2] -= ymin
     W, H = xmax - xmin, ymax - ymin
-    wrap = lambda a: (a + math.pi) % (2 * math.pi) - math.pi
+    wrap = lambda a: (a + math.pi) % (2 * math.pi) - math.pi  # noqa: E731
 
     def poses_of(i, tau):
         t, x, y, psi, v, d = P[i]
@@ -96,7 +110,6 @@ def check(doc, path, step=0.01, depth=30):
             px, py = x + s * math.cos(psi), y + s * math.sin(psi)
         else:
             px, py = x + (np.sin(ang) - math.sin(psi)) / k, y - (np.cos(ang) - math.cos(psi)) / k
-        end = (px[-1], py[-1], ang[-1]) if np.ndim(px) else (px, py, ang)
         return np.column_stack([px, py, ang]) if np.ndim(px) else np.array([[px, py, ang]])
 
     def clear(poses):
@@ -116,18 +129,22 @@ def check(doc, path, step=0.01, depth=30):
         if land <= 1e-5:
             f = math.sqrt((1 + abs(k) * wd / 2) ** 2 + (k * max(rear, front)) ** 2)
             D = abs(s_tot) * f
-            fn = lambda tau, i=i: poses_of(i, tau)
+            fn = lambda tau, i=i: poses_of(i, tau)  # noqa: E731
         else:  # linear interpolation of (x, y, psi)
-            a0, a1 = P[i, 1:4], P[i + 1, 1:4].copy(); a1[2] = a0[2] + wrap(a1[2] - a0[2])
+            a0, a1 = P[i, 1:4], P[i + 1, 1:4].copy()
+            a1[2] = a0[2] + wrap(a1[2] - a0[2])
             D = math.hypot(*(a1[:2] - a0[:2])) + rmax * abs(a1[2] - a0[2])
-            fn = lambda tau, a0=a0, a1=a1: a0[None] + tau[:, None] * (a1 - a0)[None]
+            fn = lambda tau, a0=a0, a1=a1: a0[None] + tau[:, None] * (a1 - a0)[None]  # noqa: E731
         n = max(1, math.ceil(D / step))
         tau = np.linspace(0, 1, n + 1)
-        ps = fn(tau); ps[0] = P[i, 1:4]; ps[-1] = P[i + 1, 1:4]
+        ps = fn(tau)
+        ps[0] = P[i, 1:4]
+        ps[-1] = P[i + 1, 1:4]
         cl = clear(ps)
         mins.append(cl.min())
         if cl.min() <= 0:
-            problems.append(f"contact in step {i} (row t={t:.2f})"); continue
+            problems.append(f"contact in step {i} (row t={t:.2f})")
+            continue
         # Lipschitz proof between samples, bisecting pairs that do not prove themselves
         ta, tb, ca, cb, dd = tau[:-1], tau[1:], cl[:-1], cl[1:], np.full(n, D / n)
         for _ in range(depth):
@@ -139,7 +156,8 @@ def check(doc, path, step=0.01, depth=30):
             cm = clear(fn(tm))
             mins.append(cm.min())
             if cm.min() <= 0:
-                problems.append(f"contact between samples in step {i}"); break
+                problems.append(f"contact between samples in step {i}")
+                break
             ta, tb, ca, cb, dd = np.r_[ta, tm], np.r_[tm, tb], np.r_[ca, cm], np.r_[cm, cb], np.r_[dd, dd]
         else:
             if (ca + cb <= dd).any():

@@ -26,7 +26,7 @@ import numpy as np
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import asdrawn_check  # noqa: E402
+import asdrawn_check
 
 W, H = 30.0, 20.0
 
@@ -45,8 +45,11 @@ def spike(rng: random.Random, x: float, y: float) -> list:
         ring += [(tip[0] + eps * n[0], tip[1] + eps * n[1]), (x - eps * n[0], y - eps * n[1])]
     else:
         ring += [(x, y)]
-    ring += [(x - b * n[0] + 0.01, y - b * n[1]), (x - b * n[0] - b * d[0], y - b * n[1] - b * d[1]),
-             (x - b * d[0], y - b * d[1])]
+    ring += [
+        (x - b * n[0] + 0.01, y - b * n[1]),
+        (x - b * n[0] - b * d[0], y - b * n[1] - b * d[1]),
+        (x - b * d[0], y - b * d[1]),
+    ]
     return [list(p) for p in ring]
 
 
@@ -75,8 +78,11 @@ def touching(rng: random.Random, x: float, y: float) -> list:
 
 
 def thin_rect(rng: random.Random, x: float, y: float) -> dict:
-    return {"center": [x, y], "size": [rng.uniform(1.0, 10.0), rng.choice([1e-300, 1e-200, 1e-30, 1e-16, 1e-9, 1e-3])],
-            "heading": rng.choice([0.0, math.pi / 2, rng.uniform(-math.pi, math.pi)])}
+    return {
+        "center": [x, y],
+        "size": [rng.uniform(1.0, 10.0), rng.choice([1e-300, 1e-200, 1e-30, 1e-16, 1e-9, 1e-3])],
+        "heading": rng.choice([0.0, math.pi / 2, rng.uniform(-math.pi, math.pi)]),
+    }
 
 
 def point_rect(rng: random.Random, x: float, y: float) -> dict:
@@ -115,9 +121,14 @@ def lot(rng: random.Random, i: int) -> dict:
     for _ in range(rng.randint(1, 6)):
         kind = rng.choice(KINDS)
         obstacles.append(kind(rng, rng.uniform(9, 19), rng.uniform(1, 19)))
-    return {"name": f"fuzz_{i}", "map": {"bounds": [0.0, 0.0, W, H], "resolution": 0.1, "obstacles": obstacles},
-            "vehicle": {"wheelbase": 2.896, "length": 4.878, "width": 1.935},
-            "planner": planner_options(rng), "start": start, "goal": goal}
+    return {
+        "name": f"fuzz_{i}",
+        "map": {"bounds": [0.0, 0.0, W, H], "resolution": 0.1, "obstacles": obstacles},
+        "vehicle": {"wheelbase": 2.896, "length": 4.878, "width": 1.935},
+        "planner": planner_options(rng),
+        "start": start,
+        "goal": goal,
+    }
 
 
 def main() -> int:
@@ -161,8 +172,14 @@ def main() -> int:
         records.append(rec)
         if (i + 1) % 50 == 0:
             print(f"{i + 1} lots, {time.time() - t0:.0f} s: {dict(counts)}", flush=True)
-    summary = {"lots": args.lots, "seed": args.seed, "counts": dict(counts), "options": dict(options),
-               "rejected": rejected, "seconds": round(time.time() - t0, 1)}
+    summary = {
+        "lots": args.lots,
+        "seed": args.seed,
+        "counts": dict(counts),
+        "options": dict(options),
+        "rejected": rejected,
+        "seconds": round(time.time() - t0, 1),
+    }
     print(json.dumps({k: v for k, v in summary.items() if k != "rejected"}, indent=1))
     for rj in rejected:
         print("REJECTED", rj["lot"], rj["problems"])

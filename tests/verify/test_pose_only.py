@@ -5,14 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import PAPER
 from typer.testing import CliRunner
 
 from hastar_cli.cli.app import app
 from hastar_cli.io.path_csv import read_path_rows
 from hastar_cli.planning.planner import plan
 from hastar_cli.scenario.loader import load_scenario
-
-from conftest import PAPER
 
 
 @pytest.fixture(scope="module")
@@ -31,8 +30,13 @@ COLUMNS = {"t": 0, "x": 1, "y": 2, "psi": 3, "v": 4, "delta": 5}
 
 @pytest.mark.parametrize(
     "header",
-    [["x", "y", "psi"], ["t", "x", "y", "psi"], ["x", "y", "psi", "v"], ["psi", "y", "x", "t", "direction"],
-     ["x", "y", "psi", "delta"]],
+    [
+        ["x", "y", "psi"],
+        ["t", "x", "y", "psi"],
+        ["x", "y", "psi", "v"],
+        ["psi", "y", "x", "t", "direction"],
+        ["x", "y", "psi", "delta"],
+    ],
     ids=lambda h: ",".join(h),
 )
 def test_the_paper_path_as_poses_only_verifies(paper_rows, header, tmp_path):

@@ -43,15 +43,18 @@ def straight(x0: float, x1: float, y: float, v: float = 1.0, dt: float = 0.1) ->
 
 
 def run(path, polygons, directions=(-1, 1), drawn=(), bounds=BOUNDS):
-    return verify_path(path, VEHICLE, polygons, bounds, path[0, 1:4], path[-1, 1:4], (0.3, 0.05), directions,
-                       drawn=drawn)
+    return verify_path(
+        path, VEHICLE, polygons, bounds, path[0, 1:4], path[-1, 1:4], (0.3, 0.05), directions, drawn=drawn
+    )
 
 
 def touches_as_drawn(path: np.ndarray, rings: list[np.ndarray], substeps: int = 50) -> bool:
     """Own check: the rectangle at every row and along each row's constant-steer arc against the rings'
     edges and their even-odd interiors (shapely, rings as written)."""
-    lines = [shapely.LineString(np.vstack([r, r[:1]])) if len(np.unique(r, axis=0)) > 1 else shapely.Point(r[0])
-             for r in rings]
+    lines = [
+        shapely.LineString(np.vstack([r, r[:1]])) if len(np.unique(r, axis=0)) > 1 else shapely.Point(r[0])
+        for r in rings
+    ]
     areas = [shapely.make_valid(shapely.Polygon(r)) for r in rings if len(r) >= 3]
     geoms = lines + areas
     for i in range(len(path) - 1):
@@ -61,8 +64,9 @@ def touches_as_drawn(path: np.ndarray, rings: list[np.ndarray], substeps: int = 
         for p in poses:
             c, s = math.cos(p[2]), math.sin(p[2])
             loc = VEHICLE.corners()
-            body = shapely.Polygon(np.column_stack([p[0] + c * loc[:, 0] - s * loc[:, 1],
-                                                    p[1] + s * loc[:, 0] + c * loc[:, 1]]))
+            body = shapely.Polygon(
+                np.column_stack([p[0] + c * loc[:, 0] - s * loc[:, 1], p[1] + s * loc[:, 0] + c * loc[:, 1]])
+            )
             if any(body.intersects(g) for g in geoms):
                 return True
     return False
@@ -77,15 +81,26 @@ SPIKE_EPS = [0.0, 1e-13, 1e-11, 1e-9]
 def spike_wall(eps: float, x: float = 20.0) -> list[list[float]]:
     """A footing block at the bottom and a 'wall' drawn as a spike up to y = 39 and back, the return edge
     crossing the outgoing one by ``eps`` (a CAD export)."""
-    return [[x - 1, 0.5], [x + 1, 0.5], [x + 1, 1.5], [x, 1.5], [x, 39.0], [x + eps, 39.0], [x - eps, 1.5],
-            [x - 1, 1.5]]
+    return [
+        [x - 1, 0.5],
+        [x + 1, 0.5],
+        [x + 1, 1.5],
+        [x, 1.5],
+        [x, 39.0],
+        [x + eps, 39.0],
+        [x - eps, 1.5],
+        [x - 1, 1.5],
+    ]
 
 
 @pytest.mark.parametrize("eps", SPIKE_EPS)
 def test_a_path_through_a_crossing_spike_is_not_verified(eps):
     """The repaired cover reaches the spike's tip, and the drawn edges are checked too."""
-    doc = {"map": {"bounds": list(BOUNDS), "resolution": 0.1, "obstacles": [spike_wall(eps)]},
-           "start": {"x": 5, "y": 30, "psi": 0}, "goal": {"x": 35, "y": 30, "psi": 0}}
+    doc = {
+        "map": {"bounds": list(BOUNDS), "resolution": 0.1, "obstacles": [spike_wall(eps)]},
+        "start": {"x": 5, "y": 30, "psi": 0},
+        "goal": {"x": 35, "y": 30, "psi": 0},
+    }
     sc = parse_scenario(yaml.safe_dump(doc), "spike.yaml")
     cover = shapely.union_all([shapely.Polygon(p) for p in sc.map.polygons()])
     assert cover.covers(shapely.LineString([(20.0, 1.5), (20.0, 39.0)]))
@@ -102,12 +117,24 @@ def test_plan_never_drives_through_a_crossing_spike():
     """End to end: the planner goes round the spike's tip or finds nothing; it never drives through it."""
     from hastar_cli.planning.planner import plan
 
-    doc = {"map": {"bounds": [0, 0, 30, 20], "resolution": 0.1, "obstacles": [
-        [[14, 0], [16, 0], [16, 1], [15, 1], [15, 20], [15 + 1e-13, 20], [15 - 1e-13, 1], [14, 1]]]},
+    doc = {
+        "map": {
+            "bounds": [0, 0, 30, 20],
+            "resolution": 0.1,
+            "obstacles": [[[14, 0], [16, 0], [16, 1], [15, 1], [15, 20], [15 + 1e-13, 20], [15 - 1e-13, 1], [14, 1]]],
+        },
         "vehicle": {"wheelbase": 2.896, "length": 4.878, "width": 1.935},
-        "planner": {"speed": 1.0, "directions": "forward", "collision": "footprint", "heuristic": "max",
-                    "analytic_expansion": True, "max_expansions": 3000},
-        "start": {"x": 5, "y": 5, "psi": 0}, "goal": {"x": 25, "y": 5, "psi": 0}}
+        "planner": {
+            "speed": 1.0,
+            "directions": "forward",
+            "collision": "footprint",
+            "heuristic": "max",
+            "analytic_expansion": True,
+            "max_expansions": 3000,
+        },
+        "start": {"x": 5, "y": 5, "psi": 0},
+        "goal": {"x": 25, "y": 5, "psi": 0},
+    }
     sc = parse_scenario(yaml.safe_dump(doc), "spike.yaml")
     r = plan(sc)
     assert r.status != "success" or not touches_as_drawn(r.path, [np.array(doc["map"]["obstacles"][0])])
@@ -125,10 +152,16 @@ THIN = [1e-300, 1e-200, 1e-30, 1e-16]
 def test_a_wall_as_thin_as_a_float_is_still_a_wall(width, others):
     """A rectangle whose corners collapse to a segment in floating point is kept as that segment, whatever
     else is in the map (a union of polygons used to drop it when other obstacles existed)."""
-    doc = {"map": {"bounds": list(BOUNDS), "resolution": 0.1, "obstacles": [
-        {"center": [20, 20], "size": [width, 40], "heading": 0.0}]
-        + [{"center": [1.0 + 0.7 * (i % 10), 38.0 - 0.7 * (i // 10)], "size": [0.3, 0.3]} for i in range(others)]},
-        "start": {"x": 5, "y": 20, "psi": 0}, "goal": {"x": 35, "y": 20, "psi": 0}}
+    doc = {
+        "map": {
+            "bounds": list(BOUNDS),
+            "resolution": 0.1,
+            "obstacles": [{"center": [20, 20], "size": [width, 40], "heading": 0.0}]
+            + [{"center": [1.0 + 0.7 * (i % 10), 38.0 - 0.7 * (i // 10)], "size": [0.3, 0.3]} for i in range(others)],
+        },
+        "start": {"x": 5, "y": 20, "psi": 0},
+        "goal": {"x": 35, "y": 20, "psi": 0},
+    }
     sc = parse_scenario(yaml.safe_dump(doc), "thin.yaml")
     path = straight(5.0, 35.0, 20.0)
     rep = run(path, sc.map.polygons())
@@ -139,11 +172,14 @@ def test_a_wall_as_thin_as_a_float_is_still_a_wall(width, others):
     assert body_clearance(near, VEHICLE, sc.map.polygons(), BOUNDS)[0] == pytest.approx(0.25, abs=1e-9)
 
 
-@pytest.mark.parametrize("ring", [
-    [[20.0, 5.0], [20.0, 35.0], [20.0, 5.0]],  # a segment given as a ring
-    [[20.0, 5.0], [20.0, 20.0], [20.0, 35.0], [20.0, 20.0]],  # collinear, retraced
-    [[20.0, 20.0]] * 3,  # a point
-])
+@pytest.mark.parametrize(
+    "ring",
+    [
+        [[20.0, 5.0], [20.0, 35.0], [20.0, 5.0]],  # a segment given as a ring
+        [[20.0, 5.0], [20.0, 20.0], [20.0, 35.0], [20.0, 20.0]],  # collinear, retraced
+        [[20.0, 20.0]] * 3,  # a point
+    ],
+)
 def test_degenerate_rings_given_to_verification_are_obstacles(ring):
     ring = np.array(ring)
     path = straight(5.0, 35.0, 20.0)
@@ -154,9 +190,18 @@ def test_degenerate_rings_given_to_verification_are_obstacles(ring):
 def test_validate_distances_agree_for_a_start_touching_a_thin_wall(tmp_path):
     """The message must not call a start in collision and its body clear, nor ask to move it a negative
     distance: both distances see the thin wall."""
-    doc = {"map": {"bounds": list(BOUNDS), "resolution": 0.1, "obstacles": [
-        {"center": [20, 20], "size": [1e-300, 40], "heading": 0.0}, {"center": [2, 38], "size": [1, 1]}]},
-        "start": {"x": 20.0 - VEHICLE.front_extent, "y": 20.0, "psi": 0.0}, "goal": {"x": 10, "y": 5, "psi": 0}}
+    doc = {
+        "map": {
+            "bounds": list(BOUNDS),
+            "resolution": 0.1,
+            "obstacles": [
+                {"center": [20, 20], "size": [1e-300, 40], "heading": 0.0},
+                {"center": [2, 38], "size": [1, 1]},
+            ],
+        },
+        "start": {"x": 20.0 - VEHICLE.front_extent, "y": 20.0, "psi": 0.0},
+        "goal": {"x": 10, "y": 5, "psi": 0},
+    }
     for collision in ("centerline", "footprint"):
         doc["planner"] = {"collision": collision}
         f = tmp_path / f"touch_{collision}.yaml"
@@ -215,8 +260,14 @@ def test_rows_that_drove_the_long_way_round_are_swept_the_long_way():
     path = arc_rows(math.radians(270), 1.0, 0.75, 1)
     path[:, 5] = 0.7499  # rounded in the file: the row's own arc now misses by 2.5 cm
     r = 1.0 / float(curvature(0.75, WB))
-    block = np.array([[20 + r - 0.3, 20 + r - 0.3], [20 + r + 0.3, 20 + r - 0.3], [20 + r + 0.3, 20 + r + 0.3],
-                      [20 + r - 0.3, 20 + r + 0.3]])  # on the forward (left, counter-clockwise) quarter only
+    block = np.array(
+        [
+            [20 + r - 0.3, 20 + r - 0.3],
+            [20 + r + 0.3, 20 + r - 0.3],
+            [20 + r + 0.3, 20 + r + 0.3],
+            [20 + r - 0.3, 20 + r + 0.3],
+        ]
+    )  # on the forward (left, counter-clockwise) quarter only
     rep = run(path, [block])
     assert not rep.check("collision").passed
     assert rep.check("direction").passed  # forward, as v says, in a both-directions lot
