@@ -90,3 +90,33 @@ def test_every_point_of_every_drawn_edge_is_inside_the_cover(ring):
     pts = (local[:, None, :] + f[None, :, None] * (nxt - local)[:, None, :]).reshape(-1, 2)
     scale = float(np.abs(ring).max())
     assert (shapely.distance(cover, shapely.points(pts)) <= 4e-16 * scale).all()
+
+
+def _star(n: int, k: int) -> np.ndarray:
+    a = 2 * np.pi * k * np.arange(n) / n
+    return np.column_stack([15 + 10 * np.cos(a), 10 + 10 * np.sin(a)]).round(6)
+
+
+def test_a_tangled_star_is_refused_by_its_crossing_count_before_any_repair():
+    """{301/30} (8,700 crossings) and {301/150} (45,000) are over the cap: refused, not noded (the repair's
+    work grows with the crossings: 8 s for the second before the cap was lowered)."""
+    from hastar_cli.geometry.polygons import MAX_REPAIR_CROSSINGS, count_crossings
+
+    for k in (30, 150):
+        ring = _star(301, k)
+        assert count_crossings(ring - ring.min(axis=0), MAX_REPAIR_CROSSINGS) > MAX_REPAIR_CROSSINGS
+        try:
+            covering_polygons(ring)
+        except ValueError as exc:
+            assert "too tangled to repair" in str(exc)
+        else:
+            raise AssertionError("a ring over the crossing cap was repaired")
+
+
+def test_a_star_under_the_cap_is_repaired_and_counted_exactly():
+    from hastar_cli.geometry.polygons import count_crossings
+
+    ring = _star(61, 6)  # each edge crosses 10 others: 61 * 10 / 2 = 305 crossings
+    assert count_crossings(ring - ring.min(axis=0), 10_000) == 305
+    (part,) = covering_polygons(ring)
+    assert shapely.Polygon(part).covers(shapely.Point(15, 10))
