@@ -278,3 +278,22 @@ def test_far_away_coordinates_fall_back_to_evaluating_every_placement():
     fast, _ = assert_same(path, [np.array([[2e9 + 5, 7.0], [2e9 + 6, 7.0], [2e9 + 6, 8.0]])])
     assert not fast.check("bounds").passed  # off the map at once: no map-edge search or bisection counted
     assert fast.distance_evaluations >= fast.placements  # so every placement was evaluated exactly
+
+
+@pytest.mark.parametrize("count", [120, 400])
+@pytest.mark.parametrize("gap", [0.0, 1e-4, 0.02])
+def test_many_obstacles_use_windows_and_match_the_reference(count, gap):
+    """More than FEW obstacles: the sweep looks up the near ones per window (one window for the path, or
+    windows of WINDOW placements when that holds too many); the answer is the slow form's, bit for bit."""
+    rng = np.random.default_rng(count)
+    path = drive((3.0, 10.0, 0.0), [(1.0, 0.35, 3.0), (1.0, -0.35, 3.0), (1.0, 0.0, 2.0)], 0.1)
+    xy = np.column_stack([rng.uniform(0.5, 29.5, count), rng.uniform(0.5, 19.5, count)])
+    rects = verify_mod.rectangles(path[:, 1:4], VEHICLE).reshape(-1, 2)
+    polys = []
+    for x, y in xy:  # small squares, kept off the swept body by at least 0.3 m, one snapped to ``gap``
+        sq = np.array([[x, y], [x + 0.2, y], [x + 0.2, y + 0.2], [x, y + 0.2]])
+        if shapely.distance(shapely.MultiPoint(rects).convex_hull, shapely.Polygon(sq)) > 0.3:
+            polys.append(sq)
+    polys.append(snap(np.array([[0.0, 0.0], [0.4, 0.0], [0.4, 0.4], [0.0, 0.4]]), path[40, 1:4], gap))
+    assert len(polys) > sweep_mod.FEW
+    assert_same(path, polys)
