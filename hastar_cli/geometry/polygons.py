@@ -28,6 +28,8 @@ results are in the caller's (file) frame.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import re
 
 import numpy as np
@@ -40,6 +42,23 @@ MAX_REPAIR_CROSSINGS = 2_000
 #: Most pairs of edge envelopes the crossing count compares before it gives up (a spiral's nested
 #: envelopes make every pair a candidate): a few seconds of work at most.
 MAX_REPAIR_PAIRS = 2_000_000
+#: Most crossings, and envelope pairs compared, for all the rings of one file together
+#: (:func:`repair_budget`): a 1 MB file of many rings each just under the caps is answered in seconds too.
+MAX_FILE_REPAIR_CROSSINGS = 10_000
+MAX_FILE_REPAIR_PAIRS = 4_000_000
+
+_BUDGET: contextvars.ContextVar[list[int] | None] = contextvars.ContextVar("hastar_repair_budget", default=None)
+
+
+@contextlib.contextmanager
+def repair_budget(crossings: int = MAX_FILE_REPAIR_CROSSINGS, pairs: int = MAX_FILE_REPAIR_PAIRS):
+    """Within the block, the repairs share one budget of crossings and envelope pairs (one file's)."""
+    token = _BUDGET.set([crossings, pairs])
+    try:
+        yield
+    finally:
+        _BUDGET.reset(token)
+
 
 #: Half-width (m) of the strip that stands in for a ring's zero-width parts (spikes, retraced edges), as
 #: ``hastar import-tpcap`` keeps a polygon drawn as a segment.
@@ -89,12 +108,22 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
     key = (ring.shape, ring.tobytes())
     hit = _CACHE.get(key)
     if hit is None:
-        crossings = count_crossings(ring - ring.min(axis=0), MAX_REPAIR_CROSSINGS)
-        if crossings > MAX_REPAIR_CROSSINGS:
-            hit = ValueError(
-                f"polygon is not simple and its edges cross or touch more than {MAX_REPAIR_CROSSINGS:,} "
-                "times: too tangled to repair; redraw it"
+        budget = _BUDGET.get()
+        limit = MAX_REPAIR_CROSSINGS if budget is None else min(MAX_REPAIR_CROSSINGS, budget[0])
+        max_pairs = MAX_REPAIR_PAIRS if budget is None else min(MAX_REPAIR_PAIRS, budget[1])
+        crossings, pairs = count_crossings(ring - ring.min(axis=0), limit, max_pairs, with_pairs=True)
+        if budget is not None:
+            budget[0] -= min(crossings, budget[0])
+            budget[1] -= min(pairs, budget[1])
+        if crossings > limit:
+            what = (
+                f"its edges cross or touch more than {MAX_REPAIR_CROSSINGS:,} times"
+                if limit == MAX_REPAIR_CROSSINGS
+                else f"the file's non-simple polygons cross or touch more than {MAX_FILE_REPAIR_CROSSINGS:,} times in all"
             )
+            hit = ValueError(f"polygon is not simple and {what}: too tangled to repair; redraw it")
+            if budget is not None:
+                raise ValueError(str(hit))  # not remembered: in another file the budget may allow it
         else:
             try:
                 hit = _cover(ring, 0)
@@ -111,12 +140,13 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
 _CACHE: dict[tuple, list[np.ndarray] | ValueError] = {}
 
 
-def count_crossings(local: np.ndarray, limit: int) -> int:
+def count_crossings(local: np.ndarray, limit: int, max_pairs: int = MAX_REPAIR_PAIRS, with_pairs: bool = False):
     """Pairs of non-adjacent edges of the ring that intersect, counted up to just past ``limit``.
 
     Chunks of 16 edges against an STRtree of all of them: memory stays bounded (16 x n candidate pairs
-    at worst), and the count stops once it is past ``limit`` or once :data:`MAX_REPAIR_PAIRS` envelope
-    pairs have been compared (then it returns ``limit + 1``: too tangled to repair in bounded time).
+    at worst), and the count stops once it is past ``limit`` or once ``max_pairs`` envelope pairs have
+    been compared (then it returns ``limit + 1``: too tangled to repair in bounded time).  ``with_pairs``:
+    return (count, envelope pairs compared).
     """
     import shapely
 
@@ -131,9 +161,10 @@ def count_crossings(local: np.ndarray, limit: int) -> int:
         gap = np.abs(a - b)
         keep = (gap > 1) & (gap < n - 1) & (a < b)  # non-adjacent, each pair once
         total += int(np.count_nonzero(shapely.intersects(segs[a[keep]], segs[b[keep]])))
-        if total > limit or pairs > MAX_REPAIR_PAIRS:
-            return max(total, limit + 1)
-    return total
+        if total > limit or pairs > max_pairs:
+            total = max(total, limit + 1)
+            break
+    return (total, pairs) if with_pairs else total
 
 
 def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:

@@ -244,8 +244,11 @@ def scenario_from_data(data: Any, source: str = "scenario", default_name: str | 
     _check_keys(data, source)
     if "name" not in data and default_name is not None:
         data = {"name": default_name, **data}
+    from hastar_cli.geometry.polygons import repair_budget
+
     try:
-        return Scenario.model_validate(data)
+        with repair_budget():  # the file's polygon repairs share one bounded budget of work
+            return Scenario.model_validate(data)
     except ValidationError as exc:
         raise format_validation_error(source, exc) from None
     except RecursionError:

@@ -120,3 +120,31 @@ def test_a_star_under_the_cap_is_repaired_and_counted_exactly():
     assert count_crossings(ring - ring.min(axis=0), 10_000) == 305
     (part,) = covering_polygons(ring)
     assert shapely.Polygon(part).covers(shapely.Point(15, 10))
+
+
+def test_one_file_s_repairs_share_a_bounded_budget():
+    """Many rings each just under the per-ring cap would add up (a 1 MB file holds hundreds): the loader's
+    budget for the whole file refuses the ring that exhausts it, naming it, in one line."""
+    import yaml
+
+    from hastar_cli.errors import ScenarioError
+    from hastar_cli.geometry.polygons import MAX_FILE_REPAIR_CROSSINGS
+    from hastar_cli.scenario.loader import parse_scenario
+
+    star = _star(97, 20)  # 97 x 19 = 1,843 crossings: under the per-ring cap
+    rings = [(star + [3.0 * i, 0.0]).tolist() for i in range(MAX_FILE_REPAIR_CROSSINGS // 1843 + 2)]
+    doc = {
+        "map": {"bounds": [-20, -20, 100, 60], "resolution": 0.5, "obstacles": rings},
+        "start": {"x": -15, "y": 50, "psi": 0},
+        "goal": {"x": 90, "y": 50, "psi": 0},
+    }
+    try:
+        parse_scenario(yaml.safe_dump(doc), "many.yaml")
+    except ScenarioError as exc:
+        msg = str(exc)
+    else:
+        raise AssertionError("the budget did not stop the repairs")
+    k = MAX_FILE_REPAIR_CROSSINGS // 1843
+    assert msg.startswith(f"many.yaml: map.obstacles[{k}]: ") and "in all: too tangled to repair" in msg, msg
+    assert "\n" not in msg
+    parse_scenario(yaml.safe_dump({**doc, "map": {**doc["map"], "obstacles": rings[:k]}}), "few.yaml")
