@@ -44,7 +44,7 @@ MAX_REPAIR_CROSSINGS = 2_000
 MAX_REPAIR_PAIRS = 2_000_000
 #: Most crossings, and envelope pairs compared, for all the rings of one file together
 #: (:func:`repair_budget`): a 1 MB file of many rings each just under the caps is answered in seconds too.
-MAX_FILE_REPAIR_CROSSINGS = 10_000
+MAX_FILE_REPAIR_CROSSINGS = 5_000
 MAX_FILE_REPAIR_PAIRS = 4_000_000
 
 _BUDGET: contextvars.ContextVar[list[int] | None] = contextvars.ContextVar("hastar_repair_budget", default=None)
@@ -111,7 +111,10 @@ def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:
         budget = _BUDGET.get()
         limit = MAX_REPAIR_CROSSINGS if budget is None else min(MAX_REPAIR_CROSSINGS, budget[0])
         max_pairs = MAX_REPAIR_PAIRS if budget is None else min(MAX_REPAIR_PAIRS, budget[1])
-        crossings, pairs = count_crossings(ring - ring.min(axis=0), limit, max_pairs, with_pairs=True)
+        if limit <= 0 or max_pairs <= 0:  # the file's budget is spent: refused without counting
+            crossings, pairs = limit + 1, 0
+        else:
+            crossings, pairs = count_crossings(ring - ring.min(axis=0), limit, max_pairs, with_pairs=True)
         if budget is not None:
             budget[0] -= min(crossings, budget[0])
             budget[1] -= min(pairs, budget[1])
