@@ -187,10 +187,12 @@ MAX_CSV_BYTES = 64 * 1024 * 1024
 def verify(
     scenario: Path = typer.Argument(..., help="Scenario YAML file the path is meant for."),
     path_csv: Path = typer.Argument(
-        ..., help="CSV with columns t,x,y,psi,v,delta (any planner's), or a trajectory.csv (t,x,y,psi,v,a,delta,...)."
+        ...,
+        help="CSV with columns t,x,y,psi,v,delta (any planner's), pose-only x,y,psi [+ t, v or direction, delta], "
+        "or a trajectory.csv (t,x,y,psi,v,a,delta,...).",
     ),
 ) -> None:
-    """Check a path exactly against the scenario's polygons: collision, bounds, kinematics, start, goal.
+    """Check a path exactly against the scenario's obstacles as drawn: collision, bounds, kinematics, start, goal.
 
     A trajectory CSV (header t,x,y,psi,v,a,delta,delta_rate,gear) is recognised by its header and also
     checked against the limits of the scenario's `trajectory:` section (TPCAP's when it has none), the
@@ -198,7 +200,8 @@ def verify(
     invalid, 130 interrupted.
     """
     from hastar_cli.errors import ScenarioError
-    from hastar_cli.io.folders import PATH_HEADER, parse_csv_table, read_input_text
+    from hastar_cli.io.folders import parse_csv_table, read_input_text
+    from hastar_cli.io.path_csv import read_path_rows
     from hastar_cli.planning.planner import directions_of
     from hastar_cli.scenario.loader import load_scenario
     from hastar_cli.scenario.spec import TrajectorySpec
@@ -213,7 +216,7 @@ def verify(
         first = text.lstrip("\ufeff").split("\n", 1)[0]
         is_trajectory = set(TRAJECTORY_HEADER) <= {c.strip() for c in first.split(",")}
         try:
-            rows = parse_csv_table(text, TRAJECTORY_HEADER if is_trajectory else PATH_HEADER)
+            rows = parse_csv_table(text, TRAJECTORY_HEADER) if is_trajectory else read_path_rows(text)
         except ValueError as exc:
             raise ScenarioError(str(path_csv), "", str(exc)) from None
     except HastarError as exc:
@@ -237,9 +240,9 @@ def verify(
             f"|steering rate| <= {spec.max_steering_rate:g} rad/s, |steering| <= {problem.vehicle.max_steer:g} rad"
             + (f", |jerk| <= {spec.max_jerk:g} m/s^3" if spec.max_jerk is not None else "")
         )
-        rep = verify_trajectory(rows, *common, spec.limits())
+        rep = verify_trajectory(rows, *common, spec.limits(), drawn=list(problem.drawn))
     else:
-        rep = verify_path(rows, *common)
+        rep = verify_path(rows, *common, drawn=list(problem.drawn))
     width = max([12] + [len(c.name) + 1 for c in rep.checks])
     for c in rep.checks:
         typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<{width}}{c.detail}")

@@ -8,6 +8,7 @@ lower-left corner; results are reported in the scenario's own frame.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -28,6 +29,7 @@ from hastar_cli.planning.primitives import (
 )
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem
 from hastar_cli.planning.search import Heuristic, SearchOutcome, SearchSettings, search
+from hastar_cli.verify.obstacles import ObstacleSet
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
 
 
@@ -61,6 +63,11 @@ class World:
     def local_bounds(self) -> tuple[float, float, float, float]:
         g = self.occupancy.grid
         return (0.0, 0.0, g.width, g.height)
+
+    @functools.cached_property
+    def obstacles(self) -> ObstacleSet:
+        """Every obstacle as drawn (local frame), as verification checks them: built once per map."""
+        return ObstacleSet([p - self.origin for p in self.problem.polygons], _drawn(self))
 
 
 @dataclass
@@ -215,7 +222,9 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
         offs = np.array([world.vehicle.rear_extent, world.vehicle.front_extent])
         seg = np.column_stack([local[0] + offs * math.cos(local[2]), local[1] + offs * math.sin(local[2])])
         clear_line = _segment_clearance(seg, world)
-        body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
+        body = float(
+            body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0]
+        )
         if body <= 0:
             body_txt = "the vehicle body itself overlaps an obstacle or leaves the map"
         else:
@@ -242,7 +251,7 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
 
 def _footprint_collision(world: World, source: str, which: str, pose, local: np.ndarray) -> None:
     chk = world.checker
-    body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds)[0])
+    body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0])
     if body <= 0:
         body_txt = "the vehicle body overlaps an obstacle or the map edge"
     else:
@@ -259,6 +268,11 @@ def _footprint_collision(world: World, source: str, which: str, pose, local: np.
     )
 
 
+def _drawn(world: World) -> list[np.ndarray]:
+    """The repaired polygons' rings as drawn, local frame (verification counts their edges as obstacles)."""
+    return [d - world.origin for d in world.problem.drawn]
+
+
 def _segment_clearance(seg: np.ndarray, world: World) -> float:
     import shapely
 
@@ -267,8 +281,8 @@ def _segment_clearance(seg: np.ndarray, world: World) -> float:
     to_bounds = float(np.minimum.reduce([seg[:, 0], gx - seg[:, 0], seg[:, 1], gy - seg[:, 1]]).min())
     if not world.polygons:
         return to_bounds
-    obst = shapely.union_all([shapely.Polygon(p) for p in world.polygons])
-    return min(float(shapely.distance(line, obst)), to_bounds)
+    # Every obstacle as drawn, a zero-area one included (a union would drop it): verification's own set.
+    return min(float(world.obstacles.distance(np.array([line]))[0]), to_bounds)
 
 
 def plan(problem: Problem | ProblemSource, world: World | None = None, source: str = "scenario") -> PlanResult:
@@ -542,13 +556,15 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
         report = verify_path(
             path,
             world.vehicle,
-            [p + world.origin for p in world.polygons],
+            list(sc.polygons),  # the scenario's own numbers (not rounded through the local frame)
             sc.bounds,
             sc.start.as_array(),
             sc.goal.as_array(),
             (spec.goal_tolerance.position, spec.goal_tolerance.heading),
             directions_of(spec),
             exact_goal=out.analytic is not None,
+            drawn=list(sc.drawn),
+            obstacles=world.obstacles,
         )
         if not report.passed:
             status = Status.VERIFICATION_FAILED

@@ -155,6 +155,8 @@ class Problem:
         v, p = self.vehicle, self.padding
         return Vehicle(v.wheelbase, v.length - 2.0 * p, v.width - 2.0 * p, v.rear_overhang - p, v.max_steer)
 
+    drawn: tuple[np.ndarray, ...] = ()  # rings of the repaired polygons as drawn (verification checks their edges)
+
     def with_start(self, x: float, y: float, psi: float) -> Problem:
         """The same problem from another start pose (sweeps)."""
         from dataclasses import replace

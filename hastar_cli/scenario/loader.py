@@ -267,8 +267,11 @@ def scenario_from_data(
         section, grid = load_map_source(section, source, path)
         data = {**data, "map": section}
         context = {"grid": grid, "bounds_given": bounds_given}
+    from hastar_cli.geometry.polygons import repair_budget
+
     try:
-        return Scenario.model_validate(data, context=context)
+        with repair_budget():  # the file's polygon repairs share one bounded budget of work
+            return Scenario.model_validate(data, context=context)
     except ValidationError as exc:
         raise format_validation_error(source, exc) from None
     except RecursionError:

@@ -308,7 +308,7 @@ class MapSpec(_Model):
         if self._polygons is None or self._polygons[0] is not self.obstacles:
             from hastar_cli.geometry.polygons import repair_note
 
-            polys, notes = [], []
+            polys, notes, drawn = [], [], []
             for i, ob in enumerate(self.obstacles):
                 if isinstance(ob, Rectangle):
                     polys.append(ob.vertices())
@@ -317,7 +317,8 @@ class MapSpec(_Model):
                 polys.extend(parts)
                 if why is not None:
                     notes.append(repair_note(f"obstacle {i} (map.obstacles[{i}])", why, len(parts)))
-            self._polygons = (self.obstacles, polys, notes)
+                    drawn.append(np.asarray(ob, dtype=float).reshape(-1, 2))
+            self._polygons = (self.obstacles, polys, notes, drawn)
         return self._polygons
 
     def polygons(self) -> list[np.ndarray]:
@@ -416,6 +417,10 @@ class MapSpec(_Model):
         if g is None or g.mask is not None:
             return self.drawn_polygons()
         return self.drawn_polygons() + g.polygons()
+
+    def drawn(self) -> list[np.ndarray]:
+        """The rings of the repaired polygons as the file draws them: verification checks their edges too."""
+        return [p.copy() for p in self._cleaned()[3]]
 
 
 class VehicleSpec(_Model):
@@ -916,6 +921,7 @@ class Scenario(_Model):
             bounds=tuple(float(b) for b in self.map.bounds),  # type: ignore[arg-type]
             resolution=self.map.resolution,
             polygons=tuple(self.map.polygons()),
+            drawn=tuple(self.map.drawn()),
             vehicle=Vehicle.from_spec(self.vehicle, p.max_steer),
             start=Pose(self.start.x, self.start.y, self.start.psi),
             goal=Pose(self.goal.x, self.goal.y, self.goal.psi),
