@@ -2,7 +2,8 @@
 
 Each command parses its options, calls the library, prints, and exits.
 Exit codes (one table, :data:`EXIT`): 0 success; 1 no path / verification
-failed; 2 invalid input or unwritable output; 130 interrupted.
+failed; 2 invalid input or unwritable output; 3 internal error; 130 interrupted.
+Every command's --help ends with the exit codes it can give.
 Heavy modules (numpy, shapely, matplotlib) are imported inside commands so
 ``hastar --help`` stays fast.
 """
@@ -18,11 +19,58 @@ import typer
 from hastar_cli.errors import HastarError
 from hastar_cli.scenario import templates
 
-EXIT = {"success": 0, "no_path": 1, "verification_failed": 1, "invalid": 2, "interrupted": 130}
+EXIT = {"success": 0, "no_path": 1, "verification_failed": 1, "invalid": 2, "internal": 3, "interrupted": 130}
+
+#: The exit-code lines every command's --help ends with (``\b``: click keeps the lines as written).
+_EXIT_INVALID = "2  invalid input (one line naming the file and field)"
+_EXIT_INTERNAL = "3  internal error (a bug: one line; HASTAR_DEBUG=1 shows the traceback)"
+_EXIT_INTERRUPTED = "130  interrupted (Ctrl-C)"
+
+
+def _exit_codes(*lines: str) -> str:
+    """The "Exit codes:" block: one entry per code (``"N  meaning"``), wrapped under its meaning."""
+    import textwrap
+
+    out = ["\b", "Exit codes:"]
+    for line in (*lines, _EXIT_INTERNAL, _EXIT_INTERRUPTED):
+        code, _, meaning = line.partition("  ")
+        out += textwrap.wrap(meaning, 74, initial_indent=f"  {code:<5}", subsequent_indent=" " * 7)
+    return "\n".join(out)
+
+
+class _Command(typer.core.TyperCommand):
+    """Usage lines as ``hastar plan [OPTIONS] SCENARIO`` (Typer 0.29 writes ``{scenario}``, which reads like a
+    list of choices)."""
+
+    def collect_usage_pieces(self, ctx) -> list[str]:
+        pieces = [self.options_metavar] if self.options_metavar else []
+        for param in self.get_params(ctx):
+            if param.param_type_name == "argument":
+                name = (param.metavar or param.name or "").upper()
+                pieces.append(name if param.required else f"[{name}]")
+        return pieces
+
+
+class _Group(typer.core.TyperGroup):
+    """Commands listed in the order they are defined, with their short help never cut."""
+
+    def format_commands(self, ctx, formatter) -> None:
+        rows = []
+        for name in self.list_commands(ctx):
+            cmd = self.get_command(ctx, name)
+            if cmd is not None and not cmd.hidden:
+                rows.append((name, cmd.short_help or ""))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
 
 app = typer.Typer(
     name="hastar",
+    cls=_Group,
     help="Collision-free automated parking maneuvers with the modified Hybrid A* of Cao et al.",
+    epilog="Run `hastar COMMAND --help` for a command's options and exit codes; `hastar examples` lists the "
+    "bundled scenarios.",
     no_args_is_help=True,
     add_completion=True,
     pretty_exceptions_enable=False,
@@ -51,9 +99,30 @@ def _root(
     """Collision-free automated parking maneuvers with the modified Hybrid A* of Cao et al."""
 
 
-def _fail(exc: HastarError) -> None:
+def _command(name: str | None = None, *, short: str, codes: tuple[str, ...], on=None):
+    """``@app.command`` (or ``on.command``) with the usage fix, an explicit one-line summary for the command
+    list, and the function's docstring followed by its exit codes as the help."""
+
+    def register(func):
+        import inspect
+
+        help_text = inspect.cleandoc(func.__doc__ or "") + "\n\n" + _exit_codes(*codes)
+        return (on or app).command(name, cls=_Command, short_help=short, help=help_text)(func)
+
+    return register
+
+
+def _fail(exc: HastarError, as_json: bool = False) -> None:
+    if as_json:
+        _print_json({"status": "invalid", "error": str(exc)})
     typer.echo(str(exc), err=True)
     raise typer.Exit(exc.exit_code)
+
+
+def _print_json(obj: dict) -> None:
+    from hastar_cli.io.folders import json_text
+
+    typer.echo(json_text(obj), nl=False)
 
 
 def _warn_repairs(sc, scenario: Path) -> None:
@@ -67,69 +136,138 @@ def default_out_dir(name: str) -> Path:
     return Path("outputs") / name
 
 
-@app.command()
-def plan(
-    scenario: Path = typer.Argument(..., help="Scenario YAML file (see README: 'Scenario file')."),
-    out: Path | None = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>/)."),
-    no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
-    quiet: bool = typer.Option(
-        False, "--quiet", "-q", help="Print nothing on success (warnings about the input still go to stderr)."
-    ),
-) -> None:
-    """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures.
+def _edits(start: str | None = None, goal: str | None = None, sets: list[str] | None = None):
+    """The command line's edits of the scenario (see :mod:`hastar_cli.cli.overrides`)."""
+    from hastar_cli.cli.overrides import Overrides
 
-    Exit 0 success, 1 no path found (partial_path.csv is written), 2 invalid input or an output folder that
-    cannot be written (one line naming the file and field), 130 interrupted.
-    """
-    from hastar_cli.io.folders import write_files
-    from hastar_cli.io.plan_files import plan_files, summary_line
-    from hastar_cli.planning.planner import plan as run_plan
-    from hastar_cli.scenario.loader import load_scenario
+    return Overrides.parse(start, goal, sets)
+
+
+def _load(scenario: Path, command: str, edits=None):
+    """The scenario file with ``edits`` made; a file that is not a scenario gets the likely mistake named
+    (:mod:`hastar_cli.cli.hints`)."""
+    from hastar_cli.cli.hints import not_a_scenario
+    from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 
     try:
         sc = load_scenario(scenario)
+    except HastarError as exc:
+        raise not_a_scenario(scenario, exc, command) from None
+    if not edits:
+        return sc
+    return scenario_from_data(edits.apply(sc.model_dump(mode="json")), str(scenario))
+
+
+def _blamed(exc: HastarError, edits) -> HastarError:
+    """``exc`` naming the --start/--goal/--set option that set the field it is about, if one did."""
+    return edits.blame(exc) if edits else exc
+
+
+_START = typer.Option(None, "--start", metavar="X,Y,PSI", help="Start pose instead of the file's (m, m, rad).")
+_GOAL = typer.Option(None, "--goal", metavar="X,Y,PSI", help="Goal pose instead of the file's (m, m, rad).")
+_SET = typer.Option(
+    None,
+    "--set",
+    metavar="KEY=VALUE",
+    help="Change one scenario field, e.g. planner.heuristic=max (repeatable; checked like the file).",
+)
+_JSON = typer.Option(
+    False, "--json", help="Print one JSON object on stdout instead of text (same fields as the files)."
+)
+
+
+@_command(
+    short="Plan a maneuver; write the path, its data and pictures.",
+    codes=(
+        "0  success (a verified path)",
+        "1  no path found (partial_path.csv is written), or a path that failed its own verification (a bug)",
+        _EXIT_INVALID + ", or an output folder that cannot be written",
+    ),
+)
+def plan(
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario YAML file (see README: 'Scenario file')."),
+    out: Path | None = typer.Option(None, "--out", "-o", help="Output folder (default: outputs/<name>/)."),
+    no_render: bool = typer.Option(False, "--no-render", help="Write the path files only, no pictures."),
+    still_format: str = typer.Option(
+        "png", "--format", metavar="png|svg|pdf", help="Format of map, primitives, path and steering pictures."
+    ),
+    quiet: bool = typer.Option(
+        False, "--quiet", "-q", help="Print nothing on success (warnings about the input still go to stderr)."
+    ),
+    start: str | None = _START,
+    goal: str | None = _GOAL,
+    sets: list[str] | None = _SET,
+    as_json: bool = _JSON,
+) -> None:
+    """Plan a maneuver from the scenario's start to its goal: path.csv, steering.csv, summary.json,
+    branches.npz and scenario.yaml (as planned, --start/--goal/--set included), then the pictures."""
+    from hastar_cli.io.folders import write_files
+    from hastar_cli.io.plan_files import plan_files, summary_dict, summary_line
+    from hastar_cli.planning.planner import plan as run_plan
+
+    edits = None
+    try:
+        options = _render_options(still_format=still_format) if not no_render else None
+        edits = _edits(start, goal, sets)
+        sc = _load(scenario, "plan", edits)
         _warn_repairs(sc, scenario)
         result = run_plan(sc, source=str(scenario))
         target = out if out is not None else default_out_dir(sc.name or scenario.stem)
         write_files(target, plan_files(result, sc))
     except HastarError as exc:
-        _fail(exc)
+        _fail(_blamed(exc, edits), as_json)
     except KeyboardInterrupt:
-        _interrupted("interrupted: nothing written (an output folder is left as it was)")
-    if not quiet or not result.success:
+        _interrupted("interrupted: nothing written (an output folder is left as it was)", as_json)
+    if not as_json and (not quiet or not result.success):
         typer.echo(summary_line(result))
         if not quiet:
             typer.echo(f"wrote {target}/")
-    if not no_render:
-        _render_after_plan(target, quiet)
+    report = {**summary_dict(result, sc), "folder": str(target), "pictures": []}
+    if options is not None:
+        try:
+            report["pictures"] = _render_after_plan(target, options, quiet or as_json)
+        except typer.Exit:
+            if as_json:
+                _print_json({**report, "status": "render_failed"})
+            raise
+    if as_json:
+        _print_json(report)
     raise typer.Exit(EXIT[result.status])
 
 
-def _interrupted(message: str) -> None:
+def _render_options(**kwargs):
+    from hastar_cli.render.figures import RenderOptions
+
+    return RenderOptions(**kwargs)
+
+
+def _interrupted(message: str, as_json: bool = False) -> None:
     """Ctrl-C: one line on stderr, exit 130 (Typer alone would exit 130 silently)."""
+    if as_json:
+        _print_json({"status": "interrupted", "error": message})
     typer.echo(message, err=True)
     raise typer.Exit(EXIT["interrupted"])
 
 
-def _render_after_plan(target: Path, quiet: bool) -> None:
+def _render_after_plan(target: Path, options, quiet: bool) -> list[str]:
     """Pictures of the plan just written; a failure leaves the plan's files as they are (exit 2)."""
     try:
-        _draw(target, None, quiet)
+        return _draw(target, options, quiet)
     except HastarError as exc:
         _fail(exc)
     except KeyboardInterrupt:
         _interrupted(
             f"interrupted while drawing: the plan's files are in {target}/; `hastar render {target}` draws the pictures"
         )
+    return []
 
 
 def _draw(folder: Path, options, quiet: bool) -> list[str]:
-    """Render a saved plan with a progress bar on stderr (GIF frames, then PNGs; none when quiet)."""
+    """Render a saved plan with a progress bar on stderr (GIF frames, then the stills; none when quiet)."""
     import time
 
-    from hastar_cli.render.figures import RenderOptions, render_folder
+    from hastar_cli.render.figures import render_folder
 
-    options = options or RenderOptions()
     t0 = time.perf_counter()
     if quiet:
         names = render_folder(folder, options)
@@ -147,22 +285,26 @@ def _draw(folder: Path, options, quiet: bool) -> list[str]:
     return names
 
 
-@app.command()
+@_command(
+    short="Redraw a saved plan's pictures (GIF and stills).",
+    codes=("0  drawn", "2  a missing or corrupt input file (the old pictures are kept)"),
+)
 def render(
-    folder: Path = typer.Argument(..., help="A folder written by `hastar plan` (e.g. outputs/<name>/)."),
+    folder: Path = typer.Argument(
+        ..., metavar="FOLDER", help="A folder written by `hastar plan` (e.g. outputs/<name>/)."
+    ),
     fps: int = typer.Option(20, "--fps", min=1, max=50, help="GIF frames per second."),
     dpi: int = typer.Option(100, "--dpi", min=10, max=600, help="Pixels per inch of every picture."),
     frames: int = typer.Option(80, "--frames", min=2, max=1000, help="GIF frames spanning the whole maneuver."),
+    still_format: str = typer.Option(
+        "png", "--format", metavar="png|svg|pdf", help="Format of map, primitives, path and steering pictures."
+    ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, print nothing on success."),
 ) -> None:
-    """Redraw maneuver.gif, map.png, primitives.png, path.png, steering.png from a saved plan.
-
-    Exit 0 drawn, 2 a missing or corrupt input file, 130 interrupted (the old pictures are kept).
-    """
-    from hastar_cli.render.figures import RenderOptions
-
+    """Redraw maneuver.gif and map, primitives, path, steering (.png, .svg or .pdf) from a saved plan, without
+    planning again."""
     try:
-        _draw(folder, RenderOptions(fps=fps, dpi=dpi, frames=frames), quiet)
+        _draw(folder, _render_options(fps=fps, dpi=dpi, frames=frames, still_format=still_format), quiet)
     except HastarError as exc:
         _fail(exc)
     except KeyboardInterrupt:
@@ -173,32 +315,46 @@ def render(
 MAX_CSV_BYTES = 64 * 1024 * 1024
 
 
-@app.command()
+@_command(
+    short="Check a path exactly: collisions, kinematics, start, goal.",
+    codes=(
+        "0  every check passed",
+        "1  a check failed (the last line names it)",
+        "2  a file is missing, unreadable or invalid (one line naming it)",
+    ),
+)
 def verify(
-    scenario: Path = typer.Argument(..., help="Scenario YAML file the path is meant for."),
-    path_csv: Path = typer.Argument(..., help="CSV with columns t,x,y,psi,v,delta (any planner's)."),
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario YAML file the path is meant for."),
+    path_csv: Path = typer.Argument(
+        ..., metavar="PATH_CSV", help="CSV with columns t,x,y,psi,v,delta (any planner's)."
+    ),
+    start: str | None = _START,
+    goal: str | None = _GOAL,
+    sets: list[str] | None = _SET,
+    as_json: bool = _JSON,
 ) -> None:
-    """Check a path exactly against the scenario's polygons: collision, bounds, kinematics, start, goal.
-
-    Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid, 130 interrupted.
-    """
+    """Check a path exactly against the scenario's polygons, independently of the planner's grid: collision,
+    bounds, kinematics, start and goal."""
+    from hastar_cli.cli.hints import not_a_path_csv
     from hastar_cli.errors import ScenarioError
     from hastar_cli.geometry.vehicle import Vehicle
     from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
     from hastar_cli.planning.planner import directions_of
-    from hastar_cli.scenario.loader import load_scenario, read_text
+    from hastar_cli.scenario.loader import read_text
     from hastar_cli.verify.path import verify_path
 
+    edits = None
     try:
-        sc = load_scenario(scenario)
+        edits = _edits(start, goal, sets)
+        sc = _load(scenario, "verify", edits)
         _warn_repairs(sc, scenario)
         text = read_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
         try:
             path = parse_csv_table(text, PATH_HEADER)
         except ValueError as exc:
-            raise ScenarioError(str(path_csv), "", str(exc)) from None
+            raise ScenarioError(str(path_csv), "", not_a_path_csv(path_csv, str(exc))) from None
     except HastarError as exc:
-        _fail(exc)
+        _fail(_blamed(exc, edits), as_json)
     spec = sc.planner
     vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
     rep = verify_path(
@@ -211,6 +367,9 @@ def verify(
         (spec.goal_tolerance.position, spec.goal_tolerance.heading),
         directions_of(spec),
     )
+    if as_json:
+        _print_json(_verify_report(rep, scenario, path_csv, len(path)))
+        raise typer.Exit(0 if rep.passed else 1)
     for c in rep.checks:
         typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<12} {c.detail}")
     if rep.min_clearance != float("inf"):
@@ -222,15 +381,41 @@ def verify(
     raise typer.Exit(0 if rep.passed else 1)
 
 
-@app.command("import-tpcap")
+def _verify_report(rep, scenario: Path, path_csv: Path, rows: int) -> dict:
+    """``hastar verify --json``: summary.json's verification fields, plus what was checked."""
+    import math
+
+    finite = math.isfinite(rep.min_clearance)
+    return {
+        "scenario": str(scenario),
+        "path": str(path_csv),
+        "rows": rows,
+        "verified": bool(rep.passed),
+        "failed": [c.name for c in rep.failures()],
+        "min_clearance_m": rep.min_clearance if finite else None,
+        "min_clearance_t_s": rep.min_clearance_t if finite else None,
+        "min_clearance_to": rep.min_clearance_to if finite else None,
+        "min_clearance_xy": [float(v) for v in rep.min_clearance_xy] if finite else None,
+        "verification": {c.name: {"passed": c.passed, "detail": c.detail} for c in rep.checks},
+    }
+
+
+@_command(
+    "import-tpcap",
+    short="Convert a TPCAP benchmark case (CaseN.csv) to a scenario.",
+    codes=("0  written (or printed)", _EXIT_INVALID + ", or an output file that cannot be written"),
+)
 def import_tpcap(
-    case: Path = typer.Argument(..., help="A TPCAP case file (CaseN.csv: start, goal, polygons as one number list)."),
+    case: Path = typer.Argument(
+        ..., metavar="CASE_CSV", help="A TPCAP case file (CaseN.csv: start, goal, polygons as one number list)."
+    ),
     out: Path | None = typer.Option(None, "--out", "-o", help="Scenario YAML to write (default: print it)."),
     margin: float = typer.Option(5.0, "--margin", min=0.0, help="Metres added around start, goal and obstacles."),
     resolution: float = typer.Option(0.05, "--resolution", min=0.001, help="Occupancy grid resolution, metres."),
     tight: bool = typer.Option(False, "--tight", help="Short primitives, fine lattice: for very narrow slots."),
 ) -> None:
-    """Convert a TPCAP benchmark case to a scenario file (benchmark vehicle, forward+reverse footprint search)."""
+    """Convert a case of the Trajectory Planning Competition for Automated Parking to a scenario file: the
+    benchmark's vehicle, a forward-and-reverse footprint-checked search."""
     from hastar_cli.io.folders import write_text_file
     from hastar_cli.scenario.loader import read_text, scenario_from_data
     from hastar_cli.scenario.tpcap import parse_tpcap, scenario_yaml, tpcap_scenario
@@ -254,9 +439,18 @@ def import_tpcap(
     )
 
 
-@app.command()
+@_command(
+    short="Plan from many start poses; report where the planner succeeds.",
+    codes=(
+        "0  the sweep finished (success, no_path and invalid_start are all results)",
+        "1  a pose ended in error (an exception, its message in sweep.csv)",
+        _EXIT_INVALID + ", or an output folder already holding another sweep",
+    ),
+)
 def sweep(
-    scenario: Path = typer.Argument(..., help="Scenario YAML file; its 'sweep:' section, if any, is the default."),
+    scenario: Path = typer.Argument(
+        ..., metavar="SCENARIO", help="Scenario YAML file; its 'sweep:' section, if any, is the default."
+    ),
     x: str | None = typer.Option(None, "--x", help="START:STOP:COUNT, START:STOP (random form) or a number, metres."),
     y: str | None = typer.Option(None, "--y", help="Same for y, metres; omitted: the scenario's start (or sweep: y)."),
     psi: str | None = typer.Option(None, "--psi", help="Same for the heading, radians."),
@@ -271,20 +465,20 @@ def sweep(
     save_paths: bool = typer.Option(False, "--save-paths", help="Also write each success's path to paths/."),
     no_render: bool = typer.Option(False, "--no-render", help="Skip sweep.png."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no table."),
+    goal: str | None = _GOAL,
+    sets: list[str] | None = _SET,
+    as_json: bool = _JSON,
 ) -> None:
-    """Plan from many start poses (a grid or seeded random) and report where the planner succeeds.
-
-    Exit 0 when the sweep finished (success, no_path and invalid_start are all results), 1 when a pose ended
-    in error (an exception, its message in sweep.csv), 2 invalid input or an output folder
-    already holding another sweep, 130 interrupted (finished poses are kept; rerun with --resume).
-    """
-    from hastar_cli.scenario.loader import load_scenario
+    """Plan from many start poses (a grid or seeded random) and report where the planner succeeds: sweep.csv,
+    sweep_summary.json, sweep.png. Interrupted, every finished pose is kept: rerun with --resume."""
     from hastar_cli.sweep.runner import CSV_NAME, resolve_definition, run_sweep, summarise, summary_lines, write_summary
 
-    progress = _SweepProgress(quiet)
+    progress = _SweepProgress(quiet or as_json)
     target = out
+    edits = None
     try:
-        sc = load_scenario(scenario)
+        edits = _edits(None, goal, sets)
+        sc = _load(scenario, "sweep", edits)
         _warn_repairs(sc, scenario)
         definition = resolve_definition(sc, x=x, y=y, psi=psi, samples=samples, seed=seed)
         target = out if out is not None else default_out_dir(f"{sc.name}_sweep")
@@ -306,16 +500,18 @@ def sweep(
         summary = summarise(run)
         write_summary(run, summary)
     except HastarError as exc:
-        _fail(exc)
+        _fail(_blamed(exc, edits), as_json)
     except KeyboardInterrupt:
         if target is not None and (target / CSV_NAME).is_file():
-            _interrupted(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume")
-        _interrupted("interrupted")
+            _interrupted(f"interrupted: every finished pose is in {target / CSV_NAME}; rerun with --resume", as_json)
+        _interrupted("interrupted", as_json)
     if not no_render:
         from hastar_cli.render.sweep_plot import render_sweep
 
         render_sweep(sc, run.rows, run.out_dir / "sweep.png")
-    if not quiet:
+    if as_json:
+        _print_json({**summary, "folder": str(run.out_dir), "remaining": run.remaining})
+    elif not quiet:
         for line in summary_lines(summary):
             typer.echo(line)
         if run.repaired:
@@ -375,30 +571,52 @@ class _SweepProgress:
             self.bar.update(self.task, advance=1, rate=f"success {100 * self.ok / self.n:.0f}% of {self.n}")
 
 
-@app.command()
+@_command(short="Check a scenario as plan would; describe the lot.", codes=("0  valid", _EXIT_INVALID))
 def validate(
-    scenario: Path = typer.Argument(..., help="Scenario YAML file."),
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario YAML file."),
+    start: str | None = _START,
+    goal: str | None = _GOAL,
+    sets: list[str] | None = _SET,
+    as_json: bool = _JSON,
 ) -> None:
-    """Check a scenario as `plan` does before searching, and describe the lot (exit 0 valid, 2 invalid)."""
+    """Check a scenario as `plan` does before searching (schema, geometry, grid size, start and goal against
+    the collision check), and describe the lot."""
+    from dataclasses import asdict
+
     from hastar_cli.cli.lotinfo import lot_info
     from hastar_cli.planning.planner import build_world, check_endpoints
-    from hastar_cli.scenario.loader import load_scenario
 
+    edits = None
     try:
-        sc = load_scenario(scenario)
+        edits = _edits(start, goal, sets)
+        sc = _load(scenario, "validate", edits)
         _warn_repairs(sc, scenario)
         world = build_world(sc)
         check_endpoints(world, str(scenario))
     except HastarError as exc:
-        _fail(exc)
+        _fail(_blamed(exc, edits), as_json)
+    info = lot_info(world, sc)
+    if as_json:
+        _print_json(
+            {
+                "status": "valid",
+                "scenario": str(scenario),
+                **asdict(info),
+                "cells": info.cells,
+                "obstacles": info.obstacles,
+                "area": info.area,
+                "warnings": list(sc.warnings()),
+            }
+        )
+        return
     typer.echo(f"{scenario}: valid")
-    for line in lot_info(world, sc).lines():
+    for line in info.lines():
         typer.echo(f"  {line}")
 
 
-@app.command()
+@_command(short="Print the scenario file's JSON Schema (for editors).", codes=("0  printed",))
 def schema() -> None:
-    """Print the scenario file's JSON Schema (for editors; see README 'Writing scenarios')."""
+    """Print the scenario file's JSON Schema, for editors that check YAML as you type (README 'Editor setup')."""
     import json
 
     from hastar_cli.scenario.json_schema import scenario_json_schema
@@ -406,13 +624,70 @@ def schema() -> None:
     typer.echo(json.dumps(scenario_json_schema(), indent=2))
 
 
+@_command(
+    short="List the bundled scenarios, or copy them into a folder.",
+    codes=("0  listed or copied", "2  a file in the way (nothing is overwritten) or a folder that cannot be written"),
+)
+def examples(
+    copy: Path | None = typer.Option(None, "--copy", metavar="DIR", help="Copy every bundled scenario into DIR."),
+) -> None:
+    """The scenarios that come with hastar (the paper's lot, its curb variant, TPCAP cases 1-10): where they
+    are installed, or, with --copy DIR, copied into DIR to plan and edit."""
+    from hastar_cli.cli.examples import copy_examples, examples_dir, list_examples
+
+    try:
+        if copy is not None:
+            written = copy_examples(copy)
+            typer.echo(
+                f"copied {len(written)} scenarios to {copy}/; try: hastar plan {copy / 'paper_reverse_parking.yaml'}"
+            )
+            return
+        root, items = examples_dir(), list_examples()
+    except HastarError as exc:
+        _fail(exc)
+    typer.echo(f"{len(items)} bundled scenarios in {root}/ (hastar examples --copy DIR copies them):")
+    width = max(len(e.relpath) for e in items)
+    for e in items:
+        typer.echo(f"  {e.relpath:<{width}}  {e.summary}")
+
+
+@_command(
+    short="Export a saved path: x,y,yaw CSV, ROS, GeoJSON, MATLAB.",
+    codes=("0  written", "2  the folder holds no path (or an unreadable one), or the file cannot be written"),
+)
+def export(
+    folder: Path = typer.Argument(..., metavar="FOLDER", help="A folder written by `hastar plan`."),
+    formats: list[str] = typer.Option(
+        ..., "--format", "-f", metavar="FORMAT", help="csv-xyyaw, ros-path-yaml, geojson or matlab (repeatable)."
+    ),
+    out: Path | None = typer.Option(
+        None,
+        "--out",
+        "-o",
+        help="Write to this file (one --format; '-' prints a text format) instead of FOLDER/<the format's file name>.",
+    ),
+    frame_id: str = typer.Option("map", "--frame-id", help="ros-path-yaml: the frame_id of the header and poses."),
+) -> None:
+    """Write the plan's path.csv in the shapes other tools read, with the driving direction of every pose:
+    csv-xyyaw (path_xyyaw.csv), ros-path-yaml (path_ros.yaml, nav_msgs/msg/Path), geojson (path.geojson) or
+    matlab (path.mat, states for navPath). Files written into FOLDER join its manifest."""
+    from hastar_cli.cli.export import export_folder
+
+    try:
+        for line in export_folder(folder, formats, out, frame_id):
+            typer.echo(line)
+    except HastarError as exc:
+        _fail(exc)
+
+
 new_app = typer.Typer(
     name="new",
+    cls=_Group,
     help="Write a commented scenario template for a common lot to stdout (or -o FILE).",
     no_args_is_help=True,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
-app.add_typer(new_app)
+app.add_typer(new_app, short_help="Write a commented scenario template for a common lot.")
 
 
 def _emit_template(kind: str, out: Path | None, options: dict) -> None:
@@ -440,7 +715,7 @@ def _template_command(kind: str):
     """A `hastar new KIND` command whose options are the fields of the template's options class.
 
     Defaults, help texts and limits live in :mod:`hastar_cli.scenario.templates`; this only
-    turns each field into a Typer option.
+    turns each field into a Typer option (and names the kind's own default scenario name).
     """
     import inspect
     import typing
@@ -458,12 +733,15 @@ def _template_command(kind: str):
         meta = f.metadata
         decl = meta["flag"] or f"--{f.name.replace('_', '-')}"
         limits = {k: meta[k] for k in ("min", "max") if meta[k] is not None}
+        text = meta["help"]
+        if f.name == "name":  # the shared help says "e.g. perpendicular_lot"; this lot's own default
+            text = f"Scenario name (default: {kind}_lot)."
         params.append(
             inspect.Parameter(
                 f.name,
                 inspect.Parameter.KEYWORD_ONLY,
                 annotation=hints[f.name],
-                default=typer.Option(f.default, decl, help=meta["help"], **limits),
+                default=typer.Option(f.default, decl, help=text, **limits),
             )
         )
 
@@ -479,11 +757,23 @@ def _template_command(kind: str):
 
 
 for _kind in templates.LOTS:
-    new_app.command(_kind)(_template_command(_kind))
+    _command(
+        _kind,
+        short=(templates.LOTS[_kind].__doc__ or "").strip(),
+        on=new_app,
+        codes=(
+            "0  written (a template that does not validate is still written, with a warning)",
+            "2  an invalid option value or an output file that cannot be written",
+        ),
+    )(_template_command(_kind))
 
 
 def main() -> None:
-    """Console-script entry point: maps interrupts and unexpected errors to clean exits."""
+    """Console-script entry point: maps interrupts and unexpected errors to clean exits; a closed stdout
+    (``| head``) does not change the exit code (:mod:`hastar_cli.cli.streams`)."""
+    from hastar_cli.cli.streams import guard_stdout
+
+    guard_stdout()
     try:
         app()
     except KeyboardInterrupt:
@@ -496,7 +786,7 @@ def main() -> None:
         if os.environ.get("HASTAR_DEBUG"):
             raise
         typer.echo(f"hastar: internal error: {type(exc).__name__}: {exc} (set HASTAR_DEBUG=1 for details)", err=True)
-        sys.exit(3)
+        sys.exit(EXIT["internal"])
 
 
 if __name__ == "__main__":

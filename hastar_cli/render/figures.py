@@ -47,6 +47,7 @@ from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch as PatchHandle
 from matplotlib.patches import Polygon as PolygonPatch
 from matplotlib.patches import Rectangle as RectanglePatch
 from matplotlib.transforms import Bbox
@@ -57,8 +58,19 @@ from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, read_csv_table, 
 from hastar_cli.scenario.loader import load_scenario
 from hastar_cli.scenario.spec import Scenario
 
-#: The files :func:`render_folder` writes, in drawing order.
+#: The files :func:`render_folder` writes, in drawing order (stills as PNG, the default).
 PICTURES = ("maneuver.gif", "map.png", "primitives.png", "path.png", "steering.png")
+#: The still pictures' stems; ``--format`` picks their extension.
+STILLS = ("map", "primitives", "path", "steering")
+#: Formats of the stills (matplotlib writes each without extra dependencies).
+STILL_FORMATS = ("png", "svg", "pdf")
+
+
+def picture_names(still_format: str = "png") -> tuple[str, ...]:
+    """The files :func:`render_folder` writes for ``still_format``: the GIF, then the stills."""
+    return ("maneuver.gif", *(f"{stem}.{still_format}" for stem in STILLS))
+
+
 STATUSES = ("success", "no_path", "verification_failed")
 
 #: GIF figure width in inches; the frame is ``round(GIF_WIDTH_IN * dpi)`` pixels wide.
@@ -76,6 +88,22 @@ WHEEL = "#1a1a1a"
 GOAL = "#2b9e3f"
 START = "#ff7f0e"
 REVERSE_SHADE = "#fbe3c8"
+FORWARD_SHADE = "#e2f0d9"
+#: Path colours by driving direction (used when a maneuver drives both ways).
+PATH_FORWARD = PATH
+PATH_REVERSE = "#7b3294"
+
+#: Text sizes of the stills (points): large enough for a report page at the default 8 in width.
+STILL_RC = {
+    "font.size": 11,
+    "axes.titlesize": 13,
+    "axes.labelsize": 12,
+    "xtick.labelsize": 10.5,
+    "ytick.labelsize": 10.5,
+    "legend.fontsize": 10.5,
+    "figure.titlesize": 13,
+    "svg.hashsalt": "hastar",  # fixed element ids: the same plan gives the same SVG bytes
+}
 
 
 # --------------------------------------------------------------------------- options and inputs
@@ -85,12 +113,14 @@ REVERSE_SHADE = "#fbe3c8"
 class RenderOptions:
     """How to draw.  ``fps`` frames per second of the GIF; ``frames`` GIF frames spanning the whole
     maneuver (one when the path has no duration); ``pause_s`` extra seconds on the last frame;
-    ``dpi`` pixels per inch of every file."""
+    ``dpi`` pixels per inch of every file (of the PNGs; SVG and PDF are vector but embed the raster maps
+    at it); ``still_format`` the format of the stills: ``png``, ``svg`` or ``pdf``."""
 
     fps: int = 20
     dpi: int = 100
     frames: int = 80
     pause_s: float = 2.0
+    still_format: str = "png"
 
     def __post_init__(self) -> None:
         checks = [
@@ -98,6 +128,10 @@ class RenderOptions:
             (10 <= self.dpi <= 600, f"dpi {self.dpi} is not within 10..600"),
             (2 <= self.frames <= 1000, f"frames {self.frames} is not within 2..1000"),
             (0.0 <= self.pause_s <= 60.0, f"pause {self.pause_s} s is not within 0..60 s"),
+            (
+                self.still_format in STILL_FORMATS,
+                f"format {self.still_format!r} is not one of {', '.join(STILL_FORMATS)}",
+            ),
         ]
         for ok, msg in checks:
             if not ok:
@@ -342,6 +376,15 @@ class Scene:
         ax.add_patch(RectanglePatch((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=0.8, ec="black", zorder=1))
         _frame(ax, view, adjustable)
 
+    def lot_handles(self) -> list:
+        """Legend entries for what :meth:`lot` draws: the obstacles and, for the centerline check, the
+        inflated band the centerline must stay out of."""
+        handles = [PatchHandle(fc=OBSTACLE, ec="none", label="obstacles")]
+        if not self.footprint:
+            r = self.world.occupancy.inflation_radius
+            handles.append(PatchHandle(fc=INFLATED, ec="none", label=f"inflated (R = {r:.2f} m): centerline keeps out"))
+        return handles
+
     def goal_outline(self, ax, **kw) -> None:
         fp = _place(self.vehicle.corners(), self.goal)
         ax.add_patch(PolygonPatch(fp, closed=True, fill=False, ec=GOAL, lw=1.4, ls="--", zorder=3, **kw))
@@ -370,9 +413,11 @@ def _figure(width_in: float, height_in: float, dpi: int) -> Figure:
     return fig
 
 
-def _png(fig: Figure, dpi: int) -> bytes:
+def _still_bytes(fig: Figure, dpi: int, fmt: str) -> bytes:
+    """The figure as PNG, SVG or PDF bytes; no date or software stamp, so the same plan gives the same bytes."""
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    metadata = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}[fmt]
+    fig.savefig(buf, format=fmt, dpi=dpi, metadata=metadata)
     return buf.getvalue()
 
 
@@ -383,39 +428,143 @@ def _axes_height(width_in: float, view, lo: float, hi: float) -> float:
 
 
 # Fixed layouts (inches) rather than constrained layout: the same look, half the drawing time.
-_LEFT, _RIGHT, _TOP, _BOTTOM, _LEGEND = 0.75, 0.25, 0.42, 0.5, 0.42
+_LEFT, _RIGHT, _TOP, _BOTTOM = 0.85, 0.25, 0.5, 0.6
+#: Height of one row of the legend band under a figure, and the band's padding (inches).
+_LEGEND_ROW, _LEGEND_PAD = 0.25, 0.2
 
 
-def _map_figure(view, dpi: int, width_in: float = 8.0) -> tuple[Figure, object]:
-    """One equal-aspect map axes sized to ``view``, with a legend band under it."""
+def _legend_height(entries: int, ncol: int) -> float:
+    return _LEGEND_PAD + _LEGEND_ROW * max(1, -(-entries // ncol))
+
+
+def _map_figure(view, dpi: int, legend_entries: int, ncol: int = 3, width_in: float = 8.0) -> tuple[Figure, object]:
+    """One equal-aspect map axes sized to ``view``, with a legend band under it for ``legend_entries``."""
     aw = width_in - _LEFT - _RIGHT
     ah = _axes_height(aw, view, 2.0, 8.0)
-    h = ah + _TOP + _BOTTOM + _LEGEND
+    band = _legend_height(legend_entries, ncol)
+    h = ah + _TOP + _BOTTOM + band
     fig = _figure(width_in, h, dpi)
-    ax = fig.add_axes([_LEFT / width_in, (_BOTTOM + _LEGEND) / h, aw / width_in, ah / h])
+    ax = fig.add_axes([_LEFT / width_in, (_BOTTOM + band) / h, aw / width_in, ah / h])
     return fig, ax
 
 
-def _legend_below(fig: Figure, ax, ncol: int = 3) -> None:
+def _legend_below(fig: Figure, ax, ncol: int = 3, extra: list | None = None) -> None:
+    """The figure's legend in the band under the axes: the axes' labelled artists, then ``extra``."""
     handles, labels = ax.get_legend_handles_labels()
+    for h in extra or []:
+        handles.append(h)
+        labels.append(h.get_label())
     fig.legend(
         handles,
         labels,
         loc="lower center",
         bbox_to_anchor=(0.5, 0.0),
         ncol=ncol,
-        fontsize=8,
         frameon=False,
         borderaxespad=0.3,
+        handlelength=1.6,
+        columnspacing=1.2,
     )
 
 
 def _title(scene: Scene, what: str) -> str:
+    """``name: what``, and on a plan without a (verified) path, say so first."""
     name = scene.sc.name or "scenario"
-    return f"{name}: {what}"
+    flag = {"no_path": "NO PATH FOUND: ", "verification_failed": "PATH FAILED VERIFICATION: "}.get(
+        scene.saved.status, ""
+    )
+    return f"{name}: {flag}{what}"
+
+
+def path_directions(path: np.ndarray) -> list[tuple[int, int, int]]:
+    """Stretches of one driving direction in a path array: ``(i, j, sign)``, rows i..j (the row where the gear
+    changes ends one stretch and starts the next); the sign of ``v`` of rows i..j-1."""
+    n = len(path)
+    if n < 2:
+        return [(0, n - 1, 1 if n and path[0, 4] >= 0 else -1)] if n else []
+    signs = np.where(path[:-1, 4] < 0, -1, 1)
+    runs, start = [], 0
+    for i in range(1, n - 1):
+        if signs[i] != signs[start]:
+            runs.append((start, i, int(signs[start])))
+            start = i
+    runs.append((start, n - 1, int(signs[start])))
+    return runs
+
+
+def _draw_path(ax, path: np.ndarray, *, lw: float, ls: str, label: str, zorder: int = 4) -> None:
+    """The rear-axle trajectory: one colour when it drives one way, else coloured by direction, with the
+    gear changes marked."""
+    runs = path_directions(path)
+    if len({sign for _, _, sign in runs}) < 2:
+        ax.plot(path[:, 1], path[:, 2], color=PATH, lw=lw, ls=ls, zorder=zorder, label=label)
+        return
+    seen: set[int] = set()
+    for i, j, sign in runs:
+        word = "forward" if sign > 0 else "reverse"
+        ax.plot(
+            path[i : j + 1, 1],
+            path[i : j + 1, 2],
+            color=PATH_FORWARD if sign > 0 else PATH_REVERSE,
+            lw=lw,
+            ls=ls,
+            zorder=zorder,
+            label=None if sign in seen else f"{label}, {word}",
+        )
+        seen.add(sign)
+    cusps = np.array([path[i, 1:3] for i, _, _ in runs[1:]])
+    ax.plot(
+        cusps[:, 0],
+        cusps[:, 1],
+        "D",
+        color="white",
+        mec="black",
+        mew=0.9,
+        ms=5.5,
+        zorder=zorder + 1,
+        label=f"gear change ({len(cusps)})",
+    )
 
 
 # --------------------------------------------------------------------------- Fig. 8, 9, 10b, 11
+
+
+def _map_panels(scene: Scene) -> list[tuple[str, list, str]]:
+    """Fig. 8's three panels: (title, [(mask, colour), ...] painted in order, colour of the free cells)."""
+    occ = scene.world.occupancy
+    band = occ.inflated & ~occ.original
+    return [
+        ("(a) original occupancy map", [(occ.original, OBSTACLE)], "white"),
+        (
+            f"(b) inflated regions (R = {occ.inflation_radius:.3f} m)",
+            [(band, INFLATED), (occ.original, OBSTACLE)],
+            "white",
+        ),
+        (
+            "(c) map used by the search" + ("\n(footprint check: original map)" if scene.footprint else ""),
+            [(scene.search_map, "#000000")],
+            FREE_SEARCH,
+        ),
+    ]
+
+
+def _raster(shape: tuple[int, int], layers: list, free: str) -> np.ndarray:
+    rgba = np.empty(shape + (4,), dtype=np.uint8)
+    rgba[...] = _rgba(free)
+    for mask, colour in layers:
+        rgba[mask] = _rgba(colour)
+    return rgba
+
+
+def _map_legend_handles(scene: Scene) -> list:
+    occ = scene.world.occupancy
+    handles = [
+        PatchHandle(fc=OBSTACLE, ec="black", lw=0.4, label="occupied (original)"),
+        PatchHandle(fc=INFLATED, ec="black", lw=0.4, label=f"inflated band (R = {occ.inflation_radius:.3f} m)"),
+        PatchHandle(fc="#000000", ec="black", lw=0.4, label="occupied for the search"),
+        PatchHandle(fc=FREE_SEARCH, ec="black", lw=0.4, label="free for the search"),
+    ]
+    return handles
 
 
 def figure_map(scene: Scene, dpi: int) -> Figure:
@@ -424,74 +573,62 @@ def figure_map(scene: Scene, dpi: int) -> Figure:
     width, gap = 13.0, 0.3
     aw = (width - _LEFT - _RIGHT - 2 * gap) / 3
     ah = _axes_height(aw, scene.bounds, 1.5, 6.0)
-    top = 0.75
-    h = ah + top + _BOTTOM
+    top, band = 0.85, _legend_height(6, 6)
+    h = ah + top + _BOTTOM + band
     fig = _figure(width, h, dpi)
-    band = occ.inflated & ~occ.original
-    panels = [
-        ("(a) original occupancy map", [(occ.original, OBSTACLE)], "white"),
-        (
-            f"(b) inflated regions (R = {occ.inflation_radius:.3f} m)",
-            [(band, INFLATED), (occ.original, OBSTACLE)],
-            "white",
-        ),
-        (
-            "(c) map used by the search" + (" (footprint check: original map)" if scene.footprint else ""),
-            [(scene.search_map, "#000000")],
-            FREE_SEARCH,
-        ),
-    ]
     axes = []
-    for k, (title, layers, free) in enumerate(panels):
-        ax = fig.add_axes([(_LEFT + k * (aw + gap)) / width, _BOTTOM / h, aw / width, ah / h])
-        rgba = np.empty(occ.inflated.shape + (4,), dtype=np.uint8)
-        rgba[...] = _rgba(free)
-        for mask, colour in layers:
-            rgba[mask] = _rgba(colour)
-        ax.imshow(rgba, origin="lower", extent=scene.extent, interpolation="nearest")
+    for k, (title, layers, free) in enumerate(_map_panels(scene)):
+        ax = fig.add_axes([(_LEFT + k * (aw + gap)) / width, (_BOTTOM + band) / h, aw / width, ah / h])
+        ax.imshow(
+            _raster(occ.inflated.shape, layers, free), origin="lower", extent=scene.extent, interpolation="nearest"
+        )
         _frame(ax, scene.bounds)
-        ax.set_title(title, fontsize=10)
+        ax.set_title(title, fontsize=STILL_RC["axes.labelsize"])
         if k:
             ax.set_ylabel("")
             ax.tick_params(labelleft=False)
         axes.append(ax)
     scene.start_goal_markers(axes[2])
-    axes[2].legend(loc="upper right", fontsize=7, framealpha=0.9)
+    _legend_below(fig, axes[2], ncol=6, extra=_map_legend_handles(scene))
     fig.suptitle(
-        _title(scene, f"binary occupancy map, {occ.grid.resolution:g} m cells (Fig. 8)"),
-        fontsize=11,
-        y=1.0 - 0.12 / h,
-        va="top",
+        _title(scene, f"binary occupancy map, {occ.grid.resolution:g} m cells (Fig. 8)"), y=1.0 - 0.12 / h, va="top"
     )
     return fig
+
+
+def _branches(ax, branches: np.ndarray) -> None:
+    if len(branches):
+        ax.add_collection(
+            LineCollection(
+                branches[:, :, :2],
+                colors=BRANCH,
+                linewidths=0.6,
+                alpha=0.75,
+                zorder=2,
+                label=f"collision-free branches ({len(branches)})",
+            )
+        )
+        ax.plot(branches[:, -1, 0], branches[:, -1, 1], ".", color=BRANCH, ms=2.0, zorder=2)
+
+
+def _legend_entries(scene: Scene, base: int) -> int:
+    """How many legend entries a map figure gets: ``base`` of its own, the lot's, and two more (a direction,
+    the gear changes) when the path drives both ways."""
+    both = len({sign for _, _, sign in path_directions(scene.saved.path)}) > 1
+    return base + len(scene.lot_handles()) + (2 if both else 0)
 
 
 def figure_primitives(scene: Scene, dpi: int) -> Figure:
     """Fig. 9: every collision-free motion-primitive branch the search generated; the path on top."""
     saved = scene.saved
     view = scene.view_branches
-    fig, ax = _map_figure(view, dpi)
+    fig, ax = _map_figure(view, dpi, _legend_entries(scene, 5))
     scene.lot(ax, view)
-    b = saved.branches
-    if len(b):
-        ax.add_collection(
-            LineCollection(
-                b[:, :, :2],
-                colors=BRANCH,
-                linewidths=0.6,
-                alpha=0.75,
-                zorder=2,
-                label=f"collision-free branches ({len(b)})",
-            )
-        )
-        ax.plot(b[:, -1, 0], b[:, -1, 1], ".", color=BRANCH, ms=2.0, zorder=2)
-    p = saved.path
-    ax.plot(
-        p[:, 1],
-        p[:, 2],
-        color=PATH,
+    _branches(ax, saved.branches)
+    _draw_path(
+        ax,
+        saved.path,
         lw=2.2,
-        zorder=4,
         ls="--" if saved.partial else "-",
         label=f"{saved.path_label}, {len(saved.steering)} actions",
     )
@@ -499,8 +636,8 @@ def figure_primitives(scene: Scene, dpi: int) -> Figure:
     scene.start_goal_markers(ax)
     exp = saved.summary.get("expansions")
     extra = f", {exp} expansions" if isinstance(exp, int) else ""
-    ax.set_title(_title(scene, f"motion-primitive branches{extra} (Fig. 9)"), fontsize=11)
-    _legend_below(fig, ax)
+    ax.set_title(_title(scene, f"motion-primitive branches{extra} (Fig. 9)"))
+    _legend_below(fig, ax, extra=scene.lot_handles())
     return fig
 
 
@@ -517,13 +654,9 @@ def footprint_times(duration: float, primitive_s: float, max_count: int = 25) ->
     return ts
 
 
-def figure_path(scene: Scene, dpi: int) -> Figure:
-    """Fig. 10b: the rear-axle trajectory, the vehicle at regular intervals, start and goal."""
-    saved = scene.saved
-    p = saved.path
-    view = scene.view
-    fig, ax = _map_figure(view, dpi)
-    scene.lot(ax, view)
+def _footprint_trail(ax, scene: Scene) -> None:
+    """The vehicle at every primitive duration (at most 25), the last one stronger."""
+    p = scene.saved.path
     ts = footprint_times(scene.duration(), scene.sc.planner.duration)
     poses = np.array([_interpolate(p, p[0, 0] + t)[0] for t in ts])
     fps = _footprints(scene.vehicle, poses)
@@ -539,22 +672,28 @@ def figure_path(scene: Scene, dpi: int) -> Figure:
         )
     )
     ax.add_patch(PolygonPatch(fps[-1], closed=True, fc=(0.12, 0.37, 0.66, 0.25), ec=VEHICLE, lw=1.4, zorder=3))
-    ax.plot(
-        p[:, 1],
-        p[:, 2],
-        color=PATH,
+
+
+def figure_path(scene: Scene, dpi: int) -> Figure:
+    """Fig. 10b: the rear-axle trajectory, the vehicle at regular intervals, start and goal."""
+    saved = scene.saved
+    p = saved.path
+    view = scene.view
+    fig, ax = _map_figure(view, dpi, _legend_entries(scene, 5))
+    scene.lot(ax, view)
+    _footprint_trail(ax, scene)
+    _draw_path(
+        ax,
+        p,
         lw=2.0,
-        zorder=4,
         ls="--" if saved.partial else "-",
         label=f"rear-axle trajectory ({saved.path_label})" if saved.partial else "rear-axle trajectory",
     )
     scene.goal_outline(ax, label="goal pose")
     scene.start_goal_markers(ax)
     length = float(np.hypot(np.diff(p[:, 1]), np.diff(p[:, 2])).sum())
-    ax.set_title(
-        _title(scene, f"rear-axle trajectory, {length:.2f} m in {scene.duration():.1f} s (Fig. 10b)"), fontsize=11
-    )
-    _legend_below(fig, ax, ncol=5)
+    ax.set_title(_title(scene, f"rear-axle trajectory, {length:.2f} m in {scene.duration():.1f} s (Fig. 10b)"))
+    _legend_below(fig, ax, extra=scene.lot_handles())
     return fig
 
 
@@ -570,30 +709,48 @@ def direction_runs(steering: np.ndarray) -> list[tuple[float, float, int]]:
     return runs
 
 
-def figure_steering(scene: Scene, dpi: int) -> Figure:
-    """Fig. 11: the front-wheel steering angle over time, the limits dashed, directions labelled."""
-    saved = scene.saved
-    st = saved.steering
-    lim = scene.sc.planner.max_steer
-    width, ah = 8.0, 2.6
-    h = ah + _TOP + _BOTTOM + 0.3
-    fig = _figure(width, h, dpi)
-    ax = fig.add_axes([_LEFT / width, (_BOTTOM + 0.3) / h, (width - 2 * _LEFT) / width, ah / h])
-    t_end = float(st[-1, 2]) if len(st) else max(scene.duration(), 1.0)
-    shaded = False
-    for t0, t1, sign in direction_runs(st):
-        if sign < 0:
-            ax.axvspan(t0, t1, color=REVERSE_SHADE, lw=0, zorder=0, label=None if shaded else "reverse (v < 0)")
-            shaded = True
-        ax.text(
-            (t0 + t1) / 2,
-            1.27 * lim,
-            "reverse" if sign < 0 else "forward",
-            ha="center",
-            va="top",
-            fontsize=8,
-            color="#8a5a00" if sign < 0 else "#2b5f2b",
+#: Axes of steering.png: width and height in inches (the figure is 8 in wide).
+_STEER_W, _STEER_H = 8.0 - 2 * _LEFT, 2.8
+
+
+def _shade_directions(ax, runs: list[tuple[float, float, int]], t_end: float, lim: float) -> None:
+    """Reverse stretches shaded (and forward ones, when both occur), each named where its name fits."""
+    both = len({sign for _, _, sign in runs}) > 1
+    labelled: set[int] = set()
+    size = STILL_RC["font.size"] - 1
+    char_in = 0.6 * size / 72  # a generous average glyph width, inches
+    for t0, t1, sign in runs:
+        word = "reverse" if sign < 0 else "forward"
+        if sign < 0 or both:
+            ax.axvspan(
+                t0,
+                t1,
+                color=REVERSE_SHADE if sign < 0 else FORWARD_SHADE,
+                lw=0,
+                zorder=0,
+                label=None if sign in labelled else f"{word} (v {'<' if sign < 0 else '>'} 0)",
+            )
+            labelled.add(sign)
+        run_in = (min(t1, t_end) - max(t0, 0.0)) / t_end * _STEER_W
+        text = (
+            word
+            if run_in > char_in * (len(word) + 1)
+            else ({"forward": "fwd", "reverse": "rev"}[word] if run_in > char_in * 4 else "")
         )
+        if text:  # inside its own stretch: never clipped by the axes or drawn over a neighbour's
+            ax.text(
+                (t0 + t1) / 2,
+                1.27 * lim,
+                text,
+                ha="center",
+                va="top",
+                fontsize=size,
+                clip_on=True,
+                color="#8a5a00" if sign < 0 else "#2b5f2b",
+            )
+
+
+def _steering_curve(ax, st: np.ndarray, lim: float) -> None:
     if len(st):
         edges = np.append(st[:, 1], st[-1, 2])
         ax.stairs(st[:, 3], edges, baseline=None, color=VEHICLE, lw=2.0, zorder=3, label="steering angle δ")
@@ -605,7 +762,6 @@ def figure_steering(scene: Scene, dpi: int) -> Figure:
             transform=ax.transAxes,
             ha="center",
             va="center",
-            fontsize=9,
         )
     for sgn in (1, -1):
         ax.axhline(
@@ -617,6 +773,24 @@ def figure_steering(scene: Scene, dpi: int) -> Figure:
             label=f"steering limits ±{lim:g} rad" if sgn > 0 else None,
         )
     ax.axhline(0.0, color="#999999", lw=0.5, zorder=1)
+
+
+def figure_steering(scene: Scene, dpi: int) -> Figure:
+    """Fig. 11: the front-wheel steering angle over time, the limits dashed, directions labelled."""
+    saved = scene.saved
+    st = saved.steering
+    lim = scene.sc.planner.max_steer
+    width = 8.0
+    runs = direction_runs(st)
+    signs = {sign for _, _, sign in runs}
+    shaded = len(signs) if len(signs) > 1 else int(-1 in signs)  # reverse always, forward when both occur
+    band = _legend_height(2 + shaded, 4)
+    h = _STEER_H + _TOP + _BOTTOM + band
+    fig = _figure(width, h, dpi)
+    ax = fig.add_axes([_LEFT / width, (_BOTTOM + band) / h, _STEER_W / width, _STEER_H / h])
+    t_end = float(st[-1, 2]) if len(st) else max(scene.duration(), 1.0)
+    _shade_directions(ax, runs, t_end, lim)
+    _steering_curve(ax, st, lim)
     ax.set_xlim(0.0, t_end)
     ax.set_ylim(-1.3 * lim, 1.3 * lim)
     ax.set_xlabel("t (s)")
@@ -625,9 +799,9 @@ def figure_steering(scene: Scene, dpi: int) -> Figure:
     sec.set_ylabel("δ (deg)")
     what = f"front-wheel steering angle, {len(st)} actions"
     if saved.partial:
-        what += f" ({saved.path_label})"
-    ax.set_title(_title(scene, what + " (Fig. 11)"), fontsize=11)
-    _legend_below(fig, ax)
+        what += f" of the {saved.path_label.split(' (')[0]}"
+    ax.set_title(_title(scene, what + " (Fig. 11)"))
+    _legend_below(fig, ax, ncol=4)
     return fig
 
 
@@ -716,16 +890,44 @@ class Caption:
                 self.shown[k] = value
 
 
-def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, int], None] | None = None) -> bytes:
-    """Fig. 10a as GIF bytes: static background drawn once, moving artists blitted per frame."""
+class _GifActors:
+    """The GIF's moving artists: the rear-axle trace, the body, four wheels, two axles, the rear-axle dot."""
+
+    def __init__(self, ax):
+        self.trace = Line2D([], [], color=PATH, lw=1.8, zorder=4)
+        self.body = PolygonPatch(
+            np.zeros((4, 2)), closed=True, fc=(0.12, 0.37, 0.66, 0.35), ec=VEHICLE, lw=1.3, zorder=5
+        )
+        self.wheels = {
+            k: PolygonPatch(np.zeros((4, 2)), closed=True, fc=WHEEL, ec=WHEEL, lw=0.5, zorder=6)
+            for k in ("wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr")
+        }
+        self.axles = {k: Line2D([], [], color=WHEEL, lw=1.2, zorder=6) for k in ("rear_axle", "front_axle")}
+        self.axle_dot = Line2D([], [], marker="o", ms=3.5, color=PATH, mec="black", mew=0.5, zorder=7)
+        self.all = [self.trace, self.body, *self.wheels.values(), *self.axles.values(), self.axle_dot]
+        for a in self.all:
+            if isinstance(a, Line2D):
+                ax.add_line(a)
+            else:
+                ax.add_patch(a)
+            a.set_animated(True)
+
+    def pose(self, vehicle: Vehicle, path: np.ndarray, i: int, pose: np.ndarray, delta: float) -> None:
+        """Move everything to ``pose`` (steering ``delta``), the trace through rows 0..i and the pose."""
+        shapes = vehicle_shapes(vehicle, pose, delta)
+        self.trace.set_data(np.append(path[: i + 1, 1], pose[0]), np.append(path[: i + 1, 2], pose[1]))
+        self.body.set_xy(shapes["body"])
+        for name, patch in self.wheels.items():
+            patch.set_xy(shapes[name])
+        for name, line in self.axles.items():
+            line.set_data(shapes[name][:, 0], shapes[name][:, 1])
+        self.axle_dot.set_data([pose[0]], [pose[1]])
+
+
+def _gif_background(scene: Scene, ax) -> None:
+    """What every frame shares: the lot, the goal, the path still to drive (faint), a no-path label."""
     saved = scene.saved
     p = saved.path
-    dpi = options.dpi
-    w_px, h_px, rect = _gif_layout(scene.view, dpi)
-    # A hair over the pixel count so Agg's truncation to whole pixels gives exactly w_px x h_px.
-    fig = _figure((w_px + 0.01) / dpi, (h_px + 0.01) / dpi, dpi)
-    canvas = fig.canvas
-    ax = fig.add_axes(rect)
     scene.lot(ax, scene.view, adjustable="datalim")
     ax.tick_params(labelsize=8)
     ax.xaxis.label.set_size(9)
@@ -746,32 +948,31 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
             zorder=7,
         )
 
-    trace = Line2D([], [], color=PATH, lw=1.8, zorder=4)
-    body = PolygonPatch(np.zeros((4, 2)), closed=True, fc=(0.12, 0.37, 0.66, 0.35), ec=VEHICLE, lw=1.3, zorder=5)
-    wheels = {
-        k: PolygonPatch(np.zeros((4, 2)), closed=True, fc=WHEEL, ec=WHEEL, lw=0.5, zorder=6)
-        for k in ("wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr")
-    }
-    axles = {k: Line2D([], [], color=WHEEL, lw=1.2, zorder=6) for k in ("rear_axle", "front_axle")}
-    axle_dot = Line2D([], [], marker="o", ms=3.5, color=PATH, mec="black", mew=0.5, zorder=7)
-    # Monospace, left-aligned, fixed-width numbers: the caption does not jitter from frame to frame.
-    cap = Caption(fig, rect[0] * w_px, h_px - 0.26 * dpi, scene.duration(), float(np.abs(p[:, 4]).max()))
-    moving = [trace, body, *wheels.values(), *axles.values(), axle_dot]
-    for a in moving:
-        if isinstance(a, Line2D):
-            ax.add_line(a)
-        else:
-            ax.add_patch(a)
-    for a in moving:
-        a.set_animated(True)
 
-    times = gif_times(scene.duration(), options.frames)
-    if len(times) * w_px * h_px > MAX_GIF_PIXELS:
-        mb = len(times) * w_px * h_px * GifEncoder.BYTES_PER_PIXEL / 1e6
+def _check_gif_size(saved: SavedPlan, n_frames: int, w_px: int, h_px: int) -> None:
+    if n_frames * w_px * h_px > MAX_GIF_PIXELS:
+        mb = n_frames * w_px * h_px * GifEncoder.BYTES_PER_PIXEL / 1e6
         raise RenderError(
-            f"{saved.folder / 'maneuver.gif'}: {len(times)} frames of {w_px}x{h_px} px would need "
+            f"{saved.folder / 'maneuver.gif'}: {n_frames} frames of {w_px}x{h_px} px would need "
             f"about {mb:.0f} MB; lower --dpi or --frames"
         )
+
+
+def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, int], None] | None = None) -> bytes:
+    """Fig. 10a as GIF bytes: static background drawn once, moving artists blitted per frame."""
+    p = scene.saved.path
+    dpi = options.dpi
+    w_px, h_px, rect = _gif_layout(scene.view, dpi)
+    # A hair over the pixel count so Agg's truncation to whole pixels gives exactly w_px x h_px.
+    fig = _figure((w_px + 0.01) / dpi, (h_px + 0.01) / dpi, dpi)
+    canvas = fig.canvas
+    ax = fig.add_axes(rect)
+    _gif_background(scene, ax)
+    actors = _GifActors(ax)
+    # Monospace, left-aligned, fixed-width numbers: the caption does not jitter from frame to frame.
+    cap = Caption(fig, rect[0] * w_px, h_px - 0.26 * dpi, scene.duration(), float(np.abs(p[:, 4]).max()))
+    times = gif_times(scene.duration(), options.frames)
+    _check_gif_size(scene.saved, len(times), w_px, h_px)
     canvas.draw()
     # Only the map and the numbers change: restore just those parts of the background per frame.
     background = canvas.copy_from_bbox(Bbox.from_extents(*ax.bbox.padded(2).extents))
@@ -780,16 +981,9 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
     gif = GifEncoder(len(times))
     for k, t in enumerate(times):
         pose, v, delta, i = _interpolate(p, t0 + t)
-        shapes = vehicle_shapes(scene.vehicle, pose, delta)
-        trace.set_data(np.append(p[: i + 1, 1], pose[0]), np.append(p[: i + 1, 2], pose[1]))
-        body.set_xy(shapes["body"])
-        for name, patch in wheels.items():
-            patch.set_xy(shapes[name])
-        for name, line in axles.items():
-            line.set_data(shapes[name][:, 0], shapes[name][:, 1])
-        axle_dot.set_data([pose[0]], [pose[1]])
+        actors.pose(scene.vehicle, p, i, pose, delta)
         canvas.restore_region(background)
-        for a in moving:
+        for a in actors.all:
             fig.draw_artist(a)
         cap.draw(t, v, delta)
         frame = np.asarray(canvas.buffer_rgba()).view("<u4")[:, :, 0]
@@ -893,24 +1087,27 @@ MAX_GIF_PIXELS = 500_000_000
 def render_files(
     saved: SavedPlan, options: RenderOptions = RenderOptions(), progress: Callable[[int, int], None] | None = None
 ) -> dict[str, bytes]:
-    """File name -> bytes for every picture of ``saved`` (see :data:`PICTURES`).  Writes nothing.
+    """File name -> bytes for every picture of ``saved`` (see :func:`picture_names`).  Writes nothing.
 
-    ``progress(done, total)`` is called after each GIF frame and each PNG.
+    ``progress(done, total)`` is called after each GIF frame and each still.
     """
+    import matplotlib
+
     scene = Scene(saved)
-    dpi = options.dpi
-    pngs = (
-        ("map.png", figure_map),
-        ("primitives.png", figure_primitives),
-        ("path.png", figure_path),
-        ("steering.png", figure_steering),
+    dpi, fmt = options.dpi, options.still_format
+    stills = (
+        ("map", figure_map),
+        ("primitives", figure_primitives),
+        ("path", figure_path),
+        ("steering", figure_steering),
     )
     report = progress or (lambda done, total: None)
-    total = len(gif_times(scene.duration(), options.frames)) + len(pngs)
+    total = len(gif_times(scene.duration(), options.frames)) + len(stills)
     files = {"maneuver.gif": render_gif(scene, options, lambda k, n: report(k, total))}
-    for i, (name, build) in enumerate(pngs, start=total - len(pngs) + 1):
-        files[name] = _png(build(scene, dpi), dpi)
-        report(i, total)
+    with matplotlib.rc_context(STILL_RC):
+        for i, (stem, build) in enumerate(stills, start=total - len(stills) + 1):
+            files[f"{stem}.{fmt}"] = _still_bytes(build(scene, dpi), dpi, fmt)
+            report(i, total)
     return files
 
 

@@ -5,6 +5,7 @@ Renders use a small dpi and few frames so the whole file runs in seconds.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -253,7 +254,7 @@ def test_bad_input_in_a_real_process(plan_only, tmp_path):
 
 
 def test_plan_renders_after_planning(tmp_path, monkeypatch):
-    monkeypatch.setattr(render, "RenderOptions", lambda: SMALL)
+    monkeypatch.setattr(render, "RenderOptions", lambda **kw: dataclasses.replace(SMALL, **kw))
     out = tmp_path / "out"
     res = CliRunner().invoke(app, ["plan", str(PAPER), "--out", str(out), "--quiet"])
     assert res.exit_code == 0, res.output
