@@ -1,12 +1,21 @@
-"""Build hook for the optional compiled kernels; everything else is in pyproject.toml.
+"""Build hooks pyproject.toml cannot state: the optional compiled kernels and the bundled scenarios.
 
 ``hastar_cli.native._kernels`` (hastar_cli/native/_kernels.c) speeds up the collision check.  It is optional: when no C
 compiler is available the build skips it and hastar runs its pure-numpy code, with the same results.
+
+The scenarios under ``scenarios/`` (the paper's lot, its curb variant, TPCAP cases 1-10) are shipped in the wheel as
+package data ``hastar_cli/examples/`` (``hastar examples`` lists and copies them), from the one copy in the repository.
 """
 
-from setuptools import Extension, setup
+from setuptools import Extension, find_packages, setup
+
+EXAMPLES = {"hastar_cli.examples": "scenarios", "hastar_cli.examples.tpcap": "scenarios/tpcap"}
 
 setup(
+    packages=[*find_packages(include=["hastar_cli", "hastar_cli.*"]), *EXAMPLES],
+    package_dir=EXAMPLES,
+    package_data={"hastar_cli": ["py.typed"], **{pkg: ["*.yaml"] for pkg in EXAMPLES}},
+    exclude_package_data={pkg: ["__init__.py"] for pkg in EXAMPLES},
     ext_modules=[
         Extension(
             "hastar_cli.native._kernels",
@@ -16,5 +25,5 @@ setup(
             extra_compile_args=["-O3", "-ffp-contract=off", "-fno-fast-math", "-fno-math-errno", "-fno-trapping-math"],
             optional=True,
         )
-    ]
+    ],
 )

@@ -52,11 +52,13 @@ def export_folder(folder: Path, formats: list[str], out: Path | None, frame_id: 
         raise OutputError("--out takes one --format (without --out every format goes into the folder)")
     path = _saved_path(folder)
     name = folder.resolve().name
-    files = {FORMATS[f].filename: export_bytes(path, f, name=name, frame_id=frame_id) for f in formats}
+    files: dict[str, bytes | str] = {
+        FORMATS[f].filename: export_bytes(path, f, name=name, frame_id=frame_id) for f in formats
+    }
     if out is None:
         write_files(folder, files, merge=True)
         return [f"wrote {folder / n} ({FORMATS[f].description})" for f, n in zip(formats, files)]
-    data = next(iter(files.values()))
+    data = export_bytes(path, formats[0], name=name, frame_id=frame_id)
     if str(out) == "-":
         if not FORMATS[formats[0]].text:
             raise OutputError(f"--format {formats[0]} is binary: give a file with --out, not '-'")

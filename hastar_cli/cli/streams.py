@@ -31,7 +31,7 @@ class _PipeSafeRaw(io.RawIOBase):
     def isatty(self) -> bool:
         return os.isatty(self._fd)
 
-    def write(self, data) -> int:  # type: ignore[override]
+    def write(self, data) -> int:
         n = len(memoryview(data))
         if self.broken:
             return n
@@ -55,5 +55,5 @@ def guard_stdout() -> None:
         io.BufferedWriter(raw),
         encoding=out.encoding,
         errors=out.errors,
-        line_buffering=out.line_buffering or raw.isatty(),
+        line_buffering=bool(out.line_buffering or raw.isatty()),
     )

@@ -40,6 +40,7 @@ import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -94,10 +95,12 @@ PATH_FORWARD = PATH
 PATH_REVERSE = "#7b3294"
 
 #: Text sizes of the stills (points): large enough for a report page at the default 8 in width.
-STILL_RC = {
-    "font.size": 11,
+FONT_PT, LABEL_PT = 11.0, 12.0
+#: matplotlib settings while the stills (and sweep.png) are drawn; typed Any for rc_context's Literal keys.
+STILL_RC: Any = {
+    "font.size": FONT_PT,
     "axes.titlesize": 13,
-    "axes.labelsize": 12,
+    "axes.labelsize": LABEL_PT,
     "xtick.labelsize": 10.5,
     "ytick.labelsize": 10.5,
     "legend.fontsize": 10.5,
@@ -379,7 +382,7 @@ class Scene:
     def lot_handles(self) -> list:
         """Legend entries for what :meth:`lot` draws: the obstacles and, for the centerline check, the
         inflated band the centerline must stay out of."""
-        handles = [PatchHandle(fc=OBSTACLE, ec="none", label="obstacles")]
+        handles: list[Any] = [PatchHandle(fc=OBSTACLE, ec="none", label="obstacles")]
         if not self.footprint:
             r = self.world.occupancy.inflation_radius
             handles.append(PatchHandle(fc=INFLATED, ec="none", label=f"inflated (R = {r:.2f} m): centerline keeps out"))
@@ -583,7 +586,7 @@ def figure_map(scene: Scene, dpi: int) -> Figure:
             _raster(occ.inflated.shape, layers, free), origin="lower", extent=scene.extent, interpolation="nearest"
         )
         _frame(ax, scene.bounds)
-        ax.set_title(title, fontsize=STILL_RC["axes.labelsize"])
+        ax.set_title(title, fontsize=LABEL_PT)
         if k:
             ax.set_ylabel("")
             ax.tick_params(labelleft=False)
@@ -717,7 +720,7 @@ def _shade_directions(ax, runs: list[tuple[float, float, int]], t_end: float, li
     """Reverse stretches shaded (and forward ones, when both occur), each named where its name fits."""
     both = len({sign for _, _, sign in runs}) > 1
     labelled: set[int] = set()
-    size = STILL_RC["font.size"] - 1
+    size = FONT_PT - 1
     char_in = 0.6 * size / 72  # a generous average glyph width, inches
     for t0, t1, sign in runs:
         word = "reverse" if sign < 0 else "forward"

@@ -12,6 +12,7 @@ from __future__ import annotations
 import io
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -38,7 +39,7 @@ def heading_groups(rows: list[dict[str, str]]) -> list[tuple[float | None, list[
     for r in rows:
         by_psi.setdefault(r["psi0"], []).append(r)
     if 1 < len(by_psi) <= MAX_HEADING_PANELS and all(len(g) > 1 for g in by_psi.values()):
-        return sorted(((float(k), g) for k, g in by_psi.items()), key=lambda kv: kv[0])
+        return [(psi, g) for psi, g in sorted(((float(k), g) for k, g in by_psi.items()), key=lambda kv: kv[0])]
     return [(None, rows)]
 
 
@@ -127,7 +128,9 @@ def _legend_handles(rows: list[dict[str, str]]) -> list:
     from matplotlib.patches import Patch
 
     counts = {s: sum(r["status"] == s for r in rows) for s in COLORS}
-    handles = [Patch(fc=col, ec="none", label=f"{s} ({counts[s]})") for s, col in COLORS.items() if counts[s]]
+    handles: list[Any] = [
+        Patch(fc=col, ec="none", label=f"{s} ({counts[s]})") for s, col in COLORS.items() if counts[s]
+    ]
     handles.append(Patch(fc=OBSTACLE, ec="none", label="obstacles"))
     handles.append(Line2D([], [], marker="*", ms=14, color=GOAL, mec="white", ls="none", label="goal"))
     return handles
@@ -137,7 +140,7 @@ def _legend_handles(rows: list[dict[str, str]]) -> list:
 _PANEL_W, _LEFT, _RIGHT, _TOP, _BOTTOM, _WGAP, _HGAP = 4.6, 0.75, 0.25, 0.85, 1.15, 0.75, 0.95
 
 
-def _panel_rects(n: int, aspect: float) -> tuple[float, float, list[list[float]]]:
+def _panel_rects(n: int, aspect: float) -> tuple[float, float, list[tuple[float, float, float, float]]]:
     """Figure width and height and each panel's axes rectangle (figure fractions), ``n`` panels in rows of
     up to four."""
     ncol = n if n <= 4 else 3
@@ -145,12 +148,12 @@ def _panel_rects(n: int, aspect: float) -> tuple[float, float, list[list[float]]
     aw, ah = _PANEL_W, float(np.clip(_PANEL_W * aspect, 2.0, 6.0))
     w = _LEFT + ncol * aw + (ncol - 1) * _WGAP + _RIGHT
     h = _TOP + nrow * ah + (nrow - 1) * _HGAP + _BOTTOM
-    rects = []
+    rects: list[tuple[float, float, float, float]] = []
     for k in range(n):
         r, c = divmod(k, ncol)
         x0 = _LEFT + c * (aw + _WGAP)
         y0 = h - _TOP - (r + 1) * ah - r * _HGAP
-        rects.append([x0 / w, y0 / h, aw / w, ah / h])
+        rects.append((x0 / w, y0 / h, aw / w, ah / h))
     return w, h, rects
 
 

@@ -199,6 +199,12 @@ def format_validation_error(source: str, err: ValidationError) -> ScenarioError:
     return ScenarioError(source, _fmt_loc(loc), _one_line(msg + extra))
 
 
+def _char_at(text: str, line: int, column: int) -> str:
+    """The character at a YAML mark (0-based line and column), or "" past the end."""
+    lines = text.splitlines()
+    return lines[line][column] if 0 <= line < len(lines) and 0 <= column < len(lines[line]) else ""
+
+
 def parse_scenario(text: str, source: str = "scenario", default_name: str | None = None) -> Scenario:
     """Parse YAML text into a validated Scenario (raises ScenarioError)."""
     try:
@@ -215,6 +221,9 @@ def parse_scenario(text: str, source: str = "scenario", default_name: str | None
             # libyaml >= 0.2.5 (PyYAML >= 6.0.4) has its own, larger nesting cap, which its
             # scanner can hit while looking ahead, before _prescan sees level MAX_DEPTH + 1.
             raise ScenarioError(source, where, f"nesting deeper than {MAX_DEPTH} levels") from None
+        if mark is not None and _char_at(text, mark.line, mark.column) == "\t":
+            column = f"column {mark.column + 1}"
+            raise ScenarioError(source, where, f"a tab character ({column}): YAML indents with spaces only") from None
         if exc.context:
             ctx = exc.context
             if exc.context_mark is not None and (mark is None or exc.context_mark.line != mark.line):

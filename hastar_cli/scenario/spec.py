@@ -420,7 +420,8 @@ class PlannerSpec(_Model):
     def _steer(cls, v: list[float]) -> list[float]:
         for d in v:
             if not abs(d) < math.pi / 2:
-                raise ValueError(f"steering angle {d:g} rad is not within (-pi/2, pi/2)")
+                hint = f" (degrees? {d:g} degrees is {math.radians(d):.4g} rad)" if abs(d) < 90 else ""
+                raise ValueError(f"steering angle {d:g} rad is not within (-pi/2, pi/2){hint}")
         if len(set(v)) != len(v):
             raise ValueError("steering angles must be distinct")
         return v
