@@ -471,7 +471,7 @@ def sweep(
 ) -> None:
     """Plan from many start poses (a grid or seeded random) and report where the planner succeeds: sweep.csv,
     sweep_summary.json, sweep.png. Interrupted, every finished pose is kept: rerun with --resume."""
-    from hastar_cli.sweep.runner import CSV_NAME, resolve_definition, run_sweep, summarise, summary_lines, write_summary
+    from hastar_cli.sweep.runner import CSV_NAME, resolve_definition, run_sweep, summarise, write_summary
 
     progress = _SweepProgress(quiet or as_json)
     target = out
@@ -509,6 +509,14 @@ def sweep(
         from hastar_cli.render.sweep_plot import render_sweep
 
         render_sweep(sc, run.rows, run.out_dir / "sweep.png")
+    _report_sweep(run, summary, quiet, as_json)
+    raise typer.Exit(1 if summary["counts"]["error"] else 0)
+
+
+def _report_sweep(run, summary: dict, quiet: bool, as_json: bool) -> None:
+    """The sweep's closing table (or its JSON) on stdout."""
+    from hastar_cli.sweep.runner import summary_lines
+
     if as_json:
         _print_json({**summary, "folder": str(run.out_dir), "remaining": run.remaining})
     elif not quiet:
@@ -519,7 +527,6 @@ def sweep(
         if run.remaining:
             typer.echo(f"{run.remaining} poses not planned yet: rerun with --resume")
         typer.echo(f"wrote {run.out_dir}/")
-    raise typer.Exit(1 if summary["counts"]["error"] else 0)
 
 
 class _SweepProgress:

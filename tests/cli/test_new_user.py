@@ -73,8 +73,9 @@ def test_validate_json_describes_the_lot():
 
 def test_sweep_json_is_sweep_summary_json(tmp_path):
     out = tmp_path / "s"
-    res = run("sweep", PAPER, "--x", "20:22:2", "--y", "8.75", "--psi", "0", "-j", "1", "--no-render", "--json",
-              "-o", out)
+    res = run(
+        "sweep", PAPER, "--x", "20:22:2", "--y", "8.75", "--psi", "0", "-j", "1", "--no-render", "--json", "-o", out
+    )
     assert res.exit_code == 0, res.output
     report = json.loads(res.stdout)
     summary = json.loads((out / "sweep_summary.json").read_text())
@@ -87,8 +88,22 @@ def test_sweep_json_is_sweep_summary_json(tmp_path):
 
 def test_overrides_are_planned_and_land_in_scenario_yaml(tmp_path):
     out = tmp_path / "o"
-    res = run("plan", PAPER, "--no-render", "-q", "-o", out, "--start", "21,8.75,0.1", "--goal", "13.65,1.4,1.5708",
-              "--set", "planner.heuristic=max", "--set", "planner.goal_tolerance.position=0.35")
+    res = run(
+        "plan",
+        PAPER,
+        "--no-render",
+        "-q",
+        "-o",
+        out,
+        "--start",
+        "21,8.75,0.1",
+        "--goal",
+        "13.65,1.4,1.5708",
+        "--set",
+        "planner.heuristic=max",
+        "--set",
+        "planner.goal_tolerance.position=0.35",
+    )
     assert res.exit_code == 0, res.output
     used = yaml.safe_load((out / "scenario.yaml").read_text())
     assert used["start"] == {"x": 21.0, "y": 8.75, "psi": 0.1}
@@ -130,12 +145,16 @@ def test_a_path_csv_given_to_plan_and_swapped_verify_arguments(tmp_path):
     csv = out / "path.csv"
     res = run("plan", csv)
     assert res.exit_code == 2
-    assert res.stderr.strip() == (f"{csv}: this is a CSV file, not a scenario YAML (`hastar plan` takes the scenario; "
-                                  "`hastar verify SCENARIO.yaml PATH.csv` checks a path)")
+    assert res.stderr.strip() == (
+        f"{csv}: this is a CSV file, not a scenario YAML (`hastar plan` takes the scenario; "
+        "`hastar verify SCENARIO.yaml PATH.csv` checks a path)"
+    )
     res = run("verify", csv, PAPER)
     assert res.exit_code == 2
-    assert res.stderr.strip() == (f"{csv}: this is a CSV file, not a scenario YAML (arguments swapped? usage: "
-                                  "hastar verify SCENARIO.yaml PATH.csv)")
+    assert res.stderr.strip() == (
+        f"{csv}: this is a CSV file, not a scenario YAML (arguments swapped? usage: "
+        "hastar verify SCENARIO.yaml PATH.csv)"
+    )
     res = run("verify", PAPER, SCENARIOS / "paper_curb.yaml")
     assert res.exit_code == 2 and "this looks like a scenario YAML, not a path CSV" in res.stderr
 
@@ -145,8 +164,10 @@ def test_a_tpcap_case_given_to_plan(tmp_path):
     case.write_text("-16.02,-13.51,0.2004,-11.39,-14.75,0.3777,1,4,-14.4,-17.1,-12.0,-16.1,-12.7,-14.5,-15.1,-15.5\n")
     res = run("plan", case)
     assert res.exit_code == 2
-    assert res.stderr.strip() == (f"{case}: this looks like a TPCAP case file, not a scenario YAML; convert it first: "
-                                  f"hastar import-tpcap {case} -o case1.yaml")
+    assert res.stderr.strip() == (
+        f"{case}: this looks like a TPCAP case file, not a scenario YAML; convert it first: "
+        f"hastar import-tpcap {case} -o case1.yaml"
+    )
 
 
 def test_a_tab_in_yaml_is_named(tmp_path):
@@ -223,6 +244,11 @@ def test_every_scenario_folder_is_shipped_in_the_wheel():
 def test_cli_runs_as_a_module():
     import subprocess
 
-    proc = subprocess.run([sys.executable, "-m", "hastar_cli.cli", "--version"], capture_output=True, text=True,
-                          cwd=Path("/"), timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli", "--version"],
+        capture_output=True,
+        text=True,
+        cwd=Path("/"),
+        timeout=120,
+    )
     assert proc.returncode == 0 and proc.stdout.startswith("hastar ")

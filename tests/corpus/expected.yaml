@@ -201,7 +201,7 @@ yaml_syntax_unclosed.yaml:
   message: 'YAML syntax error: while parsing a flow sequence (from line 3): did not find expected '','' or '']'''
 yaml_tab_indent.yaml:
   field: line 4
-  message: YAML syntax error
+  message: a tab character
 yaml_two_documents.yaml:
   field: line 12
   message: 'expected a single document in the stream (from line 1): but found another document'

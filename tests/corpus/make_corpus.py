@@ -193,7 +193,7 @@ add(
     "line 4",
     "YAML syntax error: while parsing a flow sequence (from line 3): did not find expected ',' or ']'",
 )
-add("yaml_tab_indent.yaml", sub("  resolution: 0.1", "\tresolution: 0.1"), "line 4", "YAML syntax error")
+add("yaml_tab_indent.yaml", sub("  resolution: 0.1", "\tresolution: 0.1"), "line 4", "a tab character")
 add(
     "yaml_two_documents.yaml",
     BASE + "---\n" + BASE,

@@ -122,8 +122,12 @@ def test_steering_direction_labels_stay_inside_their_stretch(case1):
 
 
 def _rows(xs, ys, psis, status="success"):
-    return [{"x0": str(x), "y0": str(y), "psi0": str(p), "status": status, "planning_time_s": "0.01"}
-            for x in xs for y in ys for p in psis]
+    return [
+        {"x0": str(x), "y0": str(y), "psi0": str(p), "status": status, "planning_time_s": "0.01"}
+        for x in xs
+        for y in ys
+        for p in psis
+    ]
 
 
 def test_sweep_picture_one_panel_per_heading_legend_outside(paper_scenario, tmp_path):
@@ -145,16 +149,20 @@ def test_sweep_picture_one_panel_per_heading_legend_outside(paper_scenario, tmp_
 
 def test_random_sweeps_keep_one_panel(paper_scenario):
     rng = np.random.default_rng(0)
-    rows = [{"x0": str(x), "y0": "8", "psi0": str(p), "status": "no_path", "planning_time_s": "0.02"}
-            for x, p in zip(rng.uniform(15, 25, 20), rng.uniform(-0.4, 0.4, 20))]
+    rows = [
+        {"x0": str(x), "y0": "8", "psi0": str(p), "status": "no_path", "planning_time_s": "0.02"}
+        for x, p in zip(rng.uniform(15, 25, 20), rng.uniform(-0.4, 0.4, 20))
+    ]
     assert [psi for psi, _ in sweep_plot.heading_groups(rows)] == [None]
     assert len(sweep_plot.sweep_figure(paper_scenario, rows).axes) == 2
 
 
 def test_sweep_csv_rows_render(tmp_path):
     out = tmp_path / "s"
-    res = CliRunner().invoke(app, ["sweep", str(PAPER), "--x", "18:20:2", "--y", "8.75", "--psi", "-0.2:0.2:2",
-                                   "-j", "1", "-q", "-o", str(out)])
+    res = CliRunner().invoke(
+        app,
+        ["sweep", str(PAPER), "--x", "18:20:2", "--y", "8.75", "--psi", "-0.2:0.2:2", "-j", "1", "-q", "-o", str(out)],
+    )
     assert res.exit_code == 0, res.output
     rows = list(csv.DictReader((out / "sweep.csv").open()))
     assert len(rows) == 4 and (out / "sweep.png").is_file()
