@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -337,7 +338,6 @@ def verify(
     bounds, kinematics, start and goal."""
     from hastar_cli.cli.hints import not_a_path_csv
     from hastar_cli.errors import ScenarioError
-    from hastar_cli.geometry.vehicle import Vehicle
     from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
     from hastar_cli.planning.planner import directions_of
     from hastar_cli.scenario.loader import read_text
@@ -355,15 +355,15 @@ def verify(
             raise ScenarioError(str(path_csv), "", not_a_path_csv(path_csv, str(exc))) from None
     except HastarError as exc:
         _fail(_blamed(exc, edits), as_json)
-    spec = sc.planner
-    vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
+    problem = sc.to_problem()
+    spec = problem.planner
     rep = verify_path(
         path,
-        vehicle,
-        sc.map.polygons(),
-        tuple(sc.map.bounds),
-        sc.start.as_array(),
-        sc.goal.as_array(),
+        problem.vehicle,
+        list(problem.polygons),
+        problem.bounds,
+        problem.start.as_array(),
+        problem.goal.as_array(),
         (spec.goal_tolerance.position, spec.goal_tolerance.heading),
         directions_of(spec),
     )
@@ -534,7 +534,7 @@ class _SweepProgress:
 
     def __init__(self, quiet: bool):
         self.quiet = quiet
-        self.bar = None
+        self.bar: Any = None
         self.ok = self.n = 0
 
     def __enter__(self):
@@ -756,7 +756,7 @@ def _template_command(kind: str):
         out = kwargs.pop("out")
         _emit_template(kind, out, kwargs)
 
-    command.__signature__ = inspect.Signature(params)
+    command.__signature__ = inspect.Signature(params)  # type: ignore[attr-defined]
     command.__annotations__ = {p.name: p.annotation for p in params}
     command.__doc__ = (templates.LOTS[kind].__doc__ or "").strip()
     command.__name__ = kind
