@@ -52,6 +52,7 @@ def test_plan_via_runner_writes_outputs(tmp_path):
     assert res2.exit_code == 0 and "verified" in res2.output
 
 
+@pytest.mark.slow
 def test_plan_as_subprocess_default_out_dir(tmp_path):
     scen = tmp_path / "my_lot.yaml"
     data = paper_data()
@@ -126,6 +127,7 @@ BAD = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("field,value,expected", BAD, ids=[b[0] + ":" + str(i) for i, b in enumerate(BAD)])
 def test_bad_input_exit_2_one_line(tmp_path, field, value, expected):
     data = paper_data()
@@ -151,6 +153,7 @@ def test_missing_file_and_yaml_error(tmp_path):
     assert res.exit_code == 2 and "YAML syntax error" in res.output and "line" in res.output
 
 
+@pytest.mark.slow
 def test_subprocess_bad_input_has_no_traceback(tmp_path):
     scen = tmp_path / "lot.yaml"
     data = paper_data()

@@ -36,6 +36,7 @@ def test_plan_succeeds_and_writes_everything_with_stdout_closed(tmp_path):
     assert all((out / n).is_file() for n in ("maneuver.gif", "map.png", "path.png", "steering.png"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("args", "code"),
     [
@@ -53,6 +54,7 @@ def test_the_exit_code_is_the_commands_own(tmp_path, args, code):
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr
 
 
+@pytest.mark.slow
 def test_a_shell_pipe_into_grep_q(tmp_path):
     """As a user types it: `hastar plan ... | grep -q success` (pipefail makes the pipeline report hastar's code)."""
     cmd = " ".join([*(f"'{a}'" for a in HASTAR), "plan", f"'{PAPER}'", "--no-render", "--out", f"'{tmp_path / 'o'}'"])

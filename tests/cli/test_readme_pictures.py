@@ -44,6 +44,7 @@ def _digests(folder: Path) -> dict[str, str]:
     return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("render", [False, True])
 def test_replanning_the_paper_scenario_leaves_the_readme_pictures(tmp_path, monkeypatch, render):
     """In a copy of the checkout's layout (cwd = its root): plan the bundled scenario into its default folder,

@@ -147,6 +147,7 @@ rings = st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=4, ma
 jitter = st.floats(0, 1e-6)
 
 
+@pytest.mark.slow
 @settings(derandomize=True, max_examples=300, deadline=None)
 @given(rings, st.booleans(), st.integers(0, 2**31 - 1))
 def test_repair_covers_every_fill_rule(pts, far, seed):
@@ -195,6 +196,7 @@ def test_scenario_records_repairs_and_refuses_empty_ones():
     )
 
 
+@pytest.mark.slow
 def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
     """A parked car drawn as a bow-tie: plan warns, verifies, and the path clears both triangles."""
     data = yaml.safe_load(PAPER.read_text())
@@ -260,6 +262,7 @@ def test_plan_with_a_bowtie_obstacle_end_to_end(tmp_path):
             assert not body.intersects(tri), (t, x, y, psi)
 
 
+@pytest.mark.slow
 def test_a_hopelessly_tangled_ring_is_refused_before_noding():
     """Every edge crossing every other would make n^2 / 2 vertices: counted in bounded memory, then refused."""
     rng = np.random.default_rng(3)

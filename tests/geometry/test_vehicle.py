@@ -30,6 +30,7 @@ def rk4(pose, v, delta, T, n=4000):
     return s
 
 
+@pytest.mark.slow
 @given(
     x=st.floats(-50, 50),
     y=st.floats(-50, 50),

@@ -135,6 +135,7 @@ rows = st.lists(
 )
 
 
+@pytest.mark.slow
 @given(rows=rows, fmt=st.sampled_from(list(FORMATS)))
 def test_any_path_round_trips(rows, fmt):
     """Random poses (continuous headings over many turns, far-away coordinates) and gear changes."""
@@ -144,6 +145,7 @@ def test_any_path_round_trips(rows, fmt):
     _check(path, fmt)
 
 
+@pytest.mark.slow
 def test_cli_export_into_the_folder_joins_the_manifest(tmp_path):
     out = tmp_path / "plan"
     assert runner.invoke(app, ["plan", CASE1, "--no-render", "-q", "-o", str(out)]).exit_code == 0

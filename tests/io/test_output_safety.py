@@ -223,6 +223,7 @@ def test_default_folder_stays_under_outputs():
         assert target.parent == Path("outputs").resolve()
 
 
+@pytest.mark.slow
 def test_same_input_same_bytes(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     assert run(tmp_path, SUCCESS, a).exit_code == 0
@@ -252,6 +253,7 @@ output.write_files(Path(sys.argv[1]), {"partial_path.csv": "new", "steering.csv"
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("die_at", [1, 2, 3, 4, 5])
 def test_a_run_killed_mid_write_is_cleaned_up_by_the_next(tmp_path, die_at):
     import subprocess

@@ -151,6 +151,7 @@ def test_path_rows_every_time_step_plus_curve_breaks(parallel_result):
     assert np.allclose(st[1:, 1], st[:-1, 2])
 
 
+@pytest.mark.slow
 def test_analytic_curve_on_the_paper_lot_is_reverse_only_and_exact(paper_scenario):
     d = paper_scenario.model_dump(mode="json")
     d["planner"].update(analytic_expansion=True, goal_tolerance={"position": 0.01, "heading": 0.01})

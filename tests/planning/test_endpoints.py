@@ -123,6 +123,7 @@ def test_unreachable_goal_ends_with_no_path_at_max_expansions():
     assert res.verification is None
 
 
+@pytest.mark.slow
 def test_unreachable_goal_ends_with_no_path_within_the_time_limit():
     sc = parse_scenario(GARAGE.format(n=100_000_000, t=0.5), "garage.yaml")
     res = plan(sc)

@@ -66,6 +66,7 @@ def assert_same_map(grid, polys, radius):
     assert np.array_equal(occ.inflated, inflated)
 
 
+@pytest.mark.slow
 @settings(max_examples=60, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(grids, st.lists(st.one_of(rects, stars), min_size=0, max_size=6), st.floats(0.0, 1.5))
 def test_map_matches_reference(grid, polys, radius):

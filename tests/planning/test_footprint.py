@@ -85,6 +85,7 @@ def test_single_pose_passes_only_when_exactly_free(seed, res, piece):
     assert free[exact > chk.margin].all()
 
 
+@pytest.mark.slow
 @CASES
 @given(
     seed=st.integers(0, 2**31 - 1),
@@ -108,6 +109,7 @@ def test_checked_motion_is_exactly_free_throughout(seed, res, ds, piece):
         assert exact_clearance(dense, polys).min() > 0
 
 
+@pytest.mark.slow
 @CASES
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.2]), ds=st.sampled_from([0.025, 0.3]))
 def test_a_free_pose_passes_exactly_when_its_boundary_clears_d(seed, res, ds):

@@ -16,6 +16,7 @@ def test_case_list_matches_golden_file():
     assert sorted(CASES) == sorted(EXPECTED)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", backend_params())
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_case_unchanged(name, backend, monkeypatch):

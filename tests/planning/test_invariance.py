@@ -80,6 +80,7 @@ def base_world():
     return build_world(scenario_from_data(BASE, "paper"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, doc", EQUIVALENT, ids=[n for n, _ in EQUIVALENT])
 def test_messy_but_equivalent_obstacles_give_the_same_maps(base_world, name, doc):
     w = build_world(scenario_from_data(doc, "messy"))

@@ -58,6 +58,7 @@ def random_poses(rng, polys, n: int) -> np.ndarray:
     return np.concatenate([near, anywhere, edge])
 
 
+@pytest.mark.slow
 @CASES
 @given(
     seed=st.integers(0, 2**31 - 1),
@@ -84,6 +85,7 @@ def test_every_pose_decided_alike(seed, res, ds, piece, n_split, n_discs):
         assert a.pose_free(start) == b.pose_free(start)
 
 
+@pytest.mark.slow
 @CASES
 @given(
     seed=st.integers(0, 2**31 - 1),
@@ -134,6 +136,7 @@ goals = st.lists(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(goals, st.sampled_from([("both", "rs"), ("forward", "dubins"), ("reverse", "dubins")]))
 def test_rs_solve_alike(gs, mode):
@@ -147,6 +150,7 @@ def test_rs_solve_alike(gs, mode):
         assert same(r, q)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(
     goals,
@@ -210,6 +214,7 @@ masks = st.builds(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, derandomize=True)
 @given(masks)
 def test_distance_field_is_scipys(occupied):
@@ -236,6 +241,7 @@ def test_distance_field_on_a_large_grid():
     assert same(distance_cells(occupied, KERNELS), distance_transform_edt(~occupied))
 
 
+@pytest.mark.slow
 @CASES
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.2]), piece=st.sampled_from([0.5, 5.0]))
 def test_tables_alike(seed, res, piece):
@@ -249,6 +255,7 @@ def test_tables_alike(seed, res, piece):
 # --------------------------------------------------------------------- holonomic heuristic
 
 
+@pytest.mark.slow
 @settings(max_examples=100, deadline=None, derandomize=True)
 @given(masks, st.integers(0, 2**31 - 1), st.sampled_from([0.05, 0.25, 1.0]))
 def test_grid_dijkstra_is_scipys(blocked, seed, cell):

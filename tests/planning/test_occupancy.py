@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 import shapely
 from hypothesis import given
 from hypothesis import strategies as st
@@ -50,6 +51,7 @@ polys = st.builds(
 )
 
 
+@pytest.mark.slow
 @given(
     polys,
     st.floats(0.02, 0.5),

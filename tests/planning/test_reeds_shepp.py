@@ -148,6 +148,7 @@ def _check_samples(p: RSPath, step: float) -> None:
     assert np.all(np.sign(along[moving]) == rows[1:, 3][moving])
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(pose, pose, radius_st, directions_st)
 def test_sampled_path_reaches_goal_exactly_within_curvature_bound(start, goal, radius, directions):
@@ -160,6 +161,7 @@ def test_sampled_path_reaches_goal_exactly_within_curvature_bound(start, goal, r
     _check_samples(p, step=0.3 * radius)
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(pose, pose, radius_st)
 def test_length_relations(start, goal, radius):
@@ -176,6 +178,7 @@ def test_length_relations(start, goal, radius):
     assert both == pytest.approx(path_length(goal, start, radius), abs=1e-9)
 
 
+@pytest.mark.slow
 @settings(max_examples=100, deadline=None)
 @given(pose, pose, radius_st, st.floats(-PI, PI), st.floats(-50, 50), st.floats(-50, 50), st.floats(0.25, 4.0))
 def test_length_invariant_under_rigid_motion_and_scales_with_radius(start, goal, radius, rot, tx, ty, k):

@@ -110,6 +110,7 @@ steers = st.lists(st.sampled_from([-0.75, -0.35, 0.0, 0.35, 0.75]), min_size=2, 
 box = st.tuples(st.floats(2, 22), st.floats(2, 14), st.floats(0.5, 4), st.floats(0.5, 2), st.floats(-3.2, 3.2))
 
 
+@pytest.mark.slow
 @settings(max_examples=15, suppress_health_check=[HealthCheck.too_slow])
 @given(pose, steers, st.lists(box, max_size=2))
 def test_random_lots_any_returned_path_is_exactly_collision_free(start, actions, boxes):
@@ -126,6 +127,7 @@ def test_random_lots_any_returned_path_is_exactly_collision_free(start, actions,
         assert exact_path_check(r.path, sc) > 0
 
 
+@pytest.mark.slow
 def test_random_reachable_goals_are_found():
     """Without obstacles, goals made by rolling out primitives are (nearly always) found."""
     rng = np.random.default_rng(7)

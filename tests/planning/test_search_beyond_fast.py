@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from test_search_fast import _same_outcome
@@ -89,6 +90,7 @@ def outcomes(sc):
     return runs
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(boxes, starts, goals, options, st.booleans())
 def test_fast_search_with_options_equals_search(bx, start, goal, opts, wall):

@@ -80,6 +80,7 @@ boxes = st.lists(
 poses = st.tuples(st.floats(3, 21), st.floats(3, 13), st.floats(-math.pi, math.pi))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 @settings(max_examples=20, deadline=None)
 @given(boxes, poses, poses, st.sampled_from([-1.0, 1.0]))
@@ -123,6 +124,7 @@ def test_fast_search_with_a_checker_without_free_branches():
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("res", [0.05, 0.1, 0.137])
 def test_fast_checker_equals_dense_check_on_random_poses(res, backend):
@@ -173,6 +175,7 @@ def test_scalar_wrap_edge_values():
         assert _wrap(a) == float(wrap_angle(a))
 
 
+@pytest.mark.slow
 @settings(max_examples=200)
 @given(
     st.lists(st.tuples(st.floats(-50, 50), st.floats(-50, 50), st.floats(-7, 7)), min_size=1, max_size=9),
@@ -214,6 +217,7 @@ def _rolled_goal(prims, start, seq):
     return goal
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
 @settings(max_examples=60, deadline=None, derandomize=True)
 @given(

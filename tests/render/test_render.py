@@ -79,6 +79,7 @@ def _copy(src: Path, dst: Path, with_pictures: bool = False) -> Path:
 # --------------------------------------------------------------------------- the files
 
 
+@pytest.mark.slow
 def test_gif_frames_size_and_timing(rendered):
     data = (rendered / "maneuver.gif").read_bytes()
     frames = iio.imread(data, index=None, extension=".gif")
@@ -135,6 +136,7 @@ def test_write_files_merge_keeps_entries(tmp_path):
 # --------------------------------------------------------------------------- the CLI
 
 
+@pytest.mark.slow
 def test_cli_render_reproduces_the_files(rendered, tmp_path):
     folder = _copy(rendered, tmp_path / "copy")
     res = CliRunner().invoke(app, ["render", str(folder), *SMALL_ARGS])
@@ -198,6 +200,7 @@ CORRUPTIONS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", sorted(CORRUPTIONS))
 def test_cli_render_bad_input_is_one_line_exit_2(plan_only, tmp_path, how):
     folder = _copy(plan_only, tmp_path / "bad")
@@ -224,6 +227,7 @@ def test_cli_render_not_a_plan_folder(tmp_path, target):
     )
 
 
+@pytest.mark.slow
 def test_render_options_are_checked(plan_only):
     with pytest.raises(RenderError, match="fps 0"):
         render.RenderOptions(fps=0)
@@ -236,6 +240,7 @@ def test_render_options_are_checked(plan_only):
     assert sorted(p.name for p in plan_only.iterdir()) == before
 
 
+@pytest.mark.slow
 def test_bad_input_in_a_real_process(plan_only, tmp_path):
     folder = _copy(plan_only, tmp_path / "bad")
     _corrupt(folder, "branches garbage")
@@ -253,6 +258,7 @@ def test_bad_input_in_a_real_process(plan_only, tmp_path):
     assert "Traceback" not in proc.stderr
 
 
+@pytest.mark.slow
 def test_plan_renders_after_planning(tmp_path, monkeypatch):
     monkeypatch.setattr(render, "RenderOptions", lambda **kw: dataclasses.replace(SMALL, **kw))
     out = tmp_path / "out"
@@ -279,6 +285,7 @@ def test_plan_keeps_its_files_when_rendering_fails(tmp_path, monkeypatch):
 # --------------------------------------------------------------------------- no path, and the drawing's geometry
 
 
+@pytest.mark.slow
 def test_no_path_renders_the_partial_path_marked_as_such(no_path):
     saved = render.load_plan(no_path)
     assert saved.status == "no_path" and saved.path_file == "partial_path.csv"
@@ -293,6 +300,7 @@ def test_no_path_renders_the_partial_path_marked_as_such(no_path):
     assert len(frames) == SMALL.frames
 
 
+@pytest.mark.slow
 def test_a_partial_path_that_never_left_the_start(no_path, tmp_path):
     folder = _copy(no_path, tmp_path / "start_only")
     rows = (folder / "partial_path.csv").read_text().splitlines()
@@ -330,6 +338,7 @@ def test_footprint_times_are_regular():
     assert len(render.footprint_times(1000.0, 1.0)) <= 26
 
 
+@pytest.mark.slow
 def test_planning_never_imports_matplotlib():
     code = (
         "import sys, hastar_cli\n"
@@ -351,6 +360,7 @@ def test_cli_defaults_are_the_render_options_defaults():
     assert (params["fps"], params["dpi"], params["frames"]) == (d.fps, d.dpi, d.frames)
 
 
+@pytest.mark.slow
 def test_progress_counts_every_frame_and_picture(rendered, tmp_path):
     calls = []
     render.render_files(render.load_plan(rendered), SMALL, lambda done, total: calls.append((done, total)))

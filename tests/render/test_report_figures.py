@@ -39,6 +39,7 @@ def paper(tmp_path_factory) -> Path:
     return _plan(tmp_path_factory.mktemp("paper"), hastar_cli.load_scenario(PAPER))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("fmt", "magic"), [("svg", b"<?xml"), ("pdf", b"%PDF-")])
 def test_vector_stills_are_written_and_reproducible(paper, tmp_path, fmt, magic):
     folder = tmp_path / "p"
@@ -90,6 +91,7 @@ def test_a_reverse_only_path_keeps_one_colour_and_names_the_inflation(paper):
     assert any(t.startswith("inflated band") for t in _legend(render.figure_map(scene, 30)))
 
 
+@pytest.mark.slow
 def test_no_path_says_so_in_every_title(tmp_path, paper_scenario):
     planner = paper_scenario.planner.model_copy(update={"max_expansions": 40})
     sc = paper_scenario.model_copy(update={"planner": planner, "name": "np"})
@@ -103,6 +105,7 @@ def test_no_path_says_so_in_every_title(tmp_path, paper_scenario):
     assert all(t.startswith("np: NO PATH FOUND: ") for t in titles), titles
 
 
+@pytest.mark.slow
 def test_steering_direction_labels_stay_inside_their_stretch(case1):
     """TPCAP case 1 ends with a 0.7 s forward stretch: its label used to run past the axes."""
     scene = render.Scene(render.load_plan(case1))
@@ -130,6 +133,7 @@ def _rows(xs, ys, psis, status="success"):
     ]
 
 
+@pytest.mark.slow
 def test_sweep_picture_one_panel_per_heading_legend_outside(paper_scenario, tmp_path):
     rows = _rows([16, 18, 20], [7, 9], [-0.4, 0.0, 0.4]) + _rows([22], [6], [0.0], "invalid_start")
     groups = sweep_plot.heading_groups(rows)
@@ -157,6 +161,7 @@ def test_random_sweeps_keep_one_panel(paper_scenario):
     assert len(sweep_plot.sweep_figure(paper_scenario, rows).axes) == 2
 
 
+@pytest.mark.slow
 def test_sweep_csv_rows_render(tmp_path):
     out = tmp_path / "s"
     res = CliRunner().invoke(

@@ -51,6 +51,7 @@ def assert_one_line(r, path: Path, field: str, message: str, out: Path | None = 
         assert not out.exists()  # nothing written for invalid input
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_bad_file_exits_2_with_one_line(name, tmp_path):
     want = EXPECTED[name]
@@ -97,6 +98,7 @@ def _limit_memory():  # runs in the child: 2 GB of address space, far below what
     resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "name",
     [
@@ -219,6 +221,7 @@ def test_the_size_limits_measure_the_real_work(monkeypatch):
     assert work == done["pairs"]
 
 
+@pytest.mark.slow
 def test_a_polygon_with_many_vertices_is_checked_in_bounded_memory():
     # 20 000 vertices (a 600 kB file): an all-pairs collinearity check would allocate 3.2 GB per temporary.
     import math

@@ -126,12 +126,14 @@ def outcome(fn, *args):
     return sc
 
 
+@pytest.mark.slow
 @FUZZ
 @given(documents)
 def test_random_documents(doc):
     outcome(scenario_from_data, doc, "fuzz")
 
 
+@pytest.mark.slow
 @FUZZ
 @given(documents)
 def test_random_documents_as_yaml_text(doc):
@@ -148,6 +150,7 @@ def test_random_text(text):
     outcome(parse_scenario, text, "fuzz.yaml")
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.data())
 def test_edited_paper_text(data):
@@ -244,6 +247,7 @@ def mutate(data, doc):
     return doc
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.data())
 def test_mutated_paper_scenario_loads_or_fails_cleanly(data):

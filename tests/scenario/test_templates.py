@@ -207,6 +207,7 @@ def test_parallel_template_plans(options):
     assert result.verification is not None and result.verification.passed
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None)
 @given(
     angle=st.floats(30, 90),
@@ -339,12 +340,14 @@ def test_every_schema_property_has_a_description():
     assert missing == []
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.name for p in SCENARIOS])
 def test_schema_accepts_every_bundled_scenario(path):
     load_scenario(path)
     VALIDATOR.validate(yaml.safe_load(path.read_text()))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind, options", ROW_LOTS + [("parallel", o) for o in PARALLEL_LOTS])
 def test_schema_and_loader_agree_on_templates(kind, options):
     data = yaml.safe_load(templates.generate(kind, **options))

@@ -52,6 +52,7 @@ def test_shipped_case_is_what_the_importer_makes(path):
     assert (p.collision, p.directions, p.analytic_expansion, p.search_from) == ("footprint", "both", True, "goal")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("i", sorted(FAST) if not BENCH else range(1, 11))
 def test_case_plans_and_passes_the_exact_check(i):
     sc = load_scenario(CASES[i - 1])

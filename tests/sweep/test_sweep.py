@@ -339,6 +339,7 @@ def test_two_sweeps_cannot_share_a_csv(tmp_path):
 # ----------------------------------------------------------------------------- parallel and Dask
 
 
+@pytest.mark.slow
 def test_parallel_equals_serial(small, tmp_path):
     sweep(small, tmp_path / "serial", workers=1, save_paths=True)
     run = sweep(small, tmp_path / "par", workers=2, save_paths=True)
@@ -357,6 +358,7 @@ def die_at_index_1(world, index, pose, keep_path):
     return run_pose(world, index, pose, keep_path)
 
 
+@pytest.mark.slow
 def test_dead_worker_is_an_error_row_not_a_hang(small, tmp_path):
     run = sweep(small, tmp_path, workers=2, task=die_at_index_1)
     rows = read_rows(tmp_path / CSV_NAME)
@@ -366,6 +368,7 @@ def test_dead_worker_is_an_error_row_not_a_hang(small, tmp_path):
     assert multiprocessing.active_children() == []
 
 
+@pytest.mark.slow
 def test_interrupt_with_workers_stops_the_pool(small, tmp_path):
     def stop(res):
         raise KeyboardInterrupt
@@ -376,6 +379,7 @@ def test_interrupt_with_workers_stops_the_pool(small, tmp_path):
     assert len(read_rows(tmp_path / CSV_NAME)) == 1
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_same_statuses(small, tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
@@ -401,6 +405,7 @@ def test_unreachable_scheduler_is_one_line(small, tmp_path, monkeypatch):
 # ----------------------------------------------------------------------------- CLI
 
 
+@pytest.mark.slow
 def test_cli_writes_csv_summary_and_picture(small_yaml, tmp_path):
     out = tmp_path / "o"
     args = [
@@ -441,6 +446,7 @@ def test_cli_writes_csv_summary_and_picture(small_yaml, tmp_path):
     assert len(read_rows(out / CSV_NAME)) == 6
 
 
+@pytest.mark.slow
 def test_cli_random_form_default_out_dir(small_yaml, tmp_path):
     args = [
         sys.executable,
@@ -469,6 +475,7 @@ def test_cli_random_form_default_out_dir(small_yaml, tmp_path):
     assert [(r["x0"], r["y0"], r["psi0"]) for r in rows] == [pose_key(x, y, 0.0) for x, y in zip(xs, ys)]
 
 
+@pytest.mark.slow
 def test_sweep_core_does_not_import_matplotlib():
     code = (
         "import sys, hastar_cli.sweep.runner, hastar_cli.cli.app; "

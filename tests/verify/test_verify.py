@@ -91,6 +91,7 @@ def test_straight_drive_passes_with_hand_computed_clearance():
     assert rep.min_clearance_to == "map edge"
 
 
+@pytest.mark.slow
 def test_graze_passes_and_reports_the_tiny_clearance():
     gap = 1e-4  # far below STEP: only the bisection can prove it
     top = 5.0 + HW + gap
@@ -102,6 +103,7 @@ def test_graze_passes_and_reports_the_tiny_clearance():
     assert gap < STEP / 2  # the old "min clearance > STEP/2" rule would have refused this path
 
 
+@pytest.mark.slow
 def test_graze_too_close_to_prove_fails_as_collision():
     top = 5.0 + HW + 1e-12  # positive at every placement, but no finite bisection can prove it
     sc = scenario(f"[{box(8, top, 12, top + 1)}]")
@@ -347,6 +349,7 @@ def paper_plan():
     return sc, plan(sc)
 
 
+@pytest.mark.slow
 def test_planned_paper_path_is_verified_and_its_clearance_matches_a_dense_check(paper_plan):
     sc, res = paper_plan
     assert res.status == "success" and res.verification.passed
@@ -443,6 +446,7 @@ def test_cli_verify_exit_codes(verify_files, tmp_path):
     assert "NOT verified: goal, collision" in r.output
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "content, expect",
     [
@@ -496,6 +500,7 @@ finite = st.floats(allow_nan=False, allow_infinity=False)
 near = st.floats(min_value=-40, max_value=40)
 
 
+@pytest.mark.slow
 @settings(max_examples=150, derandomize=True, deadline=None)
 @given(
     st.lists(

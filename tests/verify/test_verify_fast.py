@@ -157,6 +157,7 @@ def path_and_obstacles(draw):
     return path, polys
 
 
+@pytest.mark.slow
 @settings(max_examples=120, **SETTINGS)
 @given(path_and_obstacles())
 def test_fast_verification_matches_the_reference_on_random_paths_and_polygons(case):
@@ -193,6 +194,7 @@ def corner_cuts(draw):
     return path, [np.array([tip, base + 0.005 * n, base - 0.005 * n])]
 
 
+@pytest.mark.slow
 @settings(max_examples=60, **SETTINGS)
 @given(corner_cuts())
 def test_fast_verification_matches_the_reference_on_corner_cuts(case):
@@ -202,6 +204,7 @@ def test_fast_verification_matches_the_reference_on_corner_cuts(case):
     assert fast.check("collision").passed == ref.check("collision").passed
 
 
+@pytest.mark.slow
 @settings(max_examples=40, **SETTINGS)
 @given(
     st.floats(0.2, 8.0),
@@ -231,6 +234,7 @@ def test_straight_drive_along_a_wall_ties_resolve_to_the_same_first_minimum():
     assert fast.passed and fast.min_clearance == pytest.approx(0.05, abs=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("gap, ok", [(1e-4, True), (1e-12, False), (0.0, False)])
 def test_grazes_and_touches_match_the_reference_and_the_rules(gap, ok):
     path = drive((5.0, 5.0, 0.0), [(1.0, 0.0, 10.0)], dt=0.1)
