@@ -43,6 +43,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.colors import to_rgba
@@ -410,6 +411,13 @@ def _frame(ax, view, adjustable: str = "box") -> None:
     ax.set_ylabel("y (m)")
 
 
+def _canvas(fig: Figure) -> FigureCanvasAgg:
+    """The Agg canvas :func:`_figure` attached (for blitting: copy_from_bbox, restore_region, buffer_rgba)."""
+    canvas = fig.canvas
+    assert isinstance(canvas, FigureCanvasAgg)
+    return canvas
+
+
 def _figure(width_in: float, height_in: float, dpi: int) -> Figure:
     fig = Figure(figsize=(width_in, height_in), dpi=dpi)
     FigureCanvasAgg(fig)
@@ -440,14 +448,14 @@ def _legend_height(entries: int, ncol: int) -> float:
     return _LEGEND_PAD + _LEGEND_ROW * max(1, -(-entries // ncol))
 
 
-def _map_figure(view, dpi: int, legend_entries: int, ncol: int = 3, width_in: float = 8.0) -> tuple[Figure, object]:
+def _map_figure(view, dpi: int, legend_entries: int, ncol: int = 3, width_in: float = 8.0) -> tuple[Figure, Axes]:
     """One equal-aspect map axes sized to ``view``, with a legend band under it for ``legend_entries``."""
     aw = width_in - _LEFT - _RIGHT
     ah = _axes_height(aw, view, 2.0, 8.0)
     band = _legend_height(legend_entries, ncol)
     h = ah + _TOP + _BOTTOM + band
     fig = _figure(width_in, h, dpi)
-    ax = fig.add_axes([_LEFT / width_in, (_BOTTOM + band) / h, aw / width_in, ah / h])
+    ax = fig.add_axes((_LEFT / width_in, (_BOTTOM + band) / h, aw / width_in, ah / h))
     return fig, ax
 
 
@@ -581,7 +589,7 @@ def figure_map(scene: Scene, dpi: int) -> Figure:
     fig = _figure(width, h, dpi)
     axes = []
     for k, (title, layers, free) in enumerate(_map_panels(scene)):
-        ax = fig.add_axes([(_LEFT + k * (aw + gap)) / width, (_BOTTOM + band) / h, aw / width, ah / h])
+        ax = fig.add_axes(((_LEFT + k * (aw + gap)) / width, (_BOTTOM + band) / h, aw / width, ah / h))
         ax.imshow(
             _raster(occ.inflated.shape, layers, free), origin="lower", extent=scene.extent, interpolation="nearest"
         )
@@ -603,7 +611,7 @@ def _branches(ax, branches: np.ndarray) -> None:
     if len(branches):
         ax.add_collection(
             LineCollection(
-                branches[:, :, :2],
+                list(branches[:, :, :2]),
                 colors=BRANCH,
                 linewidths=0.6,
                 alpha=0.75,
@@ -666,7 +674,7 @@ def _footprint_trail(ax, scene: Scene) -> None:
     every = ts[1] - ts[0] if len(ts) > 1 else 0.0
     ax.add_collection(
         PolyCollection(
-            fps,
+            list(fps),
             facecolors=(0.12, 0.37, 0.66, 0.07),
             edgecolors=VEHICLE,
             linewidths=0.8,
@@ -790,7 +798,7 @@ def figure_steering(scene: Scene, dpi: int) -> Figure:
     band = _legend_height(2 + shaded, 4)
     h = _STEER_H + _TOP + _BOTTOM + band
     fig = _figure(width, h, dpi)
-    ax = fig.add_axes([_LEFT / width, (_BOTTOM + band) / h, _STEER_W / width, _STEER_H / h])
+    ax = fig.add_axes((_LEFT / width, (_BOTTOM + band) / h, _STEER_W / width, _STEER_H / h))
     t_end = float(st[-1, 2]) if len(st) else max(scene.duration(), 1.0)
     _shade_directions(ax, runs, t_end, lim)
     _steering_curve(ax, st, lim)
@@ -817,14 +825,14 @@ def gif_frame_size(view, dpi: int) -> tuple[int, int]:
     return w_px, h_px
 
 
-def _gif_layout(view, dpi: int) -> tuple[int, int, list[float]]:
+def _gif_layout(view, dpi: int) -> tuple[int, int, tuple[float, float, float, float]]:
     m = _GIF_MARGINS_IN
     aw = GIF_WIDTH_IN - m["left"] - m["right"]
     xmin, ymin, xmax, ymax = view
     ah = float(np.clip(aw * (ymax - ymin) / (xmax - xmin), 1.5, 7.0))
     h_in = ah + m["bottom"] + m["top"]
     w_px, h_px = round(GIF_WIDTH_IN * dpi), round(h_in * dpi)
-    rect = [m["left"] / GIF_WIDTH_IN, m["bottom"] / h_in, aw / GIF_WIDTH_IN, ah / h_in]
+    rect = (m["left"] / GIF_WIDTH_IN, m["bottom"] / h_in, aw / GIF_WIDTH_IN, ah / h_in)
     return w_px, h_px, rect
 
 
@@ -853,10 +861,10 @@ class Caption:
         self.fig = fig
         self.widths = (len(f"{duration:.2f}"), len(f"{-abs(max_speed):+.2f}"), 6, 5)
         w_px, h_px = fig.canvas.get_width_height()
-        props = {"ha": "left", "va": "baseline", "fontsize": fontsize, "family": "monospace"}
+        props: dict[str, Any] = {"ha": "left", "va": "baseline", "fontsize": fontsize, "family": "monospace"}
         template = "".join(lab + " " * w for lab, w in zip(self.LABELS, self.widths + (0,)))
         static = fig.text(x / w_px, y / h_px, template, **props)
-        renderer = fig.canvas.get_renderer()
+        renderer = _canvas(fig).get_renderer()
         advance = renderer.get_text_width_height_descent("0" * 64, static.get_fontproperties(), ismath=False)[0] / 64
         em = fontsize * fig.dpi / 72.0
         self.fields = []
@@ -881,13 +889,13 @@ class Caption:
 
     def save_background(self) -> None:
         """Keep the background under each number (call after the static drawing)."""
-        self.patches = [self.fig.canvas.copy_from_bbox(Bbox.from_extents(*b)) for b in self.boxes]
+        self.patches = [_canvas(self.fig).copy_from_bbox(Bbox.from_extents(*b)) for b in self.boxes]
         self.shown = [None] * len(self.fields)
 
     def draw(self, t: float, v: float, delta: float) -> None:
         for k, value in enumerate(self.values(t, v, delta)):
             if value != self.shown[k]:
-                self.fig.canvas.restore_region(self.patches[k])
+                _canvas(self.fig).restore_region(self.patches[k])
                 self.fields[k].set_text(value)
                 self.fig.draw_artist(self.fields[k])
                 self.shown[k] = value
@@ -968,7 +976,7 @@ def render_gif(scene: Scene, options: RenderOptions, progress: Callable[[int, in
     w_px, h_px, rect = _gif_layout(scene.view, dpi)
     # A hair over the pixel count so Agg's truncation to whole pixels gives exactly w_px x h_px.
     fig = _figure((w_px + 0.01) / dpi, (h_px + 0.01) / dpi, dpi)
-    canvas = fig.canvas
+    canvas = _canvas(fig)
     ax = fig.add_axes(rect)
     _gif_background(scene, ax)
     actors = _GifActors(ax)
@@ -1121,5 +1129,5 @@ def render_folder(
     pictures join the folder's manifest.  Returns the names written."""
     saved = load_plan(folder)
     files = render_files(saved, options, progress)
-    write_files(Path(folder), files, merge=True)
+    write_files(Path(folder), dict[str, bytes | str](files), merge=True)
     return list(files)
