@@ -241,6 +241,7 @@ def test_every_scenario_folder_is_shipped_in_the_wheel():
     assert folders <= mapped, folders - mapped
 
 
+@pytest.mark.slow
 def test_cli_runs_as_a_module():
     import subprocess
 

@@ -187,6 +187,7 @@ def test_reverse_cost_and_switch_cost_add_to_g():
     assert cost_model(load_scenario(PAPER).planner, world.primitives, length_cost=False) is None
 
 
+@pytest.mark.slow
 def test_partial_branches_keep_the_free_part_of_a_colliding_branch():
     sc = scenario_from_data(parallel_lot(partial_branches=True))
     r = plan(sc)
@@ -194,6 +195,7 @@ def test_partial_branches_keep_the_free_part_of_a_colliding_branch():
     assert exact_path_check(r.path, sc) > 0.0
 
 
+@pytest.mark.slow
 def test_search_from_the_goal_gives_a_path_from_the_start():
     sc = scenario_from_data(parallel_lot(search_from="goal", partial_branches=True))
     r = plan(sc)
@@ -228,6 +230,7 @@ def test_reverse_path_drives_the_same_arcs_backwards(parallel_result):
 # ------------------------------------------------------------------------------------------ the curb lot
 
 
+@pytest.mark.slow
 def test_paper_curb_plans_with_the_footprint_check():
     sc = load_scenario(SCENARIOS / "paper_curb.yaml")
     assert sc.planner.collision == "footprint"

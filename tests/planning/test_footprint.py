@@ -72,6 +72,7 @@ def near_poses(rng, polys, n: int, band: float = 0.3) -> np.ndarray:
 CASES = settings(max_examples=30, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 
 
+@pytest.mark.slow
 @CASES
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1, 0.2]), piece=st.sampled_from([0.5, 5.0]))
 def test_single_pose_passes_only_when_exactly_free(seed, res, piece):

@@ -103,6 +103,7 @@ def test_free_prefix_alike(seed, res, speeds, duration):
         assert fa.dtype == fb.dtype and np.array_equal(fa, fb)
 
 
+@pytest.mark.slow
 def test_kernel_walk_stops_at_the_first_hit():
     """A run's poses after its first hit do not change its answer (the numpy code tests them all)."""
     rng, polys, occ = lot(3, 0.05)
@@ -282,6 +283,7 @@ def test_grid_dijkstra_is_scipys(blocked, seed, cell):
     assert same(got, want)
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None, derandomize=True)
 @given(seed=st.integers(0, 2**31 - 1), res=st.sampled_from([0.05, 0.1]))
 def test_holonomic_heuristic_alike(seed, res):
@@ -302,6 +304,7 @@ def test_holonomic_heuristic_alike(seed, res):
         assert same(b(poses[lo : lo + 10]), want[lo : lo + 10])
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None, derandomize=True)
 @given(
     seed=st.integers(0, 2**31 - 1),

@@ -194,6 +194,7 @@ def test_length_invariant_under_rigid_motion_and_scales_with_radius(start, goal,
         assert scaled == pytest.approx(k * base, rel=1e-9, abs=1e-9)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("directions", DIRECTIONS)
 def test_fast_candidate_sets_equal_the_full_generic_set(directions):
     """The pruned Reeds-Shepp set and the Dubins set give the same minimum as every word, sign and root."""

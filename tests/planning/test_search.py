@@ -14,6 +14,7 @@ from hastar_cli.geometry.vehicle import wrap_angle
 from hastar_cli.scenario.loader import scenario_from_data
 
 
+@pytest.mark.slow
 def test_paper_scenario_succeeds_and_is_exactly_collision_free(paper_result, paper_scenario):
     r = paper_result
     assert r.status == "success"

@@ -144,6 +144,7 @@ def test_random_documents_as_yaml_text(doc):
     outcome(parse_scenario, text, "fuzz.yaml")
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.text(max_size=300))
 def test_random_text(text):
@@ -255,6 +256,7 @@ def test_mutated_paper_scenario_loads_or_fails_cleanly(data):
 
 
 # Fewer examples: each valid mutant builds the paper's map (about 0.1 s).
+@pytest.mark.slow
 @settings(
     max_examples=max(10, EXAMPLES // 5),
     derandomize=True,

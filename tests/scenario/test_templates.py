@@ -247,6 +247,7 @@ def test_new_writes_stdout_or_a_file(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["lot.yaml"]  # no temporary file left behind
 
 
+@pytest.mark.slow
 def test_new_flags_and_errors(tmp_path):
     assert RUNNER.invoke(app, ["new", "parallel", "--slot-length", "6.0", "--curb"]).stdout == templates.parallel(
         slot_length=6.0, curb=True

@@ -395,6 +395,7 @@ def test_dask_local_cluster_same_statuses(small, tmp_path):
     assert without_timing((tmp_path / CSV_NAME).read_text()) == without_timing((serial / CSV_NAME).read_text())
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_is_one_line(small, tmp_path, monkeypatch):
     pytest.importorskip("distributed")
     monkeypatch.setattr("hastar_cli.sweep.runner.SCHEDULER_TIMEOUT", 0.5)
