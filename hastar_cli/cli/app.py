@@ -144,14 +144,14 @@ def _edits(start: str | None = None, goal: str | None = None, sets: list[str] | 
     return Overrides.parse(start, goal, sets)
 
 
-def _load(scenario: Path, command: str, edits=None):
+def _load(scenario: Path, command: str, edits=None, text_of=None):
     """The scenario file with ``edits`` made; a file that is not a scenario gets the likely mistake named
-    (:mod:`hastar_cli.cli.hints`)."""
+    (:mod:`hastar_cli.cli.hints`).  ``text_of(path)``: how to read it (default: the loader's own read)."""
     from hastar_cli.cli.hints import not_a_scenario
     from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 
     try:
-        sc = load_scenario(scenario)
+        sc = load_scenario(scenario, text_of(scenario) if text_of is not None else None)
     except HastarError as exc:
         raise not_a_scenario(scenario, exc, command) from None
     if not edits:
@@ -338,17 +338,17 @@ def verify(
     bounds, kinematics, start and goal."""
     from hastar_cli.cli.hints import not_a_path_csv
     from hastar_cli.errors import ScenarioError
-    from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
+    from hastar_cli.io.folders import PATH_HEADER, parse_csv_table, read_input_text
     from hastar_cli.planning.planner import directions_of
-    from hastar_cli.scenario.loader import read_text
     from hastar_cli.verify.path import verify_path
 
     edits = None
     try:
         edits = _edits(start, goal, sets)
-        sc = _load(scenario, "verify", edits)
+        # A file of a plan's output folder is read only from a provably whole run (manifest hashes).
+        sc = _load(scenario, "verify", edits, text_of=lambda p: read_input_text(p, "scenario file"))
         _warn_repairs(sc, scenario)
-        text = read_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
+        text = read_input_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
         try:
             path = parse_csv_table(text, PATH_HEADER)
         except ValueError as exc:

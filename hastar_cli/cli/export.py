@@ -10,21 +10,26 @@ from hastar_cli.errors import OutputError, RenderError
 
 
 def _saved_path(folder: Path):
-    """The folder's path.csv as an array; a plan without one (no path found) is refused, naming the reason."""
-    from hastar_cli.io.folders import PATH_HEADER, read_csv_table
+    """The folder's path.csv as an array and the run it belongs to (provably whole, as `render` and `verify`
+    read it); a plan without one (no path found) is refused, naming the reason."""
+    from hastar_cli.io.exports import FORMATS
+    from hastar_cli.io.folders import PATH_HEADER, open_run, parse_csv_table
+    from hastar_cli.render.names import REDRAWN
 
     if not folder.is_dir():
         raise RenderError(
             f"{folder}: {'not a folder' if folder.exists() else 'no such folder'} "
             "(expected a folder written by `hastar plan`)"
         )
+    run = open_run(folder, optional=[*REDRAWN, *(f.filename for f in FORMATS.values())])
     p = folder / "path.csv"
-    if not p.is_file():
+    if not run.has("path.csv"):
         status = None
-        try:
-            status = json.loads((folder / "summary.json").read_text("utf-8")).get("status")
-        except (OSError, ValueError, AttributeError):
-            pass
+        if run.has("summary.json"):
+            try:
+                status = json.loads(run.read("summary.json").decode("utf-8")).get("status")
+            except (ValueError, AttributeError):
+                pass
         why = (
             f"the plan's status is {status}: there is no path to export (partial_path.csv is the best partial path)"
             if status and status != "success"
@@ -32,9 +37,9 @@ def _saved_path(folder: Path):
         )
         raise RenderError(f"{p}: no such file ({why})")
     try:
-        return read_csv_table(p, PATH_HEADER)
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RenderError(f"{p}: cannot read: {getattr(exc, 'strerror', None) or exc}") from None
+        return parse_csv_table(run.read("path.csv").decode("utf-8"), PATH_HEADER), run
+    except UnicodeDecodeError as exc:
+        raise RenderError(f"{p}: cannot read: {exc}") from None
     except ValueError as exc:
         raise RenderError(f"{p}: {exc}") from None
 
@@ -50,13 +55,13 @@ def export_folder(folder: Path, formats: list[str], out: Path | None, frame_id: 
     formats = list(dict.fromkeys(formats))
     if out is not None and len(formats) != 1:
         raise OutputError("--out takes one --format (without --out every format goes into the folder)")
-    path = _saved_path(folder)
+    path, run = _saved_path(folder)
     name = folder.resolve().name
     files: dict[str, bytes | str] = {
         FORMATS[f].filename: export_bytes(path, f, name=name, frame_id=frame_id) for f in formats
     }
     if out is None:
-        write_files(folder, files, merge=True)
+        write_files(folder, files, merge=True, expect=run.hashes)
         return [f"wrote {folder / n} ({FORMATS[f].description})" for f, n in zip(formats, files)]
     data = export_bytes(path, formats[0], name=name, frame_id=frame_id)
     if str(out) == "-":
