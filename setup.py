@@ -9,7 +9,11 @@ package data ``hastar_cli/examples/`` (``hastar examples`` lists and copies them
 
 from setuptools import Extension, find_packages, setup
 
-EXAMPLES = {"hastar_cli.examples": "scenarios", "hastar_cli.examples.tpcap": "scenarios/tpcap"}
+EXAMPLES = {
+    "hastar_cli.examples": "scenarios",
+    "hastar_cli.examples.stress": "scenarios/stress",
+    "hastar_cli.examples.tpcap": "scenarios/tpcap",
+}
 
 setup(
     packages=[*find_packages(include=["hastar_cli", "hastar_cli.*"]), *EXAMPLES],

@@ -1,4 +1,4 @@
-"""The scenarios bundled with hastar (``hastar examples``): the paper's lot, its curb variant, TPCAP 1-10.
+"""The scenarios bundled with hastar (``hastar examples``): the paper's lot, its curb variant, TPCAP 1-10, the stress lots.
 
 In a source checkout they are the files under ``scenarios/``; an installed wheel carries the same files as
 package data in ``hastar_cli/examples/`` (``setup.py`` copies them there when it builds the wheel).
