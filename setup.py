@@ -7,9 +7,13 @@
 
 Both are optional: without a C compiler (or without Cython, for the loop) the build skips them and hastar
 runs the same source as Python (and numpy), only slower; ``hastar --version`` names the backend in use.
+
+The scenarios under ``scenarios/`` (the paper's lot, its curb variant, TPCAP cases 1-10, the stress lots) are
+shipped in the wheel as package data ``hastar_cli/examples/`` (``hastar examples`` lists and copies them), from
+the one copy in the repository.
 """
 
-from setuptools import Extension, setup
+from setuptools import Extension, find_packages, setup
 
 #: No fused multiply-add, no fast-math: the same floating-point results as the interpreted code.
 #: -fno-math-errno and -fno-trapping-math only let sqrt and comparisons vectorise; they change no value.
@@ -50,4 +54,17 @@ def extensions() -> list[Extension]:
     )
 
 
-setup(ext_modules=extensions())
+#: The bundled scenarios as packages of the wheel (one copy in the repository, under scenarios/).
+EXAMPLES = {
+    "hastar_cli.examples": "scenarios",
+    "hastar_cli.examples.stress": "scenarios/stress",
+    "hastar_cli.examples.tpcap": "scenarios/tpcap",
+}
+
+setup(
+    packages=[*find_packages(include=["hastar_cli", "hastar_cli.*"]), *EXAMPLES],
+    package_dir=EXAMPLES,
+    package_data={"hastar_cli": ["py.typed"], **{pkg: ["*.yaml"] for pkg in EXAMPLES}},
+    exclude_package_data={pkg: ["__init__.py"] for pkg in EXAMPLES},
+    ext_modules=extensions(),
+)

@@ -58,6 +58,7 @@ def random_poses(rng, polys, n: int) -> np.ndarray:
     return np.concatenate([near, anywhere, edge])
 
 
+@pytest.mark.slow
 @CASES
 @given(
     seed=st.integers(0, 2**31 - 1),
@@ -84,6 +85,7 @@ def test_every_pose_decided_alike(seed, res, ds, piece, n_split, n_discs):
         assert a.pose_free(start) == b.pose_free(start)
 
 
+@pytest.mark.slow
 @CASES
 @given(
     seed=st.integers(0, 2**31 - 1),
@@ -101,6 +103,7 @@ def test_free_prefix_alike(seed, res, speeds, duration):
         assert fa.dtype == fb.dtype and np.array_equal(fa, fb)
 
 
+@pytest.mark.slow
 def test_kernel_walk_stops_at_the_first_hit():
     """A run's poses after its first hit do not change its answer (the numpy code tests them all)."""
     rng, polys, occ = lot(3, 0.05)
@@ -134,6 +137,7 @@ goals = st.lists(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(goals, st.sampled_from([("both", "rs"), ("forward", "dubins"), ("reverse", "dubins")]))
 def test_rs_solve_alike(gs, mode):
@@ -147,6 +151,7 @@ def test_rs_solve_alike(gs, mode):
         assert same(r, q)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(
     goals,

@@ -97,6 +97,7 @@ boxes = st.lists(
 poses = st.tuples(st.floats(3, 21), st.floats(3, 13), st.floats(-math.pi, math.pi))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 @settings(max_examples=20, deadline=None)
 @given(boxes, poses, poses, st.sampled_from([-1.0, 1.0]))
@@ -182,6 +183,7 @@ def test_quadratic_heuristic_wraps_the_heading_edge_values():
         assert QuadraticHeuristic(goal, Q).value(0.0, 0.0, float(a)) == float(wrap_angle(a)) ** 2
 
 
+@pytest.mark.slow
 @settings(max_examples=200)
 @given(
     st.lists(st.tuples(st.floats(-50, 50), st.floats(-50, 50), st.floats(-7, 7)), min_size=1, max_size=9),

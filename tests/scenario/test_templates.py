@@ -209,6 +209,7 @@ def test_parallel_template_plans(options):
     assert result.verification is not None and result.verification.passed
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None)
 @given(
     angle=st.floats(30, 90),
@@ -248,6 +249,7 @@ def test_new_writes_stdout_or_a_file(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["lot.yaml"]  # no temporary file left behind
 
 
+@pytest.mark.slow
 def test_new_flags_and_errors(tmp_path):
     assert RUNNER.invoke(app, ["new", "parallel", "--slot-length", "6.0", "--curb"]).stdout == templates.parallel(
         slot_length=6.0, curb=True
@@ -341,12 +343,14 @@ def test_every_schema_property_has_a_description():
     assert missing == []
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.name for p in SCENARIOS])
 def test_schema_accepts_every_bundled_scenario(path):
     load_scenario(path)
     VALIDATOR.validate(yaml.safe_load(path.read_text()))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind, options", ROW_LOTS + [("parallel", o) for o in PARALLEL_LOTS])
 def test_schema_and_loader_agree_on_templates(kind, options):
     data = yaml.safe_load(templates.generate(kind, **options))
