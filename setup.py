@@ -57,6 +57,7 @@ def extensions() -> list[Extension]:
 #: The bundled scenarios as packages of the wheel (one copy in the repository, under scenarios/).
 EXAMPLES = {
     "hastar_cli.examples": "scenarios",
+    "hastar_cli.examples.maps": "scenarios/maps",
     "hastar_cli.examples.stress": "scenarios/stress",
     "hastar_cli.examples.tpcap": "scenarios/tpcap",
 }
@@ -64,7 +65,7 @@ EXAMPLES = {
 setup(
     packages=[*find_packages(include=["hastar_cli", "hastar_cli.*"]), *EXAMPLES],
     package_dir=EXAMPLES,
-    package_data={"hastar_cli": ["py.typed"], **{pkg: ["*.yaml"] for pkg in EXAMPLES}},
+    package_data={"hastar_cli": ["py.typed"], **{pkg: ["*.yaml", "*.pgm", "*.png", "*.npy"] for pkg in EXAMPLES}},
     exclude_package_data={pkg: ["__init__.py"] for pkg in EXAMPLES},
     ext_modules=extensions(),
 )

@@ -3,8 +3,8 @@
     python tools/long_functions.py [--limit 80] [PATH ...]
 
 A function may run long when splitting it would not help a reader (a compiled loop whose locals must stay
-plain, a table of messages); it says so with a comment ``# long: <reason>`` on its ``def`` line or the
-line after.  Exit 1 when any function is over the limit without a reason.
+plain, a table of messages); it says so with a comment ``# long: <reason>`` in its signature or as the first
+line of its body.  Exit 1 when any function is over the limit without a reason.
 """
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ def long_functions(path: Path, limit: int) -> list[tuple[str, int, int]]:
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
             first = min([node.lineno] + [d.lineno for d in node.decorator_list])
             n = (node.end_lineno or node.lineno) - first + 1
-            head = " ".join(lines[node.lineno - 1 : node.lineno + 1])
+            body_start = node.body[0].lineno if node.body else node.lineno
+            head = " ".join(lines[node.lineno - 1 : body_start])
             if n > limit and "# long:" not in head:
                 out.append((node.name, node.lineno, n))
     return out

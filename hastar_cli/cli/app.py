@@ -400,16 +400,21 @@ def verify(
     if as_json:
         _print_json(_verify_report(rep, scenario, path_csv, len(rows)))
         raise typer.Exit(0 if rep.passed else 1)
-    width = max([12] + [len(c.name) + 1 for c in rep.checks])
+    _print_checks(rep)
+    raise typer.Exit(0 if rep.passed else 1)
+
+
+def _print_checks(rep) -> None:
+    """``hastar verify``'s report: one PASS/FAIL line per check, the closest approach, the verdict."""
+    width = max([12] + [len(c.name) for c in rep.checks])
     for c in rep.checks:
-        typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<{width}}{c.detail}")
+        typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<{width}} {c.detail}")
     if rep.min_clearance != float("inf"):
         typer.echo(
             f"min clearance {rep.min_clearance:.4f} m to the {rep.min_clearance_to} at t = {rep.min_clearance_t:.2f} s "
             f"(rear axle at {rep.min_clearance_xy[0]:.3f}, {rep.min_clearance_xy[1]:.3f})"
         )
     typer.echo("verified" if rep.passed else "NOT verified: " + ", ".join(c.name for c in rep.failures()))
-    raise typer.Exit(0 if rep.passed else 1)
 
 
 def _verify_report(rep, scenario: Path, path_csv: Path, rows: int) -> dict:

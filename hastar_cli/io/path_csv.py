@@ -31,7 +31,7 @@ def read_path_rows(text: str) -> np.ndarray:
             f"{','.join(POSE_HEADER)} with optional t, v or direction, delta)"
         )
     extra = [c for c in ("t", "v", "direction", "delta") if c in cols]
-    table = parse_csv_table(text, POSE_HEADER + extra)
+    table = parse_csv_table(text, [*POSE_HEADER, *extra])
     n = len(table)
     col = {name: table[:, 3 + i] for i, name in enumerate(extra)}
     out = np.full((n, 6), np.nan)

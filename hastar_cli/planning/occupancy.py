@@ -198,7 +198,14 @@ def polygon_windows(
 
 
 def polygon_window_distances(
-    polys: np.ndarray, iy0: list[int], ix0: list[int], height: int, width: int, res: float, reach: float
+    # long: one vectorised pass over G polygons' edges; pieces would copy the window arrays between calls
+    polys: np.ndarray,
+    iy0: list[int],
+    ix0: list[int],
+    height: int,
+    width: int,
+    res: float,
+    reach: float,
 ) -> np.ndarray:
     """Distances (m) from cell centres to polygons, 0 inside, for G polygons of m vertices at once.
 

@@ -12,12 +12,13 @@ import functools
 import math
 import time
 from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 
 from hastar_cli.errors import PoseInCollision, num
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
-from hastar_cli.planning.analytic import CurveChecker
+from hastar_cli.planning.analytic import AnalyticExpander, CurveChecker
 from hastar_cli.planning.heuristics import cost_model
 from hastar_cli.planning.occupancy import GridSpec, OccupancyMap, build_occupancy
 from hastar_cli.planning.primitives import (
@@ -191,6 +192,9 @@ def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingP
 def pose_collides(world: World, local_pose: np.ndarray) -> bool:
     """The planner's own check of one pose: any centerline sample in an inflated cell (footprint: see below)."""
     if world.problem.planner.collision == "footprint":
+        from hastar_cli.planning.collision.footprint import FootprintChecker
+
+        assert isinstance(world.checker, FootprintChecker)
         return not world.checker.pose_free(local_pose)
     offs = world.vehicle.centerline_offsets(world.primitives.sampling.centerline_spacing)
     x, y, p = local_pose
@@ -250,7 +254,10 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
 
 
 def _footprint_collision(world: World, source: str, which: str, pose, local: np.ndarray) -> None:
+    from hastar_cli.planning.collision.footprint import FootprintChecker
+
     chk = world.checker
+    assert isinstance(chk, FootprintChecker)
     body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0])
     if body <= 0:
         body_txt = "the vehicle body overlaps an obstacle or the map edge"
@@ -397,10 +404,20 @@ def _stage_report(spec: PlannerSettings, out: SearchOutcome) -> dict:
     }
 
 
-def search_setup(world: World, problem: Problem):
-    """What :func:`plan` hands the search for ``problem`` on ``world``: local start and goal (swapped for
-    ``search_from: goal``), the settings, the heuristic and analytic expander (None = the paper's), and the
-    seconds spent making the latter two."""
+class SearchSetup(NamedTuple):
+    """What :func:`plan` hands the search: local start and goal (swapped for ``search_from: goal``), the
+    settings, the heuristic and analytic expander (None = the paper's), and the seconds spent making them."""
+
+    start: np.ndarray
+    goal: np.ndarray
+    settings: SearchSettings
+    heuristic: Heuristic | None
+    analytic: AnalyticExpander | None
+    prep_time_s: float
+
+
+def search_setup(world: World, problem: Problem) -> SearchSetup:
+    """The :class:`SearchSetup` for ``problem`` on ``world``."""
     spec = problem.planner
     settings = SearchSettings(
         Q=np.asarray(spec.Q, dtype=float),
@@ -426,12 +443,12 @@ def search_setup(world: World, problem: Problem):
         costs=cost_model(spec, world.primitives, spec.heuristic != "quadratic"),
         partial_branches=spec.partial_branches,
     )
-    return start, goal, settings, heuristic, analytic, time.perf_counter() - t_prep
+    return SearchSetup(start, goal, settings, heuristic, analytic, time.perf_counter() - t_prep)
 
 
 def beyond_the_paper(world: World, goal: np.ndarray):
     """The heuristic (None = Eq. 10) and the analytic expander (None = off) a planner spec asks for."""
-    from hastar_cli.planning.analytic import AnalyticExpander, rs_directions
+    from hastar_cli.planning.analytic import rs_directions
     from hastar_cli.planning.heuristics import (
         HolonomicHeuristic,
         MaxHeuristic,
@@ -479,11 +496,51 @@ def rear_axle_clearance(world: World) -> float:
 
 
 def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool = False) -> PlanResult:
-    """Turn the search tree into path rows, the input history, the branch table, and verify.
+    """Turn the search tree into path rows, the input history and the branch table, and verify the path.
 
     ``backwards``: the tree was grown from the goal (``search_from: goal``); the
     path found runs goal -> start and is reversed (:func:`reverse_path`).
     """
+    sc = world.problem
+    path, steering, nodes = _path_rows(world, out, backwards)
+    branches, parent, bdelta, bspeed, path_branches = _branch_table(world, out, nodes, backwards)
+    status, reason, report = Status(out.status), out.reason, None
+    extra: dict = {}
+    if status == Status.SUCCESS:
+        report = _verify(world, path, world.vehicle, exact_goal=out.analytic is not None)
+        if not report.passed:
+            status = Status.VERIFICATION_FAILED
+            reason = "; ".join(f"{c.name}: {c.detail}" for c in report.failures())
+        if sc.padding > 0.0:
+            # vehicle.padding: the padded body is what was checked and verified; the car itself is at least
+            # ``padding`` farther from everything, and its own clearance is reported beside.
+            body = _verify(world, path, sc.body, exact_goal=out.analytic is not None)
+            extra = {"padding_m": sc.padding, "min_clearance_body_m": round(float(body.min_clearance), 6)}
+    return PlanResult(
+        problem=sc,
+        status=status,
+        reason=reason,
+        path=path,
+        steering=steering,
+        expansions=out.expansions,
+        generated=out.generated,
+        collision_free=out.collision_free,
+        pruned=out.pruned,
+        map_time_s=map_time,
+        search_time_s=out.search_time_s,
+        verification=report,
+        branches=branches,
+        branch_parent=parent,
+        branch_delta=bdelta,
+        branch_speed=bspeed,
+        path_branches=path_branches,
+        inflation_radius=world.occupancy.inflation_radius,
+        extra=extra,
+    )
+
+
+def _path_rows(world: World, out: SearchOutcome, backwards: bool) -> tuple[np.ndarray, np.ndarray, list[int]]:
+    """Path rows t, x, y, psi, v, delta (scenario frame), the steering history, and the tree nodes followed."""
     sc = world.problem
     spec = sc.planner
     tree = out.tree
@@ -518,13 +575,11 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
         deltas.extend(sd.tolist())
         for r in srows:
             steer_rows.append([len(steer_rows), *r])
-    n = len(poses)
-    path = np.zeros((n, 6))
+    path = np.zeros((len(poses), 6))
     path[:, 0] = times
     path[:, 1:4] = world.to_scenario(poses)
     if out.analytic is not None:
-        g = sc.start if backwards else sc.goal
-        path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
+        _end_exactly_at(path, sc.start if backwards else sc.goal)
     if deltas:
         path[:-1, 4] = speeds
         path[:-1, 5] = deltas
@@ -534,8 +589,20 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
     steering = np.array(steer_rows, dtype=float).reshape(-1, 5)
     if backwards:
         path, steering = reverse_path(path, steering)
-        g = sc.goal
-        path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
+        _end_exactly_at(path, sc.goal)
+    return path, steering, nodes
+
+
+def _end_exactly_at(path: np.ndarray, g) -> None:
+    """The last row is the pose ``g`` itself (an analytic curve ends there), its heading kept continuous."""
+    path[-1, 1:4] = (g.x, g.y, g.psi + 2 * math.pi * round((path[-1, 3] - g.psi) / (2 * math.pi)))
+
+
+def _branch_table(world: World, out: SearchOutcome, nodes: list[int], backwards: bool) -> tuple[np.ndarray, ...]:
+    """Every collision-free branch (Fig. 9) in the scenario frame, its parent, delta and speed, and the
+    indices of the branches the path follows, in driving order."""
+    tree = out.tree
+    prims = world.primitives.primitives
     # Branch b ends at node b + 1 (node 0, the start, has no branch).
     if len(tree.pose) > 1:
         branches = world.to_scenario(np.stack(tree.branch[1:]))
@@ -550,61 +617,25 @@ def assemble(world: World, out: SearchOutcome, map_time: float, backwards: bool 
     path_branches = np.array(nodes[1:], dtype=np.int64) - 1
     if backwards:
         path_branches = path_branches[::-1].copy()  # in driving order (each branch drawn as the tree grew it)
+    return branches, parent, bdelta, bspeed, path_branches
 
-    status, reason, report = Status(out.status), out.reason, None
-    if status == Status.SUCCESS:
-        report = verify_path(
-            path,
-            world.vehicle,
-            list(sc.polygons),  # the scenario's own numbers (not rounded through the local frame)
-            sc.bounds,
-            sc.start.as_array(),
-            sc.goal.as_array(),
-            (spec.goal_tolerance.position, spec.goal_tolerance.heading),
-            directions_of(spec),
-            exact_goal=out.analytic is not None,
-            drawn=list(sc.drawn),
-            obstacles=world.obstacles,
-        )
-        if not report.passed:
-            status = Status.VERIFICATION_FAILED
-            reason = "; ".join(f"{c.name}: {c.detail}" for c in report.failures())
-    extra: dict = {}
-    if sc.padding > 0.0 and report is not None:
-        # vehicle.padding: the padded body is what was checked and verified; the car itself is at least
-        # ``padding`` farther from everything, and its own clearance is reported beside.
-        body = verify_path(
-            path,
-            sc.body,
-            [p + world.origin for p in world.polygons],
-            tuple(sc.bounds),
-            sc.start.as_array(),
-            sc.goal.as_array(),
-            (spec.goal_tolerance.position, spec.goal_tolerance.heading),
-            directions_of(spec),
-            exact_goal=out.analytic is not None,
-        )
-        extra = {"padding_m": sc.padding, "min_clearance_body_m": round(float(body.min_clearance), 6)}
-    return PlanResult(
-        problem=sc,
-        status=status,
-        reason=reason,
-        path=path,
-        steering=steering,
-        expansions=out.expansions,
-        generated=out.generated,
-        collision_free=out.collision_free,
-        pruned=out.pruned,
-        map_time_s=map_time,
-        search_time_s=out.search_time_s,
-        verification=report,
-        branches=branches,
-        branch_parent=parent,
-        branch_delta=bdelta,
-        branch_speed=bspeed,
-        path_branches=path_branches,
-        inflation_radius=world.occupancy.inflation_radius,
-        extra=extra,
+
+def _verify(world: World, path: np.ndarray, vehicle: Vehicle, exact_goal: bool) -> VerificationReport:
+    """The exact check of ``path`` for ``vehicle`` against the problem's obstacles as drawn (scenario frame)."""
+    sc = world.problem
+    spec = sc.planner
+    return verify_path(
+        path,
+        vehicle,
+        list(sc.polygons),  # the scenario's own numbers (not rounded through the local frame)
+        sc.bounds,
+        sc.start.as_array(),
+        sc.goal.as_array(),
+        (spec.goal_tolerance.position, spec.goal_tolerance.heading),
+        directions_of(spec),
+        exact_goal=exact_goal,
+        drawn=list(sc.drawn),
+        obstacles=world.obstacles,
     )
 
 

@@ -492,6 +492,7 @@ def _solve(x, y, phi, directions, which=None):
 
 
 def _solve_numpy(x, y, phi, directions, which):
+    # long: the word families' formula table in few numpy calls, read against the compiled solver line by line
     """:func:`_solve` in numpy (the definition).  Written for few numpy calls: the search calls it on every
     expansion."""
     cs = _CANDIDATE_SETS[which]

@@ -298,7 +298,8 @@ def search(
             gc.enable()
 
 
-def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -> SearchOutcome:  # long: one loop
+def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -> SearchOutcome:
+    # long: one loop
     """:func:`search`'s loop (its arguments, in its order).  Long because it is the inner loop: compiled,
     its locals are C values, and splitting it further would pass a dozen of them through every call."""
     t0: cython.double = clock()

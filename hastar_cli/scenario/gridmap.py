@@ -257,6 +257,7 @@ def classify(gray: np.ndarray, t: Thresholds) -> np.ndarray:
 
 
 def _read_gray(path: Path, source: str, field: str) -> tuple[np.ndarray, np.ndarray | None]:
+    # long: one branch per image format and its failure modes, each a one-line error naming the field
     """(8-bit gray (rows, cols), alpha or None); every problem a one-line ScenarioError."""
     name = str(path)
     if path.is_dir():

@@ -509,6 +509,7 @@ class SweepRun:
 
 
 def run_sweep(
+    # long: one sweep's steps in the order they happen (resume check, record, workers, progress, interrupt, summary)
     scenario: Scenario,
     definition: SweepDefinition,
     out_dir: Path,

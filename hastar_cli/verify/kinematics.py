@@ -11,7 +11,7 @@ from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
 from hastar_cli.verify.motion import POSE_TOL, Motion
 from hastar_cli.verify.report import Check
 
-DIRECTION_NAMES = {(-1,): "reverse only", (1,): "forward only"}
+DIRECTION_NAMES: dict[tuple[int, ...], str] = {(-1,): "reverse only", (1,): "forward only"}
 
 
 def _rows(b) -> str:

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -31,7 +32,7 @@ import numpy as np
 class ObstacleSet:
     """Obstacle linework and areas in one frame; see the module docstring."""
 
-    def __init__(self, polygons: list[np.ndarray], drawn: list[np.ndarray] = ()) -> None:
+    def __init__(self, polygons: list[np.ndarray], drawn: Sequence[np.ndarray] = ()) -> None:
         import shapely
 
         polygons = [np.asarray(p, dtype=float).reshape(-1, 2) for p in polygons]

@@ -32,6 +32,7 @@ planner's output too; ``v`` and ``delta`` may be NaN (a pose-only CSV).  Pure: n
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -67,7 +68,7 @@ def body_clearance(
     vehicle: Vehicle,
     polygons: list[np.ndarray],
     bounds: tuple[float, float, float, float],
-    drawn: list[np.ndarray] = (),
+    drawn: Sequence[np.ndarray] = (),
 ) -> np.ndarray:
     """Exact clearance (m) of the vehicle rectangle at each pose to the obstacles and the bounds' outside.
 
@@ -98,7 +99,7 @@ def verify_path(
     goal_tolerance: tuple[float, float],
     directions: tuple[int, ...],
     exact_goal: bool = False,
-    drawn: list[np.ndarray] = (),
+    drawn: Sequence[np.ndarray] = (),
     obstacles: ObstacleSet | None = None,
 ) -> VerificationReport:
     """Check ``path`` (n, 6: t, x, y, psi, v, delta) exactly; see the module docstring.
@@ -181,7 +182,11 @@ def _swept_checks(local, mot, vehicle, obstacles: ObstacleSet, bounds, rep, orig
             )
         return Check("bounds", False, msg), Check("collision", False, msg)
     ok_b, why_b, best_b = done["map edge"]
-    ok_o, why_o, best_o = done["obstacle"] if done["obstacle"] is not None else (True, "", (math.inf, math.nan, ()))
+    ok_o, why_o, best_o = (
+        done["obstacle"]
+        if done["obstacle"] is not None
+        else (True, "", (math.inf, math.nan, (math.nan, math.nan, math.nan)))
+    )
     best, to = (best_o, "obstacle") if best_o[0] <= best_b[0] else (best_b, "map edge")
     rep.min_clearance, rep.min_clearance_t, rep.min_clearance_to = best[0], best[1], to
     rep.min_clearance_xy = (float(best[2][0] + origin[0]), float(best[2][1] + origin[1]))

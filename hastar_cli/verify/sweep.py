@@ -157,7 +157,8 @@ class NearObstacles:
             cum = np.concatenate([[0.0], np.cumsum(trans)]) if n > 1 else np.zeros(n)
             d0 = obstacles.nearest(_polygons(rectangles(pl.poses[cut[:-1]], vehicle)))
             rep.distance_evaluations += len(d0)
-            geoms, most = [], 0
+            geoms: list = []
+            most = 0
             for w in range(len(cut) - 1):
                 a, b = int(cut[w]), int(cut[w + 1])
                 travel = float(cum[b - 1] - cum[a]) + (float(trans[a : b - 1].max()) if b - a > 1 else 0.0)
@@ -214,8 +215,14 @@ class _NoBound(Exception):
     """A number the lower bound rests on is not finite: evaluate every placement instead."""
 
 
-def bounded_clearance(  # long: one proof; half of it is the docstring that states it
-    rects: np.ndarray, trans: np.ndarray, pair_need: np.ndarray, exact, margin: float, best: float
+def bounded_clearance(
+    # long: one proof; half of it is the docstring that states it
+    rects: np.ndarray,
+    trans: np.ndarray,
+    pair_need: np.ndarray,
+    exact,
+    margin: float,
+    best: float,
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """Obstacle clearance of consecutive placements: exact where it can matter, a proven lower bound elsewhere.
 
@@ -340,6 +347,7 @@ def placement_clearances(
     poses, idx, n = pl.poses, pl.idx, len(pl.poses)
     fast = near is not None and mot is not None and n > 2
     if fast:
+        assert mot is not None and obstacles is not None
         scale, lstep = _bound_scale(pl, mot, vehicle, obstacles, bounds)
         fast = math.isfinite(scale) and scale <= BOUND_SCALE_LIMIT and bool(np.isfinite(lstep).all())
     to_obst = np.full(n, np.inf)
@@ -358,6 +366,7 @@ def placement_clearances(
             to_bounds[lo:hi] = bounds_clearance(rects, bounds)
             if near is None:
                 continue
+            assert win is not None
             w = win[lo:hi]
             if fast and hi - lo > 2:
                 clear, _, best = bounded_clearance(
@@ -377,6 +386,7 @@ def placement_clearances(
             hi = min(n, lo + CHUNK)
             rects = rectangles(poses[lo:hi], vehicle)
             to_bounds[lo:hi] = bounds_clearance(rects, bounds)
+            assert near is not None and win is not None
             to_obst[lo:hi] = near.distance(rects, win[lo:hi])
     return to_obst, to_bounds
 
@@ -394,6 +404,7 @@ class _Evaluator:
             o = obst[lo : lo + CHUNK]
             part = np.empty(len(rects))
             if o.any():
+                assert self.near is not None
                 part[o] = self.near.distance(rects[o], self.near.win_of_step[steps[lo : lo + CHUNK][o]])
             if not o.all():
                 part[~o] = bounds_clearance(rects[~o], self.bounds)
@@ -402,6 +413,7 @@ class _Evaluator:
 
 
 def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, evaluate: _Evaluator) -> list[tuple]:
+    # long: the brackets' state is shared by the nested after/reach/fill helpers that batch the evaluations
     """Golden-section search for the minimum on each (obstacle?, step, tau_a, tau_b), side by side.
 
     Each search makes the very evaluations, in the very order, that it
@@ -413,7 +425,7 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
     """
     g = (math.sqrt(5.0) - 1.0) / 2.0
     m_ = len(searches)
-    cache: list[dict[float, tuple[float, np.ndarray]]] = [{} for _ in range(m_)]
+    cache: list[dict[float, tuple[float, np.ndarray] | None]] = [{} for _ in range(m_)]  # None: placeholder
 
     def after(a, b, c, d, left: bool):
         """The bracket after one iteration, and the point it evaluates (as the search computes them)."""
@@ -425,7 +437,7 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
         d = a + g * (b - a)
         return (a, b, c, d), d
 
-    def reach(state, left, depth: int, out: list) -> None:
+    def reach(state: tuple[float, float, float, float], left, depth: int, out: list) -> None:
         for lf in (True, False) if left is None else (left,):
             nxt, t = after(*state, lf)
             out.append(t)
@@ -458,15 +470,21 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
         reach(state[q], None, 2, w)
         wanted.append(w)
     fill(wanted)
-    fc = [cache[q][state[q][2]] for q in range(m_)]
-    fd = [cache[q][state[q][3]] for q in range(m_)]
+
+    def value(q: int, t: float) -> tuple[float, np.ndarray]:
+        v = cache[q][t]
+        assert v is not None  # filled above
+        return v
+
+    fc = [value(q, state[q][2]) for q in range(m_)]
+    fd = [value(q, state[q][3]) for q in range(m_)]
     done = 0
     while done < 30:
         depth = 2 if done == 0 else min(3, 30 - done)
         if done:
             wanted = []
             for q in range(m_):
-                w: list[float] = []
+                w = []
                 reach(state[q], fc[q][0] < fd[q][0], depth, w)
                 wanted.append(w)
             fill(wanted)
@@ -475,9 +493,9 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
                 left = fc[q][0] < fd[q][0]
                 state[q], t = after(*state[q], left)
                 if left:
-                    fd[q], fc[q] = fc[q], cache[q][t]
+                    fd[q], fc[q] = fc[q], value(q, t)
                 else:
-                    fc[q], fd[q] = fd[q], cache[q][t]
+                    fc[q], fd[q] = fd[q], value(q, t)
         done += depth
     return [((state[q][2], fc[q]), (state[q][3], fd[q])) for q in range(m_)]
 
@@ -597,10 +615,12 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
                 continue
             searches.append((what == "obstacle", idx[lo : lo + 1], float(tau[lo]), float(tau[hi])))
             owner.append(what)
-    found = golden(searches, mot, evaluate) if searches else []
+    assert mot is not None or not searches
+    found = golden(searches, mot, evaluate) if searches and mot is not None else []
     for clear, what in whats:
         if pending[what] is None:
             continue
+        assert mot is not None  # a pending search comes from a motion
         best = pending[what][1]
         for (_, i, _, _), who, res in zip(searches, owner, found):
             if who != what:

@@ -220,8 +220,13 @@ def test_examples_lists_and_copies_every_bundled_scenario(tmp_path):
     res = run("examples")
     assert res.exit_code == 0
     listed = [ln.split()[0] for ln in res.stdout.splitlines()[1:]]
-    on_disk = sorted(p.relative_to(SCENARIOS).as_posix() for p in SCENARIOS.rglob("*.yaml"))
-    assert sorted(listed) == on_disk and listed[0] == "paper_reverse_parking.yaml"
+    yamls = sorted(SCENARIOS.rglob("*.yaml"))
+    # a scenario has a top-level map: section; a grid map's map_server YAML beside it is data, copied too
+    scenarios = [p.relative_to(SCENARIOS).as_posix() for p in yamls if "\nmap:" in "\n" + p.read_text()]
+    assert sorted(listed) == sorted(scenarios) and listed[0] == "paper_reverse_parking.yaml"
+    on_disk = sorted(
+        p.relative_to(SCENARIOS).as_posix() for p in SCENARIOS.rglob("*") if p.suffix in (".yaml", ".pgm", ".png")
+    )
     dest = tmp_path / "mine"
     res = run("examples", "--copy", dest)
     assert res.exit_code == 0, res.output

@@ -234,7 +234,8 @@ class FootprintChecker:
     ``polygons`` are the obstacles in the local frame (the map's).
     """
 
-    def __init__(  # long: the check's tables, grid to exact level, and the kernel bound to them
+    def __init__(
+        # long: the check's tables, grid to exact level, and the kernel bound to them
         self,
         occ: OccupancyMap,
         prims,
