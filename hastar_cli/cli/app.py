@@ -79,11 +79,13 @@ def plan(
 ) -> None:
     """Plan a reverse-parking maneuver, write path.csv, steering.csv, summary.json, branches.npz, then the pictures.
 
-    Exit 0 success, 1 no path found (partial_path.csv is written), 2 invalid input or an output folder that
+    With a `trajectory:` section in the scenario also trajectory.csv (the path smoothed and timed within its
+    limits).  Exit 0 success, 1 no path found (partial_path.csv is written) or a trajectory that fails its
+    check, 2 invalid input or an output folder that
     cannot be written (one line naming the file and field), 130 interrupted.
     """
     from hastar_cli.io.folders import write_files
-    from hastar_cli.io.plan_files import plan_files, summary_line
+    from hastar_cli.io.plan_files import plan_files, plan_trajectory, summary_line, trajectory_line
     from hastar_cli.planning.planner import plan as run_plan
     from hastar_cli.scenario.loader import load_scenario
 
@@ -92,18 +94,22 @@ def plan(
         _warn_repairs(sc, scenario)
         result = run_plan(sc, source=str(scenario))
         target = out if out is not None else default_out_dir(sc.name or scenario.stem)
-        write_files(target, plan_files(result, sc))
+        traj = plan_trajectory(result, sc)
+        write_files(target, plan_files(result, sc, traj))
     except HastarError as exc:
         _fail(exc)
     except KeyboardInterrupt:
         _interrupted("interrupted: nothing written (an output folder is left as it was)")
-    if not quiet or not result.success:
+    traj_ok = traj is None or traj[1].passed
+    if not quiet or not result.success or not traj_ok:
         typer.echo(summary_line(result))
+        if traj is not None:
+            typer.echo(trajectory_line(*traj))
         if not quiet:
             typer.echo(f"wrote {target}/")
     if not no_render:
         _render_after_plan(target, quiet)
-    raise typer.Exit(EXIT[result.status])
+    raise typer.Exit(EXIT[result.status] if traj_ok else 1)
 
 
 def _interrupted(message: str) -> None:
@@ -177,16 +183,23 @@ MAX_CSV_BYTES = 64 * 1024 * 1024
 @app.command()
 def verify(
     scenario: Path = typer.Argument(..., help="Scenario YAML file the path is meant for."),
-    path_csv: Path = typer.Argument(..., help="CSV with columns t,x,y,psi,v,delta (any planner's)."),
+    path_csv: Path = typer.Argument(
+        ..., help="CSV with columns t,x,y,psi,v,delta (any planner's), or a trajectory.csv (t,x,y,psi,v,a,delta,...)."
+    ),
 ) -> None:
     """Check a path exactly against the scenario's polygons: collision, bounds, kinematics, start, goal.
 
-    Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or invalid, 130 interrupted.
+    A trajectory CSV (header t,x,y,psi,v,a,delta,delta_rate,gear) is recognised by its header and also
+    checked against the limits of the scenario's `trajectory:` section (TPCAP's when it has none), the
+    failing row named.  Exit 0 when every check passes, 1 when one fails, 2 when a file is unreadable or
+    invalid, 130 interrupted.
     """
     from hastar_cli.errors import ScenarioError
     from hastar_cli.io.folders import PATH_HEADER, parse_csv_table, read_input_text
     from hastar_cli.planning.planner import directions_of
     from hastar_cli.scenario.loader import load_scenario
+    from hastar_cli.scenario.spec import TrajectorySpec
+    from hastar_cli.trajectory import TRAJECTORY_HEADER, verify_trajectory
     from hastar_cli.verify.path import verify_path
 
     try:
@@ -194,26 +207,39 @@ def verify(
         sc = load_scenario(scenario, read_input_text(scenario, "scenario file"))
         _warn_repairs(sc, scenario)
         text = read_input_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
+        first = text.lstrip("\ufeff").split("\n", 1)[0]
+        is_trajectory = set(TRAJECTORY_HEADER) <= {c.strip() for c in first.split(",")}
         try:
-            path = parse_csv_table(text, PATH_HEADER)
+            rows = parse_csv_table(text, TRAJECTORY_HEADER if is_trajectory else PATH_HEADER)
         except ValueError as exc:
             raise ScenarioError(str(path_csv), "", str(exc)) from None
     except HastarError as exc:
         _fail(exc)
     problem = sc.to_problem()
-    spec = problem.planner
-    rep = verify_path(
-        path,
+    tol = problem.planner.goal_tolerance
+    common = (
         problem.vehicle,
         list(problem.polygons),
         problem.bounds,
         problem.start.as_array(),
         problem.goal.as_array(),
-        (spec.goal_tolerance.position, spec.goal_tolerance.heading),
-        directions_of(spec),
+        (tol.position, tol.heading),
+        directions_of(problem.planner),
     )
+    if is_trajectory:
+        spec = sc.trajectory or TrajectorySpec()
+        where = "the scenario's trajectory section" if sc.trajectory else "TPCAP's (the scenario has no trajectory:)"
+        typer.echo(
+            f"trajectory limits ({where}): |v| <= {spec.max_speed:g} m/s, |a| <= {spec.max_acceleration:g} m/s^2, "
+            f"|steering rate| <= {spec.max_steering_rate:g} rad/s, |steering| <= {problem.vehicle.max_steer:g} rad"
+            + (f", |jerk| <= {spec.max_jerk:g} m/s^3" if spec.max_jerk is not None else "")
+        )
+        rep = verify_trajectory(rows, *common, spec.limits())
+    else:
+        rep = verify_path(rows, *common)
+    width = max([12] + [len(c.name) + 1 for c in rep.checks])
     for c in rep.checks:
-        typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<12} {c.detail}")
+        typer.echo(f"{'PASS' if c.passed else 'FAIL'}  {c.name:<{width}}{c.detail}")
     if rep.min_clearance != float("inf"):
         typer.echo(
             f"min clearance {rep.min_clearance:.4f} m to the {rep.min_clearance_to} at t = {rep.min_clearance_t:.2f} s "
