@@ -308,7 +308,7 @@ class MapSpec(_Model):
         if self._polygons is None or self._polygons[0] is not self.obstacles:
             from hastar_cli.geometry.polygons import repair_note
 
-            polys, notes = [], []
+            polys, notes, drawn = [], [], []
             for i, ob in enumerate(self.obstacles):
                 if isinstance(ob, Rectangle):
                     polys.append(ob.vertices())
@@ -317,7 +317,8 @@ class MapSpec(_Model):
                 polys.extend(parts)
                 if why is not None:
                     notes.append(repair_note(f"obstacle {i} (map.obstacles[{i}])", why, len(parts)))
-            self._polygons = (self.obstacles, polys, notes)
+                    drawn.append(np.asarray(ob, dtype=float).reshape(-1, 2))
+            self._polygons = (self.obstacles, polys, notes, drawn)
         return self._polygons
 
     def polygons(self) -> list[np.ndarray]:
@@ -416,6 +417,10 @@ class MapSpec(_Model):
         if g is None or g.mask is not None:
             return self.drawn_polygons()
         return self.drawn_polygons() + g.polygons()
+
+    def drawn(self) -> list[np.ndarray]:
+        """The rings of the repaired polygons as the file draws them: verification checks their edges too."""
+        return [p.copy() for p in self._cleaned()[3]]
 
 
 class VehicleSpec(_Model):
@@ -524,6 +529,10 @@ class PlannerSpec(_Model):
     #: start with an analytic curve (a tight goal is easier to leave than to find), then drive it in
     #: reverse order.  Needs ``directions: both`` and ``analytic_expansion: true``.
     search_from: Literal["start", "goal"] = "start"
+    #: When a search that leaves the paper's configuration finds no path (queue empty, budget spent), try
+    #: again on a finer lattice with shorter primitives (summary.json ``stages``).  false: one search only.
+    #: The paper's configuration is never retried.
+    retry: Annotated[bool, Field(strict=True)] = True
 
     @field_validator("Q", mode="before")
     @classmethod
@@ -556,7 +565,8 @@ class PlannerSpec(_Model):
     def _steer(cls, v: list[float]) -> list[float]:
         for d in v:
             if not abs(d) < math.pi / 2:
-                raise ValueError(f"steering angle {d:g} rad is not within (-pi/2, pi/2)")
+                hint = f" (degrees? {d:g} degrees is {math.radians(d):.4g} rad)" if abs(d) < 90 else ""
+                raise ValueError(f"steering angle {d:g} rad is not within (-pi/2, pi/2){hint}")
         if len(set(v)) != len(v):
             raise ValueError("steering angles must be distinct")
         return v
@@ -905,12 +915,14 @@ class Scenario(_Model):
             analytic_interval=p.analytic_interval,
             partial_branches=p.partial_branches,
             search_from=p.search_from,
+            retry=p.retry,
         )
         return Problem(
             name=self.name or "scenario",
             bounds=tuple(float(b) for b in self.map.bounds),  # type: ignore[arg-type]
             resolution=self.map.resolution,
             polygons=tuple(self.map.polygons()),
+            drawn=tuple(self.map.drawn()),
             vehicle=Vehicle.from_spec(self.vehicle, p.max_steer),
             start=Pose(self.start.x, self.start.y, self.start.psi),
             goal=Pose(self.goal.x, self.goal.y, self.goal.psi),

@@ -50,9 +50,11 @@ def verify_trajectory(
     goal_tolerance: tuple[float, float],
     directions: tuple[int, ...],
     limits: Limits,
+    drawn: list[np.ndarray] = (),  # type: ignore[assignment]
 ) -> VerificationReport:
     """Check trajectory ``rows`` (n, 9) exactly (see the module docstring).  ``directions``: the allowed signs
-    of motion, as for :func:`hastar_cli.verify.path.verify_path`."""
+    of motion, and ``drawn`` the repaired polygons' rings as drawn, as for
+    :func:`hastar_cli.verify.path.verify_path`."""
     rows = np.asarray(rows, dtype=float)
     rep = VerificationReport()
     if rows.ndim != 2 or rows.shape[1] != 9 or len(rows) < 1:
@@ -74,10 +76,10 @@ def verify_trajectory(
         rep.checks.append(Check("time", False, f"t not increasing at row {_first(~(dt > 0)) + 1}"))
         return rep
     with np.errstate(over="ignore", invalid="ignore"):
-        return _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, limits)
+        return _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, limits, drawn)
 
 
-def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, limits):
+def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, directions, limits, drawn=()):
     t, _, _, _, v, a, delta, rate, gear = rows.T
     dt = np.diff(t)
     rep.checks.append(Check("format", True, f"{len(rows)} rows"))
@@ -111,7 +113,9 @@ def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, d
     else:
         rep.checks.append(Check("gear_change", True, f"{int(shift.sum())} gear change(s), each at standstill"))
     # every path check, on the motion the rows describe (t, x, y, psi, v, delta)
-    prep = verify_path(rows[:, [0, 1, 2, 3, 4, 6]], vehicle, polygons, bounds, start, goal, goal_tolerance, directions)
+    prep = verify_path(
+        rows[:, [0, 1, 2, 3, 4, 6]], vehicle, polygons, bounds, start, goal, goal_tolerance, directions, drawn=drawn
+    )
     for c in prep.checks:
         if c.name in ("format", "time"):
             continue

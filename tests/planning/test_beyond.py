@@ -151,6 +151,7 @@ def test_path_rows_every_time_step_plus_curve_breaks(parallel_result):
     assert np.allclose(st[1:, 1], st[:-1, 2])
 
 
+@pytest.mark.slow
 def test_analytic_curve_on_the_paper_lot_is_reverse_only_and_exact(paper_scenario):
     d = paper_scenario.model_dump(mode="json")
     d["planner"].update(analytic_expansion=True, goal_tolerance={"position": 0.01, "heading": 0.01})
@@ -186,6 +187,7 @@ def test_reverse_cost_and_switch_cost_add_to_g():
     assert cost_model(load_scenario(PAPER).planner, world.primitives, length_cost=False) is None
 
 
+@pytest.mark.slow
 def test_partial_branches_keep_the_free_part_of_a_colliding_branch():
     sc = scenario_from_data(parallel_lot(partial_branches=True))
     r = plan(sc)
@@ -193,6 +195,7 @@ def test_partial_branches_keep_the_free_part_of_a_colliding_branch():
     assert exact_path_check(r.path, sc) > 0.0
 
 
+@pytest.mark.slow
 def test_search_from_the_goal_gives_a_path_from_the_start():
     sc = scenario_from_data(parallel_lot(search_from="goal", partial_branches=True))
     r = plan(sc)
@@ -227,6 +230,7 @@ def test_reverse_path_drives_the_same_arcs_backwards(parallel_result):
 # ------------------------------------------------------------------------------------------ the curb lot
 
 
+@pytest.mark.slow
 def test_paper_curb_plans_with_the_footprint_check():
     sc = load_scenario(SCENARIOS / "paper_curb.yaml")
     assert sc.planner.collision == "footprint"
@@ -259,7 +263,8 @@ def test_paper_curb_centerline_cli_exits_2_with_a_collision_message(tmp_path):
 
 
 def test_holonomic_heuristic_by_hand():
-    """Open 20 x 10 m lot: about the straight-line distance; a wall makes it go round; a sealed box is inf."""
+    """Open 20 x 10 m lot: just below the straight-line distance (a lower bound: the grid's 2.75 % and two
+    cell diagonals taken off); a wall makes it go round; a sealed box is inf."""
     from hastar_cli.planning.heuristics import HolonomicHeuristic
     from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 
@@ -267,13 +272,13 @@ def test_holonomic_heuristic_by_hand():
     occ = build_occupancy(grid, [], 1.0)
     h = HolonomicHeuristic(occ, np.array([15.0, 5.0, 0.0]), need=0.9)
     d = h(np.array([[5.0, 5.0, 0.0], [15.0, 5.0, 1.0], [5.0, 2.0, 0.0]]))
-    assert 10.0 - 0.5 <= d[0] <= 10.0 + 0.1
+    assert 10.0 - 1.1 <= d[0] <= 10.0
     assert d[1] == 0.0
-    assert math.hypot(10, 3) - 0.5 <= d[2] <= math.hypot(10, 3) * 1.09
+    assert math.hypot(10, 3) - 1.2 <= d[2] <= math.hypot(10, 3)
     wall = [np.array([[9.9, 0.0], [10.1, 0.0], [10.1, 8.0], [9.9, 8.0]])]
     h = HolonomicHeuristic(build_occupancy(grid, wall, 1.0), np.array([15.0, 2.0, 0.0]), need=0.9)
     around = math.hypot(5, 7.0) * 2  # up to the gap above the wall and down again
-    assert h(np.array([[5.0, 2.0, 0.0]]))[0] >= around - 1.0
+    assert around - 2.0 <= h(np.array([[5.0, 2.0, 0.0]]))[0] <= around
     box = [
         np.array([[12.0, 1.0], [18.0, 1.0], [18.0, 9.0], [12.0, 9.0]]),
     ]

@@ -126,12 +126,14 @@ def outcome(fn, *args):
     return sc
 
 
+@pytest.mark.slow
 @FUZZ
 @given(documents)
 def test_random_documents(doc):
     outcome(scenario_from_data, doc, "fuzz")
 
 
+@pytest.mark.slow
 @FUZZ
 @given(documents)
 def test_random_documents_as_yaml_text(doc):
@@ -142,12 +144,14 @@ def test_random_documents_as_yaml_text(doc):
     outcome(parse_scenario, text, "fuzz.yaml")
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.text(max_size=300))
 def test_random_text(text):
     outcome(parse_scenario, text, "fuzz.yaml")
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.data())
 def test_edited_paper_text(data):
@@ -244,6 +248,7 @@ def mutate(data, doc):
     return doc
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.data())
 def test_mutated_paper_scenario_loads_or_fails_cleanly(data):
@@ -251,6 +256,7 @@ def test_mutated_paper_scenario_loads_or_fails_cleanly(data):
 
 
 # Fewer examples: each valid mutant builds the paper's map (about 0.1 s).
+@pytest.mark.slow
 @settings(
     max_examples=max(10, EXAMPLES // 5),
     derandomize=True,

@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 from reference_impl import reference_verify_path
 
 import hastar_cli.verify.path as verify_mod
+import hastar_cli.verify.sweep as sweep_mod
 from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
 from hastar_cli.scenario.spec import VehicleSpec
 from hastar_cli.verify.path import verify_path
@@ -157,6 +158,7 @@ def path_and_obstacles(draw):
     return path, polys
 
 
+@pytest.mark.slow
 @settings(max_examples=120, **SETTINGS)
 @given(path_and_obstacles())
 def test_fast_verification_matches_the_reference_on_random_paths_and_polygons(case):
@@ -193,6 +195,7 @@ def corner_cuts(draw):
     return path, [np.array([tip, base + 0.005 * n, base - 0.005 * n])]
 
 
+@pytest.mark.slow
 @settings(max_examples=60, **SETTINGS)
 @given(corner_cuts())
 def test_fast_verification_matches_the_reference_on_corner_cuts(case):
@@ -202,6 +205,7 @@ def test_fast_verification_matches_the_reference_on_corner_cuts(case):
     assert fast.check("collision").passed == ref.check("collision").passed
 
 
+@pytest.mark.slow
 @settings(max_examples=40, **SETTINGS)
 @given(
     st.floats(0.2, 8.0),
@@ -231,6 +235,7 @@ def test_straight_drive_along_a_wall_ties_resolve_to_the_same_first_minimum():
     assert fast.passed and fast.min_clearance == pytest.approx(0.05, abs=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("gap, ok", [(1e-4, True), (1e-12, False), (0.0, False)])
 def test_grazes_and_touches_match_the_reference_and_the_rules(gap, ok):
     path = drive((5.0, 5.0, 0.0), [(1.0, 0.0, 10.0)], dt=0.1)
@@ -266,8 +271,8 @@ def test_chunking_and_anchor_spacing_do_not_change_the_answer(monkeypatch, chunk
     # Several chunks (each bounded on its own), and anchors from every placement to only the ends.
     path = drive((8.0, 6.0, 0.3), [(1.0, 0.75, 3.0), (-1.0, -0.4, 3.0)], dt=0.25)
     post = snap(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]) + path[8, 1:3], path[8, 1:4], 2e-3)
-    monkeypatch.setattr(verify_mod, "_CHUNK", chunk)
-    monkeypatch.setattr(verify_mod, "ANCHOR_EVERY", every)
+    monkeypatch.setattr(sweep_mod, "CHUNK", chunk)
+    monkeypatch.setattr(sweep_mod, "ANCHOR_EVERY", every)
     assert_same(path, [post, post + [6.0, -3.0]])
 
 
@@ -277,3 +282,22 @@ def test_far_away_coordinates_fall_back_to_evaluating_every_placement():
     fast, _ = assert_same(path, [np.array([[2e9 + 5, 7.0], [2e9 + 6, 7.0], [2e9 + 6, 8.0]])])
     assert not fast.check("bounds").passed  # off the map at once: no map-edge search or bisection counted
     assert fast.distance_evaluations >= fast.placements  # so every placement was evaluated exactly
+
+
+@pytest.mark.parametrize("count", [120, 400])
+@pytest.mark.parametrize("gap", [0.0, 1e-4, 0.02])
+def test_many_obstacles_use_windows_and_match_the_reference(count, gap):
+    """More than FEW obstacles: the sweep looks up the near ones per window (one window for the path, or
+    windows of WINDOW placements when that holds too many); the answer is the slow form's, bit for bit."""
+    rng = np.random.default_rng(count)
+    path = drive((3.0, 10.0, 0.0), [(1.0, 0.35, 3.0), (1.0, -0.35, 3.0), (1.0, 0.0, 2.0)], 0.1)
+    xy = np.column_stack([rng.uniform(0.5, 29.5, count), rng.uniform(0.5, 19.5, count)])
+    rects = verify_mod.rectangles(path[:, 1:4], VEHICLE).reshape(-1, 2)
+    polys = []
+    for x, y in xy:  # small squares, kept off the swept body by at least 0.3 m, one snapped to ``gap``
+        sq = np.array([[x, y], [x + 0.2, y], [x + 0.2, y + 0.2], [x, y + 0.2]])
+        if shapely.distance(shapely.MultiPoint(rects).convex_hull, shapely.Polygon(sq)) > 0.3:
+            polys.append(sq)
+    polys.append(snap(np.array([[0.0, 0.0], [0.4, 0.0], [0.4, 0.4], [0.0, 0.4]]), path[40, 1:4], gap))
+    assert len(polys) > sweep_mod.FEW
+    assert_same(path, polys)

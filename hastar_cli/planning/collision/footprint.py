@@ -7,16 +7,10 @@ centimetres from a curb.  ``planner.collision: footprint``.
 
 Grid field (the fast part).  ``lb[iy, ix]`` is a lower bound on the distance
 (m) from the centre c of cell (iy, ix) to the nearest obstacle point or point
-outside the bounds:
-
-    lb(c) = max(clearance(c), res * edt(c) - h)
-
-``clearance`` is :attr:`OccupancyMap.clearance` (the exact distance, capped,
-so never above the true one).  ``edt(c)`` is the Euclidean distance, in cells,
-from c to the nearest cell centre of the *original* map (occupied when its
-centre is within h = res/sqrt(2) of an obstacle, or outside the bounds); every
-obstacle point o lies in a cell whose centre c_o is within h of it, and that
-cell is occupied, so |c - o| >= |c - c_o| - h >= res * edt(c) - h.  For a
+outside the bounds: :attr:`OccupancyMap.clearance`, the exact distance capped
+at the map's clearance cap (never above the true one; it was once raised with
+a full-grid Euclidean distance transform, which cost more to build than it
+saved: far from obstacles the compiled exact test below needs no field).  For a
 point p in the cell with centre c, ``slack(p) = lb(c) - |p - c|`` is a lower
 bound on dist(p, obstacles) (triangle inequality); off the grid it is -inf.
 
@@ -84,6 +78,9 @@ from hastar_cli.planning.occupancy import OccupancyMap
 
 #: Absolute slack (m) against floating-point rounding.
 EPS = 1e-9
+#: m: how far beyond the check's threshold the compiled exact test looks for edges (the most one pose's
+#: clearance can prove for the poses after it, see set_box in _kernels.c)
+BOX_SKIP = 1.0
 
 
 def _lib(lib):
@@ -125,31 +122,6 @@ def disc_cover(vehicle: Vehicle, n: int) -> tuple[np.ndarray, float]:
     seg = vehicle.length / n
     x = vehicle.rear_extent + seg * (np.arange(n) + 0.5)
     return np.column_stack([x, np.zeros(n)]), math.hypot(seg / 2.0, vehicle.half_width)
-
-
-def lower_bound_field(occ: OccupancyMap, lib="auto") -> np.ndarray:
-    """lb (m) per cell: a lower bound on the distance from its centre to obstacles or the bounds' outside."""
-    res = occ.grid.resolution
-    h = occ.grid.half_diagonal
-    if occ.original.all():
-        return np.zeros(occ.original.shape)
-    edt = distance_cells(occ.original, lib) * res - h
-    return np.maximum(occ.clearance, edt)
-
-
-def distance_cells(occupied: np.ndarray, lib="auto") -> np.ndarray:
-    """Euclidean distance (cells) from every cell centre to the nearest occupied one:
-    ``scipy.ndimage.distance_transform_edt(~occupied)``, or the compiled kernel's exact copy of it
-    (hastar_cli/native/_kernels.c, edt: the same numbers) when it is built, which spares the CLI scipy's import.
-    ``lib``: the kernels module, None for scipy, "auto" for :data:`hastar_cli.native.kernels.KERNELS`."""
-    lib = _lib(lib)
-    if lib is not None and hasattr(lib, "edt"):
-        out = np.empty(occupied.shape)
-        if lib.edt(np.ascontiguousarray(occupied, dtype=np.uint8), occupied.shape[0], occupied.shape[1], out):
-            return out
-    from scipy.ndimage import distance_transform_edt  # here, not at import: scipy costs the CLI a third of a second
-
-    return distance_transform_edt(~occupied)
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -262,7 +234,7 @@ class FootprintChecker:
     ``polygons`` are the obstacles in the local frame (the map's).
     """
 
-    def __init__(
+    def __init__(  # long: the check's tables, grid to exact level, and the kernel bound to them
         self,
         occ: OccupancyMap,
         prims,
@@ -282,7 +254,7 @@ class FootprintChecker:
         self.polygons = [np.asarray(p, dtype=float) for p in polygons]
         # The compiled kernels (hastar_cli/native/_kernels.c): the same answers, see there.  kernels=None: numpy only.
         lib = _lib(kernels)
-        self._lb = lower_bound_field(occ, lib).ravel()
+        self._lb = np.ascontiguousarray(occ.clearance, dtype=np.float64).ravel()
         self._ny, self._nx = occ.original.shape
         self._res = res
         self._inv_res = 1.0 / res
@@ -304,7 +276,12 @@ class FootprintChecker:
         self._piece_threshold = half + self.threshold
         self._sub_threshold = sub_half[:, None] + self.threshold  # (pieces, 1)
         g = occ.grid
-        self.edges = EdgeIndex(self.polygons, g.width, g.height, float(sub_half.max()) + self.threshold, lib=lib)
+        # One edge index serves both exact tests: the sub-pieces' (which need every edge within
+        # sub_half + threshold of a point) and the whole rectangle's (within its half diagonal + threshold +
+        # BOX_SKIP of its centre, see set_box in _kernels.c); the larger reach lists a superset.
+        half_diag = math.hypot((vehicle.front_extent - vehicle.rear_extent) / 2.0, vehicle.half_width)
+        self._box_reach = max(half_diag + self.threshold + BOX_SKIP, float(sub_half.max()) + self.threshold)
+        self.edges = EdgeIndex(self.polygons, g.width, g.height, self._box_reach, lib=lib)
         if prims is not None:
             self._fine = np.ascontiguousarray(
                 np.concatenate([p.fine for p in prims.primitives]), dtype=np.float64
@@ -312,9 +289,10 @@ class FootprintChecker:
             self._shape = (len(prims.primitives), prims.n_fine)
         # The compiled per-pose test (FootprintKernel).
         self._fk = None
+        self._box_edges: EdgeIndex | None = None
         if lib is not None and hasattr(lib, "FootprintKernel"):
             f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-            self._kernel_tables = tables = (  # kept alive with the kernel, which holds their buffers
+            self._kernel_tables: tuple[np.ndarray, ...] = (  # kept alive with the kernel, which holds their buffers
                 f64(self._lb),
                 f64(self._clear),
                 f64(self.discs),
@@ -328,6 +306,7 @@ class FootprintChecker:
                 f64(self.edges.b),
                 np.ascontiguousarray(self.edges.table, dtype=np.int64),
             )
+            tables = self._kernel_tables
             # For each piece, the disc whose centre is nearest to all of it and that distance (vehicle frame), over
             # every point of the piece the check uses, rounded up: the kernel skips a piece that disc proves clear.
             pts = np.concatenate([self.sub_a, self.sub_b, self.sub_c, self.piece_c[:, None, :]], axis=1)
@@ -336,7 +315,7 @@ class FootprintChecker:
             piece_reach = f64(reach.min(axis=0) * (1.0 + 1e-9) + 1e-9)
             # Rounding errors in coordinates, distances and bounds are ~1e-15 of the map's size; this is 10^6 times that.
             skip_margin = 1e-9 * (1.0 + float(g.width) + float(g.height) + float(vehicle.length))
-            self._kernel_tables += (piece_disc, piece_reach)
+            self._kernel_tables = (*self._kernel_tables, piece_disc, piece_reach)
             lb, clr, discs, pc, pt, sc, sa, sb, st, ea, eb, table = tables
             self._fk = lib.FootprintKernel(
                 lb,
@@ -372,6 +351,31 @@ class FootprintChecker:
                 piece_reach,
                 skip_margin,
             )
+            if prims is not None:
+                self._bind_branches(vehicle)
+
+    def _bind_branches(self, vehicle: Vehicle) -> None:
+        """Give the kernel the primitives and the rectangle's edge buckets; the search's checks become its calls."""
+        assert self._fk is not None
+        # a body point moves at most 2 * motion_margin between consecutive checked poses (see above)
+        step_move = 2.0 * self.motion_margin * (1.0 + 1e-9)
+        self._fk.set_branches(self._fine, *self._shape, step_move)
+        # The whole rectangle against the edges near its centre (fp_pose_box in _kernels.c).
+        be = self._box_edges = self.edges
+        table = np.ascontiguousarray(be.table, dtype=np.int64)
+        self._fk.set_box(
+            float(vehicle.rear_extent),
+            float(vehicle.front_extent),
+            float(vehicle.half_width),
+            be.bucket,
+            be.nbx,
+            be.nby,
+            table,
+            table.shape[1],
+            self._box_reach,
+        )
+        self.first_hits = self._fk.branch_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
+        self.free_list = self._fk.branch_free  # type: ignore[method-assign]
 
     @property
     def margin(self) -> float:
@@ -430,7 +434,7 @@ class FootprintChecker:
         cc, ss, cx, cy = c[cand, None], s[cand, None], px[cand, None], py[cand, None]
         ux, uy = self.piece_c[:, 0], self.piece_c[:, 1]
         lo, hi = self.bounds(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy)  # (M, pieces)
-        failed = (hi <= self.threshold).any(axis=1)
+        failed = np.asarray((hi <= self.threshold).any(axis=1))
         hit[cand[failed]] = True
         near = ~(lo > self._piece_threshold) & ~failed[:, None]
         pose_k, piece_k = np.nonzero(near)
@@ -440,7 +444,7 @@ class FootprintChecker:
         cc, ss, cx, cy = c[cand[pose_k], None], s[cand[pose_k], None], px[cand[pose_k], None], py[cand[pose_k], None]
         ux, uy = self.sub_c[piece_k, :, 0], self.sub_c[piece_k, :, 1]  # (Q, n_split)
         lo, hi = self.bounds(cx + cc * ux - ss * uy, cy + ss * ux + cc * uy)
-        failed = (hi <= self.threshold).any(axis=1)
+        failed = np.asarray((hi <= self.threshold).any(axis=1))
         hit[cand[pose_k[failed]]] = True
         near = ~(lo > self._sub_threshold[piece_k]) & ~failed[:, None]
         q_k, sub_k = np.nonzero(near)
@@ -457,6 +461,7 @@ class FootprintChecker:
         c = np.cos(poses[:, 2])  # the numpy code's cosines and sines, same expression on the same array
         s = np.sin(poses[:, 2])
         out = np.empty(P, dtype=np.int64)
+        assert self._fk is not None
         self._fk.first_hits(np.ascontiguousarray(poses), c, s, P, K, out)
         return out
 
@@ -475,6 +480,24 @@ class FootprintChecker:
         poses = transform(self._fine, pose)
         hit = self._hits(poses).reshape(self._shape)
         return np.where(hit.any(axis=1), hit.argmax(axis=1), self._shape[1])
+
+    def first_hits(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
+        """The search's interface (:class:`~hastar_cli.planning.search.BranchChecker`): :meth:`free_prefix`.
+        (Replaced per instance by the compiled kernel's exact test, ``branch_hits``.)"""
+        return self.free_prefix(np.array([x0, y0, psi])).tolist()
+
+    def free_list(self, x0: float, y0: float, psi: float, c: float, s: float) -> list[int]:
+        """The primitives (ascending) whose whole branch passes (replaced per instance when compiled)."""
+        K = self._shape[1]
+        return [p for p, k in enumerate(self.first_hits(x0, y0, psi, c, s)) if k >= K]
+
+    def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
+        """Every pose along an analytic curve passes (:class:`~hastar_cli.planning.analytic.CurveChecker`)."""
+        if self._fk is not None and self._box_edges is not None:  # compiled: the exact test, clearance skipping
+            return bool(self._fk.curve_free(float(start[0]), float(start[1]), float(start[2]), pieces, float(step)))
+        from hastar_cli.planning.analytic import sampled_curve_free
+
+        return sampled_curve_free(self, start, pieces, step)
 
     def first_collision(self, poses: np.ndarray) -> int:
         """Index of the first pose (local frame, (n, 3)) that fails, or n when all pass."""
