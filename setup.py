@@ -59,12 +59,13 @@ EXAMPLES = {
     "hastar_cli.examples": "scenarios",
     "hastar_cli.examples.stress": "scenarios/stress",
     "hastar_cli.examples.tpcap": "scenarios/tpcap",
+    "hastar_cli.examples.maps": "scenarios/maps",
 }
 
 setup(
     packages=[*find_packages(include=["hastar_cli", "hastar_cli.*"]), *EXAMPLES],
     package_dir=EXAMPLES,
-    package_data={"hastar_cli": ["py.typed"], **{pkg: ["*.yaml"] for pkg in EXAMPLES}},
+    package_data={"hastar_cli": ["py.typed"], **{pkg: ["*.yaml", "*.pgm", "*.png"] for pkg in EXAMPLES}},
     exclude_package_data={pkg: ["__init__.py"] for pkg in EXAMPLES},
     ext_modules=extensions(),
 )
