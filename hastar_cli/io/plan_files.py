@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import yaml
 
 from hastar_cli import __version__
 from hastar_cli.io.folders import PATH_HEADER, STEERING_HEADER, csv_text, json_text, npz_bytes
 from hastar_cli.planning.planner import PlanResult
 from hastar_cli.scenario.spec import Scenario
-from hastar_cli.trajectory import TRAJECTORY_HEADER, Trajectory, build_trajectory, verify_trajectory
-from hastar_cli.trajectory import summary as trajectory_summary
 from hastar_cli.verify.path import VerificationReport
+
+if TYPE_CHECKING:  # the trajectory code (scipy.sparse, the QP solver) loads only for a trajectory: section
+    from hastar_cli.trajectory import Trajectory
 
 #: summary.json fields that vary between identical runs.
 TIMING_FIELDS = ("planning_time_s", "map_time_s", "search_time_s")
@@ -56,6 +59,8 @@ def summary_dict(
     }
     d.update(result.extra)
     if trajectory is not None:
+        from hastar_cli.trajectory import summary as trajectory_summary
+
         d["trajectory"] = trajectory_summary(*trajectory)
     return d
 
@@ -78,6 +83,7 @@ def plan_trajectory(result: PlanResult, scenario: Scenario) -> tuple[Trajectory,
     if scenario.trajectory is None or not result.success:
         return None
     from hastar_cli.planning.planner import directions_of
+    from hastar_cli.trajectory import build_trajectory, verify_trajectory
 
     problem = scenario.to_problem()
     limits = scenario.trajectory.limits()
@@ -126,6 +132,8 @@ def plan_files(
         "scenario.yaml": scenario_yaml(scenario),
     }
     if trajectory is not None:
+        from hastar_cli.trajectory import TRAJECTORY_HEADER
+
         files["trajectory.csv"] = csv_text(TRAJECTORY_HEADER, trajectory[0].rows, int_cols=(8,))
     return files
 

@@ -29,6 +29,13 @@ from collections.abc import Sequence
 import numpy as np
 
 
+def unique_ints(a: np.ndarray) -> np.ndarray:
+    """The sorted distinct values of a 1-D integer array (np.unique's answer; np.unique imports numpy.ma,
+    about 60 ms of every command's start)."""
+    a = np.sort(np.asarray(a).ravel())
+    return a[np.r_[True, a[1:] != a[:-1]]] if len(a) else a
+
+
 class ObstacleSet:
     """Obstacle linework and areas in one frame; see the module docstring."""
 
@@ -81,7 +88,7 @@ class ObstacleSet:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             hit = self._area_tree.query(geoms, predicate="intersects")
-        out[np.unique(hit[0])] = True
+        out[unique_ints(hit[0])] = True
         return out
 
     def distance(self, geoms: np.ndarray) -> np.ndarray:

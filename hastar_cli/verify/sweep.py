@@ -37,7 +37,7 @@ import numpy as np
 
 from hastar_cli.geometry.vehicle import Vehicle
 from hastar_cli.verify.motion import Motion
-from hastar_cli.verify.obstacles import ObstacleSet, box_of
+from hastar_cli.verify.obstacles import ObstacleSet, box_of, unique_ints
 
 #: Largest body-point displacement between two checked placements, metres.
 STEP = 0.005
@@ -181,7 +181,7 @@ class NearObstacles:
         if len(pl.counts):
             step_first = np.cumsum(pl.counts + 1) - (pl.counts + 1)
             sel = np.searchsorted(step_first, np.arange(0, n, max(size, 1)))
-            win_first_step = np.unique(np.r_[0, sel[sel < len(step_first)]])
+            win_first_step = unique_ints(np.r_[0, sel[sel < len(step_first)]])
             cut = np.r_[step_first[win_first_step], n]
             self.win_of_step = np.searchsorted(win_first_step, np.arange(len(pl.counts)), side="right") - 1
         else:
@@ -272,7 +272,7 @@ def bounded_clearance(
             raise _NoBound
         return v
 
-    ev_idx = np.unique(np.r_[np.arange(0, n, ANCHOR_EVERY), n - 1])
+    ev_idx = unique_ints(np.r_[np.arange(0, n, ANCHOR_EVERY), n - 1])
     vals = ex(ev_idx)
     best = min(best, float(vals.min()))
     while True:  # split the gaps whose floor does not clear max(best, half), a level at a time
