@@ -41,31 +41,12 @@ from pathlib import Path
 import numpy as np
 from hastar_entry import hastar_command
 
-#: TPCAP's car, as ``hastar import-tpcap`` writes it.
-VEHICLE = {"wheelbase": 2.8, "length": 4.689, "width": 1.942, "rear_overhang": 0.929}
-REAR, LENGTH, WIDTH = 0.929, 4.689, 1.942
+from hastar_cli.scenario.tpcap import TPCAP_PLANNER, TPCAP_VEHICLE
 
-#: The planner block ``hastar import-tpcap`` writes (no --tight), time limit 60 s.
-PLANNER = {
-    "speed": -1.0,
-    "duration": 1.0,
-    "time_step": 0.1,
-    "steering_angles": [-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75],
-    "goal_tolerance": {"position": 0.1, "heading": 0.05},
-    "collision": "footprint",
-    "directions": "both",
-    "reverse_cost": 1.0,
-    "direction_switch_cost": 2.0,
-    "heuristic": "max",
-    "heuristic_weight": 2.0,
-    "analytic_expansion": True,
-    "analytic_interval": 5,
-    "partial_branches": True,
-    "search_from": "goal",
-    "xy_cell": 0.4,
-    "max_expansions": 200000,
-    "time_limit": 60.0,
-}
+#: TPCAP's car and the planner block ``hastar import-tpcap`` writes (no --tight), with a 60 s time limit.
+VEHICLE = dict(TPCAP_VEHICLE)
+REAR, LENGTH, WIDTH = VEHICLE["rear_overhang"], VEHICLE["length"], VEHICLE["width"]
+PLANNER = {**TPCAP_PLANNER, "time_limit": 60.0}
 
 
 # ----------------------------------------------------------------------------- writing
