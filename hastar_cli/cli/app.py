@@ -674,15 +674,17 @@ def schema() -> None:
 def examples(
     copy: Path | None = typer.Option(None, "--copy", metavar="DIR", help="Copy every bundled scenario into DIR."),
 ) -> None:
-    """The scenarios that come with hastar (the paper's lot, its curb variant, TPCAP cases 1-10, stress lots): where they
-    are installed, or, with --copy DIR, copied into DIR to plan and edit."""
+    """The scenarios that come with hastar (the paper's lot, its curb variant, TPCAP cases 1-10, stress lots, grid
+    maps): where they are installed, or, with --copy DIR, copied into DIR to plan and edit."""
     from hastar_cli.cli.examples import copy_examples, examples_dir, list_examples
 
     try:
         if copy is not None:
             written = copy_examples(copy)
+            n = len(list_examples())
+            extra = f" (and {len(written) - n} grid-map files they read)" if len(written) > n else ""
             typer.echo(
-                f"copied {len(written)} scenarios to {copy}/; try: hastar plan {copy / 'paper_reverse_parking.yaml'}"
+                f"copied {n} scenarios{extra} to {copy}/; try: hastar plan {copy / 'paper_reverse_parking.yaml'}"
             )
             return
         root, items = examples_dir(), list_examples()
