@@ -30,6 +30,7 @@ STRESS_FILES = sorted(STRESS.glob("*.yaml"))
 SMALL = STRESS / "perp_d55_s1.yaml"
 
 
+@pytest.mark.slow
 def test_committed_stress_set_is_what_make_stress_writes(tmp_path):
     written = make_stress.generate(tmp_path)
     assert sorted(p.name for p in written) == [p.name for p in STRESS_FILES]
@@ -85,6 +86,7 @@ _PERP = hastar_cli.load_scenario(SMALL)
 _CHECKER = ompl_runner.RectangleChecker(_PERP)
 
 
+@pytest.mark.slow
 @given(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(-math.pi, math.pi))
 def test_runner_check_is_the_exact_rectangle(u, w, psi):
     xmin, ymin, xmax, ymax = _PERP.map.bounds
@@ -99,6 +101,7 @@ def test_turning_radius_is_wheelbase_over_tan_max_steer():
     assert ompl_runner.turning_radius(_PERP) == pytest.approx(2.8 / math.tan(0.75))
 
 
+@pytest.mark.slow
 def test_compare_runs_hastar_only(capsys):
     assert compare.main([str(SMALL), "--no-ompl", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
@@ -112,6 +115,7 @@ def test_compare_runs_hastar_only(capsys):
     assert doc["summary"]["scenarios"] == 1
 
 
+@pytest.mark.slow
 def test_compare_table_names_every_scenario(capsys):
     assert compare.main([str(SMALL), "--no-ompl"]) == 0
     out = capsys.readouterr().out

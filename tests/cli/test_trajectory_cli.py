@@ -107,6 +107,7 @@ def test_templates_and_tpcap_import_turn_it_on(tmp_path):
     assert yaml.safe_load((ROOT / "scenarios/tpcap/case1.yaml").read_text())["trajectory"]["max_steering_rate"] == 0.5
 
 
+@pytest.mark.slow
 def test_render_draws_trajectory_png_and_times_the_gif_by_the_trajectory(planned):
     from hastar_cli.render.figures import Scene, load_plan
 

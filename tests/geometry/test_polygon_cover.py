@@ -4,6 +4,7 @@ near-touching vertices, far from the origin)."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -62,6 +63,7 @@ def rings(draw):
     return ring
 
 
+@pytest.mark.slow
 @settings(max_examples=400, deadline=None)
 @given(rings())
 def test_every_point_of_every_drawn_edge_is_inside_the_cover(ring):
@@ -122,6 +124,7 @@ def test_a_star_under_the_cap_is_repaired_and_counted_exactly():
     assert shapely.Polygon(part).covers(shapely.Point(15, 10))
 
 
+@pytest.mark.slow
 def test_one_file_s_repairs_share_a_bounded_budget():
     """Many rings each just under the per-ring cap would add up (a 1 MB file holds hundreds): the loader's
     budget for the whole file refuses the ring that exhausts it, naming it, in one line."""

@@ -91,6 +91,7 @@ def folders(tmp_path_factory):
 
 
 # Replacements: 1 = the journal (the commit), 2-6 = the five data files, 7 = the manifest.
+@pytest.mark.slow
 @pytest.mark.parametrize("kill_at", [1, 4])
 def test_plan_killed_between_renames_then_render_and_verify(folders, tmp_path, kill_at):
     base, new_yaml, old, new = folders
@@ -113,6 +114,7 @@ def test_plan_killed_between_renames_then_render_and_verify(folders, tmp_path, k
     assert r.returncode in (0, 1) and "Traceback" not in r.stderr, r.stderr  # a partial path fails its goal
 
 
+@pytest.mark.slow
 def test_verify_refuses_a_file_of_a_run_it_cannot_prove_whole(folders, tmp_path):
     _, _, old, _ = folders
     out = tmp_path / "out"

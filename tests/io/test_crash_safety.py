@@ -140,6 +140,7 @@ def _kill_points(folder_of, action, limit=500, fail_at=0):
     raise AssertionError("the write never finished")  # pragma: no cover
 
 
+@pytest.mark.slow
 def test_kill_at_every_point_leaves_the_old_or_the_new_run(runs, tmp_path):
     old_dir, old, new = runs
     outcomes = []
@@ -161,6 +162,7 @@ def test_kill_at_every_point_leaves_the_old_or_the_new_run(runs, tmp_path):
     assert outcomes == sorted(outcomes, key=lambda o: o == "new"), "once committed, always the new run"
 
 
+@pytest.mark.slow
 def test_kill_while_recovering_too(runs, tmp_path):
     """A second kill -9 during the recovery of the first: the next command still finishes the job.  First
     kills: just after the commit, half-way through the renames, and during the clean-up."""
@@ -192,6 +194,7 @@ def test_kill_while_recovering_too(runs, tmp_path):
     assert checked >= 10
 
 
+@pytest.mark.slow
 def test_kill_while_rolling_back(runs, tmp_path):
     """An I/O error half-way through the renames starts a roll-back; a kill -9 at any point of that
     roll-back still ends, after the next command, in the old run (or the new one), whole."""
@@ -245,6 +248,7 @@ def _call_log(action) -> list[tuple[str, tuple]]:
     return log
 
 
+@pytest.mark.slow
 def test_kill_while_adding_pictures(runs, tmp_path):
     """``hastar render`` merging pictures into a plan is the same transaction."""
     old_dir, old, _ = runs
@@ -295,6 +299,7 @@ def _failing_at(k: int, make, action) -> tuple[BaseException | None, int]:
             setattr(os, name, real[name])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "make", [lambda: OSError(28, "No space left on device"), KeyboardInterrupt], ids=["disk full", "Ctrl-C"]
 )
@@ -390,6 +395,7 @@ NAMES = ["path.csv", "partial_path.csv", "steering.csv", "summary.json", "branch
 runs_of_files = st.dictionaries(st.sampled_from(NAMES), st.binary(max_size=40), min_size=1, max_size=len(NAMES))
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(old_files=runs_of_files, new_files=runs_of_files, merge=st.booleans(), data=st.data())
 def test_any_two_runs_killed_anywhere(tmp_path_factory, old_files, new_files, merge, data):

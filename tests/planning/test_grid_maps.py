@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import shapely
 from conftest import PAPER, SCENARIOS, body_polygon
 from hypothesis import HealthCheck, given, settings
@@ -131,6 +132,7 @@ def squares_touch(poses: np.ndarray, squares) -> bool:
     return bool(shapely.intersects(np.array(bodies, dtype=object)[:, None], squares[None, :]).any())
 
 
+@pytest.mark.slow
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     seed=st.integers(0, 2**31 - 1),

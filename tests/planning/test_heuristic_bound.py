@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -67,6 +68,7 @@ boxes = st.lists(
 points = st.tuples(st.floats(0.5, SIZE[0] - 0.5), st.floats(0.5, SIZE[1] - 0.5))
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, derandomize=True)
 @given(boxes, points, st.lists(points, min_size=1, max_size=8), st.sampled_from([0.05, 0.1]))
 def test_grid_heuristic_never_exceeds_the_shortest_route(bx, goal, queries, res):

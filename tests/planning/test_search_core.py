@@ -124,6 +124,7 @@ def test_core_search_equals_reference_reaching_the_goal():
     _same_outcome(fast, ref)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("res", [0.05, 0.1, 0.137])
 def test_fast_checker_equals_dense_check_on_random_poses(res, backend):
@@ -164,6 +165,7 @@ def test_fast_checker_still_finds_thin_obstacles(backend):
     assert not fast.free_branches(np.array([5.0, 6.0, 0.0])).any()  # the front bumper reaches the wall band
 
 
+@pytest.mark.slow
 @settings(max_examples=200)
 @given(
     st.tuples(st.floats(-1e4, 1e4), st.floats(-1e4, 1e4), st.floats(-50, 50)),
@@ -225,6 +227,7 @@ def _rolled_goal(prims, start, seq):
     return goal
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, derandomize=True)
 @given(
     boxes,
@@ -270,6 +273,7 @@ def test_search_stops_on_time_limit_and_budget():
     assert out.status == "no_path" and out.reason == "time_limit (-1 s) reached" and out.expansions == 0
 
 
+@pytest.mark.slow
 def test_without_cython_or_the_build_the_same_source_runs_and_says_so(tmp_path):
     """No Cython installed, compiled code switched off: search.py imports through the shim, plans the paper
     lot to the golden path, and the backend note names what is missing."""

@@ -12,6 +12,7 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
@@ -94,6 +95,7 @@ boxes = st.lists(
 poses = st.tuples(st.floats(3, 21), st.floats(3, 11), st.floats(-math.pi, math.pi))
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(boxes, poses, poses, st.sampled_from(["start", "goal"]))
 def test_every_path_of_the_general_configuration_verifies(bx, start, goal, search_from):

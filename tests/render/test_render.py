@@ -94,6 +94,7 @@ def test_gif_frames_size_and_timing(rendered):
     assert iio.immeta(data, extension=".gif")["loop"] == 0
 
 
+@pytest.mark.slow
 def test_default_gif_frame_count_does_not_follow_path_length(rendered):
     assert len(render.gif_times(12.7, 80)) == 80  # paper path: 128 rows
     assert len(render.gif_times(127.0, 80)) == 80

@@ -311,6 +311,7 @@ BAD = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(BAD))
 def test_bad_input_is_one_line_naming_file_and_field(tmp_path, case):
     path = _bad(tmp_path, case)

@@ -62,6 +62,7 @@ def test_100001_obstacles_written_with_aliases(stages):
     assert stages["events"] < 60_000
 
 
+@pytest.mark.slow
 def test_obstacles_are_counted_before_any_is_validated(stages):
     one = [[1, 1], [2, 1], [2, 2]]
     data = yaml.safe_load(PAPER.read_text())
@@ -77,6 +78,7 @@ def test_obstacles_are_counted_before_any_is_validated(stages):
     assert not stages["validated"]
 
 
+@pytest.mark.slow
 def test_a_polygon_of_100001_aliased_vertices(stages):
     doc = HEAD + "[[&p [1, 1], [2, 1]" + ", *p" * 99_999 + "]]" + TAIL
     with pytest.raises(ScenarioError, match=r"map.obstacles\[0\]: 100,001 vertices"):
@@ -92,6 +94,7 @@ def _laughs(width: int, depth: int) -> str:
     return "\n".join(lines) + f"\nmap: {{bounds: [0, 0, 20, 10], resolution: 0.1, obstacles: *a{depth}}}" + TAIL
 
 
+@pytest.mark.slow
 @given(width=st.integers(2, 40), depth=st.integers(1, 6))
 def test_alias_bombs_of_any_shape_are_refused_before_they_are_built(width, depth):
     text = _laughs(width, depth)
@@ -125,6 +128,7 @@ COMMANDS_SCRIPT = textwrap.dedent(
 )
 
 
+@pytest.mark.slow
 def test_non_regular_files_are_refused_by_every_command_without_blocking(tmp_path):
     fifo = tmp_path / "pipe.yaml"
     os.mkfifo(fifo)

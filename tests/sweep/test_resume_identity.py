@@ -76,6 +76,7 @@ def refused(r, out: Path, before: bytes, *phrases: str) -> None:
     assert (out / CSV_NAME).read_bytes() == before  # the finished rows, untouched
 
 
+@pytest.mark.slow
 def test_the_goal_moved_a_quarter_metre(started):
     scen, out = started
     data = small_data()
@@ -176,6 +177,7 @@ def test_a_damaged_record_is_refused(started):
     assert (out / CSV_NAME).read_bytes() == before
 
 
+@pytest.mark.slow
 def test_a_fifo_in_place_of_sweep_csv_is_refused_without_blocking(tmp_path):
     scen = write(tmp_path / "lot.yaml", small_data())
     out = tmp_path / "out"
@@ -200,6 +202,7 @@ KEYS = [pose_key(*p) for p in DEFINITION.poses()]
 BASE = sweep_identity(SMALL, DEFINITION.as_dict(), KEYS)
 
 
+@pytest.mark.slow
 @given(
     field=st.sampled_from([("goal", "x"), ("goal", "y"), ("goal", "psi"), ("planner", "speed"), ("vehicle", "length")]),
     delta=st.one_of(st.floats(1e-12, 1.0), st.floats(-1.0, -1e-12)),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -13,6 +14,7 @@ angles = st.floats(-0.75, 0.75)
 limits = st.tuples(st.floats(0.2, 5.0), st.floats(0.1, 3.0), st.floats(0.05, 2.0))
 
 
+@pytest.mark.slow
 @given(steps, st.data(), limits)
 def test_every_limit_holds_at_every_step(h, data, lim):
     h = np.array(h)
@@ -27,6 +29,7 @@ def test_every_limit_holds_at_every_step(h, data, lim):
     assert np.allclose(dt * (v[:-1] + v[1:]) / 2, h)  # each step driven at its speeds
 
 
+@pytest.mark.slow
 @given(steps, st.data(), limits, st.floats(1.0, 3.0))
 def test_a_looser_limit_is_never_slower(h, data, lim, factor):
     h = np.array(h)
@@ -57,6 +60,7 @@ def test_a_steering_jump_takes_the_time_the_rate_allows():
     assert dt[49] >= 1.5 / 0.5 * (1 - 1e-12)  # 1.5 rad at 0.5 rad/s over the step where it happens
 
 
+@pytest.mark.slow
 @given(steps, st.data(), limits, st.floats(0.2, 20.0))
 def test_the_jerk_limited_profile_keeps_every_limit(h, data, lim, jmax):
     from hastar_cli.trajectory.profile import jerk_limited

@@ -109,6 +109,7 @@ def test_trajectory_starts_at_start_and_ends_where_the_path_ends(paper_result):
     assert np.allclose(traj.rows[-1, 1:4], paper_result.path[-1, 1:4], atol=1e-6)
 
 
+@pytest.mark.slow
 @settings(max_examples=6, suppress_health_check=[HealthCheck.too_slow])
 @given(
     x=st.floats(15.0, 26.0),

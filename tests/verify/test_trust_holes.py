@@ -93,6 +93,7 @@ def spike_wall(eps: float, x: float = 20.0) -> list[list[float]]:
     ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("eps", SPIKE_EPS)
 def test_a_path_through_a_crossing_spike_is_not_verified(eps):
     """The repaired cover reaches the spike's tip, and the drawn edges are checked too."""
@@ -228,6 +229,7 @@ def arc_rows(turn: float, v: float, delta: float, rows: int, start=(20.0, 20.0, 
     return np.column_stack([t, poses, np.full(rows + 1, v), np.full(rows + 1, delta)])
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None)
 @given(turn=st.floats(0.05, 2 * math.pi - 0.05), rows=st.integers(1, 4), left=st.booleans())
 def test_forward_arcs_of_any_turn_fail_a_reverse_only_check(turn, rows, left):

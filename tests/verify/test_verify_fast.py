@@ -284,6 +284,7 @@ def test_far_away_coordinates_fall_back_to_evaluating_every_placement():
     assert fast.distance_evaluations >= fast.placements  # so every placement was evaluated exactly
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("count", [120, 400])
 @pytest.mark.parametrize("gap", [0.0, 1e-4, 0.02])
 def test_many_obstacles_use_windows_and_match_the_reference(count, gap):
