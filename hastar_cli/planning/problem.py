@@ -65,6 +65,23 @@ class GoalTolerance:
     heading: float
 
 
+def samples_per_primitive(duration: float, time_step: float) -> int:
+    """Samples of one primitive after its start (duration is a whole number of time steps)."""
+    return int(round(duration / time_step))
+
+
+def full_lock(steering_angles) -> float:
+    """rad: the largest steering magnitude among the primitives."""
+    return max(abs(d) for d in steering_angles)
+
+
+def primitive_speeds(speed: float, directions: str) -> list[float]:
+    """Signed primitive speeds (m/s), in primitive order: ``speed`` as given (reverse, the paper's), |speed|
+    forward, or both."""
+    v = abs(speed)
+    return {Directions.REVERSE: [speed], Directions.FORWARD: [v], Directions.BOTH: [-v, v]}[Directions(directions)]
+
+
 @dataclass(frozen=True)
 class PlannerSettings:
     """Search settings (``planner:`` in a scenario; Table 3's values are the scenario layer's defaults)."""
@@ -106,20 +123,17 @@ class PlannerSettings:
 
     @property
     def samples_per_primitive(self) -> int:
-        return int(round(self.duration / self.time_step))
+        return samples_per_primitive(self.duration, self.time_step)
 
     @property
     def max_steer(self) -> float:
         """rad: the largest steering magnitude among the primitives (full lock)."""
-        return max(abs(d) for d in self.steering_angles)
+        return full_lock(self.steering_angles)
 
     @property
     def speeds(self) -> list[float]:
         """Signed primitive speeds (m/s), in primitive order, for ``directions``."""
-        v = abs(self.speed)
-        return {Directions.REVERSE: [self.speed], Directions.FORWARD: [v], Directions.BOTH: [-v, v]}[
-            Directions(self.directions)
-        ]
+        return primitive_speeds(self.speed, self.directions)
 
 
 @dataclass(frozen=True)

@@ -593,17 +593,22 @@ class PlannerSpec(_Model):
 
     @property
     def samples_per_primitive(self) -> int:
-        return int(round(self.duration / self.time_step))
+        from hastar_cli.planning.problem import samples_per_primitive
+
+        return samples_per_primitive(self.duration, self.time_step)
 
     @property
     def max_steer(self) -> float:
-        return max(abs(d) for d in self.steering_angles)
+        from hastar_cli.planning.problem import full_lock
+
+        return full_lock(self.steering_angles)
 
     @property
     def speeds(self) -> list[float]:
-        """Signed primitive speeds (m/s), in primitive order, for ``directions``."""
-        v = abs(self.speed)
-        return {"reverse": [self.speed], "forward": [v], "both": [-v, v]}[self.directions]
+        """Signed primitive speeds (m/s), in primitive order, for ``directions`` (one definition, in the core)."""
+        from hastar_cli.planning.problem import primitive_speeds
+
+        return primitive_speeds(self.speed, self.directions)
 
 
 class Pose(_Model):
