@@ -108,6 +108,7 @@ def plan_trajectory(result: PlanResult, scenario: Scenario) -> tuple[Trajectory,
         (tol.position, tol.heading),
         directions_of(problem.planner),
         limits,
+        drawn=list(problem.drawn),  # the rings as drawn, as plan's own verification and `hastar verify` check them
     )
     return traj, report
 
