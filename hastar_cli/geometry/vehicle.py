@@ -89,11 +89,13 @@ def curvature(delta: float | np.ndarray, wheelbase: float) -> float | np.ndarray
     return np.tan(delta) / wheelbase
 
 
-def arc_poses(pose: np.ndarray, s: np.ndarray, kappa: float) -> np.ndarray:
+def arc_poses(pose: np.ndarray, s: np.ndarray, kappa: float | np.ndarray) -> np.ndarray:
     """Exact poses after signed arc lengths ``s`` (m) from ``pose`` at constant curvature.
 
     ``pose`` is (x, y, psi); returns (len(s), 3).  s = V_R * t, so a reverse
-    motion has s < 0.  Straight line when kappa == 0.
+    motion has s < 0.  Straight line when kappa == 0.  ``kappa`` may also be an
+    array as long as ``s`` (one curvature per arc length: every operation is
+    elementwise, so each pose gets the numbers of a call with its own kappa).
     """
     x0, y0, p0 = float(pose[0]), float(pose[1]), float(pose[2])
     s = np.asarray(s, dtype=float).reshape(-1)

@@ -289,6 +289,37 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
     return out;
 }
 
+/* ===== mapfast: map building (band of an edge per row; coarse free grid) ===================================== */
+
+/*
+ * band_columns: narrow the window columns [*j0, *j1) of one row (cell centres at height py) to those whose
+ * centre can be within `reach` of the edge a-b: a superset, so leaving the others out changes no value (they
+ * are farther than `reach`, see polygon_clearance).  A point (x, py) within reach of the edge has its nearest
+ * edge point q with |q_y - py| <= reach, so q lies on the part of the edge inside the band
+ * |y - py| <= reach + res (clipped by its parameter t), and |x - q_x| <= reach.  The band is a cell wider than
+ * needed and the columns are rounded outwards by a further cell, so rounding (~1e-15 m) cannot drop a cell.
+ */
+static inline void band_columns(double ax, double ay, double bx, double by, double py, double reach, double res,
+                                Py_ssize_t ix0, Py_ssize_t *j0, Py_ssize_t *j1) {
+    const double ey = by - ay, half = reach + res;
+    double t0 = 0.0, t1 = 1.0;
+    if (ey != 0.0) {
+        double ta = (py - half - ay) / ey, tb = (py + half - ay) / ey;
+        if (ta > tb) { const double tt = ta; ta = tb; tb = tt; }
+        t0 = ta > 0.0 ? ta : 0.0;
+        t1 = tb < 1.0 ? tb : 1.0;
+        if (!(t0 <= t1)) { *j1 = *j0; return; } /* the edge does not reach the band */
+    }
+    const double xa = ax + t0 * (bx - ax), xb = ax + t1 * (bx - ax);
+    const double lo = (xa < xb ? xa : xb) - half, hi = (xa > xb ? xa : xb) + half;
+    const Py_ssize_t c0 = (Py_ssize_t)floor(lo / res) - 1 - ix0, c1 = (Py_ssize_t)ceil(hi / res) + 1 - ix0;
+    if (c0 > *j0) *j0 = c0;
+    if (c1 < *j1) *j1 = c1;
+    if (*j1 < *j0) *j1 = *j0;
+}
+
+/* ===== end mapfast (band_columns); its coarse_free is after rs_lengths ====================================== */
+
 /*
  * polygon_clearance(clearance: f64[ny*nx] (updated), nx, ny, res, reach, vertices: f64[2*V], starts: int64[n+1],
  *                   windows: int64[4*n])
@@ -300,8 +331,9 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
  * t = clip(((px - ax) ex + (py - ay) ey) / ee, 0, 1) (t = 0 for a zero-length edge), d2 = dx^2 + dy^2 with
  * dx = px - (ax + t ex), dy = py - (ay + t ey), the minimum d2 over the edges evaluated, sqrt once; even-odd
  * crossings of a ray towards +x with xint = ax + (py - ay) ex / ey.  An edge is evaluated on the cells of its
- * bounding box grown by `reach` (rounded outwards by a cell); elsewhere it is farther than `reach`, and the
- * caller passes reach > the clearance cap, so it could not lower a clearance value.
+ * bounding box grown by `reach` (rounded outwards by a cell), and in each row only on the columns band_columns
+ * keeps; elsewhere it is farther than `reach`, and the caller passes reach > the clearance cap, so it could not
+ * lower a clearance value.
  */
 static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
     PyObject *o_cl, *o_v, *o_st, *o_w;
@@ -355,7 +387,9 @@ static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
                 const double py = ((double)(iy0 + r) + 0.5) * res;
                 const double Y = (py - ay) * ey;
                 double *brow = best + r * W;
-                for (Py_ssize_t j = c0; j < c1; j++) { /* branch-free, so the compiler can vectorise it */
+                Py_ssize_t j0 = c0, j1 = c1;
+                band_columns(ax, ay, bx, by, py, reach, res, ix0, &j0, &j1);
+                for (Py_ssize_t j = j0; j < j1; j++) { /* branch-free, so the compiler can vectorise it */
                     const double px = pxs[j];
                     double t = ((px - ax) * ex + Y) / ee_div;
                     t = t < 0.0 ? 0.0 : t;
@@ -1564,6 +1598,57 @@ f0:
     return NULL;
 }
 
+/* ===== mapfast: map building (continued) ================================================================== */
+
+/*
+ * coarse_free(clearance: f64[ny*nx], ny, nx, k, add, need, out: uint8[cy*cx]), cy = ceil(ny / k), cx = ceil(nx / k)
+ * out[I, J] = 1 when some fine cell (iy, ix) of the k x k block (I, J) has clearance + add > need, else 0
+ * (HolonomicHeuristic's coarse grid: the numpy code pads, compares and reduces the same sums).  A block stops at
+ * its first such cell, so open ground costs about one read per block.
+ */
+static PyObject *coarse_free(PyObject *self, PyObject *args) {
+    PyObject *o_cl, *o_out;
+    Py_ssize_t ny, nx, k;
+    double add, need;
+    if (!PyArg_ParseTuple(args, "OnnnddO", &o_cl, &ny, &nx, &k, &add, &need, &o_out)) return NULL;
+    if (ny <= 0 || nx <= 0 || k <= 0) {
+        PyErr_SetString(PyExc_ValueError, "coarse_free: bad sizes");
+        return NULL;
+    }
+    const Py_ssize_t cy = (ny + k - 1) / k, cx = (nx + k - 1) / k;
+    Py_buffer cb, ob;
+    if (get_buffer(o_cl, &cb, 8, ny * nx, 0, "clearance") < 0) return NULL;
+    if (get_buffer(o_out, &ob, 1, cy * cx, 1, "out") < 0) {
+        PyBuffer_Release(&cb);
+        return NULL;
+    }
+    const double *c = (const double *)cb.buf;
+    uint8_t *out = (uint8_t *)ob.buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t I = 0; I < cy; I++) {
+        const Py_ssize_t y0 = I * k, y1 = (y0 + k < ny) ? y0 + k : ny;
+        for (Py_ssize_t J = 0; J < cx; J++) {
+            const Py_ssize_t x0 = J * k, x1 = (x0 + k < nx) ? x0 + k : nx;
+            uint8_t f = 0;
+            for (Py_ssize_t iy = y0; iy < y1 && !f; iy++) {
+                const double *row = c + iy * nx;
+                for (Py_ssize_t ix = x0; ix < x1; ix++)
+                    if (row[ix] + add > need) {
+                        f = 1;
+                        break;
+                    }
+            }
+            out[I * cx + J] = f;
+        }
+    }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&ob);
+    PyBuffer_Release(&cb);
+    Py_RETURN_NONE;
+}
+
+/* ===== end mapfast ========================================================================================== */
+
 /* A binary min-heap of (distance, cell) for LengthHeuristic's lazy Dijkstra (lazy deletion: a cell may be
  * pushed more than once; the first pop settles it). */
 typedef struct { double d; int64_t v; } dj_item;
@@ -1813,6 +1898,7 @@ static PyMethodDef methods[] = {
     {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
     {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
+    {"coarse_free", coarse_free, METH_VARARGS, "Coarse blocks holding a fine cell above a clearance (heuristic grid)."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},
     {NULL, NULL, 0, NULL},

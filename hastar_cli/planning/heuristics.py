@@ -129,12 +129,9 @@ class HolonomicHeuristic(_Scalar):
         res = occ.grid.resolution
         k = max(1, int(round(cell / res)))
         self.cell = k * res
-        ny, nx = occ.clearance.shape
-        free_fine = occ.clearance + occ.grid.half_diagonal > need
-        cy, cx = -(-ny // k), -(-nx // k)
-        pad = np.zeros((cy * k, cx * k), dtype=bool)
-        pad[:ny, :nx] = free_fine
-        free = np.asarray(pad.reshape(cy, k, cx, k).any(axis=(1, 3)))
+        self._lib = _kernels(kernels)
+        free = coarse_free(occ, k, need, self._lib)
+        cy, cx = free.shape
         gi = (min(max(int(goal[1] // self.cell), 0), cy - 1), min(max(int(goal[0] // self.cell), 0), cx - 1))
         free[gi] = True
         self.free = free
@@ -143,7 +140,6 @@ class HolonomicHeuristic(_Scalar):
         self.offset = 2.0 * self.cell * math.sqrt(2.0)
         self._shape = (cy, cx)
         self._distance: np.ndarray | None = None
-        self._lib = _kernels(kernels)
 
     @property
     def distance(self) -> np.ndarray:
@@ -169,6 +165,22 @@ class HolonomicHeuristic(_Scalar):
         with np.errstate(invalid="ignore"):
             out[ok] = np.where(np.isinf(d), np.inf, np.maximum(d * self.scale - self.offset, 0.0))
         return out
+
+
+def coarse_free(occ: OccupancyMap, k: int, need: float, lib=None) -> np.ndarray:
+    """(ceil(ny / k), ceil(nx / k)) bool: True where some fine cell of the k x k block has clearance + h > need
+    (cells past the grid count as blocked).  Compiled (``coarse_free`` in hastar_cli/native/_kernels.c, one
+    pass that stops each block at its first such cell) when ``lib`` has it, else numpy; the same values."""
+    ny, nx = occ.clearance.shape
+    cy, cx = -(-ny // k), -(-nx // k)
+    h = occ.grid.half_diagonal
+    if lib is not None and hasattr(lib, "coarse_free"):
+        out = np.empty((cy, cx), dtype=np.uint8)
+        lib.coarse_free(np.ascontiguousarray(occ.clearance, dtype=np.float64), ny, nx, k, float(h), float(need), out)
+        return out.view(bool)
+    pad = np.zeros((cy * k, cx * k), dtype=bool)
+    pad[:ny, :nx] = occ.clearance + h > need
+    return np.asarray(pad.reshape(cy, k, cx, k).any(axis=(1, 3)))
 
 
 #: The 16-connected moves (dx, dy) of :class:`HolonomicHeuristic`, each undirected pair once.

@@ -24,6 +24,7 @@ Conservative by construction (why the margins are what they are):
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -72,15 +73,27 @@ class OccupancyMap:
     """
 
     grid: GridSpec
-    original: np.ndarray
-    inflated: np.ndarray
     clearance: np.ndarray
     clearance_cap: float
     inflation_radius: float  # R: every point of a free inflated cell is farther than R from obstacles
 
+    # The thresholds are widened by a few ulps' worth so that rounding in the distance computation can never
+    # make a touching cell look free.  Both maps are made on first use (the footprint check reads the clearance
+    # only; the paper's check, the pictures and lot info read them).
+    @functools.cached_property
+    def original(self) -> np.ndarray:
+        """Occupied cells of the lot itself: centre within h of an obstacle or outside the bounds."""
+        return self.clearance <= self.grid.half_diagonal * (1 + _EPS) + _EPS * self.grid.resolution
+
+    @functools.cached_property
+    def inflated(self) -> np.ndarray:
+        """Occupied cells of the inflated map: centre within R + h of an obstacle or outside the bounds."""
+        h, res = self.grid.half_diagonal, self.grid.resolution
+        return self.clearance <= (self.inflation_radius + h) * (1 + _EPS) + _EPS * res
+
     @property
     def shape(self) -> tuple[int, int]:
-        return self.inflated.shape
+        return self.clearance.shape
 
     def occupied_at(self, xy: np.ndarray) -> np.ndarray:
         """Inflated-map lookup for local points (n, 2); points off the grid are occupied."""
@@ -94,6 +107,8 @@ class OccupancyMap:
         return out
 
 
+#: Relative and absolute (in cells) widening of the occupancy thresholds against rounding.
+_EPS = 1e-9
 #: Cells per batch of polygon windows processed together (keeps the work arrays cache-sized).
 _BATCH_CELLS = 60_000
 #: Most cells of one polygon window measured at a time.
@@ -120,11 +135,10 @@ def build_occupancy(
     cap = inflation_radius + h + res
     cx = grid.centers_x()
     cy = grid.centers_y()
-    # Distance from every centre to the outside of the bounds (exact, separable).
-    dx = np.minimum(cx, grid.width - cx)
-    dy = np.minimum(cy, grid.height - cy)
+    # Distance from every centre to the outside of the bounds (exact, separable), capped: one pass over the grid.
+    dx = np.minimum(np.minimum(cx, grid.width - cx), cap)
+    dy = np.minimum(np.minimum(cy, grid.height - cy), cap)
     clearance = np.minimum(dy[:, None], dx[None, :])
-    np.minimum(clearance, cap, out=clearance)
     if cells is not None:
         from hastar_cli.geometry.cells import cell_clearance
 
@@ -163,12 +177,7 @@ def build_occupancy(
             for (_, iy0, iy1, ix0, ix1), dg in zip(batch, d):
                 window = clearance[iy0:iy1, ix0:ix1]
                 np.minimum(window, dg[: iy1 - iy0, : ix1 - ix0], out=window)
-    # The thresholds are widened by a few ulps' worth so that rounding in the
-    # distance computation can never make a touching cell look free.
-    eps = 1e-9
-    original = clearance <= h * (1 + eps) + eps * res
-    inflated = clearance <= (inflation_radius + h) * (1 + eps) + eps * res
-    return OccupancyMap(grid, original, inflated, clearance, cap, inflation_radius)
+    return OccupancyMap(grid, clearance, cap, inflation_radius)
 
 
 def polygon_windows(

@@ -11,6 +11,7 @@ transform of that table and one lookup in the inflated grid.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -59,7 +60,6 @@ class Primitive:
     kappa: float  # 1/m
     samples: np.ndarray  # (S+1, 3) path samples every time_step, samples[0] = origin
     fine: np.ndarray  # (K, 3) checked poses, fine[k] at arc (k+1)*ds; fine[n_sub*j - 1] == samples[j]
-    points: np.ndarray  # (K * C, 2) centerline points of the checked poses, pose-major
 
 
 @dataclass(frozen=True)
@@ -68,12 +68,23 @@ class PrimitiveSet:
     n_samples: int  # S: path samples per primitive after the start
     n_sub: int  # checked poses per time_step
     n_points: int  # C: centerline points per pose
-    all_points: np.ndarray  # (P * K * C, 2) every primitive's points, stacked
     sampling: SamplingPlan
+    offsets: np.ndarray  # (C,) centerline offsets along the heading (vehicle frame)
+    all_fine: np.ndarray  # (P * K, 3) every primitive's checked poses, stacked (primitive-major)
 
     @property
     def n_fine(self) -> int:
         return self.n_samples * self.n_sub
+
+    @functools.cached_property
+    def all_points(self) -> np.ndarray:
+        """(P * K * C, 2) the centerline points of every checked pose, pose-major (the centerline check's
+        samples; built on first use, so the footprint check, which has no use for them, never pays for them)."""
+        fine, off = self.all_fine, self.offsets
+        c, s = np.cos(fine[:, 2]), np.sin(fine[:, 2])
+        px = fine[:, 0:1] + c[:, None] * off[None, :]
+        py = fine[:, 1:2] + s[:, None] * off[None, :]
+        return np.column_stack([px.ravel(), py.ravel()])
 
 
 def build_primitives(
@@ -84,25 +95,26 @@ def build_primitives(
     time_step: float,
     sampling: SamplingPlan,
 ) -> PrimitiveSet:
-    """One primitive per (speed, steering angle), in that nested order."""
+    """One primitive per (speed, steering angle), in that nested order; all arcs in one vectorised step."""
     n_samples = int(round(duration / time_step))
     offsets = vehicle.centerline_offsets(sampling.centerline_spacing)
-    prims = []
     n_sub = max(1, max(int(math.ceil(abs(v) * time_step / sampling.pose_step - 1e-9)) for v in speeds))
-    for v in speeds:
-        for d in steering:
-            k = float(curvature(d, vehicle.wheelbase))
-            t = np.arange(n_samples + 1) * time_step
-            samples = arc_poses(np.zeros(3), v * t, k)
-            tf = np.arange(1, n_samples * n_sub + 1) * (time_step / n_sub)
-            fine = arc_poses(np.zeros(3), v * tf, k)
-            c, s = np.cos(fine[:, 2]), np.sin(fine[:, 2])
-            px = fine[:, 0:1] + c[:, None] * offsets[None, :]
-            py = fine[:, 1:2] + s[:, None] * offsets[None, :]
-            pts = np.column_stack([px.ravel(), py.ravel()])
-            prims.append(Primitive(float(d), float(v), k, samples, fine, pts))
-    all_points = np.concatenate([p.points for p in prims])
-    return PrimitiveSet(tuple(prims), n_samples, n_sub, len(offsets), all_points, sampling)
+    pairs = [(float(v), float(d)) for v in speeds for d in steering]
+    kappas = [float(curvature(d, vehicle.wheelbase)) for _, d in pairs]
+    t = np.arange(n_samples + 1) * time_step
+    tf = np.arange(1, n_samples * n_sub + 1) * (time_step / n_sub)
+    v_col = np.array([v for v, _ in pairs])[:, None]
+    k_col = np.array(kappas)[:, None]
+    # arc_poses is elementwise in (arc length, curvature): one call per table gives each primitive the very
+    # numbers a call per primitive would.
+    samples = arc_poses(np.zeros(3), (v_col * t).ravel(), np.repeat(k_col, len(t), axis=1).ravel())
+    fine = arc_poses(np.zeros(3), (v_col * tf).ravel(), np.repeat(k_col, len(tf), axis=1).ravel())
+    S1, K = len(t), len(tf)
+    prims = tuple(
+        Primitive(d, v, k, samples[i * S1 : (i + 1) * S1], fine[i * K : (i + 1) * K])
+        for i, ((v, d), k) in enumerate(zip(pairs, kappas))
+    )
+    return PrimitiveSet(prims, n_samples, n_sub, len(offsets), sampling, offsets, fine)
 
 
 class DenseCenterlineChecker:
@@ -155,20 +167,23 @@ class DenseCenterlineChecker:
         return self.free_prefix(pose) >= self._shape[1]
 
 
-def _covering_discs(pts: np.ndarray, inv_res: float) -> np.ndarray:
+def _covering_discs(lx: np.ndarray, ly: np.ndarray, inv_res: float) -> np.ndarray:
     """The compiled kernel's covering discs (proof in hastar_cli/native/_kernels.c), flat (ax, ay, need) triples.
 
-    ``pts`` is (P, K, C, 2) in the vehicle frame; one disc per primitive holds all its samples.  The centre
-    is the middle of their bounding box, r the largest distance from it to a sample; ``need`` = M + 1 with
-    M = floor(r / res + 1e-6) + 1, or 256 (never met: the field is capped at 255) when larger.  (Discs per
-    checked pose were measured too: on the paper lot they never proved a pose and cost 12 % more lookups.)
+    ``lx``, ``ly`` are the samples' x and y (P, K, C) in the vehicle frame; one disc per primitive holds all its
+    samples.  The centre is the middle of their bounding box, r the largest distance from it to a sample;
+    ``need`` = M + 1 with M = floor(r / res + 1e-6) + 1, or 256 (never met: the field is capped at 255) when
+    larger.  (Discs per checked pose were measured too: on the paper lot they never proved a pose and cost
+    12 % more lookups.)
     """
-    P = pts.shape[0]
-    groups = pts.reshape(P, -1, 2)
-    centre = (groups.min(axis=1) + groups.max(axis=1)) / 2.0
-    r = np.sqrt(((groups - centre[:, None, :]) ** 2).sum(axis=2)).max(axis=1)
+    P = lx.shape[0]
+    gx, gy = lx.reshape(P, -1), ly.reshape(P, -1)
+    cx = (gx.min(axis=1) + gx.max(axis=1)) / 2.0
+    cy = (gy.min(axis=1) + gy.max(axis=1)) / 2.0
+    dx, dy = gx - cx[:, None], gy - cy[:, None]
+    r = np.sqrt(dx * dx + dy * dy).max(axis=1)
     need = np.floor(r * inv_res + 1e-6) + 2.0
-    return np.ascontiguousarray(np.column_stack([centre, np.where(need > 255.0, 256.0, need)]).ravel())
+    return np.ascontiguousarray(np.column_stack([cx, cy, np.where(need > 255.0, 256.0, need)]).ravel())
 
 
 def _erode(free: np.ndarray, m: int) -> np.ndarray:
@@ -245,7 +260,7 @@ class CenterlineChecker(DenseCenterlineChecker):
         res = occ.grid.resolution
         inv = self._inv_res
         ny, nx = self._ny, self._nx
-        rmax = float(np.hypot(prims.all_points[:, 0], prims.all_points[:, 1]).max())
+        rmax = float(np.hypot(self._lx, self._ly).max())
         self._reach = 1.0  # m: poses farther than this outside the grid use the dense check
         self._width, self._height = nx * res, ny * res
         if self._c is not None:
@@ -255,10 +270,10 @@ class CenterlineChecker(DenseCenterlineChecker):
             self._field = field.ravel()
             # Largest distance (in cells, with a margin far above rounding) between neighbouring samples of one
             # pose: the kernel's proof step.
-            pts = prims.all_points.reshape(P, K, C, 2)
-            along = float(np.hypot(*np.moveaxis(np.diff(pts, axis=2), -1, 0)).max()) if C > 1 else 0.0
+            lx, ly = self._lx.reshape(P, K, C), self._ly.reshape(P, K, C)
+            along = float(np.hypot(np.diff(lx, axis=2), np.diff(ly, axis=2)).max()) if C > 1 else 0.0
             self._step_sample = max(along, 1e-9) * inv * (1 + 1e-9) + 1e-12
-            self._discs = _covering_discs(pts, inv)
+            self._discs = _covering_discs(lx, ly, inv)
             kernel = self._c.CenterlineKernel(
                 self._field, nx, ny, self._lx, self._ly, P, K, C, inv, self._step_sample, self._discs
             )
@@ -268,7 +283,6 @@ class CenterlineChecker(DenseCenterlineChecker):
             self.first_hits = kernel.first_hits  # type: ignore[method-assign]  # the BranchChecker, compiled
             return
         # numpy: groups of kb poses x cb points; a short last block repeats a sample of its own (harmless).
-        pts = prims.all_points.reshape(P, K, C, 2)
         kb, cb = max(1, min(group_poses, K)), max(1, min(group_points, C))
         nk, nc = -(-K // kb), -(-C // cb)
         kk = np.minimum(np.arange(nk)[:, None] * kb + np.arange(kb)[None, :], K - 1)  # (nk, kb)

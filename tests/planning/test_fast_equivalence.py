@@ -93,3 +93,21 @@ def test_map_large_window_is_split_and_still_matches(monkeypatch):
     monkeypatch.setattr(occupancy, "_MAX_WINDOW", 500)  # force many row blocks per polygon
     polys = [_rect(5.0, 4.0, 7.0, 5.0, 0.3), _star(8.0, 6.0, 0.5, 2.5, 5, 0.2)]
     assert_same_map(GridSpec(12.0, 9.0, 0.05), polys, 0.8)
+
+
+@pytest.mark.parametrize("k", [1, 3, 5, 7])
+def test_heuristic_coarse_grid_matches_the_definition(backend, k):
+    # HolonomicHeuristic's coarse cells: free when some fine cell of the block has clearance + h > need.
+    from hastar_cli.planning.heuristics import coarse_free
+
+    polys = [_rect(4.0, 3.0, 5.0, 1.0, 0.4), _star(9.0, 6.5, 0.4, 1.8, 5, 0.1), _rect(11.5, 1.0, 0.3, 6.0, 1.2)]
+    occ = build_occupancy(GridSpec(12.37, 8.91, 0.05), polys, 0.6)
+    h = occ.grid.half_diagonal
+    ny, nx = occ.shape
+    for need in (0.0, 0.3, 0.62, float(occ.clearance_cap)):
+        got = coarse_free(occ, k, need, backend)
+        fine = occ.clearance + h > need
+        want = np.array(
+            [[fine[i : i + k, j : j + k].any() for j in range(0, nx, k)] for i in range(0, ny, k)], dtype=bool
+        )
+        assert got.dtype == bool and np.array_equal(got, want)

@@ -256,7 +256,7 @@ class FootprintChecker:
         # The compiled kernels (hastar_cli/native/_kernels.c): the same answers, see there.  kernels=None: numpy only.
         lib = _lib(kernels)
         self._lb = np.ascontiguousarray(occ.clearance, dtype=np.float64).ravel()
-        self._ny, self._nx = occ.original.shape
+        self._ny, self._nx = occ.shape
         self._res = res
         self._inv_res = 1.0 / res
         self.piece_a, self.piece_b = boundary_pieces(vehicle, piece)
@@ -284,9 +284,7 @@ class FootprintChecker:
         self._box_reach = max(half_diag + self.threshold + BOX_SKIP, float(sub_half.max()) + self.threshold)
         self.edges = EdgeIndex(self.polygons, g.width, g.height, self._box_reach, lib=lib)
         if prims is not None:
-            self._fine = np.ascontiguousarray(
-                np.concatenate([p.fine for p in prims.primitives]), dtype=np.float64
-            )  # (P*K, 3) vehicle frame
+            self._fine = np.ascontiguousarray(prims.all_fine, dtype=np.float64)  # (P*K, 3) vehicle frame
             self._shape = (len(prims.primitives), prims.n_fine)
         # The compiled per-pose test (FootprintKernel).
         self._fk = None
