@@ -335,6 +335,28 @@ static inline void band_columns(double ax, double ay, double bx, double by, doub
  * keeps; elsewhere it is farther than `reach`, and the caller passes reach > the clearance cap, so it could not
  * lower a clearance value.
  */
+static int cmp_double(const void *a, const void *b) {
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* First j in [0, W) with pxs[j] >= x (pxs increasing), W when none: the cells the ray test counts as left of x. */
+static inline Py_ssize_t first_at_or_right(const double *pxs, Py_ssize_t W, double x) {
+    Py_ssize_t lo = 0, hi = W;
+    while (lo < hi) {
+        const Py_ssize_t mid = lo + (hi - lo) / 2;
+        if (pxs[mid] < x) lo = mid + 1; else hi = mid;
+    }
+    return lo;
+}
+
+/*
+ * Row by row (mapfast): each row keeps the squared distances of the columns its edges' bands touch in one
+ * row buffer, then writes sqrt of them, and zero on its inside spans.  The crossings of a row, sorted, give
+ * those spans: the ray test toggles cell j once per crossing with pxs[j] < xint, so j is inside when the
+ * number of crossings right of pxs[j] is odd -- the same comparisons, counted instead of toggled.  Writing the
+ * distances first and zero after gives the same minimum as writing `inside ? 0 : sqrt` (every value is >= 0).
+ */
 static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
     PyObject *o_cl, *o_v, *o_st, *o_w;
     Py_ssize_t nx, ny;
@@ -360,35 +382,53 @@ static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
         const Py_ssize_t iy0 = win[4 * g], iy1 = win[4 * g + 1], ix0 = win[4 * g + 2], ix1 = win[4 * g + 3];
         const Py_ssize_t H = iy1 - iy0, W = ix1 - ix0;
         if (H <= 0 || W <= 0) continue;
-        double *best = (double *)malloc(sizeof(double) * (size_t)(H * W));
-        unsigned char *inside = (unsigned char *)calloc((size_t)(H * W), 1);
-        double *pxs = (double *)malloc(sizeof(double) * (size_t)W);
-        if (!best || !inside || !pxs) { free(best); free(inside); free(pxs); nomem = 1; break; }
-        for (Py_ssize_t k = 0; k < H * W; k++) best[k] = INFINITY;
-        for (Py_ssize_t j = 0; j < W; j++) pxs[j] = ((double)(ix0 + j) + 0.5) * res;
         const Py_ssize_t m0 = st[g], m = st[g + 1] - st[g];
+        double *best = (double *)malloc(sizeof(double) * (size_t)W);
+        double *pxs = (double *)malloc(sizeof(double) * (size_t)W);
+        double *xs = (double *)malloc(sizeof(double) * (size_t)(m > 0 ? m : 1));
+        Py_ssize_t *box = (Py_ssize_t *)malloc(sizeof(Py_ssize_t) * 4 * (size_t)(m > 0 ? m : 1));
+        if (!best || !pxs || !xs || !box) { free(best); free(pxs); free(xs); free(box); nomem = 1; break; }
+        for (Py_ssize_t j = 0; j < W; j++) pxs[j] = ((double)(ix0 + j) + 0.5) * res;
         for (Py_ssize_t e = 0; e < m; e++) {
             const double ax = v[2 * (m0 + e)], ay = v[2 * (m0 + e) + 1];
             const Py_ssize_t e2 = m0 + (e + 1) % m;
             const double bx = v[2 * e2], by = v[2 * e2 + 1];
-            const double ex = bx - ax, ey = by - ay;
-            const double ee = ex * ex + ey * ey;
             /* the edge's bounding box grown by reach, in window cells (a superset) */
             Py_ssize_t c0 = (Py_ssize_t)floor(((ax < bx ? ax : bx) - reach) / res) - 1 - ix0;
             Py_ssize_t c1 = (Py_ssize_t)ceil(((ax > bx ? ax : bx) + reach) / res) + 1 - ix0;
             Py_ssize_t r0 = (Py_ssize_t)floor(((ay < by ? ay : by) - reach) / res) - 1 - iy0;
             Py_ssize_t r1 = (Py_ssize_t)ceil(((ay > by ? ay : by) + reach) / res) + 1 - iy0;
-            if (c0 < 0) c0 = 0;
-            if (r0 < 0) r0 = 0;
-            if (c1 > W) c1 = W;
-            if (r1 > H) r1 = H;
-            const double ee_div = ee > 0.0 ? ee : 1.0, t_on = ee > 0.0 ? 1.0 : 0.0; /* ee = 0: t = 0 */
-            for (Py_ssize_t r = r0; r < r1; r++) {
-                const double py = ((double)(iy0 + r) + 0.5) * res;
-                const double Y = (py - ay) * ey;
-                double *brow = best + r * W;
-                Py_ssize_t j0 = c0, j1 = c1;
+            box[4 * e] = c0 < 0 ? 0 : c0;
+            box[4 * e + 1] = c1 > W ? W : c1;
+            box[4 * e + 2] = r0 < 0 ? 0 : r0;
+            box[4 * e + 3] = r1 > H ? H : r1;
+        }
+        for (Py_ssize_t r = 0; r < H; r++) {
+            const double py = ((double)(iy0 + r) + 0.5) * res;
+            double *crow = clr + (iy0 + r) * nx + ix0;
+            Py_ssize_t lo = 0, hi = 0; /* best[lo:hi] holds this row's values (inf where no edge came) */
+            Py_ssize_t nc = 0;
+            for (Py_ssize_t e = 0; e < m; e++) {
+                const double ax = v[2 * (m0 + e)], ay = v[2 * (m0 + e) + 1];
+                const Py_ssize_t e2 = m0 + (e + 1) % m;
+                const double bx = v[2 * e2], by = v[2 * e2 + 1];
+                const double ex = bx - ax, ey = by - ay;
+                if ((ay > py) != (by > py)) xs[nc++] = ax + (py - ay) * ex / ey; /* even-odd crossing */
+                if (r < box[4 * e + 2] || r >= box[4 * e + 3]) continue;
+                Py_ssize_t j0 = box[4 * e], j1 = box[4 * e + 1];
                 band_columns(ax, ay, bx, by, py, reach, res, ix0, &j0, &j1);
+                if (j0 >= j1) continue;
+                if (hi <= lo) {
+                    lo = j0;
+                    hi = j0;
+                }
+                for (Py_ssize_t j = j0; j < lo; j++) best[j] = INFINITY;
+                for (Py_ssize_t j = hi; j < j1; j++) best[j] = INFINITY;
+                if (j0 < lo) lo = j0;
+                if (j1 > hi) hi = j1;
+                const double ee = ex * ex + ey * ey;
+                const double ee_div = ee > 0.0 ? ee : 1.0, t_on = ee > 0.0 ? 1.0 : 0.0; /* ee = 0: t = 0 */
+                const double Y = (py - ay) * ey;
                 for (Py_ssize_t j = j0; j < j1; j++) { /* branch-free, so the compiler can vectorise it */
                     const double px = pxs[j];
                     double t = ((px - ax) * ex + Y) / ee_div;
@@ -398,31 +438,30 @@ static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
                     const double dx = px - (t * ex + ax);
                     const double dy = py - (t * ey + ay);
                     const double d2 = dx * dx + dy * dy;
-                    brow[j] = d2 < brow[j] ? d2 : brow[j];
+                    best[j] = d2 < best[j] ? d2 : best[j];
                 }
             }
-            /* even-odd crossings */
-            for (Py_ssize_t r = 0; r < H; r++) {
-                const double py = ((double)(iy0 + r) + 0.5) * res;
-                if ((ay > py) == (by > py)) continue;
-                const double xint = ax + (py - ay) * ex / ey;
-                unsigned char *irow = inside + r * W;
-                for (Py_ssize_t j = 0; j < W && pxs[j] < xint; j++) irow[j] ^= 1;
-            }
-        }
-        for (Py_ssize_t r = 0; r < H; r++) {
-            double *crow = clr + (iy0 + r) * nx + ix0;
-            const double *brow = best + r * W;
-            const unsigned char *irow = inside + r * W;
-            for (Py_ssize_t j = 0; j < W; j++) {
-                const double root = sqrt(brow[j]);
-                const double d = irow[j] ? 0.0 : root;
+            for (Py_ssize_t j = lo; j < hi; j++) {
+                const double d = sqrt(best[j]);
                 crow[j] = d < crow[j] ? d : crow[j];
+            }
+            if (nc == 0) continue;
+            if (nc == 2) {
+                if (xs[1] < xs[0]) { const double t = xs[0]; xs[0] = xs[1]; xs[1] = t; }
+            } else {
+                qsort(xs, (size_t)nc, sizeof(double), cmp_double);
+            }
+            /* cells with exactly c crossings right of them, c odd: pxs in [xs[nc-c-1], xs[nc-c]) */
+            for (Py_ssize_t c = 1; c <= nc; c += 2) {
+                const Py_ssize_t a = c < nc ? first_at_or_right(pxs, W, xs[nc - c - 1]) : 0;
+                const Py_ssize_t b = first_at_or_right(pxs, W, xs[nc - c]);
+                for (Py_ssize_t j = a; j < b; j++) crow[j] = 0.0 < crow[j] ? 0.0 : crow[j];
             }
         }
         free(best);
-        free(inside);
         free(pxs);
+        free(xs);
+        free(box);
     }
     Py_END_ALLOW_THREADS
     PyBuffer_Release(&wb);
@@ -1557,46 +1596,75 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
+/* ===== mapfast: EdgeIndex's bucket lists ================================================================== */
+
 /*
- * near_edges(centres: f64[2*nc], nc, a: f64[2*ne], b: f64[2*ne], ne, radius, out: uint8[nc*ne])
- * out[i*ne + e] = footprint.point_segment_distance(centre i, edge a_e b_e) <= radius, with that function's
- * arithmetic (EdgeIndex's bucket lists).
+ * edge_buckets(a: f64[2*ne], b: f64[2*ne], ne, nbx, nby, bucket, radius, slack) -> bytes of int64 pairs
+ * (bucket id, edge), edge by edge in ascending order: every bucket whose centre ((ix + 0.5) bucket,
+ * (iy + 0.5) bucket), id iy * nbx + ix, is within `radius` of edge a_e b_e, with footprint.point_segment_distance's
+ * arithmetic (fp_point_segment).  Only the buckets whose centre lies in the edge's bounding box grown by `slack`
+ * (>= radius, grown against rounding) are measured: a centre within radius of an edge lies there.
  */
-static PyObject *near_edges(PyObject *self, PyObject *args) {
-    PyObject *o_c, *o_a, *o_b, *o_out;
-    Py_ssize_t nc, ne;
-    double radius;
-    if (!PyArg_ParseTuple(args, "OnOOndO", &o_c, &nc, &o_a, &o_b, &ne, &radius, &o_out)) return NULL;
-    if (nc < 0 || ne < 0) {
-        PyErr_SetString(PyExc_ValueError, "near_edges: bad sizes");
+static PyObject *edge_buckets(PyObject *self, PyObject *args) {
+    PyObject *o_a, *o_b;
+    Py_ssize_t ne, nbx, nby;
+    double bucket, radius, slack;
+    if (!PyArg_ParseTuple(args, "OOnnnddd", &o_a, &o_b, &ne, &nbx, &nby, &bucket, &radius, &slack)) return NULL;
+    if (ne < 0 || nbx <= 0 || nby <= 0 || !(bucket > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "edge_buckets: bad sizes");
         return NULL;
     }
-    Py_buffer b[4];
-    if (get_buffer(o_c, &b[0], 8, 2 * nc, 0, "centres") < 0) return NULL;
-    if (get_buffer(o_a, &b[1], 8, 2 * ne, 0, "a") < 0) goto f0;
-    if (get_buffer(o_b, &b[2], 8, 2 * ne, 0, "b") < 0) goto f1;
-    if (get_buffer(o_out, &b[3], 1, nc * ne, 1, "out") < 0) goto f2;
-    const double *c = (const double *)b[0].buf, *a = (const double *)b[1].buf, *e = (const double *)b[2].buf;
-    uint8_t *out = (uint8_t *)b[3].buf;
-    Py_BEGIN_ALLOW_THREADS
-    for (Py_ssize_t i = 0; i < nc; i++)
-        for (Py_ssize_t j = 0; j < ne; j++)
-            out[i * ne + j] =
-                fp_point_segment(c[2 * i], c[2 * i + 1], a[2 * j], a[2 * j + 1], e[2 * j], e[2 * j + 1]) <= radius;
-    Py_END_ALLOW_THREADS
-    PyBuffer_Release(&b[3]);
-    PyBuffer_Release(&b[2]);
-    PyBuffer_Release(&b[1]);
-    PyBuffer_Release(&b[0]);
-    Py_RETURN_NONE;
-f2:
-    PyBuffer_Release(&b[2]);
-f1:
-    PyBuffer_Release(&b[1]);
-f0:
-    PyBuffer_Release(&b[0]);
-    return NULL;
+    Py_buffer ba, bb;
+    if (get_buffer(o_a, &ba, 8, 2 * ne, 0, "a") < 0) return NULL;
+    if (get_buffer(o_b, &bb, 8, 2 * ne, 0, "b") < 0) {
+        PyBuffer_Release(&ba);
+        return NULL;
+    }
+    const double *a = (const double *)ba.buf, *e = (const double *)bb.buf;
+    size_t n = 0, cap = 1024;
+    int64_t *out = (int64_t *)malloc(sizeof(int64_t) * 2 * cap);
+    int nomem = out == NULL;
+    for (Py_ssize_t k = 0; k < ne && !nomem; k++) {
+        const double ax = a[2 * k], ay = a[2 * k + 1], bx = e[2 * k], by = e[2 * k + 1];
+        const double x0 = (ax < bx ? ax : bx) - slack, x1 = (ax > bx ? ax : bx) + slack;
+        const double y0 = (ay < by ? ay : by) - slack, y1 = (ay > by ? ay : by) + slack;
+        /* centres (i + 0.5) bucket in [x0, x1]: i from ceil(x0 / bucket - 0.5), one further each way */
+        Py_ssize_t i0 = (Py_ssize_t)floor(x0 / bucket - 0.5) - 1, i1 = (Py_ssize_t)ceil(x1 / bucket - 0.5) + 1;
+        Py_ssize_t j0 = (Py_ssize_t)floor(y0 / bucket - 0.5) - 1, j1 = (Py_ssize_t)ceil(y1 / bucket - 0.5) + 1;
+        if (!(x0 == x0) || !(y0 == y0)) { i0 = 0; i1 = nbx - 1; j0 = 0; j1 = nby - 1; } /* (never: finite input) */
+        if (i0 < 0) i0 = 0;
+        if (j0 < 0) j0 = 0;
+        if (i1 > nbx - 1) i1 = nbx - 1;
+        if (j1 > nby - 1) j1 = nby - 1;
+        for (Py_ssize_t iy = j0; iy <= j1 && !nomem; iy++) {
+            const double cy = ((double)iy + 0.5) * bucket;
+            for (Py_ssize_t ix = i0; ix <= i1; ix++) {
+                const double cx = ((double)ix + 0.5) * bucket;
+                if (!(fp_point_segment(cx, cy, ax, ay, bx, by) <= radius)) continue;
+                if (n == cap) {
+                    int64_t *grown = (int64_t *)realloc(out, sizeof(int64_t) * 4 * cap);
+                    if (grown == NULL) { nomem = 1; break; }
+                    out = grown;
+                    cap *= 2;
+                }
+                out[2 * n] = (int64_t)(iy * nbx + ix);
+                out[2 * n + 1] = (int64_t)k;
+                n++;
+            }
+        }
+    }
+    PyBuffer_Release(&bb);
+    PyBuffer_Release(&ba);
+    if (nomem) {
+        free(out);
+        return PyErr_NoMemory();
+    }
+    PyObject *res = PyBytes_FromStringAndSize((const char *)out, (Py_ssize_t)(sizeof(int64_t) * 2 * n));
+    free(out);
+    return res;
 }
+
+/* ===== end mapfast (edge_buckets) =========================================================================== */
 
 /* ===== mapfast: map building (continued) ================================================================== */
 
@@ -1897,7 +1965,7 @@ static PyMethodDef methods[] = {
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
     {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
-    {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
+    {"edge_buckets", edge_buckets, METH_VARARGS, "The buckets within a radius of each edge (EdgeIndex)."},
     {"coarse_free", coarse_free, METH_VARARGS, "Coarse blocks holding a fine cell above a clearance (heuristic grid)."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},

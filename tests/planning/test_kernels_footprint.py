@@ -305,3 +305,20 @@ def test_other_heuristics_are_left_alone():
     swapped = MaxHeuristic(HolonomicHeuristic(occ, goal, 0.9), ReedsSheppHeuristic(goal, 3.0, "both"))
     assert compile_heuristic(swapped, KERNELS) is swapped  # np.maximum's argument order: not compiled
     assert compile_heuristic(None, KERNELS) is None
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("reach", [0.0, 0.4, 3.3])
+def test_edge_index_buckets_match_numpy(seed, reach):
+    # edge_buckets (each edge against the buckets near it) lists what the numpy code finds row by row.
+    from hastar_cli.planning.collision.footprint import EdgeIndex, point_segment_distance
+
+    _, polys, _ = lot(seed, 0.1, n_max=8)
+    for w, h, bucket in ((SIZE, SIZE, 1.0), (SIZE + 0.37, SIZE - 2.1, 0.7)):
+        a = EdgeIndex(polys, w, h, reach, bucket=bucket, lib=None)
+        b = EdgeIndex(polys, w, h, reach, bucket=bucket, lib=KERNELS)
+        assert np.array_equal(a.table, b.table) and np.array_equal(a.a, b.a) and np.array_equal(a.b, b.b)
+        pts = np.random.default_rng(seed).uniform(0.0, min(w, h), (50, 2))  # on the map
+        for p, ids in zip(pts, b.near(pts)):  # every edge within reach of a point on the map is listed for it
+            near = point_segment_distance(p[None, :], b.a[:-1], b.b[:-1]) <= reach
+            assert set(np.flatnonzero(near)) <= set(ids.tolist())

@@ -162,32 +162,47 @@ class EdgeIndex:
         self, polygons: list[np.ndarray], width: float, height: float, reach: float, bucket: float = 1.0, lib="auto"
     ):
         a, b = [], []
-        for poly in polygons:
+        box = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]])
+        for poly in [*polygons, box]:
             p = np.asarray(poly, dtype=float)
             a.append(p)
-            b.append(np.roll(p, -1, axis=0))
-        box = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]])
-        a.append(box)
-        b.append(np.roll(box, -1, axis=0))
+            b.append(np.concatenate([p[1:], p[:1]]))  # each vertex's successor (np.roll(p, -1, axis=0))
         self.a = np.concatenate(a + [np.full((1, 2), self.FAR)])
         self.b = np.concatenate(b + [np.full((1, 2), self.FAR)])
         dummy = len(self.a) - 1
         self.bucket = float(bucket)
         self.nbx = max(1, int(math.ceil(width / bucket)))
         self.nby = max(1, int(math.ceil(height / bucket)))
+        radius = reach + bucket / math.sqrt(2.0)
+        n_buckets = self.nbx * self.nby
+        lo_e, hi_e = np.minimum(self.a[:dummy], self.b[:dummy]), np.maximum(self.a[:dummy], self.b[:dummy])
+        # An edge within the radius of a centre has its bounding box there (grown by a hair against rounding).
+        slack = radius * (1.0 + 1e-9) + 1e-9 * (1.0 + width + height)
+        lib = _lib(lib)
+        if lib is not None and hasattr(lib, "edge_buckets"):
+            # compiled: each edge against the buckets near its bounding box, the same distances and comparison
+            a_s, b_s = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
+            pairs = np.frombuffer(
+                lib.edge_buckets(a_s, b_s, dummy, self.nbx, self.nby, self.bucket, float(radius), slack), dtype=np.int64
+            ).reshape(-1, 2)
+            order = np.argsort(pairs[:, 0], kind="stable")  # bucket by bucket, edges ascending
+            rows, cols = pairs[order, 0], pairs[order, 1]
+        else:
+            rows, cols = self._near_rows(lo_e, hi_e, radius, slack)
+        counts = np.bincount(rows, minlength=n_buckets)
+        self.table = np.full((n_buckets, max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
+        first = np.cumsum(counts) - counts
+        self.table[rows, np.arange(len(rows)) - first[rows]] = cols
+
+    def _near_rows(self, lo_e, hi_e, radius: float, slack: float) -> tuple[np.ndarray, np.ndarray]:
+        """numpy: (bucket id, edge) of every edge within ``radius`` of a bucket centre, bucket by bucket, edges
+        ascending.  One row of buckets at a time, against only the edges whose bounding box comes within the
+        radius of that row, so a grid map's tens of thousands of edges cost each row only its own few."""
+        bucket = self.bucket
         cx = (np.arange(self.nbx) + 0.5) * bucket
         cy = (np.arange(self.nby) + 0.5) * bucket
         gx, gy = np.meshgrid(cx, cy)
         centres = np.column_stack([gx.ravel(), gy.ravel()])  # bucket id = iy * nbx + ix
-        radius = reach + bucket / math.sqrt(2.0)
-        lib = _lib(lib)
-        compiled = lib is not None and hasattr(lib, "near_edges")
-        # One row of buckets at a time, against only the edges whose bounding box comes within the radius of
-        # that row (grown by a hair against rounding): an edge within the radius of a centre has its box
-        # there, so the lists are the same as testing every edge, and a grid map's tens of thousands of
-        # edges cost each row only its own few.
-        lo_e, hi_e = np.minimum(self.a[:dummy], self.b[:dummy]), np.maximum(self.a[:dummy], self.b[:dummy])
-        slack = radius * (1.0 + 1e-9) + 1e-9 * (1.0 + width + height)
         found_rows, found_cols = [], []
         for iy in range(self.nby):
             row = centres[iy * self.nbx : (iy + 1) * self.nbx]
@@ -196,26 +211,16 @@ class EdgeIndex:
             sel = np.flatnonzero((hi_e[:, 0] >= x0) & (lo_e[:, 0] <= x1) & (hi_e[:, 1] >= y0) & (lo_e[:, 1] <= y1))
             if sel.size == 0:
                 continue
-            a_s, b_s = np.ascontiguousarray(self.a[sel]), np.ascontiguousarray(self.b[sel])
-            step = max(1, (4_000_000 if compiled else 2_000_000) // len(sel))
+            a_s, b_s = self.a[sel], self.b[sel]
+            step = max(1, 2_000_000 // len(sel))
             for lo in range(0, len(row), step):
-                c = np.ascontiguousarray(row[lo : lo + step])
-                if compiled:
-                    # compiled: the same distances and comparison, as a (buckets, edges) mask
-                    mask = np.empty((len(c), len(sel)), dtype=np.uint8)
-                    lib.near_edges(c, len(c), a_s, b_s, len(sel), float(radius), mask)
-                    hits = mask.astype(bool)
-                else:
-                    hits = point_segment_distance(c[:, None, :], a_s[None], b_s[None]) <= radius
-                r, e = np.nonzero(hits)  # bucket by bucket, edges ascending (sel is ascending): as before
+                c = row[lo : lo + step]
+                r, e = np.nonzero(point_segment_distance(c[:, None, :], a_s[None], b_s[None]) <= radius)
                 found_rows.append(r + iy * self.nbx + lo)
                 found_cols.append(sel[e])
         rows = np.concatenate(found_rows) if found_rows else np.zeros(0, dtype=np.int64)
         cols = np.concatenate(found_cols) if found_cols else np.zeros(0, dtype=np.int64)
-        counts = np.bincount(rows, minlength=len(centres))
-        self.table = np.full((len(centres), max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
-        first = np.cumsum(counts) - counts
-        self.table[rows, np.arange(len(rows)) - first[rows]] = cols
+        return rows, cols
 
     def near(self, points: np.ndarray) -> np.ndarray:
         ix = np.clip(np.floor(points[:, 0] / self.bucket), 0, self.nbx - 1).astype(np.int64)
