@@ -1715,6 +1715,41 @@ static PyObject *coarse_free(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
+/*
+ * bounds_clearance(dx: f64[nx], dy: f64[ny], out: f64[ny*nx]): out[i, j] = min(dy[i], dx[j]), as
+ * np.minimum(dy[:, None], dx[None, :]) (no NaN comes in: these are distances to the bounds), in a loop the
+ * compiler vectorises; numpy's broadcast minimum runs at a third of the speed.
+ */
+static PyObject *bounds_clearance(PyObject *self, PyObject *args) {
+    PyObject *o_dx, *o_dy, *o_out;
+    if (!PyArg_ParseTuple(args, "OOO", &o_dx, &o_dy, &o_out)) return NULL;
+    Py_buffer bx, by, bo;
+    if (get_buffer(o_dx, &bx, 8, -1, 0, "dx") < 0) return NULL;
+    if (get_buffer(o_dy, &by, 8, -1, 0, "dy") < 0) {
+        PyBuffer_Release(&bx);
+        return NULL;
+    }
+    const Py_ssize_t nx = bx.len / 8, ny = by.len / 8;
+    if (get_buffer(o_out, &bo, 8, nx * ny, 1, "out") < 0) {
+        PyBuffer_Release(&by);
+        PyBuffer_Release(&bx);
+        return NULL;
+    }
+    const double *dx = (const double *)bx.buf, *dy = (const double *)by.buf;
+    double *out = (double *)bo.buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t i = 0; i < ny; i++) {
+        const double y = dy[i];
+        double *row = out + i * nx;
+        for (Py_ssize_t j = 0; j < nx; j++) row[j] = y < dx[j] ? y : dx[j];
+    }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&bo);
+    PyBuffer_Release(&by);
+    PyBuffer_Release(&bx);
+    Py_RETURN_NONE;
+}
+
 /* ===== end mapfast ========================================================================================== */
 
 /* A binary min-heap of (distance, cell) for LengthHeuristic's lazy Dijkstra (lazy deletion: a cell may be
@@ -1966,6 +2001,7 @@ static PyMethodDef methods[] = {
     {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
     {"edge_buckets", edge_buckets, METH_VARARGS, "The buckets within a radius of each edge (EdgeIndex)."},
+    {"bounds_clearance", bounds_clearance, METH_VARARGS, "Distances to the bounds' outside on the grid (map build)."},
     {"coarse_free", coarse_free, METH_VARARGS, "Coarse blocks holding a fine cell above a clearance (heuristic grid)."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},

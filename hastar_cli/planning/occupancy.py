@@ -138,7 +138,13 @@ def build_occupancy(
     # Distance from every centre to the outside of the bounds (exact, separable), capped: one pass over the grid.
     dx = np.minimum(np.minimum(cx, grid.width - cx), cap)
     dy = np.minimum(np.minimum(cy, grid.height - cy), cap)
-    clearance = np.minimum(dy[:, None], dx[None, :])
+    from hastar_cli.native.kernels import KERNELS
+
+    if KERNELS is not None and hasattr(KERNELS, "bounds_clearance"):  # the same minimum, compiled
+        clearance = np.empty((len(dy), len(dx)))
+        KERNELS.bounds_clearance(dx, dy, clearance)
+    else:
+        clearance = np.minimum(dy[:, None], dx[None, :])
     if cells is not None:
         from hastar_cli.geometry.cells import cell_clearance
 
@@ -148,8 +154,6 @@ def build_occupancy(
     windows: dict[int, list[tuple[np.ndarray, int, int, int, int]]] = {}
     for w in polygon_windows(grid, polygons, cap):
         windows.setdefault(len(w[0]), []).append(w)
-    from hastar_cli.native.kernels import KERNELS
-
     if KERNELS is not None and windows:  # the same numbers, compiled (hastar_cli/native/_kernels.c)
         jobs = [w for group in windows.values() for w in group]
         verts = np.ascontiguousarray(np.concatenate([w[0] for w in jobs]), dtype=float)
