@@ -357,7 +357,15 @@ static inline Py_ssize_t first_at_or_right(const double *pxs, Py_ssize_t W, doub
  * number of crossings right of pxs[j] is odd -- the same comparisons, counted instead of toggled.  Writing the
  * distances first and zero after gives the same minimum as writing `inside ? 0 : sqrt` (every value is >= 0).
  */
-static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
+/* x86-64 with GCC or clang: also an AVX2 build of polygon_clearance, picked at load time when the CPU has it
+ * (wider vectors for the band loop; the same IEEE operations, no FMA, so the same bits). */
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__GLIBC__)
+#define MAPFAST_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MAPFAST_CLONES
+#endif
+
+MAPFAST_CLONES static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
     PyObject *o_cl, *o_v, *o_st, *o_w;
     Py_ssize_t nx, ny;
     double res, reach;
