@@ -260,7 +260,6 @@ class CenterlineChecker(DenseCenterlineChecker):
         res = occ.grid.resolution
         inv = self._inv_res
         ny, nx = self._ny, self._nx
-        rmax = float(np.hypot(self._lx, self._ly).max())
         self._reach = 1.0  # m: poses farther than this outside the grid use the dense check
         self._width, self._height = nx * res, ny * res
         if self._c is not None:
@@ -271,7 +270,8 @@ class CenterlineChecker(DenseCenterlineChecker):
             # Largest distance (in cells, with a margin far above rounding) between neighbouring samples of one
             # pose: the kernel's proof step.
             lx, ly = self._lx.reshape(P, K, C), self._ly.reshape(P, K, C)
-            along = float(np.hypot(np.diff(lx, axis=2), np.diff(ly, axis=2)).max()) if C > 1 else 0.0
+            dx, dy = np.diff(lx, axis=2), np.diff(ly, axis=2)
+            along = float(np.sqrt(dx * dx + dy * dy).max()) if C > 1 else 0.0  # (within an ulp of hypot's)
             self._step_sample = max(along, 1e-9) * inv * (1 + 1e-9) + 1e-12
             self._discs = _covering_discs(lx, ly, inv)
             kernel = self._c.CenterlineKernel(
@@ -301,6 +301,7 @@ class CenterlineChecker(DenseCenterlineChecker):
         self._g_ly = self._ly[flat]
         self._g_prim = np.repeat(np.arange(P), nk * nc)
         self._s_pose = (np.arange(P * K * C) // C)[flat]  # (G, kb*cb) flat (primitive, pose) index per sample
+        rmax = float(np.hypot(self._lx, self._ly).max())
         pad = int(math.ceil((rmax + self._reach) * inv)) + M + 2
         self._pad = pad
         Hp, Wp = ny + 2 * pad, nx + 2 * pad
