@@ -375,7 +375,7 @@ def reference_search(
         expansions += 1
         # >>> beyond the paper: analytic expansion (a direct curve to the goal)
         if analytic is not None:
-            shot = analytic.attempt(pose, expansions)
+            shot = analytic.attempt(float(pose[0]), float(pose[1]), float(pose[2]), expansions)
             if shot is not None:
                 return SearchOutcome(
                     "success",

@@ -1199,66 +1199,7 @@ static PyObject *Footprint_branch_free(FootprintObject *self, PyObject *const *a
     return footprint_branches(self, args, nargs, 1);
 }
 
-/* curve_free(x0, y0, psi0, segments ((curvature, signed length), ...), step) -> bool: every pose along the
- * constant-curvature pieces driven from (x0, y0, psi0), at most step (m of arc) apart with every piece's end
- * a pose, passes fp_pose_box (the start pose itself is not checked); poses whose boundary is provably clear
- * from an earlier pose's bound are skipped as in branch_hits.  An analytic curve's check. */
-static PyObject *Footprint_curve_free(FootprintObject *self, PyObject *args) {
-    double x, y, psi, step;
-    PyObject *o_segs;
-    if (!self->nbufs || !self->have_box) {
-        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_box first");
-        return NULL;
-    }
-    if (!PyArg_ParseTuple(args, "dddOd", &x, &y, &psi, &o_segs, &step)) return NULL;
-    if (!(step > 0.0)) {
-        PyErr_SetString(PyExc_ValueError, "curve_free: step must be > 0");
-        return NULL;
-    }
-    PyObject *seq = PySequence_Fast(o_segs, "curve_free: segments must be a sequence");
-    if (seq == NULL) return NULL;
-    const Py_ssize_t ns = PySequence_Fast_GET_SIZE(seq);
-    const double need = self->thr + self->skip_margin, move = self->step_move;
-    double bound = -INFINITY; /* the last checked pose's bound, minus what was driven since */
-    int free = 1;
-    for (Py_ssize_t i = 0; i < ns && free; i++) {
-        double kappa, len;
-        if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "dd", &kappa, &len)) {
-            Py_DECREF(seq);
-            return NULL;
-        }
-        const Py_ssize_t n = (Py_ssize_t)ceil(fabs(len) / step - 1e-9) > 0 ? (Py_ssize_t)ceil(fabs(len) / step - 1e-9) : 1;
-        const double c0 = cos(psi), s0 = sin(psi);
-        double px = x, py = y, pp = psi;
-        for (Py_ssize_t j = 1; j <= n; j++) {
-            const double sj = len * (double)j / (double)n;
-            pp = psi + kappa * sj;
-            if (fabs(kappa * sj) < 1e-9) {
-                px = x + c0 * sj;
-                py = y + s0 * sj;
-            } else {
-                px = x + (sin(pp) - s0) / kappa;
-                py = y - (cos(pp) - c0) / kappa;
-            }
-            /* one step of at most step_move for every body point (arc <= step, curvature <= the primitives') */
-            bound -= move * (fabs(len) / (double)n) / step;
-            if (bound > need) continue;
-            if (fp_pose_box(self, px, py, cos(pp), sin(pp), &bound)) {
-                free = 0;
-                break;
-            }
-        }
-        x = px;
-        y = py;
-        psi = pp;
-    }
-    Py_DECREF(seq);
-    return PyBool_FromLong(free);
-}
-
 static PyMethodDef Footprint_methods[] = {
-    {"curve_free", (PyCFunction)Footprint_curve_free, METH_VARARGS,
-     "curve_free(x0, y0, psi0, segments, step) -> bool: every pose of an analytic curve passes"},
     {"set_box", (PyCFunction)Footprint_set_box, METH_VARARGS,
      "set_box(x0, x1, h, bucket, nbx, nby, table, tw, reach): the rectangle and its edge buckets for branch_hits"},
     {"set_branches", (PyCFunction)Footprint_set_branches, METH_VARARGS,
@@ -1347,34 +1288,38 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
     return out;
 }
 
-/* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores. */
+/* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores.
+ * slack: < 0 computes every candidate; >= 0 may skip a candidate whose total is provably above the smallest
+ * so far plus slack (see below; a skipped candidate's total is stored as NaN), so the minimum and every
+ * candidate within slack of it are still computed exactly. */
 static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
                     double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
-                    double *min_out) {
+                    double *min_out, double slack) {
+    const int prune = slack >= 0.0;
     const double c = cos(phi), s = sin(phi);
-    double X[4], Y[4], P[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
+    /* sin and cos of P = (phi, -phi, phi, -phi): those of phi are c and s (the same libm calls) */
+    const double sn = sin(-phi), cn = cos(-phi);
+    double X[4], Y[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
     X[0] = X[1] = x;
     X[2] = X[3] = x * c + y * s;
     Y[0] = y;
     Y[1] = -y;
     Y[2] = x * s - y * c;
     Y[3] = -Y[2];
-    P[0] = P[2] = phi;
-    P[1] = P[3] = -phi;
     for (int tr = 0; tr < 4; tr++) {
-        const double sp = sin(P[tr]), cp = cos(P[tr]);
+        const double sp = (tr & 1) ? sn : s, cp = (tr & 1) ? cn : c;
         zr[0][tr] = X[tr] - sp;
         zr[1][tr] = X[tr] + sp;
         zi[0][tr] = Y[tr] - 1.0 + cp;
         zi[1][tr] = Y[tr] - 1.0 - cp;
-        for (int z = 0; z < 2; z++) {
-            r2[z][tr] = zr[z][tr] * zr[z][tr] + zi[z][tr] * zi[z][tr];
-            th[z][tr] = atan2(zi[z][tr], zr[z][tr]);
-        }
+        for (int z = 0; z < 2; z++) r2[z][tr] = zr[z][tr] * zr[z][tr] + zi[z][tr] * zi[z][tr];
     }
-    /* per transform, computed once when first needed (as _solve computes them once per block) */
+    /* Computed once when first needed (as _solve computes them once per block), so a pruned candidate costs
+     * no transcendental call: th (the arguments of zm, zp), LRL's a, the roots of the LRLR words. */
+    int have_th[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+#define RS_TH(z, tr) (have_th[z][tr] ? th[z][tr] : (have_th[z][tr] = 1, th[z][tr] = atan2(zi[z][tr], zr[z][tr])))
     double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
-    int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0};
+    int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0}, have_u12[4] = {0, 0, 0, 0}, have_u0[4] = {0, 0, 0, 0};
     double best = NAN;
     for (Py_ssize_t k = 0; k < C; k++) {
         const double *q = prog + RS_W * k;
@@ -1383,16 +1328,10 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
         const double n_u = q[16], cst = q[17];
         if (kind == 0) {
             const int z = (int)q[2];
-            const double Ar = q[3], Ai = q[4], Br = q[5], Bi = q[6], beta = q[7], a2 = q[8], sign = q[9];
+            const double beta = q[7], a2 = q[8], sign = q[9]; /* A = q[3] + i q[4], B = q[5] + i q[6] */
             double disc = beta * beta - a2 + r2[z][tr];
             if (disc < 0.0 && disc > -RS_DISC_EPS) disc = 0.0;
             u = sign * sqrt(disc) - beta;
-            /* Only the minimum wanted: a candidate whose total cannot be below the best so far is skipped.
-             * total = ((|t| + |v|) + n_u |u|) + const >= n_u |u| + const computed alike (|t| + |v| >= 0 and
-             * rounding is monotone), so when that bound exceeds the best, so does the total (NaN: not
-             * skipped).  The minimum does not depend on which other candidates were computed. */
-            if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue;
-            t = th[z][tr] - atan2(Ai + u * Bi, Ar + u * Br);
         } else if (kind == 1) {
             if (!have_lrl[tr]) {
                 double qq = sqrt(r2[0][tr]) / 4.0;
@@ -1401,25 +1340,47 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
                 have_lrl[tr] = 1;
             }
             u = q[9] * lrl_a[tr] + q[10];
-            t = th[0][tr] + 0.5 * u + q[11];
         } else {
             if (!have_r[tr]) {
                 rr[tr] = sqrt(r2[1][tr]);
-                u1[tr] = rs_acos((2.0 + rr[tr]) / 4.0);
-                u2[tr] = rs_acos((2.0 - rr[tr]) / 4.0);
-                u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
                 have_r[tr] = 1;
             }
-            const double arg_w = th[1][tr] - RS_HALF_PI;
             const int j = (int)q[9];
             if (kind == 2) {
+                if (!have_u12[tr]) {
+                    u1[tr] = rs_acos((2.0 + rr[tr]) / 4.0);
+                    u2[tr] = rs_acos((2.0 - rr[tr]) / 4.0);
+                    have_u12[tr] = 1;
+                }
                 u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
-                t = u + arg_w + (j < 2 ? RS_PI : 0.0);
             } else {
+                if (!have_u0[tr]) {
+                    u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
+                    have_u0[tr] = 1;
+                }
                 u = j == 0 ? u0[tr] : -u0[tr];
-                if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue; /* as above */
-                t = arg_w + atan2(sin(u), cos(u) - 2.0);
             }
+        }
+        /* Pruning: a candidate whose total cannot be within slack of the best so far is skipped.
+         * total = ((|t| + |v|) + n_u |u|) + const >= n_u |u| + const computed alike (|t| + |v| >= 0 and
+         * rounding is monotone), so when that bound exceeds best + slack, so does the total, and the best so
+         * far is >= the minimum (NaN: not skipped).  The minimum does not depend on which other candidates
+         * were computed. */
+        if (prune && n_u * fabs(u) + cst > best + slack) {
+            if (t_out != NULL) tot_out[k * stride] = NAN;
+            continue;
+        }
+        if (kind == 0) {
+            const int z = (int)q[2];
+            t = RS_TH(z, tr) - atan2(q[4] + u * q[6], q[3] + u * q[5]);
+        } else if (kind == 1) {
+            t = RS_TH(0, tr) + 0.5 * u + q[11];
+        } else {
+            const double arg_w = RS_TH(1, tr) - RS_HALF_PI;
+            if (kind == 2)
+                t = u + arg_w + ((int)q[9] < 2 ? RS_PI : 0.0);
+            else
+                t = arg_w + atan2(sin(u), cos(u) - 2.0);
         }
         const double alpha = q[12], beta = q[13], gamma = q[14], delta = q[15];
         const double v = rs_rep(alpha * t + beta * u + gamma * phi + delta, rep);
@@ -1434,6 +1395,7 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
         best = fmin(best, total);
     }
     if (min_out != NULL) *min_out = best;
+#undef RS_TH
 }
 
 static int rs_program(PyObject *o, Py_buffer *b, Py_ssize_t C) {
@@ -1464,7 +1426,7 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
         for (Py_ssize_t i = 0; i < n; i++) {
             const double xi = flip ? -x[i] : x[i], pi_ = flip ? -ph[i] : ph[i];
             rs_goal(xi, y[i], pi_, (const double *)pb.buf, C, flip, rep, (double *)b[3].buf + i,
-                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL);
+                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL, -1.0);
         }
     }
     for (int i = nb - 1; i >= 0; i--) PyBuffer_Release(&b[i]);
@@ -1486,7 +1448,7 @@ static double rs_length_one(const double *p, double gx, double gy, double gp, do
         phi = -phi;
     }
     double m;
-    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m);
+    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m, 0.0);
     return m * radius;
 }
 
@@ -1522,6 +1484,479 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     PyBuffer_Release(&pb);
     Py_RETURN_NONE;
 }
+
+/* =============================================================================================================
+ * Analytic expansion ("shots", hastar_cli/planning/analytic.py): the shortest Reeds-Shepp / Dubins curve from
+ * a popped pose to the goal and the planner's own collision check along it, in one call.
+ *
+ * ShotKernel(gx, gy, gpsi, radius, program, C, words, flip, rep, sign, step, speed_factor, footprint, field, nx,
+ *            ny, res, inv_res, offsets)
+ *   program, C, flip, rep: the candidate set as rs_solve takes it (reeds_shepp._CompiledSolver).
+ *   words f64[SHOT_WORD_W*C]: per candidate its segments in driving order (reeds_shepp._Candidate.segments,
+ *     the transforms applied): count, then per segment (letter +1 L / -1 R / 0 S, source 0 t / 1 u / 2 v, coef,
+ *     const); a u-segment's value is coef * u + const.
+ *   sign: the restriction's sign filter (0 both, +1 forward, -1 reverse).  step: the primitives' pose step (m).
+ *   speed_factor: the largest speed of a checked body point per unit of rear-axle arc at the curve's curvature
+ *     (with a margin), so two checked poses dS of arc apart have every point within dS * speed_factor.
+ *   footprint: a FootprintKernel with set_box done (footprint mode), or None: the centerline mode on the
+ *     Chebyshev field of the inflated map (chebyshev_field; 0 = occupied) of nx x ny cells of size res, cell of a
+ *     point floor(coordinate * inv_res) (the primitives' centerline check), samples at offsets f64[m] along the
+ *     heading (ascending, evenly spaced).
+ *
+ * path(x, y, psi) -> segments: reeds_shepp.shortest_path's choice, as ((curvature 1/m, signed length m,
+ *   letter), ...): the candidates' t, u, v and totals from rs_goal (the compiled solver the module uses, same
+ *   numbers), then among those within 1e-9 of the shortest (normalised) the first with the fewest segments,
+ *   then the fewest cusps, after the same sign filter, zero-segment drop (|s| <= 1e-12) and merge.
+ * check(x, y, psi, pieces) -> bool: every pose along the pieces ((curvature, signed length), ...) driven from
+ *   (x, y, psi), at most step apart with every piece's end a pose (analytic.sampled_curve_free's poses: per
+ *   piece n = max(1, ceil(|len| / step - 1e-9)) steps at np.linspace's arc values, each pose from the piece's
+ *   start by geometry.vehicle.arc_poses' formula), passes the check (the start pose itself is not checked).
+ * shot(x, y, psi) -> segments or None: path, then check; None when the curve collides.
+ *
+ * The order poses are tested in does not change the answer (the curve is free when every pose is), so it is
+ * chosen to reject early: first every SHOT_STRIDE-th pose and the last, then the poses between them.  A pose
+ * is not tested when an already tested one proves it free: the test returns a bound b on its clearance
+ * (footprint: fp_pose_box's lower bound on the distance from the rectangle to every edge; centerline:
+ * (d - 1 - 2e-6) res - h from the field value d at the cell of the centerline's midpoint, h the largest offset
+ * from the midpoint), and a pose dS of arc away (either side) has every body point within dS * speed_factor
+ * of where it is at the tested one.  Footprint: b - dS * speed_factor > thr + skip_margin proves it as in
+ * branch_hits.  Centerline: b - dS * speed_factor > 0 means each of its samples is within
+ * h + dS * speed_factor < (d - 1 - 1e-6) res of the tested pose's midpoint, so its computed cell coordinates
+ * differ from the midpoint's by less than d - 1 in each axis (rounding is far below 1e-6 cell) and its cell is
+ * within Chebyshev distance d - 2 of the midpoint's cell: free and on the grid (covering discs, above).  A
+ * centerline pose not proven by its midpoint has every sample looked up, skipping the samples of the pose
+ * that the previous lookup proves (first_hits' rule).
+ * ============================================================================================================= */
+#define SHOT_MAXSEG 5
+#define SHOT_WORD_W (1 + 4 * SHOT_MAXSEG)
+#define SHOT_STRIDE 8
+
+typedef struct {
+    PyObject_HEAD
+    Py_buffer bufs[4]; /* program, words, offsets, field */
+    int nbufs;
+    const double *prog, *words;
+    Py_ssize_t C;
+    int flip, rep, sign;
+    double gx, gy, gp, radius, step, per_m, need;
+    double *t, *u, *v, *tot; /* scratch, C each */
+    double *bound;           /* scratch: bounds of the first pass's poses */
+    Py_ssize_t nbound;
+    FootprintObject *fp; /* footprint mode (a reference is held), else NULL */
+    const uint8_t *field;
+    Py_ssize_t nx, ny, m;
+    double res, inv_res, amid, half;
+    const double *offs;
+    Py_ssize_t skip[256];
+    long long tested; /* poses tested, over the kernel's life (a diagnostic) */
+} ShotObject;
+
+typedef struct {
+    double x, y, p, kappa, len, ds, S0;
+    Py_ssize_t n, first;
+} shot_piece;
+
+static void Shot_dealloc(ShotObject *self) {
+    for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+    PyMem_Free(self->t);
+    PyMem_Free(self->bound);
+    Py_XDECREF((PyObject *)self->fp);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Shot_init(ShotObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *o_prog, *o_words, *o_fp, *o_field, *o_offs;
+    if (self->nbufs || self->t != NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "ShotKernel is already initialised");
+        return -1;
+    }
+    if (!PyArg_ParseTuple(args, "ddddOnOiiiddOOnnddO", &self->gx, &self->gy, &self->gp, &self->radius, &o_prog,
+                          &self->C, &o_words, &self->flip, &self->rep, &self->sign, &self->step, &self->per_m, &o_fp,
+                          &o_field, &self->nx, &self->ny, &self->res, &self->inv_res, &o_offs))
+        return -1;
+    if (!(self->radius > 0.0) || !(self->step > 0.0) || !(self->per_m >= 1.0) || self->rep < 0 || self->rep > 2 ||
+        self->sign < -1 || self->sign > 1) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: bad radius, step, speed factor or restriction");
+        return -1;
+    }
+    if (rs_program(o_prog, &self->bufs[0], self->C) < 0) return -1;
+    self->nbufs = 1;
+    if (get_buffer(o_words, &self->bufs[1], 8, SHOT_WORD_W * self->C, 0, "words") < 0) return -1;
+    self->nbufs = 2;
+    self->prog = (const double *)self->bufs[0].buf;
+    self->words = (const double *)self->bufs[1].buf;
+    for (Py_ssize_t k = 0; k < self->C; k++) {
+        const double *w = self->words + SHOT_WORD_W * k;
+        if (!(w[0] >= 1.0 && w[0] <= SHOT_MAXSEG)) {
+            PyErr_SetString(PyExc_ValueError, "ShotKernel: a word has 1 to 5 segments");
+            return -1;
+        }
+    }
+    self->t = (double *)PyMem_Malloc(sizeof(double) * 4 * (size_t)self->C);
+    if (self->t == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    self->u = self->t + self->C;
+    self->v = self->u + self->C;
+    self->tot = self->v + self->C;
+    if (o_fp != Py_None) {
+        if (!PyObject_TypeCheck(o_fp, &FootprintType) || !((FootprintObject *)o_fp)->nbufs ||
+            !((FootprintObject *)o_fp)->have_box) {
+            PyErr_SetString(PyExc_TypeError, "ShotKernel: footprint must be a FootprintKernel after set_box");
+            return -1;
+        }
+        Py_INCREF(o_fp);
+        self->fp = (FootprintObject *)o_fp;
+        self->need = self->fp->thr + self->fp->skip_margin;
+        return 0;
+    }
+    /* centerline */
+    if (self->nx <= 0 || self->ny <= 0 || !(self->res > 0.0) || !(self->inv_res > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: bad grid");
+        return -1;
+    }
+    if (get_buffer(o_offs, &self->bufs[2], 8, 1, 0, "offsets") < 0) return -1;
+    self->nbufs = 3;
+    if (get_buffer(o_field, &self->bufs[3], 1, self->nx * self->ny, 0, "field") < 0) return -1;
+    self->nbufs = 4;
+    self->offs = (const double *)self->bufs[2].buf;
+    self->m = self->bufs[2].len / 8;
+    self->field = (const uint8_t *)self->bufs[3].buf;
+    const double a0 = self->offs[0], a1 = self->offs[self->m - 1];
+    double gap = 0.0;
+    for (Py_ssize_t i = 0; i + 1 < self->m; i++) {
+        const double g = self->offs[i + 1] - self->offs[i];
+        if (!(g >= 0.0)) {
+            PyErr_SetString(PyExc_ValueError, "ShotKernel: offsets must be ascending");
+            return -1;
+        }
+        if (g > gap) gap = g;
+    }
+    self->amid = 0.5 * (a0 + a1);
+    double h = 0.0;
+    for (Py_ssize_t i = 0; i < self->m; i++) h = fmax(h, fabs(self->offs[i] - self->amid));
+    self->half = h * (1.0 + 1e-12) + 1e-12;
+    /* first_hits' skip table: after a sample at field value d, the next skip[d] samples of the pose are free */
+    const double sc = fmax(gap, 1e-9) * self->inv_res * (1.0 + 1e-9) + 1e-12;
+    for (int d = 0; d < 256; d++) {
+        const double slack = (double)d - 1.0 - 2e-6;
+        self->skip[d] = slack > 0.0 ? (Py_ssize_t)(slack / sc * (1.0 - 1e-12)) : 0;
+    }
+    self->need = 0.0;
+    return 0;
+}
+
+/* Field value at the cell of (wx, wy), the primitives' centerline arithmetic; 0 (occupied) off the grid. */
+static inline int shot_field(const ShotObject *k, double wx, double wy) {
+    const double fx = exact_floor(wx * k->inv_res), fy = exact_floor(wy * k->inv_res);
+    if (fx >= 0.0 && fx < (double)k->nx && fy >= 0.0 && fy < (double)k->ny)
+        return k->field[(Py_ssize_t)fy * k->nx + (Py_ssize_t)fx];
+    return 0;
+}
+
+/* 1 when the pose fails the check; else 0 with *bound (see the section's comment). */
+static int shot_pose_hits(ShotObject *k, double px, double py, double p, double *bound) {
+    const double c = cos(p), s = sin(p);
+    k->tested++;
+    if (k->fp != NULL) return fp_pose_box(k->fp, px, py, c, s, bound);
+    if (!(fabs(px) < 1e15 && fabs(py) < 1e15)) return 1; /* (exact_floor's range) */
+    const int dm = shot_field(k, px + c * k->amid, py + s * k->amid);
+    *bound = ((double)dm - 1.0 - 2e-6) * k->res - k->half;
+    if (*bound > 0.0) return 0;
+    for (Py_ssize_t i = 0; i < k->m;) {
+        const double a = k->offs[i];
+        const int d = shot_field(k, px + c * a, py + s * a);
+        if (d == 0) return 1;
+        i += k->skip[d] + 1;
+    }
+    return 0;
+}
+
+/* geometry.vehicle.arc_poses for one arc value s from (x0, y0, p0) (np.sinc as numpy computes it) */
+static inline void shot_arc(double x0, double y0, double p0, double kappa, double s, double *out) {
+    const double half = 0.5 * kappa * s;
+    const double xs = half / RS_PI;
+    const double yy = RS_PI * (xs == 0.0 ? 1.0e-20 : xs);
+    const double chord = s * (sin(yy) / yy);
+    const double mid = p0 + half;
+    out[0] = x0 + chord * cos(mid);
+    out[1] = y0 + chord * sin(mid);
+    out[2] = p0 + kappa * s;
+}
+
+/* pose g (0-based, after the start) of the curve: its pose and its arc from the start */
+static inline void shot_pose(const shot_piece *pc, Py_ssize_t np_, Py_ssize_t g, double *out, double *S) {
+    Py_ssize_t i = 0;
+    while (i + 1 < np_ && g >= pc[i + 1].first) i++;
+    const shot_piece *q = pc + i;
+    const Py_ssize_t j = g - q->first + 1;
+    const double s = j == q->n ? q->len : (double)j * q->ds + 0.0; /* np.linspace(0, len, n + 1)[j] */
+    if (out != NULL) shot_arc(q->x, q->y, q->p, q->kappa, s, out);
+    *S = q->S0 + fabs(s);
+}
+
+/* Lay out the pieces from (x, y, p): their start poses, steps, arcs; returns the number of poses (-1: error). */
+static Py_ssize_t shot_layout(const ShotObject *k, double x, double y, double p, const double *kl, Py_ssize_t np_,
+                              shot_piece *pc) {
+    Py_ssize_t total = 0;
+    double S = 0.0;
+    for (Py_ssize_t i = 0; i < np_; i++) {
+        const double kappa = kl[2 * i], len = kl[2 * i + 1];
+        if (!isfinite(kappa) || !isfinite(len)) return -1;
+        const double nn = ceil(fabs(len) / k->step - 1e-9);
+        if (!(nn < 1e7)) return -1;
+        const Py_ssize_t n = nn >= 1.0 ? (Py_ssize_t)nn : 1;
+        pc[i] = (shot_piece){x, y, p, kappa, len, len / (double)n, S, n, total};
+        double end[3];
+        shot_arc(x, y, p, kappa, len, end);
+        x = end[0];
+        y = end[1];
+        p = end[2];
+        S += fabs(len);
+        total += n;
+    }
+    return total;
+}
+
+/* 1 free, 0 collides, -1 error (set).  kl: np_ pieces (curvature, signed length). */
+static int shot_check(ShotObject *k, double x, double y, double p, const double *kl, Py_ssize_t np_) {
+    shot_piece pc[SHOT_MAXSEG];
+    if (np_ > SHOT_MAXSEG) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: at most 5 pieces");
+        return -1;
+    }
+    const Py_ssize_t N = shot_layout(k, x, y, p, kl, np_, pc);
+    if (N < 0) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: bad pieces");
+        return -1;
+    }
+    if (N == 0) return 1;
+    /* first pass: poses SHOT_STRIDE-1, 2 SHOT_STRIDE-1, ... and the last (index i of the pass: pose pass1(i)) */
+    const Py_ssize_t n1 = (N + SHOT_STRIDE - 1) / SHOT_STRIDE;
+    if (n1 > k->nbound) {
+        double *b = (double *)PyMem_Realloc(k->bound, sizeof(double) * (size_t)n1);
+        if (b == NULL) {
+            PyErr_NoMemory();
+            return -1;
+        }
+        k->bound = b;
+        k->nbound = n1;
+    }
+    double *bd = k->bound;
+    const double need = k->need, f = k->per_m;
+    double pose[3], Sa = 0.0, ba = -INFINITY;
+    for (Py_ssize_t i = 0; i < n1; i++) {
+        const Py_ssize_t g = i + 1 < n1 ? (i + 1) * SHOT_STRIDE - 1 : N - 1;
+        double S;
+        shot_pose(pc, np_, g, NULL, &S);
+        const double derived = ba - (S - Sa) * f;
+        if (derived > need) {
+            bd[i] = derived;
+            continue;
+        }
+        shot_pose(pc, np_, g, pose, &S);
+        if (shot_pose_hits(k, pose[0], pose[1], pose[2], &bd[i])) return 0;
+        Sa = S;
+        ba = bd[i];
+    }
+    /* second pass: the poses between, each proven by its nearest tested neighbours or tested */
+    for (Py_ssize_t i = 0; i < n1; i++) {
+        const Py_ssize_t hi = i + 1 < n1 ? (i + 1) * SHOT_STRIDE - 1 : N - 1, lo = i * SHOT_STRIDE - 1;
+        double SL = 0.0, SR, bL = -INFINITY;
+        const double bR = bd[i];
+        shot_pose(pc, np_, hi, NULL, &SR);
+        if (lo >= 0) {
+            shot_pose(pc, np_, lo, NULL, &SL);
+            bL = bd[i - 1];
+        }
+        for (Py_ssize_t g = lo + 1; g < hi; g++) {
+            double S;
+            shot_pose(pc, np_, g, NULL, &S);
+            if (bL - (S - SL) * f > need || bR - (SR - S) * f > need) continue;
+            shot_pose(pc, np_, g, pose, &S);
+            double b;
+            if (shot_pose_hits(k, pose[0], pose[1], pose[2], &b)) return 0;
+            SL = S;
+            bL = b;
+        }
+    }
+    return 1;
+}
+
+/* reeds_shepp._Candidate.segments for candidate c: (letter, normalised signed length), returns the count */
+static int shot_segments(const ShotObject *k, Py_ssize_t c, double seg[SHOT_MAXSEG][2]) {
+    const double *w = k->words + SHOT_WORD_W * c;
+    const int n = (int)w[0];
+    int out = 0;
+    for (int i = 0; i < n; i++) {
+        const double *q = w + 1 + 4 * i;
+        const int src = (int)q[1];
+        double x = src == 0 ? k->t[c] : (src == 2 ? k->v[c] : q[2] * k->u[c] + q[3]);
+        if (k->sign != 0 && !((double)k->sign * x > 0.0)) x = 0.0; /* the wrong sign (within eps) is zero */
+        if (!(fabs(x) > 1e-12)) continue;                            /* _ZERO_SEG */
+        if (out > 0 && seg[out - 1][0] == q[0] && (seg[out - 1][1] > 0.0) == (x > 0.0)) {
+            seg[out - 1][1] = seg[out - 1][1] + x; /* _merge */
+        } else {
+            seg[out][0] = q[0];
+            seg[out][1] = x;
+            out++;
+        }
+    }
+    return out;
+}
+
+/* shortest_path's segments from (x, y, p): kl (curvature, signed length) and letters; returns the count. */
+static int shot_path(ShotObject *k, double x, double y, double p, double *kl, double *letters) {
+    const double c = cos(p), sn = sin(p);
+    const double dx = k->gx - x, dy = k->gy - y;
+    double X = (c * dx + sn * dy) / k->radius;
+    const double Y = (c * dy - sn * dx) / k->radius;
+    double phi = np_remainder(k->gp - p + RS_PI, RS_TWO_PI) - RS_PI;
+    if (k->flip) {
+        X = -X;
+        phi = -phi;
+    }
+    rs_goal(X, Y, phi, k->prog, k->C, k->flip, k->rep, k->t, k->u, k->v, k->tot, 1, NULL, 1e-9);
+    double lo = NAN;
+    for (Py_ssize_t i = 0; i < k->C; i++) lo = fmin(lo, k->tot[i]); /* np.nanmin */
+    int best_n = -1, best_cusps = 0;
+    double best[SHOT_MAXSEG][2];
+    for (Py_ssize_t i = 0; i < k->C; i++) {
+        if (!(k->tot[i] <= lo + 1e-9)) continue;
+        double seg[SHOT_MAXSEG][2];
+        const int n = shot_segments(k, i, seg);
+        int cusps = 0;
+        for (int j = 0; j + 1 < n; j++) cusps += (seg[j][1] > 0.0) != (seg[j + 1][1] > 0.0);
+        if (best_n < 0 || n < best_n || (n == best_n && cusps < best_cusps)) {
+            best_n = n;
+            best_cusps = cusps;
+            memcpy(best, seg, sizeof(seg));
+        }
+    }
+    if (best_n < 0) return -1;
+    for (int j = 0; j < best_n; j++) {
+        letters[j] = best[j][0];
+        kl[2 * j] = best[j][0] / k->radius;
+        kl[2 * j + 1] = best[j][1] * k->radius;
+    }
+    return best_n;
+}
+
+static int shot_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t want, double *v) {
+    if (nargs != want) {
+        PyErr_Format(PyExc_TypeError, "ShotKernel: expected %zd arguments", want);
+        return -1;
+    }
+    for (int i = 0; i < 3; i++) {
+        v[i] = PyFloat_AsDouble(args[i]);
+        if (v[i] == -1.0 && PyErr_Occurred()) return -1;
+    }
+    return 0;
+}
+
+static PyObject *shot_tuple(const double *kl, const double *letters, int n) {
+    PyObject *out = PyTuple_New(n);
+    for (int j = 0; out != NULL && j < n; j++) {
+        PyObject *item = Py_BuildValue("(ddi)", kl[2 * j], kl[2 * j + 1], (int)letters[j]);
+        if (item == NULL) {
+            Py_CLEAR(out);
+            break;
+        }
+        PyTuple_SET_ITEM(out, j, item);
+    }
+    return out;
+}
+
+static PyObject *Shot_path(ShotObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double v[3], kl[2 * SHOT_MAXSEG], letters[SHOT_MAXSEG];
+    if (shot_args(args, nargs, 3, v) < 0) return NULL;
+    const int n = shot_path(self, v[0], v[1], v[2], kl, letters);
+    if (n < 0) {
+        PyErr_SetString(PyExc_ArithmeticError, "ShotKernel: no candidate has a length");
+        return NULL;
+    }
+    return shot_tuple(kl, letters, n);
+}
+
+static PyObject *Shot_shot(ShotObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double v[3], kl[2 * SHOT_MAXSEG], letters[SHOT_MAXSEG];
+    if (shot_args(args, nargs, 3, v) < 0) return NULL;
+    const int n = shot_path(self, v[0], v[1], v[2], kl, letters);
+    if (n < 0) {
+        PyErr_SetString(PyExc_ArithmeticError, "ShotKernel: no candidate has a length");
+        return NULL;
+    }
+    const int free = shot_check(self, v[0], v[1], v[2], kl, n);
+    if (free < 0) return NULL;
+    if (!free) Py_RETURN_NONE;
+    return shot_tuple(kl, letters, n);
+}
+
+static PyObject *Shot_check(ShotObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double v[3], kl[2 * SHOT_MAXSEG];
+    if (shot_args(args, nargs, 4, v) < 0) return NULL;
+    PyObject *seq = PySequence_Fast(args[3], "ShotKernel.check: pieces must be a sequence");
+    if (seq == NULL) return NULL;
+    const Py_ssize_t np_ = PySequence_Fast_GET_SIZE(seq);
+    if (np_ > SHOT_MAXSEG) {
+        Py_DECREF(seq);
+        PyErr_SetString(PyExc_ValueError, "ShotKernel.check: at most 5 pieces");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < np_; i++) {
+        if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "dd", &kl[2 * i], &kl[2 * i + 1])) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+    }
+    Py_DECREF(seq);
+    const int free = shot_check(self, v[0], v[1], v[2], kl, np_);
+    if (free < 0) return NULL;
+    return PyBool_FromLong(free);
+}
+
+static PyObject *Shot_tested(ShotObject *self, void *closure) { return PyLong_FromLongLong(self->tested); }
+
+static PyGetSetDef Shot_getset[] = {
+    {"tested", (getter)Shot_tested, NULL, "poses tested so far (the others were proven free by a neighbour)", NULL},
+    {NULL, NULL, NULL, NULL, NULL},
+};
+
+static PyMethodDef Shot_methods[] = {
+    {"shot", (PyCFunction)(void (*)(void))Shot_shot, METH_FASTCALL,
+     "shot(x, y, psi) -> segments ((curvature, length, letter), ...) of the shortest curve, or None if it collides"},
+    {"path", (PyCFunction)(void (*)(void))Shot_path, METH_FASTCALL,
+     "path(x, y, psi) -> the shortest curve's segments, unchecked"},
+    {"check", (PyCFunction)(void (*)(void))Shot_check, METH_FASTCALL,
+     "check(x, y, psi, pieces) -> bool: every pose along the pieces passes"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject ShotType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "hastar_cli.native._kernels.ShotKernel",
+    .tp_basicsize = sizeof(ShotObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "Analytic expansion: the shortest Reeds-Shepp / Dubins curve to the goal and its collision check.",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Shot_init,
+    .tp_dealloc = (destructor)Shot_dealloc,
+    .tp_methods = Shot_methods,
+    .tp_getset = Shot_getset,
+};
+
+/* Adds ShotKernel to the module (called from PyInit__kernels). */
+static int shots_register(PyObject *m) {
+    if (PyType_Ready(&ShotType) < 0) return -1;
+    Py_INCREF(&ShotType);
+    if (PyModule_AddObject(m, "ShotKernel", (PyObject *)&ShotType) < 0) {
+        Py_DECREF(&ShotType);
+        return -1;
+    }
+    return 0;
+}
+/* ============================================================================== end of analytic expansion == */
 
 /*
  * near_edges(centres: f64[2*nc], nc, a: f64[2*ne], b: f64[2*ne], ne, radius, out: uint8[nc*ne])
@@ -1840,6 +2275,10 @@ PyMODINIT_FUNC PyInit__kernels(void) {
     Py_INCREF(&LengthType);
     if (PyModule_AddObject(m, "LengthHeuristic", (PyObject *)&LengthType) < 0) {
         Py_DECREF(&LengthType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    if (shots_register(m) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -62,15 +62,17 @@ class CurveChecker(Protocol):
         """Index of the first pose (local frame, (n, 3)) that fails, or n when all pass."""
         ...
 
-    def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
-        """Every pose along the constant-curvature pieces (curvature 1/m, signed length m) driven from
-        ``start``, at most ``step`` m of arc apart with every piece's end a pose, passes."""
+    def kernel_args(self, curvature: float) -> tuple | None:
+        """The check's part of the compiled :class:`ShotKernel`'s arguments for curves of |curvature| at most
+        ``curvature`` (1/m): (speed factor, footprint kernel or None, field, nx, ny, res, inv_res, offsets),
+        see hastar_cli/native/_kernels.c; None when the check is not compiled."""
         ...
 
 
 def sampled_curve_free(checker: CurveChecker, start: np.ndarray, pieces, step: float) -> bool:
-    """:meth:`CurveChecker.curve_free` by sampling the poses and checking them piece by piece (the first failing
-    piece stops it)."""
+    """Every pose along the constant-curvature pieces (curvature 1/m, signed length m) driven from ``start``,
+    at most ``step`` m of arc apart with every piece's end a pose, passes ``checker`` (the start pose itself is
+    not checked; the first failing piece stops it).  The compiled kernel's ``check`` tests the same poses."""
     from hastar_cli.geometry.vehicle import arc_poses
 
     pose = np.array(start, dtype=float)
@@ -85,26 +87,71 @@ def sampled_curve_free(checker: CurveChecker, start: np.ndarray, pieces, step: f
 
 
 class CenterlinePoses:
-    """The paper's centerline check for arbitrary poses (same samples and inflated map as the primitives)."""
+    """The paper's centerline check for arbitrary poses: the primitives' samples along the heading, each in
+    the cell floor(coordinate / resolution) of the inflated map (off the grid = occupied), the arithmetic of
+    :class:`~hastar_cli.planning.primitives.DenseCenterlineChecker`.  ``field``: the inflated map's Chebyshev
+    distance field (``CenterlineChecker.distance_field``) for the compiled check; made when needed if None."""
 
-    def __init__(self, occ, vehicle: Vehicle, spacing: float):
+    def __init__(self, occ, vehicle: Vehicle, spacing: float, field: np.ndarray | None = None):
         self.occ = occ
         self.offsets = vehicle.centerline_offsets(spacing)
-
-    def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
-        return sampled_curve_free(self, start, pieces, step)
+        self._flat = occ.inflated.ravel()
+        self._ny, self._nx = occ.inflated.shape
+        self._inv_res = 1.0 / occ.grid.resolution
+        self._field = field
 
     def first_collision(self, poses: np.ndarray) -> int:
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
         c, s = np.cos(poses[:, 2:3]), np.sin(poses[:, 2:3])
-        pts = np.column_stack([(poses[:, 0:1] + c * self.offsets).ravel(), (poses[:, 1:2] + s * self.offsets).ravel()])
-        hit = self.occ.occupied_at(pts).reshape(len(poses), -1).any(axis=1)
+        ix = np.floor((poses[:, 0:1] + c * self.offsets) * self._inv_res)
+        iy = np.floor((poses[:, 1:2] + s * self.offsets) * self._inv_res)
+        off = (ix < 0) | (ix >= self._nx) | (iy < 0) | (iy >= self._ny)
+        idx = np.where(off, 0, iy * self._nx + ix).astype(np.int64)
+        hit = (self._flat[idx] | off).any(axis=1)
         return int(hit.argmax()) if hit.any() else len(poses)
+
+    def kernel_args(self, curvature: float) -> tuple | None:
+        from hastar_cli.native.kernels import KERNELS
+
+        if KERNELS is None:
+            return None
+        if self._field is None:
+            field = np.empty((self._ny, self._nx), dtype=np.uint8)
+            KERNELS.chebyshev_field(np.ascontiguousarray(self.occ.inflated, dtype=np.uint8), self._ny, self._nx, field)
+            self._field = field
+        # a sample at offset a along the heading moves at sqrt(1 + (a kappa)^2) per unit of rear-axle arc
+        a = float(np.abs(self.offsets).max())
+        speed = math.hypot(1.0, a * curvature) * (1.0 + 1e-9)
+        offsets = np.ascontiguousarray(self.offsets, dtype=np.float64)
+        field = np.ascontiguousarray(self._field, dtype=np.uint8).ravel()
+        return (speed, None, field, self._nx, self._ny, float(self.occ.grid.resolution), self._inv_res, offsets)
+
+
+def _shot_kernel(goal: np.ndarray, radius: float, directions: str, checker, step: float):
+    """The compiled shortest curve + check (ShotKernel in hastar_cli/native/_kernels.c), or None (not built,
+    HASTAR_PURE_NUMPY=1, the Reeds-Shepp solver not in use, or a checker without a compiled test)."""
+    from hastar_cli.native.kernels import KERNELS
+    from hastar_cli.planning import reeds_shepp
+
+    if KERNELS is None or not hasattr(KERNELS, "ShotKernel") or not hasattr(checker, "kernel_args"):
+        return None
+    tables = reeds_shepp.kernel_tables(directions)  # type: ignore[arg-type]
+    args = checker.kernel_args(1.0 / radius)
+    if tables is None or args is None:
+        return None
+    prog, words, flip, rep, sign = tables
+    g = [float(v) for v in goal]
+    return KERNELS.ShotKernel(*g, float(radius), prog, len(prog), words, flip, rep, sign, float(step), *args)
 
 
 class AnalyticExpander:
-    """The search's :class:`~hastar_cli.planning.search.AnalyticExpansion`: ``expander(pose)`` -> :class:`Shot`
-    or None, tried at every ``interval``-th expansion (:meth:`attempt`).  Counts its attempts."""
+    """The search's :class:`~hastar_cli.planning.search.AnalyticExpansion`: ``expander(x, y, psi)`` ->
+    :class:`Shot` or None, tried when due (:meth:`attempt`).  Counts its attempts.
+
+    With the kernels built, the shortest curve is found and checked in one compiled call
+    (:func:`_shot_kernel`); otherwise by :func:`hastar_cli.planning.reeds_shepp.shortest_path` and
+    :func:`sampled_curve_free` (the same curves and poses).
+    """
 
     def __init__(
         self,
@@ -116,10 +163,8 @@ class AnalyticExpander:
         interval: int = 1,
         spacing: float | None = None,
     ):
-        from hastar_cli.planning import reeds_shepp
-
-        self._rs = reeds_shepp
         self.goal = np.asarray(goal, dtype=float)
+        self._gx, self._gy = float(self.goal[0]), float(self.goal[1])
         self.vehicle = vehicle
         self.radius = vehicle.min_turning_radius
         self.directions = directions
@@ -127,46 +172,56 @@ class AnalyticExpander:
         self.pose_step = float(pose_step)
         self.interval = max(1, int(interval))
         self.spacing = spacing
-        self._wait = 0
+        #: The next expansion at which an attempt is due (:meth:`attempt` returns None before it).
+        self.due = 1
         self.attempts = 0
         self.collided = 0
+        from hastar_cli.planning import reeds_shepp
 
-    def attempt(self, pose: np.ndarray, expansion: int) -> Shot | None:
-        """The curve from ``pose``, popped at the ``expansion``-th expansion (from 1), when an attempt is due.
+        self._rs = reeds_shepp
+        self._kernel = _shot_kernel(self.goal, self.radius, directions, checker, self.pose_step)
+
+    def attempt(self, x: float, y: float, psi: float, expansion: int) -> Shot | None:
+        """The curve from the pose (x, y, psi) popped at the ``expansion``-th expansion (from 1), when due.
 
         Fixed schedule (``spacing`` None): every ``interval``-th expansion.  Scheduled by distance: after an
         attempt from d metres away the next one waits ceil(d / spacing) expansions (at most ``MAX_WAIT``), so
         curves are tried often near the goal, where they succeed, and rarely far from it.
         """
-        if self.spacing is None:
-            if (expansion - 1) % self.interval:
-                return None
-            return self(pose)
-        self._wait -= 1
-        if self._wait > 0:
+        if expansion < self.due:
             return None
-        d = math.hypot(float(pose[0]) - self.goal[0], float(pose[1]) - self.goal[1])
-        self._wait = min(MAX_WAIT, max(1, math.ceil(d / self.spacing)))
-        return self(pose)
+        if self.spacing is None:
+            self.due = expansion + self.interval
+        else:
+            d = math.hypot(x - self._gx, y - self._gy)
+            self.due = expansion + min(MAX_WAIT, max(1, math.ceil(d / self.spacing)))
+        return self(x, y, psi)
 
-    def __call__(self, pose: np.ndarray) -> Shot | None:
+    def __call__(self, x: float, y: float, psi: float) -> Shot | None:
         self.attempts += 1
-        path = self._rs.shortest_path(pose, self.goal, self.radius, self.directions)  # type: ignore[arg-type]
+        if self._kernel is not None:
+            segs = self._kernel.shot(x, y, psi)
+            if segs is None:
+                self.collided += 1
+                return None
+            return self._shot(x, y, psi, [(k, s) for k, s, _ in segs], [steer for _, _, steer in segs])
+        path = self._rs.shortest_path((x, y, psi), self.goal, self.radius, self.directions)  # type: ignore[arg-type]
         segs = [s for s in path.segments if abs(s.length) > 0.0]
-        if not segs:
-            return Shot(np.array(pose, dtype=float), self.goal.copy(), (), (), 0.0, "")
         pieces = [(s.curvature(self.radius), float(s.length)) for s in segs]
-        if not self.checker.curve_free(np.asarray(pose, dtype=float), pieces, self.pose_step):
+        if pieces and not sampled_curve_free(self.checker, np.array([x, y, psi]), pieces, self.pose_step):
             self.collided += 1
             return None
-        steer = self.vehicle.max_steer
+        return self._shot(x, y, psi, pieces, [s.steer for s in segs])
+
+    def _shot(self, x: float, y: float, psi: float, pieces, steers) -> Shot:
+        max_steer = self.vehicle.max_steer
         return Shot(
-            start=np.array(pose, dtype=float),
+            start=np.array([x, y, psi], dtype=float),
             goal=self.goal.copy(),
-            segments=tuple((s.curvature(self.radius), float(s.length)) for s in segs),
-            deltas=tuple(float(s.steer) * steer for s in segs),
-            length=float(sum(abs(s.length) for s in segs)),
-            word=path.word,
+            segments=tuple((float(k), float(s)) for k, s in pieces),
+            deltas=tuple(float(st) * max_steer for st in steers),
+            length=float(sum(abs(s) for _, s in pieces)),
+            word="".join("LSR"[1 - int(st)] + ("+" if s >= 0 else "-") for st, (_, s) in zip(steers, pieces)),
         )
 
 

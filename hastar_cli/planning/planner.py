@@ -181,7 +181,9 @@ def _search_parts(problem: Problem, occ: OccupancyMap, polygons: list[np.ndarray
     prims = build_primitives(vehicle, list(spec.steering_angles), spec.speeds, spec.duration, spec.time_step, sampling)
     from hastar_cli.planning.analytic import CenterlinePoses
 
-    return prims, CenterlineChecker(occ, prims), CenterlinePoses(occ, vehicle, sampling.centerline_spacing)
+    centerline = CenterlineChecker(occ, prims)
+    field = getattr(centerline, "distance_field", None)  # the compiled curve check uses the same field
+    return prims, centerline, CenterlinePoses(occ, vehicle, sampling.centerline_spacing, field)
 
 
 def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:

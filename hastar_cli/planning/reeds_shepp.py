@@ -640,6 +640,45 @@ def _program(cs: _CandidateSet) -> np.ndarray:
     return np.ascontiguousarray(np.column_stack([prog, tail.astype(np.float64)]))
 
 
+#: Doubles per candidate in :func:`_words` (ShotKernel's SHOT_WORD_W: a count and 4 per segment, at most 5).
+_WORD_W = 21
+_LETTER = {"L": 1.0, "R": -1.0, "S": 0.0}
+
+
+def _words(cs: _CandidateSet) -> np.ndarray:
+    """The candidates' segments for the compiled shortest curve (ShotKernel in hastar_cli/native/_kernels.c): per
+    candidate, as :meth:`_Candidate.segments` lays them out (transforms applied, driving order), the count and
+    per segment (letter +1 L / -1 R / 0 S, source 0 t / 1 u / 2 v, coef, const; a u-segment is coef * u + const)."""
+    rows = np.zeros((len(cs.table), _WORD_W))
+    for i, c in enumerate(cs.table):
+        letters = [c.name[0]] + [kind for kind, _, _ in c.middle] + [c.name[-1]]
+        sources = [(0, 0.0, 0.0)] + [(1, float(coef), float(const)) for _, coef, const in c.middle] + [(2, 0.0, 0.0)]
+        refl, rev = _TRANSFORMS[c.transform]
+        if refl:
+            letters = [_SWAP[k] for k in letters]
+        segs = list(zip(letters, sources))
+        if rev:
+            segs.reverse()
+        rows[i, 0] = len(segs)
+        for j, (kind, (src, coef, const)) in enumerate(segs):
+            rows[i, 1 + 4 * j : 5 + 4 * j] = (_LETTER[kind], src, coef, const)
+    return np.ascontiguousarray(rows)
+
+
+def kernel_tables(directions: Directions):
+    """(program, words, flip, rep, sign) for the compiled shortest curve (ShotKernel) under ``directions``: the
+    candidate set :func:`shortest_path` uses, as the compiled solver runs it; None when that solver is not in
+    use (then :func:`shortest_path` is the numpy code's, and so must the caller's curve be)."""
+    _check(1.0, directions)
+    solver = _compiled_solver()
+    if solver is None:
+        return None
+    which = "rs" if directions == "both" else "dubins"
+    flip, rep = solver._mode(directions, which)
+    sign = {"both": 0, "forward": 1, "reverse": -1}[directions]
+    return solver.programs[which], solver.words[which], flip, rep, sign
+
+
 class _CompiledSolver:
     """:func:`_solve_numpy` and :func:`path_length` by the compiled kernel (rs_solve, rs_lengths)."""
 
@@ -648,6 +687,7 @@ class _CompiledSolver:
     def __init__(self, lib):
         self.lib = lib
         self.programs = {name: _program(_CANDIDATE_SETS[name]) for name in ("rs", "dubins")}
+        self.words = {name: _words(_CANDIDATE_SETS[name]) for name in ("rs", "dubins")}
 
     def _mode(self, directions, which):
         flip = which == "dubins" and directions == "reverse"

@@ -117,9 +117,9 @@ class Heuristic(Protocol):
 
 
 class AnalyticExpansion(Protocol):
-    def attempt(self, pose: np.ndarray, expansion: int) -> Shot | None:
-        """At the ``expansion``-th expansion (from 1), popping ``pose``: a collision-free curve to the goal
-        (:class:`~hastar_cli.planning.analytic.Shot`) or None (not due, no curve, or it collides)."""
+    def attempt(self, x: float, y: float, psi: float, expansion: int) -> Shot | None:
+        """At the ``expansion``-th expansion (from 1), popping the pose (x, y, psi): a collision-free curve to
+        the goal (:class:`~hastar_cli.planning.analytic.Shot`) or None (not due, no curve, or it collides)."""
         ...
 
 
@@ -420,7 +420,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             continue  # its cell was reached more cheaply since it was queued
         expansions += 1
         if analytic is not None:
-            shot = analytic.attempt(start if node == 0 else np.array([x0, y0, p0]), expansions)
+            shot = analytic.attempt(x0, y0, p0, expansions)
             if shot is not None:
                 return finish("success", "analytic curve reached the goal", node, nodes.cut.get(node, S), shot=shot)
         c = cos(p0)

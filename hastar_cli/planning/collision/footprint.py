@@ -492,13 +492,12 @@ class FootprintChecker:
         K = self._shape[1]
         return [p for p, k in enumerate(self.first_hits(x0, y0, psi, c, s)) if k >= K]
 
-    def curve_free(self, start: np.ndarray, pieces: list[tuple[float, float]], step: float) -> bool:
-        """Every pose along an analytic curve passes (:class:`~hastar_cli.planning.analytic.CurveChecker`)."""
-        if self._fk is not None and self._box_edges is not None:  # compiled: the exact test, clearance skipping
-            return bool(self._fk.curve_free(float(start[0]), float(start[1]), float(start[2]), pieces, float(step)))
-        from hastar_cli.planning.analytic import sampled_curve_free
-
-        return sampled_curve_free(self, start, pieces, step)
+    def kernel_args(self, curvature: float) -> tuple | None:
+        """For analytic curves (:class:`~hastar_cli.planning.analytic.CurveChecker`): the compiled exact test
+        (fp_pose_box, as the branches') with the body's speed factor at ``curvature``; None when not compiled."""
+        if self._fk is None or self._box_edges is None:
+            return None
+        return (body_speed_factor(self.vehicle, curvature) * (1.0 + 1e-9), self._fk, None, 0, 0, 0.0, 0.0, None)
 
     def first_collision(self, poses: np.ndarray) -> int:
         """Index of the first pose (local frame, (n, 3)) that fails, or n when all pass."""
