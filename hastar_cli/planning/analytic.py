@@ -127,13 +127,12 @@ class CenterlinePoses:
         return (speed, None, field, self._nx, self._ny, float(self.occ.grid.resolution), self._inv_res, offsets)
 
 
-def _shot_kernel(goal: np.ndarray, radius: float, directions: str, checker, step: float):
+def _shot_kernel(goal: np.ndarray, radius: float, directions: str, checker, step: float, lib):
     """The compiled shortest curve + check (ShotKernel in hastar_cli/native/_kernels.c), or None (not built,
     HASTAR_PURE_NUMPY=1, the Reeds-Shepp solver not in use, or a checker without a compiled test)."""
-    from hastar_cli.native.kernels import KERNELS
     from hastar_cli.planning import reeds_shepp
 
-    if KERNELS is None or not hasattr(KERNELS, "ShotKernel") or not hasattr(checker, "kernel_args"):
+    if lib is None or not hasattr(lib, "ShotKernel") or not hasattr(checker, "kernel_args"):
         return None
     tables = reeds_shepp.kernel_tables(directions)  # type: ignore[arg-type]
     args = checker.kernel_args(1.0 / radius)
@@ -141,7 +140,7 @@ def _shot_kernel(goal: np.ndarray, radius: float, directions: str, checker, step
         return None
     prog, words, flip, rep, sign = tables
     g = [float(v) for v in goal]
-    return KERNELS.ShotKernel(*g, float(radius), prog, len(prog), words, flip, rep, sign, float(step), *args)
+    return lib.ShotKernel(*g, float(radius), prog, len(prog), words, flip, rep, sign, float(step), *args)
 
 
 class AnalyticExpander:
@@ -149,8 +148,9 @@ class AnalyticExpander:
     :class:`Shot` or None, tried when due (:meth:`attempt`).  Counts its attempts.
 
     With the kernels built, the shortest curve is found and checked in one compiled call
-    (:func:`_shot_kernel`); otherwise by :func:`hastar_cli.planning.reeds_shepp.shortest_path` and
-    :func:`sampled_curve_free` (the same curves and poses).
+    (:func:`_shot_kernel`); otherwise (or ``kernels=None``) by
+    :func:`hastar_cli.planning.reeds_shepp.shortest_path` and :func:`sampled_curve_free` (the same curves and
+    poses).
     """
 
     def __init__(
@@ -162,6 +162,7 @@ class AnalyticExpander:
         pose_step: float,
         interval: int = 1,
         spacing: float | None = None,
+        kernels="auto",
     ):
         self.goal = np.asarray(goal, dtype=float)
         self._gx, self._gy = float(self.goal[0]), float(self.goal[1])
@@ -179,7 +180,9 @@ class AnalyticExpander:
         from hastar_cli.planning import reeds_shepp
 
         self._rs = reeds_shepp
-        self._kernel = _shot_kernel(self.goal, self.radius, directions, checker, self.pose_step)
+        if isinstance(kernels, str) and kernels == "auto":  # None: the interpreted path (the tests compare them)
+            from hastar_cli.native.kernels import KERNELS as kernels
+        self._kernel = _shot_kernel(self.goal, self.radius, directions, checker, self.pose_step, kernels)
 
     def attempt(self, x: float, y: float, psi: float, expansion: int) -> Shot | None:
         """The curve from the pose (x, y, psi) popped at the ``expansion``-th expansion (from 1), when due.
