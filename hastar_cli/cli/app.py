@@ -20,6 +20,11 @@ import typer
 from hastar_cli.errors import HastarError
 from hastar_cli.scenario import templates
 
+# hastar's scenario models are its own: pydantic's plugin look-up (a scan of every installed distribution's
+# entry points when the first model is built) serves nothing here; 1 % of `hastar plan`'s start on this
+# machine (callgrind: 18 M of 1,725 M instructions), more where many packages are installed.
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+
 EXIT = {"success": 0, "no_path": 1, "verification_failed": 1, "invalid": 2, "internal": 3, "interrupted": 130}
 
 #: The exit-code lines every command's --help ends with (``\b``: click keeps the lines as written).
@@ -354,7 +359,6 @@ def verify(
     from hastar_cli.errors import ScenarioError
     from hastar_cli.io.folders import parse_csv_table, read_input_text
     from hastar_cli.io.path_csv import read_path_rows
-    from hastar_cli.planning.planner import directions_of
     from hastar_cli.scenario.spec import TrajectorySpec
     from hastar_cli.trajectory import TRAJECTORY_HEADER, verify_trajectory
     from hastar_cli.verify.path import verify_path
@@ -375,16 +379,7 @@ def verify(
     except HastarError as exc:
         _fail(_blamed(exc, edits), as_json)
     problem = sc.to_problem()
-    tol = problem.planner.goal_tolerance
-    common = (
-        problem.vehicle,
-        list(problem.polygons),
-        problem.bounds,
-        problem.start.as_array(),
-        problem.goal.as_array(),
-        (tol.position, tol.heading),
-        directions_of(problem.planner),
-    )
+    inputs = problem.check_inputs()
     if is_trajectory:
         spec = sc.trajectory or TrajectorySpec()
         where = "the scenario's trajectory section" if sc.trajectory else "TPCAP's (the scenario has no trajectory:)"
@@ -394,9 +389,9 @@ def verify(
                 f"m/s^2, |steering rate| <= {spec.max_steering_rate:g} rad/s, |steering| <= "
                 f"{problem.vehicle.max_steer:g} rad" + (f", |jerk| <= {spec.max_jerk:g} m/s^3" if spec.max_jerk else "")
             )
-        rep = verify_trajectory(rows, *common, spec.limits(), drawn=list(problem.drawn))
+        rep = verify_trajectory(rows, **inputs, limits=spec.limits())
     else:
-        rep = verify_path(rows, *common, drawn=list(problem.drawn))
+        rep = verify_path(rows, **inputs)
     if as_json:
         _print_json(_verify_report(rep, scenario, path_csv, len(rows)))
         raise typer.Exit(0 if rep.passed else 1)

@@ -82,7 +82,6 @@ def plan_trajectory(result: PlanResult, scenario: Scenario) -> tuple[Trajectory,
     ``trajectory:`` section (else None)."""
     if scenario.trajectory is None or not result.success:
         return None
-    from hastar_cli.planning.planner import directions_of
     from hastar_cli.trajectory import build_trajectory, verify_trajectory
 
     problem = scenario.to_problem()
@@ -98,18 +97,8 @@ def plan_trajectory(result: PlanResult, scenario: Scenario) -> tuple[Trajectory,
         goal=problem.goal.as_array(),
         goal_tolerance=(tol.position, tol.heading),
     )
-    report = verify_trajectory(
-        traj.rows,
-        problem.vehicle,
-        polygons,
-        problem.bounds,
-        problem.start.as_array(),
-        problem.goal.as_array(),
-        (tol.position, tol.heading),
-        directions_of(problem.planner),
-        limits,
-        drawn=list(problem.drawn),  # the rings as drawn, as plan's own verification and `hastar verify` check them
-    )
+    # the rings as drawn too, as plan's own verification and `hastar verify` check them
+    report = verify_trajectory(traj.rows, **problem.check_inputs(), limits=limits)
     return traj, report
 
 

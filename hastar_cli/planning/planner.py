@@ -28,7 +28,7 @@ from hastar_cli.planning.primitives import (
     build_primitives,
     sampling_plan,
 )
-from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem
+from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem, motion_signs
 from hastar_cli.planning.search import Heuristic, SearchOutcome, SearchSettings, search
 from hastar_cli.verify.obstacles import ObstacleSet
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
@@ -624,21 +624,8 @@ def _branch_table(world: World, out: SearchOutcome, nodes: list[int], backwards:
 
 def _verify(world: World, path: np.ndarray, vehicle: Vehicle, exact_goal: bool) -> VerificationReport:
     """The exact check of ``path`` for ``vehicle`` against the problem's obstacles as drawn (scenario frame)."""
-    sc = world.problem
-    spec = sc.planner
-    return verify_path(
-        path,
-        vehicle,
-        list(sc.polygons),  # the scenario's own numbers (not rounded through the local frame)
-        sc.bounds,
-        sc.start.as_array(),
-        sc.goal.as_array(),
-        (spec.goal_tolerance.position, spec.goal_tolerance.heading),
-        directions_of(spec),
-        exact_goal=exact_goal,
-        drawn=list(sc.drawn),
-        obstacles=world.obstacles,
-    )
+    inputs = {**world.problem.check_inputs(), "vehicle": vehicle}
+    return verify_path(path, **inputs, exact_goal=exact_goal, obstacles=world.obstacles)
 
 
 def reverse_path(path: np.ndarray, steering: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -664,7 +651,7 @@ def reverse_path(path: np.ndarray, steering: np.ndarray) -> tuple[np.ndarray, np
     return out, st
 
 
-def directions_of(spec: PlannerSettings) -> tuple[int, ...]:
+def directions_of(spec) -> tuple[int, ...]:
     """Allowed signs of motion for planner settings (-1 reverse, +1 forward), following ``directions``
     (``reverse`` drives at ``speed`` as given, so a positive speed there means forward)."""
-    return tuple(sorted({1 if v > 0 else -1 for v in spec.speeds}))
+    return motion_signs(spec.speeds)

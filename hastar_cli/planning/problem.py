@@ -82,6 +82,11 @@ def primitive_speeds(speed: float, directions: str) -> list[float]:
     return {Directions.REVERSE: [speed], Directions.FORWARD: [v], Directions.BOTH: [-v, v]}[Directions(directions)]
 
 
+def motion_signs(speeds) -> tuple[int, ...]:
+    """The allowed signs of motion (-1 reverse, +1 forward) of primitives with these signed speeds."""
+    return tuple(sorted({1 if v > 0 else -1 for v in speeds}))
+
+
 @dataclass(frozen=True)
 class PlannerSettings:
     """Search settings (``planner:`` in a scenario; Table 3's values are the scenario layer's defaults)."""
@@ -170,6 +175,23 @@ class Problem:
         return Vehicle(v.wheelbase, v.length - 2.0 * p, v.width - 2.0 * p, v.rear_overhang - p, v.max_steer)
 
     drawn: tuple[np.ndarray, ...] = ()  # rings of the repaired polygons as drawn (verification checks their edges)
+
+    def check_inputs(self) -> dict:
+        """What the exact checks (:func:`~hastar_cli.verify.path.verify_path`, and the trajectory check) take
+        besides the rows, as keyword arguments: the vehicle, the obstacles and bounds, start, goal, goal
+        tolerance, the allowed signs of motion and the repaired polygons' rings as drawn -- the scenario's own
+        numbers.  The one definition ``plan``, ``hastar verify`` and the trajectory check share."""
+        tol = self.planner.goal_tolerance
+        return {
+            "vehicle": self.vehicle,
+            "polygons": list(self.polygons),
+            "bounds": self.bounds,
+            "start": self.start.as_array(),
+            "goal": self.goal.as_array(),
+            "goal_tolerance": (tol.position, tol.heading),
+            "directions": motion_signs(self.planner.speeds),
+            "drawn": list(self.drawn),
+        }
 
     def with_start(self, x: float, y: float, psi: float) -> Problem:
         """The same problem from another start pose (sweeps)."""
