@@ -73,8 +73,13 @@ def scenario_yaml(scenario: Scenario) -> str:
     return (
         "# The scenario exactly as planned (defaults filled in), written by hastar.\n"
         + notes
-        + yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False, default_flow_style=None)
+        + yaml.dump(scenario.model_dump(mode="json"), Dumper=_DUMPER, sort_keys=False, default_flow_style=None)
     )
+
+
+#: libyaml's emitter when PyYAML has it (3x faster than the Python one; the same text on every bundled and
+#: TPCAP scenario), else PyYAML's own.
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
 
 def plan_trajectory(result: PlanResult, scenario: Scenario) -> tuple[Trajectory, VerificationReport] | None:
