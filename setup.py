@@ -2,6 +2,8 @@
 
 * ``hastar_cli.native._kernels`` (hastar_cli/native/_kernels.c): the collision checks, the map's distance
   fields and the length heuristics.
+* ``hastar_cli.native._verify`` (hastar_cli/native/_verify.c): placement clearances that exact verification
+  takes as bounds (hastar_cli/verify/sweep.py), deciding with shapely where they cannot.
 * The search loop, ``hastar_cli/planning/search.py``: written in Cython's pure-Python mode, compiled by
   Cython into an extension module of the same name (a ``.py`` next to a ``.so``: Python imports the ``.so``).
 
@@ -30,7 +32,13 @@ def extensions() -> list[Extension]:
             sources=["hastar_cli/native/_kernels.c"],
             extra_compile_args=FLAGS,
             optional=True,
-        )
+        ),
+        Extension(
+            "hastar_cli.native._verify",
+            sources=["hastar_cli/native/_verify.c"],
+            extra_compile_args=FLAGS,
+            optional=True,
+        ),
     ]
     try:
         from Cython.Build import cythonize

@@ -28,6 +28,21 @@ def load():
 KERNELS = load()
 
 
+def load_verify():
+    """The compiled verification kernel (hastar_cli/native/_verify.c), or None (not built, or HASTAR_PURE_NUMPY):
+    :mod:`hastar_cli.verify.sweep` then asks shapely for every placement (same verdicts, slower)."""
+    if os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0"):
+        return None
+    try:
+        from hastar_cli.native import _verify  # type: ignore[attr-defined]  # compiled, optional
+    except ImportError:
+        return None
+    return _verify
+
+
+VERIFY = load_verify()
+
+
 #: Modules setup.py compiles from Cython pure-Python sources; without the build their ``.py`` runs as Python.
 CORE_MODULES = ("hastar_cli.planning.search",)
 

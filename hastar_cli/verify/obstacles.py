@@ -40,7 +40,6 @@ class ObstacleSet:
     """Obstacle linework and areas in one frame; see the module docstring."""
 
     def __init__(self, polygons: list[np.ndarray], drawn: Sequence[np.ndarray] = ()) -> None:
-        import shapely
 
         polygons = [np.asarray(p, dtype=float).reshape(-1, 2) for p in polygons]
         drawn = [np.asarray(p, dtype=float).reshape(-1, 2) for p in drawn]
@@ -48,20 +47,26 @@ class ObstacleSet:
             warnings.simplefilter("ignore", RuntimeWarning)
             self.lines = _linework(polygons + drawn)
             self.areas = _areas(polygons)
+        self._index()
+
+    def _index(self) -> None:
+        import shapely
+
         self._tree = shapely.STRtree(self.lines) if len(self.lines) else None
         self._area_tree = shapely.STRtree(self.areas) if len(self.areas) else None
         self._all = None
+        self._segments: tuple[np.ndarray, np.ndarray] | None = None
+        with np.errstate(all="ignore"):
+            #: Largest absolute coordinate of any linework (the scale of the rounding in distances to it).
+            self.extent = float(np.abs(shapely.bounds(self.lines)).max()) if len(self.lines) else 0.0
 
     def __getstate__(self) -> dict:  # STRtrees and prepared geometries do not pickle: rebuilt on arrival
         return {"lines": self.lines, "areas": self.areas}
 
     def __setstate__(self, state: dict) -> None:
-        import shapely
 
         self.lines, self.areas = state["lines"], state["areas"]
-        self._tree = shapely.STRtree(self.lines) if len(self.lines) else None
-        self._area_tree = shapely.STRtree(self.areas) if len(self.areas) else None
-        self._all = None
+        self._index()
 
     def __len__(self) -> int:
         return len(self.lines)
@@ -97,6 +102,44 @@ class ObstacleSet:
         d[self.inside(geoms) & ~np.isnan(d)] = 0.0
         return d
 
+    def segments(self) -> tuple[np.ndarray, np.ndarray]:
+        """(every linework's segments (m, 4) as ax, ay, bx, by -- a point as a zero-length segment --,
+        ``ptr``: line i's segments are ``ptr[i]:ptr[i + 1]``), for the compiled bounds (built on first use)."""
+        if self._segments is None:
+            import shapely
+
+            coords, which = shapely.get_coordinates(self.lines, return_index=True)
+            count = np.bincount(which, minlength=len(self.lines))
+            pair = np.nonzero(which[1:] == which[:-1])[0]
+            single = np.nonzero(count == 1)[0]
+            first = np.cumsum(count) - count
+            a = np.concatenate([coords[pair], coords[first[single]]])
+            b = np.concatenate([coords[pair + 1], coords[first[single]]])
+            line = np.concatenate([which[pair], single])
+            order = np.argsort(line, kind="stable")
+            segs = np.ascontiguousarray(np.hstack([a, b])[order], dtype=float)
+            ptr = np.concatenate([[0], np.cumsum(np.bincount(line, minlength=len(self.lines)))]).astype(np.int64)
+            self._segments = (segs, ptr)
+        return self._segments
+
+    def segment_ids(self, lines: np.ndarray) -> np.ndarray:
+        """The indices into :meth:`segments` of the segments of linework ``lines``."""
+        ptr = self.segments()[1]
+        lines = np.asarray(lines, dtype=np.int64)
+        lens = ptr[lines + 1] - ptr[lines]
+        before = np.cumsum(lens) - lens
+        return (np.arange(int(lens.sum())) - np.repeat(before - ptr[lines], lens)).astype(np.int64)
+
+    def near_lines(self, box: tuple[float, float, float, float]) -> np.ndarray:
+        """The sorted indices of the linework whose envelope meets ``box`` (xmin, ymin, xmax, ymax)."""
+        import shapely
+
+        if self._tree is None:
+            return np.zeros(0, dtype=np.int64)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return np.sort(self._tree.query(shapely.box(*box)))
+
     def near(self, box: tuple[float, float, float, float] | None):
         """(one prepared geometry holding every linework whose envelope meets ``box`` (xmin, ymin, xmax,
         ymax; None: all of them), or None; how many): the distance to it equals the distance to all
@@ -110,12 +153,10 @@ class ObstacleSet:
                 self._all = shapely.geometrycollections(list(self.lines))
                 shapely.prepare(self._all)
             return self._all, len(self.lines)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            hit = self._tree.query(shapely.box(*box))
+        hit = self.near_lines(box)
         if not len(hit):
             return None, 0
-        geom = shapely.geometrycollections(list(self.lines[np.sort(hit)]))
+        geom = shapely.geometrycollections(list(self.lines[hit]))
         shapely.prepare(geom)
         return geom, len(hit)
 

@@ -49,9 +49,6 @@ MAX_PLACEMENTS = 2_000_000
 MAX_REFINE = 200_000
 #: Placements handled per array operation (bounds memory).
 CHUNK = 65_536
-#: The obstacle distance is computed exactly at every this many placements first; a
-#: lower bound then decides where else it is needed (:func:`bounded_clearance`).
-ANCHOR_EVERY = 64
 #: Placements per window sharing one set of near obstacles (:class:`NearObstacles`), when one window for
 #: the whole path would hold more than 4 x FEW obstacles; a map of at most FEW obstacles is one window.
 WINDOW = 512
@@ -138,17 +135,20 @@ class NearObstacles:
     The placements are cut into windows of :data:`WINDOW`.  For a window whose first placement is d from
     its nearest obstacle and whose placements (and the poses between them) are within D body travel of
     that first one, every pose's nearest obstacle is within d + D of it (distance is 1-Lipschitz), hence
-    inside the window's envelope grown by d + D: the obstacles meeting that box, joined into one prepared
-    geometry, give every pose in the window its exact distance to all obstacles.  ``trans[k]`` bounds the
-    body travel from placement k to k + 1; a window whose numbers are not finite asks the whole set.
+    inside the window's envelope grown by d + D: the obstacles meeting that box (``lines_of[w]``; None: all
+    of them), joined into one prepared geometry when shapely is asked, give every pose in the window its
+    exact distance to all obstacles.  ``trans[k]`` bounds the body travel from placement k to k + 1; a
+    window whose numbers are not finite asks the whole set.
     """
 
     def __init__(self, obstacles: ObstacleSet, pl: Placements, vehicle: Vehicle, rep, trans: np.ndarray) -> None:
         self.rep, self.obstacles, self.finite = rep, obstacles, True
         n = len(pl.poses)
+        self.lines_of: list[np.ndarray | None] = [None]
+        self._table: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         if len(obstacles) <= FEW:  # a small map: one window holding every obstacle, nothing to look up
             self._cut(pl, n)
-            self.geoms = np.array([obstacles.near(None)[0]] * 1 + [None], dtype=object)[:-1]
+            self._geoms: dict[int, object] = {}
             return
         # One window for the whole path first (obstacles far from it cost nothing); windows of WINDOW
         # placements when that window still holds many obstacles (a grid map's thousands of cells).
@@ -157,22 +157,22 @@ class NearObstacles:
             cum = np.concatenate([[0.0], np.cumsum(trans)]) if n > 1 else np.zeros(n)
             d0 = obstacles.nearest(_polygons(rectangles(pl.poses[cut[:-1]], vehicle)))
             rep.distance_evaluations += len(d0)
-            geoms: list = []
+            self.lines_of = []
             most = 0
             for w in range(len(cut) - 1):
                 a, b = int(cut[w]), int(cut[w + 1])
                 travel = float(cum[b - 1] - cum[a]) + (float(trans[a : b - 1].max()) if b - a > 1 else 0.0)
                 grow = float(d0[w]) + travel + STEP
                 if not math.isfinite(grow):
-                    geoms.append(None)
+                    self.lines_of.append(None)
                     continue
-                geom, count = obstacles.near(box_of(rectangles(pl.poses[a:b], vehicle), grow))
-                geoms.append(geom)
-                most = max(most, count)
+                hit = obstacles.near_lines(box_of(rectangles(pl.poses[a:b], vehicle), grow))
+                self.lines_of.append(hit if len(hit) else None)
+                most = max(most, len(hit))
             self.finite = bool(np.isfinite(d0).all())
             if most <= 4 * FEW or size == WINDOW or n <= WINDOW:
                 break
-        self.geoms = np.array(geoms + [None], dtype=object)[:-1]
+        self._geoms = {}
 
     def _cut(self, pl: Placements, size: int) -> np.ndarray:
         """Window boundaries (placement indices) for windows of about ``size`` placements, following steps:
@@ -190,6 +190,35 @@ class NearObstacles:
         self.win_of = np.repeat(np.arange(len(cut) - 1), np.diff(cut))
         return cut
 
+    def _geom(self, w: int):
+        """Window ``w``'s near obstacles as one prepared geometry (built when first asked), or None: ask all."""
+        if w not in self._geoms:
+            import shapely
+
+            lines = self.lines_of[w]
+            if lines is None:
+                self._geoms[w] = None
+            else:
+                geom = shapely.geometrycollections(list(self.obstacles.lines[lines]))
+                shapely.prepare(geom)
+                self._geoms[w] = geom
+        return self._geoms[w]
+
+    def table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(segments (m, 4), ``ptr``, ``ids``): window w's segments are ``segments[ids[ptr[w]:ptr[w + 1]]]``
+        (a window that asks the whole set: all of them), as the compiled bounds take them."""
+        if self._table is not None:
+            return self._table
+        segs, _ = self.obstacles.segments()
+        every = np.arange(len(segs), dtype=np.int64)
+        if not self.finite:  # some window's nearest obstacle was not found: every window asks all
+            parts = [every] * len(self.lines_of)
+        else:
+            parts = [every if lines is None else self.obstacles.segment_ids(lines) for lines in self.lines_of]
+        ptr = np.concatenate([[0], np.cumsum([len(p) for p in parts])]).astype(np.int64)
+        self._table = (segs, ptr, np.concatenate(parts).astype(np.int64))
+        return self._table
+
     def distance(self, rects: np.ndarray, win: np.ndarray) -> np.ndarray:
         """Exact distance of each rectangle (n, 4, 2) in window ``win`` (n,) to the obstacles' linework."""
         import shapely
@@ -197,7 +226,13 @@ class NearObstacles:
         out = np.full(len(rects), np.inf)
         if not len(rects):
             return out
-        g = self.geoms[win]
+        if len(self.lines_of) == 1 and self.lines_of[0] is None:  # one window asking all: the prepared set
+            g = np.full(len(rects), self.obstacles.near(None)[0], dtype=object)
+        else:
+            lookup = np.empty(int(win.max()) + 1, dtype=object)
+            for w in unique_ints(win):
+                lookup[w] = self._geom(int(w))
+            g = lookup[win]
         has = np.array([x is not None for x in g], dtype=bool)
         if has.any():
             with warnings.catch_warnings():
@@ -211,114 +246,16 @@ class NearObstacles:
         return out
 
 
-class _NoBound(Exception):
-    """A number the lower bound rests on is not finite: evaluate every placement instead."""
-
-
-def bounded_clearance(
-    # long: one proof; half of it is the docstring that states it
-    rects: np.ndarray,
-    trans: np.ndarray,
-    pair_need: np.ndarray,
-    exact,
-    margin: float,
-    best: float,
-) -> tuple[np.ndarray, np.ndarray, float]:
-    """Obstacle clearance of consecutive placements: exact where it can matter, a proven lower bound elsewhere.
-
-    ``rects`` (n, 4, 2) are consecutive placements; ``trans[k]`` bounds how far
-    any body point moves from placement k to k + 1 (0 between the two copies of
-    a row); ``pair_need[k]`` is the bisection threshold of the pair (k, k + 1)
-    (``-inf`` for a pair that straddles a row); ``exact(sel)`` the exact
-    distances of placements ``sel``; ``best`` is the smallest exact clearance
-    found so far (earlier chunks).  Returns ``(clear, exact, best)``:
-    ``clear[k]`` is the exact distance where ``exact[k]``, and else a lower
-    bound of it such that
-
-    * ``clear[k] > best``, the smallest exact value: no placement left out can
-      be (or tie with) the minimum, nor be in contact (``best >= 0``), and
-    * ``clear[k] + clear[k + 1] > pair_need[k]`` for every pair with a member
-      left out: no pair the bisection would refine is left out.
-
-    So the minimum, its first index, the first contact and the set of pairs to
-    bisect (with their end values) are exactly those of evaluating every
-    placement.
-
-    The bound.  Distance to a fixed set is 1-Lipschitz in the moving body: if
-    every body point moves at most D from placement a to placement k, then
-    clear(k) >= clear(a) - D.  With D(a, k) = cum[k] - cum[a] (``cum`` the
-    running sum of ``trans``), for k between exactly evaluated placements a < k < b::
-
-        clear(k) >= max(clear(a) - D(a, k), clear(b) - D(k, b)) - margin       (lb)
-                 >= (clear(a) + clear(b) - D(a, b)) / 2 - margin               (the gap's floor)
-
-    ``margin`` covers floating point (the poses, corners and distances are
-    rounded, a few ulps of the coordinates, far below the ``1e-9 + 1e-12 *
-    scale`` the caller passes) plus the rounding of the running sum.  A gap
-    whose floor is above both ``best`` and half the largest ``pair_need`` needs
-    nothing inside it; any other gap is split at its middle placement, which is
-    evaluated exactly.  Finally every left-out placement's own bound (lb) is
-    tested against both conditions above, and any that fails is evaluated
-    exactly, until none fails: the guarantee is checked, not assumed.
-    """
-    n = len(rects)
-    cum = np.concatenate([[0.0], np.cumsum(trans)])
-    margin = margin + 1e-10 * float(cum[-1])  # cumsum rounds; at most n * 2^-53 of the total
-    half = max(0.0, float(pair_need.max()) / 2.0)
-
-    def ex(sel: np.ndarray) -> np.ndarray:
-        v = exact(sel)
-        if not np.isfinite(v).all():
-            raise _NoBound
-        return v
-
-    ev_idx = unique_ints(np.r_[np.arange(0, n, ANCHOR_EVERY), n - 1])
-    vals = ex(ev_idx)
-    best = min(best, float(vals.min()))
-    while True:  # split the gaps whose floor does not clear max(best, half), a level at a time
-        a, b = ev_idx[:-1], ev_idx[1:]
-        floor = 0.5 * (vals[:-1] + vals[1:] - (cum[b] - cum[a])) - margin
-        split = np.nonzero((b - a > 1) & (floor <= max(best, half)))[0]
-        if not len(split):
-            break
-        mid = (a[split] + b[split]) // 2
-        mv = ex(mid)
-        best = min(best, float(mv.min()))
-        ev_idx, vals = np.insert(ev_idx, split + 1, mid), np.insert(vals, split + 1, mv)
-    k = np.arange(n)
-    while True:  # every left-out placement's own bound must satisfy both conditions
-        pos = np.minimum(np.searchsorted(ev_idx, k, side="right") - 1, len(ev_idx) - 2)
-        a, b = ev_idx[pos], ev_idx[pos + 1]
-        clear = np.maximum(vals[pos] - (cum[k] - cum[a]), vals[pos + 1] - (cum[b] - cum[k])) - margin
-        clear[ev_idx] = vals
-        ev = np.zeros(n, dtype=bool)
-        ev[ev_idx] = True
-        bad = ~ev & (clear <= best)
-        pair = (clear[:-1] + clear[1:] <= pair_need) & ~(ev[:-1] & ev[1:])
-        bad[:-1] |= pair & ~ev[:-1]
-        bad[1:] |= pair & ~ev[1:]
-        if not bad.any():
-            return clear, ev, best
-        new = np.nonzero(bad)[0]
-        nv = ex(new)
-        best = min(best, float(nv.min()))
-        ev_idx = np.concatenate([ev_idx, new])
-        order = np.argsort(ev_idx)
-        ev_idx, vals = ev_idx[order], np.concatenate([vals, nv])[order]
-
-
 def _bound_scale(
     pl: Placements, mot: Motion, vehicle: Vehicle, obstacles: ObstacleSet, bounds
 ) -> tuple[float, np.ndarray]:
     """(coordinate scale of the problem, per-pair travel bound for the Lipschitz bound)."""
-    import shapely
-
     corners = vehicle.corners()
     rmax = float(np.hypot(corners[:, 0], corners[:, 1]).max())
     with np.errstate(all="ignore"):
         sizes = [float(np.abs(pl.poses[:, :2]).max()), float(np.abs(np.asarray(bounds, dtype=float)).max())]
-        if len(obstacles):
-            sizes.append(float(np.abs(shapely.bounds(obstacles.lines)).max()))
+        if obstacles is not None and len(obstacles):
+            sizes.append(obstacles.extent)
         scale = max(sizes) + rmax * (1.0 + float(np.abs(pl.poses[:, 2]).max()))
         # mot.disp bounds the travel of the arc and of the residual separately; the residual's
         # turn also tilts the arc's rotation, by at most rmax * |k s| * |residual heading|.
@@ -327,77 +264,144 @@ def _bound_scale(
     return scale, lstep
 
 
+def decided(approx: np.ndarray, margin: float, pair_need: np.ndarray, exact) -> tuple[np.ndarray, int]:
+    """Clearances from the compiled bounds: exact wherever a bound cannot decide, a proven lower bound elsewhere.
+
+    ``approx[k]`` is within ``margin`` of the exact clearance of placement k (:data:`_verify.clearances
+    <hastar_cli.native.kernels.VERIFY>`: the same distance in double precision, a few ulps of the
+    coordinates off); ``pair_need[k]`` is the bisection threshold of the pair (k, k + 1) (``-inf`` across
+    rows); ``exact(sel)`` the exact values of placements ``sel``.  Returns ``(clear, evaluated)``:
+    ``clear[k]`` is exact where it can matter and ``approx[k] - margin`` elsewhere, such that
+
+    * ``clear[k]`` left out is above the smallest exact value, which it therefore neither is nor ties
+      with, and above 0 (no contact): every placement whose bound is within ``2 margin`` of the smallest
+      approximate value, or within ``margin`` of 0, is evaluated; and
+    * ``clear[k] + clear[k + 1] > pair_need[k]`` for a pair with a member left out: both members of every
+      pair whose bounds do not clear it are evaluated.
+
+    So the minimum, its first index, the first contact and the set of pairs to bisect (with their end
+    values) are those of evaluating every placement exactly.  A value that is not finite is evaluated.
+    """
+    lower = approx - margin
+    finite = np.isfinite(approx)
+    top = float(approx[finite].min()) + margin if finite.any() else math.inf
+    ask = ~finite | (lower <= top) | (lower <= 0.0)
+    pair = lower[:-1] + lower[1:] <= pair_need
+    ask[:-1] |= pair
+    ask[1:] |= pair
+    sel = np.nonzero(ask)[0]
+    clear = np.where(finite, lower, np.nan)
+    clear[sel] = exact(sel)
+    return clear, len(sel)
+
+
+def _compiled(poses: np.ndarray, trans: np.ndarray, vehicle: Vehicle, near, win: np.ndarray, bounds):
+    """The compiled kernel's (obstacle distance, map-edge clearance) of each pose (approximate, see decided)."""
+    from hastar_cli.native import kernels
+
+    assert kernels.VERIFY is not None
+    n = len(poses)
+    corners = vehicle.corners()
+    box = (
+        float(corners[:, 0].min()),
+        float(corners[:, 0].max()),
+        float(corners[:, 1].min()),
+        float(corners[:, 1].max()),
+    )
+    if near is None:
+        segs, ptr, ids = np.zeros((0, 4)), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        win = np.zeros(n, dtype=np.int64)
+    else:
+        segs, ptr, ids = near.table()
+    obst, edge = np.empty(n), np.empty(n)
+    kernels.VERIFY.clearances(
+        np.ascontiguousarray(poses, dtype=float),
+        n,
+        np.ascontiguousarray(trans, dtype=float),
+        box,
+        segs,
+        len(segs),
+        np.ascontiguousarray(win, dtype=np.int64),
+        ptr,
+        len(ptr) - 1,
+        ids,
+        tuple(float(b) for b in bounds),
+        obst,
+        edge,
+    )
+    return obst, edge
+
+
 def placement_clearances(
     pl: Placements,
-    mot: Motion | None,
     vehicle: Vehicle,
-    obstacles: ObstacleSet | None,
     near: NearObstacles | None,
     bounds,
-    rep,
-) -> tuple[np.ndarray, np.ndarray]:
-    """(obstacle clearance, signed map-edge clearance) per placement, chunked.
+    scaled: tuple[float, np.ndarray] | None,
+    trans: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(obstacle clearance, signed map-edge clearance, whether the compiled bounds were used) per placement.
 
-    The map-edge clearance is exact everywhere (numpy, cheap).  The obstacle
-    clearance is exact wherever it can decide anything and a proven lower bound
-    elsewhere (:func:`bounded_clearance`); with numbers the bound cannot rest
-    on (not finite, or beyond 1e9 m in the local frame) every placement is
-    evaluated exactly instead.
+    With the compiled kernel (:data:`hastar_cli.native.kernels.VERIFY`), both are its values taken as
+    bounds, exact wherever a bound cannot decide (:func:`decided`).  Without it, or with numbers a bound
+    cannot rest on (not finite, or beyond 1e9 m in the local frame), every placement is evaluated exactly:
+    the same verdicts, slower.  ``scaled``: :func:`_bound_scale`'s (scale, per-step travel); ``trans[k]``
+    the travel bound from placement k to k + 1.
     """
+    from hastar_cli.native import kernels
+
     poses, idx, n = pl.poses, pl.idx, len(pl.poses)
-    fast = near is not None and mot is not None and n > 2
+    fast = (
+        kernels.VERIFY is not None
+        and scaled is not None
+        and n > 1
+        and math.isfinite(scaled[0])
+        and scaled[0] <= BOUND_SCALE_LIMIT
+        and bool(np.isfinite(scaled[1]).all())
+    )
     if fast:
-        assert mot is not None and obstacles is not None
-        scale, lstep = _bound_scale(pl, mot, vehicle, obstacles, bounds)
-        fast = math.isfinite(scale) and scale <= BOUND_SCALE_LIMIT and bool(np.isfinite(lstep).all())
+        assert scaled is not None
+        margin = 1e-9 + 1e-12 * scaled[0]
+        pair_need = np.where(idx[1:] == idx[:-1], pl.step[idx[:-1]], -np.inf)
+        win = near.win_of if near is not None else np.zeros(n, dtype=np.int64)
+        r_obst, r_edge = _compiled(poses, trans, vehicle, near, win, bounds)
+        to_bounds, _ = decided(
+            r_edge, margin, pair_need, lambda sel: bounds_clearance(rectangles(poses[sel], vehicle), bounds)
+        )
+        if near is None:
+            return np.full(n, np.inf), to_bounds, True
+        to_obst, _ = decided(
+            r_obst, margin, pair_need, lambda sel: near.distance(rectangles(poses[sel], vehicle), win[sel])
+        )
+        if not np.isnan(to_obst).any():
+            return to_obst, to_bounds, True
+    # Every placement exactly (chunked: bounded memory).
     to_obst = np.full(n, np.inf)
     to_bounds = np.empty(n)
-    if fast:
-        same = idx[1:] == idx[:-1]
-        trans = np.where(same, lstep[idx[:-1]], 0.0)  # the two copies of a row are the same pose
-        pair_need = np.where(same, pl.step[idx[:-1]], -np.inf)
-        margin = 1e-9 + 1e-12 * scale
-    best = math.inf
-    win = near.win_of if near is not None else None
-    try:
-        for lo in range(0, n, CHUNK):
-            hi = min(n, lo + CHUNK)
-            rects = rectangles(poses[lo:hi], vehicle)
-            to_bounds[lo:hi] = bounds_clearance(rects, bounds)
-            if near is None:
-                continue
-            assert win is not None
-            w = win[lo:hi]
-            if fast and hi - lo > 2:
-                clear, _, best = bounded_clearance(
-                    rects,
-                    trans[lo : hi - 1],
-                    pair_need[lo : hi - 1],
-                    lambda sel: near.distance(rects[sel], w[sel]),  # noqa: B023 (called within the iteration)
-                    margin,
-                    best,
-                )
-                to_obst[lo:hi] = clear
-            else:
-                to_obst[lo:hi] = near.distance(rects, w)
-    except _NoBound:
-        to_obst = np.full(n, np.nan)
-        for lo in range(0, n, CHUNK):
-            hi = min(n, lo + CHUNK)
-            rects = rectangles(poses[lo:hi], vehicle)
-            to_bounds[lo:hi] = bounds_clearance(rects, bounds)
-            assert near is not None and win is not None
-            to_obst[lo:hi] = near.distance(rects, win[lo:hi])
-    return to_obst, to_bounds
+    for lo in range(0, n, CHUNK):
+        hi = min(n, lo + CHUNK)
+        rects = rectangles(poses[lo:hi], vehicle)
+        to_bounds[lo:hi] = bounds_clearance(rects, bounds)
+        if near is not None:
+            to_obst[lo:hi] = near.distance(rects, near.win_of[lo:hi])
+    return to_obst, to_bounds, False
 
 
 class _Evaluator:
-    """Clearance of arbitrary poses on the path's steps: to the obstacles or to the map edge."""
+    """Clearance of arbitrary poses on the path's steps: to the obstacles or to the map edge.  Exact; with
+    ``approx`` (the compiled kernel usable), the kernel's values instead (for the golden-section search's
+    comparisons only: what it reports is evaluated exactly)."""
 
-    def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds) -> None:
-        self.vehicle, self.near, self.bounds = vehicle, near, bounds
+    def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds, approx: bool = False) -> None:
+        self.vehicle, self.near, self.bounds, self.approx = vehicle, near, bounds, approx
+        #: how many golden-section iterations one call serves (2^ahead - 1 points per search)
+        self.ahead = 4 if approx else 3
 
     def __call__(self, pm: np.ndarray, steps: np.ndarray, obst: np.ndarray) -> np.ndarray:
+        if self.approx:
+            win = self.near.win_of_step[steps] if self.near is not None else np.zeros(len(pm), dtype=np.int64)
+            o, e = _compiled(pm, np.full(max(len(pm) - 1, 0), np.inf), self.vehicle, self.near, win, self.bounds)
+            return np.where(obst, o, e)
         out = np.empty(len(pm))
         for lo in range(0, len(pm), CHUNK):
             rects = rectangles(pm[lo : lo + CHUNK], self.vehicle)
@@ -420,7 +424,9 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
     would make alone (30 iterations after the first two points).  Only the
     distance calls are shared: each call evaluates, for every search, every
     point the next few iterations can ask for (both outcomes of each
-    comparison not yet made), so 30 iterations take a dozen calls.  Returns
+    comparison not yet made) -- ``evaluate.ahead`` iterations, 3 for shapely,
+    more for the cheap compiled values --, so 30 iterations take a dozen calls
+    (five with the compiled values).  Returns
     per search ((tau_c, (clearance, pose)), (tau_d, (clearance, pose))).
     """
     g = (math.sqrt(5.0) - 1.0) / 2.0
@@ -480,7 +486,7 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
     fd = [value(q, state[q][3]) for q in range(m_)]
     done = 0
     while done < 30:
-        depth = 2 if done == 0 else min(3, 30 - done)
+        depth = 2 if done == 0 else min(evaluate.ahead, 30 - done)
         if done:
             wanted = []
             for q in range(m_):
@@ -585,16 +591,14 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
     if isinstance(pl, float):
         return pl
     has_obst = len(obstacles) > 0
-    near = None
-    if has_obst:
-        trans = pl.trans
-        if mot is not None:  # the travel bound with the residual's tilt (as the Lipschitz bound takes it)
-            with np.errstate(all="ignore"):
-                lstep = _bound_scale(pl, mot, vehicle, obstacles, bounds)[1]
-                same = pl.idx[1:] == pl.idx[:-1]
-                trans = np.where(same, lstep[pl.idx[:-1]], 0.0) * (1.0 + 1e-9)
-        near = NearObstacles(obstacles, pl, vehicle, rep, trans)
-    to_obst, to_bounds = placement_clearances(pl, mot, vehicle, obstacles, near, bounds, rep)
+    scaled, trans = None, pl.trans
+    if mot is not None:  # the travel bound with the residual's tilt (as the Lipschitz bounds take it)
+        with np.errstate(all="ignore"):
+            scaled = _bound_scale(pl, mot, vehicle, obstacles, bounds)
+            same = pl.idx[1:] == pl.idx[:-1]
+            trans = np.where(same, scaled[1][pl.idx[:-1]], 0.0) * (1.0 + 1e-9)
+    near = NearObstacles(obstacles, pl, vehicle, rep, trans) if has_obst else None
+    to_obst, to_bounds, fast = placement_clearances(pl, vehicle, near, bounds, scaled, trans)
     rep.placements = len(pl.poses)
     if has_obst:  # the first placement inside an obstacle's area touches no linework: contact there
         if obstacles.inside(_polygons(rectangles(pl.poses[:1], vehicle)))[0]:
@@ -616,7 +620,18 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
             searches.append((what == "obstacle", idx[lo : lo + 1], float(tau[lo]), float(tau[hi])))
             owner.append(what)
     assert mot is not None or not searches
-    found = golden(searches, mot, evaluate) if searches and mot is not None else []
+    found = (
+        golden(searches, mot, _Evaluator(vehicle, near, bounds, approx=fast)) if searches and mot is not None else []
+    )
+    if fast and found:  # the search compared the kernel's values: what it reports is evaluated exactly
+        assert mot is not None
+        steps = np.concatenate([searches[q][1] for q in range(len(found)) for _ in (0, 1)])
+        pm = np.array([pv for res in found for (_, (_, pv)) in res])
+        ev = evaluate(pm, steps, np.array([searches[q][0] for q in range(len(found)) for _ in (0, 1)], dtype=bool))
+        found = [
+            tuple((t_, (float(ev[2 * q + h]), pv)) for h, (t_, (_, pv)) in enumerate(res))
+            for q, res in enumerate(found)
+        ]
     for clear, what in whats:
         if pending[what] is None:
             continue

@@ -3,7 +3,7 @@
     nice python tests/stress/bench_verify.py --repeat 9
 
 Run it with ``PYTHONPATH`` pointing at another checkout to compare (an older ``verify_path`` without the
-``obstacles`` argument builds its obstacles inside every call).  Prints median and minimum per case.
+``obstacles`` argument builds its obstacles inside every call).  Prints median and minimum per case, wall and CPU time (under load, compare CPU minima).
 """
 
 from __future__ import annotations
@@ -47,9 +47,9 @@ def main() -> None:
             build = f"; obstacle set built once in {(time.perf_counter() - t0) * 1e3:.1f} ms"
         else:
             build = "; obstacles built inside every call"
-        ts = []
+        ts, cpu = [], []
         for _ in range(args.repeat):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             rep = verify_path(
                 r.path,
                 pb.vehicle,
@@ -62,8 +62,10 @@ def main() -> None:
                 **kw,
             )
             ts.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
         print(
-            f"{name}: median {np.median(ts) * 1e3:.1f} ms, min {min(ts) * 1e3:.1f} ms{build}; "
+            f"{name}: median {np.median(ts) * 1e3:.1f} ms, min {min(ts) * 1e3:.1f} ms "
+            f"(CPU median {np.median(cpu) * 1e3:.1f} ms, min {min(cpu) * 1e3:.1f} ms){build}; "
             f"{rep.check('collision').detail}"
         )
 

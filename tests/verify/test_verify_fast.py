@@ -1,17 +1,20 @@
-"""The bounded verification gives exactly the answers of evaluating every placement.
+"""The compiled bounds give the verdicts of evaluating every placement exactly.
 
-:func:`hastar_cli.verify.path.verify_path` computes the exact obstacle distance only
-where a lower bound cannot rule a placement out, and runs its golden-section
-searches side by side.  ``reference_verify_path`` (tests/reference_impl.py) is
-the code as it was before: every placement's distance, one search at a time.
-On random paths near random polygons -- grazing ones, touching ones, paths that
-cut a corner between two rows, paths along the map edge -- every check, every
-detail text, the minimum clearance, its time and position must be identical.
+:func:`hastar_cli.verify.path.verify_path` takes the compiled kernel's clearances
+(hastar_cli/native/_verify.c) as bounds and asks shapely only where a bound cannot
+decide; its golden-section searches compare the kernel's values and report the
+exact clearance where they end.  ``reference_verify_path`` (tests/reference_impl.py)
+is the slow form: every placement's distance by shapely, one search at a time.  On
+random paths near random polygons -- grazing ones, touching ones, paths that cut a
+corner between two rows, paths along the map edge -- every check's verdict, every
+failure text and the placement count must be identical, and the minimum clearance
+the same to rounding (1e-9 m; an exact shapely value at a pose of the motion).
 """
 
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -23,6 +26,7 @@ from reference_impl import reference_verify_path
 import hastar_cli.verify.path as verify_mod
 import hastar_cli.verify.sweep as sweep_mod
 from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
+from hastar_cli.native import kernels
 from hastar_cli.scenario.spec import VehicleSpec
 from hastar_cli.verify.path import verify_path
 
@@ -31,6 +35,16 @@ WB = VEHICLE.wheelbase
 BOUNDS = (0.0, 0.0, 30.0, 20.0)
 GAPS = [0.0, 1e-12, 1e-10, 1e-9, 1e-7, 1e-5, 1e-4, 1e-3, 2.4e-3, 2.5e-3, 5e-3, 0.02, 0.1]
 SETTINGS = dict(derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@pytest.fixture(params=["compiled", "shapely"])
+def backend(request, monkeypatch):
+    """Both ways verification runs: the compiled bounds (when built), and shapely at every placement."""
+    if request.param == "compiled" and kernels.VERIFY is None:
+        pytest.skip("hastar_cli.native._verify not built")
+    if request.param == "shapely":
+        monkeypatch.setattr(kernels, "VERIFY", None)
+    return request.param
 
 
 def drive(start, segments, dt):
@@ -67,6 +81,33 @@ def observable(rep) -> tuple:
     )
 
 
+def decisions(rep) -> tuple:
+    """What verification decides: each check's verdict, each failure's text (and each passing one's but for
+    the numbers of the minimum), the placements counted."""
+    return (
+        [(c.name, c.passed, _masked(c) if c.passed else c.detail) for c in rep.checks],
+        rep.placements,
+        rep.passed,
+    )
+
+
+def _masked(c) -> str:
+    if c.name == "collision":
+        return re.sub(r"min clearance \S+ m at t = \S+ s", "min clearance # m at t = # s", c.detail)
+    if c.name == "bounds":
+        return re.sub(r"inside the map, \S+ m", "inside the map, # m", c.detail)
+    return c.detail
+
+
+def same_minimum(fast, ref) -> bool:
+    """The minimum clearance is the reference's to rounding: the compiled searches compare values a few ulps
+    off shapely's, so they may end a few ulps elsewhere (or, where the clearance is flat, at another pose)."""
+    a, b = fast.min_clearance, ref.min_clearance
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return repr(a) == repr(b)
+    return abs(a - b) <= 1e-9
+
+
 def outcome(rep) -> str:
     """A label for hypothesis' statistics: which way the collision and bounds checks went."""
 
@@ -83,7 +124,11 @@ def outcome(rep) -> str:
 
 def assert_same(path, polygons, bounds=BOUNDS):
     fast, ref = run_both(path, polygons, bounds)
-    assert observable(fast) == observable(ref)
+    if kernels.VERIFY is None:  # shapely everywhere: the reference's answer bit for bit
+        assert observable(fast) == observable(ref)
+    else:
+        assert decisions(fast) == decisions(ref)
+        assert same_minimum(fast, ref), (fast.min_clearance, ref.min_clearance)
     if not currently_in_test_context():
         return fast, ref
     event(outcome(fast))  # see pytest --hypothesis-show-statistics
@@ -227,7 +272,7 @@ def test_fast_verification_matches_the_reference_along_the_map_edge(length, gap,
     assert_same(path, [box], (xmin, ymin, xmax, ymax))
 
 
-def test_straight_drive_along_a_wall_ties_resolve_to_the_same_first_minimum():
+def test_straight_drive_along_a_wall_ties_resolve_to_the_same_first_minimum(backend):
     # Clearance constant along the whole drive: the reported time is the first placement at the minimum.
     path = drive((5.0, 5.0, 0.0), [(1.0, 0.0, 10.0)], dt=0.1)
     top = 5.0 + VEHICLE.half_width + 0.05
@@ -244,14 +289,15 @@ def test_grazes_and_touches_match_the_reference_and_the_rules(gap, ok):
     assert fast.check("collision").passed is ok
 
 
-def test_the_bound_leaves_most_placements_to_the_bound(paper_result, paper_scenario):
-    # The point of the exercise: on the paper path only a small share of placements need shapely.
+@pytest.mark.skipif(kernels.VERIFY is None, reason="hastar_cli.native._verify not built")
+def test_the_compiled_bounds_leave_almost_every_placement_to_the_bound(paper_result, paper_scenario):
+    # The point of the exercise: on the paper path shapely is asked at a handful of placements (the minimum).
     rep = paper_result.verification
     assert rep.passed
-    assert rep.distance_evaluations < rep.placements / 4
+    assert rep.distance_evaluations < rep.placements / 100
 
 
-def test_paper_path_matches_the_reference(paper_result, paper_scenario):
+def test_paper_path_matches_the_reference(paper_result, paper_scenario, backend):
     sc = paper_scenario
     args = (
         paper_result.path,
@@ -263,20 +309,35 @@ def test_paper_path_matches_the_reference(paper_result, paper_scenario):
         (sc.planner.goal_tolerance.position, sc.planner.goal_tolerance.heading),
         (-1,),
     )
-    assert observable(verify_path(*args)) == observable(reference_verify_path(*args))
+    fast, ref = verify_path(*args), reference_verify_path(*args)
+    assert decisions(fast) == decisions(ref) and same_minimum(fast, ref)
+    if backend == "shapely":
+        assert observable(fast) == observable(ref)
 
 
-@pytest.mark.parametrize("chunk, every", [(97, 64), (5000, 1), (5000, 2), (5000, 7), (5000, 100_000)])
-def test_chunking_and_anchor_spacing_do_not_change_the_answer(monkeypatch, chunk, every):
-    # Several chunks (each bounded on its own), and anchors from every placement to only the ends.
+@pytest.mark.parametrize("chunk", [97, 5000])
+def test_chunking_does_not_change_the_answer(monkeypatch, chunk, backend):
+    # Several chunks of exact evaluations (each bounded on its own), or one.
     path = drive((8.0, 6.0, 0.3), [(1.0, 0.75, 3.0), (-1.0, -0.4, 3.0)], dt=0.25)
     post = snap(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]) + path[8, 1:3], path[8, 1:4], 2e-3)
     monkeypatch.setattr(sweep_mod, "CHUNK", chunk)
-    monkeypatch.setattr(sweep_mod, "ANCHOR_EVERY", every)
     assert_same(path, [post, post + [6.0, -3.0]])
 
 
-def test_far_away_coordinates_fall_back_to_evaluating_every_placement():
+@pytest.mark.slow
+@settings(max_examples=30, **SETTINGS)
+@given(path_and_obstacles())
+def test_without_the_compiled_kernel_every_answer_is_the_reference_s(case):
+    path, polys = case
+    saved = kernels.VERIFY
+    kernels.VERIFY = None
+    try:
+        assert_same(path, polys)
+    finally:
+        kernels.VERIFY = saved
+
+
+def test_far_away_coordinates_fall_back_to_evaluating_every_placement(backend):
     # Rows 2e9 m from the map corner: the bound is not used, the answer is still the reference's.
     path = drive((2e9, 5.0, 0.0), [(1.0, 0.2, 3.0)], dt=0.1)
     fast, _ = assert_same(path, [np.array([[2e9 + 5, 7.0], [2e9 + 6, 7.0], [2e9 + 6, 8.0]])])

@@ -1,0 +1,244 @@
+/*
+ * Optional compiled kernel of exact path verification (hastar_cli/verify/sweep.py; loaded by
+ * hastar_cli.native.kernels.VERIFY, None when not built or HASTAR_PURE_NUMPY is set).
+ *
+ * It computes, for every placement of the vehicle rectangle, its distance to the obstacles' linework and its
+ * signed clearance to the map edge in double precision -- values within a few ulps of the coordinates of the
+ * exact (shapely / numpy) ones.  They are never the verdict: verification takes them as bounds (value minus
+ * a margin far above that rounding) and asks shapely for the exact value wherever a bound cannot decide
+ * (the minimum, a contact, an interval to bisect).  Without this module shapely is asked everywhere: same
+ * verdicts, slower.
+ *
+ * The distance of the rectangle (an axis-aligned box in the body frame) to a segment: 0 when the segment
+ * meets the box (Liang-Barsky clip; a segment inside the box meets it), else the least of the segment's
+ * endpoints to the box and the box's corners to the segment (two convex sets that do not meet are closest at
+ * a vertex of one of them), compared squared; a segment whose own bounding box is no nearer than the best
+ * so far is not looked at further (its envelope's distance, a lower bound, is kept as its bound).  A
+ * zero-length segment is a point obstacle.
+ *
+ * Placements in one window (consecutive k with the same win[k]) share a Lipschitz bound per segment: a
+ * segment d_j from placement a is at least d_j - (trans[a] + ... + trans[k-1]) from placement k (no body
+ * point moves further), so it is evaluated again only when that bound is below the best found for k.  The
+ * result is the minimum over the window's segments all the same (a skipped segment is no nearer than it).
+ * trans[k - 1] = inf, or a new window, evaluates every segment.
+ *
+ * Arrays come in through the buffer protocol (contiguous numpy arrays), as in _kernels.c.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, Py_ssize_t count, int writable,
+                      const char *name) {
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0)) < 0) return -1;
+    if (view->itemsize != itemsize || (count >= 0 && view->len < count * itemsize)) {
+        PyErr_Format(PyExc_ValueError, "%s: expected at least %zd items of %zd bytes", name, count, itemsize);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+/* Squared distance from point (u, v) to the box [x0, x1] x [y0, y1] (0 inside). */
+static inline double point_box2(double u, double v, double x0, double x1, double y0, double y1) {
+    double dx = u < x0 ? x0 - u : (u > x1 ? u - x1 : 0.0);
+    double dy = v < y0 ? y0 - v : (v > y1 ? v - y1 : 0.0);
+    return dx * dx + dy * dy;
+}
+
+/* Squared distance from point (px, py) to the segment (ax, ay)-(ax + dx, ay + dy), len2 = dx^2 + dy^2 > 0. */
+static inline double point_segment2(double px, double py, double ax, double ay, double dx, double dy, double len2) {
+    double wx = px - ax, wy = py - ay;
+    double t = (wx * dx + wy * dy) / len2;
+    if (t <= 0.0) return wx * wx + wy * wy;
+    if (t >= 1.0) {
+        wx -= dx;
+        wy -= dy;
+        return wx * wx + wy * wy;
+    }
+    wx -= t * dx;
+    wy -= t * dy;
+    return wx * wx + wy * wy;
+}
+
+/* One Liang-Barsky boundary: p t <= q.  Returns 0 when the clipped interval is empty. */
+static inline int clip(double p, double q, double *t0, double *t1) {
+    if (p == 0.0) return q >= 0.0;
+    double r = q / p;
+    if (p < 0.0) {
+        if (r > *t1) return 0;
+        if (r > *t0) *t0 = r;
+    } else {
+        if (r < *t0) return 0;
+        if (r < *t1) *t1 = r;
+    }
+    return 1;
+}
+
+/* Squared distance from the box [x0, x1] x [y0, y1] to the segment (u1, v1)-(u2, v2), both in the body frame,
+ * or any value >= cut when the segment's own bounding box is already at least sqrt(cut) away. */
+static double box_segment2(double u1, double v1, double u2, double v2, double x0, double x1, double y0, double y1,
+                           double cut) {
+    double lo = u1 < u2 ? u1 : u2, hi = u1 < u2 ? u2 : u1;
+    double gx = lo > x1 ? lo - x1 : (hi < x0 ? x0 - hi : 0.0);
+    lo = v1 < v2 ? v1 : v2;
+    hi = v1 < v2 ? v2 : v1;
+    double gy = lo > y1 ? lo - y1 : (hi < y0 ? y0 - hi : 0.0);
+    double g = gx * gx + gy * gy;
+    if (g >= cut) return g; /* the segment's envelope is no nearer than the cut: neither is the segment */
+    double du = u2 - u1, dv = v2 - v1;
+    double t0 = 0.0, t1 = 1.0;
+    if (clip(-du, u1 - x0, &t0, &t1) && clip(du, x1 - u1, &t0, &t1) && clip(-dv, v1 - y0, &t0, &t1) &&
+        clip(dv, y1 - v1, &t0, &t1))
+        return 0.0;
+    double len2 = du * du + dv * dv;
+    double d = point_box2(u1, v1, x0, x1, y0, y1);
+    double e = point_box2(u2, v2, x0, x1, y0, y1);
+    if (e < d) d = e;
+    if (!(len2 > 0.0)) return d;
+    e = point_segment2(x0, y0, u1, v1, du, dv, len2);
+    if (e < d) d = e;
+    e = point_segment2(x1, y0, u1, v1, du, dv, len2);
+    if (e < d) d = e;
+    e = point_segment2(x1, y1, u1, v1, du, dv, len2);
+    if (e < d) d = e;
+    e = point_segment2(x0, y1, u1, v1, du, dv, len2);
+    if (e < d) d = e;
+    return d;
+}
+
+/*
+ * clearances(poses: float64[n*3], n, trans: float64[n-1], box: (x0, x1, y0, y1) body frame,
+ *            segs: float64[M*4] (ax, ay, bx, by), M, win: int64[n], ptr: int64[W+1], ids: int64[ptr[W]],
+ *            bounds: (xmin, ymin, xmax, ymax), out_obst: float64[n], out_edge: float64[n])
+ * out_obst[k]: distance of placement k's rectangle to the segments ids[ptr[win[k]] : ptr[win[k] + 1]]
+ * (inf when none); out_edge[k]: the least signed distance of its corners to the map's edges.
+ */
+static PyObject *clearances(PyObject *self, PyObject *args) {
+    PyObject *o_poses, *o_trans, *o_segs, *o_win, *o_ptr, *o_ids, *o_obst, *o_edge;
+    Py_ssize_t n, M, W;
+    double x0, x1, y0, y1, bx0, by0, bx1, by1;
+    if (!PyArg_ParseTuple(args, "OnO(dddd)OnOOnO(dddd)OO", &o_poses, &n, &o_trans, &x0, &x1, &y0, &y1, &o_segs, &M,
+                          &o_win, &o_ptr, &W, &o_ids, &bx0, &by0, &bx1, &by1, &o_obst, &o_edge))
+        return NULL;
+    Py_buffer b[8];
+    PyObject *objs[8] = {o_poses, o_trans, o_segs, o_win, o_ptr, o_ids, o_obst, o_edge};
+    const char *names[8] = {"poses", "trans", "segs", "win", "ptr", "ids", "out_obst", "out_edge"};
+    Py_ssize_t sizes[8] = {3 * n, n > 0 ? n - 1 : 0, 4 * M, n, W + 1, 0, n, n};
+    Py_ssize_t items[8] = {8, 8, 8, 8, 8, 8, 8, 8};
+    int got = 0;
+    for (; got < 8; got++)
+        if (get_buffer(objs[got], &b[got], items[got], sizes[got], got >= 6, names[got]) < 0) break;
+    double *lb = NULL;
+    if (got == 8) {
+        const int64_t *ptr = (const int64_t *)b[4].buf;
+        const int64_t *win = (const int64_t *)b[3].buf;
+        Py_ssize_t nids = b[5].len / 8;
+        for (Py_ssize_t k = 0; k < n && got == 8; k++)
+            if (win[k] < 0 || win[k] >= W) got = -1;
+        for (Py_ssize_t w = 0; w <= W && got == 8; w++)
+            if (ptr[w] < 0 || ptr[w] > nids || (w > 0 && ptr[w] < ptr[w - 1])) got = -1;
+        const int64_t *ids = (const int64_t *)b[5].buf;
+        for (Py_ssize_t i = 0; i < nids && got == 8; i++)
+            if (ids[i] < 0 || ids[i] >= M) got = -1;
+        if (got == -1) PyErr_SetString(PyExc_ValueError, "clearances: window or segment index out of range");
+        else {
+            Py_ssize_t most = 1;
+            for (Py_ssize_t w = 0; w < W; w++)
+                if (ptr[w + 1] - ptr[w] > most) most = (Py_ssize_t)(ptr[w + 1] - ptr[w]);
+            if ((lb = (double *)malloc((size_t)most * 5 * sizeof(double))) == NULL) {
+                PyErr_NoMemory();
+                got = -1;
+            }
+        }
+    }
+    if (got != 8) {
+        for (int i = 0; i < (got < 0 ? 8 : got); i++) PyBuffer_Release(&b[i]);
+        free(lb);
+        return NULL;
+    }
+    const double *poses = (const double *)b[0].buf, *trans = (const double *)b[1].buf;
+    const double *segs = (const double *)b[2].buf;
+    const int64_t *win = (const int64_t *)b[3].buf, *ptr = (const int64_t *)b[4].buf, *ids = (const int64_t *)b[5].buf;
+    double *obst = (double *)b[6].buf, *edge = (double *)b[7].buf;
+    Py_BEGIN_ALLOW_THREADS
+    /* The window's segments copied side by side (ws), and per segment key = (its distance when last evaluated)
+     * + (the window's running travel then): its bound at placement k is key - travel(k). */
+    double *key = lb, *ws = lb;
+    int64_t nearest = -1, m = 0;
+    double travel = 0.0;
+    for (Py_ssize_t k = 0; k < n; k++) {
+        const double x = poses[3 * k], y = poses[3 * k + 1], c = cos(poses[3 * k + 2]), s = sin(poses[3 * k + 2]);
+        /* map edge: the corners are the rectangle's extreme points */
+        double e = INFINITY;
+        const double cu[4] = {x0, x1, x1, x0}, cv[4] = {y0, y0, y1, y1};
+        for (int i = 0; i < 4; i++) {
+            const double X = x + c * cu[i] - s * cv[i], Y = y + s * cu[i] + c * cv[i];
+            double q = X - bx0;
+            if (bx1 - X < q) q = bx1 - X;
+            if (Y - by0 < q) q = Y - by0;
+            if (by1 - Y < q) q = by1 - Y;
+            if (q < e) e = q;
+        }
+        edge[k] = e;
+        const int64_t w = win[k];
+        const int moved = k == 0 || win[k - 1] != w;
+        if (moved || !(trans[k - 1] < INFINITY)) {
+            const int64_t lo = ptr[w];
+            m = ptr[w + 1] - lo;
+            ws = lb + m;
+            for (int64_t i = 0; i < m; i++) {
+                if (moved) {
+                    const double *g = segs + 4 * ids[lo + i];
+                    ws[4 * i] = g[0];
+                    ws[4 * i + 1] = g[1];
+                    ws[4 * i + 2] = g[2];
+                    ws[4 * i + 3] = g[3];
+                }
+                key[i] = -INFINITY;
+            }
+            if (moved) nearest = -1;
+            travel = 0.0;
+        } else {
+            travel += trans[k - 1];
+        }
+        double best = INFINITY, best2 = INFINITY;
+        int64_t best_i = -1;
+        /* the segment nearest to the previous placement first: a good bound to skip the others by */
+        for (int64_t r = nearest >= 0 ? -1 : 0; r < m; r++) {
+            const int64_t i = r < 0 ? nearest : r;
+            if (r >= 0 && i == nearest) continue;
+            if (!(key[i] - travel < best)) continue;
+            const double *g = ws + 4 * i;
+            const double ax = g[0] - x, ay = g[1] - y, qx = g[2] - x, qy = g[3] - y;
+            const double d2 = box_segment2(c * ax + s * ay, -s * ax + c * ay, c * qx + s * qy, -s * qx + c * qy, x0,
+                                           x1, y0, y1, best2);
+            const double d = sqrt(d2);
+            key[i] = d + travel;
+            if (d2 < best2) {
+                best2 = d2;
+                best = d;
+                best_i = i;
+            }
+        }
+        obst[k] = best;
+        if (best_i >= 0) nearest = best_i;
+    }
+    Py_END_ALLOW_THREADS
+    free(lb);
+    for (int i = 0; i < 8; i++) PyBuffer_Release(&b[i]);
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"clearances", clearances, METH_VARARGS,
+     "Per placement: distance to the window's segments and signed map-edge clearance (bounds for verify)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_verify", "hastar compiled verification kernel", -1,
+                                    methods};
+
+PyMODINIT_FUNC PyInit__verify(void) { return PyModule_Create(&module); }
