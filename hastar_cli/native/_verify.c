@@ -30,6 +30,9 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+/* Segments per block of the skip test (see clearances). */
+#define BLOCK 8
+
 static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, Py_ssize_t count, int writable,
                       const char *name) {
     if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0)) < 0) return -1;
@@ -109,6 +112,14 @@ static double box_segment2(double u1, double v1, double u2, double v2, double x0
     return d;
 }
 
+/* Squared distance of the rectangle at (x, y, heading cos c, sin s) to segment g (ax, ay, bx, by), or a value
+ * >= cut (see box_segment2). */
+static inline double seg_at(const double *g, double x, double y, double c, double s, double x0, double x1, double y0,
+                            double y1, double cut) {
+    const double ax = g[0] - x, ay = g[1] - y, qx = g[2] - x, qy = g[3] - y;
+    return box_segment2(c * ax + s * ay, -s * ax + c * ay, c * qx + s * qy, -s * qx + c * qy, x0, x1, y0, y1, cut);
+}
+
 /*
  * clearances(poses: float64[n*3], n, trans: float64[n-1], box: (x0, x1, y0, y1) body frame,
  *            segs: float64[M*4] (ax, ay, bx, by), M, win: int64[n], ptr: int64[W+1], ids: int64[ptr[W]],
@@ -148,7 +159,7 @@ static PyObject *clearances(PyObject *self, PyObject *args) {
             Py_ssize_t most = 1;
             for (Py_ssize_t w = 0; w < W; w++)
                 if (ptr[w + 1] - ptr[w] > most) most = (Py_ssize_t)(ptr[w + 1] - ptr[w]);
-            if ((lb = (double *)malloc((size_t)most * 5 * sizeof(double))) == NULL) {
+            if ((lb = (double *)malloc((size_t)most * 6 * sizeof(double))) == NULL) {
                 PyErr_NoMemory();
                 got = -1;
             }
@@ -166,7 +177,7 @@ static PyObject *clearances(PyObject *self, PyObject *args) {
     Py_BEGIN_ALLOW_THREADS
     /* The window's segments copied side by side (ws), and per segment key = (its distance when last evaluated)
      * + (the window's running travel then): its bound at placement k is key - travel(k). */
-    double *key = lb, *ws = lb;
+    double *key = lb, *ws = lb, *bkey = lb;
     int64_t nearest = -1, m = 0;
     double travel = 0.0;
     for (Py_ssize_t k = 0; k < n; k++) {
@@ -189,6 +200,7 @@ static PyObject *clearances(PyObject *self, PyObject *args) {
             const int64_t lo = ptr[w];
             m = ptr[w + 1] - lo;
             ws = lb + m;
+            bkey = lb + 5 * m;
             for (int64_t i = 0; i < m; i++) {
                 if (moved) {
                     const double *g = segs + 4 * ids[lo + i];
@@ -201,30 +213,43 @@ static PyObject *clearances(PyObject *self, PyObject *args) {
             }
             if (moved) nearest = -1;
             travel = 0.0;
+            for (int64_t blk = 0; blk * BLOCK < m; blk++) bkey[blk] = -INFINITY;
         } else {
             travel += trans[k - 1];
         }
         double best = INFINITY, best2 = INFINITY;
         int64_t best_i = -1;
         /* the segment nearest to the previous placement first: a good bound to skip the others by */
-        for (int64_t r = nearest >= 0 ? -1 : 0; r < m; r++) {
-            const int64_t i = r < 0 ? nearest : r;
-            if (r >= 0 && i == nearest) continue;
-            if (!(key[i] - travel < best)) continue;
-            const double *g = ws + 4 * i;
-            const double ax = g[0] - x, ay = g[1] - y, qx = g[2] - x, qy = g[3] - y;
-            const double d2 = box_segment2(c * ax + s * ay, -s * ax + c * ay, c * qx + s * qy, -s * qx + c * qy, x0,
-                                           x1, y0, y1, best2);
-            const double d = sqrt(d2);
-            key[i] = d + travel;
-            if (d2 < best2) {
-                best2 = d2;
-                best = d;
-                best_i = i;
-            }
+        if (nearest >= 0) {
+            best2 = seg_at(ws + 4 * nearest, x, y, c, s, x0, x1, y0, y1, INFINITY);
+            best = sqrt(best2);
+            key[nearest] = best + travel;
+            best_i = nearest;
         }
+        /* blocks of BLOCK segments: bkey[b] <= every key in block b; a block whose bkey proves each of its
+         * segments no nearer than the best so far is skipped whole (the same decisions as testing each) */
+        for (int64_t blk = 0; blk * BLOCK < m; blk++) {
+            if (!(bkey[blk] - travel < best)) continue;
+            const int64_t end = (blk + 1) * BLOCK < m ? (blk + 1) * BLOCK : m;
+            double low = INFINITY;
+            for (int64_t i = blk * BLOCK; i < end; i++) {
+                if (i != nearest && key[i] - travel < best) {
+                    const double d2 = seg_at(ws + 4 * i, x, y, c, s, x0, x1, y0, y1, best2);
+                    const double d = sqrt(d2);
+                    key[i] = d + travel;
+                    if (d2 < best2) {
+                        best2 = d2;
+                        best = d;
+                        best_i = i;
+                    }
+                }
+                if (key[i] < low) low = key[i];
+            }
+            bkey[blk] = low;
+        }
+        if (nearest >= 0 && key[nearest] < bkey[nearest / BLOCK]) bkey[nearest / BLOCK] = key[nearest];
         obst[k] = best;
-        if (best_i >= 0) nearest = best_i;
+        nearest = best_i;
     }
     Py_END_ALLOW_THREADS
     free(lb);

@@ -82,8 +82,15 @@ class Motion:
         half = 0.5 * k * s
         chord = s * np.sinc(half / math.pi)
         mid = p0[:, 2] + half
-        arc = np.column_stack([p0[:, 0] + chord * np.cos(mid), p0[:, 1] + chord * np.sin(mid), p0[:, 2] + k * s])
-        return np.where(self.arc[i][:, None], arc, p0) + tau[:, None] * self.delta[i]
+        out = np.empty_like(p0)  # the arc's pose where the step is an arc, else p0; plus tau * delta
+        out[:, 0] = p0[:, 0] + chord * np.cos(mid)
+        out[:, 1] = p0[:, 1] + chord * np.sin(mid)
+        out[:, 2] = p0[:, 2] + k * s
+        linear = ~self.arc[i]
+        if linear.any():
+            out[linear] = p0[linear]
+        out += tau[:, None] * self.delta[i]
+        return out
 
     def times(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
         return self.t0[i] + tau * self.dt[i]

@@ -210,8 +210,7 @@ def _areas(rings: list[np.ndarray]) -> np.ndarray:
 
 
 def box_of(corners: np.ndarray, grow: float) -> tuple[float, float, float, float]:
-    """Envelope (xmin, ymin, xmax, ymax) of corner arrays (..., 2), grown by ``grow`` on every side."""
-    lo = corners.reshape(-1, 2).min(axis=0)
-    hi = corners.reshape(-1, 2).max(axis=0)
+    """Envelope (xmin, ymin, xmax, ymax) of point arrays (..., 2), grown by ``grow`` on every side."""
+    x, y = corners[..., 0].ravel(), corners[..., 1].ravel()
     g = grow if math.isfinite(grow) else 0.0
-    return (float(lo[0] - g), float(lo[1] - g), float(hi[0] + g), float(hi[1] + g))
+    return (float(x.min() - g), float(y.min() - g), float(x.max() + g), float(y.max() + g))

@@ -17,14 +17,19 @@ The work, in the order it is done:
    consecutive placements;
 2. :class:`NearObstacles` -- per window of placements, the few obstacles that can be nearest to any
    placement in it (an STRtree query): obstacles far from the path cost nothing;
-3. :func:`bounded_clearance` -- the obstacle distance exactly at spaced anchors and then only where the
-   Lipschitz lower bound cannot rule a placement out of deciding anything (the minimum, a contact, an
-   interval to bisect);
-4. :func:`golden` -- the continuous minimum near the smallest placement, for the report;
-5. :func:`bisect` -- the grazing intervals.
+3. :func:`placement_clearances` -- every placement's obstacle distance and map-edge clearance from the
+   compiled kernel (hastar_cli/native/_verify.c: the same distances in double precision, a few ulps off),
+   taken as bounds; the exact value (shapely, numpy) only where a bound cannot decide anything
+   (:func:`decided`: a contact, an interval to bisect, the closest placement).  Without the kernel
+   (HASTAR_PURE_NUMPY, no C compiler) every placement is evaluated exactly: the same verdicts, slower;
+4. :func:`golden` -- the continuous minimum near the closest placement, for the report (comparing the
+   kernel's values when it is there; the clearance reported is evaluated exactly);
+5. :func:`bisect` -- the grazing intervals, exactly.
 
-The answer, every number reported included, is the one evaluating every placement exactly gives
-(``tests/verify/test_verify_fast.py`` checks it against that slower form).  Pure: no files.
+Every verdict and every failure text is the one evaluating every placement exactly gives; the minimum
+clearance reported is an exact clearance at a pose of the motion, within 2e-9 m of the least placement's
+and refined from there (``tests/verify/test_verify_fast.py`` checks both against that slower form; without
+the kernel the answer is that form's bit for bit).  Pure: no files.
 """
 
 from __future__ import annotations
@@ -152,6 +157,8 @@ class NearObstacles:
             return
         # One window for the whole path first (obstacles far from it cost nothing); windows of WINDOW
         # placements when that window still holds many obstacles (a grid map's thousands of cells).
+        corners = vehicle.corners()
+        rmax = float(np.hypot(corners[:, 0], corners[:, 1]).max())
         for size in (n, WINDOW):
             cut = self._cut(pl, size)
             cum = np.concatenate([[0.0], np.cumsum(trans)]) if n > 1 else np.zeros(n)
@@ -166,7 +173,8 @@ class NearObstacles:
                 if not math.isfinite(grow):
                     self.lines_of.append(None)
                     continue
-                hit = obstacles.near_lines(box_of(rectangles(pl.poses[a:b], vehicle), grow))
+                # the rectangles lie within rmax of their rear axles: that envelope grown holds theirs
+                hit = obstacles.near_lines(box_of(pl.poses[a:b, :2], grow + rmax))
                 self.lines_of.append(hit if len(hit) else None)
                 most = max(most, len(hit))
             self.finite = bool(np.isfinite(d0).all())
@@ -264,72 +272,84 @@ def _bound_scale(
     return scale, lstep
 
 
-def decided(approx: np.ndarray, margin: float, pair_need: np.ndarray, exact) -> tuple[np.ndarray, int]:
+def decided(approx: np.ndarray, margin: float, pair_need: np.ndarray, exact) -> np.ndarray:
     """Clearances from the compiled bounds: exact wherever a bound cannot decide, a proven lower bound elsewhere.
 
     ``approx[k]`` is within ``margin`` of the exact clearance of placement k (:data:`_verify.clearances
     <hastar_cli.native.kernels.VERIFY>`: the same distance in double precision, a few ulps of the
     coordinates off); ``pair_need[k]`` is the bisection threshold of the pair (k, k + 1) (``-inf`` across
-    rows); ``exact(sel)`` the exact values of placements ``sel``.  Returns ``(clear, evaluated)``:
-    ``clear[k]`` is exact where it can matter and ``approx[k] - margin`` elsewhere, such that
-
-    * ``clear[k]`` left out is above the smallest exact value, which it therefore neither is nor ties
-      with, and above 0 (no contact): every placement whose bound is within ``2 margin`` of the smallest
-      approximate value, or within ``margin`` of 0, is evaluated; and
-    * ``clear[k] + clear[k + 1] > pair_need[k]`` for a pair with a member left out: both members of every
-      pair whose bounds do not clear it are evaluated.
-
-    So the minimum, its first index, the first contact and the set of pairs to bisect (with their end
-    values) are those of evaluating every placement exactly.  A value that is not finite is evaluated.
+    rows); ``exact(sel)`` the exact values of placements ``sel``.  Evaluated exactly: every placement whose
+    bound is within ``margin`` of 0 (a contact is found exactly, the first one included), both members of
+    every pair whose bounds do not clear ``pair_need`` (the pairs to bisect, with their end values, are
+    exactly those of evaluating every placement), every value that is not finite, and the placement j of
+    the smallest approximate value.  The returned ``clear[k]`` is that exact value, else at least
+    ``approx[k] - margin`` (a lower bound) and above ``clear[j]``: j is the minimum the sweep reports
+    (and refines), an exact clearance at a placement within ``2 margin`` of the least exact one (a
+    straight drive along a wall has thousands of placements that tie to rounding: one is evaluated).
     """
     lower = approx - margin
     finite = np.isfinite(approx)
-    top = float(approx[finite].min()) + margin if finite.any() else math.inf
-    ask = ~finite | (lower <= top) | (lower <= 0.0)
+    ask = ~finite | (lower <= 0.0)
     pair = lower[:-1] + lower[1:] <= pair_need
     ask[:-1] |= pair
     ask[1:] |= pair
+    j = int(np.argmin(np.where(finite, approx, np.inf)))
+    ask[j] = True
     sel = np.nonzero(ask)[0]
     clear = np.where(finite, lower, np.nan)
     clear[sel] = exact(sel)
-    return clear, len(sel)
+    m = float(clear[j])
+    if math.isfinite(m):  # nothing left out is reported below j's exact value (all left out are > 0 < m)
+        low = ~ask & (clear <= m)
+        clear[low] = np.nextafter(m, math.inf)
+    return clear
 
 
-def _compiled(poses: np.ndarray, trans: np.ndarray, vehicle: Vehicle, near, win: np.ndarray, bounds):
-    """The compiled kernel's (obstacle distance, map-edge clearance) of each pose (approximate, see decided)."""
-    from hastar_cli.native import kernels
+class Compiled:
+    """The compiled kernel (:data:`hastar_cli.native.kernels.VERIFY`) set up for one sweep: the body box,
+    the windows' segments, the map bounds.  Its values are approximate (see :func:`decided`)."""
 
-    assert kernels.VERIFY is not None
-    n = len(poses)
-    corners = vehicle.corners()
-    box = (
-        float(corners[:, 0].min()),
-        float(corners[:, 0].max()),
-        float(corners[:, 1].min()),
-        float(corners[:, 1].max()),
-    )
-    if near is None:
-        segs, ptr, ids = np.zeros((0, 4)), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
-        win = np.zeros(n, dtype=np.int64)
-    else:
-        segs, ptr, ids = near.table()
-    obst, edge = np.empty(n), np.empty(n)
-    kernels.VERIFY.clearances(
-        np.ascontiguousarray(poses, dtype=float),
-        n,
-        np.ascontiguousarray(trans, dtype=float),
-        box,
-        segs,
-        len(segs),
-        np.ascontiguousarray(win, dtype=np.int64),
-        ptr,
-        len(ptr) - 1,
-        ids,
-        tuple(float(b) for b in bounds),
-        obst,
-        edge,
-    )
-    return obst, edge
+    def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds) -> None:
+        from hastar_cli.native import kernels
+
+        assert kernels.VERIFY is not None
+        self.fn = kernels.VERIFY.clearances
+        corners = vehicle.corners()
+        self.box = (
+            float(corners[:, 0].min()),
+            float(corners[:, 0].max()),
+            float(corners[:, 1].min()),
+            float(corners[:, 1].max()),
+        )
+        if near is None:
+            self.segs, self.ptr, self.ids = np.zeros((0, 4)), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        else:
+            self.segs, self.ptr, self.ids = near.table()
+        self.bounds = tuple(float(b) for b in bounds)
+
+    def __call__(self, poses: np.ndarray, trans: np.ndarray | None, win: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(obstacle distance, map-edge clearance) of each pose; ``trans[k]`` bounds the body travel from pose k
+        to k + 1 (None: unrelated poses); ``win[k]`` pose k's window."""
+        n = len(poses)
+        if trans is None:
+            trans = np.full(max(n - 1, 0), np.inf)
+        obst, edge = np.empty(n), np.empty(n)
+        self.fn(
+            np.ascontiguousarray(poses, dtype=float),
+            n,
+            np.ascontiguousarray(trans, dtype=float),
+            self.box,
+            self.segs,
+            len(self.segs),
+            np.ascontiguousarray(win, dtype=np.int64),
+            self.ptr,
+            len(self.ptr) - 1,
+            self.ids,
+            self.bounds,
+            obst,
+            edge,
+        )
+        return obst, edge
 
 
 def placement_clearances(
@@ -364,13 +384,13 @@ def placement_clearances(
         margin = 1e-9 + 1e-12 * scaled[0]
         pair_need = np.where(idx[1:] == idx[:-1], pl.step[idx[:-1]], -np.inf)
         win = near.win_of if near is not None else np.zeros(n, dtype=np.int64)
-        r_obst, r_edge = _compiled(poses, trans, vehicle, near, win, bounds)
-        to_bounds, _ = decided(
+        r_obst, r_edge = Compiled(vehicle, near, bounds)(poses, trans, win)
+        to_bounds = decided(
             r_edge, margin, pair_need, lambda sel: bounds_clearance(rectangles(poses[sel], vehicle), bounds)
         )
         if near is None:
             return np.full(n, np.inf), to_bounds, True
-        to_obst, _ = decided(
+        to_obst = decided(
             r_obst, margin, pair_need, lambda sel: near.distance(rectangles(poses[sel], vehicle), win[sel])
         )
         if not np.isnan(to_obst).any():
@@ -393,14 +413,16 @@ class _Evaluator:
     comparisons only: what it reports is evaluated exactly)."""
 
     def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds, approx: bool = False) -> None:
-        self.vehicle, self.near, self.bounds, self.approx = vehicle, near, bounds, approx
+        self.vehicle, self.near, self.bounds = vehicle, near, bounds
+        self.approx = Compiled(vehicle, near, bounds) if approx else None
         #: how many golden-section iterations one call serves (2^ahead - 1 points per search)
         self.ahead = 4 if approx else 3
 
     def __call__(self, pm: np.ndarray, steps: np.ndarray, obst: np.ndarray) -> np.ndarray:
-        if self.approx:
+        """Clearances of poses ``pm`` on ``steps`` (to an obstacle where ``obst``, else to the map edge)."""
+        if self.approx is not None:
             win = self.near.win_of_step[steps] if self.near is not None else np.zeros(len(pm), dtype=np.int64)
-            o, e = _compiled(pm, np.full(max(len(pm) - 1, 0), np.inf), self.vehicle, self.near, win, self.bounds)
+            o, e = self.approx(pm, None, win)
             return np.where(obst, o, e)
         out = np.empty(len(pm))
         for lo in range(0, len(pm), CHUNK):
@@ -450,21 +472,26 @@ def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, e
             if depth > 1:
                 reach(nxt, None, depth - 1, out)
 
+    step_of = [int(sq[1][0]) for sq in searches]
+    obst_of = [bool(sq[0]) for sq in searches]
+
     def fill(wanted: list[list[float]]) -> None:
         q_, t_ = [], []
         for q in range(m_):
+            cq = cache[q]
             for t in wanted[q]:
-                if t not in cache[q]:
-                    cache[q][t] = None  # placeholder: each point once
+                if t not in cq:
+                    cq[t] = None  # placeholder: each point once
                     q_.append(q)
                     t_.append(t)
         if not q_:
             return
-        steps = np.concatenate([searches[q][1] for q in q_])
-        pm = mot.poses(steps, np.array(t_))
-        v = evaluate(pm, steps, np.array([searches[q][0] for q in q_], dtype=bool))
+        steps = np.array([step_of[q] for q in q_], dtype=np.int64)
+        tq = np.array(t_)
+        pm = mot.poses(steps, tq)
+        v = evaluate(pm, steps, np.array([obst_of[q] for q in q_], dtype=bool)).tolist()
         for n_, (q, t) in enumerate(zip(q_, t_)):
-            cache[q][t] = (float(v[n_]), pm[n_])
+            cache[q][t] = (v[n_], pm[n_])
 
     state = []
     for _, _, a, b in searches:

@@ -6,9 +6,11 @@ decide; its golden-section searches compare the kernel's values and report the
 exact clearance where they end.  ``reference_verify_path`` (tests/reference_impl.py)
 is the slow form: every placement's distance by shapely, one search at a time.  On
 random paths near random polygons -- grazing ones, touching ones, paths that cut a
-corner between two rows, paths along the map edge -- every check's verdict, every
-failure text and the placement count must be identical, and the minimum clearance
-the same to rounding (1e-9 m; an exact shapely value at a pose of the motion).
+corner between two rows, paths along the map edge -- every check's verdict and every
+failure text must be identical, the minimum clearance the same to rounding (1e-8 m;
+an exact shapely value at a pose of the motion) and the placements the same but for
+golden-section searches around another of tied closest placements.  Without the
+kernel, everything reported is the reference's bit for bit.
 """
 
 from __future__ import annotations
@@ -83,29 +85,33 @@ def observable(rep) -> tuple:
 
 def decisions(rep) -> tuple:
     """What verification decides: each check's verdict, each failure's text (and each passing one's but for
-    the numbers of the minimum), the placements counted."""
-    return (
-        [(c.name, c.passed, _masked(c) if c.passed else c.detail) for c in rep.checks],
-        rep.placements,
-        rep.passed,
-    )
+    the numbers of the minimum)."""
+    return ([(c.name, c.passed, _masked(c) if c.passed else c.detail) for c in rep.checks], rep.passed)
 
 
 def _masked(c) -> str:
     if c.name == "collision":
-        return re.sub(r"min clearance \S+ m at t = \S+ s", "min clearance # m at t = # s", c.detail)
+        return re.sub(r"min clearance \S+ m at t = \S+ s \(\d+ placements\)", "min clearance #", c.detail)
     if c.name == "bounds":
         return re.sub(r"inside the map, \S+ m", "inside the map, # m", c.detail)
     return c.detail
 
 
+def same_placements(fast, ref) -> bool:
+    """The same placements and bisections; the golden-section searches (32 placements each) may differ by
+    one or two where the closest placement is a tie at a row (one interval to search there, not two)."""
+    diff = abs(fast.placements - ref.placements)
+    return diff % 32 == 0 and diff <= 64
+
+
 def same_minimum(fast, ref) -> bool:
-    """The minimum clearance is the reference's to rounding: the compiled searches compare values a few ulps
-    off shapely's, so they may end a few ulps elsewhere (or, where the clearance is flat, at another pose)."""
+    """The minimum clearance is the reference's to rounding: the compiled bounds pick the closest placement
+    to within 2e-9 m (of placements that tie, one), and its searches compare values a few ulps off
+    shapely's, so they may end a few ulps elsewhere (or, where the clearance is flat, at another pose)."""
     a, b = fast.min_clearance, ref.min_clearance
     if not (math.isfinite(a) and math.isfinite(b)):
         return repr(a) == repr(b)
-    return abs(a - b) <= 1e-9
+    return abs(a - b) <= 1e-8
 
 
 def outcome(rep) -> str:
@@ -129,6 +135,7 @@ def assert_same(path, polygons, bounds=BOUNDS):
     else:
         assert decisions(fast) == decisions(ref)
         assert same_minimum(fast, ref), (fast.min_clearance, ref.min_clearance)
+        assert same_placements(fast, ref), (fast.placements, ref.placements)
     if not currently_in_test_context():
         return fast, ref
     event(outcome(fast))  # see pytest --hypothesis-show-statistics
@@ -310,7 +317,7 @@ def test_paper_path_matches_the_reference(paper_result, paper_scenario, backend)
         (-1,),
     )
     fast, ref = verify_path(*args), reference_verify_path(*args)
-    assert decisions(fast) == decisions(ref) and same_minimum(fast, ref)
+    assert decisions(fast) == decisions(ref) and same_minimum(fast, ref) and same_placements(fast, ref)
     if backend == "shapely":
         assert observable(fast) == observable(ref)
 
