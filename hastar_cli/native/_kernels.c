@@ -292,6 +292,50 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
 /* ===== mapfast: map building (band of an edge per row; coarse free grid) ===================================== */
 
 /*
+ * capsule_columns: for an edge at least a quarter as tall as it is long, narrow [*lo, *hi] (x, metres) to the
+ * row's chord of the edge's capsule of radius r (every point within r of the edge): the two end discs'
+ * chords and the part of the strip |perpendicular distance| <= r whose foot falls on the edge (its parameter t
+ * in [0, 1]; that second bound only when the edge is not nearly vertical), all widened by `res`.  A point
+ * within r of the edge has its nearest edge point at an end (a disc holds it) or at a foot (the strip does).
+ * Rounding in these few operations is ~1e-15 m against the res of widening.  Shallower edges keep the band
+ * (dividing by their small height would be the imprecise part).
+ */
+static inline void capsule_columns(double ax, double ay, double bx, double by, double py, double r, double res,
+                                   double *lo, double *hi) {
+    const double ex = bx - ax, ey = by - ay, L = sqrt(ex * ex + ey * ey);
+    if (!(fabs(ey) >= 0.25 * L) || !(L > 0.0)) return;
+    const double dya = py - ay, dyb = py - by;
+    double clo = INFINITY, chi = -INFINITY;
+    if (fabs(dya) <= r) {
+        const double w = sqrt(r * r - dya * dya);
+        clo = ax - w < clo ? ax - w : clo;
+        chi = ax + w > chi ? ax + w : chi;
+    }
+    if (fabs(dyb) <= r) {
+        const double w = sqrt(r * r - dyb * dyb);
+        clo = bx - w < clo ? bx - w : clo;
+        chi = bx + w > chi ? bx + w : chi;
+    }
+    /* strip: |(x - ax) ey - dya ex| <= r L */
+    double s0 = ax + (dya * ex - r * L) / ey, s1 = ax + (dya * ex + r * L) / ey;
+    if (s0 > s1) { const double t = s0; s0 = s1; s1 = t; }
+    if (fabs(ex) >= 1e-3 * L) { /* foot on the edge: 0 <= (x - ax) ex + dya ey <= L^2 */
+        double f0 = ax + (-dya * ey) / ex, f1 = ax + (L * L - dya * ey) / ex;
+        if (f0 > f1) { const double t = f0; f0 = f1; f1 = t; }
+        s0 = f0 > s0 ? f0 : s0;
+        s1 = f1 < s1 ? f1 : s1;
+    }
+    if (s0 <= s1) {
+        clo = s0 < clo ? s0 : clo;
+        chi = s1 > chi ? s1 : chi;
+    }
+    clo -= res;
+    chi += res;
+    if (clo > *lo) *lo = clo;
+    if (chi < *hi) *hi = chi;
+}
+
+/*
  * band_columns: narrow the window columns [*j0, *j1) of one row (cell centres at height py) to those whose
  * centre can be within `reach` of the edge a-b: a superset, so leaving the others out changes no value (they
  * are farther than `reach`, see polygon_clearance).  A point (x, py) within reach of the edge has its nearest
@@ -311,7 +355,9 @@ static inline void band_columns(double ax, double ay, double bx, double by, doub
         if (!(t0 <= t1)) { *j1 = *j0; return; } /* the edge does not reach the band */
     }
     const double xa = ax + t0 * (bx - ax), xb = ax + t1 * (bx - ax);
-    const double lo = (xa < xb ? xa : xb) - half, hi = (xa > xb ? xa : xb) + half;
+    double lo = (xa < xb ? xa : xb) - half, hi = (xa > xb ? xa : xb) + half;
+    capsule_columns(ax, ay, bx, by, py, half, res, &lo, &hi);
+    if (!(lo <= hi)) { *j1 = *j0; return; }
     const Py_ssize_t c0 = (Py_ssize_t)floor(lo / res) - 1 - ix0, c1 = (Py_ssize_t)ceil(hi / res) + 1 - ix0;
     if (c0 > *j0) *j0 = c0;
     if (c1 < *j1) *j1 = c1;
@@ -1607,11 +1653,13 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
 /* ===== mapfast: EdgeIndex's bucket lists ================================================================== */
 
 /*
- * edge_buckets(a: f64[2*ne], b: f64[2*ne], ne, nbx, nby, bucket, radius, slack) -> bytes of int64 pairs
- * (bucket id, edge), edge by edge in ascending order: every bucket whose centre ((ix + 0.5) bucket,
- * (iy + 0.5) bucket), id iy * nbx + ix, is within `radius` of edge a_e b_e, with footprint.point_segment_distance's
- * arithmetic (fp_point_segment).  Only the buckets whose centre lies in the edge's bounding box grown by `slack`
- * (>= radius, grown against rounding) are measured: a centre within radius of an edge lies there.
+ * edge_buckets(a: f64[2*ne], b: f64[2*ne], ne, nbx, nby, bucket, radius, slack) -> (width, bytearray)
+ * EdgeIndex's table, int64[nbx * nby, width] row-major: row iy * nbx + ix lists, ascending, every edge within
+ * `radius` of the bucket centre ((ix + 0.5) bucket, (iy + 0.5) bucket), with footprint.point_segment_distance's
+ * arithmetic (fp_point_segment), padded with ne (the dummy edge); width = max(1, the longest list).  Only the
+ * buckets whose centre lies in an edge's bounding box grown by `slack` (>= radius, grown against rounding) are
+ * measured: a centre within radius of an edge lies there.  Edges are visited in ascending order, so each
+ * bucket's list comes out sorted (a counting sort of the (bucket, edge) pairs).
  */
 static PyObject *edge_buckets(PyObject *self, PyObject *args) {
     PyObject *o_a, *o_b;
@@ -1629,46 +1677,66 @@ static PyObject *edge_buckets(PyObject *self, PyObject *args) {
         return NULL;
     }
     const double *a = (const double *)ba.buf, *e = (const double *)bb.buf;
+    const Py_ssize_t nb = nbx * nby;
     size_t n = 0, cap = 1024;
-    int64_t *out = (int64_t *)malloc(sizeof(int64_t) * 2 * cap);
-    int nomem = out == NULL;
+    int64_t *pairs = (int64_t *)malloc(sizeof(int64_t) * 2 * cap);
+    Py_ssize_t *count = (Py_ssize_t *)calloc((size_t)nb, sizeof(Py_ssize_t));
+    int nomem = pairs == NULL || count == NULL;
     for (Py_ssize_t k = 0; k < ne && !nomem; k++) {
         const double ax = a[2 * k], ay = a[2 * k + 1], bx = e[2 * k], by = e[2 * k + 1];
         const double x0 = (ax < bx ? ax : bx) - slack, x1 = (ax > bx ? ax : bx) + slack;
         const double y0 = (ay < by ? ay : by) - slack, y1 = (ay > by ? ay : by) + slack;
-        /* centres (i + 0.5) bucket in [x0, x1]: i from ceil(x0 / bucket - 0.5), one further each way */
-        Py_ssize_t i0 = (Py_ssize_t)floor(x0 / bucket - 0.5) - 1, i1 = (Py_ssize_t)ceil(x1 / bucket - 0.5) + 1;
-        Py_ssize_t j0 = (Py_ssize_t)floor(y0 / bucket - 0.5) - 1, j1 = (Py_ssize_t)ceil(y1 / bucket - 0.5) + 1;
-        if (!(x0 == x0) || !(y0 == y0)) { i0 = 0; i1 = nbx - 1; j0 = 0; j1 = nby - 1; } /* (never: finite input) */
-        if (i0 < 0) i0 = 0;
-        if (j0 < 0) j0 = 0;
-        if (i1 > nbx - 1) i1 = nbx - 1;
-        if (j1 > nby - 1) j1 = nby - 1;
+        /* centres (i + 0.5) bucket in [x0, x1], with a bucket more each way */
+        Py_ssize_t i0 = 0, i1 = nbx - 1, j0 = 0, j1 = nby - 1;
+        if (x0 == x0 && x1 == x1 && y0 == y0 && y1 == y1) { /* (always: the vertices are finite) */
+            const double fi0 = floor(x0 / bucket - 0.5) - 1.0, fi1 = ceil(x1 / bucket - 0.5) + 1.0;
+            const double fj0 = floor(y0 / bucket - 0.5) - 1.0, fj1 = ceil(y1 / bucket - 0.5) + 1.0;
+            if (fi0 > 0.0) i0 = fi0 < (double)nbx ? (Py_ssize_t)fi0 : nbx;
+            if (fj0 > 0.0) j0 = fj0 < (double)nby ? (Py_ssize_t)fj0 : nby;
+            if (fi1 < (double)(nbx - 1)) i1 = fi1 > -1.0 ? (Py_ssize_t)fi1 : -1;
+            if (fj1 < (double)(nby - 1)) j1 = fj1 > -1.0 ? (Py_ssize_t)fj1 : -1;
+        }
         for (Py_ssize_t iy = j0; iy <= j1 && !nomem; iy++) {
             const double cy = ((double)iy + 0.5) * bucket;
             for (Py_ssize_t ix = i0; ix <= i1; ix++) {
                 const double cx = ((double)ix + 0.5) * bucket;
                 if (!(fp_point_segment(cx, cy, ax, ay, bx, by) <= radius)) continue;
                 if (n == cap) {
-                    int64_t *grown = (int64_t *)realloc(out, sizeof(int64_t) * 4 * cap);
+                    int64_t *grown = (int64_t *)realloc(pairs, sizeof(int64_t) * 4 * cap);
                     if (grown == NULL) { nomem = 1; break; }
-                    out = grown;
+                    pairs = grown;
                     cap *= 2;
                 }
-                out[2 * n] = (int64_t)(iy * nbx + ix);
-                out[2 * n + 1] = (int64_t)k;
+                const Py_ssize_t id = iy * nbx + ix;
+                pairs[2 * n] = (int64_t)id;
+                pairs[2 * n + 1] = (int64_t)k;
+                count[id]++;
                 n++;
             }
         }
     }
     PyBuffer_Release(&bb);
     PyBuffer_Release(&ba);
-    if (nomem) {
-        free(out);
-        return PyErr_NoMemory();
+    PyObject *table = NULL;
+    Py_ssize_t width = 1;
+    if (!nomem) {
+        for (Py_ssize_t i = 0; i < nb; i++) width = count[i] > width ? count[i] : width;
+        table = PyByteArray_FromStringAndSize(NULL, (Py_ssize_t)sizeof(int64_t) * nb * width);
     }
-    PyObject *res = PyBytes_FromStringAndSize((const char *)out, (Py_ssize_t)(sizeof(int64_t) * 2 * n));
-    free(out);
+    if (table != NULL) {
+        int64_t *t = (int64_t *)PyByteArray_AS_STRING(table);
+        for (Py_ssize_t i = 0; i < nb * width; i++) t[i] = (int64_t)ne;
+        memset(count, 0, sizeof(Py_ssize_t) * (size_t)nb);
+        for (size_t q = 0; q < n; q++) {
+            const Py_ssize_t id = (Py_ssize_t)pairs[2 * q];
+            t[id * width + count[id]++] = pairs[2 * q + 1];
+        }
+    }
+    free(pairs);
+    free(count);
+    if (nomem) return PyErr_NoMemory();
+    if (table == NULL) return NULL;
+    PyObject *res = Py_BuildValue("(nN)", width, table);
     return res;
 }
 

@@ -175,20 +175,18 @@ class EdgeIndex:
         self.nby = max(1, int(math.ceil(height / bucket)))
         radius = reach + bucket / math.sqrt(2.0)
         n_buckets = self.nbx * self.nby
-        lo_e, hi_e = np.minimum(self.a[:dummy], self.b[:dummy]), np.maximum(self.a[:dummy], self.b[:dummy])
         # An edge within the radius of a centre has its bounding box there (grown by a hair against rounding).
         slack = radius * (1.0 + 1e-9) + 1e-9 * (1.0 + width + height)
         lib = _lib(lib)
         if lib is not None and hasattr(lib, "edge_buckets"):
-            # compiled: each edge against the buckets near its bounding box, the same distances and comparison
+            # compiled: each edge against the buckets near its bounding box, the same distances and comparison,
+            # the lists filled in place (the numpy code's table, padded with the dummy edge)
             a_s, b_s = np.ascontiguousarray(self.a[:dummy]), np.ascontiguousarray(self.b[:dummy])
-            pairs = np.frombuffer(
-                lib.edge_buckets(a_s, b_s, dummy, self.nbx, self.nby, self.bucket, float(radius), slack), dtype=np.int64
-            ).reshape(-1, 2)
-            order = np.argsort(pairs[:, 0], kind="stable")  # bucket by bucket, edges ascending
-            rows, cols = pairs[order, 0], pairs[order, 1]
-        else:
-            rows, cols = self._near_rows(lo_e, hi_e, radius, slack)
+            n_cols, flat = lib.edge_buckets(a_s, b_s, dummy, self.nbx, self.nby, self.bucket, float(radius), slack)
+            self.table = np.frombuffer(flat, dtype=np.int64).reshape(n_buckets, int(n_cols))
+            return
+        lo_e, hi_e = np.minimum(self.a[:dummy], self.b[:dummy]), np.maximum(self.a[:dummy], self.b[:dummy])
+        rows, cols = self._near_rows(lo_e, hi_e, radius, slack)
         counts = np.bincount(rows, minlength=n_buckets)
         self.table = np.full((n_buckets, max(1, int(counts.max(initial=0)))), dummy, dtype=np.int64)
         first = np.cumsum(counts) - counts
