@@ -195,18 +195,25 @@ def polygon_windows(
     (:func:`hastar_cli.scenario.spec.estimate_work` counts exactly that).
     """
     res = grid.resolution
+    polys = [np.asarray(poly, dtype=float) for poly in polygons]
+    if not polys:
+        return []
+    # Every polygon's bounding box at once (the same minima, maxima and roundings as one polygon at a time).
+    sizes = [len(p) for p in polys]
+    verts = np.concatenate(polys)
+    first = np.cumsum([0] + sizes[:-1])
+    lo = np.minimum.reduceat(verts, first, axis=0) - cap
+    hi = np.maximum.reduceat(verts, first, axis=0) + cap
+    ix0s = np.maximum(0, np.floor(lo[:, 0] / res)).astype(np.int64).tolist()
+    ix1s = np.minimum(grid.nx, np.ceil(hi[:, 0] / res) + 1).astype(np.int64).tolist()
+    iy0s = np.maximum(0, np.floor(lo[:, 1] / res)).astype(np.int64).tolist()
+    iy1s = np.minimum(grid.ny, np.ceil(hi[:, 1] / res) + 1).astype(np.int64).tolist()
     out = []
-    for poly in polygons:
-        lo = poly.min(axis=0) - cap
-        hi = poly.max(axis=0) + cap
-        ix0 = max(0, int(math.floor(lo[0] / res)))
-        ix1 = min(grid.nx, int(math.ceil(hi[0] / res)) + 1)
-        iy0 = max(0, int(math.floor(lo[1] / res)))
-        iy1 = min(grid.ny, int(math.ceil(hi[1] / res)) + 1)
+    for poly, ix0, ix1, iy0, iy1 in zip(polys, ix0s, ix1s, iy0s, iy1s):
         if ix0 < ix1 and iy0 < iy1:
             rows = max(1, _MAX_WINDOW // (ix1 - ix0))
             for jy in range(iy0, iy1, rows):
-                out.append((np.asarray(poly, dtype=float), jy, min(iy1, jy + rows), ix0, ix1))
+                out.append((poly, jy, min(iy1, jy + rows), ix0, ix1))
     return out
 
 
