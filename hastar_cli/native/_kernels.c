@@ -591,12 +591,18 @@ typedef struct {
     double *br;
     Py_ssize_t bP, bK;
     double step_move; /* set_branches: the largest move of a body point between consecutive checked poses */
+    /* loop section (fp_branch_tables): how far any point of the rectangle moves from the start pose to checked
+     * pose k of primitive p (disp0[p*K + k]) and from pose k to pose k' > k of the same primitive
+     * (disp[(p*K + k)*K + k']), rounded up */
+    double *disp0, *disp;
     /* set_box: the rectangle in the vehicle frame and the buckets of edges near its centre (fp_pose_box) */
     int have_box;
     double bx0, bx1, bh, bcx, brc, bbucket, bcap;
     Py_ssize_t bnbx, bnby, btw;
     int64_t *btable;
 } FootprintObject;
+
+static int fp_branch_tables(FootprintObject *k); /* loop section, below */
 
 static void Footprint_dealloc(FootprintObject *self) {
     for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
@@ -607,6 +613,8 @@ static void Footprint_dealloc(FootprintObject *self) {
     PyMem_Free(self->disc_lb);
     PyMem_Free(self->br);
     PyMem_Free(self->btable);
+    PyMem_Free(self->disp0);
+    PyMem_Free(self->disp);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -1090,6 +1098,7 @@ static PyObject *Footprint_set_box(FootprintObject *self, PyObject *args) {
     self->btw = tw;
     self->bcap = reach - self->brc;
     self->have_box = 1;
+    if (fp_branch_tables(self) < 0) return NULL;
     Py_RETURN_NONE;
 }
 
@@ -1124,16 +1133,96 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
     self->bP = P;
     self->bK = K;
     self->step_move = step_move;
+    if (fp_branch_tables(self) < 0) return NULL;
     Py_RETURN_NONE;
 }
 
-/* branch_hits(x0, y0, psi, c0, s0) -> tuple: per primitive (set_branches), how many of its checked poses pass
- * before the first failing one (K when all do), the branch started at (x0, y0, psi), c0 = cos(psi),
- * s0 = sin(psi).  Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa,
- * s0 ca + c0 sa) of angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which
- * moves no point of the rectangle by more than ~1e-15 of its size, far inside the check's EPS. */
+/* ===== loop: the branch checks' hot path (footprint_branches, fp_branch_tables) ===== */
+/* The displacement tables of set_branches' poses for the rectangle of set_box (both given): a rigid motion
+ * moves every point of the rectangle by at most what it moves one of its corners (|(R - I) a + t| is convex
+ * in a), computed in the start pose's frame and rounded up by a relative 1e-9 and 1e-12 m (far above the
+ * rounding of these few operations).  Returns -1 with MemoryError set. */
+static int fp_branch_tables(FootprintObject *k) {
+    if (k->br == NULL || !k->have_box) return 0;
+    const Py_ssize_t P = k->bP, K = k->bK;
+    double *d0 = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K));
+    double *d = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
+    if (d0 == NULL || d == NULL) {
+        PyMem_Free(d0);
+        PyMem_Free(d);
+        PyErr_NoMemory();
+        return -1;
+    }
+    const double cu[4] = {k->bx0, k->bx1, k->bx1, k->bx0}, cv[4] = {-k->bh, -k->bh, k->bh, k->bh};
+    for (Py_ssize_t i = 0; i < P * K; i++) {
+        const double *q = k->br + 4 * i;
+        double m = 0.0;
+        for (int j = 0; j < 4; j++) {
+            const double dx = q[0] + q[2] * cu[j] - q[3] * cv[j] - cu[j];
+            const double dy = q[1] + q[3] * cu[j] + q[2] * cv[j] - cv[j];
+            const double r = sqrt(dx * dx + dy * dy);
+            if (r > m) m = r;
+        }
+        d0[i] = m * (1.0 + 1e-9) + 1e-12;
+    }
+    for (Py_ssize_t p = 0; p < P; p++)
+        for (Py_ssize_t a = 0; a < K; a++)
+            for (Py_ssize_t b = 0; b < K; b++) {
+                const double *qa = k->br + 4 * (p * K + a), *qb = k->br + 4 * (p * K + b);
+                double m = 0.0;
+                for (int j = 0; j < 4; j++) {
+                    const double dx = (qb[0] + qb[2] * cu[j] - qb[3] * cv[j]) - (qa[0] + qa[2] * cu[j] - qa[3] * cv[j]);
+                    const double dy = (qb[1] + qb[3] * cu[j] + qb[2] * cv[j]) - (qa[1] + qa[3] * cu[j] + qa[2] * cv[j]);
+                    const double r = sqrt(dx * dx + dy * dy);
+                    if (r > m) m = r;
+                }
+                d[(p * K + a) * K + b] = m * (1.0 + 1e-9) + 1e-12;
+            }
+    PyMem_Free(k->disp0);
+    PyMem_Free(k->disp);
+    k->disp0 = d0;
+    k->disp = d;
+    return 0;
+}
+
+/* Per primitive p of set_branches, how many of its checked poses pass before the first failing one (K when
+ * all do), the branch started at (x0, y0) with heading cosine c0 and sine s0: out[p].  With free_only, stops a
+ * branch at its first failing pose all the same, and out[p] is K or less (only "== K" is meant).
+ * Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa, s0 ca + c0 sa) of
+ * angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which moves no point of
+ * the rectangle by more than ~1e-15 of its size, far inside the check's EPS.
+ * Certificates: fp_pose_box's bound at a passing pose is a lower bound on the distance from its rectangle to
+ * every edge, so a pose whose rectangle is everywhere within D of that one's (the displacement tables) with
+ * bound - D > need = thr + skip_margin passes too (its rectangle stays more than thr from every edge, so it
+ * cannot have crossed one, and the bounds' own edges keep it on the map).  The start pose is checked once
+ * (a node's pose passed when it was reached); each branch then keeps its last checked pose's bound. */
+static void fp_branches_core(FootprintObject *self, double x0, double y0, double c0, double s0, Py_ssize_t *out) {
+    const Py_ssize_t P = self->bP, K = self->bK;
+    const double need = self->thr + self->skip_margin;
+    double b0 = -INFINITY;
+    if (fp_pose_box(self, x0, y0, c0, s0, &b0)) b0 = -INFINITY;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        const double *d0 = self->disp0 + p * K;
+        const double *dd = self->disp + p * K * K;
+        Py_ssize_t k = 0, own = -1;
+        double bo = -INFINITY;
+        for (; k < K; k++) {
+            if (b0 - d0[k] > need) continue;
+            if (own >= 0 && bo - dd[own * K + k] > need) continue;
+            const double *q = self->br + 4 * (p * K + k);
+            const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
+            const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
+            double bound;
+            if (fp_pose_box(self, px, py, c, s, &bound)) break;
+            own = k;
+            bo = bound;
+        }
+        out[p] = k;
+    }
+}
+
 static PyObject *footprint_branches(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs, int free_only) {
-    if (!self->nbufs || self->br == NULL || !self->have_box) {
+    if (!self->nbufs || self->br == NULL || !self->have_box || self->disp == NULL) {
         PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_branches and set_box first");
         return NULL;
     }
@@ -1146,49 +1235,30 @@ static PyObject *footprint_branches(FootprintObject *self, PyObject *const *args
         v[i] = PyFloat_AsDouble(args[i]);
         if (v[i] == -1.0 && PyErr_Occurred()) return NULL;
     }
-    const double x0 = v[0], y0 = v[1], c0 = v[3], s0 = v[4];
     const Py_ssize_t P = self->bP, K = self->bK;
+    Py_ssize_t stack[64], *hits = P <= 64 ? stack : (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)P);
+    if (hits == NULL) return PyErr_NoMemory();
+    fp_branches_core(self, v[0], v[1], v[3], v[4], hits);
     PyObject *out = free_only ? PyList_New(0) : PyTuple_New(P);
-    if (out == NULL) return NULL;
-    const double need = self->thr + self->skip_margin, step = self->step_move;
-    for (Py_ssize_t p = 0; p < P; p++) {
-        Py_ssize_t k = 0;
-        while (k < K) {
-            const double *q = self->br + 4 * (p * K + k);
-            const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
-            double bound;
-            const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
-            if (fp_pose_box(self, px, py, c, s, &bound)) break;
-            /* poses k + j with bound - j * step > need pass too: their boundary is within j * step of this one's */
-            Py_ssize_t j = 1;
-            if (bound > need + step) {
-                const double n_skip = floor((bound - need) / step);
-                j = n_skip > (double)K ? K : (Py_ssize_t)n_skip;
-                while (j > 1 && !(bound - (double)j * step > need)) j--;
-                if (j < 1) j = 1;
-            }
-            k += j;
-        }
-        if (k > K) k = K;
-        if (free_only && k < K) continue;
-        PyObject *n = PyLong_FromSsize_t(free_only ? p : k);
+    for (Py_ssize_t p = 0; out != NULL && p < P; p++) {
+        if (free_only && hits[p] < K) continue;
+        PyObject *n = PyLong_FromSsize_t(free_only ? p : hits[p]);
         if (n == NULL) {
-            Py_DECREF(out);
-            return NULL;
+            Py_CLEAR(out);
+            break;
         }
         if (!free_only) {
             PyTuple_SET_ITEM(out, p, n);
         } else {
             const int bad = PyList_Append(out, n);
             Py_DECREF(n);
-            if (bad < 0) {
-                Py_DECREF(out);
-                return NULL;
-            }
+            if (bad < 0) Py_CLEAR(out);
         }
     }
+    if (hits != stack) PyMem_Free(hits);
     return out;
 }
+/* ===== end loop ===== */
 
 static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs) {
     return footprint_branches(self, args, nargs, 0);
@@ -1751,36 +1821,65 @@ static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
     return k->done[i] ? k->dist[i] : INFINITY;
 }
 
-static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+/* The grid part of value for pose (x, y): max(0, d * scale - offset), +inf off the grid or unreachable;
+ * -1.0 when memory ran out (the caller raises MemoryError). */
+static double length_grid_part(LengthObject *k, double x, double y) {
+    const double fx = floor(x / k->cell), fy = floor(y / k->cell);
+    if (!(fx >= 0.0 && fx < (double)k->cx && fy >= 0.0 && fy < (double)k->cy)) return INFINITY;
+    const double d = length_grid_distance(k, (Py_ssize_t)fy * k->cx + (Py_ssize_t)fx);
+    if (d == -1.0) return -1.0;
+    double h = d * k->scale - k->offset;
+    if (!(h > 0.0)) h = d == INFINITY ? INFINITY : 0.0;
+    return h;
+}
+
+static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nargs, double *p, const char *name) {
     if (self->prog == NULL && self->free == NULL) {
         PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
-        return NULL;
+        return -1;
     }
     if (nargs != 3) {
-        PyErr_SetString(PyExc_TypeError, "value(x, y, psi)");
-        return NULL;
+        PyErr_Format(PyExc_TypeError, "%s(x, y, psi)", name);
+        return -1;
     }
-    double p[3];
     for (int i = 0; i < 3; i++) {
         p[i] = PyFloat_AsDouble(args[i]);
-        if (p[i] == -1.0 && PyErr_Occurred()) return NULL;
+        if (p[i] == -1.0 && PyErr_Occurred()) return -1;
     }
+    return 0;
+}
+
+static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double p[3];
+    if (length_args(self, args, nargs, p, "value") < 0) return NULL;
     double v = 0.0;
     if (self->use_rs) v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C,
                                         self->flip, self->rep);
     if (self->use_grid) {
-        const double fx = floor(p[0] / self->cell), fy = floor(p[1] / self->cell);
-        double h = INFINITY;
-        if (fx >= 0.0 && fx < (double)self->cx && fy >= 0.0 && fy < (double)self->cy) {
-            const double d = length_grid_distance(self, (Py_ssize_t)fy * self->cx + (Py_ssize_t)fx);
-            if (d == -1.0) return PyErr_NoMemory();
-            h = d * self->scale - self->offset;
-            if (!(h > 0.0)) h = d == INFINITY ? INFINITY : 0.0;
-        }
+        const double h = length_grid_part(self, p[0], p[1]);
+        if (h == -1.0) return PyErr_NoMemory();
         v = self->use_rs ? np_maximum(v, h) : h;
     }
     return PyFloat_FromDouble(self->weight * v);
 }
+
+/* ===== loop: the search's cheap lower bound of value (hastar_cli/planning/search.py) ===== */
+/* bound(x, y, psi) -> float, never above value(x, y, psi) and +inf exactly when value is: weight * (the grid
+ * part), or 0 without a grid (a Reeds-Shepp length is >= 0).  value = weight * max(rs, grid) and rounding is
+ * monotone, so weight * grid <= value as computed (weight > 0; with weight <= 0 the bound is -inf).  The
+ * search compares it with a cell's best cost before paying for the Reeds-Shepp length. */
+static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double p[3];
+    if (length_args(self, args, nargs, p, "bound") < 0) return NULL;
+    if (!(self->weight > 0.0)) return PyFloat_FromDouble(-INFINITY);
+    double h = 0.0;
+    if (self->use_grid) {
+        h = length_grid_part(self, p[0], p[1]);
+        if (h == -1.0) return PyErr_NoMemory();
+    }
+    return PyFloat_FromDouble(self->weight * h);
+}
+/* ===== end loop ===== */
 
 static PyObject *Length_settled(LengthObject *self, void *closure) { return PyLong_FromSsize_t(self->settled); }
 
@@ -1791,6 +1890,8 @@ static PyGetSetDef Length_getset[] = {
 
 static PyMethodDef Length_methods[] = {
     {"value", (PyCFunction)(void (*)(void))Length_value, METH_FASTCALL, "value(x, y, psi) -> float"},
+    {"bound", (PyCFunction)(void (*)(void))Length_bound, METH_FASTCALL,
+     "bound(x, y, psi) -> float: a cheap lower bound of value (+inf exactly where value is)"},
     {NULL, NULL, 0, NULL},
 };
 

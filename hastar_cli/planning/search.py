@@ -221,28 +221,45 @@ class SearchOutcome:
 
 @cython.cclass
 class _Nodes:
-    """The tree as columns (Table 2): terminal pose, parent, primitive, N_A, J, J_H, g, direction, samples used,
-    and cos/sin of the heading of every expanded node."""
+    """The tree as columns (Table 2): terminal pose, parent, primitive, N_A, J, J_H, g, direction, and cos/sin of
+    the heading of every expanded node; numpy arrays grown by doubling (C arrays to the compiled loop)."""
 
-    x: list
-    y: list
-    p: list
-    parent: list
-    prim: list
-    na: list
-    cost: list
-    heur: list
-    g: list
-    dirn: list
+    n: cython.Py_ssize_t
+    cap: cython.Py_ssize_t
+    x: cython.double[::1]
+    y: cython.double[::1]
+    p: cython.double[::1]
+    cost: cython.double[::1]
+    heur: cython.double[::1]
+    g: cython.double[::1]
+    cs: cython.double[::1]
+    sn: cython.double[::1]
+    parent: cython.longlong[::1]
+    prim: cython.longlong[::1]
+    na: cython.longlong[::1]
+    dirn: cython.longlong[::1]
     cut: dict
-    cos: dict
-    sin: dict
+    arrays: list
 
     def __init__(self) -> None:
-        self.x, self.y, self.p = [], [], []
-        self.parent, self.prim, self.na, self.cost, self.heur = [], [], [], [], []
-        self.g, self.dirn = [], []
-        self.cut, self.cos, self.sin = {}, {}, {}
+        self.n = 0
+        self.cap = 0
+        self.cut = {}
+        self._grow(1024)
+
+    @cython.cfunc
+    def _grow(self, cap: cython.Py_ssize_t) -> cython.int:
+        n: cython.Py_ssize_t = self.n
+        old = self.arrays if self.cap > 0 else None
+        new = [np.empty(cap, dtype=np.float64) for _ in range(8)] + [np.empty(cap, dtype=np.int64) for _ in range(4)]
+        if old is not None:
+            for a, b in zip(old, new):
+                b[:n] = a[:n]
+        self.arrays = new
+        self.x, self.y, self.p, self.cost, self.heur, self.g, self.cs, self.sn = new[:8]
+        self.parent, self.prim, self.na, self.dirn = new[8:]
+        self.cap = cap
+        return 0
 
     @cython.ccall
     def add(
@@ -258,18 +275,111 @@ class _Nodes:
         g: cython.double,
         dirn: cython.int,
     ) -> cython.Py_ssize_t:
-        n: cython.Py_ssize_t = len(self.x)
-        self.x.append(x)
-        self.y.append(y)
-        self.p.append(p)
-        self.parent.append(parent)
-        self.prim.append(prim)
-        self.na.append(na)
-        self.cost.append(cost)
-        self.heur.append(heur)
-        self.g.append(g)
-        self.dirn.append(dirn)
+        n: cython.Py_ssize_t = self.n
+        if n == self.cap:
+            self._grow(2 * self.cap)
+        self.x[n] = x
+        self.y[n] = y
+        self.p[n] = p
+        self.parent[n] = parent
+        self.prim[n] = prim
+        self.na[n] = na
+        self.cost[n] = cost
+        self.heur[n] = heur
+        self.g[n] = g
+        self.dirn[n] = dirn
+        self.n = n + 1
         return n
+
+    def column(self, k: int) -> np.ndarray:
+        """Column ``k`` of :attr:`arrays` (x, y, p, cost, heur, g, cos, sin, parent, prim, na, dirn), its used part."""
+        return self.arrays[k][: self.n]
+
+
+@cython.cclass
+class _Queue:
+    """A binary min-heap of (J, insertion counter, node id) in arrays: what heapq does with tuples, without them.
+    The counter is unique, so (J, counter) orders the entries totally and the pops are heapq's."""
+
+    n: cython.Py_ssize_t
+    cap: cython.Py_ssize_t
+    key: cython.double[::1]
+    order: cython.longlong[::1]
+    node: cython.longlong[::1]
+    top_key: cython.double
+
+    def __init__(self) -> None:
+        self.n = 0
+        self.top_key = 0.0
+        self.cap = 1024
+        self.key = np.empty(self.cap, dtype=np.float64)
+        self.order = np.empty(self.cap, dtype=np.int64)
+        self.node = np.empty(self.cap, dtype=np.int64)
+
+    @cython.cfunc
+    @cython.inline
+    def _less(self, a: cython.Py_ssize_t, j: cython.double, c: cython.longlong) -> cython.bint:
+        """Entry a orders before (j, c)."""
+        ka: cython.double = self.key[a]
+        return ka < j or (ka == j and self.order[a] < c)
+
+    @cython.ccall
+    def push(self, j: cython.double, c: cython.longlong, node: cython.longlong) -> cython.int:
+        i: cython.Py_ssize_t = self.n
+        up: cython.Py_ssize_t
+        if i == self.cap:
+            self.cap *= 2
+            self.key = np.concatenate([self.key, np.empty(i)])
+            self.order = np.concatenate([self.order, np.empty(i, dtype=np.int64)])
+            self.node = np.concatenate([self.node, np.empty(i, dtype=np.int64)])
+        self.n = i + 1
+        while i > 0:
+            up = (i - 1) >> 1
+            if not self._less(up, j, c):
+                self.key[i] = self.key[up]
+                self.order[i] = self.order[up]
+                self.node[i] = self.node[up]
+                i = up
+            else:
+                break
+        self.key[i] = j
+        self.order[i] = c
+        self.node[i] = node
+        return 0
+
+    @cython.ccall
+    def pop(self) -> cython.longlong:
+        """Remove the first entry; its node id (its J stays readable as :attr:`top_key` until the next pop)."""
+        top: cython.longlong = self.node[0]
+        self.top_key = self.key[0]
+        n: cython.Py_ssize_t = self.n - 1
+        self.n = n
+        if n == 0:
+            return top
+        j: cython.double = self.key[n]
+        c: cython.longlong = self.order[n]
+        v: cython.longlong = self.node[n]
+        i: cython.Py_ssize_t = 0
+        m: cython.Py_ssize_t
+        r: cython.Py_ssize_t
+        while True:
+            m = 2 * i + 1
+            if m >= n:
+                break
+            r = m + 1
+            if r < n and self._less(r, self.key[m], self.order[m]):
+                m = r
+            if self._less(m, j, c):
+                self.key[i] = self.key[m]
+                self.order[i] = self.order[m]
+                self.node[i] = self.node[m]
+                i = m
+            else:
+                break
+        self.key[i] = j
+        self.order[i] = c
+        self.node[i] = v
+        return top
 
 
 def search(
@@ -338,11 +448,18 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     xs: cython.double = float(start[0])
     ys: cython.double = float(start[1])
     ps: cython.double = float(start[2])
-    nodes = _Nodes()
+    nodes: _Nodes = _Nodes()
+    # Eq. 10 called as C when it is the heuristic; a cheap lower bound first, when the heuristic has one (its
+    # ``bound(x, y, psi)`` <= value, +inf exactly where value is): a child whose bound already loses to its
+    # cell's best cost is pruned as it would be with the value, without computing the value.
+    quad: QuadraticHeuristic = heuristic if isinstance(heuristic, QuadraticHeuristic) else None
+    bound = getattr(heuristic, "bound", None) if quad is None else None
+    has_bound: cython.bint = bound is not None
     h0: cython.double = heuristic.value(xs, ys, ps)
     nodes.add(xs, ys, ps, -1, -1, 0, h0, h0, 0.0, 0)
     best_cost: dict = {_cell(xs, ys, ps, xy_cell, h_cell, n_heading): h0}
-    heap: list = [(h0, 0, 0)]
+    queue: _Queue = _Queue()
+    queue.push(h0, 0, 0)
     counter: cython.longlong = 1
     expansions: cython.longlong = 0
     generated: cython.longlong = 0
@@ -399,9 +516,9 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     j_cost: cython.double
     cost: cython.double
     err: cython.double
-    pop = heapq.heappop
-    push = heapq.heappush
-    while heap:
+    lb: cython.double
+    c_na: cython.double
+    while queue.n > 0:
         if expansions >= max_exp:
             reason = f"max_expansions ({settings.max_expansions}) reached"
             break
@@ -410,9 +527,8 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             break
         if (expansions & 1023) == 1023 and PyErr_CheckSignals() != 0:
             raise KeyboardInterrupt
-        item = pop(heap)
-        cost = item[0]
-        node = item[2]
+        node = queue.pop()
+        cost = queue.top_key
         x0 = nodes.x[node]
         y0 = nodes.y[node]
         p0 = nodes.p[node]
@@ -425,8 +541,8 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
                 return finish("success", "analytic curve reached the goal", node, nodes.cut.get(node, S), shot=shot)
         c = cos(p0)
         s = sin(p0)
-        nodes.cos[node] = c
-        nodes.sin[node] = s
+        nodes.cs[node] = c
+        nodes.sn[node] = s
         is_near = hypot(x0 - gx, y0 - gy) <= near
         full = None  # far from the goal, without partial branches, only the wholly free branches matter
         if is_near or partial:
@@ -452,7 +568,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
                     ]
                 )
                 ex, ey, ep = float(branch[j, 0]), float(branch[j, 1]), float(branch[j, 2])
-                h = heuristic.value(ex, ey, ep)
+                h = quad.value(ex, ey, ep) if quad is not None else heuristic.value(ex, ey, ep)
                 g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, j, S)
                 new = nodes.add(ex, ey, ep, node, p, na_child, h + k_a * na_child + g, h, g, dir_v[p])
                 collision_free += 1
@@ -478,13 +594,19 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             ex = x0 + c * samp[p, m, 0] - s * samp[p, m, 1]
             ey = y0 + s * samp[p, m, 0] + c * samp[p, m, 1]
             ep = p0 + samp[p, m, 2]
-            h = heuristic.value(ex, ey, ep)
             g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, m, S)
+            c_na = k_a * na_child
+            key = _cell(ex, ey, ep, xy_cell, h_cell, n_heading)
+            if has_bound:
+                lb = bound(ex, ey, ep)
+                if lb == math.inf or best_cost.get(key, math.inf) <= lb + c_na + g:
+                    pruned += 1  # as the value would (rounding is monotone: lb + c_na + g <= J)
+                    continue
+            h = quad.value(ex, ey, ep) if quad is not None else heuristic.value(ex, ey, ep)
             if h == math.inf:
                 pruned += 1  # the goal cannot be reached from there
                 continue
-            j_cost = h + k_a * na_child + g
-            key = _cell(ex, ey, ep, xy_cell, h_cell, n_heading)
+            j_cost = h + c_na + g
             if best_cost.get(key, math.inf) <= j_cost:
                 pruned += 1
                 continue
@@ -497,7 +619,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             if err < best_err:
                 best_partial = new
                 best_err = err
-            push(heap, (j_cost, counter, new))
+            queue.push(j_cost, counter, new)
             counter += 1
     return finish("no_path", reason, best_partial, nodes.cut.get(best_partial, S) if best_partial else 0)
 
@@ -577,31 +699,39 @@ def _cell(
     xy_cell: cython.double,
     h_cell: cython.double,
     n_heading: cython.longlong,
-) -> tuple:
-    """The revisit cell of a pose."""
+) -> object:
+    """The revisit cell of a pose, as one int: (ix, iy, heading index) packed in 25 + 25 + 13 bits (every cell
+    of a map is far inside that range; a tuple, which no int equals, for a pose beyond it)."""
     kh: cython.longlong = cython.cast(cython.longlong, floor((psi % TWO_PI) / h_cell)) % n_heading
-    return (cython.cast(cython.longlong, floor(x / xy_cell)), cython.cast(cython.longlong, floor(y / xy_cell)), kh)
+    fx: cython.double = floor(x / xy_cell)
+    fy: cython.double = floor(y / xy_cell)
+    if fabs(fx) < 16777216.0 and fabs(fy) < 16777216.0 and n_heading <= 8192:
+        kx: cython.longlong = cython.cast(cython.longlong, fx) + 16777216
+        ky: cython.longlong = cython.cast(cython.longlong, fy) + 16777216
+        return ((kx << 25) | ky) * 8192 + kh
+    return (cython.cast(cython.longlong, fx), cython.cast(cython.longlong, fy), kh)
 
 
 def _build_tree(start: np.ndarray, nodes: _Nodes, local: np.ndarray) -> SearchTree:
     """The :class:`SearchTree`: node columns, and every branch trajectory rebuilt from its parent's pose and
     primitive (a partial branch stands still after its last sample)."""
     tree = SearchTree()
-    n = len(nodes.x)
-    poses = np.column_stack([nodes.x, nodes.y, nodes.p])
+    n = nodes.n
+    poses = np.column_stack([nodes.column(0), nodes.column(1), nodes.column(2)])
+    parent = nodes.column(8)
     tree.pose = [start] + list(poses[1:])
-    tree.parent = list(nodes.parent)
-    tree.prim = list(nodes.prim)
-    tree.n_actions = list(nodes.na)
-    tree.cost = list(nodes.cost)
-    tree.heuristic = list(nodes.heur)
+    tree.parent = parent.tolist()
+    tree.prim = nodes.column(9).tolist()
+    tree.n_actions = nodes.column(10).tolist()
+    tree.cost = nodes.column(3).tolist()
+    tree.heuristic = nodes.column(4).tolist()
     tree.branch = [None] * n
     if n > 1:
-        par = np.array(nodes.parent[1:])
-        pr = np.array(nodes.prim[1:])
+        par = parent[1:]
+        pr = nodes.column(9)[1:]
         sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
-        c = np.array([nodes.cos[q] for q in nodes.parent[1:]])[:, None]
-        s = np.array([nodes.sin[q] for q in nodes.parent[1:]])[:, None]
+        c = nodes.column(6)[par][:, None]
+        s = nodes.column(7)[par][:, None]
         bx = poses[par, 0:1] + c * sx[pr] - s * sy[pr]
         by = poses[par, 1:2] + s * sx[pr] + c * sy[pr]
         bpsi = poses[par, 2:3] + spsi[pr]
