@@ -595,6 +595,10 @@ typedef struct {
      * pose k of primitive p (disp0[p*K + k]) and from pose k to pose k' > k of the same primitive
      * (disp[(p*K + k)*K + k']), rounded up */
     double *disp0, *disp;
+    /* and from pose k' of primitive p - 1 to pose k of primitive p (dprev[(p*K + k)*K + k'], p >= 1) */
+    double *dprev;
+    Py_ssize_t *cert_k; /* scratch for fp_branches_core: 2*K (the previous and this branch's checked poses) */
+    double *cert_b;
     /* set_box: the rectangle in the vehicle frame and the buckets of edges near its centre (fp_pose_box) */
     int have_box;
     double bx0, bx1, bh, bcx, brc, bbucket, bcap;
@@ -615,6 +619,9 @@ static void Footprint_dealloc(FootprintObject *self) {
     PyMem_Free(self->btable);
     PyMem_Free(self->disp0);
     PyMem_Free(self->disp);
+    PyMem_Free(self->dprev);
+    PyMem_Free(self->cert_k);
+    PyMem_Free(self->cert_b);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -1142,46 +1149,60 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
  * moves every point of the rectangle by at most what it moves one of its corners (|(R - I) a + t| is convex
  * in a), computed in the start pose's frame and rounded up by a relative 1e-9 and 1e-12 m (far above the
  * rounding of these few operations).  Returns -1 with MemoryError set. */
+/* The largest distance between a corner of the rectangle at pose qa and the same corner at pose qb (poses as
+ * (u, v, cos, sin) in one frame), rounded up by a relative 1e-9 and 1e-12 m (far above the rounding of these few
+ * operations): a rigid motion moves no point of the rectangle farther than one of its corners
+ * (|(R - I) a + t| is convex in a). */
+static double fp_corner_move(const FootprintObject *k, const double *qa, const double *qb) {
+    const double cu[4] = {k->bx0, k->bx1, k->bx1, k->bx0}, cv[4] = {-k->bh, -k->bh, k->bh, k->bh};
+    double m = 0.0;
+    for (int j = 0; j < 4; j++) {
+        const double dx = (qb[0] + qb[2] * cu[j] - qb[3] * cv[j]) - (qa[0] + qa[2] * cu[j] - qa[3] * cv[j]);
+        const double dy = (qb[1] + qb[3] * cu[j] + qb[2] * cv[j]) - (qa[1] + qa[3] * cu[j] + qa[2] * cv[j]);
+        const double r = sqrt(dx * dx + dy * dy);
+        if (r > m) m = r;
+    }
+    return m * (1.0 + 1e-9) + 1e-12;
+}
+
+/* The displacement tables of set_branches' poses for the rectangle of set_box (once both are given).
+ * Returns -1 with MemoryError set. */
 static int fp_branch_tables(FootprintObject *k) {
     if (k->br == NULL || !k->have_box) return 0;
     const Py_ssize_t P = k->bP, K = k->bK;
     double *d0 = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K));
     double *d = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
-    if (d0 == NULL || d == NULL) {
+    double *dp = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
+    Py_ssize_t *ck = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(2 * K));
+    double *cb = (double *)PyMem_Malloc(sizeof(double) * (size_t)(2 * K));
+    if (d0 == NULL || d == NULL || dp == NULL || ck == NULL || cb == NULL) {
         PyMem_Free(d0);
         PyMem_Free(d);
+        PyMem_Free(dp);
+        PyMem_Free(ck);
+        PyMem_Free(cb);
         PyErr_NoMemory();
         return -1;
     }
-    const double cu[4] = {k->bx0, k->bx1, k->bx1, k->bx0}, cv[4] = {-k->bh, -k->bh, k->bh, k->bh};
-    for (Py_ssize_t i = 0; i < P * K; i++) {
-        const double *q = k->br + 4 * i;
-        double m = 0.0;
-        for (int j = 0; j < 4; j++) {
-            const double dx = q[0] + q[2] * cu[j] - q[3] * cv[j] - cu[j];
-            const double dy = q[1] + q[3] * cu[j] + q[2] * cv[j] - cv[j];
-            const double r = sqrt(dx * dx + dy * dy);
-            if (r > m) m = r;
-        }
-        d0[i] = m * (1.0 + 1e-9) + 1e-12;
-    }
+    const double origin[4] = {0.0, 0.0, 1.0, 0.0};
+    for (Py_ssize_t i = 0; i < P * K; i++) d0[i] = fp_corner_move(k, origin, k->br + 4 * i);
     for (Py_ssize_t p = 0; p < P; p++)
         for (Py_ssize_t a = 0; a < K; a++)
             for (Py_ssize_t b = 0; b < K; b++) {
-                const double *qa = k->br + 4 * (p * K + a), *qb = k->br + 4 * (p * K + b);
-                double m = 0.0;
-                for (int j = 0; j < 4; j++) {
-                    const double dx = (qb[0] + qb[2] * cu[j] - qb[3] * cv[j]) - (qa[0] + qa[2] * cu[j] - qa[3] * cv[j]);
-                    const double dy = (qb[1] + qb[3] * cu[j] + qb[2] * cv[j]) - (qa[1] + qa[3] * cu[j] + qa[2] * cv[j]);
-                    const double r = sqrt(dx * dx + dy * dy);
-                    if (r > m) m = r;
-                }
-                d[(p * K + a) * K + b] = m * (1.0 + 1e-9) + 1e-12;
+                d[(p * K + a) * K + b] = fp_corner_move(k, k->br + 4 * (p * K + a), k->br + 4 * (p * K + b));
+                dp[(p * K + a) * K + b] =
+                    p == 0 ? INFINITY : fp_corner_move(k, k->br + 4 * ((p - 1) * K + b), k->br + 4 * (p * K + a));
             }
     PyMem_Free(k->disp0);
     PyMem_Free(k->disp);
+    PyMem_Free(k->dprev);
+    PyMem_Free(k->cert_k);
+    PyMem_Free(k->cert_b);
     k->disp0 = d0;
     k->disp = d;
+    k->dprev = dp;
+    k->cert_k = ck;
+    k->cert_b = cb;
     return 0;
 }
 
@@ -1201,23 +1222,39 @@ static void fp_branches_core(FootprintObject *self, double x0, double y0, double
     const double need = self->thr + self->skip_margin;
     double b0 = -INFINITY;
     if (fp_pose_box(self, x0, y0, c0, s0, &b0)) b0 = -INFINITY;
+    /* the previous branch's checked poses and bounds (cert_k/cert_b[0..n_prev)), then this one's after them */
+    Py_ssize_t n_prev = 0;
+    Py_ssize_t *pk = self->cert_k, *ok = self->cert_k + K;
+    double *pb = self->cert_b, *ob = self->cert_b + K;
     for (Py_ssize_t p = 0; p < P; p++) {
         const double *d0 = self->disp0 + p * K;
         const double *dd = self->disp + p * K * K;
-        Py_ssize_t k = 0, own = -1;
-        double bo = -INFINITY;
+        const double *dp = self->dprev + p * K * K;
+        Py_ssize_t k = 0, n_own = 0, i = 0;
         for (; k < K; k++) {
             if (b0 - d0[k] > need) continue;
-            if (own >= 0 && bo - dd[own * K + k] > need) continue;
+            if (n_own > 0 && ob[n_own - 1] - dd[ok[n_own - 1] * K + k] > need) continue;
+            /* the previous branch's two checked poses nearest to k along it (any certificate is sound to use) */
+            while (i + 1 < n_prev && pk[i + 1] <= k) i++;
+            if (n_prev > 0 && pb[i] - dp[k * K + pk[i]] > need) continue;
+            if (i + 1 < n_prev && pb[i + 1] - dp[k * K + pk[i + 1]] > need) continue;
             const double *q = self->br + 4 * (p * K + k);
             const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
             const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
             double bound;
             if (fp_pose_box(self, px, py, c, s, &bound)) break;
-            own = k;
-            bo = bound;
+            ok[n_own] = k;
+            ob[n_own++] = bound;
         }
         out[p] = k;
+        /* this branch's certificates become the previous ones */
+        Py_ssize_t *tk = pk;
+        double *tb = pb;
+        pk = ok;
+        pb = ob;
+        ok = tk;
+        ob = tb;
+        n_prev = n_own;
     }
 }
 
@@ -1417,31 +1454,32 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
     return out;
 }
 
-/* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores. */
+/* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores.
+ * (loop) Only the minimum wanted (min_out, no t_out): returns as soon as scale * (the minimum so far) <= stop,
+ * *min_out then a total whose scale * total <= stop (so is the minimum's); stop = -inf never stops early. */
 static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
                     double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
-                    double *min_out) {
-    const double c = cos(phi), s = sin(phi);
-    double X[4], Y[4], P[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
+                    double *min_out, double stop, double scale) {
+    /* (loop) sin and cos of phi and -phi once each (the same calls on the same arguments as one per transform),
+     * and each th = atan2(zi, zr) only when a candidate needs it (th_ok): the same values, fewer calls. */
+    const double c = cos(phi), s = sin(phi), s_neg = sin(-phi), c_neg = cos(-phi);
+    double X[4], Y[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
+    int th_ok[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
     X[0] = X[1] = x;
     X[2] = X[3] = x * c + y * s;
     Y[0] = y;
     Y[1] = -y;
     Y[2] = x * s - y * c;
     Y[3] = -Y[2];
-    P[0] = P[2] = phi;
-    P[1] = P[3] = -phi;
     for (int tr = 0; tr < 4; tr++) {
-        const double sp = sin(P[tr]), cp = cos(P[tr]);
+        const double sp = (tr & 1) ? s_neg : s, cp = (tr & 1) ? c_neg : c;
         zr[0][tr] = X[tr] - sp;
         zr[1][tr] = X[tr] + sp;
         zi[0][tr] = Y[tr] - 1.0 + cp;
         zi[1][tr] = Y[tr] - 1.0 - cp;
-        for (int z = 0; z < 2; z++) {
-            r2[z][tr] = zr[z][tr] * zr[z][tr] + zi[z][tr] * zi[z][tr];
-            th[z][tr] = atan2(zi[z][tr], zr[z][tr]);
-        }
+        for (int z = 0; z < 2; z++) r2[z][tr] = zr[z][tr] * zr[z][tr] + zi[z][tr] * zi[z][tr];
     }
+#define RS_TH(z, tr) (th_ok[z][tr] ? th[z][tr] : (th_ok[z][tr] = 1, th[z][tr] = atan2(zi[z][tr], zr[z][tr])))
     /* per transform, computed once when first needed (as _solve computes them once per block) */
     double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
     int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0};
@@ -1462,7 +1500,7 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
              * rounding is monotone), so when that bound exceeds the best, so does the total (NaN: not
              * skipped).  The minimum does not depend on which other candidates were computed. */
             if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue;
-            t = th[z][tr] - atan2(Ai + u * Bi, Ar + u * Br);
+            t = RS_TH(z, tr) - atan2(Ai + u * Bi, Ar + u * Br);
         } else if (kind == 1) {
             if (!have_lrl[tr]) {
                 double qq = sqrt(r2[0][tr]) / 4.0;
@@ -1471,7 +1509,7 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
                 have_lrl[tr] = 1;
             }
             u = q[9] * lrl_a[tr] + q[10];
-            t = th[0][tr] + 0.5 * u + q[11];
+            t = RS_TH(0, tr) + 0.5 * u + q[11];
         } else {
             if (!have_r[tr]) {
                 rr[tr] = sqrt(r2[1][tr]);
@@ -1480,7 +1518,7 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
                 u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
                 have_r[tr] = 1;
             }
-            const double arg_w = th[1][tr] - RS_HALF_PI;
+            const double arg_w = RS_TH(1, tr) - RS_HALF_PI;
             const int j = (int)q[9];
             if (kind == 2) {
                 u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
@@ -1502,8 +1540,10 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
             tot_out[k * stride] = total;
         }
         best = fmin(best, total);
+        if (t_out == NULL && scale * best <= stop) break;
     }
     if (min_out != NULL) *min_out = best;
+#undef RS_TH
 }
 
 static int rs_program(PyObject *o, Py_buffer *b, Py_ssize_t C) {
@@ -1534,7 +1574,7 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
         for (Py_ssize_t i = 0; i < n; i++) {
             const double xi = flip ? -x[i] : x[i], pi_ = flip ? -ph[i] : ph[i];
             rs_goal(xi, y[i], pi_, (const double *)pb.buf, C, flip, rep, (double *)b[3].buf + i,
-                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL);
+                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL, -INFINITY, 1.0);
         }
     }
     for (int i = nb - 1; i >= 0; i--) PyBuffer_Release(&b[i]);
@@ -1543,9 +1583,10 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
-/* path_length from pose p (x, y, psi) to the goal: reeds_shepp._relative, then the minimum total * radius */
+/* path_length from pose p (x, y, psi) to the goal: reeds_shepp._relative, then the minimum total * radius;
+ * (loop) or, once that is known to be <= stop, some length <= stop (stop = -inf: always the minimum). */
 static double rs_length_one(const double *p, double gx, double gy, double gp, double radius, const double *prog,
-                            Py_ssize_t C, int flip, int rep) {
+                            Py_ssize_t C, int flip, int rep, double stop) {
     const double c = cos(p[2]), sn = sin(p[2]);
     const double dx = gx - p[0], dy = gy - p[1];
     double x = (c * dx + sn * dy) / radius;
@@ -1556,7 +1597,7 @@ static double rs_length_one(const double *p, double gx, double gy, double gp, do
         phi = -phi;
     }
     double m;
-    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m);
+    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m, stop, radius);
     return m * radius;
 }
 
@@ -1586,7 +1627,7 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     const double *p = (const double *)bp.buf;
     double *out = (double *)bo.buf;
     for (Py_ssize_t i = 0; i < n; i++)
-        out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)pb.buf, C, flip, rep);
+        out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)pb.buf, C, flip, rep, -INFINITY);
     PyBuffer_Release(&bo);
     PyBuffer_Release(&bp);
     PyBuffer_Release(&pb);
@@ -1852,14 +1893,16 @@ static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nar
 static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
     double p[3];
     if (length_args(self, args, nargs, p, "value") < 0) return NULL;
-    double v = 0.0;
-    if (self->use_rs) v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C,
-                                        self->flip, self->rep);
+    double h = -INFINITY, v = 0.0;
     if (self->use_grid) {
-        const double h = length_grid_part(self, p[0], p[1]);
+        h = length_grid_part(self, p[0], p[1]);
         if (h == -1.0) return PyErr_NoMemory();
-        v = self->use_rs ? np_maximum(v, h) : h;
+        if (h == INFINITY) return PyFloat_FromDouble(self->weight * h); /* max(rs, inf) */
     }
+    /* (loop) max(rs, h) is h once any candidate's length is <= h: the Reeds-Shepp search stops there */
+    if (self->use_rs) v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C,
+                                        self->flip, self->rep, h);
+    if (self->use_grid) v = self->use_rs ? np_maximum(v, h) : h;
     return PyFloat_FromDouble(self->weight * v);
 }
 

@@ -36,7 +36,6 @@ version that the tests compare this loop with.
 from __future__ import annotations
 
 import gc
-import heapq
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -455,6 +454,9 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     quad: QuadraticHeuristic = heuristic if isinstance(heuristic, QuadraticHeuristic) else None
     bound = getattr(heuristic, "bound", None) if quad is None else None
     has_bound: cython.bint = bound is not None
+    value = heuristic.value  # bound methods looked up once (a lookup per call was a tenth of a child's cost)
+    first_hits = checker.first_hits
+    free_list = checker.free_list
     h0: cython.double = heuristic.value(xs, ys, ps)
     nodes.add(xs, ys, ps, -1, -1, 0, h0, h0, 0.0, 0)
     best_cost: dict = {_cell(xs, ys, ps, xy_cell, h_cell, n_heading): h0}
@@ -546,9 +548,9 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
         is_near = hypot(x0 - gx, y0 - gy) <= near
         full = None  # far from the goal, without partial branches, only the wholly free branches matter
         if is_near or partial:
-            first = checker.first_hits(x0, y0, p0, c, s)
+            first = first_hits(x0, y0, p0, c, s)
         else:
-            full = checker.free_list(x0, y0, p0, c, s)
+            full = free_list(x0, y0, p0, c, s)
         generated += P
         na_child = nodes.na[node] + 1
         g_parent = nodes.g[node]
@@ -568,7 +570,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
                     ]
                 )
                 ex, ey, ep = float(branch[j, 0]), float(branch[j, 1]), float(branch[j, 2])
-                h = quad.value(ex, ey, ep) if quad is not None else heuristic.value(ex, ey, ep)
+                h = quad.value(ex, ey, ep) if quad is not None else value(ex, ey, ep)
                 g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, j, S)
                 new = nodes.add(ex, ey, ep, node, p, na_child, h + k_a * na_child + g, h, g, dir_v[p])
                 collision_free += 1
@@ -602,7 +604,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
                 if lb == math.inf or best_cost.get(key, math.inf) <= lb + c_na + g:
                     pruned += 1  # as the value would (rounding is monotone: lb + c_na + g <= J)
                     continue
-            h = quad.value(ex, ey, ep) if quad is not None else heuristic.value(ex, ey, ep)
+            h = quad.value(ex, ey, ep) if quad is not None else value(ex, ey, ep)
             if h == math.inf:
                 pruned += 1  # the goal cannot be reached from there
                 continue
