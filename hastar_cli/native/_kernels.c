@@ -1908,7 +1908,7 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
 
 /* ===== loop: the search's cheap lower bound of value (hastar_cli/planning/search.py) ===== */
 /* bound(x, y, psi) -> float, never above value(x, y, psi) and +inf exactly when value is: weight * (the grid
- * part), or 0 without a grid (a Reeds-Shepp length is >= 0).  value = weight * max(rs, grid) and rounding is
+ * part, with Reeds-Shepp the larger of it and the straight-line distance to the goal, rounded down).  value = weight * max(rs, grid) and rounding is
  * monotone, so weight * grid <= value as computed (weight > 0; with weight <= 0 the bound is -inf).  The
  * search compares it with a cell's best cost before paying for the Reeds-Shepp length. */
 static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
@@ -1919,6 +1919,14 @@ static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssiz
     if (self->use_grid) {
         h = length_grid_part(self, p[0], p[1]);
         if (h == -1.0) return PyErr_NoMemory();
+    }
+    if (self->use_rs && h != INFINITY) {
+        /* a Reeds-Shepp curve is no shorter than the straight line between its ends.  The computed length can
+         * fall short of the true one by the tangency fixes (a discriminant in (-1e-10, 0) read as 0, an acos
+         * argument within 1e-10 of +-1 clamped: ~1e-5 radius at most) and by rounding (~1e-13 relative); this
+         * takes off 1e-3 radius and a relative 1e-9, far more than both. */
+        const double e = hypot(self->gx - p[0], self->gy - p[1]) * (1.0 - 1e-9) - 1e-3 * self->radius;
+        if (e > h) h = e;
     }
     return PyFloat_FromDouble(self->weight * h);
 }

@@ -292,6 +292,42 @@ def test_compiled_heuristic_alike(seed, kind, weight, directions):
         want = h(poses)
     assert close([c.value(*map(float, p)) for p in poses], want)
     assert close([h.value(*map(float, p)) for p in poses], want)
+    # the search's cheap bound: never above the value, +inf exactly where the value is
+    for p in poses:
+        v, lb = c.value(*map(float, p)), c.bound(*map(float, p))
+        assert lb <= v and (lb == math.inf) == (v == math.inf), (p, lb, v)
+
+
+@pytest.mark.slow
+@settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 10_000), st.sampled_from([0.05, 0.1]))
+def test_branch_hits_equal_a_pose_by_pose_check(seed, res):
+    """branch_hits (start-pose and neighbouring-branch certificates, displacement tables) gives the first failing
+    pose of every branch as checking each pose in turn does (obstacles too large for an edge to fit inside the
+    rectangle, where the solid-rectangle test and the boundary test agree)."""
+    rng = np.random.default_rng(seed)
+    polys = []
+    for _ in range(int(rng.integers(1, 4))):
+        c, s = math.cos(a := float(rng.uniform(-3, 3))), math.sin(a)
+        w, l = rng.uniform(5.5, 8.0, 2) / 2
+        corners = np.array([[-l, -w], [l, -w], [l, w], [-l, w]]) @ np.array([[c, -s], [s, c]]).T
+        polys.append(corners + rng.uniform(0.0, SIZE, 2))
+    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
+    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
+    prims = build_primitives(VEH, [-0.75, -0.3, 0.0, 0.4, 0.75], [-1.0, 1.0], 1.0, 0.1, sampling)
+    ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
+    starts = [p for p in random_poses(rng, polys, 120) if ck.pose_free(p)][:30]
+    n_full = n_cut = 0
+    for pose in starts:
+        x, y, psi = map(float, pose)
+        got = list(ck.first_hits(x, y, psi, math.cos(psi), math.sin(psi)))
+        want = ck.free_prefix(pose).tolist()
+        assert got == want, (pose, got, want)
+        free = ck.free_list(x, y, psi, math.cos(psi), math.sin(psi))
+        assert free == [p for p, k in enumerate(want) if k == prims.n_fine]
+        n_full += sum(k == prims.n_fine for k in want)
+        n_cut += sum(0 < k < prims.n_fine for k in want)
+    assert not starts or n_full + n_cut > 0
 
 
 def test_other_heuristics_are_left_alone():
