@@ -785,15 +785,20 @@ static inline int fp_hi_within(const FootprintObject *k, fp_point *q, double T) 
     return clr + fp_r(k, q) <= T;
 }
 
-/* footprint.point_segment_distance for one point p and segment ab. */
-static inline double fp_point_segment(double px, double py, double ax, double ay, double bx, double by) {
+/* The square of footprint.point_segment_distance for one point p and segment ab (before its sqrt). */
+static inline double fp_point_segment2(double px, double py, double ax, double ay, double bx, double by) {
     const double abx = bx - ax, aby = by - ay, apx = px - ax, apy = py - ay;
     const double den = abx * abx + aby * aby;
     double t = den > 0.0 ? (apx * abx + apy * aby) / den : 0.0;
     if (t < 0.0) t = 0.0; /* np.clip(t, 0, 1); NaN stays NaN */
     else if (t > 1.0) t = 1.0;
     const double dx = apx - t * abx, dy = apy - t * aby;
-    return sqrt(dx * dx + dy * dy);
+    return dx * dx + dy * dy;
+}
+
+/* footprint.point_segment_distance for one point p and segment ab. */
+static inline double fp_point_segment(double px, double py, double ax, double ay, double bx, double by) {
+    return sqrt(fp_point_segment2(px, py, ax, ay, bx, by));
 }
 
 static inline double fp_orient(double ax, double ay, double bx, double by, double cx, double cy) {
@@ -977,10 +982,10 @@ fail0:
 }
 
 /* Distance from point (u, v) to the box [x0, x1] x [-h, h] (0 inside). */
-static inline double fp_point_box(double u, double v, double x0, double x1, double h) {
+static inline double fp_point_box2(double u, double v, double x0, double x1, double h) { /* squared */
     const double dx = u < x0 ? x0 - u : (u > x1 ? u - x1 : 0.0);
     const double av = fabs(v), dy = av > h ? av - h : 0.0;
-    return sqrt(dx * dx + dy * dy);
+    return dx * dx + dy * dy;
 }
 
 /* 1 when segment pq meets the box [x0, x1] x [-h, h] (Liang-Barsky clipping). */
@@ -1047,13 +1052,16 @@ static int fp_pose_box(FootprintObject *k, double px, double py, double c, doubl
             (av > h + d && bv > h + d))
             continue;
         if (fp_segment_meets_box(au, av, bu, bv, x0, x1, h)) return 1;
-        double v = fp_point_box(au, av, x0, x1, h), w = fp_point_box(bu, bv, x0, x1, h);
+        /* (loop) the six distances compared squared, one sqrt of the least: sqrt is correctly rounded and
+         * monotone, so that is the least of the six square roots, bit for bit */
+        double v = fp_point_box2(au, av, x0, x1, h), w = fp_point_box2(bu, bv, x0, x1, h);
         if (w < v) v = w;
         const double cu[4] = {x0, x1, x1, x0}, cv[4] = {-h, -h, h, h};
         for (int i = 0; i < 4; i++) {
-            w = fp_point_segment(cu[i], cv[i], au, av, bu, bv);
+            w = fp_point_segment2(cu[i], cv[i], au, av, bu, bv);
             if (w < v) v = w;
         }
+        v = sqrt(v);
         if (v < d) d = v;
         if (!(d > k->thr)) return 1;
     }
