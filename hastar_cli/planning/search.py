@@ -451,7 +451,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     # Eq. 10 called as C when it is the heuristic; a cheap lower bound first, when the heuristic has one (its
     # ``bound(x, y, psi)`` <= value, +inf exactly where value is): a child whose bound already loses to its
     # cell's best cost is pruned as it would be with the value, without computing the value.
-    quad: QuadraticHeuristic = heuristic if isinstance(heuristic, QuadraticHeuristic) else None
+    quad: QuadraticHeuristic = heuristic if isinstance(heuristic, QuadraticHeuristic) else None  # type: ignore[assignment]  # (a Cython extension-type variable may be None)
     bound = getattr(heuristic, "bound", None) if quad is None else None
     has_bound: cython.bint = bound is not None
     value = heuristic.value  # bound methods looked up once (a lookup per call was a tenth of a child's cost)
@@ -600,7 +600,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             c_na = k_a * na_child
             key = _cell(ex, ey, ep, xy_cell, h_cell, n_heading)
             if has_bound:
-                lb = bound(ex, ey, ep)
+                lb = bound(ex, ey, ep)  # type: ignore[misc]  # has_bound: not None
                 if lb == math.inf or best_cost.get(key, math.inf) <= lb + c_na + g:
                     pruned += 1  # as the value would (rounding is monotone: lb + c_na + g <= J)
                     continue
