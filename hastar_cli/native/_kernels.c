@@ -289,6 +289,37 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
     return out;
 }
 
+/* ===== mapfast: map building (band of an edge per row; coarse free grid) ===================================== */
+
+/*
+ * band_columns: narrow the window columns [*j0, *j1) of one row (cell centres at height py) to those whose
+ * centre can be within `reach` of the edge a-b: a superset, so leaving the others out changes no value (they
+ * are farther than `reach`, see polygon_clearance).  A point (x, py) within reach of the edge has its nearest
+ * edge point q with |q_y - py| <= reach, so q lies on the part of the edge inside the band
+ * |y - py| <= reach + res (clipped by its parameter t), and |x - q_x| <= reach.  The band is a cell wider than
+ * needed and the columns are rounded outwards by a further cell, so rounding (~1e-15 m) cannot drop a cell.
+ */
+static inline void band_columns(double ax, double ay, double bx, double by, double py, double reach, double res,
+                                Py_ssize_t ix0, Py_ssize_t *j0, Py_ssize_t *j1) {
+    const double ey = by - ay, half = reach + res;
+    double t0 = 0.0, t1 = 1.0;
+    if (ey != 0.0) {
+        double ta = (py - half - ay) / ey, tb = (py + half - ay) / ey;
+        if (ta > tb) { const double tt = ta; ta = tb; tb = tt; }
+        t0 = ta > 0.0 ? ta : 0.0;
+        t1 = tb < 1.0 ? tb : 1.0;
+        if (!(t0 <= t1)) { *j1 = *j0; return; } /* the edge does not reach the band */
+    }
+    const double xa = ax + t0 * (bx - ax), xb = ax + t1 * (bx - ax);
+    const double lo = (xa < xb ? xa : xb) - half, hi = (xa > xb ? xa : xb) + half;
+    const Py_ssize_t c0 = (Py_ssize_t)floor(lo / res) - 1 - ix0, c1 = (Py_ssize_t)ceil(hi / res) + 1 - ix0;
+    if (c0 > *j0) *j0 = c0;
+    if (c1 < *j1) *j1 = c1;
+    if (*j1 < *j0) *j1 = *j0;
+}
+
+/* ===== end mapfast (band_columns); its coarse_free is after rs_lengths ====================================== */
+
 /*
  * polygon_clearance(clearance: f64[ny*nx] (updated), nx, ny, res, reach, vertices: f64[2*V], starts: int64[n+1],
  *                   windows: int64[4*n])
@@ -300,10 +331,41 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
  * t = clip(((px - ax) ex + (py - ay) ey) / ee, 0, 1) (t = 0 for a zero-length edge), d2 = dx^2 + dy^2 with
  * dx = px - (ax + t ex), dy = py - (ay + t ey), the minimum d2 over the edges evaluated, sqrt once; even-odd
  * crossings of a ray towards +x with xint = ax + (py - ay) ex / ey.  An edge is evaluated on the cells of its
- * bounding box grown by `reach` (rounded outwards by a cell); elsewhere it is farther than `reach`, and the
- * caller passes reach > the clearance cap, so it could not lower a clearance value.
+ * bounding box grown by `reach` (rounded outwards by a cell), and in each row only on the columns band_columns
+ * keeps; elsewhere it is farther than `reach`, and the caller passes reach > the clearance cap, so it could not
+ * lower a clearance value.
  */
-static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
+static int cmp_double(const void *a, const void *b) {
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* First j in [0, W) with pxs[j] >= x (pxs increasing), W when none: the cells the ray test counts as left of x. */
+static inline Py_ssize_t first_at_or_right(const double *pxs, Py_ssize_t W, double x) {
+    Py_ssize_t lo = 0, hi = W;
+    while (lo < hi) {
+        const Py_ssize_t mid = lo + (hi - lo) / 2;
+        if (pxs[mid] < x) lo = mid + 1; else hi = mid;
+    }
+    return lo;
+}
+
+/*
+ * Row by row (mapfast): each row keeps the squared distances of the columns its edges' bands touch in one
+ * row buffer, then writes sqrt of them, and zero on its inside spans.  The crossings of a row, sorted, give
+ * those spans: the ray test toggles cell j once per crossing with pxs[j] < xint, so j is inside when the
+ * number of crossings right of pxs[j] is odd -- the same comparisons, counted instead of toggled.  Writing the
+ * distances first and zero after gives the same minimum as writing `inside ? 0 : sqrt` (every value is >= 0).
+ */
+/* x86-64 with GCC or clang: also an AVX2 build of polygon_clearance, picked at load time when the CPU has it
+ * (wider vectors for the band loop; the same IEEE operations, no FMA, so the same bits). */
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__GLIBC__)
+#define MAPFAST_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MAPFAST_CLONES
+#endif
+
+MAPFAST_CLONES static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
     PyObject *o_cl, *o_v, *o_st, *o_w;
     Py_ssize_t nx, ny;
     double res, reach;
@@ -328,34 +390,54 @@ static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
         const Py_ssize_t iy0 = win[4 * g], iy1 = win[4 * g + 1], ix0 = win[4 * g + 2], ix1 = win[4 * g + 3];
         const Py_ssize_t H = iy1 - iy0, W = ix1 - ix0;
         if (H <= 0 || W <= 0) continue;
-        double *best = (double *)malloc(sizeof(double) * (size_t)(H * W));
-        unsigned char *inside = (unsigned char *)calloc((size_t)(H * W), 1);
-        double *pxs = (double *)malloc(sizeof(double) * (size_t)W);
-        if (!best || !inside || !pxs) { free(best); free(inside); free(pxs); nomem = 1; break; }
-        for (Py_ssize_t k = 0; k < H * W; k++) best[k] = INFINITY;
-        for (Py_ssize_t j = 0; j < W; j++) pxs[j] = ((double)(ix0 + j) + 0.5) * res;
         const Py_ssize_t m0 = st[g], m = st[g + 1] - st[g];
+        double *best = (double *)malloc(sizeof(double) * (size_t)W);
+        double *pxs = (double *)malloc(sizeof(double) * (size_t)W);
+        double *xs = (double *)malloc(sizeof(double) * (size_t)(m > 0 ? m : 1));
+        Py_ssize_t *box = (Py_ssize_t *)malloc(sizeof(Py_ssize_t) * 4 * (size_t)(m > 0 ? m : 1));
+        if (!best || !pxs || !xs || !box) { free(best); free(pxs); free(xs); free(box); nomem = 1; break; }
+        for (Py_ssize_t j = 0; j < W; j++) pxs[j] = ((double)(ix0 + j) + 0.5) * res;
         for (Py_ssize_t e = 0; e < m; e++) {
             const double ax = v[2 * (m0 + e)], ay = v[2 * (m0 + e) + 1];
             const Py_ssize_t e2 = m0 + (e + 1) % m;
             const double bx = v[2 * e2], by = v[2 * e2 + 1];
-            const double ex = bx - ax, ey = by - ay;
-            const double ee = ex * ex + ey * ey;
             /* the edge's bounding box grown by reach, in window cells (a superset) */
             Py_ssize_t c0 = (Py_ssize_t)floor(((ax < bx ? ax : bx) - reach) / res) - 1 - ix0;
             Py_ssize_t c1 = (Py_ssize_t)ceil(((ax > bx ? ax : bx) + reach) / res) + 1 - ix0;
             Py_ssize_t r0 = (Py_ssize_t)floor(((ay < by ? ay : by) - reach) / res) - 1 - iy0;
             Py_ssize_t r1 = (Py_ssize_t)ceil(((ay > by ? ay : by) + reach) / res) + 1 - iy0;
-            if (c0 < 0) c0 = 0;
-            if (r0 < 0) r0 = 0;
-            if (c1 > W) c1 = W;
-            if (r1 > H) r1 = H;
-            const double ee_div = ee > 0.0 ? ee : 1.0, t_on = ee > 0.0 ? 1.0 : 0.0; /* ee = 0: t = 0 */
-            for (Py_ssize_t r = r0; r < r1; r++) {
-                const double py = ((double)(iy0 + r) + 0.5) * res;
+            box[4 * e] = c0 < 0 ? 0 : c0;
+            box[4 * e + 1] = c1 > W ? W : c1;
+            box[4 * e + 2] = r0 < 0 ? 0 : r0;
+            box[4 * e + 3] = r1 > H ? H : r1;
+        }
+        for (Py_ssize_t r = 0; r < H; r++) {
+            const double py = ((double)(iy0 + r) + 0.5) * res;
+            double *crow = clr + (iy0 + r) * nx + ix0;
+            Py_ssize_t lo = 0, hi = 0; /* best[lo:hi] holds this row's values (inf where no edge came) */
+            Py_ssize_t nc = 0;
+            for (Py_ssize_t e = 0; e < m; e++) {
+                const double ax = v[2 * (m0 + e)], ay = v[2 * (m0 + e) + 1];
+                const Py_ssize_t e2 = m0 + (e + 1) % m;
+                const double bx = v[2 * e2], by = v[2 * e2 + 1];
+                const double ex = bx - ax, ey = by - ay;
+                if ((ay > py) != (by > py)) xs[nc++] = ax + (py - ay) * ex / ey; /* even-odd crossing */
+                if (r < box[4 * e + 2] || r >= box[4 * e + 3]) continue;
+                Py_ssize_t j0 = box[4 * e], j1 = box[4 * e + 1];
+                band_columns(ax, ay, bx, by, py, reach, res, ix0, &j0, &j1);
+                if (j0 >= j1) continue;
+                if (hi <= lo) {
+                    lo = j0;
+                    hi = j0;
+                }
+                for (Py_ssize_t j = j0; j < lo; j++) best[j] = INFINITY;
+                for (Py_ssize_t j = hi; j < j1; j++) best[j] = INFINITY;
+                if (j0 < lo) lo = j0;
+                if (j1 > hi) hi = j1;
+                const double ee = ex * ex + ey * ey;
+                const double ee_div = ee > 0.0 ? ee : 1.0, t_on = ee > 0.0 ? 1.0 : 0.0; /* ee = 0: t = 0 */
                 const double Y = (py - ay) * ey;
-                double *brow = best + r * W;
-                for (Py_ssize_t j = c0; j < c1; j++) { /* branch-free, so the compiler can vectorise it */
+                for (Py_ssize_t j = j0; j < j1; j++) { /* branch-free, so the compiler can vectorise it */
                     const double px = pxs[j];
                     double t = ((px - ax) * ex + Y) / ee_div;
                     t = t < 0.0 ? 0.0 : t;
@@ -364,31 +446,30 @@ static PyObject *polygon_clearance(PyObject *self, PyObject *args) {
                     const double dx = px - (t * ex + ax);
                     const double dy = py - (t * ey + ay);
                     const double d2 = dx * dx + dy * dy;
-                    brow[j] = d2 < brow[j] ? d2 : brow[j];
+                    best[j] = d2 < best[j] ? d2 : best[j];
                 }
             }
-            /* even-odd crossings */
-            for (Py_ssize_t r = 0; r < H; r++) {
-                const double py = ((double)(iy0 + r) + 0.5) * res;
-                if ((ay > py) == (by > py)) continue;
-                const double xint = ax + (py - ay) * ex / ey;
-                unsigned char *irow = inside + r * W;
-                for (Py_ssize_t j = 0; j < W && pxs[j] < xint; j++) irow[j] ^= 1;
-            }
-        }
-        for (Py_ssize_t r = 0; r < H; r++) {
-            double *crow = clr + (iy0 + r) * nx + ix0;
-            const double *brow = best + r * W;
-            const unsigned char *irow = inside + r * W;
-            for (Py_ssize_t j = 0; j < W; j++) {
-                const double root = sqrt(brow[j]);
-                const double d = irow[j] ? 0.0 : root;
+            for (Py_ssize_t j = lo; j < hi; j++) {
+                const double d = sqrt(best[j]);
                 crow[j] = d < crow[j] ? d : crow[j];
+            }
+            if (nc == 0) continue;
+            if (nc == 2) {
+                if (xs[1] < xs[0]) { const double t = xs[0]; xs[0] = xs[1]; xs[1] = t; }
+            } else {
+                qsort(xs, (size_t)nc, sizeof(double), cmp_double);
+            }
+            /* cells with exactly c crossings right of them, c odd: pxs in [xs[nc-c-1], xs[nc-c]) */
+            for (Py_ssize_t c = 1; c <= nc; c += 2) {
+                const Py_ssize_t a = c < nc ? first_at_or_right(pxs, W, xs[nc - c - 1]) : 0;
+                const Py_ssize_t b = first_at_or_right(pxs, W, xs[nc - c]);
+                for (Py_ssize_t j = a; j < b; j++) crow[j] = 0.0 < crow[j] ? 0.0 : crow[j];
             }
         }
         free(best);
-        free(inside);
         free(pxs);
+        free(xs);
+        free(box);
     }
     Py_END_ALLOW_THREADS
     PyBuffer_Release(&wb);
@@ -1314,66 +1395,7 @@ static PyObject *Footprint_branch_free(FootprintObject *self, PyObject *const *a
     return footprint_branches(self, args, nargs, 1);
 }
 
-/* curve_free(x0, y0, psi0, segments ((curvature, signed length), ...), step) -> bool: every pose along the
- * constant-curvature pieces driven from (x0, y0, psi0), at most step (m of arc) apart with every piece's end
- * a pose, passes fp_pose_box (the start pose itself is not checked); poses whose boundary is provably clear
- * from an earlier pose's bound are skipped as in branch_hits.  An analytic curve's check. */
-static PyObject *Footprint_curve_free(FootprintObject *self, PyObject *args) {
-    double x, y, psi, step;
-    PyObject *o_segs;
-    if (!self->nbufs || !self->have_box) {
-        PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_box first");
-        return NULL;
-    }
-    if (!PyArg_ParseTuple(args, "dddOd", &x, &y, &psi, &o_segs, &step)) return NULL;
-    if (!(step > 0.0)) {
-        PyErr_SetString(PyExc_ValueError, "curve_free: step must be > 0");
-        return NULL;
-    }
-    PyObject *seq = PySequence_Fast(o_segs, "curve_free: segments must be a sequence");
-    if (seq == NULL) return NULL;
-    const Py_ssize_t ns = PySequence_Fast_GET_SIZE(seq);
-    const double need = self->thr + self->skip_margin, move = self->step_move;
-    double bound = -INFINITY; /* the last checked pose's bound, minus what was driven since */
-    int free = 1;
-    for (Py_ssize_t i = 0; i < ns && free; i++) {
-        double kappa, len;
-        if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "dd", &kappa, &len)) {
-            Py_DECREF(seq);
-            return NULL;
-        }
-        const Py_ssize_t n = (Py_ssize_t)ceil(fabs(len) / step - 1e-9) > 0 ? (Py_ssize_t)ceil(fabs(len) / step - 1e-9) : 1;
-        const double c0 = cos(psi), s0 = sin(psi);
-        double px = x, py = y, pp = psi;
-        for (Py_ssize_t j = 1; j <= n; j++) {
-            const double sj = len * (double)j / (double)n;
-            pp = psi + kappa * sj;
-            if (fabs(kappa * sj) < 1e-9) {
-                px = x + c0 * sj;
-                py = y + s0 * sj;
-            } else {
-                px = x + (sin(pp) - s0) / kappa;
-                py = y - (cos(pp) - c0) / kappa;
-            }
-            /* one step of at most step_move for every body point (arc <= step, curvature <= the primitives') */
-            bound -= move * (fabs(len) / (double)n) / step;
-            if (bound > need) continue;
-            if (fp_pose_box(self, px, py, cos(pp), sin(pp), &bound)) {
-                free = 0;
-                break;
-            }
-        }
-        x = px;
-        y = py;
-        psi = pp;
-    }
-    Py_DECREF(seq);
-    return PyBool_FromLong(free);
-}
-
 static PyMethodDef Footprint_methods[] = {
-    {"curve_free", (PyCFunction)Footprint_curve_free, METH_VARARGS,
-     "curve_free(x0, y0, psi0, segments, step) -> bool: every pose of an analytic curve passes"},
     {"set_box", (PyCFunction)Footprint_set_box, METH_VARARGS,
      "set_box(x0, x1, h, bucket, nbx, nby, table, tw, reach): the rectangle and its edge buckets for branch_hits"},
     {"set_branches", (PyCFunction)Footprint_set_branches, METH_VARARGS,
@@ -1463,16 +1485,19 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
 }
 
 /* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores.
+ * slack: < 0 computes every candidate; >= 0 may skip a candidate whose total is provably above the smallest
+ * so far plus slack (see below; a skipped candidate's total is stored as NaN), so the minimum and every
+ * candidate within slack of it are still computed exactly.
  * (loop) Only the minimum wanted (min_out, no t_out): returns as soon as scale * (the minimum so far) <= stop,
  * *min_out then a total whose scale * total <= stop (so is the minimum's); stop = -inf never stops early. */
 static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
                     double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
-                    double *min_out, double stop, double scale) {
-    /* (loop) sin and cos of phi and -phi once each (the same calls on the same arguments as one per transform),
-     * and each th = atan2(zi, zr) only when a candidate needs it (th_ok): the same values, fewer calls. */
-    const double c = cos(phi), s = sin(phi), s_neg = sin(-phi), c_neg = cos(-phi);
+                    double *min_out, double slack, double stop, double scale) {
+    const int prune = slack >= 0.0;
+    const double c = cos(phi), s = sin(phi);
+    /* sin and cos of P = (phi, -phi, phi, -phi): those of phi are c and s (the same libm calls) */
+    const double sn = sin(-phi), cn = cos(-phi);
     double X[4], Y[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
-    int th_ok[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
     X[0] = X[1] = x;
     X[2] = X[3] = x * c + y * s;
     Y[0] = y;
@@ -1480,17 +1505,19 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
     Y[2] = x * s - y * c;
     Y[3] = -Y[2];
     for (int tr = 0; tr < 4; tr++) {
-        const double sp = (tr & 1) ? s_neg : s, cp = (tr & 1) ? c_neg : c;
+        const double sp = (tr & 1) ? sn : s, cp = (tr & 1) ? cn : c;
         zr[0][tr] = X[tr] - sp;
         zr[1][tr] = X[tr] + sp;
         zi[0][tr] = Y[tr] - 1.0 + cp;
         zi[1][tr] = Y[tr] - 1.0 - cp;
         for (int z = 0; z < 2; z++) r2[z][tr] = zr[z][tr] * zr[z][tr] + zi[z][tr] * zi[z][tr];
     }
-#define RS_TH(z, tr) (th_ok[z][tr] ? th[z][tr] : (th_ok[z][tr] = 1, th[z][tr] = atan2(zi[z][tr], zr[z][tr])))
-    /* per transform, computed once when first needed (as _solve computes them once per block) */
+    /* Computed once when first needed (as _solve computes them once per block), so a pruned candidate costs
+     * no transcendental call: th (the arguments of zm, zp), LRL's a, the roots of the LRLR words. */
+    int have_th[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+#define RS_TH(z, tr) (have_th[z][tr] ? th[z][tr] : (have_th[z][tr] = 1, th[z][tr] = atan2(zi[z][tr], zr[z][tr])))
     double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
-    int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0};
+    int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0}, have_u12[4] = {0, 0, 0, 0}, have_u0[4] = {0, 0, 0, 0};
     double best = NAN;
     for (Py_ssize_t k = 0; k < C; k++) {
         const double *q = prog + RS_W * k;
@@ -1499,16 +1526,10 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
         const double n_u = q[16], cst = q[17];
         if (kind == 0) {
             const int z = (int)q[2];
-            const double Ar = q[3], Ai = q[4], Br = q[5], Bi = q[6], beta = q[7], a2 = q[8], sign = q[9];
+            const double beta = q[7], a2 = q[8], sign = q[9]; /* A = q[3] + i q[4], B = q[5] + i q[6] */
             double disc = beta * beta - a2 + r2[z][tr];
             if (disc < 0.0 && disc > -RS_DISC_EPS) disc = 0.0;
             u = sign * sqrt(disc) - beta;
-            /* Only the minimum wanted: a candidate whose total cannot be below the best so far is skipped.
-             * total = ((|t| + |v|) + n_u |u|) + const >= n_u |u| + const computed alike (|t| + |v| >= 0 and
-             * rounding is monotone), so when that bound exceeds the best, so does the total (NaN: not
-             * skipped).  The minimum does not depend on which other candidates were computed. */
-            if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue;
-            t = RS_TH(z, tr) - atan2(Ai + u * Bi, Ar + u * Br);
         } else if (kind == 1) {
             if (!have_lrl[tr]) {
                 double qq = sqrt(r2[0][tr]) / 4.0;
@@ -1517,25 +1538,47 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
                 have_lrl[tr] = 1;
             }
             u = q[9] * lrl_a[tr] + q[10];
-            t = RS_TH(0, tr) + 0.5 * u + q[11];
         } else {
             if (!have_r[tr]) {
                 rr[tr] = sqrt(r2[1][tr]);
-                u1[tr] = rs_acos((2.0 + rr[tr]) / 4.0);
-                u2[tr] = rs_acos((2.0 - rr[tr]) / 4.0);
-                u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
                 have_r[tr] = 1;
             }
-            const double arg_w = RS_TH(1, tr) - RS_HALF_PI;
             const int j = (int)q[9];
             if (kind == 2) {
+                if (!have_u12[tr]) {
+                    u1[tr] = rs_acos((2.0 + rr[tr]) / 4.0);
+                    u2[tr] = rs_acos((2.0 - rr[tr]) / 4.0);
+                    have_u12[tr] = 1;
+                }
                 u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
-                t = u + arg_w + (j < 2 ? RS_PI : 0.0);
             } else {
+                if (!have_u0[tr]) {
+                    u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
+                    have_u0[tr] = 1;
+                }
                 u = j == 0 ? u0[tr] : -u0[tr];
-                if (min_out != NULL && t_out == NULL && n_u * fabs(u) + cst > best) continue; /* as above */
-                t = arg_w + atan2(sin(u), cos(u) - 2.0);
             }
+        }
+        /* Pruning: a candidate whose total cannot be within slack of the best so far is skipped.
+         * total = ((|t| + |v|) + n_u |u|) + const >= n_u |u| + const computed alike (|t| + |v| >= 0 and
+         * rounding is monotone), so when that bound exceeds best + slack, so does the total, and the best so
+         * far is >= the minimum (NaN: not skipped).  The minimum does not depend on which other candidates
+         * were computed. */
+        if (prune && n_u * fabs(u) + cst > best + slack) {
+            if (t_out != NULL) tot_out[k * stride] = NAN;
+            continue;
+        }
+        if (kind == 0) {
+            const int z = (int)q[2];
+            t = RS_TH(z, tr) - atan2(q[4] + u * q[6], q[3] + u * q[5]);
+        } else if (kind == 1) {
+            t = RS_TH(0, tr) + 0.5 * u + q[11];
+        } else {
+            const double arg_w = RS_TH(1, tr) - RS_HALF_PI;
+            if (kind == 2)
+                t = u + arg_w + ((int)q[9] < 2 ? RS_PI : 0.0);
+            else
+                t = arg_w + atan2(sin(u), cos(u) - 2.0);
         }
         const double alpha = q[12], beta = q[13], gamma = q[14], delta = q[15];
         const double v = rs_rep(alpha * t + beta * u + gamma * phi + delta, rep);
@@ -1582,7 +1625,7 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
         for (Py_ssize_t i = 0; i < n; i++) {
             const double xi = flip ? -x[i] : x[i], pi_ = flip ? -ph[i] : ph[i];
             rs_goal(xi, y[i], pi_, (const double *)pb.buf, C, flip, rep, (double *)b[3].buf + i,
-                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL, -INFINITY, 1.0);
+                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL, -1.0, -INFINITY, 1.0);
         }
     }
     for (int i = nb - 1; i >= 0; i--) PyBuffer_Release(&b[i]);
@@ -1605,7 +1648,7 @@ static double rs_length_one(const double *p, double gx, double gy, double gp, do
         phi = -phi;
     }
     double m;
-    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m, stop, radius);
+    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m, 0.0, stop, radius);
     return m * radius;
 }
 
@@ -1642,46 +1685,634 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
-/*
- * near_edges(centres: f64[2*nc], nc, a: f64[2*ne], b: f64[2*ne], ne, radius, out: uint8[nc*ne])
- * out[i*ne + e] = footprint.point_segment_distance(centre i, edge a_e b_e) <= radius, with that function's
- * arithmetic (EdgeIndex's bucket lists).
- */
-static PyObject *near_edges(PyObject *self, PyObject *args) {
-    PyObject *o_c, *o_a, *o_b, *o_out;
-    Py_ssize_t nc, ne;
-    double radius;
-    if (!PyArg_ParseTuple(args, "OnOOndO", &o_c, &nc, &o_a, &o_b, &ne, &radius, &o_out)) return NULL;
-    if (nc < 0 || ne < 0) {
-        PyErr_SetString(PyExc_ValueError, "near_edges: bad sizes");
+/* =============================================================================================================
+ * Analytic expansion ("shots", hastar_cli/planning/analytic.py): the shortest Reeds-Shepp / Dubins curve from
+ * a popped pose to the goal and the planner's own collision check along it, in one call.
+ *
+ * ShotKernel(gx, gy, gpsi, radius, program, C, words, flip, rep, sign, step, speed_factor, footprint, field, nx,
+ *            ny, res, inv_res, offsets)
+ *   program, C, flip, rep: the candidate set as rs_solve takes it (reeds_shepp._CompiledSolver).
+ *   words f64[SHOT_WORD_W*C]: per candidate its segments in driving order (reeds_shepp._Candidate.segments,
+ *     the transforms applied): count, then per segment (letter +1 L / -1 R / 0 S, source 0 t / 1 u / 2 v, coef,
+ *     const); a u-segment's value is coef * u + const.
+ *   sign: the restriction's sign filter (0 both, +1 forward, -1 reverse).  step: the primitives' pose step (m).
+ *   speed_factor: the largest speed of a checked body point per unit of rear-axle arc at the curve's curvature
+ *     (with a margin), so two checked poses dS of arc apart have every point within dS * speed_factor.
+ *   footprint: a FootprintKernel with set_box done (footprint mode), or None: the centerline mode on the
+ *     Chebyshev field of the inflated map (chebyshev_field; 0 = occupied) of nx x ny cells of size res, cell of a
+ *     point floor(coordinate * inv_res) (the primitives' centerline check), samples at offsets f64[m] along the
+ *     heading (ascending, evenly spaced).
+ *
+ * path(x, y, psi) -> segments: reeds_shepp.shortest_path's choice, as ((curvature 1/m, signed length m,
+ *   letter), ...): the candidates' t, u, v and totals from rs_goal (the compiled solver the module uses, same
+ *   numbers), then among those within 1e-9 of the shortest (normalised) the first with the fewest segments,
+ *   then the fewest cusps, after the same sign filter, zero-segment drop (|s| <= 1e-12) and merge.
+ * check(x, y, psi, pieces) -> bool: every pose along the pieces ((curvature, signed length), ...) driven from
+ *   (x, y, psi), at most step apart with every piece's end a pose (analytic.sampled_curve_free's poses: per
+ *   piece n = max(1, ceil(|len| / step - 1e-9)) steps at np.linspace's arc values, each pose from the piece's
+ *   start by geometry.vehicle.arc_poses' formula), passes the check (the start pose itself is not checked).
+ * shot(x, y, psi) -> segments or None: path, then check; None when the curve collides.
+ *
+ * The order poses are tested in does not change the answer (the curve is free when every pose is), so it is
+ * chosen to reject early: first every SHOT_STRIDE-th pose and the last, then the poses between them.  A pose
+ * is not tested when an already tested one proves it free: the test returns a bound b on its clearance
+ * (footprint: fp_pose_box's lower bound on the distance from the rectangle to every edge; centerline:
+ * (d - 1 - 2e-6) res - h from the field value d at the cell of the centerline's midpoint, h the largest offset
+ * from the midpoint), and a pose dS of arc away (either side) has every body point within dS * speed_factor
+ * of where it is at the tested one.  Footprint: b - dS * speed_factor > thr + skip_margin proves it as in
+ * branch_hits.  Centerline: b - dS * speed_factor > 0 means each of its samples is within
+ * h + dS * speed_factor < (d - 1 - 1e-6) res of the tested pose's midpoint, so its computed cell coordinates
+ * differ from the midpoint's by less than d - 1 in each axis (rounding is far below 1e-6 cell) and its cell is
+ * within Chebyshev distance d - 2 of the midpoint's cell: free and on the grid (covering discs, above).  A
+ * centerline pose not proven by its midpoint has every sample looked up, skipping the samples of the pose
+ * that the previous lookup proves (first_hits' rule).
+ * ============================================================================================================= */
+#define SHOT_MAXSEG 5
+#define SHOT_WORD_W (1 + 4 * SHOT_MAXSEG)
+#define SHOT_STRIDE 8
+
+typedef struct {
+    PyObject_HEAD
+    Py_buffer bufs[4]; /* program, words, offsets, field */
+    int nbufs;
+    const double *prog, *words;
+    Py_ssize_t C;
+    int flip, rep, sign;
+    double gx, gy, gp, radius, step, per_m, need;
+    double *t, *u, *v, *tot; /* scratch, C each */
+    double *bound;           /* scratch: bounds of the first pass's poses */
+    Py_ssize_t nbound;
+    FootprintObject *fp; /* footprint mode (a reference is held), else NULL */
+    const uint8_t *field;
+    Py_ssize_t nx, ny, m;
+    double res, inv_res, amid, half;
+    const double *offs;
+    Py_ssize_t skip[256];
+    long long tested; /* poses tested, over the kernel's life (a diagnostic) */
+} ShotObject;
+
+typedef struct {
+    double x, y, p, kappa, len, ds, S0;
+    Py_ssize_t n, first;
+} shot_piece;
+
+static void Shot_dealloc(ShotObject *self) {
+    for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
+    PyMem_Free(self->t);
+    PyMem_Free(self->bound);
+    Py_XDECREF((PyObject *)self->fp);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int Shot_init(ShotObject *self, PyObject *args, PyObject *kwds) {
+    PyObject *o_prog, *o_words, *o_fp, *o_field, *o_offs;
+    if (self->nbufs || self->t != NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "ShotKernel is already initialised");
+        return -1;
+    }
+    if (!PyArg_ParseTuple(args, "ddddOnOiiiddOOnnddO", &self->gx, &self->gy, &self->gp, &self->radius, &o_prog,
+                          &self->C, &o_words, &self->flip, &self->rep, &self->sign, &self->step, &self->per_m, &o_fp,
+                          &o_field, &self->nx, &self->ny, &self->res, &self->inv_res, &o_offs))
+        return -1;
+    if (!(self->radius > 0.0) || !(self->step > 0.0) || !(self->per_m >= 1.0) || self->rep < 0 || self->rep > 2 ||
+        self->sign < -1 || self->sign > 1) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: bad radius, step, speed factor or restriction");
+        return -1;
+    }
+    if (rs_program(o_prog, &self->bufs[0], self->C) < 0) return -1;
+    self->nbufs = 1;
+    if (get_buffer(o_words, &self->bufs[1], 8, SHOT_WORD_W * self->C, 0, "words") < 0) return -1;
+    self->nbufs = 2;
+    self->prog = (const double *)self->bufs[0].buf;
+    self->words = (const double *)self->bufs[1].buf;
+    for (Py_ssize_t k = 0; k < self->C; k++) {
+        const double *w = self->words + SHOT_WORD_W * k;
+        if (!(w[0] >= 1.0 && w[0] <= SHOT_MAXSEG)) {
+            PyErr_SetString(PyExc_ValueError, "ShotKernel: a word has 1 to 5 segments");
+            return -1;
+        }
+    }
+    self->t = (double *)PyMem_Malloc(sizeof(double) * 4 * (size_t)self->C);
+    if (self->t == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    self->u = self->t + self->C;
+    self->v = self->u + self->C;
+    self->tot = self->v + self->C;
+    if (o_fp != Py_None) {
+        if (!PyObject_TypeCheck(o_fp, &FootprintType) || !((FootprintObject *)o_fp)->nbufs ||
+            !((FootprintObject *)o_fp)->have_box) {
+            PyErr_SetString(PyExc_TypeError, "ShotKernel: footprint must be a FootprintKernel after set_box");
+            return -1;
+        }
+        Py_INCREF(o_fp);
+        self->fp = (FootprintObject *)o_fp;
+        self->need = self->fp->thr + self->fp->skip_margin;
+        return 0;
+    }
+    /* centerline */
+    if (self->nx <= 0 || self->ny <= 0 || !(self->res > 0.0) || !(self->inv_res > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: bad grid");
+        return -1;
+    }
+    if (get_buffer(o_offs, &self->bufs[2], 8, 1, 0, "offsets") < 0) return -1;
+    self->nbufs = 3;
+    if (get_buffer(o_field, &self->bufs[3], 1, self->nx * self->ny, 0, "field") < 0) return -1;
+    self->nbufs = 4;
+    self->offs = (const double *)self->bufs[2].buf;
+    self->m = self->bufs[2].len / 8;
+    self->field = (const uint8_t *)self->bufs[3].buf;
+    const double a0 = self->offs[0], a1 = self->offs[self->m - 1];
+    double gap = 0.0;
+    for (Py_ssize_t i = 0; i + 1 < self->m; i++) {
+        const double g = self->offs[i + 1] - self->offs[i];
+        if (!(g >= 0.0)) {
+            PyErr_SetString(PyExc_ValueError, "ShotKernel: offsets must be ascending");
+            return -1;
+        }
+        if (g > gap) gap = g;
+    }
+    self->amid = 0.5 * (a0 + a1);
+    double h = 0.0;
+    for (Py_ssize_t i = 0; i < self->m; i++) h = fmax(h, fabs(self->offs[i] - self->amid));
+    self->half = h * (1.0 + 1e-12) + 1e-12;
+    /* first_hits' skip table: after a sample at field value d, the next skip[d] samples of the pose are free */
+    const double sc = fmax(gap, 1e-9) * self->inv_res * (1.0 + 1e-9) + 1e-12;
+    for (int d = 0; d < 256; d++) {
+        const double slack = (double)d - 1.0 - 2e-6;
+        self->skip[d] = slack > 0.0 ? (Py_ssize_t)(slack / sc * (1.0 - 1e-12)) : 0;
+    }
+    self->need = 0.0;
+    return 0;
+}
+
+/* Field value at the cell of (wx, wy), the primitives' centerline arithmetic; 0 (occupied) off the grid. */
+static inline int shot_field(const ShotObject *k, double wx, double wy) {
+    const double fx = exact_floor(wx * k->inv_res), fy = exact_floor(wy * k->inv_res);
+    if (fx >= 0.0 && fx < (double)k->nx && fy >= 0.0 && fy < (double)k->ny)
+        return k->field[(Py_ssize_t)fy * k->nx + (Py_ssize_t)fx];
+    return 0;
+}
+
+/* 1 when the pose fails the check; else 0 with *bound (see the section's comment). */
+static int shot_pose_hits(ShotObject *k, double px, double py, double p, double *bound) {
+    const double c = cos(p), s = sin(p);
+    k->tested++;
+    if (k->fp != NULL) return fp_pose_box(k->fp, px, py, c, s, bound);
+    if (!(fabs(px) < 1e15 && fabs(py) < 1e15)) return 1; /* (exact_floor's range) */
+    const int dm = shot_field(k, px + c * k->amid, py + s * k->amid);
+    *bound = ((double)dm - 1.0 - 2e-6) * k->res - k->half;
+    if (*bound > 0.0) return 0;
+    for (Py_ssize_t i = 0; i < k->m;) {
+        const double a = k->offs[i];
+        const int d = shot_field(k, px + c * a, py + s * a);
+        if (d == 0) return 1;
+        i += k->skip[d] + 1;
+    }
+    return 0;
+}
+
+/* geometry.vehicle.arc_poses for one arc value s from (x0, y0, p0) (np.sinc as numpy computes it) */
+static inline void shot_arc(double x0, double y0, double p0, double kappa, double s, double *out) {
+    const double half = 0.5 * kappa * s;
+    const double xs = half / RS_PI;
+    const double yy = RS_PI * (xs == 0.0 ? 1.0e-20 : xs);
+    const double chord = s * (sin(yy) / yy);
+    const double mid = p0 + half;
+    out[0] = x0 + chord * cos(mid);
+    out[1] = y0 + chord * sin(mid);
+    out[2] = p0 + kappa * s;
+}
+
+/* pose g (0-based, after the start) of the curve: its pose and its arc from the start */
+static inline void shot_pose(const shot_piece *pc, Py_ssize_t np_, Py_ssize_t g, double *out, double *S) {
+    Py_ssize_t i = 0;
+    while (i + 1 < np_ && g >= pc[i + 1].first) i++;
+    const shot_piece *q = pc + i;
+    const Py_ssize_t j = g - q->first + 1;
+    const double s = j == q->n ? q->len : (double)j * q->ds + 0.0; /* np.linspace(0, len, n + 1)[j] */
+    if (out != NULL) shot_arc(q->x, q->y, q->p, q->kappa, s, out);
+    *S = q->S0 + fabs(s);
+}
+
+/* Lay out the pieces from (x, y, p): their start poses, steps, arcs; returns the number of poses (-1: error). */
+static Py_ssize_t shot_layout(const ShotObject *k, double x, double y, double p, const double *kl, Py_ssize_t np_,
+                              shot_piece *pc) {
+    Py_ssize_t total = 0;
+    double S = 0.0;
+    for (Py_ssize_t i = 0; i < np_; i++) {
+        const double kappa = kl[2 * i], len = kl[2 * i + 1];
+        if (!isfinite(kappa) || !isfinite(len)) return -1;
+        const double nn = ceil(fabs(len) / k->step - 1e-9);
+        if (!(nn < 1e7)) return -1;
+        const Py_ssize_t n = nn >= 1.0 ? (Py_ssize_t)nn : 1;
+        pc[i] = (shot_piece){x, y, p, kappa, len, len / (double)n, S, n, total};
+        double end[3];
+        shot_arc(x, y, p, kappa, len, end);
+        x = end[0];
+        y = end[1];
+        p = end[2];
+        S += fabs(len);
+        total += n;
+    }
+    return total;
+}
+
+/* 1 free, 0 collides, -1 error (set).  kl: np_ pieces (curvature, signed length). */
+static int shot_check(ShotObject *k, double x, double y, double p, const double *kl, Py_ssize_t np_) {
+    shot_piece pc[SHOT_MAXSEG];
+    if (np_ > SHOT_MAXSEG) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: at most 5 pieces");
+        return -1;
+    }
+    const Py_ssize_t N = shot_layout(k, x, y, p, kl, np_, pc);
+    if (N < 0) {
+        PyErr_SetString(PyExc_ValueError, "ShotKernel: bad pieces");
+        return -1;
+    }
+    if (N == 0) return 1;
+    /* first pass: poses SHOT_STRIDE-1, 2 SHOT_STRIDE-1, ... and the last (index i of the pass: pose pass1(i)) */
+    const Py_ssize_t n1 = (N + SHOT_STRIDE - 1) / SHOT_STRIDE;
+    if (n1 > k->nbound) {
+        double *b = (double *)PyMem_Realloc(k->bound, sizeof(double) * (size_t)n1);
+        if (b == NULL) {
+            PyErr_NoMemory();
+            return -1;
+        }
+        k->bound = b;
+        k->nbound = n1;
+    }
+    double *bd = k->bound;
+    const double need = k->need, f = k->per_m;
+    double pose[3], Sa = 0.0, ba = -INFINITY;
+    for (Py_ssize_t i = 0; i < n1; i++) {
+        const Py_ssize_t g = i + 1 < n1 ? (i + 1) * SHOT_STRIDE - 1 : N - 1;
+        double S;
+        shot_pose(pc, np_, g, NULL, &S);
+        const double derived = ba - (S - Sa) * f;
+        if (derived > need) {
+            bd[i] = derived;
+            continue;
+        }
+        shot_pose(pc, np_, g, pose, &S);
+        if (shot_pose_hits(k, pose[0], pose[1], pose[2], &bd[i])) return 0;
+        Sa = S;
+        ba = bd[i];
+    }
+    /* second pass: the poses between, each proven by its nearest tested neighbours or tested */
+    for (Py_ssize_t i = 0; i < n1; i++) {
+        const Py_ssize_t hi = i + 1 < n1 ? (i + 1) * SHOT_STRIDE - 1 : N - 1, lo = i * SHOT_STRIDE - 1;
+        double SL = 0.0, SR, bL = -INFINITY;
+        const double bR = bd[i];
+        shot_pose(pc, np_, hi, NULL, &SR);
+        if (lo >= 0) {
+            shot_pose(pc, np_, lo, NULL, &SL);
+            bL = bd[i - 1];
+        }
+        for (Py_ssize_t g = lo + 1; g < hi; g++) {
+            double S;
+            shot_pose(pc, np_, g, NULL, &S);
+            if (bL - (S - SL) * f > need || bR - (SR - S) * f > need) continue;
+            shot_pose(pc, np_, g, pose, &S);
+            double b;
+            if (shot_pose_hits(k, pose[0], pose[1], pose[2], &b)) return 0;
+            SL = S;
+            bL = b;
+        }
+    }
+    return 1;
+}
+
+/* reeds_shepp._Candidate.segments for candidate c: (letter, normalised signed length), returns the count */
+static int shot_segments(const ShotObject *k, Py_ssize_t c, double seg[SHOT_MAXSEG][2]) {
+    const double *w = k->words + SHOT_WORD_W * c;
+    const int n = (int)w[0];
+    int out = 0;
+    for (int i = 0; i < n; i++) {
+        const double *q = w + 1 + 4 * i;
+        const int src = (int)q[1];
+        double x = src == 0 ? k->t[c] : (src == 2 ? k->v[c] : q[2] * k->u[c] + q[3]);
+        if (k->sign != 0 && !((double)k->sign * x > 0.0)) x = 0.0; /* the wrong sign (within eps) is zero */
+        if (!(fabs(x) > 1e-12)) continue;                            /* _ZERO_SEG */
+        if (out > 0 && seg[out - 1][0] == q[0] && (seg[out - 1][1] > 0.0) == (x > 0.0)) {
+            seg[out - 1][1] = seg[out - 1][1] + x; /* _merge */
+        } else {
+            seg[out][0] = q[0];
+            seg[out][1] = x;
+            out++;
+        }
+    }
+    return out;
+}
+
+/* shortest_path's segments from (x, y, p): kl (curvature, signed length) and letters; returns the count. */
+static int shot_path(ShotObject *k, double x, double y, double p, double *kl, double *letters) {
+    const double c = cos(p), sn = sin(p);
+    const double dx = k->gx - x, dy = k->gy - y;
+    double X = (c * dx + sn * dy) / k->radius;
+    const double Y = (c * dy - sn * dx) / k->radius;
+    double phi = np_remainder(k->gp - p + RS_PI, RS_TWO_PI) - RS_PI;
+    if (k->flip) {
+        X = -X;
+        phi = -phi;
+    }
+    rs_goal(X, Y, phi, k->prog, k->C, k->flip, k->rep, k->t, k->u, k->v, k->tot, 1, NULL, 1e-9, -INFINITY, 1.0);
+    double lo = NAN;
+    for (Py_ssize_t i = 0; i < k->C; i++) lo = fmin(lo, k->tot[i]); /* np.nanmin */
+    int best_n = -1, best_cusps = 0;
+    double best[SHOT_MAXSEG][2];
+    for (Py_ssize_t i = 0; i < k->C; i++) {
+        if (!(k->tot[i] <= lo + 1e-9)) continue;
+        double seg[SHOT_MAXSEG][2];
+        const int n = shot_segments(k, i, seg);
+        int cusps = 0;
+        for (int j = 0; j + 1 < n; j++) cusps += (seg[j][1] > 0.0) != (seg[j + 1][1] > 0.0);
+        if (best_n < 0 || n < best_n || (n == best_n && cusps < best_cusps)) {
+            best_n = n;
+            best_cusps = cusps;
+            memcpy(best, seg, sizeof(seg));
+        }
+    }
+    if (best_n < 0) return -1;
+    for (int j = 0; j < best_n; j++) {
+        letters[j] = best[j][0];
+        kl[2 * j] = best[j][0] / k->radius;
+        kl[2 * j + 1] = best[j][1] * k->radius;
+    }
+    return best_n;
+}
+
+static int shot_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t want, double *v) {
+    if (nargs != want) {
+        PyErr_Format(PyExc_TypeError, "ShotKernel: expected %zd arguments", want);
+        return -1;
+    }
+    for (int i = 0; i < 3; i++) {
+        v[i] = PyFloat_AsDouble(args[i]);
+        if (v[i] == -1.0 && PyErr_Occurred()) return -1;
+    }
+    return 0;
+}
+
+static PyObject *shot_tuple(const double *kl, const double *letters, int n) {
+    PyObject *out = PyTuple_New(n);
+    for (int j = 0; out != NULL && j < n; j++) {
+        PyObject *item = Py_BuildValue("(ddi)", kl[2 * j], kl[2 * j + 1], (int)letters[j]);
+        if (item == NULL) {
+            Py_CLEAR(out);
+            break;
+        }
+        PyTuple_SET_ITEM(out, j, item);
+    }
+    return out;
+}
+
+static PyObject *Shot_path(ShotObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double v[3], kl[2 * SHOT_MAXSEG], letters[SHOT_MAXSEG];
+    if (shot_args(args, nargs, 3, v) < 0) return NULL;
+    const int n = shot_path(self, v[0], v[1], v[2], kl, letters);
+    if (n < 0) {
+        PyErr_SetString(PyExc_ArithmeticError, "ShotKernel: no candidate has a length");
         return NULL;
     }
-    Py_buffer b[4];
-    if (get_buffer(o_c, &b[0], 8, 2 * nc, 0, "centres") < 0) return NULL;
-    if (get_buffer(o_a, &b[1], 8, 2 * ne, 0, "a") < 0) goto f0;
-    if (get_buffer(o_b, &b[2], 8, 2 * ne, 0, "b") < 0) goto f1;
-    if (get_buffer(o_out, &b[3], 1, nc * ne, 1, "out") < 0) goto f2;
-    const double *c = (const double *)b[0].buf, *a = (const double *)b[1].buf, *e = (const double *)b[2].buf;
-    uint8_t *out = (uint8_t *)b[3].buf;
-    Py_BEGIN_ALLOW_THREADS
-    for (Py_ssize_t i = 0; i < nc; i++)
-        for (Py_ssize_t j = 0; j < ne; j++)
-            out[i * ne + j] =
-                fp_point_segment(c[2 * i], c[2 * i + 1], a[2 * j], a[2 * j + 1], e[2 * j], e[2 * j + 1]) <= radius;
-    Py_END_ALLOW_THREADS
-    PyBuffer_Release(&b[3]);
-    PyBuffer_Release(&b[2]);
-    PyBuffer_Release(&b[1]);
-    PyBuffer_Release(&b[0]);
-    Py_RETURN_NONE;
-f2:
-    PyBuffer_Release(&b[2]);
-f1:
-    PyBuffer_Release(&b[1]);
-f0:
-    PyBuffer_Release(&b[0]);
-    return NULL;
+    return shot_tuple(kl, letters, n);
 }
+
+static PyObject *Shot_shot(ShotObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double v[3], kl[2 * SHOT_MAXSEG], letters[SHOT_MAXSEG];
+    if (shot_args(args, nargs, 3, v) < 0) return NULL;
+    const int n = shot_path(self, v[0], v[1], v[2], kl, letters);
+    if (n < 0) {
+        PyErr_SetString(PyExc_ArithmeticError, "ShotKernel: no candidate has a length");
+        return NULL;
+    }
+    const int free = shot_check(self, v[0], v[1], v[2], kl, n);
+    if (free < 0) return NULL;
+    if (!free) Py_RETURN_NONE;
+    return shot_tuple(kl, letters, n);
+}
+
+static PyObject *Shot_check(ShotObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double v[3], kl[2 * SHOT_MAXSEG];
+    if (shot_args(args, nargs, 4, v) < 0) return NULL;
+    PyObject *seq = PySequence_Fast(args[3], "ShotKernel.check: pieces must be a sequence");
+    if (seq == NULL) return NULL;
+    const Py_ssize_t np_ = PySequence_Fast_GET_SIZE(seq);
+    if (np_ > SHOT_MAXSEG) {
+        Py_DECREF(seq);
+        PyErr_SetString(PyExc_ValueError, "ShotKernel.check: at most 5 pieces");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < np_; i++) {
+        if (!PyArg_ParseTuple(PySequence_Fast_GET_ITEM(seq, i), "dd", &kl[2 * i], &kl[2 * i + 1])) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+    }
+    Py_DECREF(seq);
+    const int free = shot_check(self, v[0], v[1], v[2], kl, np_);
+    if (free < 0) return NULL;
+    return PyBool_FromLong(free);
+}
+
+static PyObject *Shot_tested(ShotObject *self, void *closure) { return PyLong_FromLongLong(self->tested); }
+
+static PyGetSetDef Shot_getset[] = {
+    {"tested", (getter)Shot_tested, NULL, "poses tested so far (the others were proven free by a neighbour)", NULL},
+    {NULL, NULL, NULL, NULL, NULL},
+};
+
+static PyMethodDef Shot_methods[] = {
+    {"shot", (PyCFunction)(void (*)(void))Shot_shot, METH_FASTCALL,
+     "shot(x, y, psi) -> segments ((curvature, length, letter), ...) of the shortest curve, or None if it collides"},
+    {"path", (PyCFunction)(void (*)(void))Shot_path, METH_FASTCALL,
+     "path(x, y, psi) -> the shortest curve's segments, unchecked"},
+    {"check", (PyCFunction)(void (*)(void))Shot_check, METH_FASTCALL,
+     "check(x, y, psi, pieces) -> bool: every pose along the pieces passes"},
+    {NULL, NULL, 0, NULL},
+};
+
+static PyTypeObject ShotType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "hastar_cli.native._kernels.ShotKernel",
+    .tp_basicsize = sizeof(ShotObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "Analytic expansion: the shortest Reeds-Shepp / Dubins curve to the goal and its collision check.",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Shot_init,
+    .tp_dealloc = (destructor)Shot_dealloc,
+    .tp_methods = Shot_methods,
+    .tp_getset = Shot_getset,
+};
+
+/* Adds ShotKernel to the module (called from PyInit__kernels). */
+static int shots_register(PyObject *m) {
+    if (PyType_Ready(&ShotType) < 0) return -1;
+    Py_INCREF(&ShotType);
+    if (PyModule_AddObject(m, "ShotKernel", (PyObject *)&ShotType) < 0) {
+        Py_DECREF(&ShotType);
+        return -1;
+    }
+    return 0;
+}
+/* ============================================================================== end of analytic expansion == */
+
+/* ===== mapfast: EdgeIndex's bucket lists ================================================================== */
+
+/*
+ * edge_buckets(a: f64[2*ne], b: f64[2*ne], ne, nbx, nby, bucket, radius, slack) -> bytes of int64 pairs
+ * (bucket id, edge), edge by edge in ascending order: every bucket whose centre ((ix + 0.5) bucket,
+ * (iy + 0.5) bucket), id iy * nbx + ix, is within `radius` of edge a_e b_e, with footprint.point_segment_distance's
+ * arithmetic (fp_point_segment).  Only the buckets whose centre lies in the edge's bounding box grown by `slack`
+ * (>= radius, grown against rounding) are measured: a centre within radius of an edge lies there.
+ */
+static PyObject *edge_buckets(PyObject *self, PyObject *args) {
+    PyObject *o_a, *o_b;
+    Py_ssize_t ne, nbx, nby;
+    double bucket, radius, slack;
+    if (!PyArg_ParseTuple(args, "OOnnnddd", &o_a, &o_b, &ne, &nbx, &nby, &bucket, &radius, &slack)) return NULL;
+    if (ne < 0 || nbx <= 0 || nby <= 0 || !(bucket > 0.0)) {
+        PyErr_SetString(PyExc_ValueError, "edge_buckets: bad sizes");
+        return NULL;
+    }
+    Py_buffer ba, bb;
+    if (get_buffer(o_a, &ba, 8, 2 * ne, 0, "a") < 0) return NULL;
+    if (get_buffer(o_b, &bb, 8, 2 * ne, 0, "b") < 0) {
+        PyBuffer_Release(&ba);
+        return NULL;
+    }
+    const double *a = (const double *)ba.buf, *e = (const double *)bb.buf;
+    size_t n = 0, cap = 1024;
+    int64_t *out = (int64_t *)malloc(sizeof(int64_t) * 2 * cap);
+    int nomem = out == NULL;
+    for (Py_ssize_t k = 0; k < ne && !nomem; k++) {
+        const double ax = a[2 * k], ay = a[2 * k + 1], bx = e[2 * k], by = e[2 * k + 1];
+        const double x0 = (ax < bx ? ax : bx) - slack, x1 = (ax > bx ? ax : bx) + slack;
+        const double y0 = (ay < by ? ay : by) - slack, y1 = (ay > by ? ay : by) + slack;
+        /* centres (i + 0.5) bucket in [x0, x1]: i from ceil(x0 / bucket - 0.5), one further each way */
+        Py_ssize_t i0 = (Py_ssize_t)floor(x0 / bucket - 0.5) - 1, i1 = (Py_ssize_t)ceil(x1 / bucket - 0.5) + 1;
+        Py_ssize_t j0 = (Py_ssize_t)floor(y0 / bucket - 0.5) - 1, j1 = (Py_ssize_t)ceil(y1 / bucket - 0.5) + 1;
+        if (!(x0 == x0) || !(y0 == y0)) { i0 = 0; i1 = nbx - 1; j0 = 0; j1 = nby - 1; } /* (never: finite input) */
+        if (i0 < 0) i0 = 0;
+        if (j0 < 0) j0 = 0;
+        if (i1 > nbx - 1) i1 = nbx - 1;
+        if (j1 > nby - 1) j1 = nby - 1;
+        for (Py_ssize_t iy = j0; iy <= j1 && !nomem; iy++) {
+            const double cy = ((double)iy + 0.5) * bucket;
+            for (Py_ssize_t ix = i0; ix <= i1; ix++) {
+                const double cx = ((double)ix + 0.5) * bucket;
+                if (!(fp_point_segment(cx, cy, ax, ay, bx, by) <= radius)) continue;
+                if (n == cap) {
+                    int64_t *grown = (int64_t *)realloc(out, sizeof(int64_t) * 4 * cap);
+                    if (grown == NULL) { nomem = 1; break; }
+                    out = grown;
+                    cap *= 2;
+                }
+                out[2 * n] = (int64_t)(iy * nbx + ix);
+                out[2 * n + 1] = (int64_t)k;
+                n++;
+            }
+        }
+    }
+    PyBuffer_Release(&bb);
+    PyBuffer_Release(&ba);
+    if (nomem) {
+        free(out);
+        return PyErr_NoMemory();
+    }
+    PyObject *res = PyBytes_FromStringAndSize((const char *)out, (Py_ssize_t)(sizeof(int64_t) * 2 * n));
+    free(out);
+    return res;
+}
+
+/* ===== end mapfast (edge_buckets) =========================================================================== */
+
+/* ===== mapfast: map building (continued) ================================================================== */
+
+/*
+ * coarse_free(clearance: f64[ny*nx], ny, nx, k, add, need, out: uint8[cy*cx]), cy = ceil(ny / k), cx = ceil(nx / k)
+ * out[I, J] = 1 when some fine cell (iy, ix) of the k x k block (I, J) has clearance + add > need, else 0
+ * (HolonomicHeuristic's coarse grid: the numpy code pads, compares and reduces the same sums).  A block stops at
+ * its first such cell, so open ground costs about one read per block.
+ */
+static PyObject *coarse_free(PyObject *self, PyObject *args) {
+    PyObject *o_cl, *o_out;
+    Py_ssize_t ny, nx, k;
+    double add, need;
+    if (!PyArg_ParseTuple(args, "OnnnddO", &o_cl, &ny, &nx, &k, &add, &need, &o_out)) return NULL;
+    if (ny <= 0 || nx <= 0 || k <= 0) {
+        PyErr_SetString(PyExc_ValueError, "coarse_free: bad sizes");
+        return NULL;
+    }
+    const Py_ssize_t cy = (ny + k - 1) / k, cx = (nx + k - 1) / k;
+    Py_buffer cb, ob;
+    if (get_buffer(o_cl, &cb, 8, ny * nx, 0, "clearance") < 0) return NULL;
+    if (get_buffer(o_out, &ob, 1, cy * cx, 1, "out") < 0) {
+        PyBuffer_Release(&cb);
+        return NULL;
+    }
+    const double *c = (const double *)cb.buf;
+    uint8_t *out = (uint8_t *)ob.buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t I = 0; I < cy; I++) {
+        const Py_ssize_t y0 = I * k, y1 = (y0 + k < ny) ? y0 + k : ny;
+        for (Py_ssize_t J = 0; J < cx; J++) {
+            const Py_ssize_t x0 = J * k, x1 = (x0 + k < nx) ? x0 + k : nx;
+            uint8_t f = 0;
+            for (Py_ssize_t iy = y0; iy < y1 && !f; iy++) {
+                const double *row = c + iy * nx;
+                for (Py_ssize_t ix = x0; ix < x1; ix++)
+                    if (row[ix] + add > need) {
+                        f = 1;
+                        break;
+                    }
+            }
+            out[I * cx + J] = f;
+        }
+    }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&ob);
+    PyBuffer_Release(&cb);
+    Py_RETURN_NONE;
+}
+
+/*
+ * bounds_clearance(dx: f64[nx], dy: f64[ny], out: f64[ny*nx]): out[i, j] = min(dy[i], dx[j]), as
+ * np.minimum(dy[:, None], dx[None, :]) (no NaN comes in: these are distances to the bounds), in a loop the
+ * compiler vectorises; numpy's broadcast minimum runs at a third of the speed.
+ */
+static PyObject *bounds_clearance(PyObject *self, PyObject *args) {
+    PyObject *o_dx, *o_dy, *o_out;
+    if (!PyArg_ParseTuple(args, "OOO", &o_dx, &o_dy, &o_out)) return NULL;
+    Py_buffer bx, by, bo;
+    if (get_buffer(o_dx, &bx, 8, -1, 0, "dx") < 0) return NULL;
+    if (get_buffer(o_dy, &by, 8, -1, 0, "dy") < 0) {
+        PyBuffer_Release(&bx);
+        return NULL;
+    }
+    const Py_ssize_t nx = bx.len / 8, ny = by.len / 8;
+    if (get_buffer(o_out, &bo, 8, nx * ny, 1, "out") < 0) {
+        PyBuffer_Release(&by);
+        PyBuffer_Release(&bx);
+        return NULL;
+    }
+    const double *dx = (const double *)bx.buf, *dy = (const double *)by.buf;
+    double *out = (double *)bo.buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t i = 0; i < ny; i++) {
+        const double y = dy[i];
+        double *row = out + i * nx;
+        for (Py_ssize_t j = 0; j < nx; j++) row[j] = y < dx[j] ? y : dx[j];
+    }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&bo);
+    PyBuffer_Release(&by);
+    PyBuffer_Release(&bx);
+    Py_RETURN_NONE;
+}
+
+/* ===== end mapfast ========================================================================================== */
 
 /* A binary min-heap of (distance, cell) for LengthHeuristic's lazy Dijkstra (lazy deletion: a cell may be
  * pushed more than once; the first pop settles it). */
@@ -1972,7 +2603,9 @@ static PyMethodDef methods[] = {
     {"first_hits", first_hits, METH_VARARGS, "First colliding checked pose per primitive (centerline check)."},
     {"polygon_clearance", polygon_clearance, METH_VARARGS, "Exact cell-centre distances to polygons (map build)."},
     {"free_primitives", free_primitives, METH_VARARGS, "Primitives whose whole branch is free (centerline check)."},
-    {"near_edges", near_edges, METH_VARARGS, "Which edges are within a radius of each bucket centre."},
+    {"edge_buckets", edge_buckets, METH_VARARGS, "The buckets within a radius of each edge (EdgeIndex)."},
+    {"bounds_clearance", bounds_clearance, METH_VARARGS, "Distances to the bounds' outside on the grid (map build)."},
+    {"coarse_free", coarse_free, METH_VARARGS, "Coarse blocks holding a fine cell above a clearance (heuristic grid)."},
     {"rs_solve", rs_solve, METH_VARARGS, "Reeds-Shepp / Dubins candidates t, u, v, total (reeds_shepp._solve)."},
     {"rs_lengths", rs_lengths, METH_VARARGS, "Shortest Reeds-Shepp / Dubins lengths from poses to a goal."},
     {NULL, NULL, 0, NULL},
@@ -2000,6 +2633,10 @@ PyMODINIT_FUNC PyInit__kernels(void) {
     Py_INCREF(&LengthType);
     if (PyModule_AddObject(m, "LengthHeuristic", (PyObject *)&LengthType) < 0) {
         Py_DECREF(&LengthType);
+        Py_DECREF(m);
+        return NULL;
+    }
+    if (shots_register(m) < 0) {
         Py_DECREF(m);
         return NULL;
     }
