@@ -718,12 +718,22 @@ typedef struct {
     double *br;
     Py_ssize_t bP, bK;
     double step_move; /* set_branches: the largest move of a body point between consecutive checked poses */
+    /* loop section (fp_branch_tables): how far any point of the rectangle moves from the start pose to checked
+     * pose k of primitive p (disp0[p*K + k]) and from pose k to pose k' > k of the same primitive
+     * (disp[(p*K + k)*K + k']), rounded up */
+    double *disp0, *disp;
+    /* and from pose k' of primitive p - 1 to pose k of primitive p (dprev[(p*K + k)*K + k'], p >= 1) */
+    double *dprev;
+    Py_ssize_t *cert_k; /* scratch for fp_branches_core: 2*K (the previous and this branch's checked poses) */
+    double *cert_b;
     /* set_box: the rectangle in the vehicle frame and the buckets of edges near its centre (fp_pose_box) */
     int have_box;
     double bx0, bx1, bh, bcx, brc, bbucket, bcap;
     Py_ssize_t bnbx, bnby, btw;
     int64_t *btable;
 } FootprintObject;
+
+static int fp_branch_tables(FootprintObject *k); /* loop section, below */
 
 static void Footprint_dealloc(FootprintObject *self) {
     for (int i = self->nbufs - 1; i >= 0; i--) PyBuffer_Release(&self->bufs[i]);
@@ -734,6 +744,11 @@ static void Footprint_dealloc(FootprintObject *self) {
     PyMem_Free(self->disc_lb);
     PyMem_Free(self->br);
     PyMem_Free(self->btable);
+    PyMem_Free(self->disp0);
+    PyMem_Free(self->disp);
+    PyMem_Free(self->dprev);
+    PyMem_Free(self->cert_k);
+    PyMem_Free(self->cert_b);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -897,15 +912,20 @@ static inline int fp_hi_within(const FootprintObject *k, fp_point *q, double T) 
     return clr + fp_r(k, q) <= T;
 }
 
-/* footprint.point_segment_distance for one point p and segment ab. */
-static inline double fp_point_segment(double px, double py, double ax, double ay, double bx, double by) {
+/* The square of footprint.point_segment_distance for one point p and segment ab (before its sqrt). */
+static inline double fp_point_segment2(double px, double py, double ax, double ay, double bx, double by) {
     const double abx = bx - ax, aby = by - ay, apx = px - ax, apy = py - ay;
     const double den = abx * abx + aby * aby;
     double t = den > 0.0 ? (apx * abx + apy * aby) / den : 0.0;
     if (t < 0.0) t = 0.0; /* np.clip(t, 0, 1); NaN stays NaN */
     else if (t > 1.0) t = 1.0;
     const double dx = apx - t * abx, dy = apy - t * aby;
-    return sqrt(dx * dx + dy * dy);
+    return dx * dx + dy * dy;
+}
+
+/* footprint.point_segment_distance for one point p and segment ab. */
+static inline double fp_point_segment(double px, double py, double ax, double ay, double bx, double by) {
+    return sqrt(fp_point_segment2(px, py, ax, ay, bx, by));
 }
 
 static inline double fp_orient(double ax, double ay, double bx, double by, double cx, double cy) {
@@ -1089,10 +1109,10 @@ fail0:
 }
 
 /* Distance from point (u, v) to the box [x0, x1] x [-h, h] (0 inside). */
-static inline double fp_point_box(double u, double v, double x0, double x1, double h) {
+static inline double fp_point_box2(double u, double v, double x0, double x1, double h) { /* squared */
     const double dx = u < x0 ? x0 - u : (u > x1 ? u - x1 : 0.0);
     const double av = fabs(v), dy = av > h ? av - h : 0.0;
-    return sqrt(dx * dx + dy * dy);
+    return dx * dx + dy * dy;
 }
 
 /* 1 when segment pq meets the box [x0, x1] x [-h, h] (Liang-Barsky clipping). */
@@ -1159,13 +1179,16 @@ static int fp_pose_box(FootprintObject *k, double px, double py, double c, doubl
             (av > h + d && bv > h + d))
             continue;
         if (fp_segment_meets_box(au, av, bu, bv, x0, x1, h)) return 1;
-        double v = fp_point_box(au, av, x0, x1, h), w = fp_point_box(bu, bv, x0, x1, h);
+        /* (loop) the six distances compared squared, one sqrt of the least: sqrt is correctly rounded and
+         * monotone, so that is the least of the six square roots, bit for bit */
+        double v = fp_point_box2(au, av, x0, x1, h), w = fp_point_box2(bu, bv, x0, x1, h);
         if (w < v) v = w;
         const double cu[4] = {x0, x1, x1, x0}, cv[4] = {-h, -h, h, h};
         for (int i = 0; i < 4; i++) {
-            w = fp_point_segment(cu[i], cv[i], au, av, bu, bv);
+            w = fp_point_segment2(cu[i], cv[i], au, av, bu, bv);
             if (w < v) v = w;
         }
+        v = sqrt(v);
         if (v < d) d = v;
         if (!(d > k->thr)) return 1;
     }
@@ -1217,6 +1240,7 @@ static PyObject *Footprint_set_box(FootprintObject *self, PyObject *args) {
     self->btw = tw;
     self->bcap = reach - self->brc;
     self->have_box = 1;
+    if (fp_branch_tables(self) < 0) return NULL;
     Py_RETURN_NONE;
 }
 
@@ -1251,16 +1275,126 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
     self->bP = P;
     self->bK = K;
     self->step_move = step_move;
+    if (fp_branch_tables(self) < 0) return NULL;
     Py_RETURN_NONE;
 }
 
-/* branch_hits(x0, y0, psi, c0, s0) -> tuple: per primitive (set_branches), how many of its checked poses pass
- * before the first failing one (K when all do), the branch started at (x0, y0, psi), c0 = cos(psi),
- * s0 = sin(psi).  Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa,
- * s0 ca + c0 sa) of angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which
- * moves no point of the rectangle by more than ~1e-15 of its size, far inside the check's EPS. */
+/* ===== loop: the branch checks' hot path (footprint_branches, fp_branch_tables) ===== */
+/* The displacement tables of set_branches' poses for the rectangle of set_box (both given): a rigid motion
+ * moves every point of the rectangle by at most what it moves one of its corners (|(R - I) a + t| is convex
+ * in a), computed in the start pose's frame and rounded up by a relative 1e-9 and 1e-12 m (far above the
+ * rounding of these few operations).  Returns -1 with MemoryError set. */
+/* The largest distance between a corner of the rectangle at pose qa and the same corner at pose qb (poses as
+ * (u, v, cos, sin) in one frame), rounded up by a relative 1e-9 and 1e-12 m (far above the rounding of these few
+ * operations): a rigid motion moves no point of the rectangle farther than one of its corners
+ * (|(R - I) a + t| is convex in a). */
+static double fp_corner_move(const FootprintObject *k, const double *qa, const double *qb) {
+    const double cu[4] = {k->bx0, k->bx1, k->bx1, k->bx0}, cv[4] = {-k->bh, -k->bh, k->bh, k->bh};
+    double m = 0.0;
+    for (int j = 0; j < 4; j++) {
+        const double dx = (qb[0] + qb[2] * cu[j] - qb[3] * cv[j]) - (qa[0] + qa[2] * cu[j] - qa[3] * cv[j]);
+        const double dy = (qb[1] + qb[3] * cu[j] + qb[2] * cv[j]) - (qa[1] + qa[3] * cu[j] + qa[2] * cv[j]);
+        const double r = sqrt(dx * dx + dy * dy);
+        if (r > m) m = r;
+    }
+    return m * (1.0 + 1e-9) + 1e-12;
+}
+
+/* The displacement tables of set_branches' poses for the rectangle of set_box (once both are given).
+ * Returns -1 with MemoryError set. */
+static int fp_branch_tables(FootprintObject *k) {
+    if (k->br == NULL || !k->have_box) return 0;
+    const Py_ssize_t P = k->bP, K = k->bK;
+    double *d0 = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K));
+    double *d = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
+    double *dp = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
+    Py_ssize_t *ck = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(2 * K));
+    double *cb = (double *)PyMem_Malloc(sizeof(double) * (size_t)(2 * K));
+    if (d0 == NULL || d == NULL || dp == NULL || ck == NULL || cb == NULL) {
+        PyMem_Free(d0);
+        PyMem_Free(d);
+        PyMem_Free(dp);
+        PyMem_Free(ck);
+        PyMem_Free(cb);
+        PyErr_NoMemory();
+        return -1;
+    }
+    const double origin[4] = {0.0, 0.0, 1.0, 0.0};
+    for (Py_ssize_t i = 0; i < P * K; i++) d0[i] = fp_corner_move(k, origin, k->br + 4 * i);
+    for (Py_ssize_t p = 0; p < P; p++)
+        for (Py_ssize_t a = 0; a < K; a++)
+            for (Py_ssize_t b = 0; b < K; b++) {
+                d[(p * K + a) * K + b] = fp_corner_move(k, k->br + 4 * (p * K + a), k->br + 4 * (p * K + b));
+                dp[(p * K + a) * K + b] =
+                    p == 0 ? INFINITY : fp_corner_move(k, k->br + 4 * ((p - 1) * K + b), k->br + 4 * (p * K + a));
+            }
+    PyMem_Free(k->disp0);
+    PyMem_Free(k->disp);
+    PyMem_Free(k->dprev);
+    PyMem_Free(k->cert_k);
+    PyMem_Free(k->cert_b);
+    k->disp0 = d0;
+    k->disp = d;
+    k->dprev = dp;
+    k->cert_k = ck;
+    k->cert_b = cb;
+    return 0;
+}
+
+/* Per primitive p of set_branches, how many of its checked poses pass before the first failing one (K when
+ * all do), the branch started at (x0, y0) with heading cosine c0 and sine s0: out[p].  With free_only, stops a
+ * branch at its first failing pose all the same, and out[p] is K or less (only "== K" is meant).
+ * Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa, s0 ca + c0 sa) of
+ * angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which moves no point of
+ * the rectangle by more than ~1e-15 of its size, far inside the check's EPS.
+ * Certificates: fp_pose_box's bound at a passing pose is a lower bound on the distance from its rectangle to
+ * every edge, so a pose whose rectangle is everywhere within D of that one's (the displacement tables) with
+ * bound - D > need = thr + skip_margin passes too (its rectangle stays more than thr from every edge, so it
+ * cannot have crossed one, and the bounds' own edges keep it on the map).  The start pose is checked once
+ * (a node's pose passed when it was reached); each branch then keeps its last checked pose's bound. */
+static void fp_branches_core(FootprintObject *self, double x0, double y0, double c0, double s0, Py_ssize_t *out) {
+    const Py_ssize_t P = self->bP, K = self->bK;
+    const double need = self->thr + self->skip_margin;
+    double b0 = -INFINITY;
+    if (fp_pose_box(self, x0, y0, c0, s0, &b0)) b0 = -INFINITY;
+    /* the previous branch's checked poses and bounds (cert_k/cert_b[0..n_prev)), then this one's after them */
+    Py_ssize_t n_prev = 0;
+    Py_ssize_t *pk = self->cert_k, *ok = self->cert_k + K;
+    double *pb = self->cert_b, *ob = self->cert_b + K;
+    for (Py_ssize_t p = 0; p < P; p++) {
+        const double *d0 = self->disp0 + p * K;
+        const double *dd = self->disp + p * K * K;
+        const double *dp = self->dprev + p * K * K;
+        Py_ssize_t k = 0, n_own = 0, i = 0;
+        for (; k < K; k++) {
+            if (b0 - d0[k] > need) continue;
+            if (n_own > 0 && ob[n_own - 1] - dd[ok[n_own - 1] * K + k] > need) continue;
+            /* the previous branch's two checked poses nearest to k along it (any certificate is sound to use) */
+            while (i + 1 < n_prev && pk[i + 1] <= k) i++;
+            if (n_prev > 0 && pb[i] - dp[k * K + pk[i]] > need) continue;
+            if (i + 1 < n_prev && pb[i + 1] - dp[k * K + pk[i + 1]] > need) continue;
+            const double *q = self->br + 4 * (p * K + k);
+            const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
+            const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
+            double bound;
+            if (fp_pose_box(self, px, py, c, s, &bound)) break;
+            ok[n_own] = k;
+            ob[n_own++] = bound;
+        }
+        out[p] = k;
+        /* this branch's certificates become the previous ones */
+        Py_ssize_t *tk = pk;
+        double *tb = pb;
+        pk = ok;
+        pb = ob;
+        ok = tk;
+        ob = tb;
+        n_prev = n_own;
+    }
+}
+
 static PyObject *footprint_branches(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs, int free_only) {
-    if (!self->nbufs || self->br == NULL || !self->have_box) {
+    if (!self->nbufs || self->br == NULL || !self->have_box || self->disp == NULL) {
         PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_branches and set_box first");
         return NULL;
     }
@@ -1273,49 +1407,30 @@ static PyObject *footprint_branches(FootprintObject *self, PyObject *const *args
         v[i] = PyFloat_AsDouble(args[i]);
         if (v[i] == -1.0 && PyErr_Occurred()) return NULL;
     }
-    const double x0 = v[0], y0 = v[1], c0 = v[3], s0 = v[4];
     const Py_ssize_t P = self->bP, K = self->bK;
+    Py_ssize_t stack[64], *hits = P <= 64 ? stack : (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)P);
+    if (hits == NULL) return PyErr_NoMemory();
+    fp_branches_core(self, v[0], v[1], v[3], v[4], hits);
     PyObject *out = free_only ? PyList_New(0) : PyTuple_New(P);
-    if (out == NULL) return NULL;
-    const double need = self->thr + self->skip_margin, step = self->step_move;
-    for (Py_ssize_t p = 0; p < P; p++) {
-        Py_ssize_t k = 0;
-        while (k < K) {
-            const double *q = self->br + 4 * (p * K + k);
-            const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
-            double bound;
-            const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
-            if (fp_pose_box(self, px, py, c, s, &bound)) break;
-            /* poses k + j with bound - j * step > need pass too: their boundary is within j * step of this one's */
-            Py_ssize_t j = 1;
-            if (bound > need + step) {
-                const double n_skip = floor((bound - need) / step);
-                j = n_skip > (double)K ? K : (Py_ssize_t)n_skip;
-                while (j > 1 && !(bound - (double)j * step > need)) j--;
-                if (j < 1) j = 1;
-            }
-            k += j;
-        }
-        if (k > K) k = K;
-        if (free_only && k < K) continue;
-        PyObject *n = PyLong_FromSsize_t(free_only ? p : k);
+    for (Py_ssize_t p = 0; out != NULL && p < P; p++) {
+        if (free_only && hits[p] < K) continue;
+        PyObject *n = PyLong_FromSsize_t(free_only ? p : hits[p]);
         if (n == NULL) {
-            Py_DECREF(out);
-            return NULL;
+            Py_CLEAR(out);
+            break;
         }
         if (!free_only) {
             PyTuple_SET_ITEM(out, p, n);
         } else {
             const int bad = PyList_Append(out, n);
             Py_DECREF(n);
-            if (bad < 0) {
-                Py_DECREF(out);
-                return NULL;
-            }
+            if (bad < 0) Py_CLEAR(out);
         }
     }
+    if (hits != stack) PyMem_Free(hits);
     return out;
 }
+/* ===== end loop ===== */
 
 static PyObject *Footprint_branch_hits(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs) {
     return footprint_branches(self, args, nargs, 0);
@@ -1418,10 +1533,12 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
 /* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores.
  * slack: < 0 computes every candidate; >= 0 may skip a candidate whose total is provably above the smallest
  * so far plus slack (see below; a skipped candidate's total is stored as NaN), so the minimum and every
- * candidate within slack of it are still computed exactly. */
+ * candidate within slack of it are still computed exactly.
+ * (loop) Only the minimum wanted (min_out, no t_out): returns as soon as scale * (the minimum so far) <= stop,
+ * *min_out then a total whose scale * total <= stop (so is the minimum's); stop = -inf never stops early. */
 static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
                     double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
-                    double *min_out, double slack) {
+                    double *min_out, double slack, double stop, double scale) {
     const int prune = slack >= 0.0;
     const double c = cos(phi), s = sin(phi);
     /* sin and cos of P = (phi, -phi, phi, -phi): those of phi are c and s (the same libm calls) */
@@ -1520,6 +1637,7 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
             tot_out[k * stride] = total;
         }
         best = fmin(best, total);
+        if (t_out == NULL && scale * best <= stop) break;
     }
     if (min_out != NULL) *min_out = best;
 #undef RS_TH
@@ -1553,7 +1671,7 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
         for (Py_ssize_t i = 0; i < n; i++) {
             const double xi = flip ? -x[i] : x[i], pi_ = flip ? -ph[i] : ph[i];
             rs_goal(xi, y[i], pi_, (const double *)pb.buf, C, flip, rep, (double *)b[3].buf + i,
-                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL, -1.0);
+                    (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL, -1.0, -INFINITY, 1.0);
         }
     }
     for (int i = nb - 1; i >= 0; i--) PyBuffer_Release(&b[i]);
@@ -1562,9 +1680,10 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
-/* path_length from pose p (x, y, psi) to the goal: reeds_shepp._relative, then the minimum total * radius */
+/* path_length from pose p (x, y, psi) to the goal: reeds_shepp._relative, then the minimum total * radius;
+ * (loop) or, once that is known to be <= stop, some length <= stop (stop = -inf: always the minimum). */
 static double rs_length_one(const double *p, double gx, double gy, double gp, double radius, const double *prog,
-                            Py_ssize_t C, int flip, int rep) {
+                            Py_ssize_t C, int flip, int rep, double stop) {
     const double c = cos(p[2]), sn = sin(p[2]);
     const double dx = gx - p[0], dy = gy - p[1];
     double x = (c * dx + sn * dy) / radius;
@@ -1575,7 +1694,7 @@ static double rs_length_one(const double *p, double gx, double gy, double gp, do
         phi = -phi;
     }
     double m;
-    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m, 0.0);
+    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m, 0.0, stop, radius);
     return m * radius;
 }
 
@@ -1605,7 +1724,7 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     const double *p = (const double *)bp.buf;
     double *out = (double *)bo.buf;
     for (Py_ssize_t i = 0; i < n; i++)
-        out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)pb.buf, C, flip, rep);
+        out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)pb.buf, C, flip, rep, -INFINITY);
     PyBuffer_Release(&bo);
     PyBuffer_Release(&bp);
     PyBuffer_Release(&pb);
@@ -1944,7 +2063,7 @@ static int shot_path(ShotObject *k, double x, double y, double p, double *kl, do
         X = -X;
         phi = -phi;
     }
-    rs_goal(X, Y, phi, k->prog, k->C, k->flip, k->rep, k->t, k->u, k->v, k->tot, 1, NULL, 1e-9);
+    rs_goal(X, Y, phi, k->prog, k->C, k->flip, k->rep, k->t, k->u, k->v, k->tot, 1, NULL, 1e-9, -INFINITY, 1.0);
     double lo = NAN;
     for (Py_ssize_t i = 0; i < k->C; i++) lo = fmin(lo, k->tot[i]); /* np.nanmin */
     int best_n = -1, best_cusps = 0;
@@ -2450,36 +2569,75 @@ static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
     return k->done[i] ? k->dist[i] : INFINITY;
 }
 
-static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+/* The grid part of value for pose (x, y): max(0, d * scale - offset), +inf off the grid or unreachable;
+ * -1.0 when memory ran out (the caller raises MemoryError). */
+static double length_grid_part(LengthObject *k, double x, double y) {
+    const double fx = floor(x / k->cell), fy = floor(y / k->cell);
+    if (!(fx >= 0.0 && fx < (double)k->cx && fy >= 0.0 && fy < (double)k->cy)) return INFINITY;
+    const double d = length_grid_distance(k, (Py_ssize_t)fy * k->cx + (Py_ssize_t)fx);
+    if (d == -1.0) return -1.0;
+    double h = d * k->scale - k->offset;
+    if (!(h > 0.0)) h = d == INFINITY ? INFINITY : 0.0;
+    return h;
+}
+
+static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nargs, double *p, const char *name) {
     if (self->prog == NULL && self->free == NULL) {
         PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
-        return NULL;
+        return -1;
     }
     if (nargs != 3) {
-        PyErr_SetString(PyExc_TypeError, "value(x, y, psi)");
-        return NULL;
+        PyErr_Format(PyExc_TypeError, "%s(x, y, psi)", name);
+        return -1;
     }
-    double p[3];
     for (int i = 0; i < 3; i++) {
         p[i] = PyFloat_AsDouble(args[i]);
-        if (p[i] == -1.0 && PyErr_Occurred()) return NULL;
+        if (p[i] == -1.0 && PyErr_Occurred()) return -1;
     }
-    double v = 0.0;
-    if (self->use_rs) v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C,
-                                        self->flip, self->rep);
+    return 0;
+}
+
+static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double p[3];
+    if (length_args(self, args, nargs, p, "value") < 0) return NULL;
+    double h = -INFINITY, v = 0.0;
     if (self->use_grid) {
-        const double fx = floor(p[0] / self->cell), fy = floor(p[1] / self->cell);
-        double h = INFINITY;
-        if (fx >= 0.0 && fx < (double)self->cx && fy >= 0.0 && fy < (double)self->cy) {
-            const double d = length_grid_distance(self, (Py_ssize_t)fy * self->cx + (Py_ssize_t)fx);
-            if (d == -1.0) return PyErr_NoMemory();
-            h = d * self->scale - self->offset;
-            if (!(h > 0.0)) h = d == INFINITY ? INFINITY : 0.0;
-        }
-        v = self->use_rs ? np_maximum(v, h) : h;
+        h = length_grid_part(self, p[0], p[1]);
+        if (h == -1.0) return PyErr_NoMemory();
+        if (h == INFINITY) return PyFloat_FromDouble(self->weight * h); /* max(rs, inf) */
     }
+    /* (loop) max(rs, h) is h once any candidate's length is <= h: the Reeds-Shepp search stops there */
+    if (self->use_rs) v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C,
+                                        self->flip, self->rep, h);
+    if (self->use_grid) v = self->use_rs ? np_maximum(v, h) : h;
     return PyFloat_FromDouble(self->weight * v);
 }
+
+/* ===== loop: the search's cheap lower bound of value (hastar_cli/planning/search.py) ===== */
+/* bound(x, y, psi) -> float, never above value(x, y, psi) and +inf exactly when value is: weight * (the grid
+ * part, with Reeds-Shepp the larger of it and the straight-line distance to the goal, rounded down).  value = weight * max(rs, grid) and rounding is
+ * monotone, so weight * grid <= value as computed (weight > 0; with weight <= 0 the bound is -inf).  The
+ * search compares it with a cell's best cost before paying for the Reeds-Shepp length. */
+static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double p[3];
+    if (length_args(self, args, nargs, p, "bound") < 0) return NULL;
+    if (!(self->weight > 0.0)) return PyFloat_FromDouble(-INFINITY);
+    double h = 0.0;
+    if (self->use_grid) {
+        h = length_grid_part(self, p[0], p[1]);
+        if (h == -1.0) return PyErr_NoMemory();
+    }
+    if (self->use_rs && h != INFINITY) {
+        /* a Reeds-Shepp curve is no shorter than the straight line between its ends.  The computed length can
+         * fall short of the true one by the tangency fixes (a discriminant in (-1e-10, 0) read as 0, an acos
+         * argument within 1e-10 of +-1 clamped: ~1e-5 radius at most) and by rounding (~1e-13 relative); this
+         * takes off 1e-3 radius and a relative 1e-9, far more than both. */
+        const double e = hypot(self->gx - p[0], self->gy - p[1]) * (1.0 - 1e-9) - 1e-3 * self->radius;
+        if (e > h) h = e;
+    }
+    return PyFloat_FromDouble(self->weight * h);
+}
+/* ===== end loop ===== */
 
 static PyObject *Length_settled(LengthObject *self, void *closure) { return PyLong_FromSsize_t(self->settled); }
 
@@ -2490,6 +2648,8 @@ static PyGetSetDef Length_getset[] = {
 
 static PyMethodDef Length_methods[] = {
     {"value", (PyCFunction)(void (*)(void))Length_value, METH_FASTCALL, "value(x, y, psi) -> float"},
+    {"bound", (PyCFunction)(void (*)(void))Length_bound, METH_FASTCALL,
+     "bound(x, y, psi) -> float: a cheap lower bound of value (+inf exactly where value is)"},
     {NULL, NULL, 0, NULL},
 };
 
