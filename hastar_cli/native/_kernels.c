@@ -289,7 +289,7 @@ static PyObject *free_primitives(PyObject *self, PyObject *args) {
     return out;
 }
 
-/* ===== mapfast: map building (band of an edge per row; coarse free grid) ===================================== */
+/* ===== mapfast: map building (the columns of an edge's band per row, for polygon_clearance) ================ */
 
 /*
  * capsule_columns: for an edge at least a quarter as tall as it is long, narrow [*lo, *hi] (x, metres) to the
@@ -364,7 +364,7 @@ static inline void band_columns(double ax, double ay, double bx, double by, doub
     if (*j1 < *j0) *j1 = *j0;
 }
 
-/* ===== end mapfast (band_columns); its coarse_free is after rs_lengths ====================================== */
+/* ===== end mapfast (band_columns); polygon_clearance below is mapfast's row-by-row rewrite; more after rs_lengths */
 
 /*
  * polygon_clearance(clearance: f64[ny*nx] (updated), nx, ny, res, reach, vertices: f64[2*V], starts: int64[n+1],
