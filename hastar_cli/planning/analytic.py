@@ -13,6 +13,21 @@ inflation of :mod:`hastar_cli.planning.occupancy`) hold along the curve -- its
 curvature never exceeds the primitives' largest.  The path then ends exactly
 at the goal.
 
+Cost.  The search asks at every expansion, so the "not due" answer is one
+integer comparison (:attr:`AnalyticExpander.due`).  A real attempt is one
+compiled call when the kernels are built (``ShotKernel`` in
+hastar_cli/native/_kernels.c): the shortest word is picked among the compiled
+solver's candidates exactly as :func:`~hastar_cli.planning.reeds_shepp.shortest_path`
+picks it (the same numbers; candidates that provably cannot be within 1e-9 of
+the shortest are not finished), and its poses -- the ones
+:func:`sampled_curve_free` checks -- are tested coarse first (every 8th pose,
+then the rest), each pose the planner's own test (the footprint kernel's
+exact test, or the centerline samples on the inflated map's Chebyshev
+distance field), skipping poses that a tested neighbour's clearance proves
+free.  The order cannot change the answer: the curve is accepted when every
+pose passes.  Without the kernels (``HASTAR_PURE_NUMPY=1``) the same curve and
+poses are computed by :mod:`hastar_cli.planning.reeds_shepp` and numpy.
+
 Everything here is in the planner's local frame.
 """
 
@@ -51,7 +66,10 @@ def rs_directions(spec) -> str:
     return spec.directions
 
 
-#: Most expansions between two analytic attempts under the distance schedule.
+#: Most expansions between two analytic attempts under the distance schedule.  (Measured on TPCAP 1-20 and
+#: scenarios/stress: waits of at most 5 or 10, half or double the distance-based waits, attempts at every
+#: expansion or at each new closest approach all changed the total expansions by under 5 % -- attempting at
+#: every expansion saved 4.5 % for 8x the attempts -- so the schedule stays.)
 MAX_WAIT = 25
 
 
