@@ -72,20 +72,29 @@ def core_compiled() -> bool:
     return True
 
 
+def missing_compiled() -> list[str]:
+    """The compiled parts this install lacks (empty when everything was built)."""
+    parts = (
+        ("search loop", core_compiled()),
+        ("kernels", KERNELS is not None),
+        ("verification kernel", VERIFY is not None),
+    )
+    return [what for what, ok in parts if not ok]
+
+
 def backend_name() -> str:
     """One line naming the backend in use (``hastar --version`` prints it)."""
-    core, kernels = core_compiled(), KERNELS is not None
-    if core and kernels:
-        return "compiled core (Cython search loop, C kernels)"
+    missing = missing_compiled()
+    if not missing:
+        return "compiled core (Cython search loop, C kernels, C verification kernel)"
     if pure_requested():
         return "interpreted Python and numpy (HASTAR_PURE_NUMPY is set)"
-    missing = [what for what, ok in (("search loop", core), ("kernels", kernels)) if not ok]
     return f"partly interpreted: no compiled {' or '.join(missing)} (no C compiler or Cython at install?)"
 
 
 def backend_warning() -> str | None:
     """The one line ``hastar plan`` and the bench print when compiled code is missing, else None."""
-    if core_compiled() and KERNELS is not None:
+    if not missing_compiled():
         return None
     return (
         f"note: {backend_name()}; planning is about {INTERPRETED_SLOWDOWN} slower than with the compiled core "
