@@ -13,7 +13,10 @@ nav2_smac_planner templates one A* over its node types):
   centerline check, :class:`~hastar_cli.planning.primitives.CenterlineChecker`, or the rectangle,
   :class:`~hastar_cli.planning.collision.footprint.FootprintChecker`);
 * :class:`Heuristic` -- J_H of a pose (Eq. 10, :class:`QuadraticHeuristic`, or a length,
-  :mod:`hastar_cli.planning.heuristics`); +inf marks a pose that cannot reach the goal (not queued);
+  :mod:`hastar_cli.planning.heuristics`); +inf marks a pose that cannot reach the goal (not queued).  A
+  heuristic may also have ``bound(x, y, psi)``: never above ``value``, +inf exactly where it is, cheap (the
+  compiled length heuristic's grid part and straight-line distance); a child whose bound already loses to its
+  revisit cell's best cost is pruned without the value (the same decision: rounding is monotone);
 * :class:`AnalyticExpansion` -- a direct curve from a popped node to the goal, or None
   (:class:`~hastar_cli.planning.analytic.AnalyticExpander`, which also decides when to try);
 * the accumulated cost g -- :class:`~hastar_cli.planning.heuristics.CostModel`, data: what a branch of each
