@@ -21,6 +21,9 @@ from setuptools import Extension, find_packages, setup
 #: -fno-math-errno and -fno-trapping-math only let sqrt and comparisons vectorise; they change no value.
 FLAGS = ["-O3", "-ffp-contract=off", "-fno-fast-math", "-fno-math-errno", "-fno-trapping-math"]
 
+#: The C extensions under hastar_cli/native/ (the kernels of the checks and fields; the verification kernel).
+C_MODULES = ["_kernels", "_verify"]
+
 #: Modules written in Cython's pure-Python mode.
 PURE_PYTHON_CORE = ["hastar_cli/planning/search.py"]
 
@@ -28,17 +31,13 @@ PURE_PYTHON_CORE = ["hastar_cli/planning/search.py"]
 def extensions() -> list[Extension]:
     exts = [
         Extension(
-            "hastar_cli.native._kernels",
-            sources=["hastar_cli/native/_kernels.c"],
+            f"hastar_cli.native.{name}",
+            sources=[f"hastar_cli/native/{name}.c"],
+            depends=["hastar_cli/native/buffers.h"],
             extra_compile_args=FLAGS,
             optional=True,
-        ),
-        Extension(
-            "hastar_cli.native._verify",
-            sources=["hastar_cli/native/_verify.c"],
-            extra_compile_args=FLAGS,
-            optional=True,
-        ),
+        )
+        for name in C_MODULES
     ]
     try:
         from Cython.Build import cythonize

@@ -15,16 +15,7 @@
 #include <string.h>
 #include <time.h>
 
-static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, Py_ssize_t count, int writable,
-                      const char *name) {
-    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0)) < 0) return -1;
-    if (view->itemsize != itemsize || (count >= 0 && view->len < count * itemsize)) {
-        PyErr_Format(PyExc_ValueError, "%s: expected at least %zd items of %zd bytes", name, count, itemsize);
-        PyBuffer_Release(view);
-        return -1;
-    }
-    return 0;
-}
+#include "buffers.h"
 
 /*
  * chebyshev_field(occupied: uint8[H*W], H, W, out: uint8[H*W])

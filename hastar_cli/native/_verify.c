@@ -33,16 +33,7 @@
 /* Segments per block of the skip test (see clearances). */
 #define BLOCK 8
 
-static int get_buffer(PyObject *obj, Py_buffer *view, Py_ssize_t itemsize, Py_ssize_t count, int writable,
-                      const char *name) {
-    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | (writable ? PyBUF_WRITABLE : 0)) < 0) return -1;
-    if (view->itemsize != itemsize || (count >= 0 && view->len < count * itemsize)) {
-        PyErr_Format(PyExc_ValueError, "%s: expected at least %zd items of %zd bytes", name, count, itemsize);
-        PyBuffer_Release(view);
-        return -1;
-    }
-    return 0;
-}
+#include "buffers.h"
 
 /* Squared distance from point (u, v) to the box [x0, x1] x [y0, y1] (0 inside). */
 static inline double point_box2(double u, double v, double x0, double x1, double y0, double y1) {

@@ -15,14 +15,21 @@ from __future__ import annotations
 import os
 
 
-def load():
+def _load(name: str):
+    """The compiled module ``hastar_cli.native.<name>``, or None (not built, or HASTAR_PURE_NUMPY)."""
     if os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0"):
         return None
+    import importlib
+
     try:
-        from hastar_cli.native import _kernels  # type: ignore[attr-defined]  # compiled, optional
+        return importlib.import_module(f"hastar_cli.native.{name}")
     except ImportError:
         return None
-    return _kernels
+
+
+def load():
+    """The compiled kernels (hastar_cli/native/_kernels.c), or None."""
+    return _load("_kernels")
 
 
 KERNELS = load()
@@ -31,13 +38,7 @@ KERNELS = load()
 def load_verify():
     """The compiled verification kernel (hastar_cli/native/_verify.c), or None (not built, or HASTAR_PURE_NUMPY):
     :mod:`hastar_cli.verify.sweep` then asks shapely for every placement (same verdicts, slower)."""
-    if os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0"):
-        return None
-    try:
-        from hastar_cli.native import _verify  # type: ignore[attr-defined]  # compiled, optional
-    except ImportError:
-        return None
-    return _verify
+    return _load("_verify")
 
 
 VERIFY = load_verify()

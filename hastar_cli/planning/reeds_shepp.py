@@ -293,16 +293,22 @@ class _Candidate:
     gamma: float
     delta: float
 
-    def segments(self, t: float, u: float, v: float, directions: str) -> list[tuple[str, float]]:
-        """(letter, normalised signed length) in driving order, zero segments dropped."""
-        vals = [t] + [coef * u + const for _, coef, const in self.middle] + [v]
+    def driving_order(self, items: list) -> list:
+        """(letter, item) per segment (``items``: one per letter of the word, t first, v last) in driving
+        order: the transform's reflection swaps L and R, its time reversal reverses the order."""
         letters = [self.name[0]] + [kind for kind, _, _ in self.middle] + [self.name[-1]]
         refl, rev = _TRANSFORMS[self.transform]
         if refl:
             letters = [_SWAP[c] for c in letters]
-        segs = list(zip(letters, vals))
+        segs = list(zip(letters, items))
         if rev:
             segs.reverse()
+        return segs
+
+    def segments(self, t: float, u: float, v: float, directions: str) -> list[tuple[str, float]]:
+        """(letter, normalised signed length) in driving order, zero segments dropped."""
+        vals = [t] + [coef * u + const for _, coef, const in self.middle] + [v]
+        segs = self.driving_order(vals)
         if directions != "both":  # a segment within _SIGN_EPS of the wrong sign is a zero segment
             sign = 1.0 if directions == "forward" else -1.0
             segs = [(c, x if sign * x > 0.0 else 0.0) for c, x in segs]
@@ -651,14 +657,8 @@ def _words(cs: _CandidateSet) -> np.ndarray:
     per segment (letter +1 L / -1 R / 0 S, source 0 t / 1 u / 2 v, coef, const; a u-segment is coef * u + const)."""
     rows = np.zeros((len(cs.table), _WORD_W))
     for i, c in enumerate(cs.table):
-        letters = [c.name[0]] + [kind for kind, _, _ in c.middle] + [c.name[-1]]
         sources = [(0, 0.0, 0.0)] + [(1, float(coef), float(const)) for _, coef, const in c.middle] + [(2, 0.0, 0.0)]
-        refl, rev = _TRANSFORMS[c.transform]
-        if refl:
-            letters = [_SWAP[k] for k in letters]
-        segs = list(zip(letters, sources))
-        if rev:
-            segs.reverse()
+        segs = c.driving_order(sources)
         rows[i, 0] = len(segs)
         for j, (kind, (src, coef, const)) in enumerate(segs):
             rows[i, 1 + 4 * j : 5 + 4 * j] = (_LETTER[kind], src, coef, const)
