@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 from conftest import exact_path_check
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from hastar_cli import plan
@@ -116,6 +116,7 @@ box = st.tuples(st.floats(2, 22), st.floats(2, 14), st.floats(0.5, 4), st.floats
 @given(pose, steers, st.lists(box, max_size=2))
 def test_random_lots_any_returned_path_is_exactly_collision_free(start, actions, boxes):
     goal = rollout(start, actions)  # reachable when nothing is in the way
+    assume(0.0 < goal[0] < 24.0 and 0.0 < goal[1] < 16.0)  # a rollout that leaves the map is no lot (refused at load)
     sc = scenario_from_data(lot(start, goal, boxes, tl=1.0, me=500), "random")
     try:
         r = plan(sc)
