@@ -92,7 +92,9 @@ def test_cli_exit_2_for_collision(tmp_path):
     p.write_text(WALL.format(y=5.5))
     r = CliRunner().invoke(app, ["plan", str(p), "--out", str(tmp_path / "out"), "--no-render"])
     assert r.exit_code == 2
-    assert r.stderr.count("\n") == 1 and r.stderr.startswith(f"{p}: start: start pose (5, 5.5, 0) is in collision")
+    # one line for the mistake (an interpreted build also prints its one "note:" line about speed first)
+    errors = [line for line in r.stderr.splitlines() if not line.startswith("note: ")]
+    assert len(errors) == 1 and errors[0].startswith(f"{p}: start: start pose (5, 5.5, 0) is in collision")
     assert not (tmp_path / "out").exists()
 
 
