@@ -15,9 +15,14 @@ from __future__ import annotations
 import os
 
 
+def pure_requested() -> bool:
+    """``HASTAR_PURE_NUMPY=1``: run without any compiled code (the tests and the bench use it to compare)."""
+    return os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0")
+
+
 def _load(name: str):
     """The compiled module ``hastar_cli.native.<name>``, or None (not built, or HASTAR_PURE_NUMPY)."""
-    if os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0"):
+    if pure_requested():
         return None
     import importlib
 
@@ -51,11 +56,6 @@ CORE_MODULES = ("hastar_cli.planning.search",)
 #: with ``python -m hastar_cli.tools.bench -n 1`` with and without ``HASTAR_PURE_NUMPY=1`` on TPCAP cases
 #: 1, 3, 6, 9 and the paper lot: 18x, 59x, 43x, 96x and 8x (same expansions, same paths).
 INTERPRETED_SLOWDOWN = "10-100x"
-
-
-def pure_requested() -> bool:
-    """``HASTAR_PURE_NUMPY=1``: run without any compiled code (the tests and the bench use it to compare)."""
-    return os.environ.get("HASTAR_PURE_NUMPY", "") not in ("", "0")
 
 
 def core_compiled() -> bool:
