@@ -275,3 +275,11 @@ def repair_note(label: str, why: str, parts: int) -> str:
         f"{label}: not simple ({why}); covered by {parts} simple polygon{'s' if parts != 1 else ''} "
         f"(all enclosed area, holes filled, and every drawn edge within {200 * STRIP_HALF_WIDTH:g} cm wide strips)"
     )
+
+
+def segment_note(label: str) -> str:
+    """The line recorded for a polygon that encloses no area (a wall drawn as a line), kept as drawn."""
+    return (
+        f"{label}: encloses no area (its vertices on one line, or its edges retracing each other); "
+        "kept as the segments it draws, a wall of no thickness"
+    )

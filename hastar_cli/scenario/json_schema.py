@@ -28,7 +28,8 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
     "MapSpec": {
         "bounds": "[xmin, ymin, xmax, ymax] in metres; everything outside is occupied.",
         "resolution": "Occupancy grid cell size, metres.",
-        "obstacles": "Each a polygon [[x, y], ...] (at least 3 distinct vertices, simple) or a rectangle "
+        "obstacles": "Each a polygon [[x, y], ...] (at least 2 distinct vertices; a ring that is not simple is repaired, one "
+        "that encloses no area is a wall of no thickness) or a rectangle "
         "{center, size, heading}.",
         "ros_map": "A ROS map_server map file (YAML: image, resolution, origin, negate, thresholds, mode), relative "
         "to this file; bounds and resolution then default to the map's.",

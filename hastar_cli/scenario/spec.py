@@ -47,6 +47,10 @@ MAX_CELLS = 20_000_000
 #: 0.12 mm at 1e12 m, the grid the written rows are rounded to (verification allows for it, see
 #: ``verify.position_quantum``).
 MAX_COORD = 1e12
+#: ``_clean_polygon``'s reason for a ring that encloses no area (its vertices all on one line, or its edges
+#: only retracing each other): it is kept as drawn, the segments of a wall of no thickness (the map, the
+#: planner's checks and verification all treat a zero-area ring as its edges).
+ZERO_AREA = "zero area"
 #: Largest |entry| of Q and largest K_A: far above any sensible weight, and
 #: small enough that J (Eq. 10-12) can never overflow to inf or NaN.
 MAX_WEIGHT = 1e9
@@ -129,7 +133,9 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
 
     Returns (simple polygons, None) -- for a simple ring, one array with the file's exact numbers -- or,
     for a ring whose edges cross or touch, (the simple polygons covering all of its enclosed area, the
-    reason it is not simple); see :mod:`hastar_cli.geometry.polygons`.
+    reason it is not simple); see :mod:`hastar_cli.geometry.polygons`.  A ring that encloses no area (a
+    wall drawn as a line: two vertices, all on one line, or edges that only retrace each other) is kept
+    as written, with the reason :data:`ZERO_AREA`.
     """
     if len(pts) <= 32:  # the common case, in plain Python: numpy's per-call overhead dominates here
         flat = [float(c) for p in pts for c in p]
@@ -139,13 +145,14 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
         kept = [q for i, q in enumerate(pairs) if i == 0 or q != pairs[i - 1]]
         if len(kept) > 1 and kept[0] == kept[-1]:
             kept.pop()
-        if len(set(kept)) < 3:
-            raise ValueError("a polygon needs at least 3 distinct vertices")
+        if len(set(kept)) < 2:
+            raise ValueError("a polygon needs at least 2 distinct vertices (a single point is not an obstacle)")
+        arr = np.array(kept, dtype=float)
         x0, y0 = min(q[0] for q in kept), min(q[1] for q in kept)
         local_pts = [(qx - x0, qy - y0) for qx, qy in kept]
         extent = max(max(q[0] for q in local_pts), max(q[1] for q in local_pts))
-        _check_area([q[0] - local_pts[0][0] for q in local_pts], [q[1] - local_pts[0][1] for q in local_pts], extent)
-        arr = np.array(kept, dtype=float)
+        if _collinear([q[0] - local_pts[0][0] for q in local_pts], [q[1] - local_pts[0][1] for q in local_pts], extent):
+            return [arr], ZERO_AREA
         if len(kept) > 3:  # a triangle of non-zero area is always simple
             return _repair_if_needed(arr, np.array(local_pts, dtype=float), (x0, y0))
         return [arr], None
@@ -160,8 +167,8 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
         arr = arr[keep]
         if len(arr) > 1 and np.array_equal(arr[0], arr[-1]):
             arr = arr[:-1]
-        if len(np.unique(arr, axis=0)) < 3:
-            raise ValueError("a polygon needs at least 3 distinct vertices")
+        if len(np.unique(arr, axis=0)) < 2:
+            raise ValueError("a polygon needs at least 2 distinct vertices (a single point is not an obstacle)")
     # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
     lo = arr.min(axis=0)
     local = arr - lo
@@ -172,16 +179,15 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
     far = d[int(np.argmax(np.hypot(d[:, 0], d[:, 1])))]
     cross = far[0] * d[:, 1] - far[1] * d[:, 0]
     if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
-        raise ValueError("polygon has zero area (all vertices collinear)")
+        return [arr], ZERO_AREA
     return _repair_if_needed(arr, local, (float(lo[0]), float(lo[1])))
 
 
-def _check_area(dx: list[float], dy: list[float], extent: float) -> None:
-    """Collinear: every vertex on the line from the first vertex to the farthest one (O(n))."""
+def _collinear(dx: list[float], dy: list[float], extent: float) -> bool:
+    """Every vertex on the line from the first vertex to the farthest one (O(n)): a ring of zero area."""
     k = max(range(len(dx)), key=lambda i: dx[i] * dx[i] + dy[i] * dy[i])
     fx, fy = dx[k], dy[k]
-    if max(abs(fx * y - fy * x) for x, y in zip(dx, dy)) <= 1e-12 * max(extent, 1.0) ** 2:
-        raise ValueError("polygon has zero area (all vertices collinear)")
+    return max(abs(fx * y - fy * x) for x, y in zip(dx, dy)) <= 1e-12 * max(extent, 1.0) ** 2
 
 
 def _repair_if_needed(
@@ -193,7 +199,12 @@ def _repair_if_needed(
     why = simplicity_problem(local, offset)
     if why is None:
         return [arr], None
-    return covering_polygons(arr), why
+    try:
+        return covering_polygons(arr), why
+    except ValueError as exc:
+        if "encloses no area" in str(exc):  # its edges only retrace each other: kept as those segments
+            return [arr], ZERO_AREA
+        raise
 
 
 def _check_obstacle(ob):
@@ -202,7 +213,7 @@ def _check_obstacle(ob):
     return ob
 
 
-Polygon = Annotated[list[Point], Field(min_length=3, max_length=100_000)]
+Polygon = Annotated[list[Point], Field(min_length=2, max_length=100_000)]
 
 
 def _obstacle_kind(v: object) -> str | None:
@@ -306,7 +317,7 @@ class MapSpec(_Model):
     def _cleaned(self) -> tuple:
         # Keyed by the obstacle list itself: model_copy(update={"obstacles": ...}) copies private state.
         if self._polygons is None or self._polygons[0] is not self.obstacles:
-            from hastar_cli.geometry.polygons import repair_note
+            from hastar_cli.geometry.polygons import repair_note, segment_note
 
             polys, notes, drawn = [], [], []
             for i, ob in enumerate(self.obstacles):
@@ -315,7 +326,9 @@ class MapSpec(_Model):
                     continue
                 parts, why = _clean_polygon(ob)
                 polys.extend(parts)
-                if why is not None:
+                if why is ZERO_AREA:
+                    notes.append(segment_note(f"obstacle {i} (map.obstacles[{i}])"))
+                elif why is not None:
                     notes.append(repair_note(f"obstacle {i} (map.obstacles[{i}])", why, len(parts)))
                     drawn.append(np.asarray(ob, dtype=float).reshape(-1, 2))
             self._polygons = (self.obstacles, polys, notes, drawn)

@@ -33,7 +33,7 @@ empty.yaml:
   message: the file is empty
 empty_polygon.yaml:
   field: map.obstacles[0]
-  message: at least 3 items
+  message: at least 2 items
 goal_in_collision.yaml:
   field: goal
   message: goal pose (15, 2, 0) is in collision
@@ -91,6 +91,9 @@ non_utf8.yaml:
 obstacle_work_too_large.yaml:
   field: map.obstacles
   message: rasterizing the obstacles would take
+one_point_polygon.yaml:
+  field: map.obstacles[0]
+  message: at least 2 items
 only_comments.yaml:
   field: ''
   message: the file is empty
@@ -123,10 +126,7 @@ rectangle_zero_size.yaml:
   message: greater than 0
 repeated_vertex_polygon.yaml:
   field: map.obstacles[0]
-  message: at least 3 distinct vertices
-retraced_polygon.yaml:
-  field: map.obstacles[0]
-  message: polygon encloses no area (its edges only retrace each other)
+  message: at least 2 distinct vertices
 self_referencing_alias.yaml:
   field: map.obstacles[0]
   message: nested deeper than 64 levels (an alias that contains itself?)
@@ -157,9 +157,6 @@ top_level_list.yaml:
 top_level_text.yaml:
   field: (top level)
   message: expected a mapping of sections, got text
-two_point_polygon.yaml:
-  field: map.obstacles[0]
-  message: at least 3 items
 unknown_key_wheelbse.yaml:
   field: vehicle.wheelbse
   message: unknown key
@@ -205,6 +202,3 @@ yaml_tab_indent.yaml:
 yaml_two_documents.yaml:
   field: line 12
   message: 'expected a single document in the stream (from line 1): but found another document'
-zero_area_polygon.yaml:
-  field: map.obstacles[0]
-  message: polygon has zero area

@@ -76,30 +76,18 @@ add(
     "planner",
     "motion primitives would need 4.88e+06 collision points",
 )
-add("empty_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- []"), "map.obstacles[0]", "at least 3 items")
+add("empty_polygon.yaml", sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- []"), "map.obstacles[0]", "at least 2 items")
 add(
-    "two_point_polygon.yaml",
-    sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [12, 6]]"),
+    "one_point_polygon.yaml",
+    sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6]]"),
     "map.obstacles[0]",
-    "at least 3 items",
-)
-add(
-    "retraced_polygon.yaml",
-    sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [12, 6], [12, 10], [12, 6]]"),
-    "map.obstacles[0]",
-    "polygon encloses no area (its edges only retrace each other)",
-)
-add(
-    "zero_area_polygon.yaml",
-    sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [10, 7], [12, 8]]"),
-    "map.obstacles[0]",
-    "polygon has zero area",
+    "at least 2 items",
 )
 add(
     "repeated_vertex_polygon.yaml",
     sub("- [[8, 6], [12, 6], [12, 10], [8, 10]]", "- [[8, 6], [8, 6], [8, 6]]"),
     "map.obstacles[0]",
-    "at least 3 distinct vertices",
+    "at least 2 distinct vertices",
 )
 add(
     "polygon_point_three_numbers.yaml",

@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 from hastar_cli.errors import ScenarioError
 from hastar_cli.geometry.polygons import STRIP_HALF_WIDTH, covering_polygons
 from hastar_cli.scenario.loader import parse_scenario
-from hastar_cli.scenario.spec import _clean_polygon
+from hastar_cli.scenario.spec import ZERO_AREA, _clean_polygon
 
 FAR = np.array([512345.0, 5401234.0])
 
@@ -174,9 +174,20 @@ def test_repair_covers_every_fill_rule(pts, far, seed):
         ring = ring * 1.37 + FAR
     try:
         parts, why = _clean_polygon(ring.tolist())
-    except ValueError as exc:  # too few vertices, collinear, or no area at all: nothing to cover
-        msg = str(exc)
-        assert "distinct" in msg or "zero area" in msg or "encloses no area" in msg
+    except ValueError as exc:  # a single point: nothing to cover
+        assert "distinct" in str(exc)
+        return
+    if why is ZERO_AREA:  # encloses no area (collinear, or retraced edges): kept as drawn, its segments
+        kept = [q for i, q in enumerate(ring.tolist()) if i == 0 or q != ring.tolist()[i - 1]]
+        if len(kept) > 1 and kept[0] == kept[-1]:
+            kept.pop()
+        assert len(parts) == 1 and parts[0].tolist() == kept
+        if len(kept) >= 3:
+            extent = float(np.ptp(np.array(kept), axis=0).max())
+            assert (
+                shapely.make_valid(shapely.Polygon(np.array(kept) - np.array(kept).min(axis=0))).area
+                <= 1e-9 * extent**2
+            )
         return
     simple_parts(parts)
     # the ring as the loader sees it (repeats dropped)
@@ -194,7 +205,7 @@ def test_repair_covers_every_fill_rule(pts, far, seed):
         assert len(parts) == 1 and np.array_equal(parts[0], kept)
 
 
-def test_scenario_records_repairs_and_refuses_empty_ones():
+def test_scenario_records_repairs_keeps_walls_drawn_as_lines_and_refuses_points():
     data = yaml.safe_load(PAPER.read_text())
     data["map"]["obstacles"].append([[1, -2], [3, -1], [3, -2], [1, -1]])
     sc = parse_scenario(yaml.safe_dump(data), "lot.yaml")
@@ -206,11 +217,18 @@ def test_scenario_records_repairs_and_refuses_empty_ones():
     )
     assert len(sc.map.polygons()) == len(data["map"]["obstacles"])
     assert [d.tolist() for d in sc.map.drawn()] == [data["map"]["obstacles"][-1]]
-    data["map"]["obstacles"][-1] = [[1, -2], [3, -2], [3, -1], [3, -2]]
+    data["map"]["obstacles"][-1] = [[1, -2], [3, -2], [3, -1], [3, -2]]  # encloses no area: kept as drawn
+    sc = parse_scenario(yaml.safe_dump(data), "lot.yaml")
+    assert sc.map.repairs() == [
+        f"obstacle {n} (map.obstacles[{n}]): encloses no area (its vertices on one line, or its edges retracing "
+        "each other); kept as the segments it draws, a wall of no thickness"
+    ]
+    assert sc.map.polygons()[-1].tolist() == [[1, -2], [3, -2], [3, -1], [3, -2]] and sc.map.drawn() == []
+    data["map"]["obstacles"][-1] = [[1, -2]] * 3
     with pytest.raises(ScenarioError) as info:
         parse_scenario(yaml.safe_dump(data), "lot.yaml")
     assert str(info.value) == (
-        f"lot.yaml: map.obstacles[{n}]: polygon encloses no area (its edges only retrace each other)"
+        f"lot.yaml: map.obstacles[{n}]: a polygon needs at least 2 distinct vertices (a single point is not an obstacle)"
     )
 
 

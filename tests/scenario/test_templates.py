@@ -405,7 +405,7 @@ BAD = {
     "boolean for a number": _edit("map.resolution", True),
     "list for a mapping": _edit("start", [22.0, 8.75, 0.0]),
     "three bounds": _edit("map.bounds", [0, 0, 30]),
-    "polygon of two points": _edit("map.obstacles.0", [[0, 0], [1, 1]]),
+    "polygon of one point": _edit("map.obstacles.0", [[0, 0]]),
     "point of three numbers": _edit("map.obstacles.0", [[0, 0, 0], [1, 0, 0], [1, 1, 0]]),
     "Q 2x2": _edit("planner.Q", [[1, 0], [0, 1]]),
     "Q 4-list": _edit("planner.Q", [1, 2, 3, 4]),

@@ -188,6 +188,34 @@ def test_degenerate_rings_given_to_verification_are_obstacles(ring):
     assert not run(path, [], drawn=[ring]).check("collision").passed
 
 
+@pytest.mark.parametrize(
+    "walls",
+    [
+        [[[15.0, 0.0], [15.0, 12.0]], [[20.0, 20.0], [20.0, 8.0]]],  # two walls drawn as 2-point lines
+        [[[15.0, 0.0], [15.0, 6.0], [15.0, 12.0]]],  # collinear vertices
+        [[[15.0, 0.0], [15.0, 12.0], [12.0, 12.0], [18.0, 12.0], [15.0, 12.0]]],  # a T of retraced edges
+    ],
+)
+def test_walls_drawn_as_lines_are_planned_around(walls):
+    """A ring that encloses no area is loaded as the wall of no thickness it draws (with a warning), and a
+    plan across the lot goes round it: the returned path verifies and touches no drawn edge."""
+    from hastar_cli.planning.planner import plan
+
+    doc = {
+        "map": {"bounds": [0, 0, 30, 20], "resolution": 0.1, "obstacles": walls},
+        "vehicle": {"wheelbase": 2.896, "length": 4.878, "width": 1.935},
+        "planner": {"collision": "footprint", "directions": "both", "heuristic": "max", "analytic_expansion": True},
+        "start": {"x": 5, "y": 5, "psi": 0},
+        "goal": {"x": 25, "y": 5, "psi": 0},
+    }
+    sc = parse_scenario(yaml.safe_dump(doc), "walls.yaml")
+    assert len(sc.map.repairs()) == len(walls) and all("encloses no area" in n for n in sc.map.repairs())
+    r = plan(sc)
+    assert r.status == "success" and r.verification is not None and r.verification.passed
+    assert not touches_as_drawn(r.path, [np.array(w) for w in walls])
+    assert r.path[:, 1].min() < 15.0 < r.path[:, 1].max()  # it did cross the line of the first wall
+
+
 def test_validate_distances_agree_for_a_start_touching_a_thin_wall(tmp_path):
     """The message must not call a start in collision and its body clear, nor ask to move it a negative
     distance: both distances see the thin wall."""

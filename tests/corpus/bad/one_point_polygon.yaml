@@ -3,7 +3,7 @@ map:
   bounds: [0, 0, 20, 10]
   resolution: 0.1
   obstacles:
-    - [[8, 6], [12, 6], [12, 10], [12, 6]]
+    - [[8, 6]]
     - {center: [16, 2], size: [4.8, 1.9], heading: 0}
 vehicle: {wheelbase: 2.896, length: 4.878, width: 1.935}
 planner: {speed: 1.0, max_expansions: 2000}
