@@ -317,7 +317,10 @@ def plan(problem: Problem | ProblemSource, world: World | None = None, source: s
             t0 = time.perf_counter()
             world = stage_world(world, spec)  # the same map; primitives and checker for the finer settings
             map_time += time.perf_counter() - t0
-        start, goal, settings, heuristic, analytic, prep_time = search_setup(world, world.problem)
+        # the stage's own budget (the first stage's primitives and checker are the world's own)
+        start, goal, settings, heuristic, analytic, prep_time = search_setup(
+            world, replace(world.problem, planner=spec)
+        )
         out = search(start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic)
         out.search_time_s += prep_time
         search_time += out.search_time_s

@@ -86,6 +86,24 @@ def test_retries_stop_and_report_when_every_stage_fails():
     assert result.expansions == report[-1]["expansions"]  # the counts are those of the tree reported
 
 
+def test_each_stage_stops_at_its_share_of_the_budget():
+    """A stage that spends its budget stops there (the first one once ran on the whole budget)."""
+    d = _case7_plain()
+    gx, gy = d["goal"]["x"], d["goal"]["y"]
+    # Open ground, the start 25 m away, no analytic curve: far more than 40 expansions to reach the goal.
+    d["map"]["obstacles"] = []
+    d["start"] = {"x": gx - 25.0, "y": gy, "psi": 0.0}
+    d["map"]["bounds"] = [gx - 40.0, gy - 20.0, gx + 20.0, gy + 20.0]
+    d["planner"].update(max_expansions=40, search_from="start", analytic_expansion=False)
+    result = plan(scenario_from_data(d))
+    assert result.status == Status.NO_PATH
+    report = result.extra["stages"]
+    budgets = [s.max_expansions for s in stages(scenario_from_data(d).to_problem().planner)]
+    assert [r["max_expansions"] for r in report] == budgets and sum(budgets) <= 40
+    assert [r["expansions"] for r in report] == budgets
+    assert all(r["reason"] == f"max_expansions ({b}) reached" for r, b in zip(report, budgets))
+
+
 CAR = {"wheelbase": 2.8, "length": 4.689, "width": 1.942, "rear_overhang": 0.929}
 boxes = st.lists(
     st.tuples(st.floats(2, 22), st.floats(2, 12), st.floats(0.5, 5), st.floats(0.5, 3), st.floats(-math.pi, math.pi)),
