@@ -76,7 +76,7 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
         "reverse_cost": "Multiplier on reverse motion when directions is both.",
         "direction_switch_cost": "Added to the cost at every gear change.",
         "heuristic": "quadratic (Eq. 10), reeds_shepp, holonomic, or max.",
-        "heuristic_weight": "Scales the length heuristics (1 = plain A*).",
+        "heuristic_weight": "Scales the length heuristics (1 = plain A*; default 2; unused by the quadratic heuristic).",
         "analytic_expansion": "Try a Reeds-Shepp curve from expanded nodes straight to the goal.",
         "analytic_interval": "Try it at every N-th expansion.",
         "retry": "Beyond the paper's configuration: retry on a finer lattice with shorter primitives when "

@@ -529,8 +529,10 @@ class PlannerSpec(_Model):
     #: quadratic: Eq. 10 (the paper); reeds_shepp / holonomic / max: lengths in metres, combined with the
     #: travelled length as an A* cost (:mod:`hastar_cli.planning.heuristics`).
     heuristic: Literal["quadratic", "reeds_shepp", "holonomic", "max"] = "quadratic"
-    #: Scales the length heuristics (1 = plain A*; above 1 trades optimality for speed).
-    heuristic_weight: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 1.0
+    #: Scales the length heuristics (1 = plain A*; above 1 trades optimality for speed; the quadratic
+    #: heuristic does not use it).  2 by default: with 1, lots of 100 m routes (PythonRobotics' Hybrid A*
+    #: demo scene) spend 200,000 expansions without a path; the heuristic itself stays a lower bound.
+    heuristic_weight: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 2.0
     #: Try a Reeds-Shepp curve from expanded nodes straight to the goal (the path then ends exactly there).
     analytic_expansion: Annotated[bool, Field(strict=True)] = False
     #: Try it at every N-th expansion (1 = every expansion).
