@@ -10,7 +10,7 @@
 Both are optional: without a C compiler (or without Cython, for the loop) the build skips them and hastar
 runs the same source as Python (and numpy), only slower; ``hastar --version`` names the backend in use.
 
-The scenarios under ``scenarios/`` (the paper's lot, its curb variant, TPCAP cases 1-10, the stress lots) are
+The scenarios under ``scenarios/`` (the paper's lot, its curb variant, TPCAP cases 1-10, the stress lots, other planners' demo scenes) are
 shipped in the wheel as package data ``hastar_cli/examples/`` (``hastar examples`` lists and copies them), from
 the one copy in the repository.
 """
@@ -65,6 +65,7 @@ def extensions() -> list[Extension]:
 EXAMPLES = {
     "hastar_cli.examples": "scenarios",
     "hastar_cli.examples.maps": "scenarios/maps",
+    "hastar_cli.examples.public": "scenarios/public",
     "hastar_cli.examples.stress": "scenarios/stress",
     "hastar_cli.examples.tpcap": "scenarios/tpcap",
 }

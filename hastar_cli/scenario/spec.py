@@ -135,7 +135,7 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
     for a ring whose edges cross or touch, (the simple polygons covering all of its enclosed area, the
     reason it is not simple); see :mod:`hastar_cli.geometry.polygons`.  A ring that encloses no area (a
     wall drawn as a line: two vertices, all on one line, or edges that only retrace each other) is kept
-    as written, with the reason :data:`ZERO_AREA`.
+    as written, with the reason :data:`ZERO_AREA` (a line of two vertices without one: it is unambiguous).
     """
     if len(pts) <= 32:  # the common case, in plain Python: numpy's per-call overhead dominates here
         flat = [float(c) for p in pts for c in p]
@@ -148,6 +148,8 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
         if len(set(kept)) < 2:
             raise ValueError("a polygon needs at least 2 distinct vertices (a single point is not an obstacle)")
         arr = np.array(kept, dtype=float)
+        if len(kept) == 2:  # a wall drawn as a line: nothing to repair or warn about
+            return [arr], None
         x0, y0 = min(q[0] for q in kept), min(q[1] for q in kept)
         local_pts = [(qx - x0, qy - y0) for qx, qy in kept]
         extent = max(max(q[0] for q in local_pts), max(q[1] for q in local_pts))

@@ -177,24 +177,23 @@ def test_repair_covers_every_fill_rule(pts, far, seed):
     except ValueError as exc:  # a single point: nothing to cover
         assert "distinct" in str(exc)
         return
+    # the ring as the loader sees it (repeats dropped)
+    kept_list = [q for i, q in enumerate(ring.tolist()) if i == 0 or q != ring.tolist()[i - 1]]
+    if len(kept_list) > 1 and kept_list[0] == kept_list[-1]:
+        kept_list.pop()
+    if len(kept_list) == 2:  # a line: kept as drawn, no note
+        assert why is None and [p.tolist() for p in parts] == [kept_list]
+        return
     if why is ZERO_AREA:  # encloses no area (collinear, or retraced edges): kept as drawn, its segments
-        kept = [q for i, q in enumerate(ring.tolist()) if i == 0 or q != ring.tolist()[i - 1]]
-        if len(kept) > 1 and kept[0] == kept[-1]:
-            kept.pop()
-        assert len(parts) == 1 and parts[0].tolist() == kept
-        if len(kept) >= 3:
-            extent = float(np.ptp(np.array(kept), axis=0).max())
-            assert (
-                shapely.make_valid(shapely.Polygon(np.array(kept) - np.array(kept).min(axis=0))).area
-                <= 1e-9 * extent**2
-            )
+        assert len(parts) == 1 and parts[0].tolist() == kept_list
+        extent = float(np.ptp(np.array(kept_list), axis=0).max())
+        assert (
+            shapely.make_valid(shapely.Polygon(np.array(kept_list) - np.array(kept_list).min(axis=0))).area
+            <= 1e-9 * extent**2
+        )
         return
     simple_parts(parts)
-    # the ring as the loader sees it (repeats dropped)
-    kept = [q for i, q in enumerate(ring.tolist()) if i == 0 or q != ring.tolist()[i - 1]]
-    if len(kept) > 1 and kept[0] == kept[-1]:
-        kept.pop()
-    kept = np.array(kept)
+    kept = np.array(kept_list)
     rng = np.random.default_rng(seed)
     lo, hi = kept.min(axis=0), kept.max(axis=0)
     sample = rng.uniform(lo, hi, (200, 2))

@@ -209,7 +209,8 @@ def test_walls_drawn_as_lines_are_planned_around(walls):
         "goal": {"x": 25, "y": 5, "psi": 0},
     }
     sc = parse_scenario(yaml.safe_dump(doc), "walls.yaml")
-    assert len(sc.map.repairs()) == len(walls) and all("encloses no area" in n for n in sc.map.repairs())
+    ambiguous = [w for w in walls if len(w) > 2]  # a 2-point line is a wall as plainly as it can be drawn
+    assert len(sc.map.repairs()) == len(ambiguous) and all("encloses no area" in n for n in sc.map.repairs())
     r = plan(sc)
     assert r.status == "success" and r.verification is not None and r.verification.passed
     assert not touches_as_drawn(r.path, [np.array(w) for w in walls])
