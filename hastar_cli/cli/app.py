@@ -669,8 +669,9 @@ def schema() -> None:
 def examples(
     copy: Path | None = typer.Option(None, "--copy", metavar="DIR", help="Copy every bundled scenario into DIR."),
 ) -> None:
-    """The scenarios that come with hastar (the paper's lot, its curb variant, TPCAP cases 1-10, stress lots, grid
-    maps): where they are installed, or, with --copy DIR, copied into DIR to plan and edit."""
+    """The scenarios that come with hastar (the paper's lot, its curb variant, TPCAP cases 1-10, stress lots, other
+    planners' demo scenes, grid maps): where they are installed, or, with --copy DIR, copied into DIR to plan and
+    edit."""
     from hastar_cli.cli.examples import copy_examples, examples_dir, list_examples
 
     try:
