@@ -50,6 +50,18 @@ from pathlib import Path
 import numpy as np
 
 
+def _geometry(ring: np.ndarray):
+    """An obstacle as shapely sees it: its polygon, or, for a ring that encloses no area (a wall drawn as a
+    line; a union would drop it), the ring's edges."""
+    import shapely
+
+    if len(ring) >= 3:
+        poly = shapely.Polygon(ring)
+        if poly.area > 0:
+            return poly
+    return shapely.LineString(np.vstack([ring, ring[:1]]))
+
+
 @dataclass
 class OmplResult:
     scenario: str
@@ -83,7 +95,7 @@ class RectangleChecker:
             [[self.rear, -self.half], [self.front, -self.half], [self.front, self.half], [self.rear, self.half]]
         )
         self.bounds = tuple(float(b) for b in scenario.map.bounds)
-        polys = [shapely.Polygon(np.asarray(p, dtype=float)) for p in scenario.map.polygons()]
+        polys = [_geometry(np.asarray(p, dtype=float)) for p in scenario.map.polygons()]
         self.polys = polys
         self.union = shapely.union_all(polys) if polys else shapely.Polygon()
         shapely.prepare(self.union)  # prepared: intersects() is a fast predicate
