@@ -66,6 +66,7 @@ EXAMPLES = {
     "hastar_cli.examples": "scenarios",
     "hastar_cli.examples.maps": "scenarios/maps",
     "hastar_cli.examples.public": "scenarios/public",
+    "hastar_cli.examples.public.maps": "scenarios/public/maps",
     "hastar_cli.examples.stress": "scenarios/stress",
     "hastar_cli.examples.tpcap": "scenarios/tpcap",
 }

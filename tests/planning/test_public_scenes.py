@@ -1,6 +1,7 @@
-"""Other planners' demo scenes (scenarios/public/): each plans with hastar's defaults for the options it
-sets, and the path clears the walls as drawn by this file's own check (shapely, the car's rectangle
-along every row's constant-steer arc)."""
+"""Other planners' demo scenes and test maps (scenarios/public/): each plans with hastar's defaults for the
+options it sets, and the path clears the walls as drawn -- polygons, or a grid map's occupied cells read
+from the image here -- by this file's own check (shapely, the car's rectangle along every row's
+constant-steer arc)."""
 
 from __future__ import annotations
 
@@ -20,8 +21,28 @@ from hastar_cli.scenario.loader import load_scenario
 SCENES = sorted((Path(__file__).resolve().parents[2] / "scenarios" / "public").glob("*.yaml"))
 
 
-def clearance_as_drawn(path: np.ndarray, walls: list[list[list[float]]], vehicle: Vehicle, substeps: int = 10) -> float:
-    lines = [shapely.LineString(w + w[:1]) for w in walls]
+def obstacles_as_drawn(scene: Path) -> list:
+    doc = yaml.safe_load(scene.read_text())["map"]
+    if "ros_map" not in doc:
+        return [shapely.LineString(w + w[:1]) for w in doc["obstacles"]]
+    import imageio.v3 as iio
+
+    meta_path = scene.parent / doc["ros_map"]
+    meta = yaml.safe_load(meta_path.read_text())
+    img = np.asarray(iio.imread(meta_path.parent / meta["image"]), dtype=float)
+    img = img[..., :3].mean(axis=-1) if img.ndim == 3 else img
+    occupied = (255.0 - img) / 255.0 > meta["occupied_thresh"]  # map_server, negate 0
+    res, (ox, oy, _) = meta["resolution"], meta["origin"]
+    rows, cols = np.nonzero(occupied)
+    h = occupied.shape[0]
+    return [
+        shapely.box(ox + c * res, oy + (h - 1 - r) * res, ox + (c + 1) * res, oy + (h - r) * res)
+        for r, c in zip(rows, cols)
+    ]
+
+
+def clearance_as_drawn(path: np.ndarray, obstacles: list, vehicle: Vehicle, substeps: int = 10) -> float:
+    tree = shapely.STRtree(obstacles)
     loc = vehicle.corners()
     worst = math.inf
     for i in range(len(path) - 1):
@@ -33,7 +54,8 @@ def clearance_as_drawn(path: np.ndarray, walls: list[list[list[float]]], vehicle
             body = shapely.Polygon(
                 np.column_stack([p[0] + c * loc[:, 0] - s * loc[:, 1], p[1] + s * loc[:, 0] + c * loc[:, 1]])
             )
-            worst = min(worst, min(body.distance(g) for g in lines))
+            near = tree.query_nearest(body, return_distance=True)[1]
+            worst = min(worst, float(near.min()))
     return worst
 
 
@@ -44,8 +66,7 @@ def test_public_demo_scene_plans_with_the_defaults(scene):
     sc = load_scenario(scene)
     r = plan(sc)
     assert r.status == Status.SUCCESS and r.verification is not None and r.verification.passed
-    walls = yaml.safe_load(scene.read_text())["map"]["obstacles"]
     vehicle = Vehicle.from_spec(sc.vehicle, sc.planner.max_steer, padded=False)
-    assert clearance_as_drawn(r.path, walls, vehicle) > 0.0
+    assert clearance_as_drawn(r.path, obstacles_as_drawn(scene), vehicle) > 0.0
     x0, y0, x1, y1 = sc.map.bounds
     assert r.path[:, 1].min() > x0 and r.path[:, 1].max() < x1 and r.path[:, 2].min() > y0 and r.path[:, 2].max() < y1

@@ -1,0 +1,18 @@
+# 50 x 50 m maze: the map is zm0612/Hybrid_A_Star's maps/map_maze.png (BSD 3-clause, notice in
+# maps/zm0612_map_maze.yaml), 1 m cells. There start and goal are set by hand in RViz; these poses are
+# hastar's. The car is the karlkurzer/path_planner one those maps were drawn for (2.65 x 1.75 m,
+# 6 m turning radius: wheelbase 2 m, steering up to atan(2/6) = 0.3217 rad). The planner block states
+# only what leaves the paper's configuration; every other key is hastar's default.
+name: zm0612_map_maze
+map:
+  ros_map: maps/zm0612_map_maze.yaml
+vehicle: {wheelbase: 2.0, length: 2.65, width: 1.75, rear_overhang: 0.325}
+planner:
+  speed: 1.0
+  steering_angles: [-0.3217, -0.1608, 0.0, 0.1608, 0.3217]
+  collision: footprint
+  directions: both
+  heuristic: max
+  analytic_expansion: true
+start: {x: 3, y: 47, psi: 0}
+goal: {x: 45, y: 2, psi: 0}
