@@ -470,7 +470,8 @@ def beyond_the_paper(world: World, goal: np.ndarray):
         if spec.heuristic in ("reeds_shepp", "max"):
             parts.append(ReedsSheppHeuristic(goal, veh.min_turning_radius, rs_directions(spec)))
         if spec.heuristic in ("holonomic", "max"):
-            parts.append(HolonomicHeuristic(world.occupancy, goal, rear_axle_clearance(world)))
+            need = rear_axle_clearance(world)
+            parts.append(HolonomicHeuristic(heuristic_occupancy(world, need), goal, need))
         heuristic = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
         if spec.heuristic_weight != 1.0:
             heuristic = WeightedHeuristic(heuristic, spec.heuristic_weight)
@@ -489,6 +490,37 @@ def beyond_the_paper(world: World, goal: np.ndarray):
             spacing=abs(spec.speed) * spec.duration if spec.general else None,
         )
     return heuristic, analytic
+
+
+#: Most cells of the finer map :func:`heuristic_occupancy` may build (a coarse map's heuristic grid).
+HEURISTIC_MAP_CELLS = 4_000_000
+
+
+def heuristic_occupancy(world: World, need: float) -> OccupancyMap:
+    """The map the obstacle-aware heuristic blocks its cells on: the world's own, unless its cells are so coarse
+    that a cell wholly inside an obstacle looks free (its centre's clearance, 0, plus the half-diagonal h
+    exceeds ``need``: a 1 m grid map's one-cell walls vanished from the heuristic, and a 165 m route spent
+    100,000 expansions against one).  Then the same obstacles measured on a grid fine enough that h <= need / 2
+    (a grid map's cells split into equal squares, exactly the same area), within :data:`HEURISTIC_MAP_CELLS`."""
+    occ = world.occupancy
+    res = occ.grid.resolution
+    if occ.grid.half_diagonal <= need / 2.0 or need <= 0.0:
+        return occ
+    m = math.ceil(res / (need * math.sqrt(2.0) / 2.0))
+    while m > 1 and occ.grid.nx * occ.grid.ny * m * m > HEURISTIC_MAP_CELLS:
+        m -= 1
+    if m <= 1:
+        return occ
+    problem = world.problem
+    grid = GridSpec(occ.grid.width, occ.grid.height, res / m)
+    raster = world.polygons if problem.cells_from is None else world.polygons[: problem.cells_from]
+    cells = None if problem.cells is None else np.repeat(np.repeat(problem.cells, m, axis=0), m, axis=1)
+    if cells is not None and cells.shape != (grid.ny, grid.nx):  # rounding of the finer grid's size
+        fine = np.zeros((grid.ny, grid.nx), dtype=bool)
+        ny, nx = min(grid.ny, cells.shape[0]), min(grid.nx, cells.shape[1])
+        fine[:ny, :nx] = cells[:ny, :nx]
+        cells = fine
+    return build_occupancy(grid, raster, need, cells=cells)
 
 
 def rear_axle_clearance(world: World) -> float:

@@ -12,10 +12,12 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 import shapely
+import yaml
 from conftest import PAPER, SCENARIOS, body_polygon
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -285,3 +287,48 @@ def test_a_rotated_map_plans_like_the_unrotated_one(tmp_path):
         back, p.vehicle, list(p.polygons), p.bounds, p.start.as_array(), p.goal.as_array(), (0.31, 0.051), (-1,)
     )
     assert rep.check("collision").passed, rep.check("collision").detail
+
+
+def _coarse_wall_lot(tmp_path) -> Path:
+    """A 1 m grid map (row 0 at the bottom): 60 x 20 m, a one-cell wall x in [20, 21], y in [0, 15]."""
+    grid = np.zeros((20, 60), dtype=bool)
+    grid[:15, 20] = True
+    np.save(tmp_path / "wall.npy", grid)
+    doc = {
+        "name": "coarse_wall",
+        "map": {"array": "wall.npy", "resolution": 1.0},
+        "vehicle": {"wheelbase": 2.0, "length": 2.65, "width": 1.75, "rear_overhang": 0.325},
+        "planner": {
+            "speed": 1.0,
+            "steering_angles": [-0.3217, 0.0, 0.3217],
+            "collision": "footprint",
+            "directions": "both",
+            "heuristic": "max",
+            "analytic_expansion": True,
+            "max_expansions": 20000,
+        },
+        "start": {"x": 5.0, "y": 5.0, "psi": 0.0},
+        "goal": {"x": 40.0, "y": 5.0, "psi": 0.0},
+    }
+    path = tmp_path / "lot.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return path
+
+
+def test_a_one_cell_wall_of_a_coarse_map_is_in_the_heuristic(tmp_path):
+    """On 1 m cells a cell's half-diagonal (0.71 m) exceeds the clearance a rear axle needs (0.325 m), so the
+    map's own cells cannot tell a wall cell from a free one: the heuristic measures a finer copy of the map.
+    Its value just before the wall counts the way round it (the straight line is 22 m, round the end 32.7 m);
+    the plan finds the
+    way round within a small budget and verifies."""
+    from hastar_cli.planning.planner import search_setup
+
+    sc = load_scenario(_coarse_wall_lot(tmp_path))
+    world = build_world(sc.to_problem())
+    h = search_setup(world, world.problem).heuristic
+    inside = h.value(*world.to_local(np.array([20.5, 5.0, 0.0])))
+    before = h.value(*world.to_local(np.array([18.0, 5.0, 0.0])))
+    assert inside == math.inf and before > 2.0 * 28.0  # weight 2 x (round the wall's end ~32.7 m, less its offsets)
+    r = plan(sc)
+    assert r.status == "success" and r.verification.passed
+    assert r.path[:, 2].max() > 15.0  # it went round the wall's end
