@@ -385,11 +385,19 @@ def angled(opts: AngledLot | None = None, **kwargs: Any) -> str:
 
 # --------------------------------------------------------------------------------------------- parallel
 
-#: Planner options of hastar's extensions (issue 8) a parallel slot needs, after ``collision``.
+#: Planner options of hastar's extensions a parallel slot needs, after ``collision``: the general
+#: configuration ``hastar import-tpcap`` writes (README "Beyond the paper"), without the benchmark's own
+#: car, steering angles and goal tolerance.  With only directions / reeds_shepp / analytic expansion, slots
+#: up to 5.5 m long (0.6 m more than the car) found no path within 100,000 expansions.
 _PARALLEL_PLANNER = [
     ("  directions: both", "forward and reverse primitives (+|speed| and -|speed|)"),
-    ("  heuristic: reeds_shepp", "a path length, not Eq. 10: fits a search with gear changes"),
-    ("  analytic_expansion: true", "try a direct Reeds-Shepp curve to the goal"),
+    ("  direction_switch_cost: 2.0", "added to J per gear change (m)"),
+    ("  heuristic: max", "path lengths, not Eq. 10: the Reeds-Shepp length or the way round obstacles"),
+    ("  analytic_expansion: true", "try a direct Reeds-Shepp curve to the goal ..."),
+    ("  analytic_interval: 5", "... at every 5th expansion (more often near the goal)"),
+    ("  partial_branches: true", "keep a colliding branch up to its last free sample: multi-point turns"),
+    ("  search_from: goal", "grow the tree out of the slot; an analytic curve meets the start"),
+    ("  xy_cell: 0.4", "m, the revisit lattice"),
 ]
 
 

@@ -39,7 +39,16 @@ SCENARIOS = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml") if not p.read
 PAPER = ROOT / "scenarios" / "paper_reverse_parking.yaml"
 #: The planner extensions the parallel template relies on (issue 8).
 HAS_DIRECTIONS = "directions" in PlannerSpec.model_fields
-EXTENSION_KEYS = ("collision", "directions", "heuristic", "analytic_expansion")
+EXTENSION_KEYS = (
+    "collision",
+    "directions",
+    "direction_switch_cost",
+    "heuristic",
+    "analytic_expansion",
+    "analytic_interval",
+    "partial_branches",
+    "search_from",
+)
 
 ROW_LOTS = [
     ("perpendicular", {}),
