@@ -94,8 +94,9 @@ def backend_name() -> str:
 
 
 def backend_warning() -> str | None:
-    """The one line ``hastar plan`` and the bench print when compiled code is missing, else None."""
-    if not missing_compiled():
+    """The one line ``hastar plan`` and the bench print when compiled code is missing, else None (also when
+    HASTAR_PURE_NUMPY asked for the interpreted code: nothing is missing then; ``hastar --version`` says so)."""
+    if not missing_compiled() or pure_requested():
         return None
     return (
         f"note: {backend_name()}; planning is about {INTERPRETED_SLOWDOWN} slower than with the compiled core "

@@ -306,6 +306,7 @@ def _coarse_wall_lot(tmp_path) -> Path:
             "heuristic": "max",
             "analytic_expansion": True,
             "max_expansions": 20000,
+            "time_limit": 3600.0,  # the outcome, not the clock (the interpreted build is far slower)
         },
         "start": {"x": 5.0, "y": 5.0, "psi": 0.0},
         "goal": {"x": 40.0, "y": 5.0, "psi": 0.0},

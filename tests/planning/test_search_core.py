@@ -300,4 +300,5 @@ print(backend_warning())
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path)
     name, note = out.stdout.strip().splitlines()
-    assert "interpreted" in name and note.startswith("note: ") and "slower" in note
+    # asked for (HASTAR_PURE_NUMPY): named by --version, no "missing" note on every plan
+    assert "interpreted" in name and "HASTAR_PURE_NUMPY" in name and note == "None"
