@@ -1526,7 +1526,11 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
  * so far plus slack (see below; a skipped candidate's total is stored as NaN), so the minimum and every
  * candidate within slack of it are still computed exactly.
  * (loop) Only the minimum wanted (min_out, no t_out): returns as soon as scale * (the minimum so far) <= stop,
- * *min_out then a total whose scale * total <= stop (so is the minimum's); stop = -inf never stops early. */
+ * *min_out then a total whose scale * total <= stop (so is the minimum's); stop = -inf never stops early.
+ * (lazyh) Two passes: every candidate's u and a lower bound of its total first (no atan2); then, when
+ * pruning, the candidate of the smallest bound (usually the shortest word), and the others in program order,
+ * each skipped when its bound exceeds the best total so far plus slack (so few atan2 are paid). */
+#define RS_MAXC 64
 static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
                     double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
                     double *min_out, double slack, double stop, double scale) {
@@ -1555,12 +1559,20 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
 #define RS_TH(z, tr) (have_th[z][tr] ? th[z][tr] : (have_th[z][tr] = 1, th[z][tr] = atan2(zi[z][tr], zr[z][tr])))
     double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
     int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0}, have_u12[4] = {0, 0, 0, 0}, have_u0[4] = {0, 0, 0, 0};
-    double best = NAN;
+    double uk[RS_MAXC], lbk[RS_MAXC];
+    /* Pass 1: u, and (pruning) a lower bound of the total.  total = ((|t| + |v|) + n_u |u|) + const with
+     * v = rep(alpha t + w), w = beta u + gamma phi + delta, alpha = +-1 (every program's), and t's rep
+     * congruent to t mod 2 pi (rs_rep: up to its 1e-10 snap to 0), so |t| + |v| >= |v - alpha rep(t)| >= the
+     * distance d(w) from w to the nearest multiple of 2 pi, and total >= n_u |u| + const + d(w).  1e-9 comes
+     * off it (far more than the snaps and the rounding of both sides), so a candidate is skipped only when its
+     * total as computed is above the best total so far plus slack.  A candidate whose u is NaN (no such word
+     * for this goal) has a NaN total, which no minimum takes (fmin) and no caller reads: skipped.  The minimum
+     * does not depend on which other candidates were computed. */
+    Py_ssize_t first = -1;
     for (Py_ssize_t k = 0; k < C; k++) {
         const double *q = prog + RS_W * k;
         const int kind = (int)q[0], tr = (int)q[1];
-        double t, u;
-        const double n_u = q[16], cst = q[17];
+        double u;
         if (kind == 0) {
             const int z = (int)q[2];
             const double beta = q[7], a2 = q[8], sign = q[9]; /* A = q[3] + i q[4], B = q[5] + i q[6] */
@@ -1596,15 +1608,34 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
                 u = j == 0 ? u0[tr] : -u0[tr];
             }
         }
-        /* Pruning: a candidate whose total cannot be within slack of the best so far is skipped.
-         * total = ((|t| + |v|) + n_u |u|) + const >= n_u |u| + const computed alike (|t| + |v| >= 0 and
-         * rounding is monotone), so when that bound exceeds best + slack, so does the total, and the best so
-         * far is >= the minimum (NaN: not skipped).  The minimum does not depend on which other candidates
-         * were computed. */
-        if (prune && n_u * fabs(u) + cst > best + slack) {
-            if (t_out != NULL) tot_out[k * stride] = NAN;
-            continue;
+        uk[k] = u;
+        if (prune) {
+            if (t_out != NULL) tot_out[k * stride] = NAN; /* until computed */
+            if (u != u) {
+                lbk[k] = INFINITY; /* never computed */
+                continue;
+            }
+            const double w = q[13] * u + q[14] * phi + q[15];
+            const double dw = fabs(w - RS_TWO_PI * nearbyint(w * (1.0 / RS_TWO_PI)));
+            lbk[k] = q[16] * fabs(u) + q[17] + dw - 1e-9;
+            if (first < 0 || lbk[k] < lbk[first]) first = k;
         }
+    }
+    if (prune && first < 0) C = 0; /* no word reaches this goal: NaN */
+    /* Pass 2: t, v and the total; pruning, the smallest bound's candidate first, then the others. */
+    double best = NAN;
+    for (Py_ssize_t n = prune ? -1 : 0; n < C; n++) {
+        Py_ssize_t k = n;
+        if (prune) {
+            if (n < 0)
+                k = first;
+            else if (n == first || lbk[n] > best + slack) /* (lbk: +inf for a NaN u) */
+                continue;
+        }
+        const double *q = prog + RS_W * k;
+        const int kind = (int)q[0], tr = (int)q[1];
+        const double u = uk[k], n_u = q[16], cst = q[17];
+        double t;
         if (kind == 0) {
             const int z = (int)q[2];
             t = RS_TH(z, tr) - atan2(q[4] + u * q[6], q[3] + u * q[5]);
@@ -1635,8 +1666,8 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
 }
 
 static int rs_program(PyObject *o, Py_buffer *b, Py_ssize_t C) {
-    if (C <= 0) {
-        PyErr_SetString(PyExc_ValueError, "rs: no candidates");
+    if (C <= 0 || C > RS_MAXC) {
+        PyErr_SetString(PyExc_ValueError, C <= 0 ? "rs: no candidates" : "rs: more than RS_MAXC (64) candidates");
         return -1;
     }
     return get_buffer(o, b, 8, RS_W * C, 0, "program");
@@ -2606,7 +2637,8 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
 
 /* ===== loop: the search's cheap lower bound of value (hastar_cli/planning/search.py) ===== */
 /* bound(x, y, psi) -> float, never above value(x, y, psi) and +inf exactly when value is: weight * (the grid
- * part, with Reeds-Shepp the larger of it and the straight-line distance to the goal, rounded down).  value = weight * max(rs, grid) and rounding is
+ * part, with Reeds-Shepp the larger of it and of the straight-line distance to the goal and radius * the heading
+ * change, rounded down).  value = weight * max(rs, grid) and rounding is
  * monotone, so weight * grid <= value as computed (weight > 0; with weight <= 0 the bound is -inf).  The
  * search compares it with a cell's best cost before paying for the Reeds-Shepp length. */
 static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
@@ -2623,7 +2655,11 @@ static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssiz
          * fall short of the true one by the tangency fixes (a discriminant in (-1e-10, 0) read as 0, an acos
          * argument within 1e-10 of +-1 clamped: ~1e-5 radius at most) and by rounding (~1e-13 relative); this
          * takes off 1e-3 radius and a relative 1e-9, far more than both. */
-        const double e = hypot(self->gx - p[0], self->gy - p[1]) * (1.0 - 1e-9) - 1e-3 * self->radius;
+        const double d = hypot(self->gx - p[0], self->gy - p[1]);
+        /* (lazyh) nor shorter than radius * the heading change (its curvature is at most 1 / radius: every
+         * radian of heading costs radius metres of arc), the change taken the short way round (mod 2 pi) */
+        const double turn = fabs(np_remainder(self->gp - p[2] + RS_PI, RS_TWO_PI) - RS_PI) * self->radius;
+        const double e = (d > turn ? d : turn) * (1.0 - 1e-9) - 1e-3 * self->radius;
         if (e > h) h = e;
     }
     return PyFloat_FromDouble(self->weight * h);

@@ -523,6 +523,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     err: cython.double
     lb: cython.double
     c_na: cython.double
+    b: cython.double
     while queue.n > 0:
         if expansions >= max_exp:
             reason = f"max_expansions ({settings.max_expansions}) reached"
@@ -602,9 +603,10 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, m, S)
             c_na = k_a * na_child
             key = _cell(ex, ey, ep, xy_cell, h_cell, n_heading)
+            b = best_cost.get(key, math.inf)  # the cell's best J so far (looked up once)
             if has_bound:
                 lb = bound(ex, ey, ep)  # type: ignore[misc]  # has_bound: not None
-                if lb == math.inf or best_cost.get(key, math.inf) <= lb + c_na + g:
+                if lb == math.inf or b <= lb + c_na + g:
                     pruned += 1  # as the value would (rounding is monotone: lb + c_na + g <= J)
                     continue
             h = quad.value(ex, ey, ep) if quad is not None else value(ex, ey, ep)
@@ -612,7 +614,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
                 pruned += 1  # the goal cannot be reached from there
                 continue
             j_cost = h + c_na + g
-            if best_cost.get(key, math.inf) <= j_cost:
+            if b <= j_cost:
                 pruned += 1
                 continue
             best_cost[key] = j_cost
