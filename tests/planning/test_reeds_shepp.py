@@ -242,3 +242,31 @@ def test_sample_spacing_and_cusps():
     flips = np.nonzero(np.diff(rows[:, 3]) != 0)[0]
     assert len(flips) == 2  # the direction changes right after each cusp sample
     assert ends[-1] == pytest.approx(PI)
+
+
+@pytest.mark.parametrize("directions", ["both", "forward", "reverse"])
+def test_compiled_lengths_equal_the_numpy_minimum_bit_for_bit(directions):
+    """The compiled length (which skips words whose lower bound -- |u| terms plus the distance of the heading
+    relation to a multiple of 2 pi -- already loses, and words with no solution) is numpy's full minimum, bit
+    for bit, over random goals near and far, headings on and off the axes, and the tangency cases."""
+    from hastar_cli.native.kernels import KERNELS
+    from hastar_cli.planning import reeds_shepp
+
+    if KERNELS is None or not hasattr(KERNELS, "rs_lengths"):
+        pytest.skip("hastar_cli.native._kernels not built")
+    solver = reeds_shepp._CompiledSolver(KERNELS)  # the kernel itself, whether or not its start-up probe passed
+    rng = np.random.default_rng(7)
+    n = 3000
+    scale = rng.choice([0.05, 0.3, 1.0, 3.0, 10.0, 60.0], n)
+    poses = np.column_stack([rng.uniform(-1, 1, (n, 2)) * scale[:, None], rng.uniform(-PI, PI, n)])
+    poses[:300, 2] = rng.choice([0.0, PI / 2, -PI / 2, PI, -PI], 300)  # exact quarter turns
+    poses[300:400, :2] = np.round(poses[300:400, :2] * 2.0) / 2.0  # on the grid of half radii: tangencies
+    goal = np.array([0.4, -0.9, 0.7])
+    radius = 2.5
+    x, y, phi, _ = reeds_shepp._relative(poses, goal, radius)
+    with np.errstate(all="ignore"):
+        want = reeds_shepp._min_lengths_numpy(x, y, phi, directions) * radius
+    got = solver.lengths(poses, goal, radius, directions)
+    assert np.array_equal(np.isnan(want), np.isnan(got))
+    ok = ~np.isnan(want)
+    assert np.array_equal(want[ok].view(np.int64), got[ok].view(np.int64))
