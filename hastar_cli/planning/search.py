@@ -473,6 +473,8 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     best_partial: cython.Py_ssize_t = 0
     best_err: cython.double = hypot(xs - gx, ys - gy) + fabs(wrap(ps - gpsi))
     reason = QUEUE_EMPTY
+    INF: cython.double = math.inf  # (compiled, math.inf is a module attribute lookup at every use)
+    inf_obj = math.inf
 
     def finish(status: str, why: str, goal_node: int, goal_sample: int, goal_branch=None, shot=None):
         tree = _build_tree(start, nodes, local)
@@ -538,7 +540,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
         x0 = nodes.x[node]
         y0 = nodes.y[node]
         p0 = nodes.p[node]
-        if best_cost.get(_cell(x0, y0, p0, xy_cell, h_cell, n_heading), math.inf) < cost:
+        if best_cost.get(_cell(x0, y0, p0, xy_cell, h_cell, n_heading), inf_obj) < cost:
             continue  # its cell was reached more cheaply since it was queued
         expansions += 1
         if analytic is not None:
@@ -603,14 +605,14 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, m, S)
             c_na = k_a * na_child
             key = _cell(ex, ey, ep, xy_cell, h_cell, n_heading)
-            b = best_cost.get(key, math.inf)  # the cell's best J so far (looked up once)
+            b = best_cost.get(key, inf_obj)  # the cell's best J so far (looked up once)
             if has_bound:
                 lb = bound(ex, ey, ep)  # type: ignore[misc]  # has_bound: not None
-                if lb == math.inf or b <= lb + c_na + g:
+                if lb == INF or b <= lb + c_na + g:
                     pruned += 1  # as the value would (rounding is monotone: lb + c_na + g <= J)
                     continue
             h = quad.value(ex, ey, ep) if quad is not None else value(ex, ey, ep)
-            if h == math.inf:
+            if h == INF:
                 pruned += 1  # the goal cannot be reached from there
                 continue
             j_cost = h + c_na + g
