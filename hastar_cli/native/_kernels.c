@@ -709,19 +709,17 @@ typedef struct {
     double *br;
     Py_ssize_t bP, bK;
     double step_move; /* set_branches: the largest move of a body point between consecutive checked poses */
-    /* loop section (fp_branch_tables): how far any point of the rectangle moves from the start pose to checked
-     * pose k of primitive p (disp0[p*K + k]) and from pose k to pose k' > k of the same primitive
-     * (disp[(p*K + k)*K + k']), rounded up */
+    /* loop section (fp_branch_tables): the farthest any point of the rectangle moves from the start pose to a
+     * checked pose j <= k of primitive p (disp0[p*K + k]) and from pose k to a pose j in (k, k'] of the same
+     * primitive (disp[(p*K + k)*K + k'], k' > k), rounded up: nondecreasing in k' */
     double *disp0, *disp;
-    /* and from pose k' of primitive p - 1 to pose k of primitive p (dprev[(p*K + k)*K + k'], p >= 1) */
-    double *dprev;
-    Py_ssize_t *cert_k; /* scratch for fp_branches_core: 2*K (the previous and this branch's checked poses) */
-    double *cert_b;
     /* set_box: the rectangle in the vehicle frame and the buckets of edges near its centre (fp_pose_box) */
     int have_box;
     double bx0, bx1, bh, bcx, brc, bbucket, bcap;
     Py_ssize_t bnbx, bnby, btw;
     int64_t *btable;
+    /* fpcheck: each edge's line, (nx, ny, o): unit normal n and n . a (0, 0, 0 for a point), for fp_box_edge */
+    double *eline;
 } FootprintObject;
 
 static int fp_branch_tables(FootprintObject *k); /* loop section, below */
@@ -735,11 +733,9 @@ static void Footprint_dealloc(FootprintObject *self) {
     PyMem_Free(self->disc_lb);
     PyMem_Free(self->br);
     PyMem_Free(self->btable);
+    PyMem_Free(self->eline);
     PyMem_Free(self->disp0);
     PyMem_Free(self->disp);
-    PyMem_Free(self->dprev);
-    PyMem_Free(self->cert_k);
-    PyMem_Free(self->cert_b);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -808,10 +804,21 @@ static int Footprint_init(FootprintObject *self, PyObject *args, PyObject *kwds)
     self->pts = (fp_point *)PyMem_Malloc(sizeof(fp_point) * (size_t)(npts > 0 ? npts : 1));
     self->active = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)self->npc);
     self->disc_lb = (double *)PyMem_Malloc(sizeof(double) * (size_t)(self->nd > 0 ? self->nd : 1));
+    self->eline = (double *)PyMem_Malloc(sizeof(double) * 3 * (size_t)self->ne);
     if (self->near == NULL || self->near_sub == NULL || self->pts == NULL || self->active == NULL ||
-        self->disc_lb == NULL) {
+        self->disc_lb == NULL || self->eline == NULL) {
         PyErr_NoMemory();
         return -1;
+    }
+    for (Py_ssize_t i = 0; i < self->ne; i++) {
+        const double ax = self->ea[2 * i], ay = self->ea[2 * i + 1];
+        const double dx = self->eb[2 * i] - ax, dy = self->eb[2 * i + 1] - ay;
+        const double len = sqrt(dx * dx + dy * dy);
+        double *l = self->eline + 3 * i;
+        l[0] = len > 0.0 && isfinite(len) ? -dy / len : 0.0;
+        l[1] = len > 0.0 && isfinite(len) ? dx / len : 0.0;
+        l[2] = l[0] * ax + l[1] * ay;
+        if (!isfinite(l[2])) l[0] = l[1] = l[2] = 0.0;
     }
     return 0;
 }
@@ -1128,6 +1135,56 @@ static inline int fp_segment_meets_box(double px, double py, double qx, double q
     return 1;
 }
 
+/* (fpcheck) The distance from the solid rectangle of set_box at pose (px, py) (heading cosine c, sine s) to
+ * edge id, or a lower bound on it greater than lim: a gap between the two along one axis (the edge's normal, or
+ * the rectangle's length or width) when it is greater than lim.  The rectangle and the edge are convex, so no
+ * gap between their projections on a line exceeds their distance (rounding moves a gap by ~1e-15 of the map's
+ * size, far inside EPS).  0 when they meet.  The exact distance is the least of the six point-to-box and
+ * corner-to-segment distances, compared squared with one sqrt of the least (sqrt is correctly rounded and
+ * monotone, so that is the least of the six square roots, bit for bit). */
+static inline double fp_box_edge(const FootprintObject *k, Py_ssize_t id, double px, double py, double c, double s,
+                                 double lim) {
+    /* the gap between the rectangle and the edge's line: |n . centre - o| - the rectangle's half extent along n */
+    const double *l = k->eline + 3 * id, hx = 0.5 * (k->bx1 - k->bx0);
+    const double ctx = px + c * k->bcx, cty = py + s * k->bcx;
+    double g = fabs(l[0] * ctx + l[1] * cty - l[2]) -
+               (hx * fabs(l[0] * c + l[1] * s) + k->bh * fabs(l[1] * c - l[0] * s));
+    if (g > lim) return g;
+    const double ax = k->ea[2 * id] - px, ay = k->ea[2 * id + 1] - py;
+    const double bx = k->eb[2 * id] - px, by = k->eb[2 * id + 1] - py;
+    const double au = c * ax + s * ay, av = -s * ax + c * ay, bu = c * bx + s * by, bv = -s * bx + c * by;
+    const double x0 = k->bx0, x1 = k->bx1, h = k->bh;
+    /* the gap on each side (negative when the ends are not both beyond it) */
+    double t = x0 - (au > bu ? au : bu);
+    if (t > g) g = t;
+    t = (au < bu ? au : bu) - x1;
+    if (t > g) g = t;
+    t = -h - (av > bv ? av : bv);
+    if (t > g) g = t;
+    t = (av < bv ? av : bv) - h;
+    if (t > g) g = t;
+    if (g > lim) return g;
+    if (fp_segment_meets_box(au, av, bu, bv, x0, x1, h)) return 0.0;
+    double v = fp_point_box2(au, av, x0, x1, h), w = fp_point_box2(bu, bv, x0, x1, h);
+    if (w < v) v = w;
+    const double cu[4] = {x0, x1, x1, x0}, cv[4] = {-h, -h, h, h};
+    for (int i = 0; i < 4; i++) {
+        w = fp_point_segment2(cu[i], cv[i], au, av, bu, bv);
+        if (w < v) v = w;
+    }
+    return sqrt(v);
+}
+
+/* An edge near a checked pose of footprint_branches: its distance (or a lower bound) from the rectangle at the
+ * pose it was last measured at, and the first checked pose that measurement does not prove clear of it (see
+ * fp_branches_core). */
+typedef struct {
+    Py_ssize_t id, next;
+    double d;
+} fp_near;
+/* At most this many edges are followed one by one from a pose; the rest are bounded together. */
+#define FP_NEAR_MAX 32
+
 /* The footprint test of one pose, exactly: the distance from the solid rectangle to every obstacle edge (and
  * every edge of the bounds) near it.  Returns 1 when some distance is <= thr (or the rectangle's centre is
  * off the map), else 0 with *bound = a lower bound on the distance from the rectangle to all of them:
@@ -1138,9 +1195,14 @@ static inline int fp_segment_meets_box(double px, double py, double qx, double q
  * A rectangle wholly inside an obstacle fails (see the end).  A solid rectangle is no farther from an edge
  * than its boundary is, so this never passes a pose the boundary test of fp_pose_hits fails; it fails one
  * that test passes only when an edge lies wholly inside the rectangle, which no motion from a free start can
- * reach (footprint.py). */
-static int fp_pose_box(FootprintObject *k, double px, double py, double c, double s, double *bound) {
+ * reach (footprint.py).
+ * With nmax > 0 (footprint_branches), the first nmax edges measured within *bound are not counted in it but
+ * returned in near[0..*n_near) with their distances (next unset): *bound is then a lower bound on the distance
+ * to every edge but those.  The pass/fail outcome is the same. */
+static int fp_pose_scan(FootprintObject *k, double px, double py, double c, double s, double *bound, fp_near *near,
+                        int nmax, int *n_near) {
     const double cx = px + c * k->bcx, cy = py + s * k->bcx;
+    if (n_near != NULL) *n_near = 0;
     if (!(cx > 0.0 && cx < k->width && cy > 0.0 && cy < k->height)) return 1;
     fp_point q;
     const double zero[2] = {k->bcx, 0.0};
@@ -1158,37 +1220,31 @@ static int fp_pose_box(FootprintObject *k, double px, double py, double c, doubl
     const int64_t *row = k->btable + (iy * k->bnbx + ix) * k->btw;
     const Py_ssize_t dummy = k->ne - 1;
     double d = k->bcap;
+    int n = 0;
     for (Py_ssize_t e = 0; e < k->btw; e++) {
         const Py_ssize_t id = (Py_ssize_t)row[e];
         if (id == dummy) break;
-        const double ax = k->ea[2 * id] - px, ay = k->ea[2 * id + 1] - py;
-        const double bx = k->eb[2 * id] - px, by = k->eb[2 * id + 1] - py;
-        const double au = c * ax + s * ay, av = -s * ax + c * ay, bu = c * bx + s * by, bv = -s * bx + c * by;
-        const double x0 = k->bx0, x1 = k->bx1, h = k->bh;
-        /* quick reject: both ends beyond the box on the same side by more than d */
-        if ((au < x0 - d && bu < x0 - d) || (au > x1 + d && bu > x1 + d) || (av < -h - d && bv < -h - d) ||
-            (av > h + d && bv > h + d))
-            continue;
-        if (fp_segment_meets_box(au, av, bu, bv, x0, x1, h)) return 1;
-        /* (loop) the six distances compared squared, one sqrt of the least: sqrt is correctly rounded and
-         * monotone, so that is the least of the six square roots, bit for bit */
-        double v = fp_point_box2(au, av, x0, x1, h), w = fp_point_box2(bu, bv, x0, x1, h);
-        if (w < v) v = w;
-        const double cu[4] = {x0, x1, x1, x0}, cv[4] = {-h, -h, h, h};
-        for (int i = 0; i < 4; i++) {
-            w = fp_point_segment2(cu[i], cv[i], au, av, bu, bv);
-            if (w < v) v = w;
+        const double v = fp_box_edge(k, id, px, py, c, s, d);
+        if (!(v <= d)) continue; /* (v > d: no change) */
+        if (!(v > k->thr)) return 1;
+        if (n < nmax) {
+            near[n].id = id;
+            near[n++].d = v;
+        } else {
+            d = v;
         }
-        v = sqrt(v);
-        if (v < d) d = v;
-        if (!(d > k->thr)) return 1;
     }
     /* No edge within d > thr: the rectangle is wholly outside every obstacle or wholly inside one, and its
      * centre is then more than h from the obstacles' boundary, so the centre cell's exact clearance (0 inside)
      * tells which: inside it is 0; outside it is at least h + d - rmax (or the cap). */
     if (!(q.clr >= 0.5 * k->bh)) return 1;
     *bound = d;
+    if (n_near != NULL) *n_near = n;
     return 0;
+}
+
+static int fp_pose_box(FootprintObject *k, double px, double py, double c, double s, double *bound) {
+    return fp_pose_scan(k, px, py, c, s, bound, NULL, 0, NULL);
 }
 
 /* set_box(x0, x1, h, bucket, nbx, nby, table int64[nbx*nby*tw], tw, reach): the rectangle [x0, x1] x [-h, h]
@@ -1271,10 +1327,6 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
 }
 
 /* ===== loop: the branch checks' hot path (footprint_branches, fp_branch_tables) ===== */
-/* The displacement tables of set_branches' poses for the rectangle of set_box (both given): a rigid motion
- * moves every point of the rectangle by at most what it moves one of its corners (|(R - I) a + t| is convex
- * in a), computed in the start pose's frame and rounded up by a relative 1e-9 and 1e-12 m (far above the
- * rounding of these few operations).  Returns -1 with MemoryError set. */
 /* The largest distance between a corner of the rectangle at pose qa and the same corner at pose qb (poses as
  * (u, v, cos, sin) in one frame), rounded up by a relative 1e-9 and 1e-12 m (far above the rounding of these few
  * operations): a rigid motion moves no point of the rectangle farther than one of its corners
@@ -1291,45 +1343,64 @@ static double fp_corner_move(const FootprintObject *k, const double *qa, const d
     return m * (1.0 + 1e-9) + 1e-12;
 }
 
-/* The displacement tables of set_branches' poses for the rectangle of set_box (once both are given).
+/* The displacement tables of set_branches' poses for the rectangle of set_box (once both are given), each row
+ * a running maximum (so a bound on the moves to every pose up to k', searched by bisection in fp_next).
  * Returns -1 with MemoryError set. */
 static int fp_branch_tables(FootprintObject *k) {
     if (k->br == NULL || !k->have_box) return 0;
     const Py_ssize_t P = k->bP, K = k->bK;
     double *d0 = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K));
     double *d = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
-    double *dp = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
-    Py_ssize_t *ck = (Py_ssize_t *)PyMem_Malloc(sizeof(Py_ssize_t) * (size_t)(2 * K));
-    double *cb = (double *)PyMem_Malloc(sizeof(double) * (size_t)(2 * K));
-    if (d0 == NULL || d == NULL || dp == NULL || ck == NULL || cb == NULL) {
+    if (d0 == NULL || d == NULL) {
         PyMem_Free(d0);
         PyMem_Free(d);
-        PyMem_Free(dp);
-        PyMem_Free(ck);
-        PyMem_Free(cb);
         PyErr_NoMemory();
         return -1;
     }
     const double origin[4] = {0.0, 0.0, 1.0, 0.0};
-    for (Py_ssize_t i = 0; i < P * K; i++) d0[i] = fp_corner_move(k, origin, k->br + 4 * i);
-    for (Py_ssize_t p = 0; p < P; p++)
-        for (Py_ssize_t a = 0; a < K; a++)
-            for (Py_ssize_t b = 0; b < K; b++) {
-                d[(p * K + a) * K + b] = fp_corner_move(k, k->br + 4 * (p * K + a), k->br + 4 * (p * K + b));
-                dp[(p * K + a) * K + b] =
-                    p == 0 ? INFINITY : fp_corner_move(k, k->br + 4 * ((p - 1) * K + b), k->br + 4 * (p * K + a));
+    for (Py_ssize_t p = 0; p < P; p++) {
+        double m = 0.0;
+        for (Py_ssize_t j = 0; j < K; j++) {
+            const double v = fp_corner_move(k, origin, k->br + 4 * (p * K + j));
+            if (v > m) m = v;
+            d0[p * K + j] = m;
+        }
+        for (Py_ssize_t a = 0; a < K; a++) {
+            double *row = d + (p * K + a) * K;
+            m = 0.0;
+            for (Py_ssize_t b = 0; b <= a; b++) row[b] = INFINITY; /* (not used) */
+            for (Py_ssize_t b = a + 1; b < K; b++) {
+                const double v = fp_corner_move(k, k->br + 4 * (p * K + a), k->br + 4 * (p * K + b));
+                if (v > m) m = v;
+                row[b] = m;
             }
+        }
+    }
     PyMem_Free(k->disp0);
     PyMem_Free(k->disp);
-    PyMem_Free(k->dprev);
-    PyMem_Free(k->cert_k);
-    PyMem_Free(k->cert_b);
     k->disp0 = d0;
     k->disp = d;
-    k->dprev = dp;
-    k->cert_k = ck;
-    k->cert_b = cb;
     return 0;
+}
+
+/* The first checked pose from `from` on (< K) that a measurement d made at pose m does not prove clear (with
+ * the poses before it), K when none: D[j] bounds how far the rectangle moves from m to every checked pose in
+ * [from, j] (a row of the displacement tables, nondecreasing from `from` on, so d - D[j] > need holds on a
+ * prefix: bisection). */
+static inline Py_ssize_t fp_next(const double *D, Py_ssize_t from, Py_ssize_t K, double d, double need) {
+    /* (most measurements cover a pose or two, or the whole branch: those first) */
+    if (from < K && d - D[K - 1] > need) return K;
+    for (int i = 0; i < 2; i++, from++)
+        if (from >= K || !(d - D[from] > need)) return from;
+    Py_ssize_t hi = K;
+    while (from < hi) {
+        const Py_ssize_t mid = from + (hi - from) / 2;
+        if (d - D[mid] > need)
+            from = mid + 1;
+        else
+            hi = mid;
+    }
+    return from;
 }
 
 /* Per primitive p of set_branches, how many of its checked poses pass before the first failing one (K when
@@ -1338,49 +1409,87 @@ static int fp_branch_tables(FootprintObject *k) {
  * Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa, s0 ca + c0 sa) of
  * angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which moves no point of
  * the rectangle by more than ~1e-15 of its size, far inside the check's EPS.
- * Certificates: fp_pose_box's bound at a passing pose is a lower bound on the distance from its rectangle to
- * every edge, so a pose whose rectangle is everywhere within D of that one's (the displacement tables) with
- * bound - D > need = thr + skip_margin passes too (its rectangle stays more than thr from every edge, so it
- * cannot have crossed one, and the bounds' own edges keep it on the map).  The start pose is checked once
- * (a node's pose passed when it was reached); each branch then keeps its last checked pose's bound. */
+ * Certificates, edge by edge.  fp_pose_scan at a pose m (the start pose, then a branch's pose whenever the
+ * one before no longer covers it) measures every edge listed near the rectangle: it returns the near edges
+ * with their distances and a lower bound `rest` on the distance to all the others.  A distance d measured
+ * at m proves the edge farther than thr from the rectangle at every pose k that the rectangle reaches moving
+ * by at most D(m, k) (the displacement tables) with d - D(m, k) > need = thr + skip_margin: every point of
+ * it is within D of a point of the rectangle at m.  So a checked pose k is decided by measuring (exactly,
+ * fp_box_edge) only the near edges whose last measurement no longer covers k, and the scan is repeated only
+ * where rest no longer covers k; a pose passes when every edge is proven farther than thr, exactly the
+ * condition of fp_pose_box (the near edges are measured there, the others are farther than rest - D > thr:
+ * the bounds' edges among them, so the rectangle stays on the map, and a rectangle moved in checked steps
+ * from a free pose with its boundary never within thr of an edge cannot have entered an obstacle, see
+ * footprint.py).  The start pose is scanned once (a node's pose passed when it was reached). */
 static void fp_branches_core(FootprintObject *self, double x0, double y0, double c0, double s0, Py_ssize_t *out) {
     const Py_ssize_t P = self->bP, K = self->bK;
-    const double need = self->thr + self->skip_margin;
-    double b0 = -INFINITY;
-    if (fp_pose_box(self, x0, y0, c0, s0, &b0)) b0 = -INFINITY;
-    /* the previous branch's checked poses and bounds (cert_k/cert_b[0..n_prev)), then this one's after them */
-    Py_ssize_t n_prev = 0;
-    Py_ssize_t *pk = self->cert_k, *ok = self->cert_k + K;
-    double *pb = self->cert_b, *ob = self->cert_b + K;
+    const double need = self->thr + self->skip_margin, thr = self->thr;
+    fp_near start[FP_NEAR_MAX], near[FP_NEAR_MAX];
+    int n0 = 0;
+    double rest0 = -INFINITY;
+    if (fp_pose_scan(self, x0, y0, c0, s0, &rest0, start, FP_NEAR_MAX, &n0)) {
+        rest0 = -INFINITY;
+        n0 = 0;
+    }
     for (Py_ssize_t p = 0; p < P; p++) {
         const double *d0 = self->disp0 + p * K;
         const double *dd = self->disp + p * K * K;
-        const double *dp = self->dprev + p * K * K;
-        Py_ssize_t k = 0, n_own = 0, i = 0;
-        for (; k < K; k++) {
-            if (b0 - d0[k] > need) continue;
-            if (n_own > 0 && ob[n_own - 1] - dd[ok[n_own - 1] * K + k] > need) continue;
-            /* the previous branch's two checked poses nearest to k along it (any certificate is sound to use) */
-            while (i + 1 < n_prev && pk[i + 1] <= k) i++;
-            if (n_prev > 0 && pb[i] - dp[k * K + pk[i]] > need) continue;
-            if (i + 1 < n_prev && pb[i + 1] - dp[k * K + pk[i + 1]] > need) continue;
+        /* the start pose's measurements, followed along this branch (an edge proven clear of the whole branch
+         * is dropped) */
+        int n = 0;
+        Py_ssize_t k = fp_next(d0, 0, K, rest0, need), rest_next = k;
+        for (int i = 0; i < n0; i++) {
+            const Py_ssize_t next = fp_next(d0, 0, K, start[i].d, need);
+            if (next >= K) continue;
+            near[n] = start[i];
+            near[n++].next = next;
+            if (next < k) k = next;
+        }
+        while (k < K) {
             const double *q = self->br + 4 * (p * K + k);
             const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
             const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
-            double bound;
-            if (fp_pose_box(self, px, py, c, s, &bound)) break;
-            ok[n_own] = k;
-            ob[n_own++] = bound;
+            const double *Dk = dd + k * K;
+            Py_ssize_t next;
+            int m = 0;
+            if (k >= rest_next) { /* a new scan: its edges replace the ones followed so far */
+                double rest;
+                if (fp_pose_scan(self, px, py, c, s, &rest, near, FP_NEAR_MAX, &n)) break;
+                next = rest_next = fp_next(Dk, k + 1, K, rest, need);
+                for (int i = 0; i < n; i++) {
+                    const Py_ssize_t e_next = fp_next(Dk, k + 1, K, near[i].d, need);
+                    if (e_next >= K) continue;
+                    near[m] = near[i];
+                    near[m++].next = e_next;
+                    if (e_next < next) next = e_next;
+                }
+            } else {
+                next = rest_next;
+                int hit = 0;
+                for (int i = 0; i < n; i++) {
+                    Py_ssize_t e_next = near[i].next;
+                    if (e_next == k) {
+                        /* (a gap above thr decides the pose: it serves as the measurement) */
+                        const double v = fp_box_edge(self, near[i].id, px, py, c, s, thr);
+                        if (!(v > thr)) {
+                            hit = 1;
+                            break;
+                        }
+                        near[i].d = v;
+                        e_next = fp_next(Dk, k + 1, K, v, need);
+                        if (e_next >= K) continue;
+                        near[i].next = e_next;
+                    }
+                    if (m != i) near[m] = near[i];
+                    m++;
+                    if (e_next < next) next = e_next;
+                }
+                if (hit) break;
+            }
+            n = m;
+            k = next;
         }
         out[p] = k;
-        /* this branch's certificates become the previous ones */
-        Py_ssize_t *tk = pk;
-        double *tb = pb;
-        pk = ok;
-        pb = ob;
-        ok = tk;
-        ob = tb;
-        n_prev = n_own;
     }
 }
 

@@ -64,6 +64,10 @@ Compiled.  When hastar_cli/native/_kernels.c is built, ``FootprintKernel`` decid
 each pose with this code's arithmetic and reaches the same answer (the
 argument is in that file; ``tests/test_kernels_footprint.py`` compares the
 two), and the distance field and the edge buckets are built there too.
+The search's branch checks (``branch_hits``/``branch_free``) test the solid
+rectangle against the edges there (fp_pose_box: the same outcome for any pose
+reached from a free one) and measure, along a branch, only the edges whose last
+measurement no longer proves them clear (fp_branches_core).
 ``FootprintChecker(..., kernels=None)`` runs the numpy code.
 """
 
@@ -79,8 +83,10 @@ from hastar_cli.planning.occupancy import OccupancyMap
 #: Absolute slack (m) against floating-point rounding.
 EPS = 1e-9
 #: m: how far beyond the check's threshold the compiled exact test looks for edges (the most one pose's
-#: clearance can prove for the poses after it, see set_box in _kernels.c)
-BOX_SKIP = 1.0
+#: clearance can prove for the poses after it, see set_box in _kernels.c).  2 m: about the farthest a corner
+#: moves along one primitive (1-1.8 m on the TPCAP car), so the edges measured at a branch's start pose cover
+#: most of the branch (fp_branches_core); 1 m cost TPCAP case 19's branch checks 8 % more instructions, 2.5 m 1 %.
+BOX_SKIP = 2.0
 
 
 def _lib(lib):
