@@ -709,10 +709,11 @@ typedef struct {
     double *br;
     Py_ssize_t bP, bK;
     double step_move; /* set_branches: the largest move of a body point between consecutive checked poses */
-    /* loop section (fp_branch_tables): the farthest any point of the rectangle moves from the start pose to a
-     * checked pose j <= k of primitive p (disp0[p*K + k]) and from pose k to a pose j in (k, k'] of the same
-     * primitive (disp[(p*K + k)*K + k'], k' > k), rounded up: nondecreasing in k' */
-    double *disp0, *disp;
+    /* loop section (fp_branch_tables): the farthest any point of the rectangle moves from one checked pose of
+     * primitive p to the next (the start pose to its first, too), rounded up: bstep[p]; scratch for
+     * fp_branches_core: bhead[K] */
+    double *bstep;
+    int *bhead;
     /* set_box: the rectangle in the vehicle frame and the buckets of edges near its centre (fp_pose_box) */
     int have_box;
     double bx0, bx1, bh, bcx, brc, bbucket, bcap;
@@ -734,8 +735,8 @@ static void Footprint_dealloc(FootprintObject *self) {
     PyMem_Free(self->br);
     PyMem_Free(self->btable);
     PyMem_Free(self->eline);
-    PyMem_Free(self->disp0);
-    PyMem_Free(self->disp);
+    PyMem_Free(self->bstep);
+    PyMem_Free(self->bhead);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -1326,7 +1327,7 @@ static PyObject *Footprint_set_branches(FootprintObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
-/* ===== loop: the branch checks' hot path (footprint_branches, fp_branch_tables) ===== */
+/* ===== loop: the branch checks' hot path (footprint_branches, fp_branch_tables, fp_next) ===== */
 /* The largest distance between a corner of the rectangle at pose qa and the same corner at pose qb (poses as
  * (u, v, cos, sin) in one frame), rounded up by a relative 1e-9 and 1e-12 m (far above the rounding of these few
  * operations): a rigid motion moves no point of the rectangle farther than one of its corners
@@ -1343,17 +1344,16 @@ static double fp_corner_move(const FootprintObject *k, const double *qa, const d
     return m * (1.0 + 1e-9) + 1e-12;
 }
 
-/* The displacement tables of set_branches' poses for the rectangle of set_box (once both are given), each row
- * a running maximum (so a bound on the moves to every pose up to k', searched by bisection in fp_next).
- * Returns -1 with MemoryError set. */
+/* The step table of set_branches' poses for the rectangle of set_box (once both are given).  Returns -1 with
+ * MemoryError set. */
 static int fp_branch_tables(FootprintObject *k) {
     if (k->br == NULL || !k->have_box) return 0;
     const Py_ssize_t P = k->bP, K = k->bK;
-    double *d0 = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K));
-    double *d = (double *)PyMem_Malloc(sizeof(double) * (size_t)(P * K * K));
-    if (d0 == NULL || d == NULL) {
-        PyMem_Free(d0);
-        PyMem_Free(d);
+    double *st = (double *)PyMem_Malloc(sizeof(double) * (size_t)P);
+    int *head = (int *)PyMem_Malloc(sizeof(int) * (size_t)K);
+    if (st == NULL || head == NULL) {
+        PyMem_Free(st);
+        PyMem_Free(head);
         PyErr_NoMemory();
         return -1;
     }
@@ -1361,46 +1361,29 @@ static int fp_branch_tables(FootprintObject *k) {
     for (Py_ssize_t p = 0; p < P; p++) {
         double m = 0.0;
         for (Py_ssize_t j = 0; j < K; j++) {
-            const double v = fp_corner_move(k, origin, k->br + 4 * (p * K + j));
+            const double *prev = j == 0 ? origin : k->br + 4 * (p * K + j - 1);
+            const double v = fp_corner_move(k, prev, k->br + 4 * (p * K + j));
             if (v > m) m = v;
-            d0[p * K + j] = m;
         }
-        for (Py_ssize_t a = 0; a < K; a++) {
-            double *row = d + (p * K + a) * K;
-            m = 0.0;
-            for (Py_ssize_t b = 0; b <= a; b++) row[b] = INFINITY; /* (not used) */
-            for (Py_ssize_t b = a + 1; b < K; b++) {
-                const double v = fp_corner_move(k, k->br + 4 * (p * K + a), k->br + 4 * (p * K + b));
-                if (v > m) m = v;
-                row[b] = m;
-            }
-        }
+        st[p] = m * (1.0 + 1e-9);
     }
-    PyMem_Free(k->disp0);
-    PyMem_Free(k->disp);
-    k->disp0 = d0;
-    k->disp = d;
+    PyMem_Free(k->bstep);
+    PyMem_Free(k->bhead);
+    k->bstep = st;
+    k->bhead = head;
     return 0;
 }
 
-/* The first checked pose from `from` on (< K) that a measurement d made at pose m does not prove clear (with
- * the poses before it), K when none: D[j] bounds how far the rectangle moves from m to every checked pose in
- * [from, j] (a row of the displacement tables, nondecreasing from `from` on, so d - D[j] > need holds on a
- * prefix: bisection). */
-static inline Py_ssize_t fp_next(const double *D, Py_ssize_t from, Py_ssize_t K, double d, double need) {
-    /* (most measurements cover a pose or two, or the whole branch: those first) */
-    if (from < K && d - D[K - 1] > need) return K;
-    for (int i = 0; i < 2; i++, from++)
-        if (from >= K || !(d - D[from] > need)) return from;
-    Py_ssize_t hi = K;
-    while (from < hi) {
-        const Py_ssize_t mid = from + (hi - from) / 2;
-        if (d - D[mid] > need)
-            from = mid + 1;
-        else
-            hi = mid;
-    }
-    return from;
+/* The first checked pose after pose m (-1: the start pose) that a distance d measured at m does not prove
+ * clear, capped at K: m + 1 + j for the largest j with j * step < d - need.  A point of the rectangle moves
+ * at most step from one checked pose to the next (a rigid motion moves no point farther than one of the
+ * corners, |(R - I) a + t| being convex in a; fp_corner_move), so at most i * step from pose m to pose m + i,
+ * and the rectangle there stays farther than d - i * step > need from the edge.  (step carries a relative
+ * 1e-9 over the table's rounded-up moves, far above the rounding of this division.) */
+static inline Py_ssize_t fp_next(Py_ssize_t m, Py_ssize_t K, double d, double need, double step) {
+    const double r = (d - need) / step;
+    const Py_ssize_t j = r > 0.0 ? (r < (double)K ? (Py_ssize_t)r : K) : 0;
+    return m + 1 + j < K ? m + 1 + j : K;
 }
 
 /* Per primitive p of set_branches, how many of its checked poses pass before the first failing one (K when
@@ -1409,22 +1392,25 @@ static inline Py_ssize_t fp_next(const double *D, Py_ssize_t from, Py_ssize_t K,
  * Pose k sits at (x0 + c0 u - s0 v, y0 + s0 u + c0 v) with the rotation (c0 ca - s0 sa, s0 ca + c0 sa) of
  * angle psi + a: the rotation's entries differ from cos/sin(psi + a) by a few ulps, which moves no point of
  * the rectangle by more than ~1e-15 of its size, far inside the check's EPS.
- * Certificates, edge by edge.  fp_pose_scan at a pose m (the start pose, then a branch's pose whenever the
- * one before no longer covers it) measures every edge listed near the rectangle: it returns the near edges
- * with their distances and a lower bound `rest` on the distance to all the others.  A distance d measured
- * at m proves the edge farther than thr from the rectangle at every pose k that the rectangle reaches moving
- * by at most D(m, k) (the displacement tables) with d - D(m, k) > need = thr + skip_margin: every point of
- * it is within D of a point of the rectangle at m.  So a checked pose k is decided by measuring (exactly,
- * fp_box_edge) only the near edges whose last measurement no longer covers k, and the scan is repeated only
- * where rest no longer covers k; a pose passes when every edge is proven farther than thr, exactly the
- * condition of fp_pose_box (the near edges are measured there, the others are farther than rest - D > thr:
- * the bounds' edges among them, so the rectangle stays on the map, and a rectangle moved in checked steps
- * from a free pose with its boundary never within thr of an edge cannot have entered an obstacle, see
- * footprint.py).  The start pose is scanned once (a node's pose passed when it was reached). */
+ * Certificates, edge by edge (fpcheck).  fp_pose_scan at a pose m (the start pose, then a branch's pose
+ * whenever the one before no longer covers it) measures every edge listed near the rectangle: it returns the
+ * near edges with their distances and a lower bound `rest` on the distance to all the others.  A distance d
+ * measured at m proves the edge farther than d - D from the rectangle at any pose it reaches moving every
+ * point by at most D, and D <= i * bstep[p] at the i-th checked pose after m (fp_next); so a checked pose k
+ * is decided by measuring (fp_box_edge) only the near edges whose last measurement no longer covers it (each
+ * filed under the pose it is due at), and the scan is repeated only where rest no longer covers k.  A pose
+ * passes when every edge is proven farther than thr, exactly the condition of fp_pose_box: the near edges
+ * are measured there, the others are farther than rest - D > need = thr + skip_margin -- the bounds' edges
+ * among them, so the rectangle stays on the map -- and a rectangle moved in checked steps from a free pose,
+ * its boundary never within thr of an edge, cannot have entered an obstacle (footprint.py).  The start pose
+ * is scanned once (a node's pose passed when it was reached). */
 static void fp_branches_core(FootprintObject *self, double x0, double y0, double c0, double s0, Py_ssize_t *out) {
     const Py_ssize_t P = self->bP, K = self->bK;
     const double need = self->thr + self->skip_margin, thr = self->thr;
+    /* the edges followed: near[i], filed under the checked pose each must be measured at next (head[k], then
+     * link[i]: a list per pose) */
     fp_near start[FP_NEAR_MAX], near[FP_NEAR_MAX];
+    int link[FP_NEAR_MAX], *head = self->bhead;
     int n0 = 0;
     double rest0 = -INFINITY;
     if (fp_pose_scan(self, x0, y0, c0, s0, &rest0, start, FP_NEAR_MAX, &n0)) {
@@ -1432,69 +1418,68 @@ static void fp_branches_core(FootprintObject *self, double x0, double y0, double
         n0 = 0;
     }
     for (Py_ssize_t p = 0; p < P; p++) {
-        const double *d0 = self->disp0 + p * K;
-        const double *dd = self->disp + p * K * K;
-        /* the start pose's measurements, followed along this branch (an edge proven clear of the whole branch
-         * is dropped) */
+        const double step = self->bstep[p];
+        for (Py_ssize_t j = 0; j < K; j++) head[j] = -1;
+        /* first the start pose's measurements (an edge proven clear of the whole branch is dropped) */
         int n = 0;
-        Py_ssize_t k = fp_next(d0, 0, K, rest0, need), rest_next = k;
+        Py_ssize_t rest_next = fp_next(-1, K, rest0, need, step);
         for (int i = 0; i < n0; i++) {
-            const Py_ssize_t next = fp_next(d0, 0, K, start[i].d, need);
+            const Py_ssize_t next = fp_next(-1, K, start[i].d, need, step);
             if (next >= K) continue;
             near[n] = start[i];
-            near[n++].next = next;
-            if (next < k) k = next;
+            link[n] = head[next];
+            head[next] = n++;
         }
-        while (k < K) {
+        Py_ssize_t k = 0;
+        for (;;) {
+            while (k < rest_next && head[k] < 0) k++; /* (head[K..] is never read: rest_next <= K) */
+            if (k >= K) break;
             const double *q = self->br + 4 * (p * K + k);
             const double c = c0 * q[2] - s0 * q[3], s = s0 * q[2] + c0 * q[3];
             const double px = x0 + c0 * q[0] - s0 * q[1], py = y0 + s0 * q[0] + c0 * q[1];
-            const double *Dk = dd + k * K;
-            Py_ssize_t next;
-            int m = 0;
             if (k >= rest_next) { /* a new scan: its edges replace the ones followed so far */
                 double rest;
                 if (fp_pose_scan(self, px, py, c, s, &rest, near, FP_NEAR_MAX, &n)) break;
-                next = rest_next = fp_next(Dk, k + 1, K, rest, need);
+                rest_next = fp_next(k, K, rest, need, step);
+                for (Py_ssize_t j = k; j < K; j++) head[j] = -1;
+                int m = 0;
                 for (int i = 0; i < n; i++) {
-                    const Py_ssize_t e_next = fp_next(Dk, k + 1, K, near[i].d, need);
-                    if (e_next >= K) continue;
+                    const Py_ssize_t next = fp_next(k, K, near[i].d, need, step);
+                    if (next >= K) continue;
                     near[m] = near[i];
-                    near[m++].next = e_next;
-                    if (e_next < next) next = e_next;
+                    link[m] = head[next];
+                    head[next] = m++;
                 }
-            } else {
-                next = rest_next;
-                int hit = 0;
-                for (int i = 0; i < n; i++) {
-                    Py_ssize_t e_next = near[i].next;
-                    if (e_next == k) {
-                        /* (a gap above thr decides the pose: it serves as the measurement) */
-                        const double v = fp_box_edge(self, near[i].id, px, py, c, s, thr);
-                        if (!(v > thr)) {
-                            hit = 1;
-                            break;
-                        }
-                        near[i].d = v;
-                        e_next = fp_next(Dk, k + 1, K, v, need);
-                        if (e_next >= K) continue;
-                        near[i].next = e_next;
+                n = m;
+            } else { /* the edges due here */
+                int i = head[k], hit = 0;
+                head[k] = -1;
+                while (i >= 0) {
+                    const int after = link[i];
+                    /* (a gap above thr decides the pose: it serves as the measurement) */
+                    const double v = fp_box_edge(self, near[i].id, px, py, c, s, thr);
+                    if (!(v > thr)) {
+                        hit = 1;
+                        break;
                     }
-                    if (m != i) near[m] = near[i];
-                    m++;
-                    if (e_next < next) next = e_next;
+                    near[i].d = v;
+                    const Py_ssize_t next = fp_next(k, K, v, need, step);
+                    if (next < K) {
+                        link[i] = head[next];
+                        head[next] = i;
+                    }
+                    i = after;
                 }
                 if (hit) break;
             }
-            n = m;
-            k = next;
+            k++;
         }
         out[p] = k;
     }
 }
 
 static PyObject *footprint_branches(FootprintObject *self, PyObject *const *args, Py_ssize_t nargs, int free_only) {
-    if (!self->nbufs || self->br == NULL || !self->have_box || self->disp == NULL) {
+    if (!self->nbufs || self->br == NULL || !self->have_box || self->bstep == NULL) {
         PyErr_SetString(PyExc_RuntimeError, "FootprintKernel: set_branches and set_box first");
         return NULL;
     }

@@ -302,7 +302,7 @@ def test_compiled_heuristic_alike(seed, kind, weight, directions):
 @settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 10_000), st.sampled_from([0.05, 0.1]))
 def test_branch_hits_equal_a_pose_by_pose_check(seed, res):
-    """branch_hits (start-pose and neighbouring-branch certificates, displacement tables) gives the first failing
+    """branch_hits (edge-by-edge certificates from the start pose and along the branch) gives the first failing
     pose of every branch as checking each pose in turn does (obstacles too large for an edge to fit inside the
     rectangle, where the solid-rectangle test and the boundary test agree)."""
     rng = np.random.default_rng(seed)
@@ -328,6 +328,36 @@ def test_branch_hits_equal_a_pose_by_pose_check(seed, res):
         n_full += sum(k == prims.n_fine for k in want)
         n_cut += sum(0 < k < prims.n_fine for k in want)
     assert not starts or n_full + n_cut > 0
+
+
+@pytest.mark.slow
+@settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 10_000), st.sampled_from([0.05, 0.1]))
+def test_branch_hits_follow_many_near_edges(seed, res):
+    """branch_hits follows the edges near a branch one by one (re-measuring each only where its last distance no
+    longer proves it clear): on a cluttered lot of walls and slabs, starts hugging them, it gives every branch's
+    first failing pose as checking each pose in turn does.  (No polygon fits inside the rectangle: each is longer
+    than the car's diagonal, so the solid-rectangle and the boundary tests agree.)"""
+    rng = np.random.default_rng(seed)
+    polys = []
+    for _ in range(int(rng.integers(4, 12))):
+        c, s = math.cos(a := float(rng.uniform(-3, 3))), math.sin(a)
+        l, w = float(rng.uniform(5.2, 9.0)) / 2, float(rng.uniform(0.15, 3.0)) / 2
+        corners = np.array([[-l, -w], [l, -w], [l, w], [-l, w]]) @ np.array([[c, -s], [s, c]]).T
+        polys.append(corners + rng.uniform(0.0, SIZE, 2))
+    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
+    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
+    prims = build_primitives(VEH, [-0.75, -0.4, 0.0, 0.25, 0.75], [-1.0, 1.0], 1.5, 0.1, sampling)
+    ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
+    starts = [p for p in near_poses(rng, polys, 80, band=0.25) if ck.pose_free(p)][:25]
+    n_cut = 0
+    for pose in starts:
+        x, y, psi = map(float, pose)
+        got = list(ck.first_hits(x, y, psi, math.cos(psi), math.sin(psi)))
+        want = ck.free_prefix(pose).tolist()
+        assert got == want, (pose, got, want)
+        n_cut += sum(0 < k < prims.n_fine for k in want)
+    assert not starts or n_cut > 0
 
 
 def test_other_heuristics_are_left_alone():
