@@ -1197,9 +1197,9 @@ typedef struct {
  * than its boundary is, so this never passes a pose the boundary test of fp_pose_hits fails; it fails one
  * that test passes only when an edge lies wholly inside the rectangle, which no motion from a free start can
  * reach (footprint.py).
- * With nmax > 0 (footprint_branches), the first nmax edges measured within *bound are not counted in it but
- * returned in near[0..*n_near) with their distances (next unset): *bound is then a lower bound on the distance
- * to every edge but those.  The pass/fail outcome is the same. */
+ * With nmax > 0 (footprint_branches), the nearest edges measured within *bound (at most nmax) are not counted
+ * in it but returned in near[0..*n_near) with their distances (next unset): *bound is then a lower bound on the
+ * distance to every edge but those.  The pass/fail outcome is the same. */
 static int fp_pose_scan(FootprintObject *k, double px, double py, double c, double s, double *bound, fp_near *near,
                         int nmax, int *n_near) {
     const double cx = px + c * k->bcx, cy = py + s * k->bcx;
@@ -1221,7 +1221,7 @@ static int fp_pose_scan(FootprintObject *k, double px, double py, double c, doub
     const int64_t *row = k->btable + (iy * k->bnbx + ix) * k->btw;
     const Py_ssize_t dummy = k->ne - 1;
     double d = k->bcap;
-    int n = 0;
+    int n = 0, far = 0; /* near[far]: the farthest of the edges kept */
     for (Py_ssize_t e = 0; e < k->btw; e++) {
         const Py_ssize_t id = (Py_ssize_t)row[e];
         if (id == dummy) break;
@@ -1230,7 +1230,15 @@ static int fp_pose_scan(FootprintObject *k, double px, double py, double c, doub
         if (!(v > k->thr)) return 1;
         if (n < nmax) {
             near[n].id = id;
-            near[n++].d = v;
+            near[n].d = v;
+            if (n == 0 || v > near[far].d) far = n;
+            n++;
+        } else if (nmax > 0 && v < near[far].d) { /* keep the nearest: the farthest kept one joins the rest */
+            d = near[far].d;
+            near[far].id = id;
+            near[far].d = v;
+            for (int i = 0; i < n; i++)
+                if (near[i].d > near[far].d) far = i;
         } else {
             d = v;
         }

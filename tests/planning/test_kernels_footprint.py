@@ -20,7 +20,7 @@ from test_footprint import SIZE, VEH, near_poses, star_polygon
 from hastar_cli.geometry.vehicle import arc_poses
 from hastar_cli.native.kernels import KERNELS
 from hastar_cli.planning import reeds_shepp
-from hastar_cli.planning.collision.footprint import FootprintChecker
+from hastar_cli.planning.collision.footprint import FootprintChecker, segment_distance
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
 from hastar_cli.planning.primitives import SamplingPlan, build_primitives
 
@@ -358,6 +358,35 @@ def test_branch_hits_follow_many_near_edges(seed, res):
         assert got == want, (pose, got, want)
         n_cut += sum(0 < k < prims.n_fine for k in want)
     assert not starts or n_cut > 0
+
+
+@pytest.mark.parametrize("res", [0.05, 0.1])
+def test_branch_hits_keep_the_nearest_of_many_edges(res):
+    """Beside a comb of thin walls (more edges near the car than branch_hits follows one by one: it keeps the
+    nearest and bounds the rest together), every branch's first failing pose is the pose-by-pose check's."""
+    polys = [np.array([[x, 6.0], [x + 0.12, 6.0], [x + 0.12, 11.9], [x, 11.9]]) for x in np.arange(0.3, 11.5, 0.3)]
+    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
+    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
+    prims = build_primitives(VEH, [-0.75, -0.4, 0.0, 0.25, 0.75], [-1.0, 1.0], 2.5, 0.1, sampling)
+    ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
+    near = ck._box_reach - math.hypot((VEH.front_extent - VEH.rear_extent) / 2.0, VEH.half_width)
+    rng = np.random.default_rng(7)
+    poses = np.column_stack([rng.uniform(2.0, 9.0, 600), rng.uniform(2.0, 5.5, 600), rng.uniform(-3.2, 3.2, 600)])
+    starts = []
+    for p in poses:  # free, with more edges near the car than the 32 followed one by one
+        r = ck.rectangle(p)
+        d = segment_distance(r[:, None], np.roll(r, -1, 0)[:, None], ck.edges.a[None, :-1], ck.edges.b[None, :-1])
+        if (d.min(axis=0) < near).sum() > 32 and ck.pose_free(p):
+            starts.append(p)
+    assert len(starts) >= 10
+    n_cut = 0
+    for pose in starts:
+        x, y, psi = map(float, pose)
+        got = list(ck.first_hits(x, y, psi, math.cos(psi), math.sin(psi)))
+        want = ck.free_prefix(pose).tolist()
+        assert got == want, (pose, got, want)
+        n_cut += sum(0 < k < prims.n_fine for k in want)
+    assert n_cut > 0
 
 
 def test_other_heuristics_are_left_alone():

@@ -83,10 +83,11 @@ from hastar_cli.planning.occupancy import OccupancyMap
 #: Absolute slack (m) against floating-point rounding.
 EPS = 1e-9
 #: m: how far beyond the check's threshold the compiled exact test looks for edges (the most one pose's
-#: clearance can prove for the poses after it, see set_box in _kernels.c).  2 m: about the farthest a corner
-#: moves along one primitive (1-1.8 m on the TPCAP car), so the edges measured at a branch's start pose cover
-#: most of the branch (fp_branches_core); 1 m cost TPCAP case 19's branch checks 8 % more instructions, 2.5 m 1 %.
-BOX_SKIP = 2.0
+#: clearance can prove for the poses after it, see set_box in _kernels.c).  The edges measured at a branch's
+#: start pose then cover most of the branch (a corner moves 1-1.8 m along one TPCAP primitive), but a grid map
+#: lists every cell edge that far in each bucket.  Search instructions in the branch checks (callgrind): TPCAP
+#: case 19 354 M / 300 M / 283 M at 1 / 1.5 / 2 m, scenarios/maps/slam_lot_map.yaml 77 M / 100 M / 125 M.
+BOX_SKIP = 1.5
 
 
 def _lib(lib):
