@@ -28,7 +28,8 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
     "MapSpec": {
         "bounds": "[xmin, ymin, xmax, ymax] in metres; everything outside is occupied.",
         "resolution": "Occupancy grid cell size, metres.",
-        "obstacles": "Each a polygon [[x, y], ...] (at least 3 distinct vertices, simple) or a rectangle "
+        "obstacles": "Each a polygon [[x, y], ...] (at least 2 distinct vertices; a ring that is not simple is repaired, one "
+        "that encloses no area is a wall of no thickness) or a rectangle "
         "{center, size, heading}.",
         "ros_map": "A ROS map_server map file (YAML: image, resolution, origin, negate, thresholds, mode), relative "
         "to this file; bounds and resolution then default to the map's.",
@@ -75,7 +76,7 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
         "reverse_cost": "Multiplier on reverse motion when directions is both.",
         "direction_switch_cost": "Added to the cost at every gear change.",
         "heuristic": "quadratic (Eq. 10), reeds_shepp, holonomic, or max.",
-        "heuristic_weight": "Scales the length heuristics (1 = plain A*).",
+        "heuristic_weight": "Scales the length heuristics (1 = plain A*; default 2; unused by the quadratic heuristic).",
         "analytic_expansion": "Try a Reeds-Shepp curve from expanded nodes straight to the goal.",
         "analytic_interval": "Try it at every N-th expansion.",
         "retry": "Beyond the paper's configuration: retry on a finer lattice with shorter primitives when "
