@@ -64,6 +64,10 @@ Compiled.  When hastar_cli/native/_kernels.c is built, ``FootprintKernel`` decid
 each pose with this code's arithmetic and reaches the same answer (the
 argument is in that file; ``tests/test_kernels_footprint.py`` compares the
 two), and the distance field and the edge buckets are built there too.
+The search's branch checks (``branch_hits``/``branch_free``) test the solid
+rectangle against the edges there (fp_pose_box: the same outcome for any pose
+reached from a free one) and measure, along a branch, only the edges whose last
+measurement no longer proves them clear (fp_branches_core).
 ``FootprintChecker(..., kernels=None)`` runs the numpy code.
 """
 
@@ -79,8 +83,11 @@ from hastar_cli.planning.occupancy import OccupancyMap
 #: Absolute slack (m) against floating-point rounding.
 EPS = 1e-9
 #: m: how far beyond the check's threshold the compiled exact test looks for edges (the most one pose's
-#: clearance can prove for the poses after it, see set_box in _kernels.c)
-BOX_SKIP = 1.0
+#: clearance can prove for the poses after it, see set_box in _kernels.c).  The edges measured at a branch's
+#: start pose then cover most of the branch (a corner moves 1-1.8 m along one TPCAP primitive), but a grid map
+#: lists every cell edge that far in each bucket.  Search instructions in the branch checks (callgrind): TPCAP
+#: case 19 354 M / 300 M / 283 M at 1 / 1.5 / 2 m, scenarios/maps/slam_lot_map.yaml 77 M / 100 M / 125 M.
+BOX_SKIP = 1.5
 
 
 def _lib(lib):
