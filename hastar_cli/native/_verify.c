@@ -35,6 +35,10 @@
 
 #include "buffers.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 /* Squared distance from point (u, v) to the box [x0, x1] x [y0, y1] (0 inside). */
 static inline double point_box2(double u, double v, double x0, double x1, double y0, double y1) {
     double dx = u < x0 ? x0 - u : (u > x1 ? u - x1 : 0.0);
@@ -111,6 +115,38 @@ static inline double seg_at(const double *g, double x, double y, double c, doubl
     return box_segment2(c * ax + s * ay, -s * ax + c * ay, c * qx + s * qy, -s * qx + c * qy, x0, x1, y0, y1, cut);
 }
 
+/* Signed clearance of the rectangle at (x, y, heading cos c, sin s) to the map's edges: the least of its corners'
+ * distances inside the bounds (the corners are the rectangle's extreme points). */
+static inline double edge_at(double x, double y, double c, double s, double x0, double x1, double y0, double y1,
+                             double bx0, double by0, double bx1, double by1) {
+    double e = INFINITY;
+    const double cu[4] = {x0, x1, x1, x0}, cv[4] = {y0, y0, y1, y1};
+    for (int i = 0; i < 4; i++) {
+        const double X = x + c * cu[i] - s * cv[i], Y = y + s * cu[i] + c * cv[i];
+        double q = X - bx0;
+        if (bx1 - X < q) q = bx1 - X;
+        if (Y - by0 < q) q = Y - by0;
+        if (by1 - Y < q) q = by1 - Y;
+        if (q < e) e = q;
+    }
+    return e;
+}
+
+/* 0 when every window index in win[0:n] is below W, ptr is a non-decreasing table into ids[0:nids] and every id
+ * is below M; else -1 with a ValueError. */
+static int check_table(const int64_t *win, Py_ssize_t n, const int64_t *ptr, Py_ssize_t W, const int64_t *ids,
+                       Py_ssize_t nids, Py_ssize_t M, const char *who) {
+    int bad = 0;
+    for (Py_ssize_t k = 0; k < n && !bad; k++)
+        if (win[k] < 0 || win[k] >= W) bad = 1;
+    for (Py_ssize_t w = 0; w <= W && !bad; w++)
+        if (ptr[w] < 0 || ptr[w] > nids || (w > 0 && ptr[w] < ptr[w - 1])) bad = 1;
+    for (Py_ssize_t i = 0; i < nids && !bad; i++)
+        if (ids[i] < 0 || ids[i] >= M) bad = 1;
+    if (bad) PyErr_Format(PyExc_ValueError, "%s: window or segment index out of range", who);
+    return bad ? -1 : 0;
+}
+
 /*
  * clearances(poses: float64[n*3], n, trans: float64[n-1], box: (x0, x1, y0, y1) body frame,
  *            segs: float64[M*4] (ax, ay, bx, by), M, win: int64[n], ptr: int64[W+1], ids: int64[ptr[W]],
@@ -136,16 +172,9 @@ static PyObject *clearances(PyObject *self, PyObject *args) {
     double *lb = NULL;
     if (got == 8) {
         const int64_t *ptr = (const int64_t *)b[4].buf;
-        const int64_t *win = (const int64_t *)b[3].buf;
-        Py_ssize_t nids = b[5].len / 8;
-        for (Py_ssize_t k = 0; k < n && got == 8; k++)
-            if (win[k] < 0 || win[k] >= W) got = -1;
-        for (Py_ssize_t w = 0; w <= W && got == 8; w++)
-            if (ptr[w] < 0 || ptr[w] > nids || (w > 0 && ptr[w] < ptr[w - 1])) got = -1;
-        const int64_t *ids = (const int64_t *)b[5].buf;
-        for (Py_ssize_t i = 0; i < nids && got == 8; i++)
-            if (ids[i] < 0 || ids[i] >= M) got = -1;
-        if (got == -1) PyErr_SetString(PyExc_ValueError, "clearances: window or segment index out of range");
+        if (check_table((const int64_t *)b[3].buf, n, ptr, W, (const int64_t *)b[5].buf, b[5].len / 8, M,
+                        "clearances") < 0)
+            got = -1;
         else {
             Py_ssize_t most = 1;
             for (Py_ssize_t w = 0; w < W; w++)
@@ -173,18 +202,7 @@ static PyObject *clearances(PyObject *self, PyObject *args) {
     double travel = 0.0;
     for (Py_ssize_t k = 0; k < n; k++) {
         const double x = poses[3 * k], y = poses[3 * k + 1], c = cos(poses[3 * k + 2]), s = sin(poses[3 * k + 2]);
-        /* map edge: the corners are the rectangle's extreme points */
-        double e = INFINITY;
-        const double cu[4] = {x0, x1, x1, x0}, cv[4] = {y0, y0, y1, y1};
-        for (int i = 0; i < 4; i++) {
-            const double X = x + c * cu[i] - s * cv[i], Y = y + s * cu[i] + c * cv[i];
-            double q = X - bx0;
-            if (bx1 - X < q) q = bx1 - X;
-            if (Y - by0 < q) q = Y - by0;
-            if (by1 - Y < q) q = by1 - Y;
-            if (q < e) e = q;
-        }
-        edge[k] = e;
+        edge[k] = edge_at(x, y, c, s, x0, x1, y0, y1, bx0, by0, bx1, by1);
         const int64_t w = win[k];
         const int moved = k == 0 || win[k - 1] != w;
         if (moved || !(trans[k - 1] < INFINITY)) {
@@ -248,9 +266,115 @@ static PyObject *clearances(PyObject *self, PyObject *args) {
     Py_RETURN_NONE;
 }
 
+/* The pose at fraction t of a step (as hastar_cli.verify.motion.Motion.poses): m = x0, y0, psi0, s, k, dx, dy,
+ * dpsi, arc (1: the arc of length s and curvature k plus t * (dx, dy, dpsi); 0: p0 plus t * (dx, dy, dpsi)). */
+static inline void step_pose(const double *m, double t, double *out) {
+    double x = m[0], y = m[1], psi = m[2];
+    if (m[8] != 0.0) {
+        const double st = m[3] * t, half = 0.5 * m[4] * st, u = M_PI * (half / M_PI);
+        const double chord = u == 0.0 ? st : st * (sin(u) / u), mid = m[2] + half;
+        x += chord * cos(mid);
+        y += chord * sin(mid);
+        psi += m[4] * st;
+    }
+    out[0] = x + t * m[5];
+    out[1] = y + t * m[6];
+    out[2] = psi + t * m[7];
+}
+
+/* Distance of the rectangle at (x, y, psi) to the segments segs[ids[0:m]] (inf when m = 0), or its map-edge
+ * clearance when !obst. */
+static double clearance_at(const double *p, int obst, const double *segs, const int64_t *ids, int64_t m,
+                           const double *box, const double *bounds) {
+    const double c = cos(p[2]), s = sin(p[2]);
+    if (!obst) return edge_at(p[0], p[1], c, s, box[0], box[1], box[2], box[3], bounds[0], bounds[1], bounds[2], bounds[3]);
+    double best2 = INFINITY;
+    for (int64_t i = 0; i < m; i++) {
+        const double d2 = seg_at(segs + 4 * ids[i], p[0], p[1], c, s, box[0], box[1], box[2], box[3], best2);
+        if (d2 < best2) best2 = d2;
+    }
+    return sqrt(best2);
+}
+
+/*
+ * golden(searches: float64[q*12] (x0, y0, psi0, s, k, dx, dy, dpsi, arc, obst, a, b per search), q,
+ *        win: int64[q], box: (x0, x1, y0, y1), segs: float64[M*4], M, ptr: int64[W+1], W, ids,
+ *        bounds: (xmin, ymin, xmax, ymax), out: float64[q*10])
+ * Golden-section search for the least clearance on fraction [a, b] of a step, as the interpreted
+ * hastar_cli.verify.sweep.golden does it (30 iterations after the first two points), with clearance_at's values
+ * (to window win[i]'s segments, or to the map edge).  out per search: tau_c, f(tau_c), pose at tau_c (3),
+ * tau_d, f(tau_d), pose at tau_d (3): the final bracket's two points.
+ */
+static PyObject *golden(PyObject *self, PyObject *args) {
+    PyObject *o_q, *o_win, *o_segs, *o_ptr, *o_ids, *o_out;
+    Py_ssize_t q, M, W;
+    double box[4], bounds[4];
+    if (!PyArg_ParseTuple(args, "OnO(dddd)OnOnO(dddd)O", &o_q, &q, &o_win, &box[0], &box[1], &box[2], &box[3],
+                          &o_segs, &M, &o_ptr, &W, &o_ids, &bounds[0], &bounds[1], &bounds[2], &bounds[3], &o_out))
+        return NULL;
+    Py_buffer b[6];
+    PyObject *objs[6] = {o_q, o_win, o_segs, o_ptr, o_ids, o_out};
+    const char *names[6] = {"searches", "win", "segs", "ptr", "ids", "out"};
+    Py_ssize_t sizes[6] = {12 * q, q, 4 * M, W + 1, 0, 10 * q};
+    int got = 0;
+    for (; got < 6; got++)
+        if (get_buffer(objs[got], &b[got], 8, sizes[got], got == 5, names[got]) < 0) break;
+    if (got == 6 && check_table((const int64_t *)b[1].buf, q, (const int64_t *)b[3].buf, W,
+                                (const int64_t *)b[4].buf, b[4].len / 8, M, "golden") < 0)
+        got = -1;
+    if (got != 6) {
+        for (int i = 0; i < (got < 0 ? 6 : got); i++) PyBuffer_Release(&b[i]);
+        return NULL;
+    }
+    const double *sq = (const double *)b[0].buf, *segs = (const double *)b[2].buf;
+    const int64_t *win = (const int64_t *)b[1].buf, *ptr = (const int64_t *)b[3].buf, *ids = (const int64_t *)b[4].buf;
+    double *out = (double *)b[5].buf;
+    Py_BEGIN_ALLOW_THREADS
+    const double g = (sqrt(5.0) - 1.0) / 2.0;
+    for (Py_ssize_t i = 0; i < q; i++) {
+        const double *m = sq + 12 * i;
+        const int obst = m[9] != 0.0;
+        const int64_t *wid = ids + ptr[win[i]];
+        const int64_t nw = ptr[win[i] + 1] - ptr[win[i]];
+        double a = m[10], bb = m[11];
+        double c = bb - g * (bb - a), d = a + g * (bb - a);
+        double pc[3], pd[3];
+        step_pose(m, c, pc);
+        step_pose(m, d, pd);
+        double fc = clearance_at(pc, obst, segs, wid, nw, box, bounds);
+        double fd = clearance_at(pd, obst, segs, wid, nw, box, bounds);
+        for (int it = 0; it < 30; it++) {
+            if (fc < fd) {
+                bb = d;
+                d = c;
+                fd = fc;
+                pd[0] = pc[0], pd[1] = pc[1], pd[2] = pc[2];
+                c = bb - g * (bb - a);
+                step_pose(m, c, pc);
+                fc = clearance_at(pc, obst, segs, wid, nw, box, bounds);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                pc[0] = pd[0], pc[1] = pd[1], pc[2] = pd[2];
+                d = a + g * (bb - a);
+                step_pose(m, d, pd);
+                fd = clearance_at(pd, obst, segs, wid, nw, box, bounds);
+            }
+        }
+        double *o = out + 10 * i;
+        o[0] = c, o[1] = fc, o[2] = pc[0], o[3] = pc[1], o[4] = pc[2];
+        o[5] = d, o[6] = fd, o[7] = pd[0], o[8] = pd[1], o[9] = pd[2];
+    }
+    Py_END_ALLOW_THREADS
+    for (int i = 0; i < 6; i++) PyBuffer_Release(&b[i]);
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"clearances", clearances, METH_VARARGS,
      "Per placement: distance to the window's segments and signed map-edge clearance (bounds for verify)."},
+    {"golden", golden, METH_VARARGS, "Golden-section searches for the least clearance on steps (the same values)."},
     {NULL, NULL, 0, NULL},
 };
 

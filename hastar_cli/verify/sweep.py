@@ -313,7 +313,7 @@ class Compiled:
         from hastar_cli.native import kernels
 
         assert kernels.VERIFY is not None
-        self.fn = kernels.VERIFY.clearances
+        self.fn = kernels.VERIFY
         corners = vehicle.corners()
         self.box = (
             float(corners[:, 0].min()),
@@ -334,7 +334,7 @@ class Compiled:
         if trans is None:
             trans = np.full(max(n - 1, 0), np.inf)
         obst, edge = np.empty(n), np.empty(n)
-        self.fn(
+        self.fn.clearances(
             np.ascontiguousarray(poses, dtype=float),
             n,
             np.ascontiguousarray(trans, dtype=float),
@@ -350,6 +350,33 @@ class Compiled:
             edge,
         )
         return obst, edge
+
+    def golden(self, searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, near: NearObstacles | None):
+        """:func:`golden`'s searches and answer, made by the kernel with its own values (approximate)."""
+        steps = np.array([int(sq[1][0]) for sq in searches], dtype=np.int64)
+        q = len(steps)
+        m = np.empty((q, 12))
+        m[:, 0:3] = mot.p0[steps]
+        m[:, 3], m[:, 4] = mot.s[steps], mot.k[steps]
+        m[:, 5:8] = mot.delta[steps]
+        m[:, 8] = mot.arc[steps]
+        m[:, 9:12] = [(float(o), a, b) for o, _, a, b in searches]
+        win = near.win_of_step[steps] if near is not None else np.zeros(q, dtype=np.int64)
+        out = np.empty((q, 10))
+        self.fn.golden(
+            m,
+            q,
+            np.ascontiguousarray(win, dtype=np.int64),
+            self.box,
+            self.segs,
+            len(self.segs),
+            self.ptr,
+            len(self.ptr) - 1,
+            self.ids,
+            self.bounds,
+            out,
+        )
+        return [((float(o[0]), (float(o[1]), o[2:5])), (float(o[5]), (float(o[6]), o[7:10]))) for o in out]
 
 
 def placement_clearances(
@@ -408,22 +435,16 @@ def placement_clearances(
 
 
 class _Evaluator:
-    """Clearance of arbitrary poses on the path's steps: to the obstacles or to the map edge.  Exact; with
-    ``approx`` (the compiled kernel usable), the kernel's values instead (for the golden-section search's
-    comparisons only: what it reports is evaluated exactly)."""
+    """Exact clearance of arbitrary poses on the path's steps: to the obstacles or to the map edge."""
 
-    def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds, approx: bool = False) -> None:
+    #: how many golden-section iterations one call serves (2^ahead - 1 points per search)
+    ahead = 3
+
+    def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds) -> None:
         self.vehicle, self.near, self.bounds = vehicle, near, bounds
-        self.approx = Compiled(vehicle, near, bounds) if approx else None
-        #: how many golden-section iterations one call serves (2^ahead - 1 points per search)
-        self.ahead = 4 if approx else 3
 
     def __call__(self, pm: np.ndarray, steps: np.ndarray, obst: np.ndarray) -> np.ndarray:
         """Clearances of poses ``pm`` on ``steps`` (to an obstacle where ``obst``, else to the map edge)."""
-        if self.approx is not None:
-            win = self.near.win_of_step[steps] if self.near is not None else np.zeros(len(pm), dtype=np.int64)
-            o, e = self.approx(pm, None, win)
-            return np.where(obst, o, e)
         out = np.empty(len(pm))
         for lo in range(0, len(pm), CHUNK):
             rects = rectangles(pm[lo : lo + CHUNK], self.vehicle)
@@ -647,9 +668,14 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
             searches.append((what == "obstacle", idx[lo : lo + 1], float(tau[lo]), float(tau[hi])))
             owner.append(what)
     assert mot is not None or not searches
-    found = (
-        golden(searches, mot, _Evaluator(vehicle, near, bounds, approx=fast)) if searches and mot is not None else []
-    )
+    if not searches:
+        found = []
+    elif fast:  # the compiled searches (the kernel's values), else the interpreted ones (exact values)
+        assert mot is not None
+        found = Compiled(vehicle, near, bounds).golden(searches, mot, near)
+    else:
+        assert mot is not None
+        found = golden(searches, mot, evaluate)
     if fast and found:  # the search compared the kernel's values: what it reports is evaluated exactly
         assert mot is not None
         steps = np.concatenate([searches[q][1] for q in range(len(found)) for _ in (0, 1)])
