@@ -22,6 +22,7 @@ of the path once (:meth:`ObstacleSet.near`).  Pure: arrays in, numbers out.
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Sequence
@@ -37,39 +38,99 @@ def unique_ints(a: np.ndarray) -> np.ndarray:
 
 
 class ObstacleSet:
-    """Obstacle linework and areas in one frame; see the module docstring."""
+    """Obstacle linework and areas in one frame; see the module docstring.
+
+    Built from the rings alone (numpy): their segments and envelopes, which the compiled bounds and the
+    near-obstacle windows read.  The shapely geometries (linework, areas, their STRtrees) are made when an
+    exact distance or an area test first asks for them, so a verification the compiled bounds decide
+    never imports shapely.
+    """
 
     def __init__(self, polygons: list[np.ndarray], drawn: Sequence[np.ndarray] = ()) -> None:
-
-        polygons = [np.asarray(p, dtype=float).reshape(-1, 2) for p in polygons]
-        drawn = [np.asarray(p, dtype=float).reshape(-1, 2) for p in drawn]
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore", RuntimeWarning)
-            self.lines = _linework(polygons + drawn)
-            self.areas = _areas(polygons)
+        self._polygons = [np.asarray(p, dtype=float).reshape(-1, 2) for p in polygons]
+        self._drawn = [np.asarray(p, dtype=float).reshape(-1, 2) for p in drawn]
         self._index()
 
     def _index(self) -> None:
+        rings = self._polygons + self._drawn
+        self._rings = rings
+        count = np.array([len(r) for r in rings], dtype=np.int64)
+        self._count = count
+        coords = np.concatenate(rings) if rings else np.zeros((0, 2))
+        self._first = np.cumsum(count) - count
+        with np.errstate(all="ignore"):
+            #: Each ring's envelope (xmin, ymin, xmax, ymax); NaN for a ring without vertices.
+            env = np.full((len(rings), 4), np.nan)
+            some = count > 0
+            if some.any():
+                at = self._first[some]
+                env[some, 0:2] = np.minimum.reduceat(coords, at)
+                env[some, 2:4] = np.maximum.reduceat(coords, at)
+            self.envelopes = env
+            #: Largest absolute coordinate of any linework (the scale of the rounding in distances to it);
+            #: NaN when a ring has no vertices or a coordinate is NaN.
+            self.extent = float(np.abs(coords).max()) if len(coords) else 0.0
+            if (count == 0).any():
+                self.extent = math.nan
+        self._coords = coords
+        self._segments: tuple[np.ndarray, np.ndarray] | None = None
+
+    @functools.cached_property
+    def lines(self) -> np.ndarray:
+        """Each obstacle's linework (shapely; see :func:`_linework`)."""
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _linework(self._rings)
+
+    @functools.cached_property
+    def areas(self) -> np.ndarray:
+        """The obstacles' areas (shapely; see :func:`_areas`)."""
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _areas(self._polygons)
+
+    @functools.cached_property
+    def _tree(self):
         import shapely
 
-        self._tree = shapely.STRtree(self.lines) if len(self.lines) else None
-        self._area_tree = shapely.STRtree(self.areas) if len(self.areas) else None
-        self._all = None
-        self._segments: tuple[np.ndarray, np.ndarray] | None = None
-        with np.errstate(all="ignore"):
-            #: Largest absolute coordinate of any linework (the scale of the rounding in distances to it).
-            self.extent = float(np.abs(shapely.bounds(self.lines)).max()) if len(self.lines) else 0.0
+        return shapely.STRtree(self.lines) if len(self.lines) else None
+
+    @functools.cached_property
+    def _area_tree(self):
+        import shapely
+
+        return shapely.STRtree(self.areas) if len(self.areas) else None
+
+    @functools.cached_property
+    def _all(self):
+        import shapely
+
+        geom = shapely.geometrycollections(list(self.lines))
+        shapely.prepare(geom)
+        return geom
 
     def __getstate__(self) -> dict:  # STRtrees and prepared geometries do not pickle: rebuilt on arrival
-        return {"lines": self.lines, "areas": self.areas}
+        return {"polygons": self._polygons, "drawn": self._drawn}
 
     def __setstate__(self, state: dict) -> None:
-
-        self.lines, self.areas = state["lines"], state["areas"]
+        self._polygons, self._drawn = state["polygons"], state["drawn"]
         self._index()
 
+    def outside_areas(self, point: np.ndarray, grow: float) -> bool:
+        """True when ``point`` (x, y) lies outside every polygon's envelope grown by ``grow`` (so in none of
+        the areas: each lies inside its ring's envelope); False when that is not certain (NaN included)."""
+        n = len(self._polygons)
+        if not n:
+            return True
+        env = self.envelopes[:n]
+        x, y = float(point[0]), float(point[1])
+        with np.errstate(invalid="ignore"):
+            out = (x < env[:, 0] - grow) | (x > env[:, 2] + grow) | (y < env[:, 1] - grow) | (y > env[:, 3] + grow)
+        # a ring without vertices has no area; NaN coordinates are not certain
+        return bool((out | (self._count[:n] == 0)).all())
+
     def __len__(self) -> int:
-        return len(self.lines)
+        return len(self._rings)
 
     def nearest(self, geoms: np.ndarray) -> np.ndarray:
         """Exact distance from each shapely geometry to the nearest linework (inf when there is none)."""
@@ -104,21 +165,24 @@ class ObstacleSet:
 
     def segments(self) -> tuple[np.ndarray, np.ndarray]:
         """(every linework's segments (m, 4) as ax, ay, bx, by -- a point as a zero-length segment --,
-        ``ptr``: line i's segments are ``ptr[i]:ptr[i + 1]``), for the compiled bounds (built on first use)."""
+        ``ptr``: line i's segments are ``ptr[i]:ptr[i + 1]``), for the compiled bounds (built on first use):
+        a ring's edges in order, the closing one last; a ring whose vertices are one point, that point."""
         if self._segments is None:
-            import shapely
-
-            coords, which = shapely.get_coordinates(self.lines, return_index=True)
-            count = np.bincount(which, minlength=len(self.lines))
-            pair = np.nonzero(which[1:] == which[:-1])[0]
-            single = np.nonzero(count == 1)[0]
-            first = np.cumsum(count) - count
-            a = np.concatenate([coords[pair], coords[first[single]]])
-            b = np.concatenate([coords[pair + 1], coords[first[single]]])
-            line = np.concatenate([which[pair], single])
-            order = np.argsort(line, kind="stable")
-            segs = np.ascontiguousarray(np.hstack([a, b])[order], dtype=float)
-            ptr = np.concatenate([[0], np.cumsum(np.bincount(line, minlength=len(self.lines)))]).astype(np.int64)
+            coords, count, first = self._coords, self._count, self._first
+            ring = np.repeat(np.arange(len(count)), count)
+            with np.errstate(invalid="ignore"):
+                same = coords == coords[first[ring]]
+                point = np.ones(len(count), dtype=bool)
+                np.logical_and.at(point, ring, same.all(axis=1))
+            point &= count > 0
+            keep = ~point[ring] | (np.arange(len(ring)) == first[ring])  # a point ring: its first vertex only
+            nxt = np.arange(1, len(ring) + 1)
+            last = nxt == first[ring] + count[ring]
+            nxt[last] = first[ring[last]]
+            nxt = np.where(point[ring], np.arange(len(ring)), nxt)
+            segs = np.ascontiguousarray(np.hstack([coords, coords[nxt]])[keep], dtype=float).reshape(-1, 4)
+            per = np.where(point, 1, count)
+            ptr = np.concatenate([[0], np.cumsum(per)]).astype(np.int64)
             self._segments = (segs, ptr)
         return self._segments
 
@@ -131,14 +195,13 @@ class ObstacleSet:
         return (np.arange(int(lens.sum())) - np.repeat(before - ptr[lines], lens)).astype(np.int64)
 
     def near_lines(self, box: tuple[float, float, float, float]) -> np.ndarray:
-        """The sorted indices of the linework whose envelope meets ``box`` (xmin, ymin, xmax, ymax)."""
-        import shapely
-
-        if self._tree is None:
-            return np.zeros(0, dtype=np.int64)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            return np.sort(self._tree.query(shapely.box(*box)))
+        """The sorted indices of the linework whose envelope meets ``box`` (xmin, ymin, xmax, ymax); a ring
+        with a NaN coordinate always (its envelope is not known)."""
+        env = self.envelopes
+        with np.errstate(invalid="ignore"):
+            meets = (env[:, 0] <= box[2]) & (env[:, 2] >= box[0]) & (env[:, 1] <= box[3]) & (env[:, 3] >= box[1])
+            unknown = ~np.isfinite(env).all(axis=1) & (self._count > 0)
+        return np.nonzero(meets | unknown)[0].astype(np.int64)
 
     def near(self, box: tuple[float, float, float, float] | None):
         """(one prepared geometry holding every linework whose envelope meets ``box`` (xmin, ymin, xmax,
@@ -149,9 +212,6 @@ class ObstacleSet:
         if self._tree is None:
             return None, 0
         if box is None:
-            if self._all is None:
-                self._all = shapely.geometrycollections(list(self.lines))
-                shapely.prepare(self._all)
             return self._all, len(self.lines)
         hit = self.near_lines(box)
         if not len(hit):

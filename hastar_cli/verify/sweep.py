@@ -146,7 +146,10 @@ class NearObstacles:
     window whose numbers are not finite asks the whole set.
     """
 
-    def __init__(self, obstacles: ObstacleSet, pl: Placements, vehicle: Vehicle, rep, trans: np.ndarray) -> None:
+    def __init__(
+        self, obstacles: ObstacleSet, pl: Placements, vehicle: Vehicle, rep, trans: np.ndarray, margin: float | None
+    ) -> None:
+        """``margin``: the compiled bounds' (:func:`decided`) when they are used, else None."""
         self.rep, self.obstacles, self.finite = rep, obstacles, True
         n = len(pl.poses)
         self.lines_of: list[np.ndarray | None] = [None]
@@ -162,8 +165,7 @@ class NearObstacles:
         for size in (n, WINDOW):
             cut = self._cut(pl, size)
             cum = np.concatenate([[0.0], np.cumsum(trans)]) if n > 1 else np.zeros(n)
-            d0 = obstacles.nearest(_polygons(rectangles(pl.poses[cut[:-1]], vehicle)))
-            rep.distance_evaluations += len(d0)
+            d0 = self._first_distance(pl.poses[cut[:-1]], vehicle, margin)
             self.lines_of = []
             most = 0
             for w in range(len(cut) - 1):
@@ -181,6 +183,20 @@ class NearObstacles:
             if most <= 4 * FEW or size == WINDOW or n <= WINDOW:
                 break
         self._geoms = {}
+
+    def _first_distance(self, poses: np.ndarray, vehicle: Vehicle, margin: float | None) -> np.ndarray:
+        """At least the distance of each pose's rectangle to the nearest linework: the compiled kernel's value
+        over every segment plus its margin, or the exact value (shapely) without the kernel."""
+        if margin is None:
+            d0 = self.obstacles.nearest(_polygons(rectangles(poses, vehicle)))
+            self.rep.distance_evaluations += len(d0)
+            return d0
+        segs, _ = self.obstacles.segments()
+        every = (segs, np.array([0, len(segs)], dtype=np.int64), np.arange(len(segs), dtype=np.int64))
+        return (
+            Compiled(vehicle, every, (0.0, 0.0, 0.0, 0.0))(poses, None, np.zeros(len(poses), dtype=np.int64))[0]
+            + margin
+        )
 
     def _cut(self, pl: Placements, size: int) -> np.ndarray:
         """Window boundaries (placement indices) for windows of about ``size`` placements, following steps:
@@ -272,8 +288,21 @@ def _bound_scale(
     return scale, lstep
 
 
+def bound_margin(scaled: tuple[float, np.ndarray] | None, n: int) -> float | None:
+    """How far (m) the compiled kernel's clearances may be from the exact ones, or None when the kernel is not
+    used: not built, a single placement, or numbers a bound cannot rest on (not finite, or beyond
+    :data:`BOUND_SCALE_LIMIT` in the local frame).  ``scaled``: :func:`_bound_scale`'s (scale, per-step travel)."""
+    from hastar_cli.native import kernels
+
+    if kernels.VERIFY is None or scaled is None or n <= 1:
+        return None
+    if not (math.isfinite(scaled[0]) and scaled[0] <= BOUND_SCALE_LIMIT and bool(np.isfinite(scaled[1]).all())):
+        return None
+    return 1e-9 + 1e-12 * scaled[0]
+
+
 def decided(approx: np.ndarray, margin: float, pair_need: np.ndarray, exact) -> np.ndarray:
-    """Clearances from the compiled bounds: exact wherever a bound cannot decide, a proven lower bound elsewhere.
+    """Clearances from the compiled bounds: exact wherever a bound cannot decide, the kernel's value elsewhere.
 
     ``approx[k]`` is within ``margin`` of the exact clearance of placement k (:data:`_verify.clearances
     <hastar_cli.native.kernels.VERIFY>`: the same distance in double precision, a few ulps of the
@@ -281,11 +310,12 @@ def decided(approx: np.ndarray, margin: float, pair_need: np.ndarray, exact) -> 
     rows); ``exact(sel)`` the exact values of placements ``sel``.  Evaluated exactly: every placement whose
     bound is within ``margin`` of 0 (a contact is found exactly, the first one included), both members of
     every pair whose bounds do not clear ``pair_need`` (the pairs to bisect, with their end values, are
-    exactly those of evaluating every placement), every value that is not finite, and the placement j of
-    the smallest approximate value.  The returned ``clear[k]`` is that exact value, else at least
-    ``approx[k] - margin`` (a lower bound) and above ``clear[j]``: j is the minimum the sweep reports
-    (and refines), an exact clearance at a placement within ``2 margin`` of the least exact one (a
-    straight drive along a wall has thousands of placements that tie to rounding: one is evaluated).
+    exactly those of evaluating every placement), and every value that is not finite.  The returned
+    ``clear[k]`` is that exact value, else at least ``approx[k] - margin`` (a lower bound), except at the
+    placement j of the smallest approximate value: its kernel value ``approx[j]`` (> ``margin``), the minimum
+    the sweep reports (and refines), within ``2 margin`` of the least exact clearance of a placement (a
+    straight drive along a wall has thousands of placements that tie to rounding: one is reported).  Every
+    other value left to the bound is put above ``clear[j]``.
     """
     lower = approx - margin
     finite = np.isfinite(approx)
@@ -294,13 +324,16 @@ def decided(approx: np.ndarray, margin: float, pair_need: np.ndarray, exact) -> 
     ask[:-1] |= pair
     ask[1:] |= pair
     j = int(np.argmin(np.where(finite, approx, np.inf)))
-    ask[j] = True
     sel = np.nonzero(ask)[0]
     clear = np.where(finite, lower, np.nan)
-    clear[sel] = exact(sel)
+    if not ask[j]:
+        clear[j] = approx[j]
+    if len(sel):
+        clear[sel] = exact(sel)
     m = float(clear[j])
-    if math.isfinite(m):  # nothing left out is reported below j's exact value (all left out are > 0 < m)
+    if math.isfinite(m):  # nothing left to the bound is reported below j's value (all of them are > 0 < m)
         low = ~ask & (clear <= m)
+        low[j] = False
         clear[low] = np.nextafter(m, math.inf)
     return clear
 
@@ -309,7 +342,8 @@ class Compiled:
     """The compiled kernel (:data:`hastar_cli.native.kernels.VERIFY`) set up for one sweep: the body box,
     the windows' segments, the map bounds.  Its values are approximate (see :func:`decided`)."""
 
-    def __init__(self, vehicle: Vehicle, near: NearObstacles | None, bounds) -> None:
+    def __init__(self, vehicle: Vehicle, table: tuple[np.ndarray, np.ndarray, np.ndarray] | None, bounds) -> None:
+        """``table``: (segments, ``ptr``, ``ids``) as :meth:`NearObstacles.table` gives them (None: none)."""
         from hastar_cli.native import kernels
 
         assert kernels.VERIFY is not None
@@ -321,10 +355,10 @@ class Compiled:
             float(corners[:, 1].min()),
             float(corners[:, 1].max()),
         )
-        if near is None:
+        if table is None:
             self.segs, self.ptr, self.ids = np.zeros((0, 4)), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64)
         else:
-            self.segs, self.ptr, self.ids = near.table()
+            self.segs, self.ptr, self.ids = table
         self.bounds = tuple(float(b) for b in bounds)
 
     def __call__(self, poses: np.ndarray, trans: np.ndarray | None, win: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -384,44 +418,31 @@ def placement_clearances(
     vehicle: Vehicle,
     near: NearObstacles | None,
     bounds,
-    scaled: tuple[float, np.ndarray] | None,
+    margin: float | None,
     trans: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, bool]:
-    """(obstacle clearance, signed map-edge clearance, whether the compiled bounds were used) per placement.
+) -> tuple[np.ndarray, np.ndarray, bool, float]:
+    """(obstacle clearance, signed map-edge clearance per placement, whether the compiled bounds were used, a
+    proven lower bound on placement 0's distance to the obstacles' linework (-inf: none)).
 
-    With the compiled kernel (:data:`hastar_cli.native.kernels.VERIFY`), both are its values taken as
-    bounds, exact wherever a bound cannot decide (:func:`decided`).  Without it, or with numbers a bound
-    cannot rest on (not finite, or beyond 1e9 m in the local frame), every placement is evaluated exactly:
-    the same verdicts, slower.  ``scaled``: :func:`_bound_scale`'s (scale, per-step travel); ``trans[k]``
-    the travel bound from placement k to k + 1.
+    With the compiled kernel (``margin``: :func:`bound_margin`), both are its values taken as bounds, exact
+    wherever a bound cannot decide (:func:`decided`).  Without it every placement is evaluated exactly: the
+    same verdicts, slower.  ``trans[k]`` the travel bound from placement k to k + 1.
     """
-    from hastar_cli.native import kernels
-
     poses, idx, n = pl.poses, pl.idx, len(pl.poses)
-    fast = (
-        kernels.VERIFY is not None
-        and scaled is not None
-        and n > 1
-        and math.isfinite(scaled[0])
-        and scaled[0] <= BOUND_SCALE_LIMIT
-        and bool(np.isfinite(scaled[1]).all())
-    )
-    if fast:
-        assert scaled is not None
-        margin = 1e-9 + 1e-12 * scaled[0]
+    if margin is not None:
         pair_need = np.where(idx[1:] == idx[:-1], pl.step[idx[:-1]], -np.inf)
         win = near.win_of if near is not None else np.zeros(n, dtype=np.int64)
-        r_obst, r_edge = Compiled(vehicle, near, bounds)(poses, trans, win)
+        r_obst, r_edge = Compiled(vehicle, near.table() if near is not None else None, bounds)(poses, trans, win)
         to_bounds = decided(
             r_edge, margin, pair_need, lambda sel: bounds_clearance(rectangles(poses[sel], vehicle), bounds)
         )
         if near is None:
-            return np.full(n, np.inf), to_bounds, True
+            return np.full(n, np.inf), to_bounds, True, -math.inf
         to_obst = decided(
             r_obst, margin, pair_need, lambda sel: near.distance(rectangles(poses[sel], vehicle), win[sel])
         )
         if not np.isnan(to_obst).any():
-            return to_obst, to_bounds, True
+            return to_obst, to_bounds, True, float(r_obst[0] - margin) if math.isfinite(r_obst[0]) else -math.inf
     # Every placement exactly (chunked: bounded memory).
     to_obst = np.full(n, np.inf)
     to_bounds = np.empty(n)
@@ -431,7 +452,7 @@ def placement_clearances(
         to_bounds[lo:hi] = bounds_clearance(rects, bounds)
         if near is not None:
             to_obst[lo:hi] = near.distance(rects, near.win_of[lo:hi])
-    return to_obst, to_bounds, False
+    return to_obst, to_bounds, False, -math.inf
 
 
 class _Evaluator:
@@ -632,6 +653,31 @@ def bisect(clear: np.ndarray, what: str, best, pl: Placements, mot: Motion, eval
     return True, "", best
 
 
+def _may_start_inside(obstacles: ObstacleSet, rect0: np.ndarray, low0: float, margin: float | None) -> bool:
+    """Whether the first placement's rectangle ``rect0`` (1, 4, 2) needs the exact area test (shapely).
+
+    Not when the compiled bounds prove it clear of every linework (``low0 > 0``) and a corner of it lies
+    outside every polygon's envelope grown by ``margin``: the computed corner is within a few ulps (far less
+    than ``margin``) of the true one, so the true corner is in no area (each lies inside its ring's
+    envelope), and a rectangle that meets no linework lies wholly inside an area or wholly outside it.
+    """
+    return not (margin is not None and low0 > 0.0 and obstacles.outside_areas(rect0[0, 0], margin))
+
+
+def _exact_near_zero(found: list[tuple], searches: list[tuple], margin: float, evaluate: _Evaluator) -> list[tuple]:
+    """The compiled searches' ends, their kernel values kept where they exceed ``margin`` (a clearance known to
+    within ``margin``, positive) and evaluated exactly elsewhere (near or at contact, or not finite)."""
+    out = []
+    for (obst, step, _, _), res in zip(searches, found):
+        ends = []
+        for t_, (cv, pv) in res:
+            if not cv > margin:
+                cv = float(evaluate(np.asarray(pv)[None, :], step, np.array([obst]))[0])
+            ends.append((t_, (cv, pv)))
+        out.append(tuple(ends))
+    return out
+
+
 def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: ObstacleSet, bounds, rep, origin):
     """Results of the sweep: {"map edge": (ok, why, best), "obstacle": (ok, why, best) or None}, or the
     placement count when it is too large (a float)."""
@@ -645,10 +691,14 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
             scaled = _bound_scale(pl, mot, vehicle, obstacles, bounds)
             same = pl.idx[1:] == pl.idx[:-1]
             trans = np.where(same, scaled[1][pl.idx[:-1]], 0.0) * (1.0 + 1e-9)
-    near = NearObstacles(obstacles, pl, vehicle, rep, trans) if has_obst else None
-    to_obst, to_bounds, fast = placement_clearances(pl, vehicle, near, bounds, scaled, trans)
+    margin = bound_margin(scaled, len(pl.poses))
+    near = NearObstacles(obstacles, pl, vehicle, rep, trans, margin) if has_obst else None
+    to_obst, to_bounds, fast, low0 = placement_clearances(pl, vehicle, near, bounds, margin, trans)
+    if not fast:
+        margin = None
     rep.placements = len(pl.poses)
-    if has_obst:  # the first placement inside an obstacle's area touches no linework: contact there
+    if has_obst and _may_start_inside(obstacles, rectangles(pl.poses[:1], vehicle), low0, margin):
+        # the first placement inside an obstacle's area touches no linework: contact there
         if obstacles.inside(_polygons(rectangles(pl.poses[:1], vehicle)))[0]:
             to_obst[0] = 0.0
     evaluate = _Evaluator(vehicle, near, bounds)
@@ -670,21 +720,17 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
     assert mot is not None or not searches
     if not searches:
         found = []
-    elif fast:  # the compiled searches (the kernel's values), else the interpreted ones (exact values)
+    elif margin is not None:  # the compiled searches (the kernel's values), else the interpreted ones (exact)
         assert mot is not None
-        found = Compiled(vehicle, near, bounds).golden(searches, mot, near)
+        found = _exact_near_zero(
+            Compiled(vehicle, near.table() if near is not None else None, bounds).golden(searches, mot, near),
+            searches,
+            margin,
+            evaluate,
+        )
     else:
         assert mot is not None
         found = golden(searches, mot, evaluate)
-    if fast and found:  # the search compared the kernel's values: what it reports is evaluated exactly
-        assert mot is not None
-        steps = np.concatenate([searches[q][1] for q in range(len(found)) for _ in (0, 1)])
-        pm = np.array([pv for res in found for (_, (_, pv)) in res])
-        ev = evaluate(pm, steps, np.array([searches[q][0] for q in range(len(found)) for _ in (0, 1)], dtype=bool))
-        found = [
-            tuple((t_, (float(ev[2 * q + h]), pv)) for h, (t_, (_, pv)) in enumerate(res))
-            for q, res in enumerate(found)
-        ]
     for clear, what in whats:
         if pending[what] is None:
             continue

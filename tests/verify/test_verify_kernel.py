@@ -28,15 +28,10 @@ VEHICLE = Vehicle.from_spec(VehicleSpec(), 0.75)
 BOUNDS = (0.0, 0.0, 30.0, 20.0)
 
 
-class _Near:
-    """One window holding every segment (what NearObstacles gives a small map)."""
-
-    def __init__(self, obstacles: ObstacleSet) -> None:
-        self.obstacles = obstacles
-
-    def table(self):
-        segs, _ = self.obstacles.segments()
-        return segs, np.array([0, len(segs)], dtype=np.int64), np.arange(len(segs), dtype=np.int64)
+def one_window(obstacles: ObstacleSet):
+    """One window holding every segment (what NearObstacles gives a small map), as Compiled takes it."""
+    segs, _ = obstacles.segments()
+    return segs, np.array([0, len(segs)], dtype=np.int64), np.arange(len(segs), dtype=np.int64)
 
 
 def exact(poses: np.ndarray, obstacles: ObstacleSet) -> tuple[np.ndarray, np.ndarray]:
@@ -88,7 +83,7 @@ def cases(draw):
 def test_kernel_values_are_within_rounding_of_the_exact_ones(case):
     poses, rings = case
     obstacles = ObstacleSet(rings)
-    k = Compiled(VEHICLE, _Near(obstacles), BOUNDS)  # type: ignore[arg-type]  # only table() is used
+    k = Compiled(VEHICLE, one_window(obstacles), BOUNDS)
     win = np.zeros(len(poses), dtype=np.int64)
     d_exact, e_exact = exact(poses, obstacles)
     rmax = float(np.hypot(*VEHICLE.corners().T).max())
@@ -101,6 +96,6 @@ def test_kernel_values_are_within_rounding_of_the_exact_ones(case):
 
 def test_a_segment_inside_the_body_is_at_distance_zero():
     obstacles = ObstacleSet([np.array([[10.0, 10.0], [10.5, 10.0], [10.0, 10.0]])])
-    k = Compiled(VEHICLE, _Near(obstacles), BOUNDS)  # type: ignore[arg-type]
+    k = Compiled(VEHICLE, one_window(obstacles), BOUNDS)
     d, _ = k(np.array([[9.5, 10.0, 0.0]]), None, np.zeros(1, dtype=np.int64))
     assert d[0] == 0.0
