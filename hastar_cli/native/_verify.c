@@ -4,10 +4,12 @@
  *
  * It computes, for every placement of the vehicle rectangle, its distance to the obstacles' linework and its
  * signed clearance to the map edge in double precision -- values within a few ulps of the coordinates of the
- * exact (shapely / numpy) ones.  They are never the verdict: verification takes them as bounds (value minus
- * a margin far above that rounding) and asks shapely for the exact value wherever a bound cannot decide
- * (the minimum, a contact, an interval to bisect).  Without this module shapely is asked everywhere: same
- * verdicts, slower.
+ * exact (shapely / numpy) ones (clearances) -- and runs the golden-section searches for the least clearance
+ * near the closest placement on those values (golden).  They are never the verdict: verification takes them
+ * as bounds (value minus a margin far above that rounding) and asks shapely for the exact value wherever a
+ * bound cannot decide (a contact, an interval to bisect); the minimum clearance reported is this module's
+ * value where it is above the margin.  Without this module shapely is asked everywhere: same verdicts,
+ * slower.
  *
  * The distance of the rectangle (an axis-aligned box in the body frame) to a segment: 0 when the segment
  * meets the box (Liang-Barsky clip; a segment inside the box meets it), else the least of the segment's

@@ -15,9 +15,12 @@ to the obstacles is therefore the distance to the nearest linework unless the re
 area.  A continuous motion whose distance to the linework stays positive never enters or leaves an area,
 so along a path only its first placement needs the area test (:meth:`ObstacleSet.inside`).
 
-An STRtree over the linework finds the nearest obstacle of a placement among thousands without looking
-at the far ones (:meth:`ObstacleSet.nearest`), and the sweep asks for the few obstacles near a stretch
-of the path once (:meth:`ObstacleSet.near`).  Pure: arrays in, numbers out.
+The set is built from the rings with numpy: each linework's segments (:meth:`ObstacleSet.segments`, the
+compiled bounds' input) and envelope (the sweep's windows ask which meet a box:
+:meth:`ObstacleSet.near_lines`).  The shapely geometries -- linework, areas, and STRtrees over them that
+find the nearest obstacle of a placement among thousands without looking at the far ones
+(:meth:`ObstacleSet.nearest`) -- are made when an exact distance or area test first needs them.  Pure:
+arrays in, numbers out.
 """
 
 from __future__ import annotations

@@ -21,9 +21,11 @@ sign of that motion, never a chord compared with a wrapped heading change.
 The obstacles are every obstacle as drawn (:mod:`hastar_cli.verify.obstacles`): the polygons given (the
 repaired covers the planner used), and, as lines, the rings the file drew (``drawn``); a polygon that is
 a segment or a point in floating point stays a segment or a point; nothing is merged in a union.  The
-rectangle's distance to them is exact (shapely), at placements no more than 5 mm of body travel apart,
-with a Lipschitz proof in between and bisection where that does not suffice
-(:mod:`hastar_cli.verify.sweep`).
+rectangle's distance to them is computed at placements no more than 5 mm of body travel apart, with a
+Lipschitz proof in between and bisection where that does not suffice (:mod:`hastar_cli.verify.sweep`):
+exactly (shapely) wherever a decision rests on it, and otherwise bounded by the compiled kernel's
+double-precision value when it is built (the reported minimum clearance is that value where it is clear
+of contact; the module says which computation gives what).
 
 Works on any path with the ``path.csv`` columns t, x, y, psi, v, delta, so it can check another
 planner's output too; ``v`` and ``delta`` may be NaN (a pose-only CSV).  Pure: no files.

@@ -16,20 +16,29 @@ The work, in the order it is done:
 1. :func:`placements` -- tau values along every step, the poses, how far a body point moves between
    consecutive placements;
 2. :class:`NearObstacles` -- per window of placements, the few obstacles that can be nearest to any
-   placement in it (an STRtree query): obstacles far from the path cost nothing;
+   placement in it (the obstacles' envelopes against the window's): obstacles far from the path cost
+   nothing;
 3. :func:`placement_clearances` -- every placement's obstacle distance and map-edge clearance from the
    compiled kernel (hastar_cli/native/_verify.c: the same distances in double precision, a few ulps off),
    taken as bounds; the exact value (shapely, numpy) only where a bound cannot decide anything
-   (:func:`decided`: a contact, an interval to bisect, the closest placement).  Without the kernel
+   (:func:`decided`: a contact, an interval to bisect, a value that is not finite).  Without the kernel
    (HASTAR_PURE_NUMPY, no C compiler) every placement is evaluated exactly: the same verdicts, slower;
-4. :func:`golden` -- the continuous minimum near the closest placement, for the report (comparing the
-   kernel's values when it is there; the clearance reported is evaluated exactly);
+4. the golden-section searches for the continuous minimum near the closest placement, for the report:
+   compiled (``_verify.golden``, the kernel's values) when the kernel decided the placements, else
+   :func:`golden` with exact values;
 5. :func:`bisect` -- the grazing intervals, exactly.
 
-Every verdict and every failure text is the one evaluating every placement exactly gives; the minimum
-clearance reported is an exact clearance at a pose of the motion, within 2e-9 m of the least placement's
-and refined from there (``tests/verify/test_verify_fast.py`` checks both against that slower form; without
-the kernel the answer is that form's bit for bit).  Pure: no files.
+Every verdict and every failure text is the one evaluating every placement exactly gives
+(``tests/verify/test_verify_fast.py`` checks it against that slower form; without the kernel the answer is
+that form's bit for bit).  The minimum clearance reported is a clearance at a pose of the motion, within
+2e-9 m of the least placement's and refined from there.  Which computation gives it: with the kernel, the
+kernel's double-precision distance (within the bound's margin, 1e-9 m + 1e-12 of the coordinates, of the
+exact one; tests/verify/test_verify_kernel.py holds it within 1e-12 m of shapely's) wherever that value is
+above the margin, the exact one (shapely for obstacles, numpy for the map edge) at or near contact and at
+every placement or search point evaluated exactly for another reason (a graze being bisected); without the
+kernel, always the exact one.  A verification the kernel decides completely -- no contact, no graze, finite
+numbers, and a first placement proven off every obstacle's linework and outside every polygon's envelope --
+never imports shapely.  Pure: no files.
 """
 
 from __future__ import annotations

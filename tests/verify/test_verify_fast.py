@@ -2,13 +2,13 @@
 
 :func:`hastar_cli.verify.path.verify_path` takes the compiled kernel's clearances
 (hastar_cli/native/_verify.c) as bounds and asks shapely only where a bound cannot
-decide; its golden-section searches compare the kernel's values and report the
-exact clearance where they end.  ``reference_verify_path`` (tests/reference_impl.py)
+decide; its golden-section searches run in the kernel on its values, and the
+minimum reported is the kernel's value where it is clear of contact.  ``reference_verify_path`` (tests/reference_impl.py)
 is the slow form: every placement's distance by shapely, one search at a time.  On
 random paths near random polygons -- grazing ones, touching ones, paths that cut a
 corner between two rows, paths along the map edge -- every check's verdict and every
 failure text must be identical, the minimum clearance the same to rounding (1e-8 m;
-an exact shapely value at a pose of the motion) and the placements the same but for
+a clearance at a pose of the motion) and the placements the same but for
 golden-section searches around another of tied closest placements.  Without the
 kernel, everything reported is the reference's bit for bit.
 """

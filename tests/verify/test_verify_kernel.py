@@ -99,3 +99,37 @@ def test_a_segment_inside_the_body_is_at_distance_zero():
     k = Compiled(VEHICLE, one_window(obstacles), BOUNDS)
     d, _ = k(np.array([[9.5, 10.0, 0.0]]), None, np.zeros(1, dtype=np.int64))
     assert d[0] == 0.0
+
+
+@settings(max_examples=100, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    cases(),
+    st.sampled_from([(1.0, 0.4), (-1.0, -0.75), (2.0, 0.0)]),
+    st.booleans(),
+    st.floats(0.0, 0.9),
+)
+def test_compiled_searches_end_on_the_motion_with_the_kernels_values(case, drive, obst, a):
+    # The compiled golden-section search: its ends are poses of the step at their fractions, their values
+    # the kernel's clearances there (within 1e-12 m of the exact ones), and no worse than where it started.
+    from hastar_cli.geometry.vehicle import arc_poses, curvature
+    from hastar_cli.verify.motion import reconstruct
+
+    poses, rings = case
+    v, delta = drive
+    p0 = poses[0]
+    p1 = arc_poses(p0, np.array([v * 0.5]), float(curvature(delta, VEHICLE.wheelbase)))[0]
+    rows = np.array([[0.0, *p0, v, delta], [0.5, *p1, v, delta]])
+    mot = reconstruct(rows, VEHICLE)
+    obstacles = ObstacleSet(rings)
+    k = Compiled(VEHICLE, one_window(obstacles), BOUNDS)
+    b = a + 0.1
+    (tc, (fc, pc)), (td, (fd, pd)) = k.golden([(obst, np.array([0]), a, b)], mot, None)[0]
+    for t_, f_, p_ in ((tc, fc, pc), (td, fd, pd)):
+        assert a <= t_ <= b
+        assert np.abs(p_ - mot.poses(np.array([0]), np.array([t_]))[0]).max() <= 1e-12
+        d_exact, e_exact = exact(p_[None, :], obstacles)
+        assert abs(f_ - (d_exact[0] if obst else e_exact[0])) <= 1e-12
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    start = mot.poses(np.zeros(2, dtype=np.int64), np.array([b - g * (b - a), a + g * (b - a)]))
+    o, e = k(start, None, np.zeros(2, dtype=np.int64))
+    assert min(fc, fd) <= (o if obst else e).min() + 1e-12
