@@ -76,7 +76,10 @@ def motion_checks(mot: Motion | None, vehicle: Vehicle, directions: tuple[int, .
         bad_lat = np.nonzero(mot.sideways)[0].tolist()
         bad_curv = np.nonzero(mot.kappa > kmax * (1 + 1e-6) + 1e-9)[0].tolist()
         against = np.nonzero(mot.against)[0].tolist()
-        bad_dir = np.nonzero((mot.sign != 0) & ~np.isin(mot.sign, list(directions)))[0].tolist()
+        ok_sign = np.zeros(len(mot.sign), dtype=bool)
+        for d in directions:
+            ok_sign |= mot.sign == d
+        bad_dir = np.nonzero((mot.sign != 0) & ~ok_sign)[0].tolist()
         worst = float(mot.kappa[np.isfinite(mot.kappa)].max()) if np.isfinite(mot.kappa).any() else math.inf
         if not np.isfinite(mot.kappa).all():
             worst = math.inf

@@ -37,7 +37,7 @@ def unique_ints(a: np.ndarray) -> np.ndarray:
     """The sorted distinct values of a 1-D integer array (np.unique's answer; np.unique imports numpy.ma,
     about 60 ms of every command's start)."""
     a = np.sort(np.asarray(a).ravel())
-    return a[np.r_[True, a[1:] != a[:-1]]] if len(a) else a
+    return a[np.concatenate([[True], a[1:] != a[:-1]])] if len(a) else a
 
 
 class ObstacleSet:

@@ -160,6 +160,7 @@ class NearObstacles:
     ) -> None:
         """``margin``: the compiled bounds' (:func:`decided`) when they are used, else None."""
         self.rep, self.obstacles, self.finite = rep, obstacles, True
+        self.kernel: Compiled | None = None  # see kernel_of
         n = len(pl.poses)
         self.lines_of: list[np.ndarray | None] = [None]
         self._table: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -211,11 +212,15 @@ class NearObstacles:
         """Window boundaries (placement indices) for windows of about ``size`` placements, following steps:
         every pose of a step (bisection's too) shares its step's window."""
         n = len(pl.poses)
+        if size >= n:  # one window
+            self.win_of_step = np.zeros(max(len(pl.counts), 1), dtype=np.int64)
+            self.win_of = np.zeros(n, dtype=np.int64)
+            return np.array([0, n])
         if len(pl.counts):
             step_first = np.cumsum(pl.counts + 1) - (pl.counts + 1)
             sel = np.searchsorted(step_first, np.arange(0, n, max(size, 1)))
-            win_first_step = unique_ints(np.r_[0, sel[sel < len(step_first)]])
-            cut = np.r_[step_first[win_first_step], n]
+            win_first_step = unique_ints(np.concatenate([[0], sel[sel < len(step_first)]]))
+            cut = np.concatenate([step_first[win_first_step], [n]])
             self.win_of_step = np.searchsorted(win_first_step, np.arange(len(pl.counts)), side="right") - 1
         else:
             cut = np.array([0, n])
@@ -422,6 +427,15 @@ class Compiled:
         return [((float(o[0]), (float(o[1]), o[2:5])), (float(o[5]), (float(o[6]), o[7:10]))) for o in out]
 
 
+def kernel_of(vehicle: Vehicle, near: NearObstacles | None, bounds) -> Compiled:
+    """The compiled kernel set up for the sweep's windows (made once per sweep, kept on ``near``)."""
+    if near is None:
+        return Compiled(vehicle, None, bounds)
+    if near.kernel is None:
+        near.kernel = Compiled(vehicle, near.table(), bounds)
+    return near.kernel
+
+
 def placement_clearances(
     pl: Placements,
     vehicle: Vehicle,
@@ -441,7 +455,7 @@ def placement_clearances(
     if margin is not None:
         pair_need = np.where(idx[1:] == idx[:-1], pl.step[idx[:-1]], -np.inf)
         win = near.win_of if near is not None else np.zeros(n, dtype=np.int64)
-        r_obst, r_edge = Compiled(vehicle, near.table() if near is not None else None, bounds)(poses, trans, win)
+        r_obst, r_edge = kernel_of(vehicle, near, bounds)(poses, trans, win)
         to_bounds = decided(
             r_edge, margin, pair_need, lambda sel: bounds_clearance(rectangles(poses[sel], vehicle), bounds)
         )
@@ -732,7 +746,7 @@ def sweep(local: np.ndarray, mot: Motion | None, vehicle: Vehicle, obstacles: Ob
     elif margin is not None:  # the compiled searches (the kernel's values), else the interpreted ones (exact)
         assert mot is not None
         found = _exact_near_zero(
-            Compiled(vehicle, near.table() if near is not None else None, bounds).golden(searches, mot, near),
+            kernel_of(vehicle, near, bounds).golden(searches, mot, near),
             searches,
             margin,
             evaluate,

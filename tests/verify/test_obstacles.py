@@ -126,3 +126,36 @@ print(rep.distance_evaluations, "shapely" in sys.modules)
 def test_a_verification_the_bounds_decide_imports_no_shapely():
     out = subprocess.run([sys.executable, "-c", DECIDED], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["0", "False"]
+
+
+PAPER_WITHOUT_SHAPELY = r"""
+import sys
+from hastar_cli.scenario.loader import load_scenario
+
+problem = load_scenario(sys.argv[1]).to_problem()  # the loader checks the rings with shapely
+for name in [m for m in sys.modules if m == "shapely" or m.startswith("shapely.")]:
+    del sys.modules[name]
+
+
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name == "shapely" or name.startswith("shapely."):
+            raise ImportError("shapely is not to be imported here")
+
+
+sys.meta_path.insert(0, Block())
+from hastar_cli.planning.planner import plan
+
+r = plan(problem)
+print(r.status.value, r.verification.passed, r.verification.distance_evaluations)
+"""
+
+
+@pytest.mark.skipif(kernels.VERIFY is None, reason="hastar_cli.native._verify not built")
+def test_planning_the_paper_lot_needs_no_shapely_after_loading():
+    from conftest import PAPER
+
+    out = subprocess.run(
+        [sys.executable, "-c", PAPER_WITHOUT_SHAPELY, str(PAPER)], capture_output=True, text=True, check=True
+    ).stdout
+    assert out.split() == ["success", "True", "0"]
