@@ -175,7 +175,7 @@ class NearObstacles:
         for size in (n, WINDOW):
             cut = self._cut(pl, size)
             cum = np.concatenate([[0.0], np.cumsum(trans)]) if n > 1 else np.zeros(n)
-            d0 = self._first_distance(pl.poses[cut[:-1]], vehicle, margin)
+            d0 = self._first_distance(pl.poses[cut[:-1]], np.diff(cum[cut[:-1]]), vehicle, margin)
             self.lines_of = []
             most = 0
             for w in range(len(cut) - 1):
@@ -194,9 +194,12 @@ class NearObstacles:
                 break
         self._geoms = {}
 
-    def _first_distance(self, poses: np.ndarray, vehicle: Vehicle, margin: float | None) -> np.ndarray:
+    def _first_distance(
+        self, poses: np.ndarray, travel: np.ndarray, vehicle: Vehicle, margin: float | None
+    ) -> np.ndarray:
         """At least the distance of each pose's rectangle to the nearest linework: the compiled kernel's value
-        over every segment plus its margin, or the exact value (shapely) without the kernel."""
+        over every segment plus its margin (``travel[k]`` bounds the body travel from pose k to k + 1, for
+        its Lipschitz skip), or the exact value (shapely) without the kernel."""
         if margin is None:
             d0 = self.obstacles.nearest(_polygons(rectangles(poses, vehicle)))
             self.rep.distance_evaluations += len(d0)
@@ -204,7 +207,7 @@ class NearObstacles:
         segs, _ = self.obstacles.segments()
         every = (segs, np.array([0, len(segs)], dtype=np.int64), np.arange(len(segs), dtype=np.int64))
         return (
-            Compiled(vehicle, every, (0.0, 0.0, 0.0, 0.0))(poses, None, np.zeros(len(poses), dtype=np.int64))[0]
+            Compiled(vehicle, every, (0.0, 0.0, 0.0, 0.0))(poses, travel, np.zeros(len(poses), dtype=np.int64))[0]
             + margin
         )
 
