@@ -78,7 +78,8 @@ class Motion:
     kappa: np.ndarray  # (m,) the least curvature the rows allow (rounding undone); own arcs: |k|
 
     def poses(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        p0, s, k = self.p0[i], self.s[i] * tau, self.k[i]
+        # np.take: the same rows as p0[i], several times faster for thousands of placements
+        p0, s, k = np.take(self.p0, i, axis=0), np.take(self.s, i) * tau, np.take(self.k, i)
         half = 0.5 * k * s
         chord = s * np.sinc(half / math.pi)
         mid = p0[:, 2] + half
@@ -86,10 +87,10 @@ class Motion:
         out[:, 0] = p0[:, 0] + chord * np.cos(mid)
         out[:, 1] = p0[:, 1] + chord * np.sin(mid)
         out[:, 2] = p0[:, 2] + k * s
-        linear = ~self.arc[i]
+        linear = ~np.take(self.arc, i)
         if linear.any():
             out[linear] = p0[linear]
-        out += tau[:, None] * self.delta[i]
+        out += tau[:, None] * np.take(self.delta, i, axis=0)
         return out
 
     def times(self, i: np.ndarray, tau: np.ndarray) -> np.ndarray:
