@@ -129,8 +129,8 @@ class ObstacleSet:
         x, y = float(point[0]), float(point[1])
         with np.errstate(invalid="ignore"):
             out = (x < env[:, 0] - grow) | (x > env[:, 2] + grow) | (y < env[:, 1] - grow) | (y > env[:, 3] + grow)
-        # a ring without vertices has no area; NaN coordinates are not certain
-        return bool((out | (self._count[:n] == 0)).all())
+        # a ring of fewer than 3 vertices has no area (:func:`_areas`); NaN coordinates are not certain
+        return bool((out | (self._count[:n] < 3)).all())
 
     def __len__(self) -> int:
         return len(self._rings)

@@ -99,6 +99,7 @@ def test_a_point_inside_a_polygon_is_never_called_outside():
     assert ObstacleSet([square]).outside_areas(np.array([5.0, 2.0]), 0.5)
     assert not ObstacleSet([square]).outside_areas(np.array([4.4, 2.0]), 0.5)
     assert not ObstacleSet([square + np.nan]).outside_areas(np.array([5.0, 2.0]), 0.0)
+    assert ObstacleSet([square[[0, 2]]]).outside_areas(np.array([2.0, 2.0]), 0.0)  # a wall of 2 vertices
 
 
 DECIDED = r"""
