@@ -508,15 +508,15 @@ class _Evaluator:
 
 def golden(searches: list[tuple[bool, np.ndarray, float, float]], mot: Motion, evaluate: _Evaluator) -> list[tuple]:
     # long: the brackets' state is shared by the nested after/reach/fill helpers that batch the evaluations
-    """Golden-section search for the minimum on each (obstacle?, step, tau_a, tau_b), side by side.
+    """Golden-section search for the minimum on each (obstacle?, step, tau_a, tau_b), side by side, with exact
+    values (without the compiled kernel; with it, ``_verify.golden`` makes the same iterations on its values).
 
     Each search makes the very evaluations, in the very order, that it
     would make alone (30 iterations after the first two points).  Only the
     distance calls are shared: each call evaluates, for every search, every
     point the next few iterations can ask for (both outcomes of each
-    comparison not yet made) -- ``evaluate.ahead`` iterations, 3 for shapely,
-    more for the cheap compiled values --, so 30 iterations take a dozen calls
-    (five with the compiled values).  Returns
+    comparison not yet made) -- ``evaluate.ahead`` iterations --, so 30
+    iterations take a dozen calls.  Returns
     per search ((tau_c, (clearance, pose)), (tau_d, (clearance, pose))).
     """
     g = (math.sqrt(5.0) - 1.0) / 2.0
