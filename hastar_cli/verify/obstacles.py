@@ -70,12 +70,15 @@ class ObstacleSet:
                 env[some, 0:2] = np.minimum.reduceat(coords, at)
                 env[some, 2:4] = np.maximum.reduceat(coords, at)
             self.envelopes = env
+            self._env_cols = np.ascontiguousarray(env.T)  # xmin, ymin, xmax, ymax, each contiguous
+            self._env_unknown = ~np.isfinite(env).all(axis=1) & (count > 0)
             #: Largest absolute coordinate of any linework (the scale of the rounding in distances to it);
             #: NaN when a ring has no vertices or a coordinate is NaN.
             self.extent = float(np.abs(coords).max()) if len(coords) else 0.0
             if (count == 0).any():
                 self.extent = math.nan
         self._coords = coords
+        self._vx, self._vy = np.ascontiguousarray(coords[:, 0]), np.ascontiguousarray(coords[:, 1])
         self._segments: tuple[np.ndarray, np.ndarray] | None = None
 
     @functools.cached_property
@@ -125,10 +128,10 @@ class ObstacleSet:
         n = len(self._polygons)
         if not n:
             return True
-        env = self.envelopes[:n]
+        x0, y0, x1, y1 = (c[:n] for c in self._env_cols)
         x, y = float(point[0]), float(point[1])
         with np.errstate(invalid="ignore"):
-            out = (x < env[:, 0] - grow) | (x > env[:, 2] + grow) | (y < env[:, 1] - grow) | (y > env[:, 3] + grow)
+            out = (x < x0 - grow) | (x > x1 + grow) | (y < y0 - grow) | (y > y1 + grow)
         # a ring of fewer than 3 vertices has no area (:func:`_areas`); NaN coordinates are not certain
         return bool((out | (self._count[:n] < 3)).all())
 
@@ -200,11 +203,19 @@ class ObstacleSet:
     def near_lines(self, box: tuple[float, float, float, float]) -> np.ndarray:
         """The sorted indices of the linework whose envelope meets ``box`` (xmin, ymin, xmax, ymax); a ring
         with a NaN coordinate always (its envelope is not known)."""
-        env = self.envelopes
+        x0, y0, x1, y1 = self._env_cols
         with np.errstate(invalid="ignore"):
-            meets = (env[:, 0] <= box[2]) & (env[:, 2] >= box[0]) & (env[:, 1] <= box[3]) & (env[:, 3] >= box[1])
-            unknown = ~np.isfinite(env).all(axis=1) & (self._count > 0)
-        return np.nonzero(meets | unknown)[0].astype(np.int64)
+            meets = (x0 <= box[2]) & (x1 >= box[0]) & (y0 <= box[3]) & (y1 >= box[1])
+        return np.nonzero(meets | self._env_unknown)[0].astype(np.int64)
+
+    def nearest_vertex(self, point: np.ndarray) -> float:
+        """The distance (m) from ``point`` (x, y) to the nearest vertex of any linework (inf without any; NaN
+        when a coordinate is NaN): at least the distance from any set holding ``point`` to the linework."""
+        if not len(self._vx):
+            return math.inf
+        with np.errstate(all="ignore"):
+            dx, dy = self._vx - float(point[0]), self._vy - float(point[1])
+            return math.sqrt(float((dx * dx + dy * dy).min()))
 
     def near(self, box: tuple[float, float, float, float] | None):
         """(one prepared geometry holding every linework whose envelope meets ``box`` (xmin, ymin, xmax,

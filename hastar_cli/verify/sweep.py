@@ -197,13 +197,16 @@ class NearObstacles:
     def _first_distance(
         self, poses: np.ndarray, travel: np.ndarray, vehicle: Vehicle, margin: float | None
     ) -> np.ndarray:
-        """At least the distance of each pose's rectangle to the nearest linework: the compiled kernel's value
-        over every segment plus its margin (``travel[k]`` bounds the body travel from pose k to k + 1, for
-        its Lipschitz skip), or the exact value (shapely) without the kernel."""
+        """At least the distance of each pose's rectangle to the nearest linework: for one pose, the distance
+        from a corner of it to the nearest vertex (plus ``margin``: the corner is computed); for several, the
+        compiled kernel's value over every segment plus its margin (``travel[k]`` bounds the body travel from
+        pose k to k + 1, for its Lipschitz skip); the exact value (shapely) without the kernel."""
         if margin is None:
             d0 = self.obstacles.nearest(_polygons(rectangles(poses, vehicle)))
             self.rep.distance_evaluations += len(d0)
             return d0
+        if len(poses) == 1:
+            return np.array([self.obstacles.nearest_vertex(rectangles(poses, vehicle)[0, 0]) + margin])
         segs, _ = self.obstacles.segments()
         every = (segs, np.array([0, len(segs)], dtype=np.int64), np.arange(len(segs), dtype=np.int64))
         return (
