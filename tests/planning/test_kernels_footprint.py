@@ -330,6 +330,18 @@ def test_branch_hits_equal_a_pose_by_pose_check(seed, res):
     assert not starts or n_full + n_cut > 0
 
 
+def _branches_match_pose_by_pose(ck, starts, n_fine: int) -> int:
+    """Every start's branch check equals the pose-by-pose check's; how many branches were cut short."""
+    n_cut = 0
+    for pose in starts:
+        x, y, psi = map(float, pose)
+        got = list(ck.first_hits(x, y, psi, math.cos(psi), math.sin(psi)))
+        want = ck.free_prefix(pose).tolist()
+        assert got == want, (pose, got, want)
+        n_cut += sum(0 < k < n_fine for k in want)
+    return n_cut
+
+
 @pytest.mark.slow
 @settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 10_000), st.sampled_from([0.05, 0.1]))
@@ -350,13 +362,7 @@ def test_branch_hits_follow_many_near_edges(seed, res):
     prims = build_primitives(VEH, [-0.75, -0.4, 0.0, 0.25, 0.75], [-1.0, 1.0], 1.5, 0.1, sampling)
     ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
     starts = [p for p in near_poses(rng, polys, 80, band=0.25) if ck.pose_free(p)][:25]
-    n_cut = 0
-    for pose in starts:
-        x, y, psi = map(float, pose)
-        got = list(ck.first_hits(x, y, psi, math.cos(psi), math.sin(psi)))
-        want = ck.free_prefix(pose).tolist()
-        assert got == want, (pose, got, want)
-        n_cut += sum(0 < k < prims.n_fine for k in want)
+    n_cut = _branches_match_pose_by_pose(ck, starts, prims.n_fine)
     assert not starts or n_cut > 0
 
 
@@ -379,13 +385,7 @@ def test_branch_hits_keep_the_nearest_of_many_edges(res):
         if (d.min(axis=0) < near).sum() > 32 and ck.pose_free(p):
             starts.append(p)
     assert len(starts) >= 10
-    n_cut = 0
-    for pose in starts:
-        x, y, psi = map(float, pose)
-        got = list(ck.first_hits(x, y, psi, math.cos(psi), math.sin(psi)))
-        want = ck.free_prefix(pose).tolist()
-        assert got == want, (pose, got, want)
-        n_cut += sum(0 < k < prims.n_fine for k in want)
+    n_cut = _branches_match_pose_by_pose(ck, starts, prims.n_fine)
     assert n_cut > 0
 
 
