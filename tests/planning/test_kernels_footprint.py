@@ -298,6 +298,15 @@ def test_compiled_heuristic_alike(seed, kind, weight, directions):
         assert lb <= v and (lb == math.inf) == (v == math.inf), (p, lb, v)
 
 
+def _branch_checker(polys, res: float, steering: list[float], duration: float):
+    """The footprint checker (compiled kernels) of forward and reverse primitives on a SIZE x SIZE lot."""
+    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
+    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
+    prims = build_primitives(VEH, steering, [-1.0, 1.0], duration, 0.1, sampling)
+    ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
+    return ck, prims
+
+
 @pytest.mark.slow
 @settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 10_000), st.sampled_from([0.05, 0.1]))
@@ -312,10 +321,7 @@ def test_branch_hits_equal_a_pose_by_pose_check(seed, res):
         w, l = rng.uniform(5.5, 8.0, 2) / 2
         corners = np.array([[-l, -w], [l, -w], [l, w], [-l, w]]) @ np.array([[c, -s], [s, c]]).T
         polys.append(corners + rng.uniform(0.0, SIZE, 2))
-    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
-    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
-    prims = build_primitives(VEH, [-0.75, -0.3, 0.0, 0.4, 0.75], [-1.0, 1.0], 1.0, 0.1, sampling)
-    ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
+    ck, prims = _branch_checker(polys, res, [-0.75, -0.3, 0.0, 0.4, 0.75], 1.0)
     starts = [p for p in random_poses(rng, polys, 120) if ck.pose_free(p)][:30]
     n_full = n_cut = 0
     for pose in starts:
@@ -357,10 +363,7 @@ def test_branch_hits_follow_many_near_edges(seed, res):
         l, w = float(rng.uniform(5.2, 9.0)) / 2, float(rng.uniform(0.15, 3.0)) / 2
         corners = np.array([[-l, -w], [l, -w], [l, w], [-l, w]]) @ np.array([[c, -s], [s, c]]).T
         polys.append(corners + rng.uniform(0.0, SIZE, 2))
-    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
-    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
-    prims = build_primitives(VEH, [-0.75, -0.4, 0.0, 0.25, 0.75], [-1.0, 1.0], 1.5, 0.1, sampling)
-    ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
+    ck, prims = _branch_checker(polys, res, [-0.75, -0.4, 0.0, 0.25, 0.75], 1.5)
     starts = [p for p in near_poses(rng, polys, 80, band=0.25) if ck.pose_free(p)][:25]
     n_cut = _branches_match_pose_by_pose(ck, starts, prims.n_fine)
     assert not starts or n_cut > 0
@@ -371,10 +374,7 @@ def test_branch_hits_keep_the_nearest_of_many_edges(res):
     """Beside a comb of thin walls (more edges near the car than branch_hits follows one by one: it keeps the
     nearest and bounds the rest together), every branch's first failing pose is the pose-by-pose check's."""
     polys = [np.array([[x, 6.0], [x + 0.12, 6.0], [x + 0.12, 11.9], [x, 11.9]]) for x in np.arange(0.3, 11.5, 0.3)]
-    occ = build_occupancy(GridSpec(SIZE, SIZE, res), polys, VEH.half_width + 0.1)
-    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
-    prims = build_primitives(VEH, [-0.75, -0.4, 0.0, 0.25, 0.75], [-1.0, 1.0], 2.5, 0.1, sampling)
-    ck = FootprintChecker(occ, prims, VEH, polygons=polys, kernels=KERNELS, pose_step=res / 2.0, kappa_max=0.27)
+    ck, prims = _branch_checker(polys, res, [-0.75, -0.4, 0.0, 0.25, 0.75], 2.5)
     near = ck._box_reach - math.hypot((VEH.front_extent - VEH.rear_extent) / 2.0, VEH.half_width)
     rng = np.random.default_rng(7)
     poses = np.column_stack([rng.uniform(2.0, 9.0, 600), rng.uniform(2.0, 5.5, 600), rng.uniform(-3.2, 3.2, 600)])
