@@ -49,6 +49,10 @@ class World:
     #: Checks arbitrary pose sequences with the search's semantics (``first_collision``), for analytic curves.
     pose_checker: CurveChecker | None = None
     occupancy_time_s: float = 0.0  # s, of which rasterizing and inflating the map
+    #: Maps derived from ``occupancy`` once and shared by the worlds ``replace`` makes of this one (retry
+    #: stages, a sweep's poses): :func:`heuristic_occupancy`'s finer map by ``need``, with the occupancy it
+    #: was made from.
+    derived_maps: dict = field(default_factory=dict, repr=False, compare=False)
 
     def to_local(self, pose: np.ndarray) -> np.ndarray:
         p = np.array(pose, dtype=float)
@@ -511,6 +515,16 @@ def heuristic_occupancy(world: World, need: float) -> OccupancyMap:
         m -= 1
     if m <= 1:
         return occ
+    hit = world.derived_maps.get(need)
+    if hit is None or hit[0] is not occ:  # made once per map (retry stages and a sweep's poses share it)
+        hit = world.derived_maps[need] = (occ, _finer_occupancy(world, m, need))
+    return hit[1]
+
+
+def _finer_occupancy(world: World, m: int, need: float) -> OccupancyMap:
+    """``world``'s obstacles measured on a grid m times finer (a grid map's cells split into m x m squares),
+    distances exact up to ``need`` and beyond."""
+    occ, res = world.occupancy, world.occupancy.grid.resolution
     problem = world.problem
     grid = GridSpec(occ.grid.width, occ.grid.height, res / m)
     raster = world.polygons if problem.cells_from is None else world.polygons[: problem.cells_from]

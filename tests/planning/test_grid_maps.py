@@ -333,3 +333,8 @@ def test_a_one_cell_wall_of_a_coarse_map_is_in_the_heuristic(tmp_path):
     r = plan(sc)
     assert r.status == "success" and r.verification.passed
     assert r.path[:, 2].max() > 15.0  # it went round the wall's end
+    # plans sharing a world (a sweep's poses, retry stages) measure the finer map once
+    (fine,) = [m for _, m in world.derived_maps.values()]
+    again = plan(sc.to_problem(), world=world)
+    (after,) = [m for _, m in world.derived_maps.values()]
+    assert again.status == "success" and after is fine
