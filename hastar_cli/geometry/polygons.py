@@ -179,7 +179,7 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
     try:
         noded = shapely.node(closed)
         faces = shapely.get_parts(shapely.polygonize_full(shapely.get_parts(noded))[0])
-        faces = [f for f in faces if f.area > 0 and not _flat(np.asarray(f.exterior.coords)[:-1])]
+        faces = [f for f in faces if f.area > 0 and not is_flat(np.asarray(f.exterior.coords)[:-1])]
         if not faces:
             raise ValueError("polygon encloses no area (its edges only retrace each other)")
         # Every bounded face with area, holes filled: the region under any fill rule.  A face flatter than
@@ -213,7 +213,7 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
         raise ValueError("polygon encloses no area (its edges only retrace each other)")
     out = []
     for xy in parts:
-        if _flat(xy):  # cannot happen for a face kept above or a strip; kept as a guard
+        if is_flat(xy):  # cannot happen for a face kept above or a strip; kept as a guard
             continue
         if is_simple(xy):
             out.append(xy)
@@ -222,7 +222,7 @@ def _cover(ring: np.ndarray, depth: int) -> list[np.ndarray]:
             fixed = _cover(xy, depth + 1) if depth < 3 else []
         except ValueError:
             fixed = []
-        out.extend(fixed or [h for h in [_hull(xy)] if h is not None and not _flat(h)])
+        out.extend(fixed or [h for h in [_hull(xy)] if h is not None and not is_flat(h)])
     if not out:
         raise ValueError("polygon encloses no area (its edges only retrace each other)")
     return out
@@ -239,8 +239,10 @@ def _filled(geom):
     return geom
 
 
-def _flat(xy: np.ndarray) -> bool:
-    """All vertices on one line by the loader's measure (``scenario._clean_polygon``)."""
+def is_flat(xy: np.ndarray) -> bool:
+    """All vertices on one line: every vertex on the line from the first vertex to the farthest one, up to
+    1e-12 of the extent squared, in the ring's own frame (the loader's measure of a ring of zero area).
+    O(n): an all-pairs cross-product matrix would need n^2 floats (80 GB for a 100 000-vertex polygon)."""
     local = xy - xy.min(axis=0)
     extent = float(np.max(np.ptp(local, axis=0)))
     d = local - local[0]

@@ -171,22 +171,18 @@ def _clean_polygon(pts: list[list[float]]) -> tuple[list[np.ndarray], str | None
             arr = arr[:-1]
         if len(np.unique(arr, axis=0)) < 2:
             raise ValueError("a polygon needs at least 2 distinct vertices (a single point is not an obstacle)")
+    from hastar_cli.geometry.polygons import is_flat
+
+    if is_flat(arr):
+        return [arr], ZERO_AREA
     # Geometry checks run in a local frame so far-from-origin coordinates keep their precision.
     lo = arr.min(axis=0)
-    local = arr - lo
-    extent = float(np.max(np.ptp(local, axis=0)))
-    # Collinear: every vertex on the line from the first vertex to the farthest one.  O(n): an
-    # all-pairs cross-product matrix would need n^2 floats (80 GB for a 100 000-vertex polygon).
-    d = local - local[0]
-    far = d[int(np.argmax(np.hypot(d[:, 0], d[:, 1])))]
-    cross = far[0] * d[:, 1] - far[1] * d[:, 0]
-    if float(np.abs(cross).max()) <= 1e-12 * max(extent, 1.0) ** 2:
-        return [arr], ZERO_AREA
-    return _repair_if_needed(arr, local, (float(lo[0]), float(lo[1])))
+    return _repair_if_needed(arr, arr - lo, (float(lo[0]), float(lo[1])))
 
 
 def _collinear(dx: list[float], dy: list[float], extent: float) -> bool:
-    """Every vertex on the line from the first vertex to the farthest one (O(n)): a ring of zero area."""
+    """Every vertex on the line from the first vertex to the farthest one (O(n)): a ring of zero area.
+    :func:`hastar_cli.geometry.polygons.is_flat`'s measure in plain Python, for the short rings."""
     k = max(range(len(dx)), key=lambda i: dx[i] * dx[i] + dy[i] * dy[i])
     fx, fy = dx[k], dy[k]
     return max(abs(fx * y - fy * x) for x, y in zip(dx, dy)) <= 1e-12 * max(extent, 1.0) ** 2
