@@ -47,29 +47,33 @@ def body_polygon(x: float, y: float, psi: float, vehicle) -> shapely.Polygon:
     return shapely.Polygon(pts)
 
 
-def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
+def exact_path_check(path: np.ndarray, scenario, substeps: int = 20, obstacles: list | None = None) -> float:
     """Independent check: rectangles at every row and ``substeps`` exact-arc steps between rows.
 
-    Returns the minimum clearance to the original polygons and the map bounds;
-    asserts the kinematic rules (curvature within the limit, no sideways
-    motion, direction of travel allowed by the scenario's speed and ``directions``).
+    Returns the minimum clearance to the original polygons (or ``obstacles``, shapely geometries read by the
+    caller, e.g. a grid map's cells from its image) and the map bounds; asserts the kinematic rules (curvature
+    within the limit, no sideways motion, direction of travel allowed by the scenario's speed and
+    ``directions``).  A polygon that encloses no area (a wall drawn as a line) is its edges.
     """
     v = scenario.vehicle
     L = v.wheelbase
     kmax = math.tan(max(abs(d) for d in scenario.planner.steering_angles)) / L
-    obstacles = []
-    for ob in scenario.map.obstacles:
-        if isinstance(ob, list):
-            obstacles.append(shapely.Polygon(ob))
-        else:
-            c, s = math.cos(ob.heading), math.sin(ob.heading)
-            ln, wd = ob.size
-            pts = [
-                (ob.center[0] + c * a - s * b, ob.center[1] + s * a + c * b)
-                for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))
-            ]
-            obstacles.append(shapely.Polygon(pts))
-    world = shapely.union_all(obstacles) if obstacles else None
+    if obstacles is None:
+        obstacles = []
+        for ob in scenario.map.obstacles:
+            if isinstance(ob, list):
+                ring = shapely.Polygon(ob) if len(ob) >= 3 else None
+                obstacles.append(ring if ring is not None and ring.area > 0 else shapely.LineString(ob + ob[:1]))
+            else:
+                c, s = math.cos(ob.heading), math.sin(ob.heading)
+                ln, wd = ob.size
+                pts = [
+                    (ob.center[0] + c * a - s * b, ob.center[1] + s * a + c * b)
+                    for a, b in ((-ln / 2, -wd / 2), (ln / 2, -wd / 2), (ln / 2, wd / 2), (-ln / 2, wd / 2))
+                ]
+                obstacles.append(shapely.Polygon(pts))
+    # One tree of them all, no union (a union drops zero-area geometries): touching = distance 0.
+    tree = shapely.STRtree(obstacles) if obstacles else None
     xmin, ymin, xmax, ymax = scenario.map.bounds
     box = shapely.box(xmin, ymin, xmax, ymax)
     worst = math.inf
@@ -110,9 +114,10 @@ def exact_path_check(path: np.ndarray, scenario, substeps: int = 20) -> float:
         for px, py, pp in steps:
             body = body_polygon(px, py, pp, v)
             assert box.contains(body), f"vehicle leaves the map at row {i}"
-            if world is not None:
-                assert not body.intersects(world), f"vehicle touches an obstacle at row {i}"
-                worst = min(worst, body.distance(world))
+            if tree is not None:
+                d = float(tree.query_nearest(body, return_distance=True)[1].min())
+                assert d > 0.0, f"vehicle touches an obstacle at row {i}"
+                worst = min(worst, d)
             worst = min(worst, body.exterior.distance(box.exterior))
     return worst
 

@@ -1,19 +1,18 @@
 """Other planners' demo scenes and test maps (scenarios/public/): each plans with hastar's defaults for the
-options it sets, and the path clears the walls as drawn -- polygons, or a grid map's occupied cells read
-from the image here -- by this file's own check (shapely, the car's rectangle along every row's
-constant-steer arc)."""
+options it sets, and the path clears the walls as drawn -- the file's polygons, or a grid map's occupied
+cells read from the image here -- by conftest's independent check (shapely, the car's rectangle along every
+row's constant-steer arc, kinematics held)."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 import shapely
 import yaml
+from conftest import exact_path_check
 
-from hastar_cli.geometry.vehicle import Vehicle, arc_poses, curvature
 from hastar_cli.planning.planner import plan
 from hastar_cli.planning.problem import Status
 from hastar_cli.scenario.loader import load_scenario
@@ -21,10 +20,12 @@ from hastar_cli.scenario.loader import load_scenario
 SCENES = sorted((Path(__file__).resolve().parents[2] / "scenarios" / "public").glob("*.yaml"))
 
 
-def obstacles_as_drawn(scene: Path) -> list:
+def obstacles_as_drawn(scene: Path) -> list | None:
+    """A grid map's occupied cells as squares, read from its image by map_server's rule; None for a polygon
+    map (the check reads the scenario's own polygons)."""
     doc = yaml.safe_load(scene.read_text())["map"]
     if "ros_map" not in doc:
-        return [shapely.LineString(w + w[:1]) for w in doc["obstacles"]]
+        return None
     import imageio.v3 as iio
 
     meta_path = scene.parent / doc["ros_map"]
@@ -41,24 +42,6 @@ def obstacles_as_drawn(scene: Path) -> list:
     ]
 
 
-def clearance_as_drawn(path: np.ndarray, obstacles: list, vehicle: Vehicle, substeps: int = 10) -> float:
-    tree = shapely.STRtree(obstacles)
-    loc = vehicle.corners()
-    worst = math.inf
-    for i in range(len(path) - 1):
-        t, x, y, psi, v, d = path[i]
-        dt = path[i + 1, 0] - t
-        ds = v * dt * np.linspace(0, 1, substeps + 1)
-        for p in arc_poses(np.array([x, y, psi]), ds, float(curvature(d, vehicle.wheelbase))):
-            c, s = math.cos(p[2]), math.sin(p[2])
-            body = shapely.Polygon(
-                np.column_stack([p[0] + c * loc[:, 0] - s * loc[:, 1], p[1] + s * loc[:, 0] + c * loc[:, 1]])
-            )
-            near = tree.query_nearest(body, return_distance=True)[1]
-            worst = min(worst, float(near.min()))
-    return worst
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("scene", SCENES, ids=[p.stem for p in SCENES])
 def test_public_demo_scene_plans_with_the_defaults(scene):
@@ -70,7 +53,6 @@ def test_public_demo_scene_plans_with_the_defaults(scene):
     sc = load_scenario(scene, text=yaml.safe_dump(doc))
     r = plan(sc)
     assert r.status == Status.SUCCESS and r.verification is not None and r.verification.passed
-    vehicle = Vehicle.from_spec(sc.vehicle, sc.planner.max_steer, padded=False)
-    assert clearance_as_drawn(r.path, obstacles_as_drawn(scene), vehicle) > 0.0
+    assert exact_path_check(r.path, sc, substeps=10, obstacles=obstacles_as_drawn(scene)) > 0.0
     x0, y0, x1, y1 = sc.map.bounds
     assert r.path[:, 1].min() > x0 and r.path[:, 1].max() < x1 and r.path[:, 2].min() > y0 and r.path[:, 2].max() < y1
