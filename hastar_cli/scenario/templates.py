@@ -385,20 +385,41 @@ def angled(opts: AngledLot | None = None, **kwargs: Any) -> str:
 
 # --------------------------------------------------------------------------------------------- parallel
 
-#: Planner options of hastar's extensions a parallel slot needs, after ``collision``: the general
-#: configuration ``hastar import-tpcap`` writes (README "Beyond the paper"), without the benchmark's own
-#: car, steering angles and goal tolerance.  With only directions / reeds_shepp / analytic expansion, slots
-#: up to 5.5 m long (0.6 m more than the car) found no path within 100,000 expansions.
-_PARALLEL_PLANNER = [
-    ("  directions: both", "forward and reverse primitives (+|speed| and -|speed|)"),
-    ("  direction_switch_cost: 2.0", "added to J per gear change (m)"),
-    ("  heuristic: max", "path lengths, not Eq. 10: the Reeds-Shepp length or the way round obstacles"),
-    ("  analytic_expansion: true", "try a direct Reeds-Shepp curve to the goal ..."),
-    ("  analytic_interval: 5", "... at every 5th expansion (more often near the goal)"),
-    ("  partial_branches: true", "keep a colliding branch up to its last free sample: multi-point turns"),
-    ("  search_from: goal", "grow the tree out of the slot; an analytic curve meets the start"),
-    ("  xy_cell: 0.4", "m, the revisit lattice"),
-]
+#: The documented general configuration's search options (README "Beyond the paper"): what ``hastar
+#: import-tpcap`` writes (with TPCAP's car, steering angles and goal tolerance around them) and what ``hastar
+#: new parallel`` writes.  With only directions / reeds_shepp / analytic expansion, parallel slots up to 5.5 m
+#: long (0.6 m more than the car) found no path within 100,000 expansions.
+GENERAL_SEARCH: dict[str, Any] = {
+    "collision": "footprint",
+    "directions": "both",
+    "reverse_cost": 1.0,
+    "direction_switch_cost": 2.0,
+    "heuristic": "max",
+    "heuristic_weight": 2.0,
+    "analytic_expansion": True,
+    "analytic_interval": 5,
+    "partial_branches": True,
+    "search_from": "goal",
+    "xy_cell": 0.4,
+}
+
+#: The comment ``hastar new parallel`` writes beside each of them (``collision``'s is the lot's own).
+_GENERAL_COMMENTS = {
+    "directions": "forward and reverse primitives (+|speed| and -|speed|)",
+    "reverse_cost": "multiplier on reverse metres",
+    "direction_switch_cost": "added to J per gear change (m)",
+    "heuristic": "path lengths, not Eq. 10: the Reeds-Shepp length or the way round obstacles",
+    "heuristic_weight": "weighted A* (1 = plain A*)",
+    "analytic_expansion": "try a direct Reeds-Shepp curve to the goal ...",
+    "analytic_interval": "... at every 5th expansion (more often near the goal)",
+    "partial_branches": "keep a colliding branch up to its last free sample: multi-point turns",
+    "search_from": "grow the tree out of the slot; an analytic curve meets the start",
+    "xy_cell": "m, the revisit lattice",
+}
+
+
+def _yaml_scalar(v: Any) -> str:
+    return ("true" if v else "false") if isinstance(v, bool) else str(v)
 
 
 def _parallel_geometry(o: ParallelLot) -> dict:
@@ -471,9 +492,12 @@ def parallel(opts: ParallelLot | None = None, **kwargs: Any) -> str:
     _vehicle(doc, o)
     doc.add("planner:")
     r = o.inflation_radius()
-    doc.add("  collision: footprint", f"the true rectangle; centerline keeps {r:.2f} m free beyond the bumpers")
-    for text, comment in _PARALLEL_PLANNER:
-        doc.add(text, comment)
+    doc.add(
+        f"  collision: {GENERAL_SEARCH['collision']}",
+        f"the true rectangle; centerline keeps {r:.2f} m free beyond the bumpers",
+    )
+    for key, comment in _GENERAL_COMMENTS.items():
+        doc.add(f"  {key}: {_yaml_scalar(GENERAL_SEARCH[key])}", comment)
     _paper_planner(doc)
     doc.add(f"start: {_pose(sx, sy, 0.0)}", "in the lane beside the car ahead, facing +x")
     doc.add(f"goal: {_pose(gx, gy, 0.0)}", f"centred in the slot, {num(o.curb_gap)} m off the curb line")

@@ -34,30 +34,22 @@ import numpy as np
 
 from hastar_cli.errors import ScenarioError
 from hastar_cli.scenario.spec import TPCAP_LIMITS
+from hastar_cli.scenario.templates import GENERAL_SEARCH
 
 #: The benchmark's vehicle (the organisers' viewers): rear axle to rear bumper 0.929 m,
 #: wheelbase 2.8 m, front overhang 0.96 m, width 1.942 m; steering up to 0.75 rad.
 TPCAP_VEHICLE = {"wheelbase": 2.8, "length": 4.689, "width": 1.942, "rear_overhang": 0.929}
 TPCAP_MAX_STEER = 0.75
 
-#: Planner settings for a forward-and-reverse, footprint-checked search (README "TPCAP").
+#: Planner settings for a forward-and-reverse, footprint-checked search (README "TPCAP"): the general
+#: configuration's search options between the benchmark's own primitives, tolerance and budget.
 TPCAP_PLANNER = {
     "speed": -1.0,
     "duration": 1.0,
     "time_step": 0.1,
     "steering_angles": [-0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75],
     "goal_tolerance": {"position": 0.1, "heading": 0.05},
-    "collision": "footprint",
-    "directions": "both",
-    "reverse_cost": 1.0,
-    "direction_switch_cost": 2.0,
-    "heuristic": "max",
-    "heuristic_weight": 2.0,
-    "analytic_expansion": True,
-    "analytic_interval": 5,
-    "partial_branches": True,
-    "search_from": "goal",
-    "xy_cell": 0.4,
+    **GENERAL_SEARCH,
     "max_expansions": 200000,
     "time_limit": 120.0,
 }
