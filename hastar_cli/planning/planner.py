@@ -656,7 +656,7 @@ def _branch_table(world: World, out: SearchOutcome, nodes: list[int], backwards:
     prims = world.primitives.primitives
     # Branch b ends at node b + 1 (node 0, the start, has no branch).
     if len(tree.pose) > 1:
-        branches = world.to_scenario(np.stack(tree.branch[1:]))
+        branches = world.to_scenario(tree.branch_array())
         parent = np.array(tree.parent[1:], dtype=np.int64) - 1
         bdelta = np.array([prims[p].delta for p in tree.prim[1:]])
         bspeed = np.array([prims[p].speed for p in tree.prim[1:]])

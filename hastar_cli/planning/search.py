@@ -170,8 +170,10 @@ class QuadraticHeuristic:
         return np.array([self.value(float(p[0]), float(p[1]), float(p[2])) for p in poses])
 
 
-TWO_PI = 2.0 * math.pi
-PI = math.pi
+# C doubles when compiled (as Python globals, every use boxed a float and looked the name up: _cell and wrap
+# were ~600 instructions a call); the same values interpreted.
+TWO_PI = cython.declare(cython.double, 2.0 * math.pi)
+PI = cython.declare(cython.double, math.pi)
 
 
 @cython.cfunc
@@ -192,7 +194,13 @@ class SearchTree:
     n_actions: list = field(default_factory=list)  # N_A
     cost: list = field(default_factory=list)  # J
     heuristic: list = field(default_factory=list)  # J_H
-    branch: list = field(default_factory=list)  # (S+1, 3) expanded branch trajectory; None for the start
+    branch: list | BranchRows = field(default_factory=list)  # (S+1, 3) expanded branch trajectory; None for the start
+
+    def branch_array(self) -> np.ndarray:
+        """Every node's branch but the start's, as one (n - 1, S + 1, 3) array."""
+        if isinstance(self.branch, BranchRows):
+            return self.branch.array
+        return np.stack(list(self.branch[1:]))
 
     def path_nodes(self, node: int) -> list[int]:
         """Node ids from the start to ``node``."""
@@ -201,6 +209,28 @@ class SearchTree:
             out.append(node)
             node = self.parent[node]
         return out[::-1]
+
+
+class BranchRows(Sequence):
+    """:attr:`SearchTree.branch` over one (n - 1, S + 1, 3) array: item k is row k - 1, item 0 (the start) None.
+    (A list of n row views cost the search ~20k instructions per expansion to make.)"""
+
+    def __init__(self, array: np.ndarray) -> None:
+        self.array = array
+
+    def __len__(self) -> int:
+        return len(self.array) + 1
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(len(self)))]
+        k = k + len(self) if k < 0 else k
+        if not 0 <= k < len(self):
+            raise IndexError(k)
+        return None if k == 0 else self.array[k - 1]
+
+    def __setitem__(self, k: int, value: np.ndarray) -> None:
+        self.array[k - 1] = value
 
 
 @dataclass
@@ -728,13 +758,13 @@ def _build_tree(start: np.ndarray, nodes: _Nodes, local: np.ndarray) -> SearchTr
     n = nodes.n
     poses = np.column_stack([nodes.column(0), nodes.column(1), nodes.column(2)])
     parent = nodes.column(8)
-    tree.pose = [start] + list(poses[1:])
+    poses[0] = start
+    tree.pose = poses  # type: ignore[assignment]  # rows, as the reference's list of poses
     tree.parent = parent.tolist()
     tree.prim = nodes.column(9).tolist()
     tree.n_actions = nodes.column(10).tolist()
     tree.cost = nodes.column(3).tolist()
     tree.heuristic = nodes.column(4).tolist()
-    tree.branch = [None] * n
     if n > 1:
         par = parent[1:]
         pr = nodes.column(9)[1:]
@@ -745,7 +775,12 @@ def _build_tree(start: np.ndarray, nodes: _Nodes, local: np.ndarray) -> SearchTr
         by = poses[par, 1:2] + s * sx[pr] + c * sy[pr]
         bpsi = poses[par, 2:3] + spsi[pr]
         br = np.stack([bx, by, bpsi], axis=2)  # (n-1, S+1, 3)
-        for k, m in nodes.cut.items():
-            br[k - 1, m + 1 :] = br[k - 1, m]
-        tree.branch[1:] = list(br)
+        if nodes.cut:  # a partial branch stands still after its last sample m: rows past m repeat row m
+            ks = np.fromiter(nodes.cut.keys(), dtype=np.int64, count=len(nodes.cut)) - 1
+            ms = np.fromiter(nodes.cut.values(), dtype=np.int64, count=len(nodes.cut))
+            upto = np.minimum(np.arange(br.shape[1])[None, :], ms[:, None])
+            br[ks] = br[ks[:, None], upto]
+    else:
+        br = np.zeros((0, local.shape[1], 3))
+    tree.branch = BranchRows(br)
     return tree
