@@ -2,6 +2,9 @@
 
 The digests were written by the planner *before* any optimisation; the speed
 work must reproduce every one of them bit for bit (see test_golden_cases.py).
+Beside each digest the file says in words what it covers (the path's maneuvers,
+row count, length and end pose, the tree's size), so a failing comparison shows
+what changed, not only that something did.
 Cases cover success, ``no_path`` by an empty queue and by ``max_expansions``,
 other grid resolutions, steering sets, a forward speed, other time steps,
 pruning cells, a non-convex obstacle, and a map far from the origin (UTM-like
@@ -135,7 +138,23 @@ def digest(result, scenario) -> dict:
         "generated": result.generated,
         "collision_free": result.collision_free,
         "pruned": result.pruned,
+        **readable(result),
         "sha256": h.hexdigest(),
+    }
+
+
+def readable(result) -> dict:
+    """What a changed digest is about, in words: the path's maneuvers (steering rows as ``delta@speed x
+    seconds``), its row count, length and end pose (rounded), and the size of the search tree."""
+    path = np.asarray(result.path)
+    steps = [f"{d:+.4f}@{v:+.2f}x{t1 - t0:.3f}" for _, t0, t1, d, v in np.asarray(result.steering).tolist()]
+    moves = np.hypot(np.diff(path[:, 1]), np.diff(path[:, 2])) if len(path) > 1 else np.zeros(0)
+    return {
+        "maneuvers": steps,
+        "path_rows": int(len(path)),
+        "path_length_m": round(float(moves.sum()), 6),
+        "path_end": [round(float(v), 6) for v in path[-1, 1:4]] if len(path) else [],
+        "tree_branches": int(len(result.branches)),
     }
 
 

@@ -23,4 +23,7 @@ def test_case_unchanged(name, backend, monkeypatch):
     import hastar_cli.native.kernels
 
     monkeypatch.setattr(hastar_cli.native.kernels, "KERNELS", backend)
-    assert run_case(CASES[name]) == EXPECTED[name]
+    got, want = run_case(CASES[name]), EXPECTED[name]
+    # the readable fields first, so a failure says what changed; then the digest of every byte a user sees
+    assert {k: v for k, v in got.items() if k != "sha256"} == {k: v for k, v in want.items() if k != "sha256"}
+    assert got.get("sha256") == want.get("sha256")
