@@ -29,7 +29,7 @@ from hastar_cli.planning.primitives import (
     sampling_plan,
 )
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem, motion_signs
-from hastar_cli.planning.search import Heuristic, SearchOutcome, SearchSettings, search
+from hastar_cli.planning.search import BranchChecker, Heuristic, SearchOutcome, SearchSettings, search
 from hastar_cli.verify.obstacles import ObstacleSet
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
 
@@ -44,7 +44,7 @@ class World:
     polygons: list[np.ndarray]  # local frame
     occupancy: OccupancyMap
     primitives: PrimitiveSet
-    checker: CenterlineChecker
+    checker: BranchChecker  # the centerline check (the paper's) or the footprint check
     build_time_s: float  # s, everything below (map + primitives + checkers)
     #: Checks arbitrary pose sequences with the search's semantics (``first_collision``), for analytic curves.
     pose_checker: CurveChecker | None = None
