@@ -174,6 +174,7 @@ class QuadraticHeuristic:
 # were ~600 instructions a call); the same values interpreted.
 TWO_PI = cython.declare(cython.double, 2.0 * math.pi)
 PI = cython.declare(cython.double, math.pi)
+_INF = cython.declare(cython.double, math.inf)
 
 
 @cython.cfunc
@@ -251,6 +252,7 @@ class SearchOutcome:
     branch_samples: dict = field(default_factory=dict)  # node id -> samples used, for partial branches only
 
 
+@cython.final
 @cython.cclass
 class _Nodes:
     """The tree as columns (Table 2): terminal pose, parent, primitive, N_A, J, J_H, g, direction, and cos/sin of
@@ -328,6 +330,7 @@ class _Nodes:
         return self.arrays[k][: self.n]
 
 
+@cython.final
 @cython.cclass
 class _Queue:
     """A binary min-heap of (J, insertion counter, node id) in arrays: what heapq does with tuples, without them.
@@ -414,6 +417,94 @@ class _Queue:
         return top
 
 
+@cython.final
+@cython.cclass
+class _CellCosts:
+    """The best J reached so far in each revisit cell (Hybrid A*'s pruning table), keyed by :func:`_cell`'s
+    packed int.  Compiled: an open-addressing table of C int64 keys and doubles (linear probing, at most half
+    full) -- a Python dict of those ints cost ~1,000 instructions per child (making the int, hashing, the
+    lookup); interpreted, and for the tuple keys of poses beyond the packing range: a dict.  Either way
+    ``get`` is +inf for a cell never reached, and the answers are the same."""
+
+    keys: cython.longlong[::1]
+    vals: cython.double[::1]
+    mask: cython.Py_ssize_t
+    n: cython.Py_ssize_t
+    other: dict
+    xy_cell: cython.double
+    h_cell: cython.double
+    n_heading: cython.longlong
+
+    def __init__(self, xy_cell: float, h_cell: float, n_heading: int) -> None:
+        self.xy_cell = xy_cell
+        self.h_cell = h_cell
+        self.n_heading = n_heading
+        self.other = {}
+        self.n = 0
+        self._alloc(4096)
+
+    @cython.cfunc
+    def _alloc(self, cap: cython.Py_ssize_t) -> cython.int:
+        self.keys = np.full(cap, -1, dtype=np.int64)
+        self.vals = np.empty(cap, dtype=np.float64)
+        self.mask = cap - 1
+        return 0
+
+    @cython.cfunc
+    @cython.inline
+    def _slot(self, k: cython.longlong) -> cython.Py_ssize_t:
+        """The slot holding packed key k (>= 0), or the empty one where it would go."""
+        h: cython.ulonglong = cython.cast(cython.ulonglong, k) * cython.cast(cython.ulonglong, 0x9E3779B97F4A7C15)
+        i: cython.Py_ssize_t = cython.cast(cython.Py_ssize_t, h >> 32) & self.mask
+        while self.keys[i] != k and self.keys[i] != -1:
+            i = (i + 1) & self.mask
+        return i
+
+    @cython.ccall
+    def get(self, x: cython.double, y: cython.double, psi: cython.double) -> cython.double:
+        """The best J of the pose's cell so far; +inf when none."""
+        if cython.compiled:
+            k: cython.longlong = _packed(x, y, psi, self.xy_cell, self.h_cell, self.n_heading)
+            if k >= 0:
+                i: cython.Py_ssize_t = self._slot(k)
+                return self.vals[i] if self.keys[i] == k else _INF
+        return self.other.get(_cell(x, y, psi, self.xy_cell, self.h_cell, self.n_heading), math.inf)
+
+    @cython.ccall
+    def put(self, x: cython.double, y: cython.double, psi: cython.double, j: cython.double) -> cython.int:
+        """Record J for the pose's cell (replacing what it held)."""
+        if cython.compiled:
+            k: cython.longlong = _packed(x, y, psi, self.xy_cell, self.h_cell, self.n_heading)
+            if k >= 0:
+                i: cython.Py_ssize_t = self._slot(k)
+                if self.keys[i] == -1:
+                    if 2 * (self.n + 1) > self.mask + 1:
+                        self._grow()
+                        i = self._slot(k)
+                    self.keys[i] = k
+                    self.n += 1
+                self.vals[i] = j
+                return 0
+        self.other[_cell(x, y, psi, self.xy_cell, self.h_cell, self.n_heading)] = j
+        return 0
+
+    @cython.cfunc
+    def _grow(self) -> cython.int:
+        old_k = self.keys
+        old_v = self.vals
+        ok: cython.longlong[::1] = old_k
+        ov: cython.double[::1] = old_v
+        self._alloc(2 * (self.mask + 1))
+        i: cython.Py_ssize_t
+        t: cython.Py_ssize_t
+        for i in range(ok.shape[0]):
+            if ok[i] != -1:
+                t = self._slot(ok[i])
+                self.keys[t] = ok[i]
+                self.vals[t] = ov[i]
+        return 0
+
+
 def search(
     start: np.ndarray,
     goal: np.ndarray,
@@ -492,7 +583,8 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     free_list = checker.free_list
     h0: cython.double = heuristic.value(xs, ys, ps)
     nodes.add(xs, ys, ps, -1, -1, 0, h0, h0, 0.0, 0)
-    best_cost: dict = {_cell(xs, ys, ps, xy_cell, h_cell, n_heading): h0}
+    best_cost: _CellCosts = _CellCosts(xy_cell, h_cell, n_heading)
+    best_cost.put(xs, ys, ps, h0)
     queue: _Queue = _Queue()
     queue.push(h0, 0, 0)
     counter: cython.longlong = 1
@@ -504,7 +596,6 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
     best_err: cython.double = hypot(xs - gx, ys - gy) + fabs(wrap(ps - gpsi))
     reason = QUEUE_EMPTY
     INF: cython.double = math.inf  # (compiled, math.inf is a module attribute lookup at every use)
-    inf_obj = math.inf
 
     def finish(status: str, why: str, goal_node: int, goal_sample: int, goal_branch=None, shot=None):
         tree = _build_tree(start, nodes, local)
@@ -570,7 +661,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
         x0 = nodes.x[node]
         y0 = nodes.y[node]
         p0 = nodes.p[node]
-        if best_cost.get(_cell(x0, y0, p0, xy_cell, h_cell, n_heading), inf_obj) < cost:
+        if best_cost.get(x0, y0, p0) < cost:
             continue  # its cell was reached more cheaply since it was queued
         expansions += 1
         if analytic is not None:
@@ -634,8 +725,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             ep = p0 + samp[p, m, 2]
             g = _child_cost(has_costs, g_parent, dir_parent, extra_v[p], dir_v[p], switch, m, S)
             c_na = k_a * na_child
-            key = _cell(ex, ey, ep, xy_cell, h_cell, n_heading)
-            b = best_cost.get(key, inf_obj)  # the cell's best J so far (looked up once)
+            b = best_cost.get(ex, ey, ep)  # the cell's best J so far (looked up once)
             if has_bound:
                 lb = bound(ex, ey, ep)  # type: ignore[misc]  # has_bound: not None
                 if lb == INF or b <= lb + c_na + g:
@@ -649,7 +739,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
             if b <= j_cost:
                 pruned += 1
                 continue
-            best_cost[key] = j_cost
+            best_cost.put(ex, ey, ep, j_cost)
             new = nodes.add(ex, ey, ep, node, p, na_child, j_cost, h, g, dir_v[p])
             if m < S:
                 nodes.cut[new] = m
@@ -731,6 +821,28 @@ def _child_cost(
 
 
 @cython.cfunc
+@cython.inline
+def _packed(
+    x: cython.double,
+    y: cython.double,
+    psi: cython.double,
+    xy_cell: cython.double,
+    h_cell: cython.double,
+    n_heading: cython.longlong,
+) -> cython.longlong:
+    """The revisit cell of a pose, (ix, iy, heading index) packed in 25 + 25 + 13 bits into one int >= 0 (every
+    cell of a map is far inside that range); -1 for a pose beyond it."""
+    kh: cython.longlong = cython.cast(cython.longlong, floor((psi % TWO_PI) / h_cell)) % n_heading
+    fx: cython.double = floor(x / xy_cell)
+    fy: cython.double = floor(y / xy_cell)
+    if fabs(fx) < 16777216.0 and fabs(fy) < 16777216.0 and n_heading <= 8192:
+        kx: cython.longlong = cython.cast(cython.longlong, fx) + 16777216
+        ky: cython.longlong = cython.cast(cython.longlong, fy) + 16777216
+        return ((kx << 25) | ky) * 8192 + kh
+    return -1
+
+
+@cython.cfunc
 def _cell(
     x: cython.double,
     y: cython.double,
@@ -739,16 +851,13 @@ def _cell(
     h_cell: cython.double,
     n_heading: cython.longlong,
 ) -> object:
-    """The revisit cell of a pose, as one int: (ix, iy, heading index) packed in 25 + 25 + 13 bits (every cell
-    of a map is far inside that range; a tuple, which no int equals, for a pose beyond it)."""
+    """:func:`_packed` as a Python key: the int, or the tuple (ix, iy, heading index), which no int equals, for a
+    pose beyond the packing range."""
+    k: cython.longlong = _packed(x, y, psi, xy_cell, h_cell, n_heading)
+    if k >= 0:
+        return k
     kh: cython.longlong = cython.cast(cython.longlong, floor((psi % TWO_PI) / h_cell)) % n_heading
-    fx: cython.double = floor(x / xy_cell)
-    fy: cython.double = floor(y / xy_cell)
-    if fabs(fx) < 16777216.0 and fabs(fy) < 16777216.0 and n_heading <= 8192:
-        kx: cython.longlong = cython.cast(cython.longlong, fx) + 16777216
-        ky: cython.longlong = cython.cast(cython.longlong, fy) + 16777216
-        return ((kx << 25) | ky) * 8192 + kh
-    return (cython.cast(cython.longlong, fx), cython.cast(cython.longlong, fy), kh)
+    return (cython.cast(cython.longlong, floor(x / xy_cell)), cython.cast(cython.longlong, floor(y / xy_cell)), kh)
 
 
 def _build_tree(start: np.ndarray, nodes: _Nodes, local: np.ndarray) -> SearchTree:

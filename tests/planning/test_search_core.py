@@ -302,3 +302,56 @@ print(backend_warning())
     name, note = out.stdout.strip().splitlines()
     # asked for (HASTAR_PURE_NUMPY): named by --version, no "missing" note on every plan
     assert "interpreted" in name and "HASTAR_PURE_NUMPY" in name and note == "None"
+
+
+_coord = st.one_of(st.floats(-50.0, 50.0), st.floats(-1e8, 1e8), st.sampled_from([0.0, -0.0, 0.4, -0.4, 1e7, -1e7]))
+
+
+@pytest.mark.parametrize("impl", ["compiled", "interpreted"])
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(_coord, _coord, st.floats(-10.0, 10.0), st.floats(0.0, 100.0)), min_size=1, max_size=400),
+    st.sampled_from([0.4, 0.05, 1e-3]),
+    st.sampled_from([math.radians(5.0), 0.3, 1e-4]),
+)
+def test_cell_table_is_a_dict_of_cells(impl, ops, xy_cell, h_cell):
+    """The revisit table (compiled: open addressing over packed ints, growing past half full) answers as a dict
+    keyed by the cell would: +inf for a cell never reached, else the last J put there -- poses beyond the packing
+    range (|x| / xy_cell >= 2^24, or more than 8192 headings) included."""
+    mod = core if impl == "compiled" else interpreted_core()
+    n_heading = max(1, int(math.ceil(2 * math.pi / h_cell - 1e-9)))
+    table = mod._CellCosts(xy_cell, h_cell, n_heading)
+
+    def cell(x, y, p):
+        return (
+            math.floor(x / xy_cell),
+            math.floor(y / xy_cell),
+            int(math.floor((p % (2 * math.pi)) / h_cell)) % n_heading,
+        )
+
+    model: dict = {}
+    for x, y, p, j in ops * 6:  # repeats: every put after the first of a pose replaces
+        assert table.get(x, y, p) == model.get(cell(x, y, p), math.inf)
+        table.put(x, y, p, j + len(model))
+        model[cell(x, y, p)] = j + len(model)
+    for x, y, p, _ in ops:
+        assert table.get(x, y, p) == model[cell(x, y, p)]
+    assert table.get(1e9 + 0.5, -3.0, 0.1) == model.get(cell(1e9 + 0.5, -3.0, 0.1), math.inf)
+
+
+@pytest.mark.parametrize("impl", ["compiled", "interpreted"])
+def test_cell_table_keeps_every_cell_as_it_grows(impl):
+    """20,000 cells (the table starts with 4,096 slots and doubles past half full): each keeps its own J."""
+    mod = core if impl == "compiled" else interpreted_core()
+    table = mod._CellCosts(0.4, math.radians(5.0), 72)
+    rng = np.random.default_rng(7)
+    cells = {
+        (int(a), int(b), int(c))
+        for a, b, c in zip(*(rng.integers(-3000, 3000, 20_000) for _ in range(2)), rng.integers(0, 72, 20_000))
+    }
+    for k, (a, b, c) in enumerate(sorted(cells)):
+        assert table.get((a + 0.5) * 0.4, (b + 0.5) * 0.4, (c + 0.5) * math.radians(5.0)) == math.inf
+        table.put((a + 0.5) * 0.4, (b + 0.5) * 0.4, (c + 0.5) * math.radians(5.0), float(k))
+    for k, (a, b, c) in enumerate(sorted(cells)):
+        assert table.get((a + 0.5) * 0.4, (b + 0.5) * 0.4, (c + 0.5) * math.radians(5.0)) == float(k)
+    assert table.get(0.4 * 3001.5, 0.0, 0.0) == math.inf
