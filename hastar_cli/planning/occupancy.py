@@ -44,13 +44,19 @@ class GridSpec:
     height: float  # m, ymax - ymin
     resolution: float  # m per cell
 
+    #: Cells of slack when counting whole cells in a width: a width is a difference of two bounds, which at
+    #: UTM-sized coordinates (4e6 m) carries ~1e-9 m of rounding -- 1e-8 cells at 0.1 m, enough to count a map of
+    #: 157 cells as 158 (a grid map at such an origin was refused for it).  1e-6 cells covers bounds up to
+    #: ~1e8 m at 0.05 m cells; a map is never more than 1e-6 of a cell narrower than its bounds by it.
+    CELL_SLACK = 1e-6
+
     @property
     def nx(self) -> int:
-        return max(1, int(math.ceil(self.width / self.resolution - 1e-9)))
+        return max(1, int(math.ceil(self.width / self.resolution - self.CELL_SLACK)))
 
     @property
     def ny(self) -> int:
-        return max(1, int(math.ceil(self.height / self.resolution - 1e-9)))
+        return max(1, int(math.ceil(self.height / self.resolution - self.CELL_SLACK)))
 
     @property
     def half_diagonal(self) -> float:

@@ -95,6 +95,22 @@ def test_first_row_is_top_and_origin_is_lower_left_corner(tmp_path):
     assert np.allclose(np.sort(rect, axis=0)[[0, -1]], [[12.5, -0.5], [13.0, 0.0]])
 
 
+@pytest.mark.parametrize("res", [0.05, 0.1])
+@pytest.mark.parametrize("oy", [4_000_000.0, 4_123_456.05, -3_456_789.35])
+def test_a_map_at_utm_sized_coordinates_keeps_its_cells(tmp_path, res, oy):
+    """An image of any height at a UTM-like origin: the bounds it spans hold exactly its rows and columns
+    (the difference of two such bounds carries ~1e-9 m of rounding; 30 % of heights used to count one row
+    more than the image and were refused with "bounds: span ... planning cells but ... map cells")."""
+    for rows in (157, 123, 311, 64):
+        img = np.full((rows, 17), 254)
+        img[0, 16] = 0  # the top-right cell
+        write_ros(tmp_path, img, res=res, origin=(500_000.05, oy, 0.0))
+        x0, y0 = 500_000.05, oy
+        sc = load_scenario(scenario(tmp_path, start=(x0 + 0.3, y0 + 0.3), goal=(x0 + 0.4, y0 + 0.3)))
+        mask = sc.map.cell_mask()
+        assert mask.shape == (rows, 17) and mask.sum() == 1 and mask[rows - 1, 16]
+
+
 def test_yaw_rotates_the_map_about_its_origin(tmp_path):
     img = np.full((2, 4), 254)
     img[1, 0] = 0  # bottom-left cell
