@@ -196,9 +196,9 @@ def polygon_windows(
     """(polygon, iy0, iy1, ix0, ix1): the cells each polygon is measured on -- its bounding box grown by ``cap``.
 
     Row blocks of at most ``_MAX_WINDOW`` cells bound the working memory (a polygon covering a 20 M-cell map
-    would otherwise need GBs); a cell's value depends on its own centre only.  Every edge is evaluated on at
-    most these cells, so cells x vertices summed over the windows bounds the map's work
-    (:func:`hastar_cli.scenario.spec.estimate_work` counts exactly that).
+    would otherwise need GBs); a cell's value depends on its own centre only.  Within them each edge is
+    measured on its own bounding box grown by ``cap`` and crossing-tested on the rows between its ends
+    (:func:`polygon_window_distances`; :func:`hastar_cli.scenario.spec.estimate_work` counts those cells).
     """
     res = grid.resolution
     polys = [np.asarray(poly, dtype=float) for poly in polygons]
@@ -261,8 +261,9 @@ def polygon_window_distances(
     farther than ``reach`` from that edge.  A point within ``reach`` of the
     polygon therefore gets every edge that can attain its minimum, and a point
     with no edge within ``reach`` keeps inf.  The even-odd crossing test (a
-    ray towards +x, as in the reference) runs on every cell; its intersection
-    abscissa depends on the row alone.
+    ray towards +x, as in the reference) decides every cell; its intersection
+    abscissa depends on the row alone.  It runs on the rows between the edge's end heights only: on every
+    other row the edge does not span the row, and toggles nothing.
     """
     polys = np.asarray(polys, dtype=float)
     G, m = polys.shape[0], polys.shape[1]
@@ -288,6 +289,10 @@ def polygon_window_distances(
     c1 = np.clip(np.ceil(hi[..., 0] / res) + 1 - ox[:, :, 0], 0, width).astype(int).max(axis=0)
     r0 = np.clip(np.floor(lo[..., 1] / res) - 1 - oy[:, :, 0], 0, height).astype(int).min(axis=0)
     r1 = np.clip(np.ceil(hi[..., 1] / res) + 1 - oy[:, :, 0], 0, height).astype(int).max(axis=0)
+    # the rows whose centres lie between the edge's end heights (the crossing test's rows), rounded outwards
+    ylo, yhi = np.minimum(a[..., 1], b[..., 1]), np.maximum(a[..., 1], b[..., 1])
+    s0 = np.clip(np.floor(ylo / res) - 1 - oy[:, :, 0], 0, height).astype(int).min(axis=0)
+    s1 = np.clip(np.ceil(yhi / res) + 1 - oy[:, :, 0], 0, height).astype(int).max(axis=0)
     for e in range(m):
         ax = a[:, e, 0][:, None, None]
         ay = a[:, e, 1][:, None, None]
@@ -317,14 +322,19 @@ def polygon_window_distances(
             q += t
             sub = best[:, i0:i1, j0:j1]
             np.minimum(sub, q, out=sub)
-        # Even-odd crossings: the edge spans the row when (ay > py) != (by > py).
-        cond = (ay > py) != (by > py)  # (G, H, 1)
-        if cond.any():
-            with np.errstate(invalid="ignore", divide="ignore"):
-                xint = ax + (py - ay) * ex / ey
-            np.less(px, xint, out=cross)
-            cross &= cond
-            inside ^= cross
+        # Even-odd crossings: the edge spans the row when (ay > py) != (by > py) -- only rows between its ends'
+        # heights (k0:k1, a superset rounded outwards, the union over the batch); elsewhere cond is False.
+        k0, k1 = int(s0[e]), int(s1[e])
+        if k0 < k1:
+            pyr = py[:, k0:k1]
+            cond = (ay > pyr) != (by > pyr)  # (G, k1 - k0, 1)
+            if cond.any():
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    xint = ax + (pyr - ay) * ex / ey
+                part = cross[:, k0:k1]
+                np.less(px, xint, out=part)
+                part &= cond
+                inside[:, k0:k1] ^= part
     np.sqrt(best, out=best)
     best[inside] = 0.0
     return best

@@ -998,20 +998,32 @@ def estimate_work(sc: Scenario) -> tuple[int, float]:
     pose_step = sampling.pose_step / 2.0 if spec.collision == "footprint" else sampling.pose_step
     n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / pose_step - 1e-9))
     points = len(spec.speeds) * len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
-    # Every obstacle is measured from the cell centres within its bounding box
-    # grown by the inflation radius plus a cell.
+    # Every edge is measured from the cell centres within its bounding box grown by the inflation radius plus a
+    # cell (occupancy.polygon_window_distances), and its even-odd crossings tested on the rows between its ends,
+    # across its polygon's window; both clipped to the grid.  (Counting every edge on the polygon's whole
+    # window refused a 400-vertex building, which takes milliseconds.)
     xmin, ymin, xmax, ymax = sc.map.bounds
     h = res / math.sqrt(2.0)
     cap = vehicle.half_width + sampling.margin + h + res
     nx, ny = math.ceil((xmax - xmin) / res), math.ceil((ymax - ymin) / res)
     work = 0.0
     for poly in sc.map.rasterized_polygons():  # a grid map's own cells are measured directly, not as polygons
-        lo = poly.min(axis=0) - (xmin, ymin) - cap
-        hi = poly.max(axis=0) - (xmin, ymin) + cap
+        p = np.asarray(poly, dtype=float) - (xmin, ymin)
+        lo = p.min(axis=0) - cap
+        hi = p.max(axis=0) + cap
         wx = min(nx, math.ceil(hi[0] / res) + 1) - max(0, math.floor(lo[0] / res))
-        wy = min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res))
-        if wx > 0 and wy > 0:
-            work += float(wx) * float(wy) * len(poly)
+        if wx <= 0 or min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res)) <= 0:
+            continue
+        q = np.roll(p, -1, axis=0)
+        e_lo, e_hi = np.minimum(p, q), np.maximum(p, q)
+        cols = np.clip(np.ceil((e_hi[:, 0] + cap) / res) + 2, 0, nx) - np.clip(
+            np.floor((e_lo[:, 0] - cap) / res) - 1, 0, nx
+        )
+        rows = np.clip(np.ceil((e_hi[:, 1] + cap) / res) + 2, 0, ny) - np.clip(
+            np.floor((e_lo[:, 1] - cap) / res) - 1, 0, ny
+        )
+        spans = np.clip(np.ceil(e_hi[:, 1] / res) + 2, 0, ny) - np.clip(np.floor(e_lo[:, 1] / res) - 1, 0, ny)
+        work += float((cols * rows).sum()) + float(spans.sum()) * wx
     return points, work
 
 

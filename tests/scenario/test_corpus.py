@@ -14,6 +14,7 @@ import sys
 import tracemalloc
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from typer.testing import CliRunner
@@ -196,29 +197,58 @@ def test_bad_file_in_verify_too(tmp_path):
     assert_one_line(r, path, "vehicle.wheelbse", "unknown key")
 
 
-def test_the_size_limits_measure_the_real_work(monkeypatch):
-    # estimate_work (behind the "would need" refusals) must count what build_world really does.
+@pytest.mark.parametrize("lot", ["paper", "building"])
+def test_the_size_limits_measure_the_real_work(monkeypatch, lot):
+    # estimate_work (behind the "would need" refusals) must count what build_world really does: on the windows
+    # build_occupancy asks for, each edge measured on its bounding box grown by the cap (one cell more each
+    # way) and crossing-tested on the rows between its ends, across the window (polygon_window_distances).
+    import math
+
     import hastar_cli.planning.occupancy as occupancy
     from hastar_cli.planning.planner import build_world
-    from hastar_cli.scenario.loader import load_scenario
+    from hastar_cli.scenario.loader import load_scenario, scenario_from_data
     from hastar_cli.scenario.spec import estimate_work
 
-    # The map build measures each polygon on the cells of its windows (each edge on at most those cells):
-    # count cells x vertices over the windows build_occupancy really asks for.
-    done = {"pairs": 0}
+    done = {"edges": 0, "all_pairs": 0}
     real = occupancy.polygon_windows
 
     def counting(grid, polygons, cap):
         windows = real(grid, polygons, cap)
-        done["pairs"] += sum((iy1 - iy0) * (ix1 - ix0) * len(poly) for poly, iy0, iy1, ix0, ix1 in windows)
+        res = grid.resolution
+        for poly, iy0, iy1, ix0, ix1 in windows:
+            a, b = poly, np.roll(poly, -1, axis=0)
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+            c0 = np.clip(np.floor((lo[:, 0] - cap) / res) - 1 - ix0, 0, ix1 - ix0)
+            c1 = np.clip(np.ceil((hi[:, 0] + cap) / res) + 1 - ix0, 0, ix1 - ix0)
+            r0 = np.clip(np.floor((lo[:, 1] - cap) / res) - 1 - iy0, 0, iy1 - iy0)
+            r1 = np.clip(np.ceil((hi[:, 1] + cap) / res) + 1 - iy0, 0, iy1 - iy0)
+            s0 = np.clip(np.floor(lo[:, 1] / res) - 1 - iy0, 0, iy1 - iy0)
+            s1 = np.clip(np.ceil(hi[:, 1] / res) + 1 - iy0, 0, iy1 - iy0)
+            done["edges"] += int(((r1 - r0) * (c1 - c0)).sum() + ((s1 - s0) * (ix1 - ix0)).sum())
+            done["all_pairs"] += (iy1 - iy0) * (ix1 - ix0) * len(poly)
         return windows
 
     monkeypatch.setattr(occupancy, "polygon_windows", counting)
-    sc = load_scenario(REPO / "scenarios" / "paper_reverse_parking.yaml")
+    if lot == "paper":
+        sc = load_scenario(REPO / "scenarios" / "paper_reverse_parking.yaml")
+    else:  # a 40 x 30 m building of 400 vertices on a 0.05 m map: once refused, counted as every edge x its window
+        ring = [
+            [40 + 20 * math.cos(2 * math.pi * i / 400), 30 + 15 * math.sin(2 * math.pi * i / 400)] for i in range(400)
+        ]
+        sc = scenario_from_data(
+            {
+                "map": {"bounds": [0, 0, 80, 60], "resolution": 0.05, "obstacles": [ring]},
+                "start": {"x": 5, "y": 5, "psi": 0},
+                "goal": {"x": 75, "y": 5, "psi": 0},
+            }
+        )
     points, work = estimate_work(sc)
     world = build_world(sc)
-    assert points == len(world.primitives.all_points) == 19_700
-    assert work == done["pairs"]
+    if lot == "paper":
+        assert points == len(world.primitives.all_points) == 19_700
+    assert done["edges"] <= work <= 1.5 * done["edges"]  # an upper bound, and a close one
+    if lot == "building":
+        assert work < done["all_pairs"] / 20 and work < 2e7  # far below the limit (2e8) it used to exceed
 
 
 @pytest.mark.slow
