@@ -237,6 +237,7 @@ add(
     "deeply_nested_100000.yaml", "map: " + "[" * 100000 + "]" * 100000 + "\n", "line 1", "nesting deeper than 64 levels"
 )
 add(
+    # a star of 240 spikes across a 400 m map at 0.1 m: every edge's own box spans ~1e6 cells, ~1e9 in all
     "obstacle_work_too_large.yaml",
     sub("bounds: [0, 0, 20, 10]", "bounds: [0, 0, 400, 400]")
     .replace("resolution: 0.1", "resolution: 0.1")
@@ -246,10 +247,16 @@ add(
         + str(
             [
                 [
-                    200 + 150 * __import__("math").cos(2 * __import__("math").pi * i / 60),
-                    200 + 150 * __import__("math").sin(2 * __import__("math").pi * i / 60),
+                    round(
+                        200 + (190 if i % 2 == 0 else 5) * __import__("math").cos(2 * __import__("math").pi * i / 240),
+                        6,
+                    ),
+                    round(
+                        200 + (190 if i % 2 == 0 else 5) * __import__("math").sin(2 * __import__("math").pi * i / 240),
+                        6,
+                    ),
                 ]
-                for i in range(60)
+                for i in range(240)
             ]
         ),
     ),
