@@ -45,6 +45,12 @@ class Directions(str, enum.Enum):
         return format(self.value, spec)
 
 
+def leaves_the_paper(collision: str, directions: str, heuristic: str, analytic_expansion: bool) -> bool:
+    """The settings leave the paper's configuration: the footprint check, both directions, a length heuristic
+    or analytic expansion (what :attr:`PlannerSettings.general` and the scenario layer's defaults ask)."""
+    return collision == "footprint" or directions == "both" or heuristic != "quadratic" or analytic_expansion is True
+
+
 @dataclass(frozen=True)
 class Pose:
     """A rear-axle pose: x, y in metres, psi in radians CCW from +x."""
@@ -119,11 +125,8 @@ class PlannerSettings:
         """True when the settings leave the paper's configuration (the footprint check, both directions, a
         length heuristic or analytic expansion): the planner then schedules analytic expansion by distance
         and retries on a finer lattice (:func:`hastar_cli.planning.planner.stages`)."""
-        return (
-            self.collision == "footprint"
-            or Directions(self.directions) == Directions.BOTH
-            or self.heuristic != "quadratic"
-            or self.analytic_expansion
+        return leaves_the_paper(
+            self.collision, str(Directions(self.directions)), self.heuristic, self.analytic_expansion
         )
 
     @property

@@ -487,6 +487,24 @@ _Q_SCHEMA = {
 }
 
 
+#: What a planner section that leaves the paper's configuration gets when it does not say
+#: (PlannerSpec._general_defaults).
+GENERAL_DEFAULTS = {"heuristic": "max", "analytic_expansion": True}
+
+
+def leaves_the_paper(planner: dict) -> bool:
+    """A planner section (as written) that sets the footprint check, both directions, a length heuristic or
+    analytic expansion (:func:`hastar_cli.planning.problem.leaves_the_paper`, on the keys it has)."""
+    from hastar_cli.planning.problem import leaves_the_paper as leaves
+
+    return leaves(
+        planner.get("collision", "centerline"),
+        planner.get("directions", "reverse"),
+        planner.get("heuristic", "quadratic"),
+        planner.get("analytic_expansion") is True,
+    )
+
+
 class PlannerSpec(_Model):
     """Search settings; every default is the paper's (Table 3) or documented in the README."""
 
@@ -525,13 +543,15 @@ class PlannerSpec(_Model):
     #: Added to J at every gear change (cost units: metres for the length heuristics).
     direction_switch_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1e6)] = 0.0
     #: quadratic: Eq. 10 (the paper); reeds_shepp / holonomic / max: lengths in metres, combined with the
-    #: travelled length as an A* cost (:mod:`hastar_cli.planning.heuristics`).
+    #: travelled length as an A* cost (:mod:`hastar_cli.planning.heuristics`).  Default max when the section
+    #: leaves the paper's configuration (see _general_defaults), else quadratic.
     heuristic: Literal["quadratic", "reeds_shepp", "holonomic", "max"] = "quadratic"
     #: Scales the length heuristics (1 = plain A*; above 1 trades optimality for speed; the quadratic
     #: heuristic does not use it).  2 by default: with 1, lots of 100 m routes (PythonRobotics' Hybrid A*
     #: demo scene) spend 200,000 expansions without a path; the heuristic itself stays a lower bound.
     heuristic_weight: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 2.0
     #: Try a Reeds-Shepp curve from expanded nodes straight to the goal (the path then ends exactly there).
+    #: Default true when the section leaves the paper's configuration, else false.
     analytic_expansion: Annotated[bool, Field(strict=True)] = False
     #: Try it at every N-th expansion (1 = every expansion).
     analytic_interval: Annotated[int, Field(strict=True, ge=1, le=1_000_000)] = 1
@@ -546,6 +566,20 @@ class PlannerSpec(_Model):
     #: again on a finer lattice with shorter primitives (summary.json ``stages``).  false: one search only.
     #: The paper's configuration is never retried.
     retry: Annotated[bool, Field(strict=True)] = True
+
+    @model_validator(mode="before")
+    @classmethod
+    def _general_defaults(cls, data: object) -> object:
+        """A planner section that leaves the paper's configuration (the footprint check, both directions, a
+        length heuristic or analytic expansion) gets what real lots need without new keys (issue 13): the
+        obstacle-aware heuristic combined with the curve length (``heuristic: max``) and analytic expansion,
+        unless the file sets them (``heuristic: quadratic`` / ``analytic_expansion: false`` keep them off).
+        The paper's configuration keeps the paper's defaults."""
+        if isinstance(data, dict) and leaves_the_paper(data):
+            data = {**data}
+            for key, value in GENERAL_DEFAULTS.items():
+                data.setdefault(key, value)
+        return data
 
     @field_validator("Q", mode="before")
     @classmethod

@@ -135,12 +135,18 @@ def test_the_options_are_exercised():
             (17.0, 7.0, 0.3),
         ),
         (
-            {"collision": "footprint", "directions": "both", "heuristic": "reeds_shepp", "partial_branches": True},
+            {
+                "collision": "footprint",
+                "directions": "both",
+                "heuristic": "reeds_shepp",
+                "partial_branches": True,
+                "analytic_expansion": False,  # (on by default once the section leaves the paper's configuration)
+            },
             (6.0, 6.0, 0.0),
             (8.0, 6.5, 0.1),
         ),
         (
-            {"collision": "centerline", "directions": "reverse", "heuristic": "holonomic"},
+            {"collision": "centerline", "directions": "reverse", "heuristic": "holonomic", "analytic_expansion": False},
             (18.0, 7.0, 0.0),
             (14.0, 7.0, 0.0),
         ),
