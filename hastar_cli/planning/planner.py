@@ -113,7 +113,11 @@ class PlanResult:
 
     @property
     def path_length_m(self) -> float:
-        return float(np.hypot(np.diff(self.path[:, 1]), np.diff(self.path[:, 2])).sum()) if len(self.path) > 1 else 0.0
+        """The distance the rear axle drives: |v| x the time of each row-to-row arc (the chords between rows fall
+        short on the arcs: 115.13 m driven read as 109.28 m with 2 s rows)."""
+        if len(self.path) < 2:
+            return 0.0
+        return float(np.abs(self.path[:-1, 4]) @ np.diff(self.path[:, 0]))
 
     @property
     def actions(self) -> int:

@@ -155,3 +155,24 @@ def test_reachable_random_goal_behind_start():
     assert r.status == "success"
     assert exact_path_check(r.path, sc) > 0
     assert r.path_length_m == pytest.approx(5.0, abs=0.35)
+
+
+def test_path_length_is_the_distance_driven_not_the_chords():
+    """With rows a whole primitive apart (time_step = duration) the chords between rows fall well short of
+    the arcs; path_length_m is the arcs' length, measured here from each row-to-row step's chord and heading
+    change (an arc of chord c turning by a is c (a/2) / sin(a/2) long)."""
+    from conftest import ROOT
+
+    from hastar_cli.scenario.loader import load_scenario
+
+    data = load_scenario(ROOT / "scenarios" / "public" / "pythonrobotics_hybrid_astar.yaml").model_dump(mode="json")
+    data["planner"].update(duration=2.0, time_step=2.0, speed=4.0, retry=False)
+    r = plan(scenario_from_data(data))
+    p = r.path
+    chords = np.hypot(np.diff(p[:, 1]), np.diff(p[:, 2]))
+    turns = np.abs(np.diff(p[:, 3]))
+    arcs = np.where(turns > 1e-12, chords * (turns / 2) / np.sin(np.maximum(turns, 1e-12) / 2), chords)
+    assert r.status == "success" and len(p) > 3 and turns.max() > 0.5  # long curved rows: chords fall short
+    assert r.path_length_m == pytest.approx(float(arcs.sum()), rel=1e-9)
+    assert r.path_length_m > chords.sum() + 0.05
+    assert math.isclose(r.path_length_m, float(np.abs(p[:-1, 4]) @ np.diff(p[:, 0])), rel_tol=1e-12)
