@@ -1,6 +1,7 @@
 """Reading a path CSV for ``hastar verify``: hastar's own ``t,x,y,psi,v,delta``, or pose-only rows.
 
-Other planners export poses only (ROS ``nav_msgs/Path``, MATLAB ``navPath``): ``x,y,psi`` with, optionally,
+Other planners export poses only (ROS ``nav_msgs/Path``, MATLAB ``navPath``): ``x,y,psi`` (the heading may be
+named ``yaw``, ``theta`` or ``heading``, as ``hastar export -f csv-xyyaw`` writes it) with, optionally,
 ``t``, a signed speed ``v`` or a ``direction`` (+1 forward, -1 reverse, 0 unknown) and ``delta``.  A
 missing ``v`` or ``delta`` is NaN (verification then reads the motion from the rows themselves: the arc
 through two rows tangent to the first heading, its direction the sign of the displacement along the
@@ -14,6 +15,8 @@ import numpy as np
 from hastar_cli.io.folders import PATH_HEADER, parse_csv_table
 
 POSE_HEADER = ["x", "y", "psi"]
+#: Other names of the heading column of pose-only rows (radians, CCW from +x, as psi).
+HEADING_ALIASES = ("yaw", "theta", "heading")
 
 
 def read_path_rows(text: str) -> np.ndarray:
@@ -24,14 +27,18 @@ def read_path_rows(text: str) -> np.ndarray:
     cols = {c.strip() for c in first.split(",")}
     if set(PATH_HEADER) <= cols:
         return parse_csv_table(text, PATH_HEADER)
-    if not set(POSE_HEADER) <= cols:
+    # the heading under another planner's name (hastar export -f csv-xyyaw writes x,y,yaw), when psi is absent
+    heading = next((h for h in ("psi", *HEADING_ALIASES) if h in cols), "psi")
+    pose = ["x", "y", heading]
+    if not set(pose) <= cols:
         missing = [h for h in PATH_HEADER if h not in cols]
         raise ValueError(
             f"missing column(s) {', '.join(missing)} (header must hold {','.join(PATH_HEADER)}, or "
-            f"{','.join(POSE_HEADER)} with optional t, v or direction, delta)"
+            f"{','.join(POSE_HEADER)} (psi or {' or '.join(HEADING_ALIASES)}) with optional t, v or direction, "
+            "delta)"
         )
     extra = [c for c in ("t", "v", "direction", "delta") if c in cols]
-    table = parse_csv_table(text, [*POSE_HEADER, *extra])
+    table = parse_csv_table(text, [*pose, *extra])
     n = len(table)
     col = {name: table[:, 3 + i] for i, name in enumerate(extra)}
     out = np.full((n, 6), np.nan)

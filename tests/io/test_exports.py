@@ -205,3 +205,25 @@ def test_cli_export_of_a_plan_without_a_path_says_why(tmp_path):
         f"{out / 'path.csv'}: no such file (the plan's status is no_path: there is no "
         "path to export (partial_path.csv is the best partial path))"
     )
+
+
+def test_hastar_verify_reads_its_own_xyyaw_export(tmp_path):
+    """export -f csv-xyyaw names the heading yaw; hastar verify takes it as psi (the probe found it refused)."""
+    out = tmp_path / "plan"
+    assert runner.invoke(app, ["plan", CASE1, "--no-render", "-q", "-o", str(out)]).exit_code == 0
+    csv_path = tmp_path / "xy.csv"
+    assert runner.invoke(app, ["export", str(out), "-f", "csv-xyyaw", "-o", str(csv_path)]).exit_code == 0
+    assert csv_path.read_text().splitlines()[0].split(",")[:3] == ["x", "y", "yaw"]
+    res = runner.invoke(app, ["verify", CASE1, str(csv_path)])
+    assert res.exit_code == 0, res.output
+    assert "verified" in res.output
+    # a path that hits the obstacles under the same header is still refused
+    rows = csv_path.read_text().splitlines()
+    x0, y0 = (float(v) for v in rows[1].split(",")[:2])
+    bad = [
+        rows[0],
+        *rows[1:2],
+        *(",".join([f"{x0 + 0.1 * k:.6f}", f"{y0:.6f}", *r.split(",")[2:]]) for k, r in enumerate(rows[2:], 1)),
+    ]
+    csv_path.write_text("\n".join(bad) + "\n")
+    assert runner.invoke(app, ["verify", CASE1, str(csv_path)]).exit_code != 0
