@@ -47,6 +47,8 @@ def summary_dict(
         "final_pose": {"x": float(fp[0]), "y": float(fp[1]), "psi": float(fp[2])},
         "goal_position_error": _r(result.goal_position_error, 9),
         "goal_heading_error": _r(result.goal_heading_error, 9),
+        "start_position_error": _r(result.start_position_error, 9),
+        "start_heading_error": _r(result.start_heading_error, 9),
         "partial": not result.success,
         "verified": bool(rep is not None and rep.passed),
         "min_clearance_m": None if rep is None else _r(rep.min_clearance),
@@ -137,11 +139,22 @@ def summary_line(result: PlanResult) -> str:
     """One line for humans."""
     rep = result.verification
     clr = f", clearance {rep.min_clearance:.3f} m" if rep is not None else ""
+    if not result.success and result.problem.planner.search_from == "goal":
+        # the tree grew from the goal: its partial path ends at the goal and falls short at the start
+        gap = f"start gap {result.start_position_error:.3f} m / {result.start_heading_error:.4f} rad"
+    else:
+        gap = f"goal error {result.goal_position_error:.3f} m / {result.goal_heading_error:.4f} rad"
     base = (
         f"{result.status}: {result.planning_time_s * 1000:.0f} ms, {result.expansions} expansions, "
-        f"path {result.path_length_m:.2f} m in {result.actions} actions, goal error "
-        f"{result.goal_position_error:.3f} m / {result.goal_heading_error:.4f} rad{clr}"
+        f"path {result.path_length_m:.2f} m in {result.actions} actions, {gap}{clr}"
     )
+    stages = result.extra.get("stages") or []
+    if result.success and len(stages) > 1 and stages[-1]["status"] == "success":
+        st = stages[-1]
+        base += (
+            f" (retry stage {len(stages)}: {st['duration_s']:g} s primitives, rows every {st['time_step_s']:g} s, "
+            f"revisit cells {st['xy_cell_m']:g} m)"
+        )
     if not result.success:
         base += f" ({result.reason})"
     return base

@@ -135,6 +135,16 @@ class PlanResult:
         return float(math.hypot(self.path[-1, 1] - g.x, self.path[-1, 2] - g.y))
 
     @property
+    def start_position_error(self) -> float:
+        """m from the start to the path's first row (0 but for a partial path grown from the goal)."""
+        s = self.problem.start
+        return float(math.hypot(self.path[0, 1] - s.x, self.path[0, 2] - s.y))
+
+    @property
+    def start_heading_error(self) -> float:
+        return abs(float(wrap_angle(self.path[0, 3] - self.problem.start.psi)))
+
+    @property
     def goal_heading_error(self) -> float:
         return abs(float(wrap_angle(self.path[-1, 3] - self.problem.goal.psi)))
 
@@ -336,6 +346,13 @@ def plan(problem: Problem | ProblemSource, world: World | None = None, source: s
         if out.status == Status.SUCCESS:
             break
     out.search_time_s = search_time
+    if len(report) > 1:  # the counts of every stage (summary.json's stages has each), the budget the user gave
+        out.expansions = sum(r["expansions"] for r in report)
+        out.generated, out.collision_free, out.pruned = (sum(x) for x in zip(*(r["counts"] for r in report)))
+        if out.status != Status.SUCCESS:
+            out.reason = f"no path in {len(report)} stages, {out.expansions} expansions in all; the last: {out.reason}"
+    for r in report:
+        r.pop("counts")
     result = assemble(world, out, map_time, backwards=backwards)
     if len(plan_stages) > 1:
         result.extra["stages"] = report
@@ -414,6 +431,7 @@ def _stage_report(spec: PlannerSettings, out: SearchOutcome) -> dict:
         "expansions": out.expansions,
         "status": str(out.status),
         "reason": out.reason,
+        "counts": (out.generated, out.collision_free, out.pruned),  # summed by plan, then dropped
     }
 
 

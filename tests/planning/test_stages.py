@@ -83,7 +83,18 @@ def test_retries_stop_and_report_when_every_stage_fails():
     assert result.status == Status.NO_PATH
     report = result.extra["stages"]
     assert len(report) == 1 + RETRY_STAGES and all(r["status"] == "no_path" for r in report)
-    assert result.expansions == report[-1]["expansions"]  # the counts are those of the tree reported
+    # the counts are every stage's work (the user's budget), each stage's in summary.json's stages
+    assert result.expansions == sum(r["expansions"] for r in report)
+    assert result.reason.startswith(
+        f"no path in {len(report)} stages, {result.expansions} expansions in all; the last: "
+    )
+    # grown from the goal, the partial path ends at the goal: what is missing is at the start, and says so
+    from hastar_cli.io.plan_files import summary_line
+
+    assert result.problem.planner.search_from == "goal" and result.goal_position_error == 0.0
+    assert result.start_position_error > 1.0
+    assert f"start gap {result.start_position_error:.3f} m" in summary_line(result)
+    assert "goal error" not in summary_line(result)
 
 
 def test_each_stage_stops_at_its_share_of_the_budget():
