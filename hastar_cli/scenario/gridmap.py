@@ -343,11 +343,12 @@ def _read_gray(path: Path, source: str, field: str) -> tuple[np.ndarray, np.ndar
     colour = (rgb[..., 0] != rgb[..., 1]) | (rgb[..., 1] != rgb[..., 2])
     if colour.any():
         r, c = (int(i[0]) for i in np.nonzero(colour))
-        share = float(colour.mean())
+        n, total = int(colour.sum()), colour.size
+        share = f"{n / total:.0%} of its" if n / total >= 0.01 else f"{n} of its {total}"  # never "0%"
         raise ScenarioError(
             source,
             field,
-            f"{name}: a colour image ({share:.0%} of its pixels are not gray, the first at "
+            f"{name}: a colour image ({share} pixels are not gray, the first at "
             f"row {r}, column {c}); a map image is grayscale: convert the map to gray yourself "
             "(which colours mean occupied is yours to decide)",
         )

@@ -62,6 +62,9 @@ MAX_PRIMITIVE_POINTS = 2_000_000
 #: cost (each obstacle's window of cells times its edges); about 10-50 s at
 #: the limit.  The paper's lot needs 1.0 M.
 MAX_MAP_WORK = 200_000_000
+#: rad: the largest steering angle accepted (80 degrees; cars lock at 30-45).  At 1.5707 rad the rear axle turns
+#: on a 0.3 mm radius and every pose needed a 349 m clearance, reported as a start in collision.
+MAX_STEERING_ANGLE = 1.4
 #: Smallest vehicle dimension accepted, metres.
 MIN_VEHICLE_DIM = 0.1
 #: Finest map resolution accepted, metres (below it cell and sample counts overflow).
@@ -614,6 +617,12 @@ class PlannerSpec(_Model):
             if not abs(d) < math.pi / 2:
                 hint = f" (degrees? {d:g} degrees is {math.radians(d):.4g} rad)" if abs(d) < 90 else ""
                 raise ValueError(f"steering angle {d:g} rad is not within (-pi/2, pi/2){hint}")
+            if abs(d) > MAX_STEERING_ANGLE:
+                raise ValueError(
+                    f"steering angle {d:g} rad ({math.degrees(d):.1f} degrees) is beyond any car's lock (at most "
+                    f"{MAX_STEERING_ANGLE:g} rad, {math.degrees(MAX_STEERING_ANGLE):.0f} degrees): near 90 degrees "
+                    "the turning radius goes to 0 and the collision check's sampling margin grows without bound"
+                )
         if len(set(v)) != len(v):
             raise ValueError("steering angles must be distinct")
         return v

@@ -148,6 +148,9 @@ steering_empty.yaml:
 steering_half_pi.yaml:
   field: planner.steering_angles
   message: not within (-pi/2, pi/2)
+steering_near_half_pi.yaml:
+  field: planner.steering_angles
+  message: beyond any car's lock
 time_step_not_a_divisor.yaml:
   field: planner
   message: whole number of time_steps

@@ -136,6 +136,12 @@ add(
     "not within (-pi/2, pi/2)",
 )
 add(
+    "steering_near_half_pi.yaml",
+    sub("speed: 1.0,", "steering_angles: [-1.5707, 0, 1.5707], speed: 1.0,"),
+    "planner.steering_angles",
+    "beyond any car's lock",
+)
+add(
     "steering_duplicates.yaml",
     sub("speed: 1.0,", "steering_angles: [0.5, 0.5], speed: 1.0,"),
     "planner.steering_angles",
