@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import io
 import json
+import logging
 import math
 import zipfile
 from collections.abc import Callable
@@ -72,6 +73,17 @@ from hastar_cli.render.names import picture_names as picture_names
 from hastar_cli.scenario.loader import decode_text, parse_scenario
 from hastar_cli.scenario.spec import Scenario, TrajectorySpec
 from hastar_cli.trajectory import TRAJECTORY_HEADER
+
+
+# The GIF's frames keep the lot's aspect by moving the data limits ("datalim"); matplotlib then logs at every
+# draw that the fixed limits are ignored -- on stderr, through -q.  That is the intended behaviour: drop that one
+# message (a logging record of matplotlib.axes._base), nothing else.
+class _NoDatalimNote(logging.Filter):
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "to fulfill fixed data aspect with adjustable data limits" not in record.getMessage()
+
+
+logging.getLogger("matplotlib.axes._base").addFilter(_NoDatalimNote())
 
 # The names of the pictures (no matplotlib needed to know them): hastar_cli.render.names.
 
@@ -706,7 +718,7 @@ def figure_primitives(scene: Scene, dpi: int) -> Figure:
     scene.start_goal_markers(ax)
     exp = saved.summary.get("expansions")
     extra = f", {exp} expansions" if isinstance(exp, int) else ""
-    ax.set_title(_title(scene, f"motion-primitive branches{extra} (Fig. 9)"))
+    ax.set_title(_title(scene, f"motion-primitive branches{extra} (Fig. 9)"), wrap=True)
     _legend_below(fig, ax, extra=scene.lot_handles())
     return fig
 
@@ -762,7 +774,9 @@ def figure_path(scene: Scene, dpi: int) -> Figure:
     scene.goal_outline(ax, label="goal pose")
     scene.start_goal_markers(ax)
     length = float(np.hypot(np.diff(p[:, 1]), np.diff(p[:, 2])).sum())
-    ax.set_title(_title(scene, f"rear-axle trajectory, {length:.2f} m in {scene.duration():.1f} s (Fig. 10b)"))
+    ax.set_title(
+        _title(scene, f"rear-axle trajectory, {length:.2f} m in {scene.duration():.1f} s (Fig. 10b)"), wrap=True
+    )
     _legend_below(fig, ax, extra=scene.lot_handles())
     return fig
 
@@ -870,7 +884,7 @@ def figure_steering(scene: Scene, dpi: int) -> Figure:
     what = f"front-wheel steering angle, {len(st)} actions"
     if saved.partial:
         what += f" of the {saved.path_label.split(' (')[0]}"
-    ax.set_title(_title(scene, what + " (Fig. 11)"))
+    ax.set_title(_title(scene, what + " (Fig. 11)"), wrap=True)
     _legend_below(fig, ax, ncol=4)
     return fig
 

@@ -401,3 +401,25 @@ def test_caption_reads_as_one_line():
     cap = render.Caption(fig, 10.0, 20.0, duration=12.7, max_speed=1.0)
     assert cap.text(4.82, -1.0, 0.75) == "t =  4.82 s    v = -1.00 m/s    δ = +0.750 rad (+43.0°)"
     assert cap.text(12.7, -1.0, -0.35) == "t = 12.70 s    v = -1.00 m/s    δ = -0.350 rad (-20.1°)"
+
+
+@pytest.mark.slow
+def test_quiet_render_of_a_wide_lot_prints_nothing(tmp_path):
+    """The GIF keeps a wide lot's aspect by moving its data limits; matplotlib's log line about it used to reach
+    stderr through -q (found by the probe)."""
+    import subprocess
+    import sys
+
+    scen = tmp_path / "wide.yaml"
+    scen.write_text(
+        "map: {bounds: [0, 0, 60, 8], resolution: 0.1, obstacles: [[[20, 0], [22, 0], [22, 5], [20, 5]]]}\n"
+        "planner: {max_expansions: 300}\n"
+        "start: {x: 50, y: 4, psi: 0}\ngoal: {x: 10, y: 4, psi: 0}\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-m", "hastar_cli.cli", "plan", str(scen), "-q", "-o", str(tmp_path / "out")],
+        capture_output=True,
+        text=True,
+    )
+    assert (tmp_path / "out" / "maneuver.gif").is_file(), r.stderr
+    assert r.stderr == ""  # (a no_path result still prints its one line on stdout)
