@@ -24,8 +24,8 @@ from hastar_cli.planning.occupancy import GridSpec, OccupancyMap, build_occupanc
 from hastar_cli.planning.primitives import (
     CenterlineChecker,
     PrimitiveSet,
-    SamplingPlan,
     build_primitives,
+    footprint_sampling,
     sampling_plan,
 )
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem, motion_signs
@@ -190,11 +190,6 @@ def _search_parts(problem: Problem, occ: OccupancyMap, polygons: list[np.ndarray
     return prims, centerline, CenterlinePoses(occ, vehicle, sampling.centerline_spacing, field)
 
 
-def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:
-    """Footprint mode checks poses every res/2 of arc (the motion margin is about 0.9 * pose_step)."""
-    return SamplingPlan(centerline.centerline_spacing, resolution / 2.0, centerline.margin)
-
-
 def pose_collides(world: World, local_pose: np.ndarray) -> bool:
     """The planner's own check of one pose: any centerline sample in an inflated cell (footprint: see below)."""
     if world.problem.planner.collision == "footprint":
@@ -269,8 +264,8 @@ def _footprint_collision(world: World, source: str, which: str, pose, local: np.
         body_txt = "the vehicle body overlaps an obstacle or the map edge"
     else:
         body_txt = (
-            f"the vehicle body is {body:.3f} m clear; the footprint check (resolution "
-            f"{world.occupancy.grid.resolution:g} m) needs up to {chk.margin:.3f} m"
+            f"the vehicle body is {body:.3f} m clear; the footprint check (poses every "
+            f"{world.primitives.sampling.pose_step:g} m of arc) needs more than {chk.margin:.3f} m"
         )
     raise PoseInCollision(
         source,

@@ -51,6 +51,23 @@ def sampling_plan(vehicle: Vehicle, resolution: float, kappa_max: float) -> Samp
     return SamplingPlan(centerline_spacing=s, pose_step=ds, margin=s / 2.0 + ds * f / 2.0)
 
 
+#: m: the longest rear-axle arc between two poses the footprint check tests, whatever the map's resolution.
+#: The check's motion margin d = pose_step * F / 2 (:func:`~hastar_cli.planning.collision.footprint.motion_margin`)
+#: is a property of that sampling, not of the map; at res/2 a 1 m grid map needed every pose 0.30 m clear of
+#: every wall (the karlkurzer car of scenarios/public/zm0612_*.yaml) and refused a 2 m bay for a 1.75 m car.
+#: 0.05 m is res/2 of a 0.1 m map, so every map at 0.1 m or finer keeps its poses; coarser maps get the margin
+#: of a 0.1 m map (0.030 m for that car, 0.046 m for the TPCAP car at full lock).
+FOOTPRINT_POSE_STEP_CAP = 0.05
+
+
+def footprint_sampling(centerline: SamplingPlan, resolution: float) -> SamplingPlan:
+    """Footprint mode's sampling: poses every min(res/2, :data:`FOOTPRINT_POSE_STEP_CAP`) of arc (the motion
+    margin is about 0.6-0.9 * pose_step); the centerline fields are the centerline plan's."""
+    return SamplingPlan(
+        centerline.centerline_spacing, min(resolution / 2.0, FOOTPRINT_POSE_STEP_CAP), centerline.margin
+    )
+
+
 @dataclass(frozen=True)
 class Primitive:
     """One constant-input branch in the vehicle frame."""

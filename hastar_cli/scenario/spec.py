@@ -988,14 +988,14 @@ def estimate_work(sc: Scenario) -> tuple[int, float]:
     real table size, not a guess.
     """
     from hastar_cli.geometry.vehicle import Vehicle
-    from hastar_cli.planning.primitives import sampling_plan
+    from hastar_cli.planning.primitives import footprint_sampling, sampling_plan
 
     spec, res = sc.planner, sc.map.resolution
     vehicle = Vehicle.from_spec(sc.vehicle, spec.max_steer)
     sampling = sampling_plan(vehicle, res, vehicle.max_curvature)
     per_pose = max(2, math.ceil(vehicle.length / sampling.centerline_spacing) + 1)
-    # footprint mode checks poses twice as densely (planner.footprint_sampling); both directions double P
-    pose_step = sampling.pose_step / 2.0 if spec.collision == "footprint" else sampling.pose_step
+    # footprint mode checks poses more densely (primitives.footprint_sampling); both directions double P
+    pose_step = footprint_sampling(sampling, res).pose_step if spec.collision == "footprint" else sampling.pose_step
     n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / pose_step - 1e-9))
     points = len(spec.speeds) * len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
     # Every obstacle is measured from the cell centres within its bounding box

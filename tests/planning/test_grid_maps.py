@@ -138,7 +138,7 @@ def squares_touch(poses: np.ndarray, squares) -> bool:
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     seed=st.integers(0, 2**31 - 1),
-    res=st.sampled_from([0.1, 0.2]),
+    res=st.sampled_from([0.1, 0.2, 1.0]),
     collision=st.sampled_from(["footprint", "centerline"]),
 )
 def test_whatever_passes_the_check_touches_no_occupied_square(seed, res, collision):

@@ -57,8 +57,14 @@ first moment of contact they would touch along their boundaries.  Every node
 of the search is reached from the start by such checked motion, so the
 argument covers every branch and every analytic curve
 (:mod:`hastar_cli.planning.analytic`) checked with the same pose step.  The check is
-conservative by d alone (about 0.023 m with the footprint pose step of
-res/2 at 0.05 m resolution and the TPCAP car at full lock).
+conservative by d alone.  The planner's footprint pose step is min(res/2, 0.05 m)
+(:func:`hastar_cli.planning.primitives.footprint_sampling`), so d does not grow with a
+coarse map: for the TPCAP car at full lock (F = 1.82) about 0.023 m at 0.05 m
+resolution and 0.046 m at 0.1 m or coarser; 0.030 m for the karlkurzer car
+(F = 1.21) of scenarios/public/zm0612_*.yaml on their 1 m grids.  Nothing in the
+argument depends on the grid: ds is only the arc between checked poses (a
+primitive's poses are |V_R| time_step / n_sub <= ds apart, an analytic curve's
+at most ds), and the grid's cells only bound distances (the levels above).
 
 Compiled.  When hastar_cli/native/_kernels.c is built, ``FootprintKernel`` decides
 each pose with this code's arithmetic and reaches the same answer (the
