@@ -114,7 +114,7 @@ def planner_options(rng: random.Random) -> dict:
     return opts
 
 
-def lot(rng: random.Random, i: int) -> dict:
+def lot(rng: random.Random, i: int, resolution: float = 0.1) -> dict:
     start = {"x": rng.uniform(3, 8), "y": rng.uniform(3, 17), "psi": rng.uniform(-math.pi, math.pi)}
     goal = {"x": rng.uniform(20, 27), "y": rng.uniform(3, 17), "psi": rng.uniform(-math.pi, math.pi)}
     obstacles = []
@@ -123,7 +123,7 @@ def lot(rng: random.Random, i: int) -> dict:
         obstacles.append(kind(rng, rng.uniform(9, 19), rng.uniform(1, 19)))
     return {
         "name": f"fuzz_{i}",
-        "map": {"bounds": [0.0, 0.0, W, H], "resolution": 0.1, "obstacles": obstacles},
+        "map": {"bounds": [0.0, 0.0, W, H], "resolution": resolution, "obstacles": obstacles},
         "vehicle": {"wheelbase": 2.896, "length": 4.878, "width": 1.935},
         "planner": planner_options(rng),
         "start": start,
@@ -135,6 +135,7 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--lots", type=int, default=500)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--resolution", type=float, default=0.1, help="map.resolution of every lot (m)")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args()
     from hastar_cli.errors import HastarError
@@ -147,7 +148,7 @@ def main() -> int:
     rejected, records = [], []
     t0 = time.time()
     for i in range(args.lots):
-        doc = lot(rng, i)
+        doc = lot(rng, i, args.resolution)
         text = yaml.safe_dump(doc)
         rec = {"lot": i, "planner": doc["planner"]}
         try:
