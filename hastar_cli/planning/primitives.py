@@ -56,7 +56,9 @@ def sampling_plan(vehicle: Vehicle, resolution: float, kappa_max: float) -> Samp
 #: is a property of that sampling, not of the map; at res/2 a 1 m grid map needed every pose 0.30 m clear of
 #: every wall (the karlkurzer car of scenarios/public/zm0612_*.yaml) and refused a 2 m bay for a 1.75 m car.
 #: 0.05 m is res/2 of a 0.1 m map, so every map at 0.1 m or finer keeps its poses; coarser maps get the margin
-#: of a 0.1 m map (0.030 m for that car, 0.046 m for the TPCAP car at full lock).
+#: of a 0.1 m map (0.030 m for that car, 0.046 m for the TPCAP car at full lock).  Cost, plan() instructions
+#: (callgrind) on the 1 m zm0612 dead end / maze / slalom: res/2 340 M / 260 M / 168 M; 0.1 m 311 / 239 / 119;
+#: 0.05 m 274 / 248 / 126 (more room, fewer expansions: 3384 / 1753 / 982 -> 2510 / 1502 / 462).
 FOOTPRINT_POSE_STEP_CAP = 0.05
 
 
