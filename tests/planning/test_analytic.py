@@ -20,7 +20,7 @@ from hastar_cli.native.kernels import KERNELS
 from hastar_cli.planning import reeds_shepp
 from hastar_cli.planning.analytic import MAX_WAIT, AnalyticExpander, CenterlinePoses, sampled_curve_free
 from hastar_cli.planning.collision.footprint import FootprintChecker
-from hastar_cli.planning.primitives import SamplingPlan, build_primitives
+from hastar_cli.planning.primitives import SamplingPlan, build_primitives, footprint_sampling
 
 compiled = pytest.mark.skipif(
     KERNELS is None or not hasattr(KERNELS, "ShotKernel") or reeds_shepp._compiled_solver() is None,
@@ -31,10 +31,12 @@ GOAL = np.array([6.0, 5.0, 0.4])
 
 
 def footprint_pair(occ, polys, res):
-    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
+    """The interpreted and the compiled footprint checker with the planner's pose step for ``res``."""
+    sampling = footprint_sampling(SamplingPlan(res / 2.0, res, 0.05), res)
     prims = build_primitives(VEH, [-0.75, 0.0, 0.75], [-1.0, 1.0], 1.0, 0.1, sampling)
-    numpy_ck = FootprintChecker(occ, prims, VEH, res / 2.0, VEH.max_curvature, polys, kernels=None)
-    compiled_ck = FootprintChecker(occ, prims, VEH, res / 2.0, VEH.max_curvature, polys, kernels=KERNELS)
+    step = sampling.pose_step
+    numpy_ck = FootprintChecker(occ, prims, VEH, step, VEH.max_curvature, polys, kernels=None)
+    compiled_ck = FootprintChecker(occ, prims, VEH, step, VEH.max_curvature, polys, kernels=KERNELS)
     return numpy_ck, compiled_ck
 
 
@@ -83,14 +85,16 @@ def test_compiled_curve_is_shortest_paths(directions):
 
 @compiled
 @pytest.mark.parametrize(
-    ("seed", "directions"), [(1, "both"), (2, "both"), (4, "both"), (1, "reverse"), (5, "reverse")]
+    ("seed", "directions", "res"),
+    [(1, "both", 0.1), (2, "both", 0.1), (4, "both", 0.1), (1, "reverse", 0.1), (5, "reverse", 0.1)]
+    + [(1, "both", 1.0), (5, "reverse", 1.0)],  # 1 m cells: the capped step, far finer than a cell
 )
-def test_footprint_shots_alike(seed, directions):
+def test_footprint_shots_alike(seed, directions, res):
     """From free starts, the compiled attempt accepts exactly the curves the interpreted one accepts."""
-    rng, polys, occ = lot(seed, 0.1, n_max=8)
-    numpy_ck, compiled_ck = footprint_pair(occ, polys, 0.1)
+    rng, polys, occ = lot(seed, res, n_max=8)
+    numpy_ck, compiled_ck = footprint_pair(occ, polys, res)
     goal = free_goal(rng, numpy_ck)
-    a, b = expanders(goal, directions, numpy_ck, compiled_ck, 0.05)
+    a, b = expanders(goal, directions, numpy_ck, compiled_ck, numpy_ck.prims.sampling.pose_step)
     starts = [p for p in random_starts(rng, 300, goal) if numpy_ck.pose_free(p)][:60]
     outcomes = []
     for p in starts:

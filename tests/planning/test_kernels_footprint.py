@@ -22,7 +22,7 @@ from hastar_cli.native.kernels import KERNELS
 from hastar_cli.planning import reeds_shepp
 from hastar_cli.planning.collision.footprint import FootprintChecker, segment_distance
 from hastar_cli.planning.occupancy import GridSpec, build_occupancy
-from hastar_cli.planning.primitives import SamplingPlan, build_primitives
+from hastar_cli.planning.primitives import SamplingPlan, build_primitives, footprint_sampling
 
 pytestmark = pytest.mark.skipif(
     KERNELS is None or not hasattr(KERNELS, "FootprintKernel"), reason="hastar_cli.native._kernels not built"
@@ -89,15 +89,16 @@ def test_every_pose_decided_alike(seed, res, ds, piece, n_split, n_discs):
 @CASES
 @given(
     seed=st.integers(0, 2**31 - 1),
-    res=st.sampled_from([0.05, 0.1]),
+    res=st.sampled_from([0.05, 0.1, 1.0]),
     speeds=st.sampled_from([(-1.0,), (-1.0, 1.0)]),
     duration=st.sampled_from([0.24, 1.0]),
 )
 def test_free_prefix_alike(seed, res, speeds, duration):
+    """The planner's step for the cells (primitives.footprint_sampling: on 1 m cells far finer than a cell)."""
     rng, polys, occ = lot(seed, res)
-    sampling = SamplingPlan(res / 2.0, res / 2.0, 0.05)
+    sampling = footprint_sampling(SamplingPlan(res / 2.0, res, 0.05), res)
     prims = build_primitives(VEH, [-0.75, -0.3, 0.0, 0.4, 0.75], speeds, duration, 0.1, sampling)
-    a, b = checkers(occ, polys, prims, pose_step=res / 2.0, kappa_max=VEH.max_curvature)
+    a, b = checkers(occ, polys, prims, pose_step=sampling.pose_step, kappa_max=VEH.max_curvature)
     for pose in random_poses(rng, polys, 40):
         fa, fb = a.free_prefix(pose), b.free_prefix(pose)
         assert fa.dtype == fb.dtype and np.array_equal(fa, fb)
