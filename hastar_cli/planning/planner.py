@@ -29,7 +29,7 @@ from hastar_cli.planning.primitives import (
     sampling_plan,
 )
 from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem, motion_signs
-from hastar_cli.planning.search import Heuristic, SearchOutcome, SearchSettings, search
+from hastar_cli.planning.search import BranchChecker, Heuristic, SearchOutcome, SearchSettings, search
 from hastar_cli.verify.obstacles import ObstacleSet
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
 
@@ -44,7 +44,7 @@ class World:
     polygons: list[np.ndarray]  # local frame
     occupancy: OccupancyMap
     primitives: PrimitiveSet
-    checker: CenterlineChecker
+    checker: BranchChecker  # the centerline check (the paper's) or the footprint check
     build_time_s: float  # s, everything below (map + primitives + checkers)
     #: Checks arbitrary pose sequences with the search's semantics (``first_collision``), for analytic curves.
     pose_checker: CurveChecker | None = None
@@ -113,7 +113,11 @@ class PlanResult:
 
     @property
     def path_length_m(self) -> float:
-        return float(np.hypot(np.diff(self.path[:, 1]), np.diff(self.path[:, 2])).sum()) if len(self.path) > 1 else 0.0
+        """The distance the rear axle drives: |v| x the time of each row-to-row arc (the chords between rows fall
+        short on the arcs: 115.13 m driven read as 109.28 m with 2 s rows)."""
+        if len(self.path) < 2:
+            return 0.0
+        return float(np.abs(self.path[:-1, 4]) @ np.diff(self.path[:, 0]))
 
     @property
     def actions(self) -> int:
@@ -651,7 +655,7 @@ def _branch_table(world: World, out: SearchOutcome, nodes: list[int], backwards:
     prims = world.primitives.primitives
     # Branch b ends at node b + 1 (node 0, the start, has no branch).
     if len(tree.pose) > 1:
-        branches = world.to_scenario(np.stack(tree.branch[1:]))
+        branches = world.to_scenario(tree.branch_array())
         parent = np.array(tree.parent[1:], dtype=np.int64) - 1
         bdelta = np.array([prims[p].delta for p in tree.prim[1:]])
         bspeed = np.array([prims[p].speed for p in tree.prim[1:]])

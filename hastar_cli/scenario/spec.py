@@ -487,6 +487,24 @@ _Q_SCHEMA = {
 }
 
 
+#: What a planner section that leaves the paper's configuration gets when it does not say
+#: (PlannerSpec._general_defaults).
+GENERAL_DEFAULTS = {"heuristic": "max", "analytic_expansion": True}
+
+
+def leaves_the_paper(planner: dict) -> bool:
+    """A planner section (as written) that sets the footprint check, both directions, a length heuristic or
+    analytic expansion (:func:`hastar_cli.planning.problem.leaves_the_paper`, on the keys it has)."""
+    from hastar_cli.planning.problem import leaves_the_paper as leaves
+
+    return leaves(
+        planner.get("collision", "centerline"),
+        planner.get("directions", "reverse"),
+        planner.get("heuristic", "quadratic"),
+        planner.get("analytic_expansion") is True,
+    )
+
+
 class PlannerSpec(_Model):
     """Search settings; every default is the paper's (Table 3) or documented in the README."""
 
@@ -525,13 +543,15 @@ class PlannerSpec(_Model):
     #: Added to J at every gear change (cost units: metres for the length heuristics).
     direction_switch_cost: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1e6)] = 0.0
     #: quadratic: Eq. 10 (the paper); reeds_shepp / holonomic / max: lengths in metres, combined with the
-    #: travelled length as an A* cost (:mod:`hastar_cli.planning.heuristics`).
+    #: travelled length as an A* cost (:mod:`hastar_cli.planning.heuristics`).  Default max when the section
+    #: leaves the paper's configuration (see _general_defaults), else quadratic.
     heuristic: Literal["quadratic", "reeds_shepp", "holonomic", "max"] = "quadratic"
     #: Scales the length heuristics (1 = plain A*; above 1 trades optimality for speed; the quadratic
     #: heuristic does not use it).  2 by default: with 1, lots of 100 m routes (PythonRobotics' Hybrid A*
     #: demo scene) spend 200,000 expansions without a path; the heuristic itself stays a lower bound.
     heuristic_weight: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=1.0, le=100.0)] = 2.0
     #: Try a Reeds-Shepp curve from expanded nodes straight to the goal (the path then ends exactly there).
+    #: Default true when the section leaves the paper's configuration, else false.
     analytic_expansion: Annotated[bool, Field(strict=True)] = False
     #: Try it at every N-th expansion (1 = every expansion).
     analytic_interval: Annotated[int, Field(strict=True, ge=1, le=1_000_000)] = 1
@@ -546,6 +566,20 @@ class PlannerSpec(_Model):
     #: again on a finer lattice with shorter primitives (summary.json ``stages``).  false: one search only.
     #: The paper's configuration is never retried.
     retry: Annotated[bool, Field(strict=True)] = True
+
+    @model_validator(mode="before")
+    @classmethod
+    def _general_defaults(cls, data: object) -> object:
+        """A planner section that leaves the paper's configuration (the footprint check, both directions, a
+        length heuristic or analytic expansion) gets what real lots need without new keys (issue 13): the
+        obstacle-aware heuristic combined with the curve length (``heuristic: max``) and analytic expansion,
+        unless the file sets them (``heuristic: quadratic`` / ``analytic_expansion: false`` keep them off).
+        The paper's configuration keeps the paper's defaults."""
+        if isinstance(data, dict) and leaves_the_paper(data):
+            data = {**data}
+            for key, value in GENERAL_DEFAULTS.items():
+                data.setdefault(key, value)
+        return data
 
     @field_validator("Q", mode="before")
     @classmethod
@@ -998,20 +1032,32 @@ def estimate_work(sc: Scenario) -> tuple[int, float]:
     pose_step = footprint_sampling(sampling, res).pose_step if spec.collision == "footprint" else sampling.pose_step
     n_sub = max(1, math.ceil(abs(spec.speed) * spec.time_step / pose_step - 1e-9))
     points = len(spec.speeds) * len(spec.steering_angles) * spec.samples_per_primitive * n_sub * per_pose
-    # Every obstacle is measured from the cell centres within its bounding box
-    # grown by the inflation radius plus a cell.
+    # Every edge is measured from the cell centres within its bounding box grown by the inflation radius plus a
+    # cell (occupancy.polygon_window_distances), and its even-odd crossings tested on the rows between its ends,
+    # across its polygon's window; both clipped to the grid.  (Counting every edge on the polygon's whole
+    # window refused a 400-vertex building, which takes milliseconds.)
     xmin, ymin, xmax, ymax = sc.map.bounds
     h = res / math.sqrt(2.0)
     cap = vehicle.half_width + sampling.margin + h + res
     nx, ny = math.ceil((xmax - xmin) / res), math.ceil((ymax - ymin) / res)
     work = 0.0
     for poly in sc.map.rasterized_polygons():  # a grid map's own cells are measured directly, not as polygons
-        lo = poly.min(axis=0) - (xmin, ymin) - cap
-        hi = poly.max(axis=0) - (xmin, ymin) + cap
+        p = np.asarray(poly, dtype=float) - (xmin, ymin)
+        lo = p.min(axis=0) - cap
+        hi = p.max(axis=0) + cap
         wx = min(nx, math.ceil(hi[0] / res) + 1) - max(0, math.floor(lo[0] / res))
-        wy = min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res))
-        if wx > 0 and wy > 0:
-            work += float(wx) * float(wy) * len(poly)
+        if wx <= 0 or min(ny, math.ceil(hi[1] / res) + 1) - max(0, math.floor(lo[1] / res)) <= 0:
+            continue
+        q = np.roll(p, -1, axis=0)
+        e_lo, e_hi = np.minimum(p, q), np.maximum(p, q)
+        cols = np.clip(np.ceil((e_hi[:, 0] + cap) / res) + 2, 0, nx) - np.clip(
+            np.floor((e_lo[:, 0] - cap) / res) - 1, 0, nx
+        )
+        rows = np.clip(np.ceil((e_hi[:, 1] + cap) / res) + 2, 0, ny) - np.clip(
+            np.floor((e_lo[:, 1] - cap) / res) - 1, 0, ny
+        )
+        spans = np.clip(np.ceil(e_hi[:, 1] / res) + 2, 0, ny) - np.clip(np.floor(e_lo[:, 1] / res) - 1, 0, ny)
+        work += float((cols * rows).sum()) + float(spans.sum()) * wx
     return points, work
 
 
