@@ -70,7 +70,10 @@ def simplicity_problem(local: np.ndarray, offset: tuple[float, float] = (0.0, 0.
 
     The reason is shapely's (``Self-intersection at [x y]``) with the location in the file frame, plus
     a hint when two consecutive vertices are nearly the same point (a spike too small to see).
+    Rings that :func:`clearly_simple` proves simple are answered without shapely (not imported at all).
     """
+    if clearly_simple(local):
+        return None
     import shapely
 
     poly = shapely.polygons(local)
@@ -89,6 +92,59 @@ def simplicity_problem(local: np.ndarray, offset: tuple[float, float] = (0.0, 0.
         x, y = local[k, 0] + offset[0], local[k, 1] + offset[1]
         why += f"; two consecutive vertices (near [{x:.12g} {y:.12g}]) are only {gap[k]:.2g} m apart"
     return why
+
+
+#: Most vertices :func:`clearly_simple` tests (all pairs of edges, in plain Python: about 0.1 ms at 16, a few
+#: microseconds for a quadrilateral); longer rings go to shapely.
+CLEARLY_SIMPLE_MAX_VERTICES = 16
+#: Relative error bound of an orientation below which :func:`clearly_simple` does not trust its sign: far above
+#: the 3.3e-16 (x the operands' magnitude) that a double-precision 2x2 determinant can be off by (Shewchuk's
+#: ``ccwerrboundA``), so every sign it does trust is the sign in exact arithmetic.
+_ORIENT_REL = 1e-12
+#: Absolute floor of that bound: products that underflow into subnormals lose their relative precision.
+_ORIENT_ABS = 1e-280
+
+
+def _turn(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> int:
+    """Sign of the turn a -> b -> c (+1 left, -1 right) where floating point proves it, 0 where it cannot."""
+    left = (a[0] - c[0]) * (b[1] - c[1])
+    right = (a[1] - c[1]) * (b[0] - c[0])
+    det = left - right
+    bound = _ORIENT_REL * (abs(left) + abs(right)) + _ORIENT_ABS
+    return 1 if det > bound else -1 if det < -bound else 0
+
+
+def clearly_simple(local: np.ndarray) -> bool:
+    """True only when the ring ``local`` ((n, 2), no closing repeat) is provably simple -- what shapely's
+    ``is_valid`` says of its polygon -- by a test of every pair of edges; False means "not proven" (shapely
+    decides), never "not simple".  Rings of more than :data:`CLEARLY_SIMPLE_MAX_VERTICES` are not tested.
+
+    Proven simple: every vertex is a strict turn (two adjacent edges then share only that vertex) and every
+    pair of non-adjacent edges is apart (disjoint bounding boxes, or one edge's ends strictly on one side of
+    the other's line).  Signs are trusted only beyond an error bound far larger than the determinant's
+    possible floating-point error, so the answer holds in exact arithmetic on these doubles.  A simple ring
+    of three or more vertices, not all on one line, encloses area: its polygon is valid.
+    """
+    n = len(local)
+    if n < 3 or n > CLEARLY_SIMPLE_MAX_VERTICES:
+        return False
+    v = [(float(px), float(py)) for px, py in local.tolist()]
+    if any(_turn(v[k - 1], v[k], v[(k + 1) % n]) == 0 for k in range(n)):
+        return False  # a vertex on a straight line, or a reversal: shapely decides
+    edges = [(v[k], v[(k + 1) % n]) for k in range(n)]
+    boxes = [(min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1])) for a, b in edges]
+    for i in range(n - 2):
+        a, b = edges[i]
+        bi = boxes[i]
+        for j in range(i + 2, n if i > 0 else n - 1):  # edges 0 and n - 1 are adjacent (vertex 0)
+            bj = boxes[j]
+            if bi[1] < bj[0] or bj[1] < bi[0] or bi[3] < bj[2] or bj[3] < bi[2]:
+                continue
+            c, d = edges[j]
+            if _turn(a, b, c) * _turn(a, b, d) > 0 or _turn(c, d, a) * _turn(c, d, b) > 0:
+                continue
+            return False
+    return True
 
 
 def covering_polygons(ring: np.ndarray) -> list[np.ndarray]:

@@ -155,6 +155,73 @@ def test_simple_polygons_are_kept_bit_identical(ring):
     assert parts[0].tobytes() == np.asarray(ring, dtype=float).tobytes()
 
 
+def _ring_as_loaded(pts) -> np.ndarray:
+    """The ring the loader tests: consecutive and closing repeats dropped, relative to its minimum corner."""
+    kept = [q for i, q in enumerate(pts) if i == 0 or q != pts[i - 1]]
+    if len(kept) > 1 and kept[0] == kept[-1]:
+        kept.pop()
+    ring = np.array(kept, dtype=float).reshape(-1, 2)
+    return ring - ring.min(axis=0) if len(ring) else ring
+
+
+@settings(derandomize=True, max_examples=400, deadline=None)
+@given(
+    st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5)), min_size=3, max_size=17),
+    st.sampled_from([1.0, 1e-7, 3.3, 1e5]),
+    st.floats(0, 1e-12),
+)
+def test_clearly_simple_never_calls_a_ring_that_shapely_rejects_simple(pts, scale, nudge):
+    """Rings on a small grid (touching, collinear, retraced, crossing; the last vertex nudged by a rounding
+    error): whenever the fast test proves a ring simple, shapely finds its polygon valid."""
+    from hastar_cli.geometry.polygons import clearly_simple
+
+    pts = [[x * scale, y * scale] for x, y in pts]
+    pts[-1][0] += nudge * scale
+    ring = _ring_as_loaded(pts)
+    if len(ring) >= 3 and clearly_simple(ring):
+        assert shapely.is_valid(shapely.polygons(ring)), ring.tolist()
+
+
+@pytest.mark.parametrize(
+    "ring, proven",
+    [
+        (SQUARE, True),
+        (SQUARE[::-1], True),
+        (PENTAGRAM[[0, 3, 1, 4, 2]], True),  # the convex pentagon
+        (np.array([[0.0, 0.0], [30.0, 0.0], [30.0, 0.2], [0.0, 0.2]]), True),  # the paper lot's wall
+        (np.array([[0.0, 0.0], [4.0, 0.0], [1.0, 1.0], [0.0, 4.0]]), True),  # concave
+        (BOWTIE, False),
+        (PENTAGRAM, False),
+        (TOUCHING, False),
+        (np.array([[0.0, 0.0], [2.0, 0.0], [4.0, 0.0], [4.0, 4.0]]), False),  # a straight vertex: shapely decides
+        (
+            np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [1.0 + 1e-300, 1e-300], [0.0, 1.0]]),
+            False,
+        ),  # too close to call
+    ],
+)
+def test_clearly_simple_proves_plain_rings_and_leaves_the_rest_to_shapely(ring, proven):
+    from hastar_cli.geometry.polygons import clearly_simple, simplicity_problem
+
+    assert clearly_simple(ring - ring.min(axis=0)) is proven
+    assert (simplicity_problem(ring - ring.min(axis=0)) is None) is bool(shapely.is_valid(shapely.Polygon(ring)))
+
+
+LOAD_PAPER = r"""
+import sys
+from hastar_cli.scenario.loader import load_scenario
+
+load_scenario(sys.argv[1])
+print("shapely" in sys.modules)
+"""
+
+
+def test_loading_the_paper_lot_imports_no_shapely():
+    """Its rings are proven simple without shapely (importing shapely is ~3 % of the instructions of `hastar plan --no-render`)."""
+    out = subprocess.run([sys.executable, "-c", LOAD_PAPER, str(PAPER)], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False"]
+
+
 def test_retraced_ring_is_refused():
     with pytest.raises(ValueError, match="encloses no area"):
         covering_polygons(np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [2.0, 0.0]]))
