@@ -5,20 +5,22 @@ Exit codes (one table, :data:`EXIT`): 0 success; 1 no path / verification
 failed; 2 invalid input or unwritable output; 3 internal error; 130 interrupted.
 Every command's --help ends with the exit codes it can give.
 Heavy modules (numpy, shapely, matplotlib) are imported inside commands so
-``hastar --help`` stays fast.
+``hastar --help`` stays fast, and Typer turns only the command that runs into a click command
+(:class:`_Commands`): ``hastar plan`` builds neither the other commands nor the ``hastar new`` templates.
 """
 
 from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable, Iterator, MutableMapping
 from pathlib import Path
 from typing import Any
 
 import typer
+import typer.main
 
 from hastar_cli.errors import HastarError
-from hastar_cli.scenario import templates
 
 # hastar's scenario models are its own: pydantic's plugin look-up (a scan of every installed distribution's
 # entry points when the first model is built) serves nothing here; 1 % of `hastar plan`'s start on this
@@ -60,6 +62,9 @@ class _Command(typer.core.TyperCommand):
 class _Group(typer.core.TyperGroup):
     """Commands listed in the order they are defined, with their short help never cut."""
 
+    def list_commands(self, ctx) -> list[str]:
+        return list(self.commands)  # the names only: building every command is for --help
+
     def format_commands(self, ctx, formatter) -> None:
         rows = []
         for name in self.list_commands(ctx):
@@ -71,9 +76,55 @@ class _Group(typer.core.TyperGroup):
                 formatter.write_dl(rows)
 
 
+#: The top-level commands in the order they are defined: name -> how Typer builds its click command.
+_COMMANDS: dict[str, Callable[[], Any]] = {}
+
+
+class _Commands(MutableMapping):
+    """A group's commands, each built by Typer the first time it is looked up (``hastar plan`` builds one of
+    ten; ``--help`` and shell completion build them all).  Iteration gives the names, in definition order."""
+
+    def __init__(self, builders: dict[str, Callable[[], Any]]):
+        self._builders: dict[str, Callable[[], Any] | None] = dict(builders)  # None: added already built
+        self._built: dict[str, Any] = {}
+
+    def __getitem__(self, name: str):
+        if name not in self._built:
+            build = self._builders[name]  # KeyError for an unknown name, as from a dict
+            assert build is not None
+            self._built[name] = build()
+        return self._built[name]
+
+    def __setitem__(self, name: str, cmd) -> None:
+        self._builders.setdefault(name, None)
+        self._built[name] = cmd
+
+    def __delitem__(self, name: str) -> None:
+        del self._builders[name]
+        self._built.pop(name, None)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._builders)
+
+    def __len__(self) -> int:
+        return len(self._builders)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._builders  # without building it
+
+
+class _Root(_Group):
+    """The ``hastar`` group: its commands are :data:`_COMMANDS`, built on first use."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        built, self.commands = self.commands, _Commands(_COMMANDS)
+        self.commands.update(built)  # none: every command is registered in _COMMANDS
+
+
 app = typer.Typer(
     name="hastar",
-    cls=_Group,
+    cls=_Root,
     help="Collision-free automated parking maneuvers with the modified Hybrid A* of Cao et al.",
     epilog="Run `hastar COMMAND --help` for a command's options and exit codes; `hastar examples` lists the "
     "bundled scenarios.",
@@ -107,15 +158,26 @@ def _root(
 
 def _command(name: str | None = None, *, short: str, codes: tuple[str, ...], on=None):
     """``@app.command`` (or ``on.command``) with the usage fix, an explicit one-line summary for the command
-    list, and the function's docstring followed by its exit codes as the help."""
+    list, and the function's docstring followed by its exit codes as the help.  A top-level command is
+    registered on a Typer app of its own, turned into a click command only when the group looks it up."""
 
     def register(func):
         import inspect
 
         help_text = inspect.cleandoc(func.__doc__ or "") + "\n\n" + _exit_codes(*codes)
-        return (on or app).command(name, cls=_Command, short_help=short, help=help_text)(func)
+        if on is not None:
+            return on.command(name, cls=_Command, short_help=short, help=help_text)(func)
+        one = _typer_app()
+        one.command(name, cls=_Command, short_help=short, help=help_text)(func)
+        _COMMANDS[name or func.__name__.lower().replace("_", "-")] = lambda: typer.main.get_command(one)
+        return func
 
     return register
+
+
+def _typer_app(**kwargs) -> typer.Typer:
+    """A Typer app with the root's settings, built into a command or group of ``hastar`` on first use."""
+    return typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None, **kwargs)
 
 
 def _fail(exc: HastarError, as_json: bool = False) -> None:
@@ -721,20 +783,39 @@ def export(
         _fail(exc)
 
 
-new_app = typer.Typer(
-    name="new",
-    cls=_Group,
-    help="Write a commented scenario template for a common lot to stdout (or -o FILE).",
-    no_args_is_help=True,
-    context_settings={"help_option_names": ["-h", "--help"]},
-)
-app.add_typer(new_app, short_help="Write a commented scenario template for a common lot.")
+def _new_group():
+    """The ``hastar new`` group: one command per lot of :mod:`hastar_cli.scenario.templates` (imported only here)."""
+    from hastar_cli.scenario import templates
+
+    new_app = _typer_app(
+        name="new",
+        cls=_Group,
+        help="Write a commented scenario template for a common lot to stdout (or -o FILE).",
+        short_help="Write a commented scenario template for a common lot.",
+        no_args_is_help=True,
+        context_settings={"help_option_names": ["-h", "--help"]},
+    )
+    for kind in templates.LOTS:
+        _command(
+            kind,
+            short=(templates.LOTS[kind].__doc__ or "").strip(),
+            on=new_app,
+            codes=(
+                "0  written (a template that does not validate is still written, with a warning)",
+                "2  an invalid option value or an output file that cannot be written",
+            ),
+        )(_template_command(kind))
+    return typer.main.get_command(new_app)
+
+
+_COMMANDS["new"] = _new_group
 
 
 def _emit_template(kind: str, out: Path | None, options: dict) -> None:
     """Generate, write (stdout or atomically to ``out``), then warn on stderr if it does not validate."""
     from hastar_cli.io.folders import write_text_file
     from hastar_cli.planning.planner import build_world, check_endpoints
+    from hastar_cli.scenario import templates
     from hastar_cli.scenario.loader import parse_scenario
 
     try:
@@ -760,6 +841,8 @@ def _template_command(kind: str):
     """
     import inspect
     import typing
+
+    from hastar_cli.scenario import templates
 
     hints = typing.get_type_hints(templates.LOTS[kind])
     params = [
@@ -795,18 +878,6 @@ def _template_command(kind: str):
     command.__doc__ = (templates.LOTS[kind].__doc__ or "").strip()
     command.__name__ = kind
     return command
-
-
-for _kind in templates.LOTS:
-    _command(
-        _kind,
-        short=(templates.LOTS[_kind].__doc__ or "").strip(),
-        on=new_app,
-        codes=(
-            "0  written (a template that does not validate is still written, with a warning)",
-            "2  an invalid option value or an output file that cannot be written",
-        ),
-    )(_template_command(_kind))
 
 
 def main() -> None:
