@@ -19,12 +19,13 @@ Folder layout (``outputs/<name>/`` by default):
 How a run replaces another (:func:`write_files`), so that a ``kill -9`` or a power cut at any
 moment leaves the old run or the new one, never a mix:
 
-1. every new file, and the new manifest, is written in full and fsync'd under a hidden
-   temporary name (``.path.csv.<token>.tmp``); the files it replaces or removes get a
-   second, hidden name (a hard link, ``.path.csv.<token>.bak``).  Until step 2 the folder
-   is the old run, untouched;
-2. a journal (``.hastar-journal.json``) naming all of them is written atomically: from
-   this moment the new run is committed;
+1. every new file, and the new manifest, is written in full under a hidden temporary name
+   (``.path.csv.<token>.tmp``); the files it replaces or removes get a second, hidden name
+   (a hard link, ``.path.csv.<token>.bak``); the journal is written under a temporary name
+   too; all of them, and the folder's entries, are then fsync'd at once (one wait for the
+   disk).  Until step 2 the folder is the old run, untouched;
+2. the journal (``.hastar-journal.json``) naming all of them is renamed into place and the
+   folder fsync'd: from this moment the new run is committed;
 3. the old run's files the new one does not have are removed, the new files renamed into
    place, the manifest last; then the backups and the journal are removed.
 
@@ -54,6 +55,7 @@ import os
 import re
 import secrets
 import stat
+import threading
 import zipfile
 from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
@@ -127,17 +129,65 @@ def _sha(raw: bytes) -> str:
     return hashlib.sha256(raw).hexdigest()
 
 
-def _write_new(path: Path, raw: bytes) -> None:
-    """Create ``path`` (which must not exist), write ``raw`` and fsync it."""
+def _write_unsynced(path: Path, raw: bytes) -> int:
+    """Create ``path`` (which must not exist) and write ``raw``; the descriptor, still open, for the caller
+    to fsync and close."""
     fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, _FILE_MODE)
     try:
         view = memoryview(raw)
         while view:
             n = os.write(fd, view)
             view = view[n:]
-        os.fsync(fd)
-    finally:
+    except BaseException:
         os.close(fd)
+        raise
+    return fd
+
+
+def _write_new(path: Path, raw: bytes) -> None:
+    """Create ``path`` (which must not exist), write ``raw`` and fsync it."""
+    _sync_all([_write_unsynced(path, raw)])
+
+
+def _sync_all(fds: list[int], folder: Path | None = None) -> None:
+    """fsync every descriptor in ``fds`` (and ``folder``'s entries) and close them; returns when all are on the
+    disk, else raises the first error.  They are synced at the same time, one thread each (fsync releases the
+    GIL): the file system commits them together (ext4 joins concurrent fsyncs into one journal commit), one
+    wait for the disk instead of one per file.  Each thread closes its own descriptor (also when the caller
+    is interrupted while waiting), and an error of its fsync or close is raised here."""
+    if folder is not None:
+        try:
+            fds = [*fds, os.open(folder, os.O_RDONLY)]
+        except OSError:  # where directories cannot be opened (as _fsync_dir)
+            folder = None
+    errors: list[BaseException] = []
+
+    def sync(fd: int, is_dir: bool) -> None:
+        try:
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)  # a write error the file system reports only now (NFS) is an error too
+        except OSError as exc:
+            if not is_dir:  # a folder that cannot be synced is not an error (as _fsync_dir)
+                errors.append(exc)
+        except BaseException as exc:  # raised again by the caller's thread
+            errors.append(exc)
+
+    if len(fds) == 1:
+        sync(fds[0], folder is not None)
+    else:
+        last = len(fds) - 1
+        threads = [
+            threading.Thread(target=sync, args=(fd, folder is not None and i == last), daemon=True)
+            for i, fd in enumerate(fds)
+        ]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    if errors:
+        raise errors[0]
 
 
 def _fsync_dir(folder: Path) -> None:
@@ -400,12 +450,13 @@ def _install(out: Path, j: dict) -> None:
 
 
 def _clean_up(out: Path, j: dict) -> None:
-    """After :func:`_install`: drop the backups, then the journal (the new run stands either way)."""
+    """After :func:`_install`: drop the backups, then the journal (the new run stands either way).  Not
+    fsync'd: should a power cut undo these removals, the journal found again is finished forward by the next
+    command (every new file is in place, durably, since :func:`_install`) and its backups removed then."""
     for bak, _ in j["backups"].values():
         with contextlib.suppress(FileNotFoundError):
             os.unlink(out / bak)
     os.unlink(_journal_path(out))
-    _fsync_dir(out)
 
 
 def _roll_back(out: Path, j: dict) -> None:
@@ -570,13 +621,14 @@ def _write_locked(out: Path, files: dict[str, bytes], merge: bool, expect: dict[
 
     created: list[Path] = []  # hidden files of this write; deleted if it fails before the commit
     journal: dict | None = None
+    unsynced: list[int] = []  # descriptors of files written here, fsync'd together before the commit
     try:
         install: list[list[str]] = []
         for name in sorted(files, key=lambda n: (n == "summary.json", n)) + [MANIFEST]:
             raw = manifest_raw if name == MANIFEST else files[name]
             tmp = _hidden(name, "tmp")
             created.append(out / tmp)
-            _write_new(out / tmp, raw)
+            unsynced.append(_write_unsynced(out / tmp, raw))
             install.append([name, tmp, _sha(raw)])
         backups: dict[str, list[str]] = {}
         for name in sorted(set(files) | set(stale) | {MANIFEST}):
@@ -585,10 +637,21 @@ def _write_locked(out: Path, files: dict[str, bytes], merge: bool, expect: dict[
                 created.append(out / bak)
                 sha = _set_aside(out / name, out / bak)
                 backups[name] = [bak, sha]
+        pending = {"written_by": "hastar", "state": "forward", "install": install, "remove": stale, "backups": backups}
+        journal_tmp = out / _hidden(JOURNAL, "tmp")
+        created.append(journal_tmp)
+        unsynced.append(_write_unsynced(journal_tmp, json_text(pending).encode("utf-8")))
+        # Every new file, the backups' names and the journal on the disk, all in one wait; then the commit point:
+        # the journal under its own name, durably (the same order as a file-by-file fsync, see the module doc).
+        fds, unsynced = unsynced, []
+        _sync_all(fds, out)
+        journal = pending
+        os.replace(journal_tmp, _journal_path(out))
         _fsync_dir(out)
-        journal = {"written_by": "hastar", "state": "forward", "install": install, "remove": stale, "backups": backups}
-        atomic_write(_journal_path(out), json_text(journal))  # the commit point
     except BaseException as exc:
+        for fd in unsynced:  # written, not yet handed to _sync_all (which closes its own)
+            with contextlib.suppress(OSError):
+                os.close(fd)
         if os.path.lexists(_journal_path(out)) and journal is not None:
             _undo_quietly(out, journal)
         else:
