@@ -883,8 +883,15 @@ def _template_command(kind: str):
 def main() -> None:
     """Console-script entry point: maps interrupts and unexpected errors to clean exits; a closed stdout
     (``| head``) does not change the exit code (:mod:`hastar_cli.cli.streams`)."""
+    import atexit
+    import gc
+
     from hastar_cli.cli.streams import guard_stdout
 
+    # At exit every object is still reachable or about to be freed with its module: the interpreter's last
+    # collections, which walk all of them, find nothing.  Frozen (moved out of the collector's reach) once the
+    # other exit handlers have run, they are skipped: 4 % of `hastar plan --no-render` (callgrind).
+    atexit.register(gc.freeze)
     guard_stdout()
     try:
         app()
