@@ -4,10 +4,11 @@ Everything a user can get wrong is rejected here with the field's path, so the
 core receives frozen, typed, finite values.  Units: metres, seconds, radians;
 headings counter-clockwise from +x; poses are the rear-axle centre.
 
-This module never touches the file system (see :mod:`hastar_cli.scenario.loader`).
+This module never touches the file system (see :mod:`hastar_cli.scenario.loader`).  Its annotations are
+evaluated as the classes are built (no ``from __future__ import annotations``): pydantic then reads the
+types themselves instead of compiling 70 strings at every start (1 % of ``hastar plan``); names defined
+later in the file are quoted.
 """
-
-from __future__ import annotations
 
 import math
 import re
@@ -273,7 +274,7 @@ class MapSpec(_Model):
     #: What a cell between the thresholds (or outside the map file, inside the bounds) is.
     unknown: Literal["occupied", "free"] = "occupied"
     _polygons: tuple | None = PrivateAttr(default=None)
-    _grid: GridView | None = PrivateAttr(default=None)  # set by _grid_source from the loader's context
+    _grid: "GridView | None" = PrivateAttr(default=None)  # set by _grid_source from the loader's context
 
     @field_validator("obstacles", mode="before")
     @classmethod
@@ -291,7 +292,7 @@ class MapSpec(_Model):
         return v
 
     @model_validator(mode="after")
-    def _grid_size(self, info: ValidationInfo) -> MapSpec:
+    def _grid_size(self, info: ValidationInfo) -> "MapSpec":
         xmin, ymin, xmax, ymax = self.bounds
         nx = (xmax - xmin) / self.resolution
         ny = (ymax - ymin) / self.resolution
@@ -370,7 +371,7 @@ class MapSpec(_Model):
         return None
 
     @model_validator(mode="after")
-    def _grid_source(self, info: ValidationInfo) -> MapSpec:
+    def _grid_source(self, info: ValidationInfo) -> "MapSpec":
         given = [k for k in GRID_SOURCES if getattr(self, k) is not None]
         if len(given) > 1:
             raise FieldError(given[1], f"give one grid map: {given[0]} or {given[1]}, not both")
@@ -454,7 +455,7 @@ class VehicleSpec(_Model):
         return out
 
     @model_validator(mode="after")
-    def _fits(self) -> VehicleSpec:
+    def _fits(self) -> "VehicleSpec":
         if self.length <= self.wheelbase:
             raise ValueError("length must exceed wheelbase")
         if self.rear_overhang is not None and self.rear_overhang > self.length - self.wheelbase:
@@ -585,7 +586,7 @@ class PlannerSpec(_Model):
         return v
 
     @model_validator(mode="after")
-    def _from_goal(self) -> PlannerSpec:
+    def _from_goal(self) -> "PlannerSpec":
         if self.search_from == "goal" and not (self.directions == "both" and self.analytic_expansion):
             raise ValueError(
                 "search_from: goal needs directions: both and analytic_expansion: true "
@@ -594,7 +595,7 @@ class PlannerSpec(_Model):
         return self
 
     @model_validator(mode="after")
-    def _steps(self) -> PlannerSpec:
+    def _steps(self) -> "PlannerSpec":
         if self.time_step > self.duration:
             raise ValueError("time_step must not exceed duration")
         n = self.duration / self.time_step
@@ -649,7 +650,7 @@ class Pose(_Model):
 MAX_SWEEP_POSES = 1_000_000
 
 
-def parse_axis(value: object) -> AxisRange:
+def parse_axis(value: object) -> "AxisRange":
     """One sweep coordinate from the file's or the command line's forms.
 
     ``"START:STOP:COUNT"`` or ``[START, STOP, COUNT]`` (a grid of COUNT evenly
@@ -720,7 +721,7 @@ class AxisRange(_Model):
     count: Annotated[int, Field(strict=True, ge=1, le=MAX_SWEEP_POSES)] | None = None
 
     @model_validator(mode="after")
-    def _consistent(self) -> AxisRange:
+    def _consistent(self) -> "AxisRange":
         if self.count == 1 and self.start != self.stop:
             raise ValueError("count 1 needs start == stop (a fixed coordinate)")
         if self.count != 1 and not self.stop > self.start:
@@ -802,7 +803,7 @@ class SweepSpec(_Model):
         return _axis(v)
 
     @model_validator(mode="after")
-    def _seed_needs_samples(self) -> SweepSpec:
+    def _seed_needs_samples(self) -> "SweepSpec":
         if self.seed is not None and self.samples is None:
             raise ValueError("seed is used only with samples (random poses)")
         return self
@@ -905,7 +906,7 @@ class Scenario(_Model):
             if abs(v) > 2.0 * math.pi + 1e-9
         ]
 
-    def to_problem(self) -> Problem:
+    def to_problem(self) -> "Problem":
         """The problem this scenario states, as the planning core takes it (frozen, no pydantic)."""
         from hastar_cli.geometry.vehicle import Vehicle
         from hastar_cli.planning.problem import Directions, GoalTolerance, PlannerSettings, Pose, Problem
@@ -951,7 +952,7 @@ class Scenario(_Model):
         )
 
     @model_validator(mode="after")
-    def _inside(self) -> Scenario:
+    def _inside(self) -> "Scenario":
         xmin, ymin, xmax, ymax = self.map.bounds
         for label, p in (("start", self.start), ("goal", self.goal)):
             if not (xmin <= p.x <= xmax and ymin <= p.y <= ymax):
