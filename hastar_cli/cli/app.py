@@ -205,7 +205,9 @@ def default_out_dir(name: str) -> Path:
 
 
 def _edits(start: str | None = None, goal: str | None = None, sets: list[str] | None = None):
-    """The command line's edits of the scenario (see :mod:`hastar_cli.cli.overrides`)."""
+    """The command line's edits of the scenario (see :mod:`hastar_cli.cli.overrides`); None when there are none."""
+    if start is None and goal is None and not sets:
+        return None  # as falsy as an empty Overrides, without importing the edit parser
     from hastar_cli.cli.overrides import Overrides
 
     return Overrides.parse(start, goal, sets)
