@@ -216,12 +216,13 @@ def _edits(start: str | None = None, goal: str | None = None, sets: list[str] | 
 def _load(scenario: Path, command: str, edits=None, text_of=None):
     """The scenario file with ``edits`` made; a file that is not a scenario gets the likely mistake named
     (:mod:`hastar_cli.cli.hints`).  ``text_of(path)``: how to read it (default: the loader's own read)."""
-    from hastar_cli.cli.hints import not_a_scenario
     from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 
     try:
         sc = load_scenario(scenario, text_of(scenario) if text_of is not None else None)
     except HastarError as exc:
+        from hastar_cli.cli.hints import not_a_scenario  # only for a file that is not a scenario
+
         raise not_a_scenario(scenario, exc, command) from None
     if not edits:
         return sc

@@ -35,8 +35,16 @@ def test_plan_without_pictures_imports_neither_drawing_nor_the_other_commands(tm
     assert tops(mods, "matplotlib", "imageio", "PIL", "rich") == []
     if kernels.VERIFY is not None:  # the compiled bounds decide every placement on this lot: shapely is not needed
         assert tops(mods, "shapely", "scipy") == []
-    for unused in ("hastar_cli.render", "hastar_cli.scenario.templates", "hastar_cli.sweep", "hastar_cli.trajectory"):
-        assert not [m for m in mods if m == unused or m.startswith(unused + ".")], unused
+    unused = (
+        "hastar_cli.render",
+        "hastar_cli.scenario.templates",
+        "hastar_cli.sweep",
+        "hastar_cli.trajectory",
+        "hastar_cli.cli.overrides",  # no --start/--goal/--set
+        "hastar_cli.cli.hints",  # the file is a scenario
+    )
+    for name in unused:
+        assert not [m for m in mods if m == name or m.startswith(name + ".")], name
 
 
 def test_the_new_command_still_finds_its_templates():
