@@ -621,37 +621,15 @@ def _write_locked(out: Path, files: dict[str, bytes], merge: bool, expect: dict[
 
     created: list[Path] = []  # hidden files of this write; deleted if it fails before the commit
     journal: dict | None = None
-    unsynced: list[int] = []  # descriptors of files written here, fsync'd together before the commit
     try:
-        install: list[list[str]] = []
-        for name in sorted(files, key=lambda n: (n == "summary.json", n)) + [MANIFEST]:
-            raw = manifest_raw if name == MANIFEST else files[name]
-            tmp = _hidden(name, "tmp")
-            created.append(out / tmp)
-            unsynced.append(_write_unsynced(out / tmp, raw))
-            install.append([name, tmp, _sha(raw)])
-        backups: dict[str, list[str]] = {}
-        for name in sorted(set(files) | set(stale) | {MANIFEST}):
-            if os.path.lexists(out / name):
-                bak = _hidden(name, "bak")
-                created.append(out / bak)
-                sha = _set_aside(out / name, out / bak)
-                backups[name] = [bak, sha]
-        pending = {"written_by": "hastar", "state": "forward", "install": install, "remove": stale, "backups": backups}
-        journal_tmp = out / _hidden(JOURNAL, "tmp")
-        created.append(journal_tmp)
-        unsynced.append(_write_unsynced(journal_tmp, json_text(pending).encode("utf-8")))
+        pending, journal_tmp, fds = _stage(out, files, manifest_raw, stale, created)
         # Every new file, the backups' names and the journal on the disk, all in one wait; then the commit point:
         # the journal under its own name, durably (the same order as a file-by-file fsync, see the module doc).
-        fds, unsynced = unsynced, []
         _sync_all(fds, out)
         journal = pending
         os.replace(journal_tmp, _journal_path(out))
         _fsync_dir(out)
     except BaseException as exc:
-        for fd in unsynced:  # written, not yet handed to _sync_all (which closes its own)
-            with contextlib.suppress(OSError):
-                os.close(fd)
         if os.path.lexists(_journal_path(out)) and journal is not None:
             _undo_quietly(out, journal)
         else:
@@ -669,6 +647,41 @@ def _write_locked(out: Path, files: dict[str, bytes], merge: bool, expect: dict[
     except OSError:
         pass  # the new run is in place; the next command deletes what is left (see recover)
     return names
+
+
+def _stage(
+    out: Path, files: dict[str, bytes], manifest_raw: bytes, stale: list[str], created: list[Path]
+) -> tuple[dict, Path, list[int]]:
+    """Step 1 of a write (module doc): every new file and the manifest under a hidden temporary name, the files
+    they replace or remove set aside under a second name, the journal under a temporary name.  Nothing is
+    fsync'd here: returns the journal, its temporary path and the open descriptors for :func:`_sync_all`.
+    ``created`` collects every hidden file made, for the caller to delete should the write fail."""
+    fds: list[int] = []
+    try:
+        install: list[list[str]] = []
+        for name in sorted(files, key=lambda n: (n == "summary.json", n)) + [MANIFEST]:
+            raw = manifest_raw if name == MANIFEST else files[name]
+            tmp = _hidden(name, "tmp")
+            created.append(out / tmp)
+            fds.append(_write_unsynced(out / tmp, raw))
+            install.append([name, tmp, _sha(raw)])
+        backups: dict[str, list[str]] = {}
+        for name in sorted(set(files) | set(stale) | {MANIFEST}):
+            if os.path.lexists(out / name):
+                bak = _hidden(name, "bak")
+                created.append(out / bak)
+                sha = _set_aside(out / name, out / bak)
+                backups[name] = [bak, sha]
+        journal = {"written_by": "hastar", "state": "forward", "install": install, "remove": stale, "backups": backups}
+        journal_tmp = out / _hidden(JOURNAL, "tmp")
+        created.append(journal_tmp)
+        fds.append(_write_unsynced(journal_tmp, json_text(journal).encode("utf-8")))
+    except BaseException:
+        for fd in fds:
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        raise
+    return journal, journal_tmp, fds
 
 
 def _undo_quietly(out: Path, journal: dict) -> None:
