@@ -182,9 +182,14 @@ def _sync_all(fds: list[int], folder: Path | None = None) -> None:
             threading.Thread(target=sync, args=(fd, folder is not None and i == last), daemon=True)
             for i, fd in enumerate(fds)
         ]
+        started = []
         for t in threads:
-            t.start()
-        for t in threads:
+            try:
+                t.start()
+                started.append(t)
+            except RuntimeError:  # no thread to be had (a process limit): synced here instead, in turn
+                t.run()
+        for t in started:
             t.join()
     if errors:
         raise errors[0]
