@@ -20,7 +20,7 @@ from typing import Any
 import typer
 import typer.main
 
-from hastar_cli.errors import HastarError
+from hastar_cli.errors import HastarError, OutputError
 
 # hastar's scenario models are its own: pydantic's plugin look-up (a scan of every installed distribution's
 # entry points when the first model is built) serves nothing here; 1 % of `hastar plan`'s start on this
@@ -49,6 +49,22 @@ def _exit_codes(*lines: str) -> str:
 class _Command(typer.core.TyperCommand):
     """Usage lines as ``hastar plan [OPTIONS] SCENARIO`` (Typer 0.29 writes ``{scenario}``, which reads like a
     list of choices)."""
+
+    def parse_args(self, ctx, args: list[str]) -> list[str]:
+        """An empty ``-o``/``--out`` (an unset shell variable) is an error, not the current folder (Path("") is
+        "."): say so before any file is touched."""
+        for k, a in enumerate(args):
+            if a == "--":
+                break
+            value = args[k + 1] if a in ("-o", "--out") and k + 1 < len(args) else None
+            if a.startswith("--out="):
+                value = a[len("--out=") :]
+            if value is not None and not value.strip():
+                raise OutputError(
+                    f"{a.split('=')[0]}: an empty name ({value!r}), not a folder: give one, e.g. -o outputs/run "
+                    "(-o . is the current folder)"
+                )
+        return super().parse_args(ctx, args)
 
     def collect_usage_pieces(self, ctx) -> list[str]:
         pieces = [self.options_metavar] if self.options_metavar else []
@@ -300,6 +316,8 @@ def plan(
         typer.echo(summary_line(result))
         if traj is not None:
             typer.echo(trajectory_line(*traj))
+        if (hint := _no_path_hint(result)) is not None:
+            typer.echo(hint, err=True)
         if not quiet:
             typer.echo(f"wrote {target}/")
     report = {**summary_dict(result, sc, traj), "folder": str(target), "pictures": []}
@@ -313,6 +331,19 @@ def plan(
     if as_json:
         _print_json(report)
     raise typer.Exit(EXIT[result.status] if traj_ok else 1)
+
+
+def _no_path_hint(result) -> str | None:
+    """A line for a no_path of the paper's configuration, which drives in reverse only (the paper's maneuver):
+    a new user's forward goal, or a turn the reverse primitives cannot make, needs ``directions: both``."""
+    spec = result.problem.planner
+    if result.status != "no_path" or spec.general:
+        return None
+    how = {"reverse": "in reverse only", "forward": "forward only"}.get(str(spec.directions), "")
+    return (
+        f"hint: this is the paper's configuration, which drives {how}; --set planner.directions=both plans with "
+        "forward and reverse moves (and, beyond the paper's configuration, the length heuristic and analytic curves)"
+    )
 
 
 def _render_options(**kwargs):

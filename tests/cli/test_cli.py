@@ -266,3 +266,33 @@ def test_a_misspelled_key_is_named_before_the_field_it_leaves_missing(tmp_path, 
     with pytest.raises(ScenarioError) as err:
         parse_scenario(text.replace(old, new, 1), "lot.yaml")
     assert str(err.value).startswith("lot.yaml: " + expect)
+
+
+def test_an_empty_out_is_refused_not_the_current_folder(tmp_path, monkeypatch):
+    """-o "" (an unset shell variable) is an error naming the option, exit 2, nothing written."""
+    import subprocess
+    import sys
+
+    monkeypatch.chdir(tmp_path)
+    for args in (["-o", ""], ["-o", " "], ["--out="]):
+        r = subprocess.run(
+            [sys.executable, "-m", "hastar_cli.cli", "plan", str(PAPER), "--no-render", *args],
+            capture_output=True,
+            text=True,
+        )
+        assert r.returncode == 2 and "an empty name" in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_no_path_of_the_papers_configuration_hints_at_both_directions(tmp_path):
+    scen = tmp_path / "ahead.yaml"
+    scen.write_text(
+        "map: {bounds: [0, 0, 40, 20], resolution: 0.1, obstacles: []}\n"
+        "start: {x: 5, y: 10, psi: 0}\ngoal: {x: 30, y: 10, psi: 0}\n"
+    )
+    r = runner.invoke(app, ["plan", str(scen), "--no-render", "-o", str(tmp_path / "o")])
+    assert r.exit_code == 1 and "hint: this is the paper's configuration, which drives in reverse only" in r.output
+    r = runner.invoke(
+        app, ["plan", str(scen), "--no-render", "-o", str(tmp_path / "o"), "--set", "planner.directions=both"]
+    )
+    assert r.exit_code == 0 and "hint:" not in r.output

@@ -422,4 +422,5 @@ def test_quiet_render_of_a_wide_lot_prints_nothing(tmp_path):
         text=True,
     )
     assert (tmp_path / "out" / "maneuver.gif").is_file(), r.stderr
-    assert r.stderr == ""  # (a no_path result still prints its one line on stdout)
+    # (a no_path result still prints its line on stdout, and the paper configuration's hint on stderr)
+    assert [ln for ln in r.stderr.splitlines() if not ln.startswith("hint: ")] == []
