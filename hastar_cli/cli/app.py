@@ -11,6 +11,7 @@ Heavy modules (numpy, shapely, matplotlib) are imported inside commands so
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from collections.abc import Callable, Iterator, MutableMapping
@@ -303,7 +304,8 @@ def plan(
         _warn_repairs(sc, scenario)
         if (note := backend_warning()) is not None:
             typer.echo(note, err=True)  # one line: the compiled core is missing, and what that costs
-        result = run_plan(sc, source=str(scenario))
+        with _progress_line(enabled=not (quiet or as_json)) as progress:
+            result = run_plan(sc, source=str(scenario), progress=progress)
         target = out if out is not None else default_out_dir(sc.name or scenario.stem)
         traj = plan_trajectory(result, sc)
         write_files(target, plan_files(result, sc, traj))
@@ -331,6 +333,36 @@ def plan(
     if as_json:
         _print_json(report)
     raise typer.Exit(EXIT[result.status] if traj_ok else 1)
+
+
+@contextlib.contextmanager
+def _progress_line(enabled: bool, after: float = 1.0, every: float = 0.5):
+    """On a terminal (stderr), a search running longer than ``after`` seconds shows one line that it is working
+    -- the stage and the expansions so far -- rewritten at most every ``every`` s and erased when it ends.
+    Yields the planner's ``progress`` callback, or None where nothing is shown (not a terminal, -q, --json)."""
+    import time
+
+    if not (enabled and sys.stderr.isatty()):
+        yield None
+        return
+    t0 = time.monotonic()
+    state = {"shown": 0.0}
+
+    def progress(stage: int, stages: int, expansions: int) -> None:
+        now = time.monotonic()
+        if now - t0 < after or now - state["shown"] < every:
+            return
+        state["shown"] = now
+        where = f"stage {stage}/{stages}, " if stages > 1 else ""
+        sys.stderr.write(f"\rsearching: {where}{expansions:,} expansions, {now - t0:.0f} s (Ctrl-C stops)\x1b[K")
+        sys.stderr.flush()
+
+    try:
+        yield progress
+    finally:
+        if state["shown"]:
+            sys.stderr.write("\r\x1b[K")
+            sys.stderr.flush()
 
 
 def _no_path_hint(result) -> str | None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
@@ -307,12 +308,18 @@ def _segment_clearance(seg: np.ndarray, world: World) -> float:
     return min(float(world.obstacles.distance(np.array([line]))[0]), to_bounds)
 
 
-def plan(problem: Problem | ProblemSource, world: World | None = None, source: str = "scenario") -> PlanResult:
+def plan(
+    problem: Problem | ProblemSource,
+    world: World | None = None,
+    source: str = "scenario",
+    progress: Callable[[int, int, int], object] | None = None,
+) -> PlanResult:
     """Plan ``problem`` (or the problem a scenario states) with the paper's modified Hybrid A*.
 
     Raises :class:`~hastar_cli.errors.PoseInCollision` for an invalid start or
     goal; otherwise returns a result whose ``status`` says what happened.
-    ``world`` may be passed in to share one map across many plans (sweeps).
+    ``world`` may be passed in to share one map across many plans (sweeps).  ``progress(stage, stages,
+    expansions)``, when given, is called every 1,024 expansions of a search (stage counts from 1).
     """
     problem = as_problem(problem) if world is None else world.problem
     if world is None:
@@ -334,7 +341,17 @@ def plan(problem: Problem | ProblemSource, world: World | None = None, source: s
         start, goal, settings, heuristic, analytic, prep_time = search_setup(
             world, replace(world.problem, planner=spec)
         )
-        out = search(start, goal, world.primitives, world.checker, settings, heuristic=heuristic, analytic=analytic)
+        tick = None if progress is None else functools.partial(progress, k + 1, len(plan_stages))
+        out = search(
+            start,
+            goal,
+            world.primitives,
+            world.checker,
+            settings,
+            heuristic=heuristic,
+            analytic=analytic,
+            progress=tick,
+        )
         out.search_time_s += prep_time
         search_time += out.search_time_s
         report.append(_stage_report(spec, out))

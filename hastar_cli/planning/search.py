@@ -514,24 +514,26 @@ def search(
     heuristic: Heuristic | None = None,
     analytic: AnalyticExpansion | None = None,
     clock: Callable[[], float] = time.perf_counter,
+    progress: Callable[[int], object] | None = None,
 ) -> SearchOutcome:
     """Run the search in the map's local frame; ``start`` and ``goal`` are (x, y, psi).
 
     ``prims`` is the :class:`~hastar_cli.planning.primitives.PrimitiveSet` the checker was built for;
     ``heuristic`` defaults to Eq. 10 with ``settings.Q``.  Python's cyclic garbage collector is paused
     meanwhile: the search makes hundreds of thousands of small tuples and lists, none of which can form a
-    cycle, and the collector's passes over them were a tenth of a search's time.
+    cycle, and the collector's passes over them were a tenth of a search's time.  ``progress``, when given, is
+    called with the expansion count every 1,024 expansions (the CLI's progress line on a terminal).
     """
     enabled = gc.isenabled()
     gc.disable()
     try:
-        return _search(start, goal, prims, checker, settings, heuristic, analytic, clock)
+        return _search(start, goal, prims, checker, settings, heuristic, analytic, clock, progress)
     finally:
         if enabled:
             gc.enable()
 
 
-def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -> SearchOutcome:
+def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, progress) -> SearchOutcome:
     # long: one loop
     """:func:`search`'s loop (its arguments, in its order).  Long because it is the inner loop: compiled,
     its locals are C values, and splitting it further would pass a dozen of them through every call."""
@@ -654,8 +656,11 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock) -
         if clock() - t0 > time_limit:
             reason = f"time_limit ({settings.time_limit:g} s) reached"
             break
-        if (expansions & 1023) == 1023 and PyErr_CheckSignals() != 0:
-            raise KeyboardInterrupt
+        if (expansions & 1023) == 1023:
+            if PyErr_CheckSignals() != 0:
+                raise KeyboardInterrupt
+            if progress is not None:
+                progress(expansions)  # every 1,024 expansions (the caller decides what to show, and when)
         node = queue.pop()
         cost = queue.top_key
         x0 = nodes.x[node]

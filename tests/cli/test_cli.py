@@ -296,3 +296,46 @@ def test_a_no_path_of_the_papers_configuration_hints_at_both_directions(tmp_path
         app, ["plan", str(scen), "--no-render", "-o", str(tmp_path / "o"), "--set", "planner.directions=both"]
     )
     assert r.exit_code == 0 and "hint:" not in r.output
+
+
+def test_a_long_search_shows_one_progress_line_on_a_terminal(monkeypatch):
+    """On a terminal the planner's progress callback rewrites one stderr line, erased at the end; elsewhere
+    (a pipe, -q, --json) there is no callback at all."""
+    import io
+
+    from hastar_cli.cli import app as cli
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    err = Tty()
+    monkeypatch.setattr(sys, "stderr", err)
+    with cli._progress_line(enabled=True, after=0.0, every=0.0) as progress:
+        assert progress is not None
+        progress(2, 3, 4096)
+        progress(3, 3, 8192)
+    text = err.getvalue()
+    assert "\rsearching: stage 2/3, 4,096 expansions" in text and "stage 3/3, 8,192 expansions" in text
+    assert text.endswith("\r\x1b[K")
+    with cli._progress_line(enabled=False) as progress:
+        assert progress is None
+    monkeypatch.setattr(sys, "stderr", io.StringIO())  # not a terminal
+    with cli._progress_line(enabled=True) as progress:
+        assert progress is None
+
+
+def test_the_planner_reports_progress_every_1024_expansions():
+    from hastar_cli.planning.planner import plan
+    from hastar_cli.scenario.loader import load_scenario
+
+    calls = []
+    r = plan(load_scenario(PAPER), progress=lambda *a: calls.append(a))
+    assert r.expansions == 241 and calls == []  # fewer than 1,024 expansions: never called
+    data = load_scenario(PAPER).model_dump(mode="json")
+    data["start"] = {"x": 9.97, "y": 10.08, "psi": 3.142}  # golden case pose_e: no path within 1,500 expansions
+    data["planner"]["max_expansions"] = 3000
+    from hastar_cli.scenario.loader import scenario_from_data
+
+    r = plan(scenario_from_data(data), progress=lambda *a: calls.append(a))
+    assert r.expansions > 2048 and calls == [(1, 1, 1023), (1, 1, 2047)]
