@@ -243,7 +243,8 @@ def _load(scenario: Path, command: str, edits=None, text_of=None):
         raise not_a_scenario(scenario, exc, command) from None
     if not edits:
         return sc
-    return scenario_from_data(edits.apply(sc.model_dump(mode="json")), str(scenario))
+    # only what the file set (and the loader filled in), so the defaults follow the edits as they follow the file
+    return scenario_from_data(edits.apply(sc.model_dump(mode="json", exclude_unset=True)), str(scenario))
 
 
 def _blamed(exc: HastarError, edits) -> HastarError:
