@@ -149,7 +149,7 @@ def summary_line(result: PlanResult) -> str:
         f"path {result.path_length_m:.2f} m in {result.actions} actions, {gap}{clr}"
     )
     stages = result.extra.get("stages") or []
-    if result.success and len(stages) > 1 and stages[-1]["status"] == "success":
+    if result.success and len(stages) > 1:  # found by the last stage run
         st = stages[-1]
         base += (
             f" (retry stage {len(stages)}: {st['duration_s']:g} s primitives, rows every {st['time_step_s']:g} s, "

@@ -837,7 +837,7 @@ def _packed(
 ) -> cython.longlong:
     """The revisit cell of a pose, (ix, iy, heading index) packed in 25 + 25 + 13 bits into one int >= 0 (every
     cell of a map is far inside that range); -1 for a pose beyond it."""
-    kh: cython.longlong = cython.cast(cython.longlong, floor((psi % TWO_PI) / h_cell)) % n_heading
+    kh: cython.longlong = _heading_index(psi, h_cell, n_heading)
     fx: cython.double = floor(x / xy_cell)
     fy: cython.double = floor(y / xy_cell)
     if fabs(fx) < 16777216.0 and fabs(fy) < 16777216.0 and n_heading <= 8192:
@@ -861,8 +861,16 @@ def _cell(
     k: cython.longlong = _packed(x, y, psi, xy_cell, h_cell, n_heading)
     if k >= 0:
         return k
-    kh: cython.longlong = cython.cast(cython.longlong, floor((psi % TWO_PI) / h_cell)) % n_heading
-    return (cython.cast(cython.longlong, floor(x / xy_cell)), cython.cast(cython.longlong, floor(y / xy_cell)), kh)
+    ix: cython.longlong = cython.cast(cython.longlong, floor(x / xy_cell))
+    iy: cython.longlong = cython.cast(cython.longlong, floor(y / xy_cell))
+    return (ix, iy, _heading_index(psi, h_cell, n_heading))
+
+
+@cython.cfunc
+@cython.inline
+def _heading_index(psi: cython.double, h_cell: cython.double, n_heading: cython.longlong) -> cython.longlong:
+    """The heading's revisit cell, 0 .. n_heading - 1."""
+    return cython.cast(cython.longlong, floor((psi % TWO_PI) / h_cell)) % n_heading
 
 
 def _build_tree(start: np.ndarray, nodes: _Nodes, local: np.ndarray) -> SearchTree:
