@@ -332,7 +332,10 @@ def plan(
     plan_stages = stages(problem.planner)
     report = []
     search_time = 0.0
+    used = 0
     for k, spec in enumerate(plan_stages):
+        if len(plan_stages) > 1:  # what is left of the user's budget, not what a stage might have left
+            spec = stage_budget(spec, problem.planner, used, search_time, last=k == len(plan_stages) - 1)
         if k > 0:
             t0 = time.perf_counter()
             world = stage_world(world, spec)  # the same map; primitives and checker for the finer settings
@@ -354,6 +357,7 @@ def plan(
         )
         out.search_time_s += prep_time
         search_time += out.search_time_s
+        used += out.expansions
         report.append(_stage_report(spec, out))
         if out.status == Status.SUCCESS:
             break
@@ -381,16 +385,21 @@ def plan(
 
 #: Finer stages after the first when a general configuration finds no path (``planner.retry``).
 RETRY_STAGES = 2
-#: Share of the expansion and time budget each stage but the last may spend.
-STAGE_SHARE = 0.25
+#: Share of what is left of the expansion and time budget each stage but the last may spend (the last spends
+#: all that is left).  A half: a long route on the coarse lattice gets half the budget, and a tight slot,
+#: where the coarse stages' queues run empty within a few hundred expansions, leaves the finest stage nearly
+#: all of it.
+STAGE_SHARE = 0.5
 
 
 def stages(spec: PlannerSettings) -> list[PlannerSettings]:
     """The searches :func:`plan` runs in turn until one finds a path: the settings as given, then (for a
     general configuration with ``retry``) up to :data:`RETRY_STAGES` finer ones, each with primitives half as
     long (the same samples per primitive), a revisit lattice four times finer in x and y and twice in heading.
-    Every stage but the last gets :data:`STAGE_SHARE` of ``max_expansions`` and ``time_limit``, the last what
-    the others left.  The paper's configuration is one search, as given."""
+    Each stage's ``max_expansions`` and ``time_limit`` here are the most it may spend, when every stage
+    before it spent all of its own: :data:`STAGE_SHARE` of what is left, the last stage all of it; :func:`plan`
+    gives each stage that share of what the stages before it actually left (:func:`stage_budget`).  The paper's
+    configuration is one search, as given."""
     if not (spec.general and spec.retry):
         return [spec]
     out = [spec]
@@ -405,15 +414,27 @@ def stages(spec: PlannerSettings) -> list[PlannerSettings]:
                 heading_cell=p.heading_cell / 2.0,
             )
         )
-    share_exp = max(1, int(spec.max_expansions * STAGE_SHARE))
-    share_t = spec.time_limit * STAGE_SHARE
     n = len(out)
-    last_exp = max(1, spec.max_expansions - share_exp * (n - 1))
-    last_t = spec.time_limit - share_t * (n - 1)
-    return [
-        replace(p, max_expansions=share_exp if k < n - 1 else last_exp, time_limit=share_t if k < n - 1 else last_t)
-        for k, p in enumerate(out)
-    ]
+    budgets, used, used_t = [], 0, 0.0
+    for k, p in enumerate(out):
+        b = stage_budget(p, spec, used, used_t, last=k == n - 1)
+        used += b.max_expansions
+        used_t += b.time_limit
+        budgets.append(b)
+    return budgets
+
+
+def stage_budget(stage: PlannerSettings, spec: PlannerSettings, used: int, used_time: float, last: bool):
+    """``stage`` with its budget: of what is left of ``spec``'s ``max_expansions`` and ``time_limit`` after
+    ``used`` expansions and ``used_time`` seconds, :data:`STAGE_SHARE` (at least 1 expansion), or all of it for
+    the ``last`` stage."""
+    left = max(1, spec.max_expansions - used)
+    left_t = max(0.0, spec.time_limit - used_time)
+    return replace(
+        stage,
+        max_expansions=left if last else max(1, int(left * STAGE_SHARE)),
+        time_limit=left_t if last else left_t * STAGE_SHARE,
+    )
 
 
 def stage_world(world: World, spec: PlannerSettings) -> World:

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from hastar_cli.errors import PoseInCollision
 from hastar_cli.io.plan_files import plan_files
-from hastar_cli.planning.planner import RETRY_STAGES, plan, stages
+from hastar_cli.planning.planner import RETRY_STAGES, STAGE_SHARE, plan, stages
 from hastar_cli.planning.problem import Status
 from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 from hastar_cli.scenario.tpcap import TPCAP_PLANNER
@@ -68,6 +68,21 @@ def test_a_narrow_slot_is_solved_by_a_retry_and_reported():
     d["planner"]["retry"] = False  # one search only: the coarse lattice cannot enter the slot
     single = plan(scenario_from_data(d))
     assert single.status == Status.NO_PATH and "stages" not in single.extra
+
+
+def test_each_stage_gets_its_share_of_what_the_stages_before_it_left():
+    """Case 7's coarse stages run empty within a few dozen expansions: the later stages get what they left."""
+    d = _case7_plain()
+    result = plan(scenario_from_data(d))
+    report = result.extra["stages"]
+    total = scenario_from_data(d).to_problem().planner.max_expansions
+    used = 0
+    for k, r in enumerate(report):
+        left = total - used
+        assert r["max_expansions"] == (left if k == len(report) - 1 else int(left * STAGE_SHARE))
+        used += r["expansions"]
+    assert report[0]["expansions"] < report[0]["max_expansions"] and len(report) == 1 + RETRY_STAGES
+    assert report[-1]["max_expansions"] > total * (1 - STAGE_SHARE)  # nearly all of it reaches the finest stage
 
 
 def test_retries_stop_and_report_when_every_stage_fails():
