@@ -197,10 +197,13 @@ def _typer_app(**kwargs) -> typer.Typer:
     return typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None, **kwargs)
 
 
-def _fail(exc: HastarError, as_json: bool = False) -> None:
+def _fail(exc: HastarError, as_json: bool = False, hint: str | None = None) -> None:
+    """The error's one line on stderr (and ``hint``'s line after it), then exit with its code."""
     if as_json:
         _print_json({"status": "invalid", "error": str(exc)})
     typer.echo(str(exc), err=True)
+    if hint is not None and not as_json:
+        typer.echo(hint, err=True)
     raise typer.Exit(exc.exit_code)
 
 
@@ -297,7 +300,7 @@ def plan(
     from hastar_cli.native.kernels import backend_warning
     from hastar_cli.planning.planner import plan as run_plan
 
-    edits = None
+    edits = sc = None
     try:
         options = _render_options(still_format=still_format) if not no_render else None
         edits = _edits(start, goal, sets)
@@ -311,7 +314,7 @@ def plan(
         traj = plan_trajectory(result, sc)
         write_files(target, plan_files(result, sc, traj))
     except HastarError as exc:
-        _fail(_blamed(exc, edits), as_json)
+        _fail(_blamed(exc, edits), as_json, _repair_hint(exc, sc))
     except KeyboardInterrupt:
         _interrupted("interrupted: nothing written (an output folder is left as it was)", as_json)
     traj_ok = traj is None or traj[1].passed
@@ -376,6 +379,20 @@ def _no_path_hint(result) -> str | None:
     return (
         f"hint: this is the paper's configuration, which drives {how}; --set planner.directions=both plans with "
         "forward and reverse moves (and, beyond the paper's configuration, the length heuristic and analytic curves)"
+    )
+
+
+def _repair_hint(exc: HastarError, sc) -> str | None:
+    """A line for a start or goal in collision on a map with repaired polygons: a repair covers all the area a
+    ring encloses, so a wall drawn as one ring around free space (a courtyard entered through a slit) fills it."""
+    from hastar_cli.errors import PoseInCollision
+
+    if not isinstance(exc, PoseInCollision) or sc is None or not (repaired := sc.map.repairs()):
+        return None
+    return (
+        f"hint: {len(repaired)} obstacle polygon{'s were' if len(repaired) != 1 else ' was'} not simple and "
+        "covers all the area it encloses (see the warning above); a wall drawn as one ring around free space "
+        "fills that space: draw such a wall as separate polygons"
     )
 
 

@@ -298,6 +298,28 @@ def test_a_no_path_of_the_papers_configuration_hints_at_both_directions(tmp_path
     assert r.exit_code == 0 and "hint:" not in r.output
 
 
+def test_a_start_inside_a_repaired_ring_is_refused_with_the_repair_named(tmp_path):
+    """A courtyard wall drawn as one ring with a slit is not simple; its repair covers the courtyard, so a start
+    there is in collision: the error says so in one line and a hint after it names the repair."""
+    scen = tmp_path / "keyhole.yaml"
+    ring = "[[5, 5], [35, 5], [35, 25], [5, 25], [5, 15], [5.5, 15], [5.5, 24.5], [34.5, 24.5], [34.5, 5.5], "
+    ring += "[5.5, 5.5], [5.5, 15], [5, 15]]"
+    scen.write_text(
+        f"map: {{bounds: [0, 0, 40, 30], resolution: 0.1, obstacles: [{ring}]}}\n"
+        "planner: {collision: footprint, directions: both}\n"
+        "start: {x: 15, y: 15, psi: 0}\ngoal: {x: 25, y: 15, psi: 0}\n"
+    )
+    r = runner.invoke(app, ["plan", str(scen), "--no-render", "-o", str(tmp_path / "o")])
+    lines = r.output.splitlines()
+    assert r.exit_code == 2 and not (tmp_path / "o").exists()
+    assert lines[0].startswith("warning:") and "holes filled" in lines[0]
+    assert "start pose (15, 15, 0) is in collision" in lines[1]
+    assert lines[2].startswith("hint: 1 obstacle polygon was not simple") and "separate polygons" in lines[2]
+    scen.write_text(scen.read_text().replace(ring, "[[5, 5], [35, 5], [35, 5.5], [5, 5.5]]"))  # simple: no hint
+    r = runner.invoke(app, ["plan", str(scen), "--no-render", "-o", str(tmp_path / "o"), "--start", "6,5,0"])
+    assert r.exit_code == 2 and "in collision" in r.output and "hint:" not in r.output
+
+
 def test_a_long_search_shows_one_progress_line_on_a_terminal(monkeypatch):
     """On a terminal the planner's progress callback rewrites one stderr line, erased at the end; elsewhere
     (a pipe, -q, --json) there is no callback at all."""
