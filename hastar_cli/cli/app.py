@@ -300,11 +300,11 @@ def plan(
     from hastar_cli.native.kernels import backend_warning
     from hastar_cli.planning.planner import plan as run_plan
 
-    edits = sc = None
+    edits = loaded = None
     try:
         options = _render_options(still_format=still_format) if not no_render else None
         edits = _edits(start, goal, sets)
-        sc = _load(scenario, "plan", edits)
+        sc = loaded = _load(scenario, "plan", edits)
         _warn_repairs(sc, scenario)
         if (note := backend_warning()) is not None:
             typer.echo(note, err=True)  # one line: the compiled core is missing, and what that costs
@@ -314,7 +314,7 @@ def plan(
         traj = plan_trajectory(result, sc)
         write_files(target, plan_files(result, sc, traj))
     except HastarError as exc:
-        _fail(_blamed(exc, edits), as_json, _repair_hint(exc, sc))
+        _fail(_blamed(exc, edits), as_json, _repair_hint(exc, loaded))
     except KeyboardInterrupt:
         _interrupted("interrupted: nothing written (an output folder is left as it was)", as_json)
     traj_ok = traj is None or traj[1].passed
