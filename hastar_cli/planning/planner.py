@@ -29,7 +29,15 @@ from hastar_cli.planning.primitives import (
     footprint_sampling,
     sampling_plan,
 )
-from hastar_cli.planning.problem import PlannerSettings, Problem, ProblemSource, Status, as_problem, motion_signs
+from hastar_cli.planning.problem import (
+    Directions,
+    PlannerSettings,
+    Problem,
+    ProblemSource,
+    Status,
+    as_problem,
+    motion_signs,
+)
 from hastar_cli.planning.search import BranchChecker, Heuristic, SearchOutcome, SearchSettings, search
 from hastar_cli.verify.obstacles import ObstacleSet
 from hastar_cli.verify.path import VerificationReport, body_clearance, verify_path
@@ -328,6 +336,10 @@ def plan(
     else:
         map_time = 0.0
     check_endpoints(world, source)
+    auto = problem.planner.search_from == "auto"
+    if auto:
+        problem = replace(problem, planner=replace(problem.planner, search_from=resolve_search_from(world)))
+        world = replace(world, problem=problem)
     backwards = problem.planner.search_from == "goal"
     plan_stages = stages(problem.planner)
     report = []
@@ -370,6 +382,8 @@ def plan(
     for r in report:
         r.pop("counts")
     result = assemble(world, out, map_time, backwards=backwards)
+    if auto:
+        result.extra["search_from"] = problem.planner.search_from  # what auto chose (summary.json)
     if len(plan_stages) > 1:
         result.extra["stages"] = report
     if analytic is not None:
@@ -381,6 +395,25 @@ def plan(
             "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
         }
     return result
+
+
+#: ``search_from: auto`` grows the tree from the goal when the goal's body clearance is below this share of
+#: the vehicle's width and below the start's: a slot is easier to leave than to find, while an open goal
+#: (a dead end's far side, the end of a long route) is found faster from the start.
+TIGHT_GOAL_SHARE = 0.25
+
+
+def resolve_search_from(world: World) -> str:
+    """``search_from: auto`` for one plan: "goal" when the goal is the tight end (:data:`TIGHT_GOAL_SHARE`) and
+    the tree may grow from it (both directions, analytic expansion to meet the start), else "start"."""
+    spec = world.problem.planner
+    if not (str(Directions(spec.directions)) == "both" and spec.analytic_expansion):
+        return "start"
+    sc = world.problem
+    poses = np.array([world.to_local(sc.start.as_array()), world.to_local(sc.goal.as_array())])
+    start_c, goal_c = body_clearance(poses, world.vehicle, world.polygons, world.local_bounds, _drawn(world))
+    tight = goal_c < TIGHT_GOAL_SHARE * world.vehicle.width and goal_c < start_c
+    return "goal" if tight else "start"
 
 
 #: Finer stages after the first when a general configuration finds no path (``planner.retry``).

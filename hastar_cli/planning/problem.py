@@ -117,7 +117,7 @@ class PlannerSettings:
     analytic_expansion: bool = False
     analytic_interval: int = 1
     partial_branches: bool = False
-    search_from: str = "start"  # start | goal
+    search_from: str = "start"  # start | goal | auto (planner.resolve_search_from picks one per plan)
     retry: bool = True  # general configurations: retry finer when no path is found (see planner.stages)
 
     @property

@@ -84,7 +84,9 @@ DESCRIPTIONS: dict[str, dict[str, str]] = {
         "partial_branches": "Keep a colliding branch up to its last free path sample (multi-point turns in "
         "tight slots).",
         "search_from": "start (the paper) or goal: grow the tree from the goal and connect to the start with an "
-        "analytic curve (needs directions: both and analytic_expansion: true).",
+        "analytic curve (needs directions: both and analytic_expansion: true); auto (the default beyond the "
+        "paper): from the goal when it is the tight end (body clearance below a quarter of the car's width and "
+        "below the start's), else from the start.",
     },
     "GoalTolerance": {
         "position": "Metres.",

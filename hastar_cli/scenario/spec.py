@@ -493,7 +493,7 @@ _Q_SCHEMA = {
 
 #: What a planner section that leaves the paper's configuration gets when it does not say
 #: (PlannerSpec._general_defaults).
-GENERAL_DEFAULTS = {"heuristic": "max", "analytic_expansion": True}
+GENERAL_DEFAULTS = {"heuristic": "max", "analytic_expansion": True, "search_from": "auto"}
 
 
 def leaves_the_paper(planner: dict) -> bool:
@@ -565,7 +565,9 @@ class PlannerSpec(_Model):
     #: start (the paper): grow the tree from the start; goal: grow it from the goal and connect to the
     #: start with an analytic curve (a tight goal is easier to leave than to find), then drive it in
     #: reverse order.  Needs ``directions: both`` and ``analytic_expansion: true``.
-    search_from: Literal["start", "goal"] = "start"
+    #: auto (the default beyond the paper): from the goal when it is the tight end (see
+    #: hastar_cli.planning.planner.resolve_search_from), else from the start.
+    search_from: Literal["start", "goal", "auto"] = "start"
     #: When a search that leaves the paper's configuration finds no path (queue empty, budget spent), try
     #: again on a finer lattice with shorter primitives (summary.json ``stages``).  false: one search only.
     #: The paper's configuration is never retried.
@@ -576,8 +578,9 @@ class PlannerSpec(_Model):
     def _general_defaults(cls, data: object) -> object:
         """A planner section that leaves the paper's configuration (the footprint check, both directions, a
         length heuristic or analytic expansion) gets what real lots need without new keys (issue 13): the
-        obstacle-aware heuristic combined with the curve length (``heuristic: max``) and analytic expansion,
-        unless the file sets them (``heuristic: quadratic`` / ``analytic_expansion: false`` keep them off).
+        obstacle-aware heuristic combined with the curve length (``heuristic: max``), analytic expansion and
+        the tree grown from the tighter end (``search_from: auto``), unless the file sets them
+        (``heuristic: quadratic`` / ``analytic_expansion: false`` / ``search_from: start`` keep them off).
         The paper's configuration keeps the paper's defaults."""
         if isinstance(data, dict) and leaves_the_paper(data):
             data = {**data}
