@@ -370,6 +370,10 @@ def plan(
         out.search_time_s += prep_time
         search_time += out.search_time_s
         used += out.expansions
+        if out.status != Status.SUCCESS and heuristic is not None and _cut_off(heuristic, start):
+            out.reason = CUT_OFF  # the obstacle-aware heuristic proves it: no finer stage can do better
+            report.append(_stage_report(spec, out))
+            break
         report.append(_stage_report(spec, out))
         if out.status == Status.SUCCESS:
             break
@@ -395,6 +399,19 @@ def plan(
             "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
         }
     return result
+
+
+CUT_OFF = (
+    "no route around the obstacles joins the start and the goal: the obstacle-aware heuristic is infinite at the "
+    "start (no chain of cells a valid rear axle can be in links them), so no search can find a path"
+)
+
+
+def _cut_off(heuristic: Heuristic, start: np.ndarray) -> bool:
+    """The heuristic is +inf at the search's start: the goal cannot be reached at all (the obstacle-aware
+    heuristic is +inf only where no rear-axle route around the obstacles reaches the goal, a proof, not an
+    estimate: :class:`~hastar_cli.planning.heuristics.HolonomicHeuristic`)."""
+    return math.isinf(float(heuristic.value(float(start[0]), float(start[1]), float(start[2]))))
 
 
 #: ``search_from: auto`` grows the tree from the goal when the goal's body clearance is below this share of

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from hastar_cli.errors import PoseInCollision
 from hastar_cli.io.plan_files import plan_files
-from hastar_cli.planning.planner import RETRY_STAGES, STAGE_SHARE, plan, stages
+from hastar_cli.planning.planner import CUT_OFF, RETRY_STAGES, STAGE_SHARE, plan, stages
 from hastar_cli.planning.problem import Status
 from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 from hastar_cli.scenario.tpcap import TPCAP_PLANNER
@@ -85,24 +85,20 @@ def test_each_stage_gets_its_share_of_what_the_stages_before_it_left():
     assert report[-1]["max_expansions"] > total * (1 - STAGE_SHARE)  # nearly all of it reaches the finest stage
 
 
-def test_retries_stop_and_report_when_every_stage_fails():
+def test_no_stage_runs_after_the_heuristic_proves_the_goal_cut_off():
+    """A closed room around the goal: the obstacle-aware heuristic is +inf at the search's start, a proof that no
+    route exists, so the first stage stops at once and says why; no finer stage is tried."""
     d = _case7_plain()
     gx, gy = d["goal"]["x"], d["goal"]["y"]
-    # A closed room around the goal, clear of the car: no stage can reach it, each stops at once.
     walls = [(1.4, -3.85, 8.0, 0.3), (1.4, 3.85, 8.0, 0.3), (-2.45, 0.0, 0.3, 8.0), (5.25, 0.0, 0.3, 8.0)]
     d["map"]["obstacles"] = [{"center": [gx + x, gy + y], "size": [ln, wd], "heading": 0.0} for x, y, ln, wd in walls]
     d["goal"]["psi"] = 0.0
     d["start"] = {"x": gx - 9.0, "y": gy, "psi": 0.0}
     d["map"]["bounds"] = [gx - 14.0, gy - 8.0, gx + 9.0, gy + 8.0]
     result = plan(scenario_from_data(d))
-    assert result.status == Status.NO_PATH
+    assert result.status == Status.NO_PATH and result.reason == CUT_OFF
     report = result.extra["stages"]
-    assert len(report) == 1 + RETRY_STAGES and all(r["status"] == "no_path" for r in report)
-    # the counts are every stage's work (the user's budget), each stage's in summary.json's stages
-    assert result.expansions == sum(r["expansions"] for r in report)
-    assert result.reason.startswith(
-        f"no path in {len(report)} stages, {result.expansions} expansions in all; the last: "
-    )
+    assert len(report) == 1 and report[0]["status"] == "no_path" and report[0]["reason"] == CUT_OFF
     # grown from the goal, the partial path ends at the goal: what is missing is at the start, and says so
     from hastar_cli.io.plan_files import summary_line
 
@@ -110,6 +106,25 @@ def test_retries_stop_and_report_when_every_stage_fails():
     assert result.start_position_error > 1.0
     assert f"start gap {result.start_position_error:.3f} m" in summary_line(result)
     assert "goal error" not in summary_line(result)
+
+
+def test_retries_stop_and_report_when_every_stage_fails():
+    d = _case7_plain()
+    gx, gy = d["goal"]["x"], d["goal"]["y"]
+    # Open ground, the start 25 m away, no analytic curve, 40 expansions: every stage runs out of its budget.
+    d["map"]["obstacles"] = []
+    d["start"] = {"x": gx - 25.0, "y": gy, "psi": 0.0}
+    d["map"]["bounds"] = [gx - 40.0, gy - 20.0, gx + 20.0, gy + 20.0]
+    d["planner"].update(max_expansions=40, search_from="start", analytic_expansion=False)
+    result = plan(scenario_from_data(d))
+    assert result.status == Status.NO_PATH
+    report = result.extra["stages"]
+    assert len(report) == 1 + RETRY_STAGES and all(r["status"] == "no_path" for r in report)
+    # the counts are every stage's work (the user's budget), each stage's in summary.json's stages
+    assert result.expansions == sum(r["expansions"] for r in report) == 40
+    assert result.reason.startswith(
+        f"no path in {len(report)} stages, {result.expansions} expansions in all; the last: "
+    )
 
 
 def test_each_stage_stops_at_its_share_of_the_budget():
