@@ -517,7 +517,8 @@ def verify(
         _warn_repairs(sc, scenario)
         text = read_input_text(path_csv, "CSV file", max_bytes=MAX_CSV_BYTES)
         first = text.lstrip("\ufeff").split("\n", 1)[0]
-        is_trajectory = set(TRAJECTORY_HEADER) <= {c.strip() for c in first.split(",")}
+        header = {c.strip() for c in first.split(",")}
+        is_trajectory = set(TRAJECTORY_HEADER) <= header
         try:
             rows = parse_csv_table(text, TRAJECTORY_HEADER) if is_trajectory else read_path_rows(text)
         except ValueError as exc:
@@ -537,7 +538,7 @@ def verify(
             )
         rep = verify_trajectory(rows, **inputs, limits=spec.limits())
     else:
-        rep = verify_path(rows, **inputs)
+        rep = verify_path(rows, **inputs, timed="t" in header)  # without t, row times are row numbers
     if as_json:
         _print_json(_verify_report(rep, scenario, path_csv, len(rows)))
         raise typer.Exit(0 if rep.passed else 1)

@@ -117,7 +117,7 @@ def _checks(rows, rep, vehicle, polygons, bounds, start, goal, goal_tolerance, d
         rows[:, [0, 1, 2, 3, 4, 6]], vehicle, polygons, bounds, start, goal, goal_tolerance, directions, drawn=drawn
     )
     for c in prep.checks:
-        if c.name in ("format", "time"):
+        if c.name in ("format", "time", "travel"):  # (travel: the trajectory's own motion check, stricter)
             continue
         if not c.passed:
             c.detail = _name_row(c.detail, t)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
-from hastar_cli.verify.motion import POSE_TOL, Motion
+from hastar_cli.verify.motion import POSE_TOL, STILL, Motion
 from hastar_cli.verify.report import Check
 
 DIRECTION_NAMES: dict[tuple[int, ...], str] = {(-1,): "reverse only", (1,): "forward only"}
@@ -65,6 +65,45 @@ def steering_check(path: np.ndarray, vehicle: Vehicle):
     return Check(
         "steering", dmax <= vehicle.max_steer + 1e-9, f"max |delta| {dmax:.4f} rad (limit {vehicle.max_steer:.4f})"
     )
+
+
+#: ``travel``: how far a step's length may fall outside its speeds' range times its time, relative to that (rows
+#: written with rounded times, another planner's own integration), on top of POSE_TOL and the rows' rounding.
+SPEED_REL = 0.01
+
+
+def speed_check(local: np.ndarray, mot: Motion | None, q: float) -> Check:
+    """``travel``: every step whose row gives v covers the distance its speeds drive in its time: between
+    min and max of |v| at its two rows, times dt (hastar's rows hold v over the step, so both ends give |v| dt;
+    a trajectory's or another planner's rows give the speed at each row, and any speed profile between them
+    covers a distance in that range).  A row saying 2 m/s for 1 s whose pose stays put, or a spin in place,
+    is not a motion its inputs make.  The length is the reconstructed step's (:mod:`hastar_cli.verify.motion`);
+    rows without v, or with v 0 on every row (a placeholder), are not judged."""
+    if mot is None:
+        return Check("travel", True, "one row: no step")
+    v = np.abs(local[:, 4])
+    given = np.isfinite(v[:-1])
+    if not given.any():
+        return Check("travel", True, "no v column (pose-only rows): not judged")
+    if not (v[:-1][given] > 0).any():
+        return Check("travel", True, "v is 0 on every row (another planner's placeholder): not judged")
+    v0 = np.where(given, v[:-1], 0.0)
+    v1 = np.where(np.isfinite(v[1:]), v[1:], v0)
+    lo, hi = np.minimum(v0, v1) * mot.dt, np.maximum(v0, v1) * mot.dt
+    got = np.where(mot.arc, np.abs(mot.s), np.hypot(mot.delta[:, 0], mot.delta[:, 1]))
+    got = np.where(mot.arc | (got > STILL), got, 0.0)
+    tol = POSE_TOL + 2.0 * math.sqrt(2.0) * q + SPEED_REL * hi
+    bad = np.nonzero(given & ((got < lo - tol) | (got > hi + tol)))[0].tolist()
+    if bad:
+        i = bad[0]
+        want = f"{lo[i]:.4g} m" if lo[i] == hi[i] else f"{lo[i]:.4g}-{hi[i]:.4g} m"
+        return Check(
+            "travel",
+            False,
+            f"steps not as long as their own v drives them at rows {_rows(bad)} (row {i}: |v| dt = {want}, "
+            f"the rows move {got[i]:.4g} m)",
+        )
+    return Check("travel", True, "every step as long as its own v drives it (|v| dt)")
 
 
 def motion_checks(mot: Motion | None, vehicle: Vehicle, directions: tuple[int, ...]):

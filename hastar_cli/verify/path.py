@@ -10,6 +10,7 @@ What is checked (each a named :class:`Check`):
 ``no_sideways``  every row-to-row step is tangent to the heading (a circular arc)
 ``curvature``    each step's curvature within tan(delta_max) / L
 ``direction``    each step moves in an allowed direction (reverse / forward), and as its own v says
+``travel``       each step is as long as its own v drives it in its time, |v| dt (where v is given)
 ``bounds``       the vehicle rectangle never leaves the map bounds
 ``collision``    the vehicle rectangle never touches an obstacle
 
@@ -103,8 +104,12 @@ def verify_path(
     exact_goal: bool = False,
     drawn: Sequence[np.ndarray] = (),
     obstacles: ObstacleSet | None = None,
+    timed: bool = True,
 ) -> VerificationReport:
     """Check ``path`` (n, 6: t, x, y, psi, v, delta) exactly; see the module docstring.
+
+    ``timed`` False: the t column holds no times (a pose-only CSV's row numbers), so the ``travel`` check does
+    not judge v against it.
 
     ``polygons``: the obstacles (simple polygons; any ring is taken as drawn); ``drawn``: rings whose edges
     are obstacles too (the rings of repaired polygons as the file wrote them).  ``obstacles``: the same
@@ -127,10 +132,13 @@ def verify_path(
             directions,
             exact_goal,
             obstacles,
+            timed,
         )
 
 
-def _verify(path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance, directions, exact_goal, obstacles):
+def _verify(
+    path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance, directions, exact_goal, obstacles, timed
+):
     rep = VerificationReport()
     why = kinematics.format_problem(path)
     if why is not None:
@@ -150,6 +158,9 @@ def _verify(path, vehicle, polygons, drawn, bounds, start, goal, goal_tolerance,
     rep.checks.append(kinematics.steering_check(path, vehicle))
     mot = reconstruct(local, vehicle, q) if len(local) > 1 else None
     rep.checks.extend(kinematics.motion_checks(mot, vehicle, directions))
+    rep.checks.append(
+        kinematics.speed_check(local, mot, q) if timed else Check("travel", True, "no t column: not judged")
+    )
     if obstacles is None:
         obstacles = ObstacleSet(
             [np.asarray(p, dtype=float) - origin for p in polygons],

@@ -14,6 +14,7 @@ CHECK_NAMES = (
     "no_sideways",
     "curvature",
     "direction",
+    "travel",
     "bounds",
     "collision",
 )

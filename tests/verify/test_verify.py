@@ -571,3 +571,40 @@ def test_rows_rounded_far_from_the_origin_pass_and_a_sharper_turn_still_fails(of
     drift[:, 2] -= off
     drift[0, 1:4] = sc.start.as_array()
     assert "no_sideways" in failed(check(sc, drift))
+
+
+# ---------------------------------------------------------------- travel: the rows' own v and t
+
+
+def test_rows_that_stand_still_while_their_v_drives_fail_travel():
+    """v = 2 m/s for 1 s, the pose unmoved, a wall 0.6 m ahead: the inputs would drive into it."""
+    sc = scenario(f"[{box(5.0 + FRONT + 0.6, 3, 9.6 + FRONT, 7)}]", speed=2.0, goal=(5.0, 5.0, 0.0))
+    rows = np.array([[0.0, 5.0, 5.0, 0.0, 2.0, 0.0], [1.0, 5.0, 5.0, 0.0, 2.0, 0.0]])
+    rep = check(sc, rows)
+    assert failed(rep) == {"travel"} and not rep.passed
+    assert "|v| dt = 2 m, the rows move 0 m" in rep.check("travel").detail
+
+
+def test_a_path_whose_times_disagree_with_its_speeds_fails_travel_and_the_true_one_passes():
+    path = drive((5.0, 5.0, 0.0), [(1.0, 0.3, 4.0), (1.0, -0.2, 4.0)])
+    sc = scenario(goal=tuple(path[-1, 1:4]))
+    assert check(sc, path).passed and check(sc, path).check("travel").passed
+    slow = path.copy()
+    slow[5:, 0] += 0.5  # one step takes 0.6 s at 1 m/s but covers 0.1 m
+    rep = check(sc, slow)
+    assert failed(rep) == {"travel"} and "rows 4" in rep.check("travel").detail
+    fast = path.copy()
+    fast[:, 4] *= 3.0  # 3 m/s for 0.1 s steps of 0.1 m
+    assert failed(check(sc, fast)) == {"travel"}
+    placeholder = path.copy()
+    placeholder[:, 4] = 0.0  # another planner's zeros: not judged
+    assert check(sc, placeholder).check("travel").passed
+
+
+def test_a_speed_profile_between_two_rows_passes_travel():
+    """A trajectory's rows give the speed at each row: a step accelerating from 0 to 1 m/s in 0.2 s covers 0.1 m,
+    between 0 and 0.2 m."""
+    rows = np.array([[0.0, 5.0, 5.0, 0.0, 0.0, 0.0], [0.2, 5.1, 5.0, 0.0, 1.0, 0.0], [0.3, 5.2, 5.0, 0.0, 1.0, 0.0]])
+    sc = scenario(goal=(5.2, 5.0, 0.0))
+    rep = check(sc, rows)
+    assert rep.check("travel").passed, rep.check("travel").detail
