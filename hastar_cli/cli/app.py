@@ -238,9 +238,12 @@ def _load(scenario: Path, command: str, edits=None, text_of=None):
     (:mod:`hastar_cli.cli.hints`).  ``text_of(path)``: how to read it (default: the loader's own read)."""
     from hastar_cli.scenario.loader import load_scenario, scenario_from_data
 
+    text = text_of(scenario) if text_of is not None else None
     try:
-        sc = load_scenario(scenario, text_of(scenario) if text_of is not None else None)
+        sc = load_scenario(scenario, text)
     except HastarError as exc:
+        if edits and edits.covers(exc):  # the file is wrong where an edit changes it: the edit may mend it
+            return load_scenario(scenario, text, edit=edits.apply)
         from hastar_cli.cli.hints import not_a_scenario  # only for a file that is not a scenario
 
         raise not_a_scenario(scenario, exc, command) from None

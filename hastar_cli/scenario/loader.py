@@ -217,6 +217,11 @@ def parse_scenario(
     text: str, source: str = "scenario", default_name: str | None = None, path: str | os.PathLike | None = None
 ) -> Scenario:
     """Parse YAML text into a validated Scenario (raises ScenarioError); ``path``: see :func:`scenario_from_data`."""
+    return scenario_from_data(parse_yaml(text, source), source, default_name, path)
+
+
+def parse_yaml(text: str, source: str = "scenario") -> Any:
+    """The YAML document of ``text`` as plain data, not yet validated (raises ScenarioError naming the line)."""
     try:
         _prescan(text)
         data = yaml.load(text, Loader=_Loader)
@@ -249,7 +254,7 @@ def parse_scenario(
         raise ScenarioError(
             source, "YAML", _one_line(f"unreadable YAML: {exc}" if str(exc) else "unreadable YAML")
         ) from None
-    return scenario_from_data(data, source, default_name, path)
+    return data
 
 
 def scenario_from_data(
@@ -397,13 +402,19 @@ def _size(n: int) -> str:
     return f"{n / (1024 * 1024):g} MB" if n >= 1024 * 1024 else f"{n // 1024} kB"
 
 
-def load_scenario(path: str | os.PathLike, text: str | None = None) -> Scenario:
+def load_scenario(path: str | os.PathLike, text: str | None = None, edit=None) -> Scenario:
     """Read and validate a scenario YAML file (raises :class:`ScenarioError`); ``text``: its contents,
-    already read (checked) by the caller."""
+    already read (checked) by the caller; ``edit(data) -> data``: changes made to the document as read,
+    before it is validated (the command line's --set, so an edit can mend a field the file has wrong)."""
     if text is None:
         text = read_text(path, "scenario file")
     stem = Path(path).stem
     safe = "".join(ch if (ch.isascii() and ch.isalnum()) or ch in "_.-" else "_" for ch in stem) or "scenario"
     if safe.startswith("."):  # a name may not start with '.' (outputs/.. would leave outputs/)
         safe = "_" + safe
-    return parse_scenario(text, str(path), default_name=safe, path=path)
+    if edit is None:
+        return parse_scenario(text, str(path), default_name=safe, path=path)
+    data = parse_yaml(text, str(path))
+    if isinstance(data, dict):
+        data = edit(data)
+    return scenario_from_data(data, str(path), default_name=safe, path=path)

@@ -136,6 +136,34 @@ def test_a_bad_override_names_the_option(args, expect):
     assert res.stderr.count("\n") == 1 and expect in res.stderr, res.stderr
 
 
+def test_an_override_mends_the_field_the_file_has_wrong_and_a_bad_one_is_still_its_own_fault(tmp_path):
+    """A file whose resolution is 0, start NaN or goal missing is refused naming the file; --set / --start /
+    --goal of that field mend it; an edit that is itself wrong is named as the option."""
+    lot = "map: {{bounds: [0, 0, 40, 12], resolution: {res}, obstacles: []}}\nstart: {start}\n{goal}"
+    good_goal = "goal: {x: 35, y: 4, psi: 0}\n"
+    cases = [
+        (
+            lot.format(res=0, start="{x: 5, y: 4, psi: 0}", goal=good_goal),
+            ["--set", "map.resolution=0.05"],
+            "map.resolution",
+        ),
+        (lot.format(res=0.05, start="{x: .nan, y: 4, psi: 0}", goal=good_goal), ["--start", "5,4,0"], "start.x"),
+        (lot.format(res=0.05, start="{x: 5, y: 4, psi: 0}", goal=""), ["--goal", "35,4,0"], "goal"),
+    ]
+    for k, (text, args, field) in enumerate(cases):
+        f = tmp_path / f"bad{k}.yaml"
+        f.write_text(text)
+        res = run("validate", f)
+        assert res.exit_code == 2 and res.stderr.startswith(f"{f}: {field}"), res.stderr
+        res = run("validate", f, *args)
+        assert res.exit_code == 0, res.stderr
+    f = tmp_path / "bad0.yaml"
+    res = run("validate", f, "--set", "map.resolution=-1")
+    assert res.exit_code == 2 and res.stderr.startswith("--set map.resolution=-1: map.resolution"), res.stderr
+    res = run("validate", f, "--set", "planner.max_expansions=5")  # an edit elsewhere mends nothing
+    assert res.exit_code == 2 and res.stderr.startswith(f"{f}: map.resolution"), res.stderr
+
+
 # ----------------------------------------------------------------------------- the likely mistake
 
 
