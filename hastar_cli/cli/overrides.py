@@ -99,8 +99,10 @@ def _set_edit(text: str) -> Edit:
     keys = tuple(k.strip() for k in key.split("."))
     if not sep or not all(keys):
         raise ScenarioError(flag, "", "expected KEY=VALUE with a dotted key, e.g. --set planner.heuristic=max")
+    from hastar_cli.scenario.loader import parse_value
+
     try:
-        value = yaml.safe_load(raw) if raw.strip() else None
+        value = parse_value(raw) if raw.strip() else None
     except yaml.YAMLError as exc:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ScenarioError(flag, key.strip(), f"the value is not valid YAML: {problem}") from None

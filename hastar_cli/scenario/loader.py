@@ -52,14 +52,20 @@ _MERGE_TAG = "tag:yaml.org,2002:merge"
 #: YAML 1.1 reads ``6:11`` as the base-60 integer 371; a scenario never means that
 #: (``sweep: {y: 6:11}`` is a range), so such scalars stay strings.
 _BASE60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
+#: YAML 1.1 reads ``5e-2`` and ``1e9`` (no dot) as strings; YAML 1.2, JSON and every user read them as numbers.
+_EXP_FLOAT = re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$")
 
 
 class _Loader(_Base):  # type: ignore[misc, valid-type]
-    """The safe loader, refusing duplicate mapping keys and keeping ``6:11`` a string."""
+    """The safe loader, refusing duplicate mapping keys, keeping ``6:11`` a string and reading ``5e-2`` as a
+    number."""
 
     def resolve(self, kind, value, implicit):
-        if kind is yaml.ScalarNode and implicit[0] and _BASE60.match(value):
-            return "tag:yaml.org,2002:str"
+        if kind is yaml.ScalarNode and implicit[0]:
+            if _BASE60.match(value):
+                return "tag:yaml.org,2002:str"
+            if _EXP_FLOAT.match(value):
+                return "tag:yaml.org,2002:float"
         return super().resolve(kind, value, implicit)
 
     def construct_mapping(self, node, deep=False):
@@ -79,6 +85,11 @@ class _Loader(_Base):  # type: ignore[misc, valid-type]
                         None, None, f"duplicate key {key!r} (YAML keys must be unique)", key_node.start_mark
                     )
         return super().construct_mapping(node, deep=deep)
+
+
+def parse_value(text: str) -> Any:
+    """One YAML value (a --set edit's) read as a scenario file's values are (``5e-2`` a number, ``6:11`` text)."""
+    return yaml.load(text, Loader=_Loader)
 
 
 def _prescan(text: str) -> None:

@@ -182,3 +182,17 @@ def test_non_regular_files_are_refused_by_every_command_without_blocking(tmp_pat
     for name, (code, stdout, stderr) in results.items():
         assert code == 2, (name, stdout, stderr)
         assert stderr.count("\n") == 1 and stderr.startswith(expect[name]), (name, stderr)
+
+
+@pytest.mark.parametrize(("text", "value"), [("5e-2", 0.05), ("1.0e3", 1e3), ("3E+4", 3e4), (".5e1", 5.0)])
+def test_exponent_floats_without_a_dot_are_numbers(text, value):
+    """YAML 1.1 reads 5e-2 (no dot) and 1.0e3 (no exponent sign) as text; a scenario reads them as numbers, and
+    so does --set.  Base-60 look-alikes stay text, and so does a word like e5."""
+    sc = parse_scenario(
+        f"map: {{bounds: [0, 0, 40, 12], resolution: 0.1}}\nstart: {{x: 5, y: 4, psi: 0}}\n"
+        f"goal: {{x: 35, y: 4, psi: 0}}\nplanner: {{time_limit: {text}}}\n",
+        "sci.yaml",
+    )
+    assert sc.planner.time_limit == value
+    assert loader.parse_value(text) == value
+    assert loader.parse_value("6:11") == "6:11" and loader.parse_value("e5") == "e5"
