@@ -620,11 +620,24 @@ def _discard_outputs(out: Path, paths_dir: Path) -> None:
 _WORKER_WORLD: World | None = None
 
 
-def _init_worker(scenario: Scenario) -> None:
-    """Process-pool initializer: build the World once per worker; leave Ctrl-C to the parent."""
+def _init_worker(scenario: Scenario, parent: int) -> None:
+    """Process-pool initializer: build the World once per worker; leave Ctrl-C to the parent; exit when the
+    parent is gone (killed with -9 it cannot tell its workers; orphaned they would wait for work forever)."""
     global _WORKER_WORLD
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_with, args=(parent,), name="hastar-parent-watch", daemon=True).start()
     _WORKER_WORLD = build_world(scenario)
+
+
+#: Seconds between a worker's checks that the sweep that started it is still running.
+PARENT_POLL_S = 0.5
+
+
+def _exit_with(parent: int) -> None:
+    """Exit this process soon after ``parent`` (the sweep's process id) is no longer its parent."""
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_S)
+    os._exit(1)
 
 
 def _pool_task(task: PoseTask, index: int, pose: tuple, keep_path: bool) -> PoseResult:
@@ -650,7 +663,7 @@ def _run_local(scenario, todo, workers, keep_path, emit, task) -> None:
     pool = None
 
     def new_pool():
-        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker, initargs=(scenario,))
+        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker, initargs=(scenario, os.getpid()))
 
     try:
         while pending or suspects:

@@ -484,3 +484,40 @@ def test_sweep_core_does_not_import_matplotlib():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "[]", out.stderr
+
+
+def test_a_worker_exits_when_the_sweep_that_started_it_is_killed(tmp_path):
+    """kill -9 of a sweep cannot tell its workers; each watches for its parent and exits once it is gone (they
+    used to wait for work forever, ~60 MB each).  Here: a process starts a watcher child, then dies at once."""
+    import subprocess
+    import sys
+    import time
+
+    from hastar_cli.sweep import runner
+
+    child = (
+        "import os, sys; from hastar_cli.sweep.runner import _exit_with; "
+        "print(os.getpid(), flush=True); _exit_with(int(sys.argv[1]))"
+    )
+    parent = (
+        "import os, subprocess, sys, time; "
+        f"c = subprocess.Popen([sys.executable, '-c', {child!r}, str(os.getpid())], stdout=subprocess.PIPE, text=True); "
+        "pid = c.stdout.readline().strip(); time.sleep(1.0); "
+        "print(pid, 'watching' if c.poll() is None else 'gone', flush=True); os._exit(0)"
+    )
+    out = subprocess.run([sys.executable, "-c", parent], capture_output=True, text=True, timeout=60)
+    pid_text, state = out.stdout.split()
+    assert state == "watching", out.stderr  # alive while its parent is
+    pid = int(pid_text)
+
+    def alive() -> bool:
+        try:
+            state = open(f"/proc/{pid}/status").read().split("State:")[1].split()[0]
+        except (FileNotFoundError, IndexError):
+            return False
+        return state not in ("Z", "X")  # a zombie has exited (an init that does not reap keeps it listed)
+
+    deadline = time.monotonic() + 20 * runner.PARENT_POLL_S + 10
+    while alive() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not alive()
