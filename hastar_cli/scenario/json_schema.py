@@ -109,6 +109,10 @@ def scenario_json_schema() -> dict[str, Any]:
         for name, text in props.items():
             if name in target:
                 target[name]["description"] = text
+    # `obstacles:` with every item commented out is YAML null, which the loader reads as no obstacles
+    obst = models["MapSpec"]["properties"]["obstacles"]
+    if obst.get("type") == "array":
+        obst["type"] = ["array", "null"]
     return {
         "$schema": DIALECT,
         "title": "hastar scenario",

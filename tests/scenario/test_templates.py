@@ -397,6 +397,7 @@ def test_schema_accepts_the_loader_shortcuts():
         _edit("planner", delete=True),
         _edit("vehicle.rear_overhang", None),
         _edit("map.obstacles", []),
+        _edit("map.obstacles", None),  # every item commented out
     ):
         scenario_from_data(data)
         VALIDATOR.validate(data)
