@@ -287,3 +287,24 @@ def compile_heuristic(h, kernels="auto"):
         else:
             grid = p.grid_args()
     return lib.LengthHeuristic(rs, grid, float(weight))
+
+
+class ShiftedHeuristic(_Scalar):
+    """``h`` measured at the point ``d`` metres ahead of the rear axle along the heading, divided by
+    sqrt(1 + (d kmax)^2): a lower bound of the rear axle's remaining length when ``h`` lower-bounds that point's.
+
+    That point moves sqrt(1 + (d k)^2) times as fast as the rear axle on an arc of curvature k, so its path is at
+    most that factor (at full lock ``kmax``) longer.  For a car whose rear axle sits at its rear bumper (rear
+    overhang ~ 0) the rear axle can touch a wall, so a heuristic measured there sees no wall at all; a point a
+    half width ahead keeps a half width of clearance (:func:`hastar_cli.planning.planner.holonomic_point`)."""
+
+    def __init__(self, h, d: float, kmax: float):
+        self.h = h
+        self.d = float(d)
+        self.factor = math.sqrt(1.0 + (self.d * float(kmax)) ** 2)
+
+    def __call__(self, poses: np.ndarray) -> np.ndarray:
+        poses = np.array(np.atleast_2d(poses), dtype=float)
+        poses[:, 0] += self.d * np.cos(poses[:, 2])
+        poses[:, 1] += self.d * np.sin(poses[:, 2])
+        return self.h(poses) / self.factor

@@ -567,6 +567,7 @@ def beyond_the_paper(world: World, goal: np.ndarray):
         HolonomicHeuristic,
         MaxHeuristic,
         ReedsSheppHeuristic,
+        ShiftedHeuristic,
         WeightedHeuristic,
         compile_heuristic,
     )
@@ -579,8 +580,13 @@ def beyond_the_paper(world: World, goal: np.ndarray):
         if spec.heuristic in ("reeds_shepp", "max"):
             parts.append(ReedsSheppHeuristic(goal, veh.min_turning_radius, rs_directions(spec)))
         if spec.heuristic in ("holonomic", "max"):
-            need = rear_axle_clearance(world)
-            parts.append(HolonomicHeuristic(heuristic_occupancy(world, need), goal, need))
+            d, need = holonomic_point(world)
+            if d == 0.0:
+                parts.append(HolonomicHeuristic(heuristic_occupancy(world, need), goal, need))
+            else:  # measured ahead of the rear axle (a rear axle at the bumper can touch a wall)
+                at = np.array([goal[0] + d * math.cos(goal[2]), goal[1] + d * math.sin(goal[2]), goal[2]])
+                grid = HolonomicHeuristic(heuristic_occupancy(world, need), at, need)
+                parts.append(ShiftedHeuristic(grid, d, veh.max_curvature))
         heuristic = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
         if spec.heuristic_weight != 1.0:
             heuristic = WeightedHeuristic(heuristic, spec.heuristic_weight)
@@ -640,6 +646,29 @@ def _finer_occupancy(world: World, m: int, need: float) -> OccupancyMap:
         fine[:ny, :nx] = cells[:ny, :nx]
         cells = fine
     return build_occupancy(grid, raster, need, cells=cells)
+
+
+#: The footprint check's obstacle-aware heuristic is measured at the rear axle unless the rear axle's guaranteed
+#: clearance is below this share of the half width (a rear axle at the rear bumper): then at the point on the
+#: centerline with the most (:func:`holonomic_point`).
+SHIFT_BELOW = 0.1
+
+
+def holonomic_point(world: World) -> tuple[float, float]:
+    """Where the obstacle-aware heuristic is measured and what clearance every valid pose gives that point:
+    (d metres ahead of the rear axle along the heading, the clearance).  d = 0 (the rear axle,
+    :func:`rear_axle_clearance`) unless the footprint check's rear overhang leaves it less than
+    :data:`SHIFT_BELOW` of the half width: then the point of the centerline a half width from the rear
+    bumper (or the body's middle, if shorter), whose clearance is the smaller of its distances to the
+    rectangle's sides, rear and front."""
+    need = rear_axle_clearance(world)
+    veh = world.vehicle
+    if world.problem.planner.collision != "footprint" or need >= SHIFT_BELOW * veh.half_width:
+        return 0.0, need
+    d = min(veh.half_width, (veh.front_extent - veh.rear_extent) / 2.0) - veh.rear_overhang
+    if d <= 0.0:
+        return 0.0, need
+    return d, min(veh.rear_overhang + d, veh.half_width, veh.front_extent - d)
 
 
 def rear_axle_clearance(world: World) -> float:
