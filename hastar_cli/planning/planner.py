@@ -254,7 +254,7 @@ def check_endpoints(world: World, source: str = "scenario") -> None:
             body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0]
         )
         if body <= 0:
-            body_txt = "the vehicle body itself overlaps an obstacle or leaves the map"
+            body_txt = f"the vehicle body itself {_overlap(world, local)}"
         else:
             body_txt = f"the vehicle body itself is {body:.3f} m clear"
         free_at = R + two_h
@@ -284,7 +284,7 @@ def _footprint_collision(world: World, source: str, which: str, pose, local: np.
     assert isinstance(chk, FootprintChecker)
     body = float(body_clearance(local[None, :], world.vehicle, world.polygons, world.local_bounds, _drawn(world))[0])
     if body <= 0:
-        body_txt = "the vehicle body overlaps an obstacle or the map edge"
+        body_txt = f"the vehicle body {_overlap(world, local)}"
     else:
         body_txt = (
             f"the vehicle body is {body:.3f} m clear; the footprint check (poses every "
@@ -297,6 +297,30 @@ def _footprint_collision(world: World, source: str, which: str, pose, local: np.
         clearance=body,
         required=chk.margin,
     )
+
+
+def _overlap(world: World, local: np.ndarray) -> str:
+    """What the body at ``local`` (a pose whose body is not clear) runs into, in words: how far it leaves the map,
+    or the obstacle it overlaps, where (scenario frame) and by how much."""
+    import shapely
+
+    from hastar_cli.verify.sweep import rectangles
+
+    body = shapely.Polygon(rectangles(local[None, :], world.vehicle)[0])
+    xmin, ymin, xmax, ymax = world.local_bounds
+    (bx0, by0), (bx1, by1) = np.min(body.exterior.coords, axis=0), np.max(body.exterior.coords, axis=0)
+    out = max(xmin - bx0, ymin - by0, bx1 - xmax, by1 - ymax)
+    if out > 0:
+        return f"leaves the map by {out:.3f} m"
+    shapes = [shapely.Polygon(p) if len(p) >= 3 else shapely.LineString(p) for p in world.polygons]
+    shapes += [shapely.LinearRing(d) for d in _drawn(world) if len(d) >= 3]
+    hits = [g for g in shapes if g.is_valid and g.intersects(body)] or [g for g in shapes if g.intersects(body)]
+    if not hits:
+        return "touches an obstacle or the map edge"
+    part = max((g.intersection(body) for g in hits), key=lambda g: (g.area, g.length))
+    at = np.asarray(part.representative_point().coords[0]) + world.origin
+    how = f"by {part.area:.3f} m^2" if part.area > 0 else "along an edge"
+    return f"overlaps an obstacle at ({at[0]:.3f}, {at[1]:.3f}), {how}"
 
 
 def _drawn(world: World) -> list[np.ndarray]:
