@@ -896,7 +896,8 @@ class TrajectorySpec(_Model):
         return Limits(self.max_speed, self.max_acceleration, self.max_steering_rate, self.max_jerk)
 
 
-_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")
+#: Letters and digits of any script (str.isalnum's, as regex \w), '_', '.', '-'; not starting with '.' or '-'.
+_NAME = re.compile(r"\w[\w.\-]*")
 
 
 class Scenario(_Model):
@@ -905,10 +906,7 @@ class Scenario(_Model):
     #: Names the default output folder ``outputs/<name>/``, so it may hold no
     #: path separators and cannot be ``.`` or ``..``.
     name: (
-        Annotated[
-            str, Field(strict=True, max_length=200, json_schema_extra={"pattern": "^[A-Za-z0-9_][A-Za-z0-9_.\\-]*$"})
-        ]
-        | None
+        Annotated[str, Field(strict=True, max_length=200, json_schema_extra={"pattern": "^\\w[\\w.\\-]*$"})] | None
     ) = None
     map: MapSpec
     vehicle: VehicleSpec = VehicleSpec()
@@ -930,7 +928,7 @@ class Scenario(_Model):
     def _name(cls, v: str | None) -> str | None:
         if v is not None and not _NAME.fullmatch(v):
             raise ValueError(
-                "name may hold only letters, digits, '_', '.' and '-', and must not start with '.' "
+                "name may hold only letters, digits, '_', '.' and '-', and must not start with '.' or '-' "
                 "(it names the output folder)"
             )
         return v
