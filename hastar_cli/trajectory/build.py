@@ -40,6 +40,10 @@ TRAJECTORY_HEADER = ["t", "x", "y", "psi", "v", "a", "delta", "delta_rate", "gea
 STEP = 0.05
 #: Shortest standstill at a gear change, seconds.
 GEAR_CHANGE_S = 0.1
+#: A smoothed piece keeps at least this share of its segment's least clearance on the path (at most
+#: :data:`KEEP_CAP` m): smoothing may not trade the path's margin for comfort (it once took 26 mm down to 1 mm).
+KEEP_SHARE = 0.5
+KEEP_CAP = 0.05
 
 
 @dataclass(frozen=True)
@@ -89,8 +93,10 @@ def motion_clear(
     vehicle: Vehicle,
     polygons: list[np.ndarray],
     bounds: tuple[float, float, float, float],
+    keep: float = 0.0,
 ) -> tuple[bool, str]:
-    """The exact check (``verify_path``'s bounds and collision checks) of a run of constant-curvature steps."""
+    """The exact check (``verify_path``'s bounds and collision checks) of a run of constant-curvature steps;
+    with ``keep`` > 0 the body must also stay at least that far (m) from every obstacle and the map edge."""
     rows = np.empty((len(poses), 6))
     rows[:, 0] = np.concatenate([[0.0], np.cumsum(h)])  # unit speed: t = arc length
     rows[:, 1:4] = poses
@@ -98,6 +104,8 @@ def motion_clear(
     rows[:, 5] = np.arctan(np.r_[kappa, kappa[-1]] * vehicle.wheelbase)
     rep = verify_path(rows, vehicle, polygons, bounds, poses[0], poses[-1], (1e-6, 1e-6), (gear,), exact_goal=True)
     bad = [c for c in rep.checks if not c.passed]
+    if not bad and rep.min_clearance < keep:
+        return False, f"clearance {rep.min_clearance:.4f} m, below the {keep:.4f} m kept (half the path's)"
     return not bad, "; ".join(f"{c.name}: {c.detail}" for c in bad)
 
 
@@ -126,11 +134,13 @@ def build_trajectory(
     corners = vehicle.corners()
     rmax = float(np.hypot(corners[:, 0], corners[:, 1]).max())
 
+    keep = 0.0  # the segment being smoothed: the clearance its smoothed pieces must keep
+
     def check(poses, kap, gear, h):
         nonlocal check_time
         c0 = time.perf_counter()
         try:
-            return motion_clear(poses, kap, gear, h, vehicle, lpolys, lbounds)
+            return motion_clear(poses, kap, gear, h, vehicle, lpolys, lbounds, keep)
         finally:
             check_time += time.perf_counter() - c0
 
@@ -146,9 +156,9 @@ def build_trajectory(
                 box = _goal_box(
                     seg.poses()[-1], np.array([goal[0] - origin[0], goal[1] - origin[1], goal[2]]), goal_tolerance
                 )
-            kappa, notes = smooth_segment(
-                seg, body_clearance(seg.poses(), vehicle, lpolys, lbounds), vehicle.max_curvature, rmax, check, box
-            )
+            coarse = body_clearance(seg.poses(), vehicle, lpolys, lbounds)
+            keep = min(KEEP_SHARE * float(coarse.min()), KEEP_CAP) if len(coarse) else 0.0
+            kappa, notes = smooth_segment(seg, coarse, vehicle.max_curvature, rmax, check, box)
         poses = seg.poses(kappa)
         delta = np.arctan(kappa * vehicle.wheelbase)
         cap = speed_caps(seg.h, delta, limits.max_speed, limits.max_steering_rate)

@@ -282,3 +282,25 @@ def test_a_last_segment_that_cannot_keep_its_end_may_use_the_goal_tolerance():
     assert not fixed.segments[-1].smoothed and traj.segments[-1].smoothed
     assert rep.passed and rep.check("goal").passed
     assert traj.duration_s < fixed.duration_s
+
+
+def test_smoothing_keeps_half_the_paths_clearance():
+    """A 6.1 m slot beside a curb: the path keeps 26 mm; smoothing once took the body to 1 mm of a parked car.
+    A smoothed piece now keeps at least half its segment's least clearance (at most 5 cm), else the coarse shape
+    is kept and only slowed down."""
+    from typer.testing import CliRunner
+
+    from hastar_cli.cli.app import app
+    from hastar_cli.trajectory.build import KEEP_CAP, KEEP_SHARE
+
+    r = CliRunner().invoke(app, ["new", "parallel", "--slot-length", "6.1", "--curb", "--start-offset", "-8.0"])
+    assert r.exit_code == 0
+    sc = parse_scenario(r.stdout, "newpar.yaml")
+    result = hastar_cli.plan(sc)
+    assert result.success and result.verification.passed
+    path_clear = result.verification.min_clearance
+    from hastar_cli.io.plan_files import plan_trajectory
+
+    tr, rep = plan_trajectory(result, sc)
+    assert rep.passed, rep.failures()
+    assert rep.min_clearance >= min(KEEP_SHARE * path_clear, KEEP_CAP) - 1e-9, (rep.min_clearance, path_clear)
