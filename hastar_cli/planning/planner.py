@@ -394,21 +394,14 @@ def plan(
         out.search_time_s += prep_time
         search_time += out.search_time_s
         used += out.expansions
-        if out.status != Status.SUCCESS and heuristic is not None and _cut_off(heuristic, start):
+        cut = out.status != Status.SUCCESS and heuristic is not None and _cut_off(heuristic, start)
+        if cut:
             out.reason = CUT_OFF  # the obstacle-aware heuristic proves it: no finer stage can do better
-            report.append(_stage_report(spec, out))
-            break
         report.append(_stage_report(spec, out))
-        if out.status == Status.SUCCESS:
+        if cut or out.status == Status.SUCCESS:
             break
     out.search_time_s = search_time
-    if len(report) > 1:  # the counts of every stage (summary.json's stages has each), the budget the user gave
-        out.expansions = sum(r["expansions"] for r in report)
-        out.generated, out.collision_free, out.pruned = (sum(x) for x in zip(*(r["counts"] for r in report)))
-        if out.status != Status.SUCCESS:
-            out.reason = f"no path in {len(report)} stages, {out.expansions} expansions in all; the last: {out.reason}"
-    for r in report:
-        r.pop("counts")
+    _combine_stages(out, report)
     result = assemble(world, out, map_time, backwards=backwards)
     if auto:
         result.extra["search_from"] = problem.planner.search_from  # what auto chose (summary.json)
@@ -423,6 +416,19 @@ def plan(
             "curve_length_m": None if out.analytic is None else round(out.analytic.length, 6),
         }
     return result
+
+
+def _combine_stages(out: SearchOutcome, report: list[dict]) -> None:
+    """After retries, ``out`` (the last stage's) counts every stage's work, the budget the user gave (each
+    stage's own is in summary.json's ``stages``), and a failure's reason names the stages; the reports lose
+    their raw counts."""
+    if len(report) > 1:
+        out.expansions = sum(r["expansions"] for r in report)
+        out.generated, out.collision_free, out.pruned = (sum(x) for x in zip(*(r["counts"] for r in report)))
+        if out.status != Status.SUCCESS:
+            out.reason = f"no path in {len(report)} stages, {out.expansions} expansions in all; the last: {out.reason}"
+    for r in report:
+        r.pop("counts")
 
 
 CUT_OFF = (
