@@ -108,15 +108,20 @@ def test_no_stage_runs_after_the_heuristic_proves_the_goal_cut_off():
     assert "goal error" not in summary_line(result)
 
 
-def test_retries_stop_and_report_when_every_stage_fails():
+def _open_ground_40() -> dict:
+    """Case 7's car on open ground, the start 25 m from the goal, no analytic curve, 40 expansions: far fewer
+    than reaching the goal takes, so every stage runs out of its budget."""
     d = _case7_plain()
     gx, gy = d["goal"]["x"], d["goal"]["y"]
-    # Open ground, the start 25 m away, no analytic curve, 40 expansions: every stage runs out of its budget.
     d["map"]["obstacles"] = []
     d["start"] = {"x": gx - 25.0, "y": gy, "psi": 0.0}
     d["map"]["bounds"] = [gx - 40.0, gy - 20.0, gx + 20.0, gy + 20.0]
     d["planner"].update(max_expansions=40, search_from="start", analytic_expansion=False)
-    result = plan(scenario_from_data(d))
+    return d
+
+
+def test_retries_stop_and_report_when_every_stage_fails():
+    result = plan(scenario_from_data(_open_ground_40()))
     assert result.status == Status.NO_PATH
     report = result.extra["stages"]
     assert len(report) == 1 + RETRY_STAGES and all(r["status"] == "no_path" for r in report)
@@ -129,13 +134,7 @@ def test_retries_stop_and_report_when_every_stage_fails():
 
 def test_each_stage_stops_at_its_share_of_the_budget():
     """A stage that spends its budget stops there (the first one once ran on the whole budget)."""
-    d = _case7_plain()
-    gx, gy = d["goal"]["x"], d["goal"]["y"]
-    # Open ground, the start 25 m away, no analytic curve: far more than 40 expansions to reach the goal.
-    d["map"]["obstacles"] = []
-    d["start"] = {"x": gx - 25.0, "y": gy, "psi": 0.0}
-    d["map"]["bounds"] = [gx - 40.0, gy - 20.0, gx + 20.0, gy + 20.0]
-    d["planner"].update(max_expansions=40, search_from="start", analytic_expansion=False)
+    d = _open_ground_40()
     result = plan(scenario_from_data(d))
     assert result.status == Status.NO_PATH
     report = result.extra["stages"]
