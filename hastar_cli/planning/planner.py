@@ -312,7 +312,12 @@ def _overlap(world: World, local: np.ndarray) -> str:
     out = max(xmin - bx0, ymin - by0, bx1 - xmax, by1 - ymax)
     if out > 0:
         return f"leaves the map by {out:.3f} m"
-    shapes = [shapely.Polygon(p) if len(p) >= 3 else shapely.LineString(p) for p in world.polygons]
+    near = [  # only rings whose box meets the body's (a grid map holds thousands)
+        p
+        for p in world.polygons
+        if p[:, 0].min() <= bx1 and p[:, 0].max() >= bx0 and p[:, 1].min() <= by1 and p[:, 1].max() >= by0
+    ]
+    shapes = [shapely.Polygon(p) if len(p) >= 3 else shapely.LineString(p) for p in near]
     shapes += [shapely.LinearRing(d) for d in _drawn(world) if len(d) >= 3]
     hits = [g for g in shapes if g.is_valid and g.intersects(body)] or [g for g in shapes if g.intersects(body)]
     if not hits:
