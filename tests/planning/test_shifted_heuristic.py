@@ -47,16 +47,19 @@ def test_the_point_moves_ahead_only_when_the_rear_axle_is_at_the_bumper():
 def test_a_door_narrower_than_the_car_is_proven_shut_at_once():
     result = plan(scenario_from_data(_lot(0.0, door=1.5)))
     assert result.status == "no_path" and result.reason == CUT_OFF and result.expansions <= 1
-    assert plan(scenario_from_data(_lot(0.0, door=3.0))).success
+    assert plan(scenario_from_data(_lot(0.0, door=3.0, time_limit=3600.0, max_expansions=20000))).success
 
 
 def test_the_shifted_heuristic_never_exceeds_the_length_still_driven_along_a_found_path():
     """weight 1: at every row of a verified path the heuristic is at most the rear axle's length still to drive
     on that path (any path's, so the shortest one's too)."""
-    sc = scenario_from_data(_lot(0.0, heuristic_weight=1.0, search_from="start"))
+    # planned with the default weight, the budget in expansions (never the clock: the heuristic runs
+    # interpreted for such cars); the bound checked unweighted
+    sc = scenario_from_data(_lot(0.0, search_from="start", time_limit=3600.0, max_expansions=20000))
     result = plan(sc)
     assert result.success and result.verification.passed
-    world = build_world(sc.to_problem())
+    unweighted = scenario_from_data(_lot(0.0, heuristic_weight=1.0, search_from="start"))
+    world = build_world(unweighted.to_problem())
     h = search_setup(world, world.problem).heuristic
     shifted = [p for p in getattr(h, "parts", [h]) if isinstance(p, ShiftedHeuristic)]
     assert len(shifted) == 1
