@@ -236,21 +236,17 @@ def _edits(start: str | None = None, goal: str | None = None, sets: list[str] | 
 def _load(scenario: Path, command: str, edits=None, text_of=None):
     """The scenario file with ``edits`` made; a file that is not a scenario gets the likely mistake named
     (:mod:`hastar_cli.cli.hints`).  ``text_of(path)``: how to read it (default: the loader's own read)."""
-    from hastar_cli.scenario.loader import load_scenario, scenario_from_data
+    from hastar_cli.scenario.loader import load_scenario
 
     text = text_of(scenario) if text_of is not None else None
     try:
-        sc = load_scenario(scenario, text)
+        # the edits are made to the document as read, before it is validated: the defaults follow them as they
+        # follow the file, and an edit may mend a field the file has wrong
+        return load_scenario(scenario, text, edit=edits.apply if edits else None)
     except HastarError as exc:
-        if edits and edits.covers(exc):  # the file is wrong where an edit changes it: the edit may mend it
-            return load_scenario(scenario, text, edit=edits.apply)
         from hastar_cli.cli.hints import not_a_scenario  # only for a file that is not a scenario
 
         raise not_a_scenario(scenario, exc, command) from None
-    if not edits:
-        return sc
-    # only what the file set (and the loader filled in), so the defaults follow the edits as they follow the file
-    return scenario_from_data(edits.apply(sc.model_dump(mode="json", exclude_unset=True)), str(scenario))
 
 
 def _blamed(exc: HastarError, edits) -> HastarError:

@@ -59,22 +59,13 @@ class Overrides:
 
     def blame(self, exc: HastarError) -> HastarError:
         """``exc`` re-addressed to the option that set its field, when one did (else ``exc`` itself)."""
-        e = self._editing(exc)
-        return exc if e is None else ScenarioError(e.flag, exc.field, exc.message)  # type: ignore[attr-defined]
-
-    def covers(self, exc: HastarError) -> bool:
-        """An edit sets the field ``exc`` is about (so the edited document may not have its fault)."""
-        return self._editing(exc) is not None
-
-    def _editing(self, exc: HastarError) -> Edit | None:
-        """The last edit that sets the field ``exc`` names, or None."""
         if not isinstance(exc, ScenarioError) or not exc.field:
-            return None
+            return exc
         for e in reversed(self.edits):
             key = ".".join(e.keys)
             if exc.field == key or exc.field.startswith(key + ".") or exc.field.startswith(key + "["):
-                return e
-        return None
+                return ScenarioError(e.flag, exc.field, exc.message)
+        return exc
 
 
 def _pose_edit(flag: str, key: str, text: str) -> Edit:

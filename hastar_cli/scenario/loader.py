@@ -423,9 +423,7 @@ def load_scenario(path: str | os.PathLike, text: str | None = None, edit=None) -
     safe = "".join(ch if (ch.isascii() and ch.isalnum()) or ch in "_.-" else "_" for ch in stem) or "scenario"
     if safe.startswith("."):  # a name may not start with '.' (outputs/.. would leave outputs/)
         safe = "_" + safe
-    if edit is None:
-        return parse_scenario(text, str(path), default_name=safe, path=path)
     data = parse_yaml(text, str(path))
-    if isinstance(data, dict):
+    if edit is not None and isinstance(data, dict):
         data = edit(data)
     return scenario_from_data(data, str(path), default_name=safe, path=path)
