@@ -304,14 +304,13 @@ def _overlap(world: World, local: np.ndarray) -> str:
     or the obstacle it overlaps, where (scenario frame) and by how much."""
     import shapely
 
-    from hastar_cli.verify.sweep import rectangles
+    from hastar_cli.verify.sweep import bounds_clearance, rectangles
 
-    body = shapely.Polygon(rectangles(local[None, :], world.vehicle)[0])
-    xmin, ymin, xmax, ymax = world.local_bounds
-    (bx0, by0), (bx1, by1) = np.min(body.exterior.coords, axis=0), np.max(body.exterior.coords, axis=0)
-    out = max(xmin - bx0, ymin - by0, bx1 - xmax, by1 - ymax)
-    if out > 0:
-        return f"leaves the map by {out:.3f} m"
+    rect = rectangles(local[None, :], world.vehicle)
+    if (inside := float(bounds_clearance(rect, world.local_bounds)[0])) < 0:
+        return f"leaves the map by {-inside:.3f} m"
+    body = shapely.Polygon(rect[0])
+    (bx0, by0), (bx1, by1) = rect[0].min(axis=0), rect[0].max(axis=0)
     near = [  # only rings whose box meets the body's (a grid map holds thousands)
         p
         for p in world.polygons

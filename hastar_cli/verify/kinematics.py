@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from hastar_cli.geometry.vehicle import Vehicle, wrap_angle
-from hastar_cli.verify.motion import POSE_TOL, STILL, Motion
+from hastar_cli.verify.motion import POSE_TOL, Motion
 from hastar_cli.verify.report import Check
 
 DIRECTION_NAMES: dict[tuple[int, ...], str] = {(-1,): "reverse only", (1,): "forward only"}
@@ -69,18 +69,21 @@ def steering_check(path: np.ndarray, vehicle: Vehicle):
 
 #: ``travel``: how far a step's length may fall outside its speeds' range times its time, relative to that (rows
 #: written with rounded times, another planner's own integration), on top of POSE_TOL and the rows' rounding.
-SPEED_REL = 0.01
+TRAVEL_REL = 0.01
 
 
-def speed_check(local: np.ndarray, mot: Motion | None, q: float) -> Check:
+def travel_check(local: np.ndarray, mot: Motion | None, q: float, timed: bool = True) -> Check:
     """``travel``: every step whose row gives v covers the distance its speeds drive in its time: between
     min and max of |v| at its two rows, times dt (hastar's rows hold v over the step, so both ends give |v| dt;
     a trajectory's or another planner's rows give the speed at each row, and any speed profile between them
     covers a distance in that range).  A row saying 2 m/s for 1 s whose pose stays put, or a spin in place,
     is not a motion its inputs make.  The length is the reconstructed step's (:mod:`hastar_cli.verify.motion`);
-    rows without v, or with v 0 on every row (a placeholder), are not judged."""
+    rows without v, with v 0 on every row (a placeholder), or without times (``timed`` False: the t column holds
+    a pose-only CSV's row numbers) are not judged."""
     if mot is None:
         return Check("travel", True, "one row: no step")
+    if not timed:
+        return Check("travel", True, "no t column: not judged")
     v = np.abs(local[:, 4])
     given = np.isfinite(v[:-1])
     if not given.any():
@@ -91,8 +94,7 @@ def speed_check(local: np.ndarray, mot: Motion | None, q: float) -> Check:
     v1 = np.where(np.isfinite(v[1:]), v[1:], v0)
     lo, hi = np.minimum(v0, v1) * mot.dt, np.maximum(v0, v1) * mot.dt
     got = np.where(mot.arc, np.abs(mot.s), np.hypot(mot.delta[:, 0], mot.delta[:, 1]))
-    got = np.where(mot.arc | (got > STILL), got, 0.0)
-    tol = POSE_TOL + 2.0 * math.sqrt(2.0) * q + SPEED_REL * hi
+    tol = POSE_TOL + 2.0 * math.sqrt(2.0) * q + TRAVEL_REL * hi
     bad = np.nonzero(given & ((got < lo - tol) | (got > hi + tol)))[0].tolist()
     if bad:
         i = bad[0]

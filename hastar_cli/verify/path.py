@@ -158,9 +158,7 @@ def _verify(
     rep.checks.append(kinematics.steering_check(path, vehicle))
     mot = reconstruct(local, vehicle, q) if len(local) > 1 else None
     rep.checks.extend(kinematics.motion_checks(mot, vehicle, directions))
-    rep.checks.append(
-        kinematics.speed_check(local, mot, q) if timed else Check("travel", True, "no t column: not judged")
-    )
+    rep.checks.append(kinematics.travel_check(local, mot, q, timed))
     if obstacles is None:
         obstacles = ObstacleSet(
             [np.asarray(p, dtype=float) - origin for p in polygons],
