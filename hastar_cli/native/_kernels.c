@@ -2546,12 +2546,14 @@ static inline double np_maximum(double a, double b) { return (a >= b || a != a) 
  *
  * rs: None or (gx, gy, gpsi, radius, program, C, flip, rep): the shortest Reeds-Shepp / Dubins length to the
  *     goal, obstacles ignored (rs_length_one).
- * grid: None or (free uint8[cy*cx], cy, cx, cell, source, scale, offset): the shortest distance from the
- *     pose's cell to the goal's (source) over free cells, 16-connected (the 8 neighbours, and the knight
- *     moves (2, 1) whose two middle cells are free too), each move costing its length; the value is
- *     max(0, d * scale - offset).  The distances are computed lazily: a Dijkstra search from the goal runs
- *     only until the cell asked for is settled, so a plan pays for the part of the map its search visits.
- *     Off the grid, or unreachable: +inf.
+ * grid: None or (clearance f64[ny*nx], ny, nx, k, add, need, cell, source, scale, offset): the shortest
+ *     distance from the pose's cell to the goal's (source) over free cells, 16-connected (the 8 neighbours, and
+ *     the knight moves (2, 1) whose two middle cells are free too), each move costing its length; the value is
+ *     max(0, d * scale - offset).  The cells are the k x k blocks of the fine clearance grid (cy = ceil(ny / k),
+ *     cx = ceil(nx / k)); a block is free when one of its fine cells has clearance + add > need (coarse_free's
+ *     rule), the source always.  Everything is computed lazily: a search from the goal runs only until the
+ *     cell asked for is settled (length_grid_distance), and a block is tested when that search first looks
+ *     at it, so a plan pays for the part of the map its search visits.  Off the grid, or unreachable: +inf.
  */
 typedef struct {
     PyObject_HEAD
@@ -2562,16 +2564,23 @@ typedef struct {
     int flip, rep;
     double cell, scale, offset, weight;
     Py_ssize_t cy, cx;
-    uint8_t *free, *done;
+    uint8_t *free, *done; /* free: 0 not tested yet, 1 free, 2 blocked */
+    Py_buffer clb;        /* the fine clearance grid (held while the object lives) */
+    const double *cl;
+    Py_ssize_t ny, nx, k;
+    double add, need;
     double *dist;
     dj_item *heap;
     size_t hn, hcap;
     Py_ssize_t settled;
+    double last_curve; /* (loop) the Reeds-Shepp length of the last value() call, -inf when not known exactly */
+    Py_ssize_t tx, ty; /* the cell the lazy search is aimed at (the first asked for); tx < 0: not yet */
 } LengthObject;
 
 static void Length_dealloc(LengthObject *self) {
     PyMem_Free(self->prog);
     PyMem_Free(self->free);
+    if (self->cl != NULL) PyBuffer_Release(&self->clb);
     PyMem_Free(self->done);
     PyMem_Free(self->dist);
     PyMem_Free(self->heap);
@@ -2587,6 +2596,8 @@ static int Length_init(LengthObject *self, PyObject *args, PyObject *kwds) {
     }
     if (!PyArg_ParseTuple(args, "OOd", &o_rs, &o_grid, &w)) return -1;
     self->weight = w;
+    self->last_curve = -INFINITY;
+    self->tx = self->ty = -1;
     self->use_rs = o_rs != Py_None;
     self->use_grid = o_grid != Py_None;
     if (!self->use_rs && !self->use_grid) {
@@ -2614,30 +2625,33 @@ static int Length_init(LengthObject *self, PyObject *args, PyObject *kwds) {
         PyBuffer_Release(&pb);
     }
     if (self->use_grid) {
-        PyObject *o_free;
+        PyObject *o_cl;
         Py_ssize_t source;
-        if (!PyArg_ParseTuple(o_grid, "Onndndd", &o_free, &self->cy, &self->cx, &self->cell, &source, &self->scale,
-                              &self->offset))
+        if (!PyArg_ParseTuple(o_grid, "Onnndddndd", &o_cl, &self->ny, &self->nx, &self->k, &self->add, &self->need,
+                              &self->cell, &source, &self->scale, &self->offset))
             return -1;
-        const Py_ssize_t n = self->cy * self->cx;
-        if (self->cy <= 0 || self->cx <= 0 || !(self->cell > 0.0) || source < 0 || source >= n) {
+        if (self->ny <= 0 || self->nx <= 0 || self->k <= 0 || !(self->cell > 0.0)) {
             PyErr_SetString(PyExc_ValueError, "LengthHeuristic: bad grid arguments");
             return -1;
         }
-        Py_buffer fb;
-        if (get_buffer(o_free, &fb, 1, n, 0, "free") < 0) return -1;
-        self->free = (uint8_t *)PyMem_Malloc((size_t)n);
+        self->cy = (self->ny + self->k - 1) / self->k;
+        self->cx = (self->nx + self->k - 1) / self->k;
+        const Py_ssize_t n = self->cy * self->cx;
+        if (source < 0 || source >= n) {
+            PyErr_SetString(PyExc_ValueError, "LengthHeuristic: the source is off the grid");
+            return -1;
+        }
+        if (get_buffer(o_cl, &self->clb, 8, self->ny * self->nx, 0, "clearance") < 0) return -1;
+        self->cl = (const double *)self->clb.buf;
+        self->free = (uint8_t *)PyMem_Calloc((size_t)n, 1);
         self->done = (uint8_t *)PyMem_Calloc((size_t)n, 1);
         self->dist = (double *)PyMem_Malloc(sizeof(double) * (size_t)n);
         self->hcap = 1024;
         self->heap = (dj_item *)PyMem_Malloc(sizeof(dj_item) * self->hcap);
         if (self->free == NULL || self->done == NULL || self->dist == NULL || self->heap == NULL) {
-            PyBuffer_Release(&fb);
             PyErr_NoMemory();
             return -1;
         }
-        memcpy(self->free, fb.buf, (size_t)n);
-        PyBuffer_Release(&fb);
         for (Py_ssize_t i = 0; i < n; i++) self->dist[i] = INFINITY;
         self->free[source] = 1;
         self->dist[source] = 0.0;
@@ -2647,24 +2661,76 @@ static int Length_init(LengthObject *self, PyObject *args, PyObject *kwds) {
     return 0;
 }
 
-/* Settle cells until cell i is (or the queue runs dry): its distance, +inf when unreachable. */
+/* Coarse cell v is free (coarse_free's rule on its k x k block, tested once and remembered). */
+static inline int length_free(LengthObject *k, Py_ssize_t v) {
+    if (k->free[v] == 0) {
+        const Py_ssize_t I = v / k->cx, J = v % k->cx, K = k->k;
+        const Py_ssize_t y0 = I * K, y1 = y0 + K < k->ny ? y0 + K : k->ny;
+        const Py_ssize_t x0 = J * K, x1 = x0 + K < k->nx ? x0 + K : k->nx;
+        uint8_t f = 2;
+        for (Py_ssize_t iy = y0; iy < y1 && f == 2; iy++) {
+            const double *row = k->cl + iy * k->nx;
+            for (Py_ssize_t ix = x0; ix < x1; ix++)
+                if (row[ix] + k->add > k->need) {
+                    f = 1;
+                    break;
+                }
+        }
+        k->free[v] = f;
+    }
+    return k->free[v] == 1;
+}
+
+/* The lazy search's estimate of the distance from cell v to the target cell: the straight line between their
+ * centres, less a relative 1e-9.  The moves cost their lengths, so it never exceeds a move's cost plus the
+ * estimate at the move's far end, by at least 1e-9 of the move (far above the rounding of these sums). */
+static inline double length_aim(const LengthObject *k, Py_ssize_t v) {
+    const double dx = (double)(v % k->cx - k->tx), dy = (double)(v / k->cx - k->ty);
+    return sqrt(dx * dx + dy * dy) * k->cell * (1.0 - 1e-9);
+}
+
+/* Settle cells until cell i is (or the queue runs dry): its distance, +inf when unreachable.
+ * An A* search from the goal's cell aimed at the first cell asked for (the search's start: the cells it asks for
+ * later lie mostly between the two), queued by distance + length_aim: that estimate is consistent, so a cell's
+ * distance is final when it is settled, as in Dijkstra's search, and a cell asked for later is settled by going
+ * on.  It settles the cells near the straight line to the target first instead of a whole disc around the goal. */
 static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
     static const int mv[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
                                   {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
     const double axis = k->cell, diag = k->cell * sqrt(2.0), knight = k->cell * sqrt(5.0);
     const Py_ssize_t cx = k->cx, cy = k->cy;
+    if (k->tx < 0 && !k->done[i]) { /* aim at this cell: the queued cells' keys get its estimate */
+        k->tx = i % cx;
+        k->ty = i / cx;
+        for (size_t j = 0; j < k->hn; j++) k->heap[j].d = k->dist[k->heap[j].v] + length_aim(k, (Py_ssize_t)k->heap[j].v);
+        for (size_t j = k->hn; j-- > 0;) { /* heapify (sift each parent down) */
+            size_t a = j;
+            const dj_item it = k->heap[a];
+            for (;;) {
+                size_t l = 2 * a + 1, r = l + 1, m = a;
+                double md = it.d;
+                if (l < k->hn && k->heap[l].d < md) { m = l; md = k->heap[l].d; }
+                if (r < k->hn && k->heap[r].d < md) m = r;
+                if (m == a) break;
+                k->heap[a] = k->heap[m];
+                a = m;
+            }
+            k->heap[a] = it;
+        }
+    }
     while (!k->done[i] && k->hn > 0) {
         const dj_item it = dj_pop(k->heap, &k->hn);
         const Py_ssize_t u = (Py_ssize_t)it.v;
         if (k->done[u]) continue;
         k->done[u] = 1;
         k->settled++;
+        const double du = k->dist[u];
         const Py_ssize_t ux = u % cx, uy = u / cx;
         for (int m = 0; m < 16; m++) {
             const Py_ssize_t vx = ux + mv[m][0], vy = uy + mv[m][1];
             if (vx < 0 || vx >= cx || vy < 0 || vy >= cy) continue;
             const Py_ssize_t v = vy * cx + vx;
-            if (!k->free[v] || k->done[v]) continue;
+            if (k->done[v] || !length_free(k, v)) continue;
             double w;
             if (m < 4) w = axis;
             else if (m < 8) w = diag;
@@ -2673,10 +2739,10 @@ static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
                 const int ax = abs(mv[m][0]) == 2, sx = mv[m][0] > 0 ? 1 : -1, sy = mv[m][1] > 0 ? 1 : -1;
                 const Py_ssize_t m1x = ux + (ax ? sx : 0), m1y = uy + (ax ? 0 : sy);
                 const Py_ssize_t m2x = ux + (ax ? sx : mv[m][0]), m2y = uy + (ax ? mv[m][1] : sy);
-                if (!k->free[m1y * cx + m1x] || !k->free[m2y * cx + m2x]) continue;
+                if (!length_free(k, m1y * cx + m1x) || !length_free(k, m2y * cx + m2x)) continue;
                 w = knight;
             }
-            const double nd = it.d + w;
+            const double nd = du + w;
             if (nd < k->dist[v]) {
                 k->dist[v] = nd;
                 if (k->hn == k->hcap) {
@@ -2685,7 +2751,7 @@ static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
                     k->heap = r;
                     k->hcap *= 2;
                 }
-                dj_item nit = {nd, (int64_t)v};
+                dj_item nit = {k->tx < 0 ? nd : nd + length_aim(k, v), (int64_t)v};
                 dj_push(k->heap, &k->hn, nit);
             }
         }
@@ -2710,11 +2776,12 @@ static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nar
         PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
         return -1;
     }
-    if (nargs != 3) {
-        PyErr_Format(PyExc_TypeError, "%s(x, y, psi)", name);
+    const int bound = name[0] == 'b'; /* bound also takes (parent_curve, arc) */
+    if (nargs != 3 && !(bound && nargs == 5)) {
+        PyErr_Format(PyExc_TypeError, bound ? "%s(x, y, psi[, parent_curve, arc])" : "%s(x, y, psi)", name);
         return -1;
     }
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < nargs; i++) {
         p[i] = PyFloat_AsDouble(args[i]);
         if (p[i] == -1.0 && PyErr_Occurred()) return -1;
     }
@@ -2725,14 +2792,17 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
     double p[3];
     if (length_args(self, args, nargs, p, "value") < 0) return NULL;
     double h = -INFINITY, v = 0.0;
+    self->last_curve = -INFINITY;
     if (self->use_grid) {
         h = length_grid_part(self, p[0], p[1]);
         if (h == -1.0) return PyErr_NoMemory();
         if (h == INFINITY) return PyFloat_FromDouble(self->weight * h); /* max(rs, inf) */
     }
     /* (loop) max(rs, h) is h once any candidate's length is <= h: the Reeds-Shepp search stops there */
-    if (self->use_rs) v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C,
-                                        self->flip, self->rep, h);
+    if (self->use_rs) {
+        v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C, self->flip, self->rep, h);
+        if (v > h) self->last_curve = v; /* no early stop: the minimum over every candidate (NaN: none, -inf kept) */
+    }
     if (self->use_grid) v = self->use_rs ? np_maximum(v, h) : h;
     return PyFloat_FromDouble(self->weight * v);
 }
@@ -2744,7 +2814,7 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
  * monotone, so weight * grid <= value as computed (weight > 0; with weight <= 0 the bound is -inf).  The
  * search compares it with a cell's best cost before paying for the Reeds-Shepp length. */
 static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    double p[3];
+    double p[5];
     if (length_args(self, args, nargs, p, "bound") < 0) return NULL;
     if (!(self->weight > 0.0)) return PyFloat_FromDouble(-INFINITY);
     double h = 0.0;
@@ -2761,7 +2831,18 @@ static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssiz
         /* (lazyh) nor shorter than radius * the heading change (its curvature is at most 1 / radius: every
          * radian of heading costs radius metres of arc), the change taken the short way round (mod 2 pi) */
         const double turn = fabs(np_remainder(self->gp - p[2] + RS_PI, RS_TWO_PI) - RS_PI) * self->radius;
-        const double e = (d > turn ? d : turn) * (1.0 - 1e-9) - 1e-3 * self->radius;
+        double e = (d > turn ? d : turn) * (1.0 - 1e-9) - 1e-3 * self->radius;
+        /* (loop) nor shorter than the parent's Reeds-Shepp length less the arc from the parent to this pose
+         * (bound's 4th and 5th arguments; last_curve of the parent's value call, and the rear axle's arc length):
+         * that arc, curvature at most 1 / radius (curve_radius), followed by this pose's shortest curve is a
+         * curve from the parent, so RS(parent) <= arc + RS(here) -- the triangle inequality of the Reeds-Shepp
+         * length, which is symmetric (both directions only: curve_radius is 0 otherwise).  Both computed
+         * lengths may differ from the true ones by the tangency fixes and rounding (see above): 2e-3 radius
+         * and a relative 1e-9 come off, far more than both. */
+        if (nargs == 5 && self->rep == 0 && !self->flip && p[3] > -INFINITY) {
+            const double f = p[3] * (1.0 - 1e-9) - p[4] * (1.0 + 1e-9) - 2e-3 * self->radius;
+            if (f > e) e = f;
+        }
         if (e > h) h = e;
     }
     return PyFloat_FromDouble(self->weight * h);
@@ -2769,16 +2850,25 @@ static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssiz
 /* ===== end loop ===== */
 
 static PyObject *Length_settled(LengthObject *self, void *closure) { return PyLong_FromSsize_t(self->settled); }
+static PyObject *Length_last_curve(LengthObject *self, void *closure) { return PyFloat_FromDouble(self->last_curve); }
+/* the radius of bound's parent term when it applies (Reeds-Shepp in both directions), else 0 */
+static PyObject *Length_curve_radius(LengthObject *self, void *closure) {
+    return PyFloat_FromDouble(self->use_rs && self->rep == 0 && !self->flip ? self->radius : 0.0);
+}
 
 static PyGetSetDef Length_getset[] = {
     {"settled", (getter)Length_settled, NULL, "grid cells the lazy distance search has settled so far", NULL},
+    {"last_curve", (getter)Length_last_curve, NULL,
+     "the Reeds-Shepp length (m) the last value() call computed in full, -inf when it did not", NULL},
+    {"curve_radius", (getter)Length_curve_radius, NULL,
+     "bound's (parent_curve, arc) term holds for arcs of at most 1 / curve_radius curvature; 0: not used", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 
 static PyMethodDef Length_methods[] = {
     {"value", (PyCFunction)(void (*)(void))Length_value, METH_FASTCALL, "value(x, y, psi) -> float"},
     {"bound", (PyCFunction)(void (*)(void))Length_bound, METH_FASTCALL,
-     "bound(x, y, psi) -> float: a cheap lower bound of value (+inf exactly where value is)"},
+     "bound(x, y, psi[, parent_curve, arc]) -> float: a cheap lower bound of value (+inf exactly where value is)"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -29,6 +29,7 @@ when ``directions`` is both.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -130,16 +131,23 @@ class HolonomicHeuristic(_Scalar):
         k = max(1, int(round(cell / res)))
         self.cell = k * res
         self._lib = _kernels(kernels)
-        free = coarse_free(occ, k, need, self._lib)
-        cy, cx = free.shape
-        gi = (min(max(int(goal[1] // self.cell), 0), cy - 1), min(max(int(goal[0] // self.cell), 0), cx - 1))
-        free[gi] = True
-        self.free = free
-        self.source = gi[0] * cx + gi[1]
+        self._occ, self._k, self._need = occ, k, float(need)
+        ny, nx = occ.clearance.shape
+        cy, cx = -(-ny // k), -(-nx // k)
+        self._gi = (min(max(int(goal[1] // self.cell), 0), cy - 1), min(max(int(goal[0] // self.cell), 0), cx - 1))
+        self.source = self._gi[0] * cx + self._gi[1]
         self.scale = 1.0 / GRID16_RATIO
         self.offset = 2.0 * self.cell * math.sqrt(2.0)
         self._shape = (cy, cx)
         self._distance: np.ndarray | None = None
+
+    @functools.cached_property
+    def free(self) -> np.ndarray:
+        """(cy, cx) bool: the free coarse cells (:func:`coarse_free`), the goal's always.  The compiled heuristic
+        tests the cells itself, as its search reaches them (:meth:`grid_args`), and never needs this."""
+        free = coarse_free(self._occ, self._k, self._need, self._lib)
+        free[self._gi] = True
+        return free
 
     @property
     def distance(self) -> np.ndarray:
@@ -149,10 +157,13 @@ class HolonomicHeuristic(_Scalar):
         return self._distance
 
     def grid_args(self) -> tuple:
-        """The ``grid`` argument of the compiled LengthHeuristic."""
-        cy, cx = self._shape
-        free = np.ascontiguousarray(self.free, dtype=np.uint8).ravel()
-        return (free, cy, cx, float(self.cell), int(self.source), float(self.scale), float(self.offset))
+        """The ``grid`` argument of the compiled LengthHeuristic: the fine clearance grid and
+        :func:`coarse_free`'s rule, which it applies to each coarse cell as its lazy search reaches it."""
+        occ = self._occ
+        ny, nx = occ.clearance.shape
+        cl = np.ascontiguousarray(occ.clearance, dtype=np.float64)
+        h, need = float(occ.grid.half_diagonal), self._need
+        return (cl, ny, nx, self._k, h, need, float(self.cell), int(self.source), float(self.scale), float(self.offset))
 
     def __call__(self, poses: np.ndarray) -> np.ndarray:
         poses = np.atleast_2d(poses)

@@ -90,6 +90,7 @@ class PrimitiveSet:
     sampling: SamplingPlan
     offsets: np.ndarray  # (C,) centerline offsets along the heading (vehicle frame)
     all_fine: np.ndarray  # (P * K, 3) every primitive's checked poses, stacked (primitive-major)
+    time_step: float  # s between path samples: sample j of a primitive is |speed| * j * time_step of arc along it
 
     @property
     def n_fine(self) -> int:
@@ -133,7 +134,7 @@ def build_primitives(
         Primitive(d, v, k, samples[i * S1 : (i + 1) * S1], fine[i * K : (i + 1) * K])
         for i, ((v, d), k) in enumerate(zip(pairs, kappas))
     )
-    return PrimitiveSet(prims, n_samples, n_sub, len(offsets), sampling, offsets, fine)
+    return PrimitiveSet(prims, n_samples, n_sub, len(offsets), sampling, offsets, fine, float(time_step))
 
 
 class DenseCenterlineChecker:

@@ -272,6 +272,7 @@ class _Nodes:
     prim: cython.longlong[::1]
     na: cython.longlong[::1]
     dirn: cython.longlong[::1]
+    curve: cython.double[::1]
     cut: dict
     arrays: list
 
@@ -286,12 +287,14 @@ class _Nodes:
         n: cython.Py_ssize_t = self.n
         old = self.arrays if self.cap > 0 else None
         new = [np.empty(cap, dtype=np.float64) for _ in range(8)] + [np.empty(cap, dtype=np.int64) for _ in range(4)]
+        new.append(np.empty(cap, dtype=np.float64))
         if old is not None:
             for a, b in zip(old, new):
                 b[:n] = a[:n]
         self.arrays = new
         self.x, self.y, self.p, self.cost, self.heur, self.g, self.cs, self.sn = new[:8]
-        self.parent, self.prim, self.na, self.dirn = new[8:]
+        self.parent, self.prim, self.na, self.dirn = new[8:12]
+        self.curve = new[12]
         self.cap = cap
         return 0
 
@@ -326,7 +329,8 @@ class _Nodes:
         return n
 
     def column(self, k: int) -> np.ndarray:
-        """Column ``k`` of :attr:`arrays` (x, y, p, cost, heur, g, cos, sin, parent, prim, na, dirn), its used part."""
+        """Column ``k`` of :attr:`arrays` (x, y, p, cost, heur, g, cos, sin, parent, prim, na, dirn, curve), its used
+        part (curve: the heuristic's ``last_curve`` at the node, set only when the search uses it)."""
         return self.arrays[k][: self.n]
 
 
@@ -583,8 +587,17 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
     value = heuristic.value  # bound methods looked up once (a lookup per call was a tenth of a child's cost)
     first_hits = checker.first_hits
     free_list = checker.free_list
+    # With a Reeds-Shepp length in the heuristic, a child's is at least its parent's less the arc between them
+    # (the triangle inequality; ``bound``'s parent term): each node keeps the length its value call computed.
+    radius: cython.double = float(getattr(heuristic, "curve_radius", 0.0)) if has_bound else 0.0
+    kmax: cython.double = max(abs(float(prim.kappa)) for prim in prims.primitives)
+    has_floor: cython.bint = radius > 0.0 and kmax * radius <= 1.0 + 1e-12
+    arc = np.array([abs(float(prim.speed)) * prims.time_step for prim in prims.primitives], dtype=np.float64)
+    arc_v: cython.double[::1] = arc  # rear-axle arc per path sample, per primitive
+    curve_parent: cython.double = -math.inf
     h0: cython.double = heuristic.value(xs, ys, ps)
     nodes.add(xs, ys, ps, -1, -1, 0, h0, h0, 0.0, 0)
+    nodes.curve[0] = float(heuristic.last_curve) if has_floor else -math.inf
     best_cost: _CellCosts = _CellCosts(xy_cell, h_cell, n_heading)
     best_cost.put(xs, ys, ps, h0)
     queue: _Queue = _Queue()
@@ -687,6 +700,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
         na_child = nodes.na[node] + 1
         g_parent = nodes.g[node]
         dir_parent = nodes.dirn[node]
+        curve_parent = nodes.curve[node]
         if is_near:
             # The goal test: the earliest path sample within tolerance, before the branch's first collision;
             # ties go to the lowest primitive.
@@ -732,7 +746,10 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
             c_na = k_a * na_child
             b = best_cost.get(ex, ey, ep)  # the cell's best J so far (looked up once)
             if has_bound:
-                lb = bound(ex, ey, ep)  # type: ignore[misc]  # has_bound: not None
+                if has_floor:
+                    lb = bound(ex, ey, ep, curve_parent, arc_v[p] * m)  # type: ignore[misc]  # has_bound: not None
+                else:
+                    lb = bound(ex, ey, ep)  # type: ignore[misc]
                 if lb == INF or b <= lb + c_na + g:
                     pruned += 1  # as the value would (rounding is monotone: lb + c_na + g <= J)
                     continue
@@ -746,6 +763,7 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
                 continue
             best_cost.put(ex, ey, ep, j_cost)
             new = nodes.add(ex, ey, ep, node, p, na_child, j_cost, h, g, dir_v[p])
+            nodes.curve[new] = float(heuristic.last_curve) if has_floor else -INF
             if m < S:
                 nodes.cut[new] = m
             collision_free += 1

@@ -239,7 +239,8 @@ def close(a, b):
 @settings(max_examples=100, deadline=None, derandomize=True)
 @given(masks, st.integers(0, 2**31 - 1), st.sampled_from([0.05, 0.25, 1.0]))
 def test_lazy_grid_distances_are_scipys(blocked, seed, cell):
-    """The compiled lazy 16-connected Dijkstra, asked cell by cell in random order, gives scipy's distances."""
+    """The compiled lazy 16-connected search (aimed at the first cell asked for), asked cell by cell in random
+    order, gives scipy's distances."""
     from hastar_cli.planning.heuristics import grid16_distances
 
     free = ~blocked
@@ -248,11 +249,54 @@ def test_lazy_grid_distances_are_scipys(blocked, seed, cell):
     src = int(rng.integers(cy * cx))
     free.flat[src] = True
     want = grid16_distances(free, src, cell)
-    lazy = KERNELS.LengthHeuristic(None, (free.astype(np.uint8).ravel(), cy, cx, cell, src, 1.0, 0.0), 1.0)
+    # the mask as a clearance grid of 1 x 1 blocks: free where 1.0 + 0 > 0.5
+    lazy = KERNELS.LengthHeuristic(
+        None, (free.astype(np.float64).ravel(), cy, cx, 1, 0.0, 0.5, cell, src, 1.0, 0.0), 1.0
+    )
     got = np.empty(cy * cx)
     for i in rng.permutation(cy * cx):
         got[i] = lazy.value((i % cx + 0.5) * cell, (i // cx + 0.5) * cell, 0.0)
     assert close(got, want)
+
+
+@pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 2**31 - 1), along=st.booleans(), grid=st.booleans())
+def test_bound_from_the_parent_never_above_the_value(seed, along, grid):
+    """bound(child, parent's last_curve, arc): the triangle inequality of the Reeds-Shepp length.  The child is
+    reached from the parent by an arc of curvature at most 1 / radius, either along the parent's own shortest
+    curve (where the inequality is an equality: only the margin keeps the bound below) or any such arc."""
+    from hastar_cli.planning.heuristics import HolonomicHeuristic, MaxHeuristic, ReedsSheppHeuristic, compile_heuristic
+
+    if reeds_shepp._compiled_solver() is None:
+        pytest.skip("the compiled Reeds-Shepp solver is not in use")
+    rng, polys, occ = lot(seed, 0.1)
+    goal = np.array([rng.uniform(1, SIZE - 1), rng.uniform(1, SIZE - 1), rng.uniform(-4, 4)])
+    radius = float(rng.uniform(2, 6))
+    rs = ReedsSheppHeuristic(goal, radius, "both")
+    h = MaxHeuristic(rs, HolonomicHeuristic(occ, goal, 0.9, kernels=None)) if grid else rs
+    c = compile_heuristic(h, KERNELS)
+    assert c.curve_radius == radius
+    tight = 0
+    for _ in range(20):
+        parent = np.array([rng.uniform(0, SIZE), rng.uniform(0, SIZE), rng.uniform(-4, 4)])
+        hp = c.value(*map(float, parent))
+        curve = c.last_curve
+        if along:  # a piece of the first segment of the parent's shortest curve
+            seg = next(s for s in reeds_shepp.shortest_path(parent, goal, radius, "both").segments if s.length != 0.0)
+            kappa, length = seg.curvature(radius), float(seg.length) * float(rng.uniform(0.05, 1.0))
+        else:
+            kappa, length = float(rng.uniform(-1, 1)) / radius, float(rng.uniform(-3, 3))
+        child = arc_poses(parent, np.array([length]), kappa)[0]
+        v = c.value(*map(float, child))
+        lb = c.bound(*map(float, child), curve, abs(length))
+        assert lb <= v, (parent, child, lb, v)
+        assert c.bound(*map(float, child), -math.inf, abs(length)) == c.bound(*map(float, child))
+        if curve > -math.inf and along and not grid:
+            assert lb >= v - 3e-3 * radius - 1e-6 * v  # the term is what decides: tight on the parent's curve
+            tight += 1
+        assert hp >= 0.0
+    assert tight > 0 or grid or not along
 
 
 @pytest.mark.skipif(KERNELS is None, reason="hastar_cli.native._kernels not built")
