@@ -1633,9 +1633,72 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
  * pruning, the candidate of the smallest bound (usually the shortest word), and the others in program order,
  * each skipped when its bound exceeds the best total so far plus slack (so few atan2 are paid). */
 #define RS_MAXC 64
-static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize_t C, int flip, int rep,
+/* A program with its straight-segment candidates (kind 0, most of them) also laid out column by column, so the
+ * first pass over them runs as one loop the compiler vectorises (rs_straight_pass).  c0 = beta * beta - a2 (the
+ * first two operations of the discriminant, in the same order), zt = z * 4 + transform. */
+typedef struct {
+    const double *prog;
+    Py_ssize_t C, n0;
+    int k0[RS_MAXC], zt[RS_MAXC];
+    double c0[RS_MAXC], beta[RS_MAXC], sign[RS_MAXC], q13[RS_MAXC], q14[RS_MAXC], q15[RS_MAXC], q16[RS_MAXC],
+        q17[RS_MAXC];
+} rs_plan;
+
+static void rs_plan_init(rs_plan *pl, const double *prog, Py_ssize_t C) { /* C <= RS_MAXC (rs_program) */
+    pl->prog = prog;
+    pl->C = C;
+    pl->n0 = 0;
+    for (Py_ssize_t k = 0; k < C; k++) {
+        const double *q = prog + RS_W * k;
+        if ((int)q[0] != 0) continue;
+        const Py_ssize_t j = pl->n0++;
+        pl->k0[j] = (int)k;
+        pl->zt[j] = (int)q[2] * 4 + (int)q[1];
+        pl->c0[j] = q[7] * q[7] - q[8];
+        pl->beta[j] = q[7];
+        pl->sign[j] = q[9];
+        pl->q13[j] = q[13];
+        pl->q14[j] = q[14];
+        pl->q15[j] = q[15];
+        pl->q16[j] = q[16];
+        pl->q17[j] = q[17];
+    }
+}
+
+/* 2^52 + 2^51: (r + RS_RINT) - RS_RINT is r rounded to the nearest integer, ties to even (nearbyint in the
+ * default rounding mode), for |r| < 2^51 */
+#define RS_RINT 6755399441055744.0
+
+/* rs_goal's first pass over the straight-segment candidates: u, and the lower bound of the total (see there;
+ * +inf where u is NaN), from the transformed goals' r2 (r2f[z * 4 + tr]) and phi.  The operations of the scalar
+ * pass, in its order (no FMA in this build: the same bits in vector registers); the rounding of w / 2 pi by
+ * RS_RINT (|w| is a few hundred at most) gives nearbyint's integer. */
+MAPFAST_CLONES static void rs_straight_pass(const rs_plan *pl, const double *r2f, double phi, double *restrict uu,
+                                            double *restrict lb) {
+    const Py_ssize_t n = pl->n0;
+    double r2k[RS_MAXC];
+    for (Py_ssize_t j = 0; j < n; j++) r2k[j] = r2f[pl->zt[j]];
+    const double *restrict c0 = pl->c0, *restrict beta = pl->beta, *restrict sign = pl->sign;
+    const double *restrict q13 = pl->q13, *restrict q14 = pl->q14, *restrict q15 = pl->q15;
+    const double *restrict q16 = pl->q16, *restrict q17 = pl->q17;
+    for (Py_ssize_t j = 0; j < n; j++) {
+        double disc = c0[j] + r2k[j];
+        disc = (disc < 0.0 && disc > -RS_DISC_EPS) ? 0.0 : disc;
+        const double u = sign[j] * sqrt(disc) - beta[j];
+        const double w = q13[j] * u + q14[j] * phi + q15[j];
+        const double r = w * (1.0 / RS_TWO_PI);
+        const double dw = fabs(w - RS_TWO_PI * ((r + RS_RINT) - RS_RINT));
+        const double b = q16[j] * fabs(u) + q17[j] + dw - 1e-9;
+        uu[j] = u;
+        lb[j] = u == u ? b : INFINITY;
+    }
+}
+
+static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip, int rep,
                     double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
                     double *min_out, double slack, double stop, double scale) {
+    const double *prog = pl->prog;
+    Py_ssize_t C = pl->C;
     const int prune = slack >= 0.0;
     const double c = cos(phi), s = sin(phi);
     /* sin and cos of P = (phi, -phi, phi, -phi): those of phi are c and s (the same libm calls) */
@@ -1671,16 +1734,22 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
      * for this goal) has a NaN total, which no minimum takes (fmin) and no caller reads: skipped.  The minimum
      * does not depend on which other candidates were computed. */
     Py_ssize_t first = -1;
+    {
+        double r2f[8], uu[RS_MAXC], lb0[RS_MAXC];
+        for (int z = 0; z < 2; z++)
+            for (int tr = 0; tr < 4; tr++) r2f[z * 4 + tr] = r2[z][tr];
+        rs_straight_pass(pl, r2f, phi, uu, lb0);
+        for (Py_ssize_t j = 0; j < pl->n0; j++) {
+            uk[pl->k0[j]] = uu[j];
+            lbk[pl->k0[j]] = lb0[j];
+        }
+    }
     for (Py_ssize_t k = 0; k < C; k++) {
         const double *q = prog + RS_W * k;
         const int kind = (int)q[0], tr = (int)q[1];
         double u;
         if (kind == 0) {
-            const int z = (int)q[2];
-            const double beta = q[7], a2 = q[8], sign = q[9]; /* A = q[3] + i q[4], B = q[5] + i q[6] */
-            double disc = beta * beta - a2 + r2[z][tr];
-            if (disc < 0.0 && disc > -RS_DISC_EPS) disc = 0.0;
-            u = sign * sqrt(disc) - beta;
+            u = uk[k]; /* and its bound: rs_straight_pass */
         } else if (kind == 1) {
             if (!have_lrl[tr]) {
                 double qq = sqrt(r2[0][tr]) / 4.0;
@@ -1717,9 +1786,11 @@ static void rs_goal(double x, double y, double phi, const double *prog, Py_ssize
                 lbk[k] = INFINITY; /* never computed */
                 continue;
             }
-            const double w = q[13] * u + q[14] * phi + q[15];
-            const double dw = fabs(w - RS_TWO_PI * nearbyint(w * (1.0 / RS_TWO_PI)));
-            lbk[k] = q[16] * fabs(u) + q[17] + dw - 1e-9;
+            if (kind != 0) {
+                const double w = q[13] * u + q[14] * phi + q[15];
+                const double dw = fabs(w - RS_TWO_PI * nearbyint(w * (1.0 / RS_TWO_PI)));
+                lbk[k] = q[16] * fabs(u) + q[17] + dw - 1e-9;
+            }
             if (first < 0 || lbk[k] < lbk[first]) first = k;
         }
     }
@@ -1783,6 +1854,7 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
                           &o[5], &o[6]))
         return NULL;
     Py_buffer b[8], pb;
+    rs_plan pl;
     if (n < 0 || rs_program(o_prog, &pb, C) < 0) {
         if (n < 0) PyErr_SetString(PyExc_ValueError, "rs_solve: n < 0");
         return NULL;
@@ -1792,9 +1864,10 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
         if (get_buffer(o[nb], &b[nb], 8, nb < 3 ? n : C * n, nb >= 3, "rs_solve array") < 0) break;
     if (nb == 7) {
         const double *x = (const double *)b[0].buf, *y = (const double *)b[1].buf, *ph = (const double *)b[2].buf;
+        rs_plan_init(&pl, (const double *)pb.buf, C);
         for (Py_ssize_t i = 0; i < n; i++) {
             const double xi = flip ? -x[i] : x[i], pi_ = flip ? -ph[i] : ph[i];
-            rs_goal(xi, y[i], pi_, (const double *)pb.buf, C, flip, rep, (double *)b[3].buf + i,
+            rs_goal(xi, y[i], pi_, &pl, flip, rep, (double *)b[3].buf + i,
                     (double *)b[4].buf + i, (double *)b[5].buf + i, (double *)b[6].buf + i, n, NULL, -1.0, -INFINITY, 1.0);
         }
     }
@@ -1806,8 +1879,8 @@ static PyObject *rs_solve(PyObject *self, PyObject *args) {
 
 /* path_length from pose p (x, y, psi) to the goal: reeds_shepp._relative, then the minimum total * radius;
  * (loop) or, once that is known to be <= stop, some length <= stop (stop = -inf: always the minimum). */
-static double rs_length_one(const double *p, double gx, double gy, double gp, double radius, const double *prog,
-                            Py_ssize_t C, int flip, int rep, double stop) {
+static double rs_length_one(const double *p, double gx, double gy, double gp, double radius, const rs_plan *pl,
+                            int flip, int rep, double stop) {
     const double c = cos(p[2]), sn = sin(p[2]);
     const double dx = gx - p[0], dy = gy - p[1];
     double x = (c * dx + sn * dy) / radius;
@@ -1818,7 +1891,7 @@ static double rs_length_one(const double *p, double gx, double gy, double gp, do
         phi = -phi;
     }
     double m;
-    rs_goal(x, y, phi, prog, C, flip, rep, NULL, NULL, NULL, NULL, 0, &m, 0.0, stop, radius);
+    rs_goal(x, y, phi, pl, flip, rep, NULL, NULL, NULL, NULL, 0, &m, 0.0, stop, radius);
     return m * radius;
 }
 
@@ -1847,8 +1920,9 @@ static PyObject *rs_lengths(PyObject *self, PyObject *args) {
     }
     const double *p = (const double *)bp.buf;
     double *out = (double *)bo.buf;
-    for (Py_ssize_t i = 0; i < n; i++)
-        out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, (const double *)pb.buf, C, flip, rep, -INFINITY);
+    rs_plan pl;
+    rs_plan_init(&pl, (const double *)pb.buf, C);
+    for (Py_ssize_t i = 0; i < n; i++) out[i] = rs_length_one(p + 3 * i, gx, gy, gp, radius, &pl, flip, rep, -INFINITY);
     PyBuffer_Release(&bo);
     PyBuffer_Release(&bp);
     PyBuffer_Release(&pb);
@@ -1907,6 +1981,7 @@ typedef struct {
     int nbufs;
     const double *prog, *words;
     Py_ssize_t C;
+    rs_plan plan; /* prog's */
     int flip, rep, sign;
     double gx, gy, gp, radius, step, per_m, need;
     double *t, *u, *v, *tot; /* scratch, C each */
@@ -1954,6 +2029,7 @@ static int Shot_init(ShotObject *self, PyObject *args, PyObject *kwds) {
     if (get_buffer(o_words, &self->bufs[1], 8, SHOT_WORD_W * self->C, 0, "words") < 0) return -1;
     self->nbufs = 2;
     self->prog = (const double *)self->bufs[0].buf;
+    rs_plan_init(&self->plan, self->prog, self->C);
     self->words = (const double *)self->bufs[1].buf;
     for (Py_ssize_t k = 0; k < self->C; k++) {
         const double *w = self->words + SHOT_WORD_W * k;
@@ -2187,7 +2263,7 @@ static int shot_path(ShotObject *k, double x, double y, double p, double *kl, do
         X = -X;
         phi = -phi;
     }
-    rs_goal(X, Y, phi, k->prog, k->C, k->flip, k->rep, k->t, k->u, k->v, k->tot, 1, NULL, 1e-9, -INFINITY, 1.0);
+    rs_goal(X, Y, phi, &k->plan, k->flip, k->rep, k->t, k->u, k->v, k->tot, 1, NULL, 1e-9, -INFINITY, 1.0);
     double lo = NAN;
     for (Py_ssize_t i = 0; i < k->C; i++) lo = fmin(lo, k->tot[i]); /* np.nanmin */
     int best_n = -1, best_cusps = 0;
@@ -2561,6 +2637,7 @@ typedef struct {
     double gx, gy, gp, radius;
     double *prog;
     Py_ssize_t C;
+    rs_plan plan; /* prog's */
     int flip, rep;
     double cell, scale, offset, weight;
     Py_ssize_t cy, cx;
@@ -2622,6 +2699,7 @@ static int Length_init(LengthObject *self, PyObject *args, PyObject *kwds) {
             return -1;
         }
         memcpy(self->prog, pb.buf, sizeof(double) * RS_W * (size_t)self->C);
+        rs_plan_init(&self->plan, self->prog, self->C);
         PyBuffer_Release(&pb);
     }
     if (self->use_grid) {
@@ -2800,7 +2878,7 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
     }
     /* (loop) max(rs, h) is h once any candidate's length is <= h: the Reeds-Shepp search stops there */
     if (self->use_rs) {
-        v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, self->prog, self->C, self->flip, self->rep, h);
+        v = rs_length_one(p, self->gx, self->gy, self->gp, self->radius, &self->plan, self->flip, self->rep, h);
         if (v > h) self->last_curve = v; /* no early stop: the minimum over every candidate (NaN: none, -inf kept) */
     }
     if (self->use_grid) v = self->use_rs ? np_maximum(v, h) : h;
