@@ -1805,6 +1805,7 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
             else if (n == first || lbk[n] > best + slack) /* (lbk: +inf for a NaN u) */
                 continue;
         }
+        if (n < 0 && first < 0) break; /* no word reaches this goal: NaN */
         const double *q = prog + RS_W * k;
         const int kind = (int)q[0], tr = (int)q[1];
         const double u = uk[k], n_u = q[16], cst = q[17];
@@ -2630,6 +2631,8 @@ static inline double np_maximum(double a, double b) { return (a >= b || a != a) 
  *     rule), the source always.  Everything is computed lazily: a search from the goal runs only until the
  *     cell asked for is settled (length_grid_distance), and a block is tested when that search first looks
  *     at it, so a plan pays for the part of the map its search visits.  Off the grid, or unreachable: +inf.
+ *     Two more numbers (shift_d, shift_f), optional: the grid part of a pose is measured at the point shift_d
+ *     ahead of it along its heading and divided by shift_f >= 1 (heuristics.ShiftedHeuristic).
  */
 typedef struct {
     PyObject_HEAD
@@ -2652,6 +2655,7 @@ typedef struct {
     Py_ssize_t settled;
     double last_curve; /* (loop) the Reeds-Shepp length of the last value() call, -inf when not known exactly */
     Py_ssize_t tx, ty; /* the cell the lazy search is aimed at (the first asked for); tx < 0: not yet */
+    double shift_d, shift_f; /* the grid part measured shift_d ahead along the heading, divided by shift_f */
 } LengthObject;
 
 static void Length_dealloc(LengthObject *self) {
@@ -2705,10 +2709,13 @@ static int Length_init(LengthObject *self, PyObject *args, PyObject *kwds) {
     if (self->use_grid) {
         PyObject *o_cl;
         Py_ssize_t source;
-        if (!PyArg_ParseTuple(o_grid, "Onnndddndd", &o_cl, &self->ny, &self->nx, &self->k, &self->add, &self->need,
-                              &self->cell, &source, &self->scale, &self->offset))
+        self->shift_d = 0.0;
+        self->shift_f = 1.0;
+        if (!PyArg_ParseTuple(o_grid, "Onnndddndd|dd", &o_cl, &self->ny, &self->nx, &self->k, &self->add, &self->need,
+                              &self->cell, &source, &self->scale, &self->offset, &self->shift_d, &self->shift_f))
             return -1;
-        if (self->ny <= 0 || self->nx <= 0 || self->k <= 0 || !(self->cell > 0.0)) {
+        if (self->ny <= 0 || self->nx <= 0 || self->k <= 0 || !(self->cell > 0.0) || !(self->shift_f >= 1.0) ||
+            !isfinite(self->shift_d)) {
             PyErr_SetString(PyExc_ValueError, "LengthHeuristic: bad grid arguments");
             return -1;
         }
@@ -2837,16 +2844,21 @@ static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
     return k->done[i] ? k->dist[i] : INFINITY;
 }
 
-/* The grid part of value for pose (x, y): max(0, d * scale - offset), +inf off the grid or unreachable;
- * -1.0 when memory ran out (the caller raises MemoryError). */
-static double length_grid_part(LengthObject *k, double x, double y) {
+/* The grid part of value for pose (x, y, psi): max(0, d * scale - offset), +inf off the grid or unreachable;
+ * -1.0 when memory ran out (the caller raises MemoryError).  With a shift (heuristics.ShiftedHeuristic): d at
+ * the point shift_d ahead along the heading, that value divided by shift_f. */
+static double length_grid_part(LengthObject *k, double x, double y, double psi) {
+    if (k->shift_d != 0.0) {
+        x += k->shift_d * cos(psi);
+        y += k->shift_d * sin(psi);
+    }
     const double fx = floor(x / k->cell), fy = floor(y / k->cell);
     if (!(fx >= 0.0 && fx < (double)k->cx && fy >= 0.0 && fy < (double)k->cy)) return INFINITY;
     const double d = length_grid_distance(k, (Py_ssize_t)fy * k->cx + (Py_ssize_t)fx);
     if (d == -1.0) return -1.0;
     double h = d * k->scale - k->offset;
     if (!(h > 0.0)) h = d == INFINITY ? INFINITY : 0.0;
-    return h;
+    return k->shift_d != 0.0 ? h / k->shift_f : h;
 }
 
 static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nargs, double *p, const char *name) {
@@ -2872,7 +2884,7 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
     double h = -INFINITY, v = 0.0;
     self->last_curve = -INFINITY;
     if (self->use_grid) {
-        h = length_grid_part(self, p[0], p[1]);
+        h = length_grid_part(self, p[0], p[1], p[2]);
         if (h == -1.0) return PyErr_NoMemory();
         if (h == INFINITY) return PyFloat_FromDouble(self->weight * h); /* max(rs, inf) */
     }
@@ -2897,7 +2909,7 @@ static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssiz
     if (!(self->weight > 0.0)) return PyFloat_FromDouble(-INFINITY);
     double h = 0.0;
     if (self->use_grid) {
-        h = length_grid_part(self, p[0], p[1]);
+        h = length_grid_part(self, p[0], p[1], p[2]);
         if (h == -1.0) return PyErr_NoMemory();
     }
     if (self->use_rs && h != INFINITY) {

@@ -272,7 +272,8 @@ class WeightedHeuristic(_Scalar):
 def compile_heuristic(h, kernels="auto"):
     """``h`` as one compiled object (:class:`~hastar_cli.native._kernels.LengthHeuristic`, whose ``value`` the
     search calls per pose) when it is one of the compositions the planner builds (Reeds-Shepp and / or
-    holonomic, Reeds-Shepp first under Max, optionally weighted) and the kernels can give its values
+    holonomic, the holonomic part possibly shifted (:class:`ShiftedHeuristic`), Reeds-Shepp first under Max,
+    optionally weighted) and the kernels can give its values
     (Reeds-Shepp: only when :func:`hastar_cli.planning.reeds_shepp._compiled_solver` is in use); otherwise ``h``."""
     lib = _kernels(kernels)
     if h is None or lib is None or not hasattr(lib, "LengthHeuristic"):
@@ -281,6 +282,10 @@ def compile_heuristic(h, kernels="auto"):
     if isinstance(inner, WeightedHeuristic):
         inner, weight = inner.h, inner.weight
     parts = list(inner.parts) if isinstance(inner, MaxHeuristic) else [inner]
+    shift: tuple[float, ...] = ()
+    if parts and isinstance(parts[-1], ShiftedHeuristic) and isinstance(parts[-1].h, HolonomicHeuristic):
+        shift = (parts[-1].d, parts[-1].factor)  # measured ahead of the rear axle: the grid part's shift
+        parts[-1] = parts[-1].h
     kinds = [type(p) for p in parts]
     if kinds not in ([ReedsSheppHeuristic], [HolonomicHeuristic], [ReedsSheppHeuristic, HolonomicHeuristic]):
         return h
@@ -296,7 +301,7 @@ def compile_heuristic(h, kernels="auto"):
             g = p.goal
             rs = (float(g[0]), float(g[1]), float(g[2]), float(p.radius), prog, len(prog), flip, rep)
         else:
-            grid = p.grid_args()
+            grid = p.grid_args() + shift
     return lib.LengthHeuristic(rs, grid, float(weight))
 
 

@@ -306,12 +306,14 @@ def test_bound_from_the_parent_never_above_the_value(seed, along, grid):
     kind=st.sampled_from(["reeds_shepp", "holonomic", "max"]),
     weight=st.sampled_from([None, 2.0, 1.7]),
     directions=st.sampled_from(["both", "forward", "reverse"]),
+    shift=st.sampled_from([None, 0.97]),
 )
-def test_compiled_heuristic_alike(seed, kind, weight, directions):
+def test_compiled_heuristic_alike(seed, kind, weight, directions, shift):
     from hastar_cli.planning.heuristics import (
         HolonomicHeuristic,
         MaxHeuristic,
         ReedsSheppHeuristic,
+        ShiftedHeuristic,
         WeightedHeuristic,
         compile_heuristic,
     )
@@ -322,7 +324,8 @@ def test_compiled_heuristic_alike(seed, kind, weight, directions):
     if kind in ("reeds_shepp", "max"):
         parts.append(ReedsSheppHeuristic(goal, float(rng.uniform(2, 6)), directions))
     if kind in ("holonomic", "max"):
-        parts.append(HolonomicHeuristic(occ, goal, 0.9, kernels=None))
+        hol = HolonomicHeuristic(occ, goal, 0.9, kernels=None)
+        parts.append(hol if shift is None else ShiftedHeuristic(hol, shift, 0.3))  # measured ahead of the axle
     h = parts[0] if len(parts) == 1 else MaxHeuristic(*parts)
     if weight is not None:
         h = WeightedHeuristic(h, weight)

@@ -9,8 +9,16 @@ import math
 import numpy as np
 import pytest
 
-from hastar_cli.planning.heuristics import ShiftedHeuristic
-from hastar_cli.planning.planner import CUT_OFF, SHIFT_BELOW, build_world, holonomic_point, plan, search_setup
+from hastar_cli.planning.heuristics import HolonomicHeuristic, ShiftedHeuristic
+from hastar_cli.planning.planner import (
+    CUT_OFF,
+    SHIFT_BELOW,
+    build_world,
+    heuristic_occupancy,
+    holonomic_point,
+    plan,
+    search_setup,
+)
 from hastar_cli.scenario.loader import scenario_from_data
 
 CAR = {"wheelbase": 2.896, "length": 4.878, "width": 1.935}
@@ -53,20 +61,27 @@ def test_a_door_narrower_than_the_car_is_proven_shut_at_once():
 def test_the_shifted_heuristic_never_exceeds_the_length_still_driven_along_a_found_path():
     """weight 1: at every row of a verified path the heuristic is at most the rear axle's length still to drive
     on that path (any path's, so the shortest one's too)."""
-    # planned with the default weight, the budget in expansions (never the clock: the heuristic runs
-    # interpreted for such cars); the bound checked unweighted
+    # planned with the default weight, the budget in expansions (never the clock, under CI's load); the bound
+    # checked unweighted, on the shifted part alone (as the planner builds it) and on the heuristic the search
+    # uses (compiled when the kernels are built: the Reeds-Shepp length and the shifted part in one object)
     sc = scenario_from_data(_lot(0.0, search_from="start", time_limit=3600.0, max_expansions=20000))
     result = plan(sc)
     assert result.success and result.verification.passed
     unweighted = scenario_from_data(_lot(0.0, heuristic_weight=1.0, search_from="start"))
     world = build_world(unweighted.to_problem())
-    h = search_setup(world, world.problem).heuristic
-    shifted = [p for p in getattr(h, "parts", [h]) if isinstance(p, ShiftedHeuristic)]
-    assert len(shifted) == 1
+    setup = search_setup(world, world.problem)
+    d, need = holonomic_point(world)
+    g = setup.goal
+    at = np.array([g[0] + d * math.cos(g[2]), g[1] + d * math.sin(g[2]), g[2]])
+    shifted = ShiftedHeuristic(
+        HolonomicHeuristic(heuristic_occupancy(world, need), at, need), d, world.vehicle.max_curvature
+    )
     rows = result.path
     step = np.abs(rows[:-1, 4]) * np.diff(rows[:, 0])
     left = np.concatenate([np.cumsum(step[::-1])[::-1], [0.0]])
     local = np.array([world.to_local(r[1:4]) for r in rows])
-    values = shifted[0](local)
+    values = shifted(local)
     assert np.all(values <= left + 1e-9), float((values - left).max())
     assert values[0] > 0.5 * left[0]  # and it sees the wall: far more than the 14 m straight line
+    used = np.array([setup.heuristic.value(*map(float, p)) for p in local])
+    assert np.all(used >= values - 1e-9) and np.all(used <= left + 1e-9)
