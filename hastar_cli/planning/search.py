@@ -905,22 +905,41 @@ def _build_tree(start: np.ndarray, nodes: _Nodes, local: np.ndarray) -> SearchTr
     tree.n_actions = nodes.column(10).tolist()
     tree.cost = nodes.column(3).tolist()
     tree.heuristic = nodes.column(4).tolist()
-    if n > 1:
-        par = parent[1:]
-        pr = nodes.column(9)[1:]
-        sx, sy, spsi = local[..., 0], local[..., 1], local[..., 2]
-        c = nodes.column(6)[par][:, None]
-        s = nodes.column(7)[par][:, None]
-        bx = poses[par, 0:1] + c * sx[pr] - s * sy[pr]
-        by = poses[par, 1:2] + s * sx[pr] + c * sy[pr]
-        bpsi = poses[par, 2:3] + spsi[pr]
-        br = np.stack([bx, by, bpsi], axis=2)  # (n-1, S+1, 3)
-        if nodes.cut:  # a partial branch stands still after its last sample m: rows past m repeat row m
-            ks = np.fromiter(nodes.cut.keys(), dtype=np.int64, count=len(nodes.cut)) - 1
-            ms = np.fromiter(nodes.cut.values(), dtype=np.int64, count=len(nodes.cut))
-            upto = np.minimum(np.arange(br.shape[1])[None, :], ms[:, None])
-            br[ks] = br[ks[:, None], upto]
-    else:
-        br = np.zeros((0, local.shape[1], 3))
+    br = np.empty((max(0, n - 1), local.shape[1], 3))
+    _branch_rows(nodes, local, br)
     tree.branch = BranchRows(br)
     return tree
+
+
+@cython.cfunc
+def _branch_rows(nodes: _Nodes, samp: cython.double[:, :, ::1], out: cython.double[:, :, ::1]) -> cython.int:
+    """out[k - 1] = node k's branch: its primitive's samples placed at its parent's pose (x + c u - s v,
+    y + s u + c v, psi + a), rows past a partial branch's last sample m repeating row m."""
+    S1: cython.Py_ssize_t = samp.shape[1]
+    k: cython.Py_ssize_t
+    j: cython.Py_ssize_t
+    jj: cython.Py_ssize_t
+    m: cython.Py_ssize_t
+    par: cython.Py_ssize_t
+    p: cython.Py_ssize_t
+    x0: cython.double
+    y0: cython.double
+    p0: cython.double
+    c: cython.double
+    s: cython.double
+    cut = nodes.cut
+    for k in range(1, nodes.n):
+        par = nodes.parent[k]
+        p = nodes.prim[k]
+        x0 = nodes.x[par]
+        y0 = nodes.y[par]
+        p0 = nodes.p[par]
+        c = nodes.cs[par]
+        s = nodes.sn[par]
+        m = cut.get(k, S1 - 1) if cut else S1 - 1
+        for j in range(S1):
+            jj = j if j <= m else m
+            out[k - 1, j, 0] = x0 + c * samp[p, jj, 0] - s * samp[p, jj, 1]
+            out[k - 1, j, 1] = y0 + s * samp[p, jj, 0] + c * samp[p, jj, 1]
+            out[k - 1, j, 2] = p0 + samp[p, jj, 2]
+    return 0
