@@ -1386,10 +1386,11 @@ static int fp_branch_tables(FootprintObject *k) {
  * clear, capped at K: m + 1 + j for the largest j with j * step < d - need.  A point of the rectangle moves
  * at most step from one checked pose to the next (a rigid motion moves no point farther than one of the
  * corners, |(R - I) a + t| being convex in a; fp_corner_move), so at most i * step from pose m to pose m + i,
- * and the rectangle there stays farther than d - i * step > need from the edge.  (step carries a relative
- * 1e-9 over the table's rounded-up moves, far above the rounding of this division.) */
-static inline Py_ssize_t fp_next(Py_ssize_t m, Py_ssize_t K, double d, double need, double step) {
-    const double r = (d - need) / step;
+ * and the rectangle there stays farther than d - i * step > need from the edge.  inv_step = 1 / step: (d -
+ * need) * inv_step is within a few ulps of the quotient, and step carries a relative 1e-9 over the table's
+ * rounded-up moves, far above that rounding. */
+static inline Py_ssize_t fp_next(Py_ssize_t m, Py_ssize_t K, double d, double need, double inv_step) {
+    const double r = (d - need) * inv_step;
     const Py_ssize_t j = r > 0.0 ? (r < (double)K ? (Py_ssize_t)r : K) : 0;
     return m + 1 + j < K ? m + 1 + j : K;
 }
@@ -1426,13 +1427,13 @@ static void fp_branches_core(FootprintObject *self, double x0, double y0, double
         n0 = 0;
     }
     for (Py_ssize_t p = 0; p < P; p++) {
-        const double step = self->bstep[p];
+        const double inv_step = 1.0 / self->bstep[p]; /* (a product per edge, not a division) */
         for (Py_ssize_t j = 0; j < K; j++) head[j] = -1;
         /* first the start pose's measurements (an edge proven clear of the whole branch is dropped) */
         int n = 0;
-        Py_ssize_t rest_next = fp_next(-1, K, rest0, need, step);
+        Py_ssize_t rest_next = fp_next(-1, K, rest0, need, inv_step);
         for (int i = 0; i < n0; i++) {
-            const Py_ssize_t next = fp_next(-1, K, start[i].d, need, step);
+            const Py_ssize_t next = fp_next(-1, K, start[i].d, need, inv_step);
             if (next >= K) continue;
             near[n] = start[i];
             link[n] = head[next];
@@ -1448,11 +1449,11 @@ static void fp_branches_core(FootprintObject *self, double x0, double y0, double
             if (k >= rest_next) { /* a new scan: its edges replace the ones followed so far */
                 double rest;
                 if (fp_pose_scan(self, px, py, c, s, &rest, near, FP_NEAR_MAX, &n)) break;
-                rest_next = fp_next(k, K, rest, need, step);
+                rest_next = fp_next(k, K, rest, need, inv_step);
                 for (Py_ssize_t j = k; j < K; j++) head[j] = -1;
                 int m = 0;
                 for (int i = 0; i < n; i++) {
-                    const Py_ssize_t next = fp_next(k, K, near[i].d, need, step);
+                    const Py_ssize_t next = fp_next(k, K, near[i].d, need, inv_step);
                     if (next >= K) continue;
                     near[m] = near[i];
                     link[m] = head[next];
@@ -1471,7 +1472,7 @@ static void fp_branches_core(FootprintObject *self, double x0, double y0, double
                         break;
                     }
                     near[i].d = v;
-                    const Py_ssize_t next = fp_next(k, K, v, need, step);
+                    const Py_ssize_t next = fp_next(k, K, v, need, inv_step);
                     if (next < K) {
                         link[i] = head[next];
                         head[next] = i;
