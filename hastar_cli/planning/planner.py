@@ -310,15 +310,7 @@ def _overlap(world: World, local: np.ndarray) -> str:
     if (inside := float(bounds_clearance(rect, world.local_bounds)[0])) < 0:
         return f"leaves the map by {-inside:.3f} m"
     body = shapely.Polygon(rect[0])
-    (bx0, by0), (bx1, by1) = rect[0].min(axis=0), rect[0].max(axis=0)
-    near = [  # only rings whose box meets the body's (a grid map holds thousands)
-        p
-        for p in world.polygons
-        if p[:, 0].min() <= bx1 and p[:, 0].max() >= bx0 and p[:, 1].min() <= by1 and p[:, 1].max() >= by0
-    ]
-    shapes = [shapely.Polygon(p) if len(p) >= 3 else shapely.LineString(p) for p in near]
-    shapes += [shapely.LinearRing(d) for d in _drawn(world) if len(d) >= 3]
-    hits = [g for g in shapes if g.is_valid and g.intersects(body)] or [g for g in shapes if g.intersects(body)]
+    hits = world.obstacles.meeting(body)  # the obstacles as verification sees them (STRtrees: a grid map's thousands)
     if not hits:
         return "touches an obstacle or the map edge"
     part = max((g.intersection(body) for g in hits), key=lambda g: (g.area, g.length))

@@ -163,6 +163,14 @@ class ObstacleSet:
         out[unique_ints(hit[0])] = True
         return out
 
+    def meeting(self, geom) -> list:
+        """The areas, then the linework, that meet the shapely geometry ``geom`` (each in index order)."""
+        out: list = []
+        for tree, items in ((self._area_tree, self.areas), (self._tree, self.lines)):
+            if tree is not None:
+                out += list(items[np.sort(tree.query(geom, predicate="intersects"))])
+        return out
+
     def distance(self, geoms: np.ndarray) -> np.ndarray:
         """Exact distance from each geometry to the obstacles: 0 inside an area, else to the nearest linework."""
         d = self.nearest(geoms)
