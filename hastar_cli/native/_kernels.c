@@ -14,6 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "buffers.h"
 
@@ -1618,10 +1621,9 @@ static inline double rs_rep(double a, int rep) {
 }
 
 static inline double rs_acos(double c) { /* reeds_shepp._acos */
+    if (fabs(c) > 1.0 + RS_DISC_EPS) return NAN; /* (what it returns there, without the call) */
     double cl = c < -1.0 ? -1.0 : (c > 1.0 ? 1.0 : c); /* np.clip; NaN stays NaN */
-    double out = acos(cl);
-    if (fabs(c) > 1.0 + RS_DISC_EPS) out = NAN;
-    return out;
+    return acos(cl);
 }
 
 /* One goal (x, y, phi already flipped when flip): every candidate's t, u, v, total; strided stores.
@@ -1630,80 +1632,171 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
  * candidate within slack of it are still computed exactly.
  * (loop) Only the minimum wanted (min_out, no t_out): returns as soon as scale * (the minimum so far) <= stop,
  * *min_out then a total whose scale * total <= stop (so is the minimum's); stop = -inf never stops early.
- * (lazyh) Two passes: every candidate's u and a lower bound of its total first (no atan2); then, when
- * pruning, the candidate of the smallest bound (usually the shortest word), and the others in program order,
- * each skipped when its bound exceeds the best total so far plus slack (so few atan2 are paid). */
+ * (lazyh) Two passes: every candidate's u and a lower bound of its total first (no atan2: rs_bound, from an
+ * estimate of t); then, when pruning, the candidate of the smallest bound, and the others whose bound is not
+ * above its total plus slack, each skipped if its bound is above the best total so far plus slack (in both
+ * directions a bound is within a few 1e-6 of its total: pass 2 computes one or two). */
 #define RS_MAXC 64
 /* A program with its straight-segment candidates (kind 0, most of them) also laid out column by column, so the
  * first pass over them runs as one loop the compiler vectorises (rs_straight_pass).  c0 = beta * beta - a2 (the
- * first two operations of the discriminant, in the same order), zt = z * 4 + transform. */
+ * first two operations of the discriminant, in the same order), zt = z * 4 + transform.  Candidates are
+ * numbered straight ones first (j < n0, program index k0[j]), then the others (kinds 1-3, k1[j - n0]); jk[k]:
+ * program index k's number. */
 typedef struct {
     const double *prog;
-    Py_ssize_t C, n0;
-    int k0[RS_MAXC], zt[RS_MAXC];
-    double c0[RS_MAXC], beta[RS_MAXC], sign[RS_MAXC], q13[RS_MAXC], q14[RS_MAXC], q15[RS_MAXC], q16[RS_MAXC],
-        q17[RS_MAXC];
+    Py_ssize_t C, n0, n1;
+    int k0[RS_MAXC], zt[RS_MAXC], k1[RS_MAXC], jk[RS_MAXC];
+    double c0[RS_MAXC], beta[RS_MAXC], sign[RS_MAXC], q3[RS_MAXC], q4[RS_MAXC], q5[RS_MAXC], q6[RS_MAXC],
+        q12[RS_MAXC], q13[RS_MAXC], q14[RS_MAXC], q15[RS_MAXC], q16[RS_MAXC], q17[RS_MAXC];
 } rs_plan;
 
 static void rs_plan_init(rs_plan *pl, const double *prog, Py_ssize_t C) { /* C <= RS_MAXC (rs_program) */
     pl->prog = prog;
     pl->C = C;
-    pl->n0 = 0;
+    pl->n0 = pl->n1 = 0;
     for (Py_ssize_t k = 0; k < C; k++) {
         const double *q = prog + RS_W * k;
-        if ((int)q[0] != 0) continue;
+        if ((int)q[0] != 0) {
+            pl->k1[pl->n1++] = (int)k;
+            continue;
+        }
         const Py_ssize_t j = pl->n0++;
         pl->k0[j] = (int)k;
         pl->zt[j] = (int)q[2] * 4 + (int)q[1];
         pl->c0[j] = q[7] * q[7] - q[8];
         pl->beta[j] = q[7];
         pl->sign[j] = q[9];
+        pl->q3[j] = q[3];
+        pl->q4[j] = q[4];
+        pl->q5[j] = q[5];
+        pl->q6[j] = q[6];
+        pl->q12[j] = q[12];
         pl->q13[j] = q[13];
         pl->q14[j] = q[14];
         pl->q15[j] = q[15];
         pl->q16[j] = q[16];
         pl->q17[j] = q[17];
     }
+    for (Py_ssize_t j = 0; j < pl->n0; j++) pl->jk[pl->k0[j]] = (int)j;
+    for (Py_ssize_t j = 0; j < pl->n1; j++) pl->jk[pl->k1[j]] = (int)(pl->n0 + j);
 }
 
 /* 2^52 + 2^51: (r + RS_RINT) - RS_RINT is r rounded to the nearest integer, ties to even (nearbyint in the
  * default rounding mode), for |r| < 2^51 */
 #define RS_RINT 6755399441055744.0
 
-/* rs_goal's first pass over the straight-segment candidates: u, and the lower bound of the total (see there;
- * +inf where u is NaN), from the transformed goals' r2 (r2f[z * 4 + tr]) and phi.  The operations of the scalar
- * pass, in its order (no FMA in this build: the same bits in vector registers); the rounding of w / 2 pi by
- * RS_RINT (|w| is a few hundred at most) gives nearbyint's integer. */
-MAPFAST_CLONES static void rs_straight_pass(const rs_plan *pl, const double *r2f, double phi, double *restrict uu,
-                                            double *restrict lb) {
+/* atan2(y, x) within RS_ATAN_ERR, without a libm call (a polynomial, so it vectorises), for rs_goal's bounds;
+ * 0 when |x| and |y| are both below 1e-200 (the caller tests that).  atan on [0, 1] is an odd polynomial of
+ * degree 15 fitted to it (its largest error, sampled at 2e7 points of [0, 1], 3.8e-8); the octant's
+ * reflections add a few ulps.  RS_ATAN_ERR allows 25 times that. */
+#define RS_ATAN_ERR 1e-6
+static inline double rs_atan2_approx(double y, double x) {
+    const double ax = fabs(x), ay = fabs(y), mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+    const double a = mx > 1e-200 ? mn / mx : 0.0, q = a * a;
+    const double p = a * (0.9999993355885218 +
+                          q * (-0.33329860804316813 +
+                               q * (0.19946565770204347 +
+                                    q * (-0.13908629830662622 +
+                                         q * (0.0964219753208728 +
+                                              q * (-0.055912324778275596 +
+                                                   q * (0.02186295414430328 + q * -0.004054565706394536)))))));
+    const double r1 = ay > ax ? RS_HALF_PI - p : p, r2 = x < 0.0 ? RS_PI - r1 : r1;
+    return y < 0.0 ? -r2 : r2;
+}
+
+/* |the representative of x mod 2 pi nearest 0| for |x| < 2^51 (RS_RINT: nearbyint's integer) */
+static inline double rs_wrap_abs(double x) {
+    const double r = x * (1.0 / RS_TWO_PI);
+    return fabs(x - RS_TWO_PI * ((r + RS_RINT) - RS_RINT));
+}
+
+/* A lower bound of a candidate's total from u, an estimate te of its t (within et of the t pass 2 computes,
+ * modulo 2 pi), alpha and w (v = rep(alpha t + w)): n_u |u| + const + (rep 0: |rep(te)| + |rep(alpha te + w)|,
+ * each within et of the true terms, since both are 1-Lipschitz and 2 pi-periodic in t (alpha = +-1), less 2 et,
+ * or d(w) when larger; rep 1, 2: the larger of d(w) and |wrap(te)| - et, as |rep(t)| >= |wrap(t)|), less 1e-9.  ok = 0: no estimate,
+ * d(w) alone (see rs_goal's pass 1). */
+static inline double rs_bound(double u, double n_u, double cst, double te, double et, double alpha, double w,
+                              int rep, int ok) {
+    const double dw = rs_wrap_abs(w);
+    const double tw = rs_wrap_abs(te);
+    const double full = tw + rs_wrap_abs(alpha * te + w) - 2.0 * et;
+    const double part = tw - et > dw ? tw - et : dw;
+    const double tv = !ok ? dw : (rep == 0 ? (full > dw ? full : dw) : part);
+    return n_u * fabs(u) + cst + tv - 1e-9;
+}
+
+/* rs_goal's first pass over the straight-segment candidates: u, and the lower bound of the total (rs_bound;
+ * +inf where u is NaN), from the transformed goals' r2, zr, zi (r2f[z * 4 + tr], ...) and phi.  u's operations
+ * are the scalar code's, in its order (no FMA in this build: the same bits in vector registers).
+ * t's estimate: pass 2's t = arg(z) - arg(b + i a) (z = zr + i zi of the candidate's z and transform, a and b
+ * atan2's arguments there) is the argument of z conj(b + i a) = dot + i cross (dot = zr b + zi a, cross = zi b -
+ * zr a) modulo 2 pi; their rounding moves that argument by a few ulps of a radian (|(dot, cross)| = |z| |b + i a|
+ * exactly), and rs_atan2_approx adds RS_ATAN_ERR at most.  No estimate when both are below 1e-200 (z or b + i a
+ * zero: atan2(0, 0)'s signed zeros decide pass 2's t). */
+MAPFAST_CLONES static void rs_straight_pass(const rs_plan *pl, const double *r2f, const double *zrf, const double *zif,
+                                            double phi, int rep, double *restrict uu, double *restrict lb) {
     const Py_ssize_t n = pl->n0;
-    double r2k[RS_MAXC];
-    for (Py_ssize_t j = 0; j < n; j++) r2k[j] = r2f[pl->zt[j]];
+    double r2k[RS_MAXC], zrk[RS_MAXC], zik[RS_MAXC];
+    for (Py_ssize_t j = 0; j < n; j++) {
+        r2k[j] = r2f[pl->zt[j]];
+        zrk[j] = zrf[pl->zt[j]];
+        zik[j] = zif[pl->zt[j]];
+    }
     const double *restrict c0 = pl->c0, *restrict beta = pl->beta, *restrict sign = pl->sign;
-    const double *restrict q13 = pl->q13, *restrict q14 = pl->q14, *restrict q15 = pl->q15;
+    const double *restrict q3 = pl->q3, *restrict q4 = pl->q4, *restrict q5 = pl->q5, *restrict q6 = pl->q6;
+    const double *restrict q12 = pl->q12, *restrict q13 = pl->q13, *restrict q14 = pl->q14, *restrict q15 = pl->q15;
     const double *restrict q16 = pl->q16, *restrict q17 = pl->q17;
     for (Py_ssize_t j = 0; j < n; j++) {
         double disc = c0[j] + r2k[j];
         disc = (disc < 0.0 && disc > -RS_DISC_EPS) ? 0.0 : disc;
         const double u = sign[j] * sqrt(disc) - beta[j];
         const double w = q13[j] * u + q14[j] * phi + q15[j];
-        const double r = w * (1.0 / RS_TWO_PI);
-        const double dw = fabs(w - RS_TWO_PI * ((r + RS_RINT) - RS_RINT));
-        const double b = q16[j] * fabs(u) + q17[j] + dw - 1e-9;
+        const double ay = q4[j] + u * q6[j], bx = q3[j] + u * q5[j];
+        const double dot = zrk[j] * bx + zik[j] * ay, cross = zik[j] * bx - zrk[j] * ay;
+        const int ok = fabs(dot) > 1e-200 || fabs(cross) > 1e-200;
+        const double te = rs_atan2_approx(cross, dot);
+        const double b = rs_bound(u, q16[j], q17[j], te, RS_ATAN_ERR, q12[j], w, rep, ok);
         uu[j] = u;
         lb[j] = u == u ? b : INFINITY;
     }
+}
+
+/* The smallest of l[0..C) (+inf if none is smaller), and the mask of those not above T (bit i: l[i]), C <= 64;
+ * with SSE2 (every x86-64) two at a time.  l holds no NaN. */
+static inline double rs_min(const double *l, Py_ssize_t C) {
+    double lo = INFINITY;
+    Py_ssize_t i = 0;
+#ifdef __SSE2__
+    __m128d m = _mm_set1_pd(INFINITY);
+    for (; i + 2 <= C; i += 2) m = _mm_min_pd(m, _mm_loadu_pd(l + i));
+    const double lo2 = _mm_cvtsd_f64(_mm_min_sd(m, _mm_unpackhi_pd(m, m)));
+    lo = lo2 < lo ? lo2 : lo;
+#endif
+    for (; i < C; i++) lo = l[i] < lo ? l[i] : lo;
+    return lo;
+}
+
+static inline uint64_t rs_not_above(const double *l, Py_ssize_t C, double T) {
+    uint64_t mask = 0;
+    Py_ssize_t i = 0;
+#ifdef __SSE2__
+    const __m128d t = _mm_set1_pd(T);
+    for (; i + 2 <= C; i += 2) mask |= (uint64_t)_mm_movemask_pd(_mm_cmpngt_pd(_mm_loadu_pd(l + i), t)) << i;
+#endif
+    for (; i < C; i++) mask |= (uint64_t)!(l[i] > T) << i;
+    return mask;
 }
 
 static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip, int rep,
                     double *t_out, double *u_out, double *v_out, double *tot_out, Py_ssize_t stride,
                     double *min_out, double slack, double stop, double scale) {
     const double *prog = pl->prog;
-    Py_ssize_t C = pl->C;
+    const Py_ssize_t C = pl->C, n0 = pl->n0;
     const int prune = slack >= 0.0;
     const double c = cos(phi), s = sin(phi);
-    /* sin and cos of P = (phi, -phi, phi, -phi): those of phi are c and s (the same libm calls) */
-    const double sn = sin(-phi), cn = cos(-phi);
+    /* sin and cos of P = (phi, -phi, phi, -phi): libm's sin is odd and its cos even, bit for bit (glibc computes
+     * both on |phi| and sets the sign), so those of -phi are -s and c */
+    const double sn = -s, cn = c;
     double X[4], Y[4], zr[2][4], zi[2][4], r2[2][4], th[2][4];
     X[0] = X[1] = x;
     X[2] = X[3] = x * c + y * s;
@@ -1725,37 +1818,42 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
 #define RS_TH(z, tr) (have_th[z][tr] ? th[z][tr] : (have_th[z][tr] = 1, th[z][tr] = atan2(zi[z][tr], zr[z][tr])))
     double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
     int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0}, have_u12[4] = {0, 0, 0, 0}, have_u0[4] = {0, 0, 0, 0};
-    double uk[RS_MAXC], lbk[RS_MAXC];
+    double uj[RS_MAXC], lbj[RS_MAXC]; /* by candidate number (rs_plan) */
     /* Pass 1: u, and (pruning) a lower bound of the total.  total = ((|t| + |v|) + n_u |u|) + const with
      * v = rep(alpha t + w), w = beta u + gamma phi + delta, alpha = +-1 (every program's), and t's rep
      * congruent to t mod 2 pi (rs_rep: up to its 1e-10 snap to 0), so |t| + |v| >= |v - alpha rep(t)| >= the
-     * distance d(w) from w to the nearest multiple of 2 pi, and total >= n_u |u| + const + d(w).  1e-9 comes
-     * off it (far more than the snaps and the rounding of both sides), so a candidate is skipped only when its
-     * total as computed is above the best total so far plus slack.  A candidate whose u is NaN (no such word
-     * for this goal) has a NaN total, which no minimum takes (fmin) and no caller reads: skipped.  The minimum
-     * does not depend on which other candidates were computed. */
-    Py_ssize_t first = -1;
+     * distance d(w) from w to the nearest multiple of 2 pi; with an estimate of t, |t| + |v| itself, less
+     * what the estimate may be off (rs_bound).  1e-9 more comes off (far more than the snaps and the rounding
+     * of both sides), so a candidate is skipped only when its total as computed is above the best total so far
+     * plus slack.  A candidate whose u is NaN (no such word for this
+     * goal) has a NaN total, which no minimum takes (fmin) and no caller reads: skipped.  The minimum does not
+     * depend on which other candidates were computed. */
     {
-        double r2f[8], uu[RS_MAXC], lb0[RS_MAXC];
+        double r2f[8], zrf[8], zif[8];
         for (int z = 0; z < 2; z++)
-            for (int tr = 0; tr < 4; tr++) r2f[z * 4 + tr] = r2[z][tr];
-        rs_straight_pass(pl, r2f, phi, uu, lb0);
-        for (Py_ssize_t j = 0; j < pl->n0; j++) {
-            uk[pl->k0[j]] = uu[j];
-            lbk[pl->k0[j]] = lb0[j];
-        }
+            for (int tr = 0; tr < 4; tr++) {
+                r2f[z * 4 + tr] = r2[z][tr];
+                zrf[z * 4 + tr] = zr[z][tr];
+                zif[z * 4 + tr] = zi[z][tr];
+            }
+        rs_straight_pass(pl, r2f, zrf, zif, phi, rep, uj, lbj);
     }
-    for (Py_ssize_t k = 0; k < C; k++) {
-        const double *q = prog + RS_W * k;
+    /* the other kinds' u (and, pruning, bound; t's estimate from pass 2's formulas with rs_atan2_approx for
+     * atan2, and for kind 3 sin u, cos u as sqrt(1 - c^2), c: c the clipped cosine whose acos u is, within
+     * 2e-8 of libm's near c = +-1; et allows for each) */
+    double tha[2][4], cu0[4];
+    int have_tha[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+#define RS_THA(z, tr) \
+    (have_tha[z][tr] ? tha[z][tr] : (have_tha[z][tr] = 1, tha[z][tr] = rs_atan2_approx(zi[z][tr], zr[z][tr])))
+    for (Py_ssize_t i = 0; i < pl->n1; i++) {
+        const double *q = prog + RS_W * pl->k1[i];
         const int kind = (int)q[0], tr = (int)q[1];
         double u;
-        if (kind == 0) {
-            u = uk[k]; /* and its bound: rs_straight_pass */
-        } else if (kind == 1) {
+        if (kind == 1) {
             if (!have_lrl[tr]) {
                 double qq = sqrt(r2[0][tr]) / 4.0;
                 if (qq > 1.0 && qq < 1.0 + RS_DISC_EPS) qq = 1.0;
-                lrl_a[tr] = 2.0 * asin(qq);
+                lrl_a[tr] = qq > 1.0 ? NAN : 2.0 * asin(qq); /* (asin's NaN, without the call) */
                 have_lrl[tr] = 1;
             }
             u = q[9] * lrl_a[tr] + q[10];
@@ -1774,42 +1872,62 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
                 u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
             } else {
                 if (!have_u0[tr]) {
-                    u0[tr] = rs_acos((20.0 - rr[tr] * rr[tr]) / 16.0);
+                    const double ca = (20.0 - rr[tr] * rr[tr]) / 16.0;
+                    u0[tr] = rs_acos(ca);
+                    cu0[tr] = ca < -1.0 ? -1.0 : (ca > 1.0 ? 1.0 : ca);
                     have_u0[tr] = 1;
                 }
                 u = j == 0 ? u0[tr] : -u0[tr];
             }
         }
-        uk[k] = u;
+        uj[n0 + i] = u;
         if (prune) {
-            if (t_out != NULL) tot_out[k * stride] = NAN; /* until computed */
             if (u != u) {
-                lbk[k] = INFINITY; /* never computed */
-                continue;
-            }
-            if (kind != 0) {
+                lbj[n0 + i] = INFINITY; /* never computed */
+            } else {
+                const int z = kind == 1 ? 0 : 1;
+                const int ok = fabs(zr[z][tr]) > 1e-200 || fabs(zi[z][tr]) > 1e-200;
+                double te, et = RS_ATAN_ERR;
+                if (kind == 1) {
+                    te = RS_THA(0, tr) + 0.5 * u + q[11];
+                } else if (kind == 2) {
+                    te = u + (RS_THA(1, tr) - RS_HALF_PI) + ((int)q[9] < 2 ? RS_PI : 0.0);
+                } else {
+                    const double su = sqrt(fmax(0.0, 1.0 - cu0[tr] * cu0[tr]));
+                    te = (RS_THA(1, tr) - RS_HALF_PI) + rs_atan2_approx(u < 0.0 ? -su : su, cu0[tr] - 2.0);
+                    et = 2.0 * RS_ATAN_ERR + 1e-7;
+                }
                 const double w = q[13] * u + q[14] * phi + q[15];
-                const double dw = fabs(w - RS_TWO_PI * nearbyint(w * (1.0 / RS_TWO_PI)));
-                lbk[k] = q[16] * fabs(u) + q[17] + dw - 1e-9;
+                lbj[n0 + i] = rs_bound(u, q[16], q[17], te, et, q[12], w, rep, ok);
             }
-            if (first < 0 || lbk[k] < lbk[first]) first = k;
         }
     }
-    if (prune && first < 0) C = 0; /* no word reaches this goal: NaN */
-    /* Pass 2: t, v and the total; pruning, the smallest bound's candidate first, then the others. */
-    double best = NAN;
-    for (Py_ssize_t n = prune ? -1 : 0; n < C; n++) {
-        Py_ssize_t k = n;
-        if (prune) {
-            if (n < 0)
-                k = first;
-            else if (n == first || lbk[n] > best + slack) /* (lbk: +inf for a NaN u) */
-                continue;
+#undef RS_THA
+    /* Pass 2: t, v and the total of the candidates in ord (candidate numbers).  Not pruning: all, in program
+     * order.  Pruning: the smallest bound's first; once its total is known, the others whose bound is not above
+     * it plus slack, each skipped if its bound is above the best total so far plus slack. */
+    Py_ssize_t ord[RS_MAXC], nord = 0;
+    if (prune) {
+        const double lo = rs_min(lbj, C);
+        if (lo < INFINITY) { /* else no word reaches this goal: NaN */
+            Py_ssize_t j = 0;
+            while (lbj[j] != lo) j++;
+            ord[0] = j; /* the first of the smallest */
+            nord = 1;
         }
-        if (n < 0 && first < 0) break; /* no word reaches this goal: NaN */
+        if (t_out != NULL)
+            for (Py_ssize_t k = 0; k < C; k++) tot_out[k * stride] = NAN; /* until computed */
+    } else {
+        for (Py_ssize_t k = 0; k < C; k++) ord[k] = pl->jk[k];
+        nord = C;
+    }
+    double best = NAN;
+    for (Py_ssize_t n = 0; n < nord; n++) {
+        const Py_ssize_t j = ord[n], k = j < n0 ? pl->k0[j] : pl->k1[j - n0];
+        if (prune && n > 0 && lbj[j] > best + slack) continue;
         const double *q = prog + RS_W * k;
         const int kind = (int)q[0], tr = (int)q[1];
-        const double u = uk[k], n_u = q[16], cst = q[17];
+        const double u = uj[j], n_u = q[16], cst = q[17];
         double t;
         if (kind == 0) {
             const int z = (int)q[2];
@@ -1835,6 +1953,11 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
         }
         best = fmin(best, total);
         if (t_out == NULL && scale * best <= stop) break;
+        if (prune && n == 0) { /* the others a skip test could pass, in candidate order (C <= 64 bits) */
+            const double T = best + slack;
+            uint64_t mask = rs_not_above(lbj, C, T) & ~((uint64_t)1 << j);
+            for (; mask != 0; mask &= mask - 1) ord[nord++] = __builtin_ctzll(mask);
+        }
     }
     if (min_out != NULL) *min_out = best;
 #undef RS_TH

@@ -244,17 +244,92 @@ def test_sample_spacing_and_cusps():
     assert ends[-1] == pytest.approx(PI)
 
 
-@pytest.mark.parametrize("directions", ["both", "forward", "reverse"])
-def test_compiled_lengths_equal_the_numpy_minimum_bit_for_bit(directions):
-    """The compiled length (which skips words whose lower bound -- |u| terms plus the distance of the heading
-    relation to a multiple of 2 pi -- already loses, and words with no solution) is numpy's full minimum, bit
-    for bit, over random goals near and far, headings on and off the axes, and the tangency cases."""
+def _compiled_solver_or_skip():
     from hastar_cli.native.kernels import KERNELS
     from hastar_cli.planning import reeds_shepp
 
     if KERNELS is None or not hasattr(KERNELS, "rs_lengths"):
         pytest.skip("hastar_cli.native._kernels not built")
-    solver = reeds_shepp._CompiledSolver(KERNELS)  # the kernel itself, whether or not its start-up probe passed
+    return reeds_shepp._CompiledSolver(KERNELS)  # the kernel itself, whether or not its start-up probe passed
+
+
+def _assert_lengths_are_the_full_minimum(solver, x, y, phi, directions):
+    """solver's pruned lengths (goal at the origin, radius 1) against numpy's minimum over every candidate."""
+    from hastar_cli.planning import reeds_shepp
+
+    poses = np.column_stack([x, y, phi])
+    goal = np.zeros(3)
+    xr, yr, pr, _ = reeds_shepp._relative(poses, goal, 1.0)
+    with np.errstate(all="ignore"):
+        want = reeds_shepp._min_lengths_numpy(xr, yr, pr, directions)
+    got = solver.lengths(poses, goal, 1.0, directions)
+    assert np.array_equal(np.isnan(want), np.isnan(got))
+    ok = ~np.isnan(want)
+    bad = np.flatnonzero(want[ok].view(np.int64) != got[ok].view(np.int64))
+    assert bad.size == 0, f"first differing pose {poses[ok][bad[0]]}: {want[ok][bad[0]]!r} != {got[ok][bad[0]]!r}"
+
+
+@pytest.mark.parametrize("directions", ["both", "forward", "reverse"])
+def test_compiled_lengths_at_degenerate_goals_are_the_full_minimum(directions):
+    """The compiled length skips a word when a lower bound of its length (from an estimate of its first arc,
+    good to 1e-6 rad) already loses.  Where that estimate is undefined or on a seam -- a circle centre on the
+    goal (the arc's angle is atan2(0, 0)), headings of exactly +-pi, goals on the start, goals a thousand radii
+    away or a billionth of one, straight ahead and behind -- the length is still the minimum over every word,
+    bit for bit."""
+    solver = _compiled_solver_or_skip()
+    rng = np.random.default_rng(11)
+    phi = rng.uniform(-PI, PI, 400)
+    phi[:40] = rng.choice([0.0, PI, -PI, PI / 2, -PI / 2], 40)
+    sgn = rng.choice([-1.0, 1.0], (400, 2))
+    # the start's turning circle centres at the goal's (relative to the start: (-+sin, 1 -+ cos) pattern)
+    cx = np.concatenate([sgn[:, 0] * np.sin(phi), sgn[:, 0] * np.sin(phi) * (1 + 1e-12)])
+    cy = np.concatenate([1.0 + sgn[:, 1] * np.cos(phi), 1.0 - sgn[:, 1] * np.cos(phi)])
+    ph = np.concatenate([phi, phi])
+    tiny = rng.uniform(-1e-9, 1e-9, (200, 2))
+    far = rng.uniform(-1e3, 1e3, (200, 2))
+    axis = np.column_stack([rng.uniform(-30, 30, 200), np.zeros(200)])
+    x = np.concatenate([cx, -cx, tiny[:, 0], far[:, 0], axis[:, 0], np.zeros(5)])
+    y = np.concatenate([cy, cy - 2.0, tiny[:, 1], far[:, 1], axis[:, 1], np.zeros(5)])
+    p = np.concatenate(
+        [
+            ph,
+            -ph,
+            rng.uniform(-PI, PI, 200),
+            rng.uniform(-PI, PI, 200),
+            rng.choice([0.0, PI, -PI], 200),
+            [0.0, PI, -PI, 1e-300, -1e-300],
+        ]
+    )
+    _assert_lengths_are_the_full_minimum(solver, x, y, p, directions)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(
+            st.floats(-40, 40, allow_nan=False),
+            st.floats(-40, 40, allow_nan=False),
+            st.floats(-PI, PI, allow_nan=False),
+        ),
+        min_size=1,
+        max_size=40,
+    ),
+    st.sampled_from(["both", "forward", "reverse"]),
+)
+def test_compiled_lengths_are_the_full_minimum_property(poses, directions):
+    solver = _compiled_solver_or_skip()
+    a = np.array(poses, dtype=float)
+    _assert_lengths_are_the_full_minimum(solver, a[:, 0], a[:, 1], a[:, 2], directions)
+
+
+@pytest.mark.parametrize("directions", ["both", "forward", "reverse"])
+def test_compiled_lengths_equal_the_numpy_minimum_bit_for_bit(directions):
+    """The compiled length (which skips words whose lower bound -- |u| terms plus an estimate of the arcs' --
+    already loses, and words with no solution) is numpy's full minimum, bit for bit, over random goals near
+    and far, headings on and off the axes, and the tangency cases."""
+    from hastar_cli.planning import reeds_shepp
+
+    solver = _compiled_solver_or_skip()
     rng = np.random.default_rng(7)
     n = 3000
     scale = rng.choice([0.05, 0.3, 1.0, 3.0, 10.0, 60.0], n)
