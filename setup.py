@@ -44,7 +44,14 @@ def extensions() -> list[Extension]:
     except ImportError:  # no Cython: the loop runs interpreted
         return exts
     core = [
-        Extension(path[:-3].replace("/", "."), sources=[path], extra_compile_args=FLAGS, optional=True)
+        Extension(
+            path[:-3].replace("/", "."),
+            sources=[path],
+            include_dirs=["hastar_cli/native"],  # length_api.h (the length heuristic's C interface)
+            depends=["hastar_cli/native/length_api.h", "hastar_cli/native/length_api.pxd"],
+            extra_compile_args=FLAGS,
+            optional=True,
+        )
         for path in PURE_PYTHON_CORE
     ]
     return exts + cythonize(

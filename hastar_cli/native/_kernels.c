@@ -19,6 +19,7 @@
 #endif
 
 #include "buffers.h"
+#include "length_api.h"
 
 /*
  * chebyshev_field(occupied: uint8[H*W], H, W, out: uint8[H*W])
@@ -3002,15 +3003,23 @@ static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nar
     return 0;
 }
 
-static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    double p[3];
-    if (length_args(self, args, nargs, p, "value") < 0) return NULL;
+/* value(x, y, psi) as a C double: -1.0 with an exception set when it fails (length_api.h's value) */
+static double length_value(PyObject *o, double x, double y, double psi) {
+    LengthObject *self = (LengthObject *)o;
+    if (self->prog == NULL && self->free == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
+        return -1.0;
+    }
+    const double p[3] = {x, y, psi};
     double h = -INFINITY, v = 0.0;
     self->last_curve = -INFINITY;
     if (self->use_grid) {
         h = length_grid_part(self, p[0], p[1], p[2]);
-        if (h == -1.0) return PyErr_NoMemory();
-        if (h == INFINITY) return PyFloat_FromDouble(self->weight * h); /* max(rs, inf) */
+        if (h == -1.0) {
+            PyErr_NoMemory();
+            return -1.0;
+        }
+        if (h == INFINITY) return self->weight * h; /* max(rs, inf) */
     }
     /* (loop) max(rs, h) is h once any candidate's length is <= h: the Reeds-Shepp search stops there */
     if (self->use_rs) {
@@ -3018,7 +3027,15 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
         if (v > h) self->last_curve = v; /* no early stop: the minimum over every candidate (NaN: none, -inf kept) */
     }
     if (self->use_grid) v = self->use_rs ? np_maximum(v, h) : h;
-    return PyFloat_FromDouble(self->weight * v);
+    return self->weight * v;
+}
+
+static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double p[3];
+    if (length_args(self, args, nargs, p, "value") < 0) return NULL;
+    const double v = length_value((PyObject *)self, p[0], p[1], p[2]);
+    if (v == -1.0 && PyErr_Occurred()) return NULL;
+    return PyFloat_FromDouble(v);
 }
 
 /* ===== loop: the search's cheap lower bound of value (hastar_cli/planning/search.py) ===== */
@@ -3026,25 +3043,33 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
  * part, with Reeds-Shepp the larger of it and of the straight-line distance to the goal and radius * the heading
  * change, rounded down).  value = weight * max(rs, grid) and rounding is
  * monotone, so weight * grid <= value as computed (weight > 0; with weight <= 0 the bound is -inf).  The
- * search compares it with a cell's best cost before paying for the Reeds-Shepp length. */
-static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    double p[5];
-    if (length_args(self, args, nargs, p, "bound") < 0) return NULL;
-    if (!(self->weight > 0.0)) return PyFloat_FromDouble(-INFINITY);
+ * search compares it with a cell's best cost before paying for the Reeds-Shepp length.  As a C double (length_api.h's
+ * bound): -1.0 with an exception set when it fails; with_parent: parent_curve and arc are given. */
+static double length_bound(PyObject *o, double x, double y, double psi, double parent_curve, double arc,
+                           int with_parent) {
+    LengthObject *self = (LengthObject *)o;
+    if (self->prog == NULL && self->free == NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
+        return -1.0;
+    }
+    if (!(self->weight > 0.0)) return -INFINITY;
     double h = 0.0;
     if (self->use_grid) {
-        h = length_grid_part(self, p[0], p[1], p[2]);
-        if (h == -1.0) return PyErr_NoMemory();
+        h = length_grid_part(self, x, y, psi);
+        if (h == -1.0) {
+            PyErr_NoMemory();
+            return -1.0;
+        }
     }
     if (self->use_rs && h != INFINITY) {
         /* a Reeds-Shepp curve is no shorter than the straight line between its ends.  The computed length can
          * fall short of the true one by the tangency fixes (a discriminant in (-1e-10, 0) read as 0, an acos
          * argument within 1e-10 of +-1 clamped: ~1e-5 radius at most) and by rounding (~1e-13 relative); this
          * takes off 1e-3 radius and a relative 1e-9, far more than both. */
-        const double d = hypot(self->gx - p[0], self->gy - p[1]);
+        const double d = hypot(self->gx - x, self->gy - y);
         /* (lazyh) nor shorter than radius * the heading change (its curvature is at most 1 / radius: every
          * radian of heading costs radius metres of arc), the change taken the short way round (mod 2 pi) */
-        const double turn = fabs(np_remainder(self->gp - p[2] + RS_PI, RS_TWO_PI) - RS_PI) * self->radius;
+        const double turn = fabs(np_remainder(self->gp - psi + RS_PI, RS_TWO_PI) - RS_PI) * self->radius;
         double e = (d > turn ? d : turn) * (1.0 - 1e-9) - 1e-3 * self->radius;
         /* (loop) nor shorter than the parent's Reeds-Shepp length less the arc from the parent to this pose
          * (bound's 4th and 5th arguments; last_curve of the parent's value call, and the rear axle's arc length):
@@ -3053,15 +3078,33 @@ static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssiz
          * length, which is symmetric (both directions only: curve_radius is 0 otherwise).  Both computed
          * lengths may differ from the true ones by the tangency fixes and rounding (see above): 2e-3 radius
          * and a relative 1e-9 come off, far more than both. */
-        if (nargs == 5 && self->rep == 0 && !self->flip && p[3] > -INFINITY) {
-            const double f = p[3] * (1.0 - 1e-9) - p[4] * (1.0 + 1e-9) - 2e-3 * self->radius;
+        if (with_parent && self->rep == 0 && !self->flip && parent_curve > -INFINITY) {
+            const double f = parent_curve * (1.0 - 1e-9) - arc * (1.0 + 1e-9) - 2e-3 * self->radius;
             if (f > e) e = f;
         }
         if (e > h) h = e;
     }
-    return PyFloat_FromDouble(self->weight * h);
+    return self->weight * h;
 }
 /* ===== end loop ===== */
+
+static PyObject *Length_bound(LengthObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double p[5];
+    if (length_args(self, args, nargs, p, "bound") < 0) return NULL;
+    const double b = length_bound((PyObject *)self, p[0], p[1], p[2], nargs == 5 ? p[3] : 0.0,
+                                  nargs == 5 ? p[4] : 0.0, nargs == 5);
+    if (b == -1.0 && PyErr_Occurred()) return NULL;
+    return PyFloat_FromDouble(b);
+}
+
+static double length_last_curve(PyObject *o) { return ((LengthObject *)o)->last_curve; }
+
+static hastar_length_api length_api = {length_value, length_bound, length_last_curve};
+
+/* the C interface's table (length_api.h), for the compiled search loop */
+static PyObject *Length_c_api(LengthObject *self, void *closure) {
+    return PyCapsule_New(&length_api, HASTAR_LENGTH_API_NAME, NULL);
+}
 
 static PyObject *Length_settled(LengthObject *self, void *closure) { return PyLong_FromSsize_t(self->settled); }
 static PyObject *Length_last_curve(LengthObject *self, void *closure) { return PyFloat_FromDouble(self->last_curve); }
@@ -3076,6 +3119,8 @@ static PyGetSetDef Length_getset[] = {
      "the Reeds-Shepp length (m) the last value() call computed in full, -inf when it did not", NULL},
     {"curve_radius", (getter)Length_curve_radius, NULL,
      "bound's (parent_curve, arc) term holds for arcs of at most 1 / curve_radius curvature; 0: not used", NULL},
+    {"_c_api", (getter)Length_c_api, NULL, "a capsule of value, bound and last_curve as C functions (length_api.h)",
+     NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 

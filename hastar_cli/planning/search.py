@@ -54,6 +54,13 @@ except ImportError:  # interpreted without Cython installed
 
 if cython.compiled:
     from cython.cimports.cpython.exc import PyErr_CheckSignals
+    from cython.cimports.hastar_cli.native.length_api import (
+        hastar_length_api,
+        hastar_length_api_of,
+        hastar_length_bound,
+        hastar_length_last_curve,
+        hastar_length_value,
+    )
     from cython.cimports.libc.math import cos, fabs, floor, hypot, sin
 else:
     from math import cos, fabs, floor, hypot, sin
@@ -585,6 +592,16 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
     bound = getattr(heuristic, "bound", None) if quad is None else None
     has_bound: cython.bint = bound is not None
     value = heuristic.value  # bound methods looked up once (a lookup per call was a tenth of a child's cost)
+    # Compiled, the compiled length heuristic's value, bound and last_curve are called as C functions when it
+    # has them (hastar_cli/native/length_api.h): the same numbers, without a Python float made or parsed per call
+    # (those were a tenth of the search's instructions).
+    api: cython.pointer[hastar_length_api]
+    has_api: cython.bint = False
+    if cython.compiled:
+        api = cython.NULL
+        if quad is None:
+            api = hastar_length_api_of(heuristic)
+        has_api = api != cython.NULL
     first_hits = checker.first_hits
     free_list = checker.free_list
     # With a Reeds-Shepp length in the heuristic, a child's is at least its parent's less the arc between them
@@ -746,14 +763,21 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
             c_na = k_a * na_child
             b = best_cost.get(ex, ey, ep)  # the cell's best J so far (looked up once)
             if has_bound:
-                if has_floor:
+                if has_api:
+                    lb = hastar_length_bound(api, heuristic, ex, ey, ep, curve_parent, arc_v[p] * m, has_floor)
+                elif has_floor:
                     lb = bound(ex, ey, ep, curve_parent, arc_v[p] * m)  # type: ignore[misc]  # has_bound: not None
                 else:
                     lb = bound(ex, ey, ep)  # type: ignore[misc]
                 if lb == INF or b <= lb + c_na + g:
                     pruned += 1  # as the value would (rounding is monotone: lb + c_na + g <= J)
                     continue
-            h = quad.value(ex, ey, ep) if quad is not None else value(ex, ey, ep)
+            if quad is not None:
+                h = quad.value(ex, ey, ep)
+            elif has_api:
+                h = hastar_length_value(api, heuristic, ex, ey, ep)
+            else:
+                h = value(ex, ey, ep)
             if h == INF:
                 pruned += 1  # the goal cannot be reached from there
                 continue
@@ -763,7 +787,10 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
                 continue
             best_cost.put(ex, ey, ep, j_cost)
             new = nodes.add(ex, ey, ep, node, p, na_child, j_cost, h, g, dir_v[p])
-            nodes.curve[new] = float(heuristic.last_curve) if has_floor else -INF
+            if has_floor:
+                nodes.curve[new] = hastar_length_last_curve(api, heuristic) if has_api else float(heuristic.last_curve)
+            else:
+                nodes.curve[new] = -INF
             if m < S:
                 nodes.cut[new] = m
             collision_free += 1
