@@ -1633,10 +1633,10 @@ static inline double rs_acos(double c) { /* reeds_shepp._acos */
  * candidate within slack of it are still computed exactly.
  * (loop) Only the minimum wanted (min_out, no t_out): returns as soon as scale * (the minimum so far) <= stop,
  * *min_out then a total whose scale * total <= stop (so is the minimum's); stop = -inf never stops early.
- * (lazyh) Two passes: every candidate's u and a lower bound of its total first (no atan2: rs_bound, from an
- * estimate of t); then, when pruning, the candidate of the smallest bound, and the others whose bound is not
- * above its total plus slack, each skipped if its bound is above the best total so far plus slack (in both
- * directions a bound is within a few 1e-6 of its total: pass 2 computes one or two). */
+ * (lazyh) Two passes: every candidate's u and a lower bound of its total first (no atan2: rs_tv_both and
+ * rs_tv_one, from an estimate of t); then, when pruning, the candidate of the smallest bound, and the others whose
+ * bound is not above its total plus slack, each skipped if its bound is above the best total so far plus slack
+ * (in both directions a bound is within a few 1e-6 of its total: pass 2 computes one or two). */
 #define RS_MAXC 64
 /* A program with its straight-segment candidates (kind 0, most of them) also laid out column by column, so the
  * first pass over them runs as one loop the compiler vectorises (rs_straight_pass).  c0 = beta * beta - a2 (the
@@ -1687,13 +1687,15 @@ static void rs_plan_init(rs_plan *pl, const double *prog, Py_ssize_t C) { /* C <
 #define RS_RINT 6755399441055744.0
 
 /* atan2(y, x) within RS_ATAN_ERR, without a libm call (a polynomial, so it vectorises), for rs_goal's bounds;
- * 0 when |x| and |y| are both below 1e-200 (the caller tests that).  atan on [0, 1] is an odd polynomial of
- * degree 15 fitted to it (its largest error, sampled at 2e7 points of [0, 1], 3.8e-8); the octant's
- * reflections add a few ulps.  RS_ATAN_ERR allows 25 times that. */
+ * 0 when |x| and |y| are both below 1e-290 (0 / 0, or too few digits left to tell an angle: rs_tv_both and
+ * rs_tv_one are bounds with 0, see there).  atan on [0, 1] is an odd polynomial of degree 15 fitted to it (its
+ * largest error, sampled at 2e7 points of [0, 1], 3.8e-8); the octant's reflections add a few ulps.  RS_ATAN_ERR
+ * allows 25 times that. */
 #define RS_ATAN_ERR 1e-6
 static inline double rs_atan2_approx(double y, double x) {
     const double ax = fabs(x), ay = fabs(y), mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-    const double a = mx > 1e-200 ? mn / mx : 0.0, q = a * a;
+    const int ok = mx >= 1e-290;
+    const double a = ok ? mn / mx : 0.0, q = a * a;
     const double p = a * (0.9999993355885218 +
                           q * (-0.33329860804316813 +
                                q * (0.19946565770204347 +
@@ -1701,8 +1703,8 @@ static inline double rs_atan2_approx(double y, double x) {
                                          q * (0.0964219753208728 +
                                               q * (-0.055912324778275596 +
                                                    q * (0.02186295414430328 + q * -0.004054565706394536)))))));
-    const double r1 = ay > ax ? RS_HALF_PI - p : p, r2 = x < 0.0 ? RS_PI - r1 : r1;
-    return y < 0.0 ? -r2 : r2;
+    const double r1 = ay > ax ? RS_HALF_PI - p : p, r2 = x < 0.0 ? RS_PI - r1 : r1, r3 = y < 0.0 ? -r2 : r2;
+    return ok ? r3 : 0.0;
 }
 
 /* |the representative of x mod 2 pi nearest 0| for |x| < 2^51 (RS_RINT: nearbyint's integer) */
@@ -1711,29 +1713,35 @@ static inline double rs_wrap_abs(double x) {
     return fabs(x - RS_TWO_PI * ((r + RS_RINT) - RS_RINT));
 }
 
-/* A lower bound of a candidate's total from u, an estimate te of its t (within et of the t pass 2 computes,
- * modulo 2 pi), alpha and w (v = rep(alpha t + w)): n_u |u| + const + (rep 0: |rep(te)| + |rep(alpha te + w)|,
- * each within et of the true terms, since both are 1-Lipschitz and 2 pi-periodic in t (alpha = +-1), less 2 et,
- * or d(w) when larger; rep 1, 2: the larger of d(w) and |wrap(te)| - et, as |rep(t)| >= |wrap(t)|), less 1e-9.  ok = 0: no estimate,
- * d(w) alone (see rs_goal's pass 1). */
-static inline double rs_bound(double u, double n_u, double cst, double te, double et, double alpha, double w,
-                              int rep, int ok) {
-    const double dw = rs_wrap_abs(w);
-    const double tw = rs_wrap_abs(te);
-    const double full = tw + rs_wrap_abs(alpha * te + w) - 2.0 * et;
-    const double part = tw - et > dw ? tw - et : dw;
-    const double tv = !ok ? dw : (rep == 0 ? (full > dw ? full : dw) : part);
-    return n_u * fabs(u) + cst + tv - 1e-9;
+/* A lower bound of |t| + |v| (v = rep(alpha t + w), alpha = +-1) from an estimate te of t within et of the t
+ * pass 2 computes, modulo 2 pi, less et's share (the caller takes 1e-9 more off).  rep 0: |rep(te)| +
+ * |rep(alpha te + w)|: both terms are 1-Lipschitz and 2 pi-periodic in t, so each is within et of the true one.
+ * rep 1, 2 (one direction): the larger of d(w) (the distance from w to the nearest multiple of 2 pi: |t| + |v|
+ * >= |v - alpha rep(t)| >= d(w)) and |wrap(te)| - et (|rep(t)| >= |wrap(t)|).  With te = 0 (no estimate) both
+ * stay bounds whatever t is: d(w) - 2 et <= |wrap(t)| + |wrap(alpha t + w)| by the triangle inequality. */
+static inline double rs_tv_both(double te, double et, double alpha, double w) {
+    return rs_wrap_abs(te) + rs_wrap_abs(alpha * te + w) - 2.0 * et;
 }
 
-/* rs_goal's first pass over the straight-segment candidates: u, and the lower bound of the total (rs_bound;
- * +inf where u is NaN), from the transformed goals' r2, zr, zi (r2f[z * 4 + tr], ...) and phi.  u's operations
- * are the scalar code's, in its order (no FMA in this build: the same bits in vector registers).
- * t's estimate: pass 2's t = arg(z) - arg(b + i a) (z = zr + i zi of the candidate's z and transform, a and b
- * atan2's arguments there) is the argument of z conj(b + i a) = dot + i cross (dot = zr b + zi a, cross = zi b -
- * zr a) modulo 2 pi; their rounding moves that argument by a few ulps of a radian (|(dot, cross)| = |z| |b + i a|
- * exactly), and rs_atan2_approx adds RS_ATAN_ERR at most.  No estimate when both are below 1e-200 (z or b + i a
- * zero: atan2(0, 0)'s signed zeros decide pass 2's t). */
+static inline double rs_tv_one(double te, double et, double w) {
+    const double dw = rs_wrap_abs(w), tw = rs_wrap_abs(te) - et;
+    return tw > dw ? tw : dw;
+}
+
+/* rs_goal's first pass over the straight-segment candidates: u, and the lower bound of the total (n_u |u| +
+ * const + rs_tv_*, less 1e-9; +inf where u is NaN), from the transformed goals' r2, zr, zi (r2f[z * 4 + tr], ...)
+ * and phi.  u's operations are the scalar code's, in its order (no FMA in this build: the same bits in vector
+ * registers).  t's estimate: pass 2's t = arg(z) - arg(b + i a) (z = zr + i zi of the candidate's z and
+ * transform, a and b atan2's arguments there) is the argument of z conj(b + i a) = dot + i cross (dot = zr b +
+ * zi a, cross = zi b - zr a) modulo 2 pi; their rounding moves that argument by a few ulps of a radian
+ * (|(dot, cross)| = |z| |b + i a| exactly), and rs_atan2_approx adds RS_ATAN_ERR at most. */
+#define RS_STRAIGHT_U                                                                                                \
+    double disc = c0[j] + r2k[j];                                                                                    \
+    disc = (disc < 0.0 && disc > -RS_DISC_EPS) ? 0.0 : disc;                                                         \
+    const double u = sign[j] * sqrt(disc) - beta[j];                                                                 \
+    const double w = q13[j] * u + q14[j] * phi + q15[j];                                                             \
+    const double ay = q4[j] + u * q6[j], bx = q3[j] + u * q5[j];                                                     \
+    const double te = rs_atan2_approx(zik[j] * bx - zrk[j] * ay, zrk[j] * bx + zik[j] * ay);
 MAPFAST_CLONES static void rs_straight_pass(const rs_plan *pl, const double *r2f, const double *zrf, const double *zif,
                                             double phi, int rep, double *restrict uu, double *restrict lb) {
     const Py_ssize_t n = pl->n0;
@@ -1747,20 +1755,23 @@ MAPFAST_CLONES static void rs_straight_pass(const rs_plan *pl, const double *r2f
     const double *restrict q3 = pl->q3, *restrict q4 = pl->q4, *restrict q5 = pl->q5, *restrict q6 = pl->q6;
     const double *restrict q12 = pl->q12, *restrict q13 = pl->q13, *restrict q14 = pl->q14, *restrict q15 = pl->q15;
     const double *restrict q16 = pl->q16, *restrict q17 = pl->q17;
-    for (Py_ssize_t j = 0; j < n; j++) {
-        double disc = c0[j] + r2k[j];
-        disc = (disc < 0.0 && disc > -RS_DISC_EPS) ? 0.0 : disc;
-        const double u = sign[j] * sqrt(disc) - beta[j];
-        const double w = q13[j] * u + q14[j] * phi + q15[j];
-        const double ay = q4[j] + u * q6[j], bx = q3[j] + u * q5[j];
-        const double dot = zrk[j] * bx + zik[j] * ay, cross = zik[j] * bx - zrk[j] * ay;
-        const int ok = fabs(dot) > 1e-200 || fabs(cross) > 1e-200;
-        const double te = rs_atan2_approx(cross, dot);
-        const double b = rs_bound(u, q16[j], q17[j], te, RS_ATAN_ERR, q12[j], w, rep, ok);
-        uu[j] = u;
-        lb[j] = u == u ? b : INFINITY;
+    if (rep == 0) {
+        for (Py_ssize_t j = 0; j < n; j++) {
+            RS_STRAIGHT_U
+            const double b = q16[j] * fabs(u) + q17[j] + rs_tv_both(te, RS_ATAN_ERR, q12[j], w) - 1e-9;
+            uu[j] = u;
+            lb[j] = u == u ? b : INFINITY;
+        }
+    } else {
+        for (Py_ssize_t j = 0; j < n; j++) {
+            RS_STRAIGHT_U
+            const double b = q16[j] * fabs(u) + q17[j] + rs_tv_one(te, RS_ATAN_ERR, w) - 1e-9;
+            uu[j] = u;
+            lb[j] = u == u ? b : INFINITY;
+        }
     }
 }
+#undef RS_STRAIGHT_U
 
 /* The smallest of l[0..C) (+inf if none is smaller), and the mask of those not above T (bit i: l[i]), C <= 64;
  * with SSE2 (every x86-64) two at a time.  l holds no NaN. */
@@ -1823,12 +1834,12 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
     /* Pass 1: u, and (pruning) a lower bound of the total.  total = ((|t| + |v|) + n_u |u|) + const with
      * v = rep(alpha t + w), w = beta u + gamma phi + delta, alpha = +-1 (every program's), and t's rep
      * congruent to t mod 2 pi (rs_rep: up to its 1e-10 snap to 0), so |t| + |v| >= |v - alpha rep(t)| >= the
-     * distance d(w) from w to the nearest multiple of 2 pi; with an estimate of t, |t| + |v| itself, less
-     * what the estimate may be off (rs_bound).  1e-9 more comes off (far more than the snaps and the rounding
-     * of both sides), so a candidate is skipped only when its total as computed is above the best total so far
-     * plus slack.  A candidate whose u is NaN (no such word for this
-     * goal) has a NaN total, which no minimum takes (fmin) and no caller reads: skipped.  The minimum does not
-     * depend on which other candidates were computed. */
+     * distance d(w) from w to the nearest multiple of 2 pi; with an estimate of t, |t| + |v| itself, less what
+     * the estimate may be off (rs_tv_both, rs_tv_one).  1e-9 more comes off (far more than the snaps and the
+     * rounding of both sides), so a candidate is skipped only when its total as computed is above the best total
+     * so far plus slack.  A candidate whose u is NaN (no such word for this goal) has a NaN total, which no
+     * minimum takes (fmin) and no caller reads: skipped.  The minimum does not depend on which other candidates
+     * were computed. */
     {
         double r2f[8], zrf[8], zif[8];
         for (int z = 0; z < 2; z++)
@@ -1886,10 +1897,11 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
             if (u != u) {
                 lbj[n0 + i] = INFINITY; /* never computed */
             } else {
-                const int z = kind == 1 ? 0 : 1;
-                const int ok = fabs(zr[z][tr]) > 1e-200 || fabs(zi[z][tr]) > 1e-200;
                 double te, et = RS_ATAN_ERR;
-                if (kind == 1) {
+                const int z = kind == 1 ? 0 : 1;
+                if (!(fmax(fabs(zr[z][tr]), fabs(zi[z][tr])) >= 1e-290)) {
+                    te = 0.0; /* no estimate of its argument (rs_atan2_approx's rule) */
+                } else if (kind == 1) {
                     te = RS_THA(0, tr) + 0.5 * u + q[11];
                 } else if (kind == 2) {
                     te = u + (RS_THA(1, tr) - RS_HALF_PI) + ((int)q[9] < 2 ? RS_PI : 0.0);
@@ -1899,7 +1911,8 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
                     et = 2.0 * RS_ATAN_ERR + 1e-7;
                 }
                 const double w = q[13] * u + q[14] * phi + q[15];
-                lbj[n0 + i] = rs_bound(u, q[16], q[17], te, et, q[12], w, rep, ok);
+                const double tv = rep == 0 ? rs_tv_both(te, et, q[12], w) : rs_tv_one(te, et, w);
+                lbj[n0 + i] = q[16] * fabs(u) + q[17] + tv - 1e-9;
             }
         }
     }
