@@ -1828,8 +1828,11 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
      * no transcendental call: th (the arguments of zm, zp), LRL's a, the roots of the LRLR words. */
     int have_th[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
 #define RS_TH(z, tr) (have_th[z][tr] ? th[z][tr] : (have_th[z][tr] = 1, th[z][tr] = atan2(zi[z][tr], zr[z][tr])))
-    double lrl_a[4], rr[4], u1[4], u2[4], u0[4];
-    int have_lrl[4] = {0, 0, 0, 0}, have_r[4] = {0, 0, 0, 0}, have_u12[4] = {0, 0, 0, 0}, have_u0[4] = {0, 0, 0, 0};
+    /* per transform, for the other kinds: LRL's a (kind 1), the LRLR words' roots u1, u2 (kind 2) and u0 with its
+     * clipped cosine cu0 (kind 3), and (pruning) the estimates of the arguments of zm (tha0) and zp (tha1) and of
+     * kind 3's atan2(sin u0, cos u0 - 2) (a3), each computed once for a transform that has such candidates */
+    double lrl_a[4], u1[4], u2[4], u0[4], tha0[4], tha1[4], a3[4];
+    int have1[4] = {0, 0, 0, 0}, have2[4] = {0, 0, 0, 0}, none1[4] = {0, 0, 0, 0};
     double uj[RS_MAXC], lbj[RS_MAXC]; /* by candidate number (rs_plan) */
     /* Pass 1: u, and (pruning) a lower bound of the total.  total = ((|t| + |v|) + n_u |u|) + const with
      * v = rep(alpha t + w), w = beta u + gamma phi + delta, alpha = +-1 (every program's), and t's rep
@@ -1852,44 +1855,47 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
     }
     /* the other kinds' u (and, pruning, bound; t's estimate from pass 2's formulas with rs_atan2_approx for
      * atan2, and for kind 3 sin u, cos u as sqrt(1 - c^2), c: c the clipped cosine whose acos u is, within
-     * 2e-8 of libm's near c = +-1; et allows for each) */
-    double tha[2][4], cu0[4];
-    int have_tha[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
-#define RS_THA(z, tr) \
-    (have_tha[z][tr] ? tha[z][tr] : (have_tha[z][tr] = 1, tha[z][tr] = rs_atan2_approx(zi[z][tr], zr[z][tr])))
+     * 2e-8 of libm's near c = +-1; et allows for each; 0 where an argument has no estimate, see
+     * rs_atan2_approx) */
     for (Py_ssize_t i = 0; i < pl->n1; i++) {
         const double *q = prog + RS_W * pl->k1[i];
         const int kind = (int)q[0], tr = (int)q[1];
-        double u;
+        double u, te, et = RS_ATAN_ERR;
         if (kind == 1) {
-            if (!have_lrl[tr]) {
+            if (!have1[tr]) {
                 double qq = sqrt(r2[0][tr]) / 4.0;
                 if (qq > 1.0 && qq < 1.0 + RS_DISC_EPS) qq = 1.0;
                 lrl_a[tr] = qq > 1.0 ? NAN : 2.0 * asin(qq); /* (asin's NaN, without the call) */
-                have_lrl[tr] = 1;
+                tha0[tr] = prune ? rs_atan2_approx(zi[0][tr], zr[0][tr]) : 0.0;
+                have1[tr] = 1;
             }
             u = q[9] * lrl_a[tr] + q[10];
+            const int none = fabs(zr[0][tr]) < 1e-290 && fabs(zi[0][tr]) < 1e-290; /* rs_atan2_approx's 0 */
+            te = none ? 0.0 : tha0[tr] + 0.5 * u + q[11];
         } else {
-            if (!have_r[tr]) {
-                rr[tr] = sqrt(r2[1][tr]);
-                have_r[tr] = 1;
+            if (!have2[tr]) {
+                const double rr = sqrt(r2[1][tr]), ca = (20.0 - rr * rr) / 16.0;
+                u1[tr] = rs_acos((2.0 + rr) / 4.0);
+                u2[tr] = rs_acos((2.0 - rr) / 4.0);
+                u0[tr] = rs_acos(ca);
+                if (prune) {
+                    const double cu = ca < -1.0 ? -1.0 : (ca > 1.0 ? 1.0 : ca), su2 = 1.0 - cu * cu;
+                    none1[tr] = fabs(zr[1][tr]) < 1e-290 && fabs(zi[1][tr]) < 1e-290; /* rs_atan2_approx's 0 */
+                    tha1[tr] = rs_atan2_approx(zi[1][tr], zr[1][tr]) - RS_HALF_PI;
+                    a3[tr] = rs_atan2_approx(sqrt(su2 > 0.0 ? su2 : 0.0), cu - 2.0);
+                } else {
+                    tha1[tr] = a3[tr] = 0.0; /* (no bound wanted) */
+                }
+                have2[tr] = 1;
             }
-            const int j = (int)q[9];
+            const int j = (int)q[9], none = none1[tr];
             if (kind == 2) {
-                if (!have_u12[tr]) {
-                    u1[tr] = rs_acos((2.0 + rr[tr]) / 4.0);
-                    u2[tr] = rs_acos((2.0 - rr[tr]) / 4.0);
-                    have_u12[tr] = 1;
-                }
                 u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
+                te = none ? 0.0 : u + tha1[tr] + (j < 2 ? RS_PI : 0.0);
             } else {
-                if (!have_u0[tr]) {
-                    const double ca = (20.0 - rr[tr] * rr[tr]) / 16.0;
-                    u0[tr] = rs_acos(ca);
-                    cu0[tr] = ca < -1.0 ? -1.0 : (ca > 1.0 ? 1.0 : ca);
-                    have_u0[tr] = 1;
-                }
                 u = j == 0 ? u0[tr] : -u0[tr];
+                te = none ? 0.0 : tha1[tr] + (u < 0.0 ? -a3[tr] : a3[tr]);
+                et = 2.0 * RS_ATAN_ERR + 1e-7;
             }
         }
         uj[n0 + i] = u;
@@ -1897,26 +1903,12 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
             if (u != u) {
                 lbj[n0 + i] = INFINITY; /* never computed */
             } else {
-                double te, et = RS_ATAN_ERR;
-                const int z = kind == 1 ? 0 : 1;
-                if (!(fmax(fabs(zr[z][tr]), fabs(zi[z][tr])) >= 1e-290)) {
-                    te = 0.0; /* no estimate of its argument (rs_atan2_approx's rule) */
-                } else if (kind == 1) {
-                    te = RS_THA(0, tr) + 0.5 * u + q[11];
-                } else if (kind == 2) {
-                    te = u + (RS_THA(1, tr) - RS_HALF_PI) + ((int)q[9] < 2 ? RS_PI : 0.0);
-                } else {
-                    const double su = sqrt(fmax(0.0, 1.0 - cu0[tr] * cu0[tr]));
-                    te = (RS_THA(1, tr) - RS_HALF_PI) + rs_atan2_approx(u < 0.0 ? -su : su, cu0[tr] - 2.0);
-                    et = 2.0 * RS_ATAN_ERR + 1e-7;
-                }
                 const double w = q[13] * u + q[14] * phi + q[15];
                 const double tv = rep == 0 ? rs_tv_both(te, et, q[12], w) : rs_tv_one(te, et, w);
                 lbj[n0 + i] = q[16] * fabs(u) + q[17] + tv - 1e-9;
             }
         }
     }
-#undef RS_THA
     /* Pass 2: t, v and the total of the candidates in ord (candidate numbers).  Not pruning: all, in program
      * order.  Pruning: the smallest bound's first; once its total is known, the others whose bound is not above
      * it plus slack, each skipped if its bound is above the best total so far plus slack. */
