@@ -2728,19 +2728,28 @@ static void dj_push(dj_item *h, size_t *n, dj_item it) {
     h[i] = it;
 }
 
+/* The top, removed: its hole goes down to a leaf along the smaller children (one comparison a level), then the
+ * last item climbs from there (rarely far) -- the same heap order as sifting the last item down from the top. */
 static dj_item dj_pop(dj_item *h, size_t *n) {
-    dj_item top = h[0], last = h[--(*n)];
+    const dj_item top = h[0];
+    const size_t N = --(*n);
+    if (N == 0) return top;
+    const dj_item last = h[N];
     size_t i = 0;
     for (;;) {
-        size_t l = 2 * i + 1, r = l + 1, m = i;
-        double md = last.d;
-        if (l < *n && h[l].d < md) { m = l; md = h[l].d; }
-        if (r < *n && h[r].d < md) m = r;
-        if (m == i) break;
+        const size_t l = 2 * i + 1;
+        if (l >= N) break;
+        const size_t m = (l + 1 < N && h[l + 1].d < h[l].d) ? l + 1 : l;
         h[i] = h[m];
         i = m;
     }
-    if (*n > 0) h[i] = last;
+    while (i > 0) {
+        const size_t p = (i - 1) / 2;
+        if (h[p].d <= last.d) break;
+        h[i] = h[p];
+        i = p;
+    }
+    h[i] = last;
     return top;
 }
 
@@ -2764,6 +2773,10 @@ static inline double np_maximum(double a, double b) { return (a >= b || a != a) 
  *     Two more numbers (shift_d, shift_f), optional: the grid part of a pose is measured at the point shift_d
  *     ahead of it along its heading and divided by shift_f >= 1 (heuristics.ShiftedHeuristic).
  */
+/* the grid's 16 moves: the 8 neighbours, then the knight moves (2, 1) */
+static const int length_moves[16][2] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1}, {1, 1},  {1, -1}, {-1, 1}, {-1, -1},
+                                        {2, 1},  {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+
 typedef struct {
     PyObject_HEAD
     int use_rs, use_grid;
@@ -2786,6 +2799,7 @@ typedef struct {
     double last_curve; /* (loop) the Reeds-Shepp length of the last value() call, -inf when not known exactly */
     Py_ssize_t tx, ty; /* the cell the lazy search is aimed at (the first asked for); tx < 0: not yet */
     double shift_d, shift_f; /* the grid part measured shift_d ahead along the heading, divided by shift_f */
+    Py_ssize_t off[16], mid1[16], mid2[16]; /* the 16 moves as index offsets; a knight move's two middle cells */
 } LengthObject;
 
 static void Length_dealloc(LengthObject *self) {
@@ -2851,6 +2865,15 @@ static int Length_init(LengthObject *self, PyObject *args, PyObject *kwds) {
         }
         self->cy = (self->ny + self->k - 1) / self->k;
         self->cx = (self->nx + self->k - 1) / self->k;
+        for (int m = 0; m < 16; m++) {
+            const int dx = length_moves[m][0], dy = length_moves[m][1];
+            self->off[m] = dy * self->cx + dx;
+            if (m >= 8) { /* the two cells the move passes between its ends */
+                const int ax = abs(dx) == 2, sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+                self->mid1[m] = (ax ? 0 : sy) * self->cx + (ax ? sx : 0);
+                self->mid2[m] = (ax ? dy : sy) * self->cx + (ax ? sx : dx);
+            }
+        }
         const Py_ssize_t n = self->cy * self->cx;
         if (source < 0 || source >= n) {
             PyErr_SetString(PyExc_ValueError, "LengthHeuristic: the source is off the grid");
@@ -2910,8 +2933,7 @@ static inline double length_aim(const LengthObject *k, Py_ssize_t v) {
  * distance is final when it is settled, as in Dijkstra's search, and a cell asked for later is settled by going
  * on.  It settles the cells near the straight line to the target first instead of a whole disc around the goal. */
 static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
-    static const int mv[16][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
-                                  {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+    const int(*mv)[2] = length_moves;
     const double axis = k->cell, diag = k->cell * sqrt(2.0), knight = k->cell * sqrt(5.0);
     const Py_ssize_t cx = k->cx, cy = k->cy;
     if (k->tx < 0 && !k->done[i]) { /* aim at this cell: the queued cells' keys get its estimate */
@@ -2941,20 +2963,19 @@ static double length_grid_distance(LengthObject *k, Py_ssize_t i) {
         k->settled++;
         const double du = k->dist[u];
         const Py_ssize_t ux = u % cx, uy = u / cx;
+        const int inside = ux >= 2 && ux + 2 < cx && uy >= 2 && uy + 2 < cy; /* every move stays on the grid */
         for (int m = 0; m < 16; m++) {
-            const Py_ssize_t vx = ux + mv[m][0], vy = uy + mv[m][1];
-            if (vx < 0 || vx >= cx || vy < 0 || vy >= cy) continue;
-            const Py_ssize_t v = vy * cx + vx;
+            if (!inside) {
+                const Py_ssize_t vx = ux + mv[m][0], vy = uy + mv[m][1];
+                if (vx < 0 || vx >= cx || vy < 0 || vy >= cy) continue;
+            }
+            const Py_ssize_t v = u + k->off[m];
             if (k->done[v] || !length_free(k, v)) continue;
             double w;
             if (m < 4) w = axis;
             else if (m < 8) w = diag;
             else {
-                /* the two cells the move passes between its ends */
-                const int ax = abs(mv[m][0]) == 2, sx = mv[m][0] > 0 ? 1 : -1, sy = mv[m][1] > 0 ? 1 : -1;
-                const Py_ssize_t m1x = ux + (ax ? sx : 0), m1y = uy + (ax ? 0 : sy);
-                const Py_ssize_t m2x = ux + (ax ? sx : mv[m][0]), m2y = uy + (ax ? mv[m][1] : sy);
-                if (!length_free(k, m1y * cx + m1x) || !length_free(k, m2y * cx + m2x)) continue;
+                if (!length_free(k, u + k->mid1[m]) || !length_free(k, u + k->mid2[m])) continue;
                 w = knight;
             }
             const double nd = du + w;
