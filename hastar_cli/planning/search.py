@@ -747,7 +747,8 @@ def _search(start, goal, prims, checker, settings, heuristic, analytic, clock, p
                 m = S
             elif q < P:
                 p = q
-                if first[p] < n_fine:
+                fh = first[p]  # (a C integer: compared as one)
+                if fh < n_fine:
                     continue
                 m = S
             else:
