@@ -3092,7 +3092,7 @@ static double length_bound(PyObject *o, double x, double y, double psi, double p
          * fall short of the true one by the tangency fixes (a discriminant in (-1e-10, 0) read as 0, an acos
          * argument within 1e-10 of +-1 clamped: ~1e-5 radius at most) and by rounding (~1e-13 relative); this
          * takes off 1e-3 radius and a relative 1e-9, far more than both. */
-        const double d = hypot(self->gx - x, self->gy - y);
+        const double dx = self->gx - x, dy = self->gy - y, d = sqrt(dx * dx + dy * dy); /* (hypot's to an ulp) */
         /* (lazyh) nor shorter than radius * the heading change (its curvature is at most 1 / radius: every
          * radian of heading costs radius metres of arc), the change taken the short way round (mod 2 pi) */
         const double turn = fabs(np_remainder(self->gp - psi + RS_PI, RS_TWO_PI) - RS_PI) * self->radius;
