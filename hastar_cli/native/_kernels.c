@@ -1788,6 +1788,20 @@ static inline double rs_min(const double *l, Py_ssize_t C) {
     return lo;
 }
 
+/* the index of the lowest set bit of a non-zero mask */
+static inline int rs_low_bit(uint64_t mask) {
+#if defined(__GNUC__)
+    return __builtin_ctzll(mask);
+#else
+    int i = 0;
+    while (!(mask & 1u)) {
+        mask >>= 1;
+        i++;
+    }
+    return i;
+#endif
+}
+
 static inline uint64_t rs_not_above(const double *l, Py_ssize_t C, double T) {
     uint64_t mask = 0;
     Py_ssize_t i = 0;
@@ -1962,7 +1976,7 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
         if (prune && n == 0) { /* the others a skip test could pass, in candidate order (C <= 64 bits) */
             const double T = best + slack;
             uint64_t mask = rs_not_above(lbj, C, T) & ~((uint64_t)1 << j);
-            for (; mask != 0; mask &= mask - 1) ord[nord++] = __builtin_ctzll(mask);
+            for (; mask != 0; mask &= mask - 1) ord[nord++] = rs_low_bit(mask);
         }
     }
     if (min_out != NULL) *min_out = best;
