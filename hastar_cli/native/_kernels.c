@@ -1692,9 +1692,12 @@ static void rs_plan_init(rs_plan *pl, const double *prog, Py_ssize_t C) { /* C <
  * largest error, sampled at 2e7 points of [0, 1], 3.8e-8); the octant's reflections add a few ulps.  RS_ATAN_ERR
  * allows 25 times that. */
 #define RS_ATAN_ERR 1e-6
+/* whether rs_atan2_approx(y, x) estimates the argument (else it returns 0) */
+static inline int rs_arg_known(double y, double x) { return fabs(x) >= 1e-290 || fabs(y) >= 1e-290; }
+
 static inline double rs_atan2_approx(double y, double x) {
     const double ax = fabs(x), ay = fabs(y), mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-    const int ok = mx >= 1e-290;
+    const int ok = rs_arg_known(y, x);
     const double a = ok ? mn / mx : 0.0, q = a * a;
     const double p = a * (0.9999993355885218 +
                           q * (-0.33329860804316813 +
@@ -1773,8 +1776,8 @@ MAPFAST_CLONES static void rs_straight_pass(const rs_plan *pl, const double *r2f
 }
 #undef RS_STRAIGHT_U
 
-/* The smallest of l[0..C) (+inf if none is smaller), and the mask of those not above T (bit i: l[i]), C <= 64;
- * with SSE2 (every x86-64) two at a time.  l holds no NaN. */
+/* The smallest of l[0..C) (+inf if none is smaller); rs_not_above: the mask of those not above T (bit i: l[i]),
+ * C <= 64.  With SSE2 (every x86-64) two at a time.  l holds no NaN. */
 static inline double rs_min(const double *l, Py_ssize_t C) {
     double lo = INFINITY;
     Py_ssize_t i = 0;
@@ -1786,6 +1789,17 @@ static inline double rs_min(const double *l, Py_ssize_t C) {
 #endif
     for (; i < C; i++) lo = l[i] < lo ? l[i] : lo;
     return lo;
+}
+
+static inline uint64_t rs_not_above(const double *l, Py_ssize_t C, double T) {
+    uint64_t mask = 0;
+    Py_ssize_t i = 0;
+#ifdef __SSE2__
+    const __m128d t = _mm_set1_pd(T);
+    for (; i + 2 <= C; i += 2) mask |= (uint64_t)_mm_movemask_pd(_mm_cmpngt_pd(_mm_loadu_pd(l + i), t)) << i;
+#endif
+    for (; i < C; i++) mask |= (uint64_t)!(l[i] > T) << i;
+    return mask;
 }
 
 /* the index of the lowest set bit of a non-zero mask */
@@ -1800,17 +1814,6 @@ static inline int rs_low_bit(uint64_t mask) {
     }
     return i;
 #endif
-}
-
-static inline uint64_t rs_not_above(const double *l, Py_ssize_t C, double T) {
-    uint64_t mask = 0;
-    Py_ssize_t i = 0;
-#ifdef __SSE2__
-    const __m128d t = _mm_set1_pd(T);
-    for (; i + 2 <= C; i += 2) mask |= (uint64_t)_mm_movemask_pd(_mm_cmpngt_pd(_mm_loadu_pd(l + i), t)) << i;
-#endif
-    for (; i < C; i++) mask |= (uint64_t)!(l[i] > T) << i;
-    return mask;
 }
 
 static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip, int rep,
@@ -1846,7 +1849,7 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
      * clipped cosine cu0 (kind 3), and (pruning) the estimates of the arguments of zm (tha0) and zp (tha1) and of
      * kind 3's atan2(sin u0, cos u0 - 2) (a3), each computed once for a transform that has such candidates */
     double lrl_a[4], u1[4], u2[4], u0[4], tha0[4], tha1[4], a3[4];
-    int have1[4] = {0, 0, 0, 0}, have2[4] = {0, 0, 0, 0}, none1[4] = {0, 0, 0, 0};
+    int have1[4] = {0, 0, 0, 0}, have2[4] = {0, 0, 0, 0}, known0[4] = {0, 0, 0, 0}, known1[4] = {0, 0, 0, 0};
     double uj[RS_MAXC], lbj[RS_MAXC]; /* by candidate number (rs_plan) */
     /* Pass 1: u, and (pruning) a lower bound of the total.  total = ((|t| + |v|) + n_u |u|) + const with
      * v = rep(alpha t + w), w = beta u + gamma phi + delta, alpha = +-1 (every program's), and t's rep
@@ -1880,35 +1883,35 @@ static void rs_goal(double x, double y, double phi, const rs_plan *pl, int flip,
                 double qq = sqrt(r2[0][tr]) / 4.0;
                 if (qq > 1.0 && qq < 1.0 + RS_DISC_EPS) qq = 1.0;
                 lrl_a[tr] = qq > 1.0 ? NAN : 2.0 * asin(qq); /* (asin's NaN, without the call) */
-                tha0[tr] = prune ? rs_atan2_approx(zi[0][tr], zr[0][tr]) : 0.0;
+                known0[tr] = prune && rs_arg_known(zi[0][tr], zr[0][tr]);
+                tha0[tr] = known0[tr] ? rs_atan2_approx(zi[0][tr], zr[0][tr]) : 0.0;
                 have1[tr] = 1;
             }
             u = q[9] * lrl_a[tr] + q[10];
-            const int none = fabs(zr[0][tr]) < 1e-290 && fabs(zi[0][tr]) < 1e-290; /* rs_atan2_approx's 0 */
-            te = none ? 0.0 : tha0[tr] + 0.5 * u + q[11];
+            te = known0[tr] ? tha0[tr] + 0.5 * u + q[11] : 0.0;
         } else {
             if (!have2[tr]) {
                 const double rr = sqrt(r2[1][tr]), ca = (20.0 - rr * rr) / 16.0;
                 u1[tr] = rs_acos((2.0 + rr) / 4.0);
                 u2[tr] = rs_acos((2.0 - rr) / 4.0);
                 u0[tr] = rs_acos(ca);
-                if (prune) {
+                known1[tr] = prune && rs_arg_known(zi[1][tr], zr[1][tr]);
+                if (known1[tr]) {
                     const double cu = ca < -1.0 ? -1.0 : (ca > 1.0 ? 1.0 : ca), su2 = 1.0 - cu * cu;
-                    none1[tr] = fabs(zr[1][tr]) < 1e-290 && fabs(zi[1][tr]) < 1e-290; /* rs_atan2_approx's 0 */
                     tha1[tr] = rs_atan2_approx(zi[1][tr], zr[1][tr]) - RS_HALF_PI;
                     a3[tr] = rs_atan2_approx(sqrt(su2 > 0.0 ? su2 : 0.0), cu - 2.0);
                 } else {
-                    tha1[tr] = a3[tr] = 0.0; /* (no bound wanted) */
+                    tha1[tr] = a3[tr] = 0.0; /* (no estimate, or no bound wanted) */
                 }
                 have2[tr] = 1;
             }
-            const int j = (int)q[9], none = none1[tr];
+            const int j = (int)q[9];
             if (kind == 2) {
                 u = j == 0 ? u1[tr] : (j == 1 ? -u1[tr] : (j == 2 ? u2[tr] : -u2[tr]));
-                te = none ? 0.0 : u + tha1[tr] + (j < 2 ? RS_PI : 0.0);
+                te = known1[tr] ? u + tha1[tr] + (j < 2 ? RS_PI : 0.0) : 0.0;
             } else {
                 u = j == 0 ? u0[tr] : -u0[tr];
-                te = none ? 0.0 : tha1[tr] + (u < 0.0 ? -a3[tr] : a3[tr]);
+                te = known1[tr] ? tha1[tr] + (u < 0.0 ? -a3[tr] : a3[tr]) : 0.0;
                 et = 2.0 * RS_ATAN_ERR + 1e-7;
             }
         }
@@ -3026,11 +3029,17 @@ static double length_grid_part(LengthObject *k, double x, double y, double psi) 
     return k->shift_d != 0.0 ? h / k->shift_f : h;
 }
 
-static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nargs, double *p, const char *name) {
+/* 0, or -1 with RuntimeError set when __init__ has not run (value and bound read the tables it makes) */
+static int length_ready(const LengthObject *self) {
     if (self->prog == NULL && self->free == NULL) {
         PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
         return -1;
     }
+    return 0;
+}
+
+static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nargs, double *p, const char *name) {
+    if (length_ready(self) < 0) return -1;
     const int bound = name[0] == 'b'; /* bound also takes (parent_curve, arc) */
     if (nargs != 3 && !(bound && nargs == 5)) {
         PyErr_Format(PyExc_TypeError, bound ? "%s(x, y, psi[, parent_curve, arc])" : "%s(x, y, psi)", name);
@@ -3046,10 +3055,7 @@ static int length_args(LengthObject *self, PyObject *const *args, Py_ssize_t nar
 /* value(x, y, psi) as a C double: -1.0 with an exception set when it fails (length_api.h's value) */
 static double length_value(PyObject *o, double x, double y, double psi) {
     LengthObject *self = (LengthObject *)o;
-    if (self->prog == NULL && self->free == NULL) {
-        PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
-        return -1.0;
-    }
+    if (length_ready(self) < 0) return -1.0;
     const double p[3] = {x, y, psi};
     double h = -INFINITY, v = 0.0;
     self->last_curve = -INFINITY;
@@ -3088,10 +3094,7 @@ static PyObject *Length_value(LengthObject *self, PyObject *const *args, Py_ssiz
 static double length_bound(PyObject *o, double x, double y, double psi, double parent_curve, double arc,
                            int with_parent) {
     LengthObject *self = (LengthObject *)o;
-    if (self->prog == NULL && self->free == NULL) {
-        PyErr_SetString(PyExc_RuntimeError, "LengthHeuristic is not initialised");
-        return -1.0;
-    }
+    if (length_ready(self) < 0) return -1.0;
     if (!(self->weight > 0.0)) return -INFINITY;
     double h = 0.0;
     if (self->use_grid) {
